@@ -1,0 +1,14 @@
+add_library(troupe_app_lib STATIC
+  data_check.cpp
+)
+target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_crowd PRIVATE troupe_warnings)
+
+add_executable(troupe
+  main.cpp
+  cmd_convert.cpp
+  cmd_data.cpp
+  cmd_info.cpp
+)
+target_link_libraries(troupe PRIVATE troupe_app_lib troupe_motion fmt::fmt nlohmann_json::nlohmann_json
+                      CLI11::CLI11 troupe_warnings)

@@ -1,0 +1,79 @@
+// troupe convert IN.bvh OUT.bvh [--from F --to F] [--mirror] [--fps N] [--verify]
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "app/commands.h"
+#include "motion/bvh.h"
+#include "motion/error.h"
+#include "motion/fk.h"
+#include "motion/mirror.h"
+#include "motion/resample.h"
+
+namespace troupe::app {
+
+namespace {
+
+struct ConvertOptions {
+  std::string in, out;
+  double fps = 0;
+  bool mirror = false;
+  int from = -1, to = -1;
+  bool verify = false;
+};
+
+// Largest distance between corresponding joint positions of two clips with
+// the same skeleton and frame count (data units).
+double max_joint_deviation(const motion::Clip& a, const motion::Clip& b) {
+  const auto pa = motion::joint_positions(a), pb = motion::joint_positions(b);
+  if (pa.size() != pb.size()) return INFINITY;
+  double worst = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, motion::distance(pa[i], pb[i]));
+  return worst;
+}
+
+void run_convert(const ConvertOptions& o) {
+  motion::Clip clip = motion::read_bvh_file(o.in);
+  const int in_frames = clip.frame_count();
+  const double in_fps = clip.fps();
+  if (o.from >= 0 || o.to >= 0) {
+    const int first = o.from >= 0 ? o.from : 0;
+    const int last = o.to >= 0 ? o.to : clip.frame_count();
+    clip = motion::slice(clip, first, last);
+  }
+  if (o.mirror) clip = motion::mirror(clip);
+  if (o.fps > 0) clip = motion::resample(clip, o.fps);
+  motion::write_bvh_file(clip, o.out);
+  fmt::print("wrote {}: {} frames at {:.6g} fps (from {} frames at {:.6g} fps{}{})\n", o.out, clip.frame_count(),
+             clip.fps(), in_frames, in_fps, o.mirror ? ", mirrored" : "",
+             (o.from >= 0 || o.to >= 0) ? ", sliced" : "");
+  if (o.verify) {
+    const motion::Clip back = motion::read_bvh_file(o.out);
+    const double dev = max_joint_deviation(clip, back);
+    fmt::print("verify: read back {} frames, largest joint position difference {:.3g}\n", back.frame_count(), dev);
+    if (!(dev <= 1e-4)) throw motion::Error("verify failed: written file differs from the converted clip by " +
+                                            std::to_string(dev) + " (limit 1e-4)");
+  }
+}
+
+}  // namespace
+
+void register_convert(CLI::App& app) {
+  auto o = std::make_shared<ConvertOptions>();
+  auto* cmd = app.add_subcommand("convert", "Read a BVH file, optionally slice, mirror and resample it, write BVH.");
+  cmd->add_option("in", o->in, "Input BVH file")->required();
+  cmd->add_option("out", o->out, "Output BVH file (written atomically)")->required();
+  cmd->add_option("--from", o->from, "First frame to keep (0-based, inclusive)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--to", o->to, "Frame to stop before (0-based, exclusive)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--mirror", o->mirror, "Swap left and right (joints paired by name, e.g. Hand_L/Hand_R)");
+  cmd->add_option("--fps", o->fps, "Resample to this frame rate (slerp between frames)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--verify", o->verify, "Read the written file back and check joint positions match to 1e-4");
+  cmd->footer("Operations apply in the order slice, mirror, resample.\n"
+              "Example:\n  troupe convert walk.bvh walk_mirrored_60.bvh --from 10 --to 70 --mirror --fps 60 --verify");
+  cmd->callback([o] { run_convert(*o); });
+}
+
+}  // namespace troupe::app

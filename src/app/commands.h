@@ -1,0 +1,16 @@
+// The `troupe` subcommands. Each register_* adds one subcommand (with its
+// options and --help) to the CLI11 app; its callback does the work and throws
+// motion::Error on failure, which main() reports.
+#pragma once
+
+namespace CLI {
+class App;
+}
+
+namespace troupe::app {
+
+void register_info(CLI::App& app);
+void register_convert(CLI::App& app);
+void register_data(CLI::App& app);
+
+}  // namespace troupe::app

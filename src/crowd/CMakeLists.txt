@@ -1,0 +1,5 @@
+add_library(troupe_crowd STATIC
+  obsmat.cpp
+)
+target_include_directories(troupe_crowd PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(troupe_crowd PUBLIC troupe_motion PRIVATE troupe_warnings)

@@ -1,0 +1,114 @@
+#include "crowd/obsmat.h"
+
+#include <charconv>
+#include <cmath>
+
+#include "motion/error.h"
+#include "motion/file_io.h"
+
+namespace troupe::crowd {
+
+using motion::ParseError;
+
+namespace {
+
+// Calls fn(line_number, line) for every line of text, without its line end.
+template <typename Fn>
+void for_each_line(std::string_view text, Fn&& fn) {
+  long line = 1;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view l = text.substr(start, end - start);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    fn(line, l);
+    ++line;
+    start = end + 1;
+  }
+}
+
+bool is_blank(char c) { return c == ' ' || c == '\t'; }
+
+// Splits a line into whitespace-separated tokens (at most `max` + 1 kept).
+std::size_t tokens(std::string_view l, std::string_view* out, std::size_t max) {
+  std::size_t n = 0, i = 0;
+  while (i < l.size()) {
+    while (i < l.size() && is_blank(l[i])) ++i;
+    if (i >= l.size()) break;
+    const std::size_t s = i;
+    while (i < l.size() && !is_blank(l[i])) ++i;
+    if (n <= max) out[n] = l.substr(s, i - s);
+    ++n;
+  }
+  return n;
+}
+
+bool to_double(std::string_view t, double& v) {
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  if (t.empty()) return false;
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  return r.ec == std::errc() && r.ptr == t.data() + t.size() && std::isfinite(v);
+}
+
+std::string shown(std::string_view t) {
+  return "'" + std::string(t.substr(0, 32)) + (t.size() > 32 ? "...'" : "'");
+}
+
+}  // namespace
+
+std::vector<Observation> parse_obsmat(std::string_view text, const std::string& name) {
+  static constexpr const char* kColumns[8] = {"frame_number", "pedestrian_id", "pos_x", "pos_z",
+                                              "pos_y",        "v_x",           "v_z",   "v_y"};
+  std::vector<Observation> out;
+  for_each_line(text, [&](long line, std::string_view l) {
+    std::string_view t[9];
+    const std::size_t n = tokens(l, t, 8);
+    if (n == 0) return;
+    if (n != 8)
+      throw ParseError(name, line, "expected 8 values (frame_number pedestrian_id pos_x pos_z pos_y v_x v_z v_y), got " +
+                                       std::to_string(n));
+    double v[8];
+    for (int i = 0; i < 8; ++i)
+      if (!to_double(t[i], v[i]))
+        throw ParseError(name, line, std::string("expected a number for ") + kColumns[i] + ", got " + shown(t[i]));
+    for (int i = 0; i < 2; ++i)
+      if (v[i] != std::floor(v[i]) || std::fabs(v[i]) > 1e15)
+        throw ParseError(name, line, std::string("expected a whole number for ") + kColumns[i] + ", got " + shown(t[i]));
+    out.push_back({static_cast<long>(v[0]), static_cast<long>(v[1]), v[2], v[4], v[5], v[7]});
+  });
+  if (out.empty()) throw ParseError(name, 0, "no observations: expected lines of 8 numbers");
+  return out;
+}
+
+std::vector<Observation> read_obsmat_file(const std::string& path) {
+  return parse_obsmat(motion::read_file(path), path);
+}
+
+std::vector<Group> parse_groups(std::string_view text, const std::string& name) {
+  std::vector<Group> out;
+  for_each_line(text, [&](long line, std::string_view l) {
+    Group g;
+    std::size_t i = 0;
+    while (i < l.size()) {
+      while (i < l.size() && is_blank(l[i])) ++i;
+      if (i >= l.size()) break;
+      const std::size_t s = i;
+      while (i < l.size() && !is_blank(l[i])) ++i;
+      const std::string_view tok = l.substr(s, i - s);
+      long id = 0;
+      const auto r = std::from_chars(tok.data(), tok.data() + tok.size(), id);
+      if (r.ec != std::errc() || r.ptr != tok.data() + tok.size())
+        throw ParseError(name, line, "expected a whole-number pedestrian id, got " + shown(tok));
+      g.push_back(id);
+    }
+    if (!g.empty()) out.push_back(std::move(g));
+  });
+  return out;
+}
+
+std::vector<Group> read_groups_file(const std::string& path) {
+  return parse_groups(motion::read_file(path), path);
+}
+
+}  // namespace troupe::crowd

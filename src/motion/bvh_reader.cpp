@@ -1,0 +1,380 @@
+// BVH reader: a hand-written tokenizer over the whole file in memory, with
+// std::from_chars for numbers. Hierarchy parsing is iterative (no recursion
+// depth to exhaust on hostile input); frame lines are parsed value by value
+// and must hold exactly the channel count.
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "motion/bvh.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+
+namespace troupe::motion {
+
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr int kMaxJoints = 100000;
+
+// A token as it appears in a message: at most 32 characters, non-printable
+// bytes escaped, so binary junk cannot garble the terminal.
+std::string quoted(std::string_view token) {
+  if (token.empty()) return "end of file";
+  std::string out = "'";
+  const std::size_t n = token.size() < 32 ? token.size() : 32;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(token[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  if (token.size() > n) out += "...";
+  return out + "'";
+}
+
+inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+
+// Parses a whole token as a finite double; accepts a leading '+'.
+bool parse_double(const char* first, const char* last, double& out) {
+  if (first < last && *first == '+') ++first;
+  if (first == last) return false;
+  const auto r = std::from_chars(first, last, out);
+  return r.ec == std::errc() && r.ptr == last && std::isfinite(out);
+}
+
+class Parser {
+ public:
+  Parser(std::string_view text, const std::string& name)
+      : p_(text.data()), end_(text.data() + text.size()), name_(name) {}
+
+  Clip parse() {
+    if (p_ == end_) fail("empty file: expected 'HIERARCHY'");
+    expect_keyword("HIERARCHY");
+    expect_keyword("ROOT");
+    parse_hierarchy();
+    parse_motion();
+    return std::move(clip_);
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const { throw ParseError(name_, line_, what); }
+
+  void skip_space() {
+    while (p_ < end_ && is_space(*p_)) {
+      if (*p_ == '\n') ++line_;
+      ++p_;
+    }
+  }
+
+  std::string_view next_token() {
+    skip_space();
+    const char* start = p_;
+    while (p_ < end_ && !is_space(*p_)) ++p_;
+    return {start, static_cast<std::size_t>(p_ - start)};
+  }
+
+  void expect_keyword(std::string_view keyword, std::string_view context = {}) {
+    const auto t = next_token();
+    if (t != keyword)
+      fail("expected '" + std::string(keyword) + "'" + (context.empty() ? "" : " " + std::string(context)) +
+           ", got " + quoted(t));
+  }
+
+  // The rest of the line, trimmed: joint names may contain spaces. A '{' at
+  // the end of the line ("JOINT Hips {") is taken as the opening brace.
+  std::string rest_of_line_name(std::string_view what) {
+    brace_on_name_line_ = false;
+    while (p_ < end_ && (*p_ == ' ' || *p_ == '\t')) ++p_;
+    const char* start = p_;
+    while (p_ < end_ && *p_ != '\n' && *p_ != '\r') ++p_;
+    const char* stop = p_;
+    while (stop > start && (stop[-1] == ' ' || stop[-1] == '\t')) --stop;
+    if (stop > start && stop[-1] == '{') {
+      brace_on_name_line_ = true;
+      --stop;
+      while (stop > start && (stop[-1] == ' ' || stop[-1] == '\t')) --stop;
+    }
+    std::string name(start, static_cast<std::size_t>(stop - start));
+    if (name.empty()) fail("expected a " + std::string(what) + " name");
+    if (name == "{") fail("expected a " + std::string(what) + " name before '{'");
+    return name;
+  }
+
+  void open_brace(const std::string& context) {
+    if (!brace_on_name_line_) expect_keyword("{", context);
+  }
+
+  double number(std::string_view what) {
+    const auto t = next_token();
+    double v;
+    if (!parse_double(t.data(), t.data() + t.size(), v))
+      fail("expected a number for " + std::string(what) + ", got " + quoted(t));
+    return v;
+  }
+
+  Vec3 offset() {
+    expect_keyword("OFFSET");
+    Vec3 v;
+    v.x = number("OFFSET x");
+    v.y = number("OFFSET y");
+    v.z = number("OFFSET z");
+    return v;
+  }
+
+  std::vector<Channel> channels(const std::string& joint) {
+    expect_keyword("CHANNELS", "after OFFSET of joint '" + joint + "'");
+    const auto t = next_token();
+    int n = -1;
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), n);
+    if (r.ec != std::errc() || r.ptr != t.data() + t.size() || n < 0 || n > 6)
+      fail("expected a channel count from 0 to 6 for joint '" + joint + "', got " + quoted(t));
+    std::vector<Channel> out;
+    unsigned seen = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto c = next_token();
+      const auto ch = parse_channel(c);
+      if (!ch)
+        fail("expected " + std::to_string(n) + " channel names for joint '" + joint + "' (" +
+             std::to_string(i) + " read), got " + quoted(c));
+      const unsigned bit = 1u << static_cast<unsigned>(*ch);
+      if (seen & bit) fail("channel " + std::string(c) + " appears twice on joint '" + joint + "'");
+      seen |= bit;
+      out.push_back(*ch);
+    }
+    return out;
+  }
+
+  void parse_hierarchy() {
+    Skeleton& sk = clip_.skeleton;
+    std::vector<int> stack;  // open joints
+    {
+      Joint root;
+      root.name = rest_of_line_name("ROOT");
+      open_brace("after ROOT " + root.name);
+      root.offset = offset();
+      root.channels = channels(root.name);
+      sk.add_joint(std::move(root));
+      stack.push_back(0);
+    }
+    while (!stack.empty()) {
+      const auto t = next_token();
+      if (t == "JOINT") {
+        if (sk.joint_count() >= kMaxJoints) fail("more than 100000 joints");
+        Joint j;
+        j.name = rest_of_line_name("JOINT");
+        j.parent = stack.back();
+        open_brace("after JOINT " + j.name);
+        j.offset = offset();
+        j.channels = channels(j.name);
+        stack.push_back(sk.joint_count());
+        sk.add_joint(std::move(j));
+      } else if (t == "End") {
+        expect_keyword("Site", "after 'End'");
+        expect_keyword("{", "after End Site");
+        EndSite e;
+        e.parent = stack.back();
+        e.offset = offset();
+        expect_keyword("}", "closing End Site");
+        sk.add_end_site(e);
+      } else if (t == "}") {
+        stack.pop_back();
+      } else if (t == "ROOT") {
+        fail("expected 'JOINT', 'End Site' or '}', got a second 'ROOT' (one hierarchy per file is supported)");
+      } else {
+        fail("expected 'JOINT', 'End Site' or '}' inside joint '" + sk.joint(stack.back()).name + "', got " +
+             quoted(t));
+      }
+    }
+  }
+
+  // Per-channel plan for turning a frame line into a pose.
+  struct Slot {
+    int joint;
+    Channel channel;
+  };
+
+  void parse_motion() {
+    const auto t = next_token();
+    if (t == "ROOT") fail("expected 'MOTION', got a second 'ROOT' (one hierarchy per file is supported)");
+    if (t == "}") fail("expected 'MOTION', got an extra '}'");
+    if (t != "MOTION") fail("expected 'MOTION' after the hierarchy, got " + quoted(t));
+
+    // "Frames:" may be glued to its number ("Frames:12").
+    long long frames = -1;
+    {
+      auto f = next_token();
+      std::string_view num;
+      if (f == "Frames:") {
+        num = next_token();
+      } else if (f.substr(0, 7) == "Frames:") {
+        num = f.substr(7);
+      } else {
+        fail("expected 'Frames:' after MOTION, got " + quoted(f));
+      }
+      const auto r = std::from_chars(num.data(), num.data() + num.size(), frames);
+      if (r.ec != std::errc() || r.ptr != num.data() + num.size() || frames < 0)
+        fail("expected a non-negative whole number of frames after 'Frames:', got " + quoted(num));
+    }
+    expect_keyword("Frame", "(as in 'Frame Time:')");
+    {
+      auto f = next_token();
+      std::string_view num;
+      if (f == "Time:") {
+        num = next_token();
+      } else if (f.substr(0, 5) == "Time:") {
+        num = f.substr(5);
+      } else {
+        fail("expected 'Time:' after 'Frame', got " + quoted(f));
+      }
+      double dt;
+      if (!parse_double(num.data(), num.data() + num.size(), dt) || dt <= 0)
+        fail("expected a positive frame time in seconds after 'Frame Time:', got " + quoted(num));
+      clip_.frame_time = dt;
+    }
+
+    const Skeleton& sk = clip_.skeleton;
+    const int J = sk.joint_count();
+    std::vector<Slot> slots;
+    for (int j = 0; j < J; ++j)
+      for (Channel c : sk.joint(j).channels) slots.push_back({j, c});
+    const std::size_t C = slots.size();
+
+    // Move to the start of the first frame line.
+    while (p_ < end_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\r')) ++p_;
+    if (p_ < end_ && *p_ == '\n') {
+      ++p_;
+      ++line_;
+    } else if (p_ < end_) {
+      fail("expected the end of the line after the frame time, got " + quoted(next_token()));
+    }
+
+    // Never trust Frames: for allocation: every value takes at least two
+    // bytes (a digit and a separator).
+    const auto remaining = static_cast<unsigned long long>(end_ - p_);
+    const unsigned long long plausible = C == 0 ? 1000000ULL : remaining / (2 * C) + 1;
+    if (C == 0 && static_cast<unsigned long long>(frames) > plausible)
+      fail("Frames: " + std::to_string(frames) + " is not plausible for a skeleton without channels");
+    const auto reserve = static_cast<std::size_t>(
+        static_cast<unsigned long long>(frames) < plausible ? static_cast<unsigned long long>(frames) : plausible);
+    clip_.rotations.reserve(reserve * static_cast<std::size_t>(J));
+    clip_.translations.reserve(reserve * static_cast<std::size_t>(J));
+
+    std::vector<double> values(C);
+    std::vector<Quat> rot(static_cast<std::size_t>(J));
+    std::vector<Vec3> trans(static_cast<std::size_t>(J));
+    long long read = 0;
+    while (read < frames) {
+      if (C == 0) {
+        clip_.append(rest_pose_ref(rot, trans));
+        ++read;
+        continue;
+      }
+      skip_blank_lines();
+      if (p_ >= end_)
+        fail("file ends after " + std::to_string(read) + " frames, but 'Frames:' says " + std::to_string(frames) +
+             " (truncated file?)");
+      read_frame_line(values, read);
+      to_pose(slots, values, rot, trans);
+      clip_.append({rot.data(), trans.data(), J});
+      ++read;
+    }
+    skip_blank_lines();
+    if (p_ < end_)
+      fail("expected the end of the file after " + std::to_string(frames) + " frames ('Frames: " +
+           std::to_string(frames) + "'), got more data: " + quoted(next_token()));
+  }
+
+  PoseRef rest_pose_ref(std::vector<Quat>& rot, std::vector<Vec3>& trans) {
+    const Skeleton& sk = clip_.skeleton;
+    for (int j = 0; j < sk.joint_count(); ++j) {
+      rot[static_cast<std::size_t>(j)] = Quat::identity();
+      trans[static_cast<std::size_t>(j)] = sk.joint(j).offset;
+    }
+    return {rot.data(), trans.data(), sk.joint_count()};
+  }
+
+  // Skips whitespace-only lines.
+  void skip_blank_lines() {
+    for (;;) {
+      const char* q = p_;
+      while (q < end_ && (*q == ' ' || *q == '\t' || *q == '\r')) ++q;
+      if (q < end_ && *q == '\n') {
+        p_ = q + 1;
+        ++line_;
+      } else {
+        if (q == end_) p_ = q;
+        return;
+      }
+    }
+  }
+
+  void read_frame_line(std::vector<double>& values, long long frame) {
+    const std::size_t C = values.size();
+    for (std::size_t i = 0; i < C; ++i) {
+      while (p_ < end_ && (*p_ == ' ' || *p_ == '\t')) ++p_;
+      if (p_ >= end_ || *p_ == '\n' || *p_ == '\r')
+        fail("expected " + std::to_string(C) + " values on frame line " + std::to_string(frame + 1) + ", got " +
+             std::to_string(i));
+      const char* start = p_;
+      while (p_ < end_ && !is_space(*p_)) ++p_;
+      if (!parse_double(start, p_, values[i]))
+        fail("expected a number for value " + std::to_string(i + 1) + " of frame " + std::to_string(frame + 1) +
+             ", got " + quoted({start, static_cast<std::size_t>(p_ - start)}));
+    }
+    while (p_ < end_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\r')) ++p_;
+    if (p_ < end_ && *p_ != '\n')
+      fail("expected " + std::to_string(C) + " values on frame line " + std::to_string(frame + 1) +
+           ", got more: " + quoted(next_token()));
+    if (p_ < end_) {
+      ++p_;
+      ++line_;
+    }
+  }
+
+  void to_pose(const std::vector<Slot>& slots, const std::vector<double>& values, std::vector<Quat>& rot,
+               std::vector<Vec3>& trans) const {
+    const Skeleton& sk = clip_.skeleton;
+    for (int j = 0; j < sk.joint_count(); ++j) {
+      rot[static_cast<std::size_t>(j)] = Quat::identity();
+      trans[static_cast<std::size_t>(j)] = sk.joint(j).offset;
+    }
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      const auto j = static_cast<std::size_t>(slots[i].joint);
+      const Channel c = slots[i].channel;
+      const int axis = channel_axis(c);
+      if (is_position(c)) {
+        trans[j][axis] = values[i];
+      } else {
+        const double h = 0.5 * kDegToRad * values[i];
+        const double s = std::sin(h), co = std::cos(h);
+        const Quat r = axis == 0 ? Quat{co, s, 0, 0} : axis == 1 ? Quat{co, 0, s, 0} : Quat{co, 0, 0, s};
+        rot[j] = rot[j] * r;
+      }
+    }
+  }
+
+  const char* p_;
+  const char* end_;
+  const std::string& name_;
+  long line_ = 1;
+  bool brace_on_name_line_ = false;
+  Clip clip_;
+};
+
+}  // namespace
+
+Clip parse_bvh(std::string_view text, const std::string& source_name) {
+  return Parser(text, source_name).parse();
+}
+
+Clip read_bvh_file(const std::string& path) { return parse_bvh(read_file(path), path); }
+
+}  // namespace troupe::motion

@@ -1,0 +1,39 @@
+// Forward kinematics: local pose → global joint transforms.
+//
+//   global[root] = (rotation[root], translation[root])
+//   global[j]    = global[parent(j)] · (rotation[j], translation[j])
+//
+// The per-frame entry point is ForwardKinematicsJob (ozz style: explicit
+// inputs and outputs, Validate() then Run(), no allocation). The helpers below
+// allocate and are meant for offline work over whole clips.
+#pragma once
+
+#include <vector>
+
+#include "motion/clip.h"
+#include "motion/skeleton.h"
+#include "motion/vec.h"
+
+namespace troupe::motion {
+
+struct ForwardKinematicsJob {
+  const Skeleton* skeleton = nullptr;  // input: topologically ordered joints
+  PoseRef pose;                        // input: #J local rotations and translations
+  Transform* output = nullptr;         // output: #J global transforms
+  int output_size = 0;                 // capacity of output, ≥ #J
+
+  bool Validate() const;
+  // Returns false (and writes nothing) when Validate() fails.
+  bool Run() const;
+};
+
+std::vector<Transform> forward_kinematics(const Skeleton& skeleton, const PoseRef& pose);
+
+// Global joint positions of every frame: #F·#J, frame-major, data units.
+std::vector<Vec3> joint_positions(const Clip& clip);
+
+// Global positions of the skeleton's end sites (#E) given its joints' global
+// transforms.
+std::vector<Vec3> end_site_positions(const Skeleton& skeleton, const std::vector<Transform>& globals);
+
+}  // namespace troupe::motion

@@ -1,0 +1,31 @@
+# One GoogleTest executable per tests/test_*.cpp. Files named test_it_*.cpp
+# are integration tests on the real data in ../shared/data (label
+# "integration"); all others are unit tests (label "unit", also run under
+# the sanitizers).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB TROUPE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+find_package(assimp QUIET)
+
+foreach(src IN LISTS TROUPE_TEST_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE troupe_app_lib troupe_crowd troupe_motion GTest::gtest_main
+                        troupe_warnings nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    TROUPE_TEST_DATA_DIR="${TROUPE_DEFAULT_DATA_DIR}"
+    TROUPE_TEST_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    TROUPE_BINARY="$<TARGET_FILE:troupe>")
+  add_dependencies(${name} troupe)
+  if(name MATCHES "assimp")
+    target_link_libraries(${name} PRIVATE assimp::assimp)
+  endif()
+  if(name MATCHES "^test_it_")
+    set(label integration)
+  else()
+    set(label unit)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endforeach()

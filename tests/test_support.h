@@ -1,0 +1,82 @@
+// Helpers shared by the tests: where the data and the corpus are, a scratch
+// folder, running the troupe binary.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace troupe::test {
+
+// The shared data folder: $TROUPE_DATA if set, else ../shared/data beside the project.
+inline std::string data_dir() {
+  if (const char* e = std::getenv("TROUPE_DATA"); e != nullptr && *e != '\0') return e;
+  return TROUPE_TEST_DATA_DIR;
+}
+
+// The hand-made test inputs in tests/data.
+inline std::string corpus_dir() { return TROUPE_TEST_CORPUS_DIR; }
+
+// The built troupe command.
+inline std::string troupe_binary() { return TROUPE_BINARY; }
+
+// A fresh folder under the system temp dir, removed when the object dies.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& tag) {
+    path_ = std::filesystem::temp_directory_path() /
+            ("troupe-test-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  static int& counter() {
+    static int c = 0;
+    return c;
+  }
+  std::filesystem::path path_;
+};
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr, merged
+};
+
+// Runs a shell command line and captures its output.
+inline CommandResult run_command(const std::string& command) {
+  CommandResult r;
+  std::FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// Runs troupe with the given arguments (already shell-quoted where needed).
+inline CommandResult run_troupe(const std::string& args) { return run_command(troupe_binary() + " " + args); }
+
+// Skips the current test when the shared data folder is absent.
+#define TROUPE_REQUIRE_DATA()                                                     \
+  do {                                                                            \
+    if (!std::filesystem::is_directory(::troupe::test::data_dir() + "/mocap"))    \
+      GTEST_FAIL() << "shared data not found at " << ::troupe::test::data_dir()   \
+                   << " (set TROUPE_DATA)";                                       \
+  } while (0)
+
+}  // namespace troupe::test
