@@ -74,10 +74,18 @@ class Parser {
     }
   }
 
+  // The next whitespace-separated token, or "" at the end of the file (then
+  // line_ points back at the last line that had content, so "got end of
+  // file" errors name a real line).
   std::string_view next_token() {
     skip_space();
+    if (p_ == end_) {
+      line_ = last_token_line_;
+      return {};
+    }
     const char* start = p_;
     while (p_ < end_ && !is_space(*p_)) ++p_;
+    last_token_line_ = line_;
     return {start, static_cast<std::size_t>(p_ - start)};
   }
 
@@ -103,6 +111,7 @@ class Parser {
       while (stop > start && (stop[-1] == ' ' || stop[-1] == '\t')) --stop;
     }
     std::string name(start, static_cast<std::size_t>(stop - start));
+    last_token_line_ = line_;
     if (name.empty()) fail("expected a " + std::string(what) + " name");
     if (name == "{") fail("expected a " + std::string(what) + " name before '{'");
     return name;
@@ -278,9 +287,11 @@ class Parser {
         continue;
       }
       skip_blank_lines();
-      if (p_ >= end_)
+      if (p_ >= end_) {
+        line_ = last_token_line_;
         fail("file ends after " + std::to_string(read) + " frames, but 'Frames:' says " + std::to_string(frames) +
              " (truncated file?)");
+      }
       read_frame_line(values, read);
       to_pose(slots, values, rot, trans);
       clip_.append({rot.data(), trans.data(), J});
@@ -318,6 +329,7 @@ class Parser {
 
   void read_frame_line(std::vector<double>& values, long long frame) {
     const std::size_t C = values.size();
+    last_token_line_ = line_;
     for (std::size_t i = 0; i < C; ++i) {
       while (p_ < end_ && (*p_ == ' ' || *p_ == '\t')) ++p_;
       if (p_ >= end_ || *p_ == '\n' || *p_ == '\r')
@@ -365,6 +377,7 @@ class Parser {
   const char* end_;
   const std::string& name_;
   long line_ = 1;
+  long last_token_line_ = 1;
   bool brace_on_name_line_ = false;
   Clip clip_;
 };

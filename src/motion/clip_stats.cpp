@@ -48,6 +48,10 @@ ClipStats clip_stats(const Clip& clip) {
       const Vec3 a = pos[(f - 1) * J + j], b = pos[f * J + j];
       length += std::hypot(b.x - a.x, b.z - a.z);
     }
+    if (j == 0 && length > 0) {
+      s.root_path_length = length;
+      break;
+    }
     s.root_path_length = std::max(s.root_path_length, length);
   }
   return s;

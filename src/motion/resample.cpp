@@ -12,8 +12,9 @@ Clip resample(const Clip& clip, double fps) {
   if (!std::isfinite(fps) || fps <= 0) throw Error("resample: frame rate must be positive, got " + std::to_string(fps));
   if (clip.frame_count() == 0) throw Error("resample: the clip has no frames");
   const double duration = clip.duration();
-  // A tiny tolerance so that 30 → 30 fps keeps every frame.
-  const auto out_frames = static_cast<long long>(std::floor(duration * fps + 1e-9)) + 1;
+  // A tolerance of a thousandth of a frame: files store rounded frame times
+  // (0.0333333 for 1/30 s), and 30 frames at 30 fps must still become 59 at 60.
+  const auto out_frames = static_cast<long long>(std::floor(duration * fps + 1e-3)) + 1;
   if (out_frames > 100000000LL) throw Error("resample: " + std::to_string(out_frames) + " output frames is too many");
 
   Clip out;

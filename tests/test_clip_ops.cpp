@@ -1,0 +1,178 @@
+// Slicing, resampling and mirroring clips.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "motion/clip.h"
+#include "motion/clip_stats.h"
+#include "motion/error.h"
+#include "motion/fk.h"
+#include "motion/mirror.h"
+#include "motion/quat.h"
+#include "motion/resample.h"
+
+using namespace troupe::motion;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A symmetric little body, L/R separated along x: pelvis → (hip_L, hip_R) →
+// (knee_L, knee_R), and a spine.
+Skeleton body() {
+  Skeleton s;
+  const std::vector<Channel> all = {Channel::Xposition, Channel::Yposition, Channel::Zposition,
+                                    Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
+  s.add_joint({"pelvis", -1, {0, 90, 0}, all});
+  s.add_joint({"hip_L", 0, {10, 0, 0}, all});
+  s.add_joint({"knee_L", 1, {0, -45, 2}, all});
+  s.add_joint({"hip_R", 0, {-10, 0, 0}, all});
+  s.add_joint({"knee_R", 3, {0, -45, 2}, all});
+  s.add_joint({"spine", 0, {0, 20, 0}, all});
+  return s;
+}
+
+// A clip whose joint j at frame f rotates by angle (f+1)·(j+1)·0.1 about a
+// tilted axis and whose root walks along z.
+Clip walking(int frames) {
+  Clip c;
+  c.skeleton = body();
+  c.frame_time = 1.0 / 30;
+  c.resize(frames);
+  for (int f = 0; f < frames; ++f) {
+    c.translation(f, 0) = {1.0 * f, 90, 5.0 * f};
+    for (int j = 0; j < c.joint_count(); ++j)
+      c.rotation(f, j) = quat_from_axis_angle({0.3, 1, 0.2 * j}, 0.1 * (f + 1) * (j + 1));
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(Slice, KeepsTheRange) {
+  const Clip c = walking(10);
+  const Clip s = slice(c, 2, 5);
+  ASSERT_EQ(s.frame_count(), 3);
+  EXPECT_DOUBLE_EQ(s.translation(0, 0).z, 10);
+  EXPECT_DOUBLE_EQ(s.translation(2, 0).z, 20);
+  EXPECT_THROW(slice(c, 5, 5), Error);
+  EXPECT_THROW(slice(c, -1, 3), Error);
+  EXPECT_THROW(slice(c, 0, 11), Error);
+}
+
+TEST(Resample, SameRateKeepsEveryFrame) {
+  const Clip c = walking(10);
+  const Clip r = resample(c, 30);
+  ASSERT_EQ(r.frame_count(), 10);
+  for (int f = 0; f < 10; ++f)
+    for (int j = 0; j < c.joint_count(); ++j) EXPECT_NEAR(geodesic_angle(r.rotation(f, j), c.rotation(f, j)), 0, 1e-9);
+}
+
+TEST(Resample, DoubleRateInterpolatesMidpoints) {
+  const Clip c = walking(10);
+  const Clip r = resample(c, 60);
+  ASSERT_EQ(r.frame_count(), 19);  // 0.3 s at 60 fps, both ends included
+  EXPECT_NEAR(r.frame_time, 1.0 / 60, 1e-15);
+  EXPECT_NEAR(r.translation(3, 0).z, 7.5, 1e-9);  // halfway between frames 1 and 2
+  const Quat mid = slerp(c.rotation(1, 2), c.rotation(2, 2), 0.5);
+  EXPECT_NEAR(geodesic_angle(r.rotation(3, 2), mid), 0, 1e-9);
+  EXPECT_NEAR(r.duration(), c.duration(), 1e-12);
+}
+
+TEST(Resample, HalfRateSamplesEveryOtherFrame) {
+  const Clip c = walking(11);
+  const Clip r = resample(c, 15);
+  ASSERT_EQ(r.frame_count(), 6);
+  EXPECT_NEAR(r.translation(5, 0).z, 50, 1e-9);
+}
+
+TEST(Resample, RejectsBadRates) {
+  const Clip c = walking(3);
+  EXPECT_THROW(resample(c, 0), Error);
+  EXPECT_THROW(resample(c, -5), Error);
+  EXPECT_THROW(resample(c, NAN), Error);
+  Clip empty;
+  empty.skeleton = body();
+  EXPECT_THROW(resample(empty, 30), Error);
+}
+
+TEST(Mirror, NamesPairUp) {
+  EXPECT_EQ(mirror_name("Hand_L"), "Hand_R");
+  EXPECT_EQ(mirror_name("Hand_R"), "Hand_L");
+  EXPECT_EQ(mirror_name("LeftUpLeg"), "RightUpLeg");
+  EXPECT_EQ(mirror_name("RightHand"), "LeftHand");
+  EXPECT_EQ(mirror_name("l_knee"), "r_knee");
+  EXPECT_EQ(mirror_name("forearm.R"), "forearm.L");
+  EXPECT_EQ(mirror_name("Spine"), "");
+  EXPECT_EQ(mirror_name("Hips"), "");
+}
+
+TEST(Mirror, FindsPairsAndTheSymmetryPlane) {
+  const MirrorMap m = mirror_map(body());
+  EXPECT_EQ(m.pair_count, 2);
+  EXPECT_EQ(m.flipped_axis, Axis::X);
+  EXPECT_NEAR(m.symmetry_error, 0, 1e-12);
+  EXPECT_EQ(m.partner[1], 3);
+  EXPECT_EQ(m.partner[4], 2);
+  EXPECT_EQ(m.partner[5], 5);
+}
+
+TEST(Mirror, PositionsAreReflectionsOfThePartners) {
+  const Clip c = walking(5);
+  const Clip m = mirror(c);
+  const auto pc = joint_positions(c), pm = joint_positions(m);
+  const MirrorMap map = mirror_map(c.skeleton);
+  const int J = c.joint_count();
+  for (int f = 0; f < 5; ++f)
+    for (int j = 0; j < J; ++j) {
+      const Vec3 a = pm[static_cast<std::size_t>(f * J + j)];
+      const Vec3 b = pc[static_cast<std::size_t>(f * J + map.partner[static_cast<std::size_t>(j)])];
+      EXPECT_NEAR(a.x, -b.x, 1e-9);
+      EXPECT_NEAR(a.y, b.y, 1e-9);
+      EXPECT_NEAR(a.z, b.z, 1e-9);
+    }
+}
+
+TEST(Mirror, TwiceIsIdentity) {
+  const Clip c = walking(5);
+  const Clip mm = mirror(mirror(c));
+  for (std::size_t i = 0; i < c.rotations.size(); ++i) {
+    EXPECT_NEAR(geodesic_angle(mm.rotations[i], c.rotations[i]), 0, 1e-12);
+    EXPECT_NEAR(distance(mm.translations[i], c.translations[i]), 0, 1e-12);
+  }
+}
+
+TEST(Mirror, RejectsSkeletonWithoutPairs) {
+  Skeleton s;
+  s.add_joint({"a", -1, {}, {}});
+  s.add_joint({"b", 0, {1, 0, 0}, {}});
+  Clip c;
+  c.skeleton = s;
+  c.resize(1);
+  EXPECT_THROW(mirror(c), Error);
+}
+
+TEST(Mirror, RejectsPairsWhoseParentsDoNotMirror) {
+  Skeleton s;
+  s.add_joint({"root", -1, {}, {}});
+  s.add_joint({"arm_L", 0, {1, 0, 0}, {}});
+  s.add_joint({"hand_L", 1, {1, 0, 0}, {}});
+  s.add_joint({"hand_R", 0, {-1, 0, 0}, {}});  // hangs off the root, not an arm
+  EXPECT_THROW(mirror_map(s), Error);
+}
+
+TEST(ClipStats, HeightExtentAndTrack) {
+  const Clip c = walking(4);
+  const ClipStats s = clip_stats(c);
+  EXPECT_EQ(s.joints, 6);
+  EXPECT_EQ(s.frames, 4);
+  EXPECT_EQ(s.channels, 36);
+  EXPECT_NEAR(s.fps, 30, 1e-12);
+  EXPECT_NEAR(s.duration_s, 0.1, 1e-12);
+  // Root track: 3 steps of (1, 5) on the ground.
+  EXPECT_NEAR(s.root_path_length, 3 * std::hypot(1.0, 5.0), 1e-9);
+  EXPECT_GT(s.height, 0);
+  EXPECT_LE(s.ground_min_z, 0);
+  EXPECT_GE(s.ground_max_z, 15);
+  (void)kPi;
+}

@@ -1,0 +1,163 @@
+// The troupe command end to end on the shared data: info, convert and data
+// check, their JSON output and their error messages.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "motion/bvh.h"
+#include "motion/fk.h"
+#include "motion/mirror.h"
+#include "test_support.h"
+
+using troupe::test::run_troupe;
+
+namespace {
+
+std::string walk() { return troupe::test::data_dir() + "/mocap/bandai1/dataset-1_walk_normal_001.bvh"; }
+
+nlohmann::json parse_json(const std::string& s) {
+  const auto start = s.find('{');
+  EXPECT_NE(start, std::string::npos) << s;
+  return nlohmann::json::parse(s.substr(start == std::string::npos ? 0 : start));
+}
+
+}  // namespace
+
+TEST(Cli, InfoJsonHasTheDocumentedKeys) {
+  TROUPE_REQUIRE_DATA();
+  const auto r = run_troupe("info --json '" + walk() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = parse_json(r.output);
+  EXPECT_EQ(j.at("joints").get<int>(), 22);
+  EXPECT_EQ(j.at("frames").get<int>(), 195);
+  EXPECT_NEAR(j.at("fps").get<double>(), 30, 1e-3);
+  EXPECT_NEAR(j.at("duration_s").get<double>(), 194 / 30.0, 1e-3);
+  EXPECT_GT(j.at("height").get<double>(), 100);
+  EXPECT_TRUE(j.at("ground").contains("min_x"));
+  EXPECT_EQ(j.at("joint_names").size(), 22u);
+}
+
+TEST(Cli, InfoTextSummary) {
+  TROUPE_REQUIRE_DATA();
+  const auto r = run_troupe("info '" + walk() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("22 (+5 end sites)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("195 at 30 fps"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ConvertRoundTripAndMirrorResample) {
+  TROUPE_REQUIRE_DATA();
+  troupe::test::ScratchDir dir("cli-convert");
+  const std::string out = dir.file("walk.bvh");
+  auto r = run_troupe("convert '" + walk() + "' '" + out + "' --verify");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("verify: read back 195 frames"), std::string::npos) << r.output;
+  const auto a = troupe::motion::joint_positions(troupe::motion::read_bvh_file(walk()));
+  const auto b = troupe::motion::joint_positions(troupe::motion::read_bvh_file(out));
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, troupe::motion::distance(a[i], b[i]));
+  EXPECT_LE(worst, 1e-4);
+
+  const std::string mirrored = dir.file("walk_m60.bvh");
+  r = run_troupe("convert '" + walk() + "' '" + mirrored + "' --from 10 --to 40 --mirror --fps 60 --verify");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto m = troupe::motion::read_bvh_file(mirrored);
+  EXPECT_EQ(m.frame_count(), 59);  // 30 frames = 29/30 s, at 60 fps → 59 frames
+  EXPECT_NEAR(m.fps(), 60, 1e-6);
+  // Frame 0 of the output is frame 10 of the input, mirrored: Hand_L where Hand_R was, reflected.
+  const auto src = troupe::motion::read_bvh_file(walk());
+  const auto gs = troupe::motion::forward_kinematics(src.skeleton, src.pose(10));
+  const auto gm = troupe::motion::forward_kinematics(m.skeleton, m.pose(0));
+  const auto axis = static_cast<int>(troupe::motion::mirror_map(src.skeleton).flipped_axis);
+  const auto hl = static_cast<std::size_t>(src.skeleton.find("Hand_L"));
+  const auto hr = static_cast<std::size_t>(src.skeleton.find("Hand_R"));
+  troupe::motion::Vec3 expect = gs[hr].translation;
+  expect[axis] = -expect[axis];
+  EXPECT_NEAR(troupe::motion::distance(gm[hl].translation, expect), 0, 1e-3);
+}
+
+TEST(Cli, ConvertRejectsBadRange) {
+  TROUPE_REQUIRE_DATA();
+  troupe::test::ScratchDir dir("cli-range");
+  const auto r = run_troupe("convert '" + walk() + "' '" + dir.file("x.bvh") + "' --from 100 --to 50");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("troupe: error: slice"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.bvh")));
+}
+
+TEST(Cli, DataCheckReportsZeroFailuresOnSharedData) {
+  TROUPE_REQUIRE_DATA();
+  const auto r = run_troupe("data check --json --round-trip --data '" + troupe::test::data_dir() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output.substr(0, 2000);
+  const auto j = parse_json(r.output);
+  EXPECT_EQ(j.at("bvh_files").get<int>(), 1223);
+  EXPECT_EQ(j.at("trajectory_files").get<int>(), 4);
+  EXPECT_EQ(j.at("frames").get<long long>(), 138763);
+  EXPECT_TRUE(j.at("failures").is_array());
+  EXPECT_EQ(j.at("failures").size(), 0u);
+  EXPECT_EQ(j.at("round_tripped").get<int>(), 1223);
+  EXPECT_LE(j.at("max_round_trip_error").get<double>(), 1e-4);
+}
+
+TEST(Cli, DataCheckListsFailuresWithReasons) {
+  troupe::test::ScratchDir dir("cli-datacheck");
+  {
+    std::ofstream(dir.file("good.bvh")) << "HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 1 Yrotation\n"
+                                           " End Site\n {\n  OFFSET 1 0 0\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n5\n";
+    std::ofstream(dir.file("bad.bvh")) << "HIERARCHY\nROOT r\n{\n OFFSET 0 0\n";
+    std::filesystem::create_directories(dir.path() / "crowd");
+    std::ofstream(dir.file("crowd/obsmat.txt")) << "1 2 3 0 4 5 0 6\n1 2 3 0 4\n";
+  }
+  const auto r = run_troupe("data check --json --data '" + dir.path().string() + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const auto j = parse_json(r.output);
+  EXPECT_EQ(j.at("bvh_files").get<int>(), 2);
+  EXPECT_EQ(j.at("trajectory_files").get<int>(), 1);
+  ASSERT_EQ(j.at("failures").size(), 2u);
+  bool saw_bvh = false, saw_obsmat = false;
+  for (const auto& f : j.at("failures")) {
+    const std::string file = f.at("file"), reason = f.at("reason");
+    if (file == "bad.bvh") {
+      saw_bvh = true;
+      EXPECT_NE(reason.find(":4: expected a number for OFFSET z"), std::string::npos) << reason;
+    }
+    if (file == "crowd/obsmat.txt") {
+      saw_obsmat = true;
+      EXPECT_NE(reason.find(":2: expected 8 values"), std::string::npos) << reason;
+    }
+  }
+  EXPECT_TRUE(saw_bvh && saw_obsmat) << r.output;
+}
+
+TEST(Cli, DataCheckSaysWhatItLookedFor) {
+  const auto r = run_troupe("data check --data /nonexistent/troupe");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("--data does not exist"), std::string::npos) << r.output;
+  const auto e = troupe::test::run_command("TROUPE_DATA=/nonexistent/env " + troupe::test::troupe_binary() + " data check");
+  EXPECT_EQ(e.exit_code, 1);
+  EXPECT_NE(e.output.find("TROUPE_DATA"), std::string::npos) << e.output;
+}
+
+TEST(Cli, InfoOnMissingOrMalformedFileNamesTheFile) {
+  troupe::test::ScratchDir dir("cli-info");
+  auto r = run_troupe("info " + dir.file("nope.bvh"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("nope.bvh: cannot open file"), std::string::npos) << r.output;
+  std::ofstream(dir.file("junk.bvh")) << "\x01\x02garbage";
+  r = run_troupe("info " + dir.file("junk.bvh"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("junk.bvh:1: expected 'HIERARCHY'"), std::string::npos) << r.output;
+}
+
+TEST(Cli, EverySubcommandHasHelp) {
+  for (const std::string sub : {"info", "convert", "data check"}) {
+    const auto r = run_troupe(sub + " --help");
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_NE(r.output.find("Example"), std::string::npos) << sub << ": " << r.output;
+  }
+  const auto r = run_troupe("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("convert"), std::string::npos);
+}
