@@ -110,8 +110,12 @@ TEST(Mirror, NamesPairUp) {
 TEST(Mirror, FindsPairsAndTheSymmetryPlane) {
   const MirrorMap m = mirror_map(body());
   EXPECT_EQ(m.pair_count, 2);
-  EXPECT_EQ(m.flipped_axis, Axis::X);
-  EXPECT_NEAR(m.symmetry_error, 0, 1e-12);
+  const Reflection flip_x{-1, 1, 1};
+  EXPECT_EQ(m.world, flip_x);
+  EXPECT_EQ(m.reflection[0], flip_x);  // pelvis: hips at ±x, spine on the plane
+  EXPECT_EQ(m.reflection[1], flip_x);  // hip: knee offsets identical on both sides
+  EXPECT_EQ(m.reflection[3], flip_x);
+  EXPECT_NEAR(m.offset_error, 0, 1e-12);
   EXPECT_EQ(m.partner[1], 3);
   EXPECT_EQ(m.partner[4], 2);
   EXPECT_EQ(m.partner[5], 5);
@@ -131,6 +135,74 @@ TEST(Mirror, PositionsAreReflectionsOfThePartners) {
       EXPECT_NEAR(a.y, b.y, 1e-9);
       EXPECT_NEAR(a.z, b.z, 1e-9);
     }
+}
+
+// A rig like the Bandai one: the right side's joint frames are mirrored
+// (bones of the right arm point along −x of their own frames) and the legs
+// hang off the pelvis at ±y.
+Skeleton maya_style() {
+  Skeleton s;
+  const std::vector<Channel> rot = {Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
+  std::vector<Channel> root = {Channel::Xposition, Channel::Yposition, Channel::Zposition};
+  root.insert(root.end(), rot.begin(), rot.end());
+  s.add_joint({"Hips", -1, {0, 90, 0}, root});
+  s.add_joint({"Chest", 0, {15, 0, 0}, rot});
+  s.add_joint({"Arm_L", 1, {12, 0, 5}, rot});
+  s.add_joint({"Hand_L", 2, {25, 0, 0}, rot});
+  s.add_joint({"Arm_R", 1, {12, 0, -5}, rot});
+  s.add_joint({"Hand_R", 4, {-25, 0, 0}, rot});
+  s.add_joint({"Leg_L", 0, {-2, -7, 0}, rot});
+  s.add_joint({"Foot_L", 6, {40, 0, 0}, rot});
+  s.add_joint({"Leg_R", 0, {-2, 7, 0}, rot});
+  s.add_joint({"Foot_R", 8, {-40, 0, 0}, rot});
+  s.add_end_site({3, {5, 0, 0}});
+  s.add_end_site({5, {-5, 0, 0}});
+  s.add_end_site({7, {10, 0, 0}});
+  s.add_end_site({9, {-10, 0, 0}});
+  return s;
+}
+
+TEST(Mirror, PerJointReflectionsFitRigsWithMirroredJointFrames) {
+  Clip c;
+  c.skeleton = maya_style();
+  c.resize(6);
+  for (int f = 0; f < 6; ++f) {
+    c.translation(f, 0) = {2.0 * f, 90, 10.0 * f};
+    for (int j = 0; j < c.joint_count(); ++j)
+      c.rotation(f, j) = quat_from_axis_angle({0.2 * j, 1, 0.5}, 0.05 * (f + 1) * (j + 2));
+  }
+  const MirrorMap map = mirror_map(c.skeleton, &c);
+  EXPECT_EQ(map.pair_count, 4);
+  // Only translations that are offsets can be displaced, and none is.
+  EXPECT_NEAR(map.offset_error, 0, 1e-12);
+  const Reflection flip_z{1, 1, -1}, flip_y{1, -1, 1};
+  EXPECT_EQ(map.reflection[1], flip_z);  // chest: arms at ±z
+  EXPECT_EQ(map.reflection[0], flip_y);  // hips: chest on +x, legs at ±y
+  const Clip m = mirror(c, map);
+  // Every joint and end site lands on the reflection of its partner.
+  const int J = c.joint_count();
+  for (int f = 0; f < 6; ++f) {
+    const auto gc = forward_kinematics(c.skeleton, c.pose(f));
+    const auto gm = forward_kinematics(m.skeleton, m.pose(f));
+    for (int j = 0; j < J; ++j) {
+      const Vec3 a = gm[static_cast<std::size_t>(j)].translation;
+      const Vec3 b = gc[static_cast<std::size_t>(map.partner[static_cast<std::size_t>(j)])].translation;
+      EXPECT_NEAR(distance(a, {-b.x, b.y, b.z}), 0, 1e-9) << c.skeleton.joint(j).name;
+      // Non-root translations stay equal to the rest offsets.
+      if (j > 0) {
+        EXPECT_NEAR(distance(m.translation(f, j), c.skeleton.joint(j).offset), 0, 1e-12);
+      }
+    }
+    const auto ec = end_site_positions(c.skeleton, gc), em = end_site_positions(m.skeleton, gm);
+    // End sites 0↔1 and 2↔3 are partners.
+    for (std::size_t e = 0; e < 4; ++e) {
+      const Vec3 b = ec[e ^ 1u];
+      EXPECT_NEAR(distance(em[e], {-b.x, b.y, b.z}), 0, 1e-9);
+    }
+  }
+  const Clip mm = mirror(m, map);
+  for (std::size_t i = 0; i < c.rotations.size(); ++i)
+    EXPECT_NEAR(geodesic_angle(mm.rotations[i], c.rotations[i]), 0, 1e-9);
 }
 
 TEST(Mirror, TwiceIsIdentity) {

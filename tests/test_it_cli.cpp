@@ -70,11 +70,10 @@ TEST(Cli, ConvertRoundTripAndMirrorResample) {
   const auto src = troupe::motion::read_bvh_file(walk());
   const auto gs = troupe::motion::forward_kinematics(src.skeleton, src.pose(10));
   const auto gm = troupe::motion::forward_kinematics(m.skeleton, m.pose(0));
-  const auto axis = static_cast<int>(troupe::motion::mirror_map(src.skeleton).flipped_axis);
   const auto hl = static_cast<std::size_t>(src.skeleton.find("Hand_L"));
   const auto hr = static_cast<std::size_t>(src.skeleton.find("Hand_R"));
   troupe::motion::Vec3 expect = gs[hr].translation;
-  expect[axis] = -expect[axis];
+  expect.x = -expect.x;  // the world mirror is x → −x
   EXPECT_NEAR(troupe::motion::distance(gm[hl].translation, expect), 0, 1e-3);
 }
 

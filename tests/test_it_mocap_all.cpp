@@ -9,6 +9,8 @@
 
 #include "motion/bvh.h"
 #include "motion/fk.h"
+#include "motion/mirror.h"
+#include "motion/quat.h"
 #include "test_support.h"
 
 using namespace troupe::motion;
@@ -84,4 +86,50 @@ TEST(AllMocap, SkeletonMatchesTheDocumentedHierarchy) {
   EXPECT_GT(g[static_cast<std::size_t>(c.skeleton.find("Head"))].translation.y -
                 g[static_cast<std::size_t>(c.skeleton.find("Foot_L"))].translation.y,
             100.0);
+}
+
+TEST(AllMocap, MirrorIsConsistentAndExactOnRealClips) {
+  TROUPE_REQUIRE_DATA();
+  const auto files = bvh_files(troupe::test::data_dir() + "/mocap");
+  ASSERT_FALSE(files.empty());
+  // The per-joint reflections depend on motion only where a chain starts and
+  // the offsets leave the roll free; they must come out the same for every
+  // clip of the one shared skeleton, whatever the motion (one-handed waves,
+  // side steps, dances).
+  const Clip first = read_bvh_file(files.front());
+  const MirrorMap reference = mirror_map(first.skeleton, &first);
+  EXPECT_EQ(reference.pair_count, 8);
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const Clip c = read_bvh_file(files[i]);
+    const MirrorMap m = mirror_map(c.skeleton, &c);
+    for (int j = 0; j < c.joint_count(); ++j)
+      EXPECT_EQ(m.reflection[static_cast<std::size_t>(j)], reference.reflection[static_cast<std::size_t>(j)])
+          << files[i] << " joint " << c.skeleton.joint(j).name;
+  }
+  // A walk: mirrored joint positions are the reflections of the partners',
+  // and mirroring twice gives the clip back.
+  const Clip walk = read_bvh_file(troupe::test::data_dir() + "/mocap/bandai1/dataset-1_walk_normal_001.bvh");
+  const MirrorMap map = mirror_map(walk.skeleton, &walk);
+  const Clip m = mirror(walk, map);
+  const auto pw = joint_positions(walk), pm = joint_positions(m);
+  const std::size_t J = static_cast<std::size_t>(walk.joint_count());
+  double worst = 0;
+  for (std::size_t f = 0; f < static_cast<std::size_t>(walk.frame_count()); ++f)
+    for (std::size_t j = 0; j < J; ++j) {
+      const Vec3 b = pw[f * J + static_cast<std::size_t>(map.partner[j])];
+      worst = std::max(worst, distance(pm[f * J + j], {-b.x, b.y, b.z}));
+    }
+  EXPECT_LT(worst, 1e-9);
+  const Clip back = mirror(m, map);
+  for (std::size_t i = 0; i < walk.rotations.size(); ++i)
+    ASSERT_NEAR(geodesic_angle(back.rotations[i], walk.rotations[i]), 0, 1e-9);
+  // The mirrored left hand does what the right hand did, in the left hand's
+  // own frame convention: its local rotation stays near the right hand's.
+  // A wrongly chosen reflection (a bone frame rolled by 180°) would put it
+  // near π away.
+  const int hl = walk.skeleton.find("Hand_L"), hr = walk.skeleton.find("Hand_R");
+  double mean = 0;
+  for (int f = 0; f < walk.frame_count(); ++f) mean += geodesic_angle(m.rotation(f, hl), walk.rotation(f, hr));
+  mean /= walk.frame_count();
+  EXPECT_LT(mean, 0.5) << "radians";  // a flipped frame would be near π
 }

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The main job on the default data: installs what is missing, builds the
+# release preset, checks the whole data folder, summarises a clip, converts
+# it (exact round trip, then sliced + mirrored + 60 fps) and says where the
+# results went.
+# Data folder: $TROUPE_DATA, else ../shared/data beside the project.
+# Output folder: $TROUPE_OUT, else out/demo in the project.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh release troupe
+
+troupe=build/release/src/app/troupe
+out=${TROUPE_OUT:-out/demo}
+mkdir -p "$out"
+data_args=()
+[ -n "${TROUPE_DATA:-}" ] && data_args=(--data "$TROUPE_DATA")
+data=${TROUPE_DATA:-../shared/data}
+clip="$data/mocap/bandai1/dataset-1_walk_normal_001.bvh"
+if [ ! -f "$clip" ]; then
+  echo "troupe: demo clip not found: $clip (set TROUPE_DATA to a folder with mocap/bandai1/)" >&2
+  exit 1
+fi
+
+echo
+echo "== troupe data check (every BVH and trajectory file, with BVH round trips)"
+"$troupe" data check --round-trip "${data_args[@]}"
+
+echo
+echo "== troupe info $clip"
+"$troupe" info "$clip"
+
+echo
+echo "== troupe convert: exact round trip"
+"$troupe" convert "$clip" "$out/walk_roundtrip.bvh" --verify
+
+echo
+echo "== troupe convert: frames 30-120, mirrored, resampled to 60 fps"
+"$troupe" convert "$clip" "$out/walk_mirrored_60fps.bvh" --from 30 --to 120 --mirror --fps 60 --verify
+
+echo
+echo "Results are in $out/:"
+ls -l "$out"

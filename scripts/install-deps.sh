@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages troupe needs to build, test and benchmark.
+# Idempotent: prints nothing and changes nothing when all are present.
+set -euo pipefail
+
+PACKAGES=(
+  cmake ninja-build g++ pkg-config git   # toolchain
+  libfmt-dev nlohmann-json3-dev libcli11-dev   # troupe itself
+  libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
+  libassimp-dev                                # independent BVH cross-check and speed reference
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "troupe: installing Debian packages: ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "troupe: need root or sudo to install ${missing[*]}" >&2; exit 1; }
+  SUDO=sudo
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The test command: installs what is missing, builds with warnings as errors,
+# runs every test (unit + integration on ../shared/data), then builds with
+# AddressSanitizer + UndefinedBehaviorSanitizer and runs the unit tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+
+scripts/build.sh ci-release
+echo "troupe: running all tests (release)"
+ctest --preset ci-release -j "$(nproc)"
+
+scripts/build.sh ci-asan
+echo "troupe: running unit tests under ASan + UBSan"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --preset ci-asan -j "$(nproc)"
