@@ -22,6 +22,9 @@
 // So a node's local transform at frame f is T(position key f)·R(rotation key
 // f) and its global transform is parent·local. The float storage bounds the
 // agreement we can expect: ~1e-5 cm for coordinates of a few hundred cm.
+// The loader also keeps its node list between reads on the same Importer (a
+// second BVH read through one Importer fails with "Unexpected end of file
+// while trying to read a float"), so every file gets a fresh Importer.
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
@@ -133,7 +136,7 @@ FileResult compare_file(const std::string& path) {
   r.frames = F;
   r.joints = J;
 
-  Assimp::Importer importer;
+  Assimp::Importer importer;  // fresh per file: the BVH loader is not reusable
   importer.SetPropertyInteger(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
   const aiScene* scene = importer.ReadFile(path, 0);
   if (scene == nullptr) {
