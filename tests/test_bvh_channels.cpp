@@ -27,11 +27,8 @@ std::string axis_channels(const RotationOrder& o) {
 }
 
 double max_position_difference(const Clip& a, const Clip& b) {
-  const auto pa = joint_positions(a), pb = joint_positions(b);
-  EXPECT_EQ(pa.size(), pb.size());
-  double d = 0;
-  for (std::size_t i = 0; i < pa.size() && i < pb.size(); ++i) d = std::max(d, distance(pa[i], pb[i]));
-  return d;
+  EXPECT_EQ(a.frame_count(), b.frame_count());
+  return max_joint_distance(a, b);
 }
 
 }  // namespace

@@ -53,12 +53,9 @@ TEST(Cli, ConvertRoundTripAndMirrorResample) {
   auto r = run_troupe("convert '" + walk() + "' '" + out + "' --verify");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("verify: read back 195 frames"), std::string::npos) << r.output;
-  const auto a = troupe::motion::joint_positions(troupe::motion::read_bvh_file(walk()));
-  const auto b = troupe::motion::joint_positions(troupe::motion::read_bvh_file(out));
-  ASSERT_EQ(a.size(), b.size());
-  double worst = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, troupe::motion::distance(a[i], b[i]));
-  EXPECT_LE(worst, 1e-4);
+  EXPECT_LE(troupe::motion::max_joint_distance(troupe::motion::read_bvh_file(walk()),
+                                               troupe::motion::read_bvh_file(out)),
+            1e-4);
 
   const std::string mirrored = dir.file("walk_m60.bvh");
   r = run_troupe("convert '" + walk() + "' '" + mirrored + "' --from 10 --to 40 --mirror --fps 60 --verify");

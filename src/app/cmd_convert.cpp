@@ -2,8 +2,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
-#include <algorithm>
-#include <cmath>
 #include <memory>
 
 #include "app/commands.h"
@@ -25,16 +23,6 @@ struct ConvertOptions {
   bool verify = false;
 };
 
-// Largest distance between corresponding joint positions of two clips with
-// the same skeleton and frame count (data units).
-double max_joint_deviation(const motion::Clip& a, const motion::Clip& b) {
-  const auto pa = motion::joint_positions(a), pb = motion::joint_positions(b);
-  if (pa.size() != pb.size()) return INFINITY;
-  double worst = 0;
-  for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, motion::distance(pa[i], pb[i]));
-  return worst;
-}
-
 void run_convert(const ConvertOptions& o) {
   motion::Clip clip = motion::read_bvh_file(o.in);
   const int in_frames = clip.frame_count();
@@ -52,7 +40,7 @@ void run_convert(const ConvertOptions& o) {
              (o.from >= 0 || o.to >= 0) ? ", sliced" : "");
   if (o.verify) {
     const motion::Clip back = motion::read_bvh_file(o.out);
-    const double dev = max_joint_deviation(clip, back);
+    const double dev = motion::max_joint_distance(clip, back);
     fmt::print("verify: read back {} frames, largest joint position difference {:.3g}\n", back.frame_count(), dev);
     if (!(dev <= 1e-4)) throw motion::Error("verify failed: written file differs from the converted clip by " +
                                             std::to_string(dev) + " (limit 1e-4)");

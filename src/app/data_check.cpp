@@ -23,10 +23,7 @@ double round_trip_error(const motion::Clip& clip, const std::string& name) {
   const motion::Clip back = motion::parse_bvh(motion::write_bvh(clip), name + " (written back)");
   if (back.frame_count() != clip.frame_count() || back.joint_count() != clip.joint_count())
     throw motion::Error("round trip changed the frame or joint count");
-  const auto a = motion::joint_positions(clip), b = motion::joint_positions(back);
-  double worst = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, motion::distance(a[i], b[i]));
-  return worst;
+  return motion::max_joint_distance(clip, back);
 }
 
 // The first id of any group that is not among `known`, or −1.

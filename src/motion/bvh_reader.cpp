@@ -204,6 +204,15 @@ class Parser {
     }
   }
 
+  // The value after a header label such as "Frames:", which may be glued to
+  // it ("Frames:12").
+  std::string_view header_value(std::string_view label, std::string_view context) {
+    const auto t = next_token();
+    if (t == label) return next_token();
+    if (t.size() > label.size() && t.substr(0, label.size()) == label) return t.substr(label.size());
+    fail("expected '" + std::string(label) + "' " + std::string(context) + ", got " + quoted(t));
+  }
+
   // Per-channel plan for turning a frame line into a pose.
   struct Slot {
     int joint;
@@ -216,33 +225,16 @@ class Parser {
     if (t == "}") fail("expected 'MOTION', got an extra '}'");
     if (t != "MOTION") fail("expected 'MOTION' after the hierarchy, got " + quoted(t));
 
-    // "Frames:" may be glued to its number ("Frames:12").
     long long frames = -1;
     {
-      auto f = next_token();
-      std::string_view num;
-      if (f == "Frames:") {
-        num = next_token();
-      } else if (f.substr(0, 7) == "Frames:") {
-        num = f.substr(7);
-      } else {
-        fail("expected 'Frames:' after MOTION, got " + quoted(f));
-      }
+      const auto num = header_value("Frames:", "after MOTION");
       const auto r = std::from_chars(num.data(), num.data() + num.size(), frames);
       if (r.ec != std::errc() || r.ptr != num.data() + num.size() || frames < 0)
         fail("expected a non-negative whole number of frames after 'Frames:', got " + quoted(num));
     }
     expect_keyword("Frame", "(as in 'Frame Time:')");
     {
-      auto f = next_token();
-      std::string_view num;
-      if (f == "Time:") {
-        num = next_token();
-      } else if (f.substr(0, 5) == "Time:") {
-        num = f.substr(5);
-      } else {
-        fail("expected 'Time:' after 'Frame', got " + quoted(f));
-      }
+      const auto num = header_value("Time:", "after 'Frame'");
       double dt;
       if (!parse_double(num.data(), num.data() + num.size(), dt) || dt <= 0)
         fail("expected a positive frame time in seconds after 'Frame Time:', got " + quoted(num));

@@ -1,5 +1,8 @@
 #include "motion/fk.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace troupe::motion {
 
 bool ForwardKinematicsJob::Validate() const {
@@ -46,6 +49,14 @@ std::vector<Vec3> joint_positions(const Clip& clip) {
           globals[static_cast<std::size_t>(j)].translation;
   }
   return out;
+}
+
+double max_joint_distance(const Clip& a, const Clip& b) {
+  if (a.joint_count() != b.joint_count() || a.frame_count() != b.frame_count()) return INFINITY;
+  const auto pa = joint_positions(a), pb = joint_positions(b);
+  double worst = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, distance(pa[i], pb[i]));
+  return worst;
 }
 
 std::vector<Vec3> end_site_positions(const Skeleton& skeleton, const std::vector<Transform>& globals) {

@@ -32,6 +32,11 @@ std::vector<Transform> forward_kinematics(const Skeleton& skeleton, const PoseRe
 // Global joint positions of every frame: #F·#J, frame-major, data units.
 std::vector<Vec3> joint_positions(const Clip& clip);
 
+// Largest distance between corresponding joint positions of two clips over
+// all frames (data units); +∞ when their joint or frame counts differ. The
+// measure of every round-trip check.
+double max_joint_distance(const Clip& a, const Clip& b);
+
 // Global positions of the skeleton's end sites (#E) given its joints' global
 // transforms.
 std::vector<Vec3> end_site_positions(const Skeleton& skeleton, const std::vector<Transform>& globals);
