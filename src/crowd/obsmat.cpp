@@ -5,6 +5,7 @@
 
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/text.h"
 
 namespace troupe::crowd {
 
@@ -44,17 +45,6 @@ std::size_t tokens(std::string_view l, std::string_view* out, std::size_t max) {
   return n;
 }
 
-bool to_double(std::string_view t, double& v) {
-  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
-  if (t.empty()) return false;
-  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-  return r.ec == std::errc() && r.ptr == t.data() + t.size() && std::isfinite(v);
-}
-
-std::string shown(std::string_view t) {
-  return "'" + std::string(t.substr(0, 32)) + (t.size() > 32 ? "...'" : "'");
-}
-
 }  // namespace
 
 std::vector<Observation> parse_obsmat(std::string_view text, const std::string& name) {
@@ -70,11 +60,11 @@ std::vector<Observation> parse_obsmat(std::string_view text, const std::string& 
                                        std::to_string(n));
     double v[8];
     for (int i = 0; i < 8; ++i)
-      if (!to_double(t[i], v[i]))
-        throw ParseError(name, line, std::string("expected a number for ") + kColumns[i] + ", got " + shown(t[i]));
+      if (!motion::parse_finite_double(t[i], v[i]))
+        throw ParseError(name, line, std::string("expected a number for ") + kColumns[i] + ", got " + motion::quote_token(t[i]));
     for (int i = 0; i < 2; ++i)
       if (v[i] != std::floor(v[i]) || std::fabs(v[i]) > 1e15)
-        throw ParseError(name, line, std::string("expected a whole number for ") + kColumns[i] + ", got " + shown(t[i]));
+        throw ParseError(name, line, std::string("expected a whole number for ") + kColumns[i] + ", got " + motion::quote_token(t[i]));
     out.push_back({static_cast<long>(v[0]), static_cast<long>(v[1]), v[2], v[4], v[5], v[7]});
   });
   if (out.empty()) throw ParseError(name, 0, "no observations: expected lines of 8 numbers");
@@ -99,7 +89,7 @@ std::vector<Group> parse_groups(std::string_view text, const std::string& name) 
       long id = 0;
       const auto r = std::from_chars(tok.data(), tok.data() + tok.size(), id);
       if (r.ec != std::errc() || r.ptr != tok.data() + tok.size())
-        throw ParseError(name, line, "expected a whole-number pedestrian id, got " + shown(tok));
+        throw ParseError(name, line, "expected a whole-number pedestrian id, got " + motion::quote_token(tok));
       g.push_back(id);
     }
     if (!g.empty()) out.push_back(std::move(g));

@@ -2,6 +2,7 @@
 // std::from_chars for numbers. Hierarchy parsing is iterative (no recursion
 // depth to exhaust on hostile input); frame lines are parsed value by value
 // and must hold exactly the channel count.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include "motion/bvh.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/text.h"
 
 namespace troupe::motion {
 
@@ -18,37 +20,15 @@ namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr int kMaxJoints = 100000;
-
-// A token as it appears in a message: at most 32 characters, non-printable
-// bytes escaped, so binary junk cannot garble the terminal.
-std::string quoted(std::string_view token) {
-  if (token.empty()) return "end of file";
-  std::string out = "'";
-  const std::size_t n = token.size() < 32 ? token.size() : 32;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(token[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      static const char* hex = "0123456789abcdef";
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    }
-  }
-  if (token.size() > n) out += "...";
-  return out + "'";
-}
+// A skeleton without channels reads no frame lines, so nothing in the file
+// backs its Frames: count: at most this many rest joint poses (frames × joints).
+constexpr unsigned long long kMaxRestPoses = 1000000;
+// Joint poses reserved up front; a longer clip grows its vectors as it is read.
+constexpr unsigned long long kMaxReservedPoses = 1ULL << 20;
 
 inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
-
-// Parses a whole token as a finite double; accepts a leading '+'.
-bool parse_double(const char* first, const char* last, double& out) {
-  if (first < last && *first == '+') ++first;
-  if (first == last) return false;
-  const auto r = std::from_chars(first, last, out);
-  return r.ec == std::errc() && r.ptr == last && std::isfinite(out);
-}
+// Whitespace inside a line: is_space without the line ends.
+inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\f' || c == '\v'; }
 
 class Parser {
  public:
@@ -65,7 +45,8 @@ class Parser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) const { throw ParseError(name_, line_, what); }
+  // Joint names are copied into messages raw; escape what binary junk left in them.
+  [[noreturn]] void fail(const std::string& what) const { throw ParseError(name_, line_, escape_control(what)); }
 
   void skip_space() {
     while (p_ < end_ && is_space(*p_)) {
@@ -93,7 +74,7 @@ class Parser {
     const auto t = next_token();
     if (t != keyword)
       fail("expected '" + std::string(keyword) + "'" + (context.empty() ? "" : " " + std::string(context)) +
-           ", got " + quoted(t));
+           ", got " + quote_token(t));
   }
 
   // The rest of the line, trimmed: joint names may contain spaces. A '{' at
@@ -124,8 +105,8 @@ class Parser {
   double number(std::string_view what) {
     const auto t = next_token();
     double v;
-    if (!parse_double(t.data(), t.data() + t.size(), v))
-      fail("expected a number for " + std::string(what) + ", got " + quoted(t));
+    if (!parse_finite_double(t, v))
+      fail("expected a number for " + std::string(what) + ", got " + quote_token(t));
     return v;
   }
 
@@ -144,7 +125,7 @@ class Parser {
     int n = -1;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), n);
     if (r.ec != std::errc() || r.ptr != t.data() + t.size() || n < 0 || n > 6)
-      fail("expected a channel count from 0 to 6 for joint '" + joint + "', got " + quoted(t));
+      fail("expected a channel count from 0 to 6 for joint '" + joint + "', got " + quote_token(t));
     std::vector<Channel> out;
     unsigned seen = 0;
     for (int i = 0; i < n; ++i) {
@@ -152,7 +133,7 @@ class Parser {
       const auto ch = parse_channel(c);
       if (!ch)
         fail("expected " + std::to_string(n) + " channel names for joint '" + joint + "' (" +
-             std::to_string(i) + " read), got " + quoted(c));
+             std::to_string(i) + " read), got " + quote_token(c));
       const unsigned bit = 1u << static_cast<unsigned>(*ch);
       if (seen & bit) fail("channel " + std::string(c) + " appears twice on joint '" + joint + "'");
       seen |= bit;
@@ -199,7 +180,7 @@ class Parser {
         fail("expected 'JOINT', 'End Site' or '}', got a second 'ROOT' (one hierarchy per file is supported)");
       } else {
         fail("expected 'JOINT', 'End Site' or '}' inside joint '" + sk.joint(stack.back()).name + "', got " +
-             quoted(t));
+             quote_token(t));
       }
     }
   }
@@ -210,7 +191,7 @@ class Parser {
     const auto t = next_token();
     if (t == label) return next_token();
     if (t.size() > label.size() && t.substr(0, label.size()) == label) return t.substr(label.size());
-    fail("expected '" + std::string(label) + "' " + std::string(context) + ", got " + quoted(t));
+    fail("expected '" + std::string(label) + "' " + std::string(context) + ", got " + quote_token(t));
   }
 
   // Per-channel plan for turning a frame line into a pose.
@@ -223,21 +204,25 @@ class Parser {
     const auto t = next_token();
     if (t == "ROOT") fail("expected 'MOTION', got a second 'ROOT' (one hierarchy per file is supported)");
     if (t == "}") fail("expected 'MOTION', got an extra '}'");
-    if (t != "MOTION") fail("expected 'MOTION' after the hierarchy, got " + quoted(t));
+    if (t != "MOTION") fail("expected 'MOTION' after the hierarchy, got " + quote_token(t));
 
     long long frames = -1;
     {
       const auto num = header_value("Frames:", "after MOTION");
       const auto r = std::from_chars(num.data(), num.data() + num.size(), frames);
       if (r.ec != std::errc() || r.ptr != num.data() + num.size() || frames < 0)
-        fail("expected a non-negative whole number of frames after 'Frames:', got " + quoted(num));
+        fail("expected a non-negative whole number of frames after 'Frames:', got " + quote_token(num));
+      const auto joints = static_cast<unsigned long long>(clip_.skeleton.joint_count());
+      if (clip_.skeleton.channel_count() == 0 && static_cast<unsigned long long>(frames) > kMaxRestPoses / joints)
+        fail("Frames: " + std::to_string(frames) + " is not plausible for a skeleton without channels (at most " +
+             std::to_string(kMaxRestPoses / joints) + " frames of " + std::to_string(joints) + " joints)");
     }
     expect_keyword("Frame", "(as in 'Frame Time:')");
     {
       const auto num = header_value("Time:", "after 'Frame'");
       double dt;
-      if (!parse_double(num.data(), num.data() + num.size(), dt) || dt <= 0)
-        fail("expected a positive frame time in seconds after 'Frame Time:', got " + quoted(num));
+      if (!parse_finite_double(num, dt) || dt <= 0)
+        fail("expected a positive frame time in seconds after 'Frame Time:', got " + quote_token(num));
       clip_.frame_time = dt;
     }
 
@@ -249,22 +234,24 @@ class Parser {
     const std::size_t C = slots.size();
 
     // Move to the start of the first frame line.
-    while (p_ < end_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\r')) ++p_;
+    while (p_ < end_ && (is_blank(*p_) || *p_ == '\r')) ++p_;
     if (p_ < end_ && *p_ == '\n') {
       ++p_;
       ++line_;
     } else if (p_ < end_) {
-      fail("expected the end of the line after the frame time, got " + quoted(next_token()));
+      fail("expected the end of the line after the frame time, got " + quote_token(next_token()));
     }
 
     // Never trust Frames: for allocation: every value takes at least two
     // bytes (a digit and a separator).
     const auto remaining = static_cast<unsigned long long>(end_ - p_);
-    const unsigned long long plausible = C == 0 ? 1000000ULL : remaining / (2 * C) + 1;
-    if (C == 0 && static_cast<unsigned long long>(frames) > plausible)
-      fail("Frames: " + std::to_string(frames) + " is not plausible for a skeleton without channels");
-    const auto reserve = static_cast<std::size_t>(
-        static_cast<unsigned long long>(frames) < plausible ? static_cast<unsigned long long>(frames) : plausible);
+    // (A skeleton without channels was bounded on the Frames: line.) Nor
+    // reserve more than kMaxReservedPoses joint poses: many joints without
+    // channels make a pose far bigger than its frame line.
+    const auto uframes = static_cast<unsigned long long>(frames);
+    const unsigned long long plausible = C == 0 ? uframes : remaining / (2 * C) + 1;
+    const unsigned long long by_size = std::max(1ULL, kMaxReservedPoses / static_cast<unsigned long long>(J));
+    const auto reserve = static_cast<std::size_t>(std::min({uframes, plausible, by_size}));
     clip_.rotations.reserve(reserve * static_cast<std::size_t>(J));
     clip_.translations.reserve(reserve * static_cast<std::size_t>(J));
 
@@ -292,7 +279,7 @@ class Parser {
     skip_blank_lines();
     if (p_ < end_)
       fail("expected the end of the file after " + std::to_string(frames) + " frames ('Frames: " +
-           std::to_string(frames) + "'), got more data: " + quoted(next_token()));
+           std::to_string(frames) + "'), got more data: " + quote_token(next_token()));
   }
 
   PoseRef rest_pose_ref(std::vector<Quat>& rot, std::vector<Vec3>& trans) {
@@ -308,7 +295,7 @@ class Parser {
   void skip_blank_lines() {
     for (;;) {
       const char* q = p_;
-      while (q < end_ && (*q == ' ' || *q == '\t' || *q == '\r')) ++q;
+      while (q < end_ && (is_blank(*q) || *q == '\r')) ++q;
       if (q < end_ && *q == '\n') {
         p_ = q + 1;
         ++line_;
@@ -323,20 +310,20 @@ class Parser {
     const std::size_t C = values.size();
     last_token_line_ = line_;
     for (std::size_t i = 0; i < C; ++i) {
-      while (p_ < end_ && (*p_ == ' ' || *p_ == '\t')) ++p_;
+      while (p_ < end_ && is_blank(*p_)) ++p_;
       if (p_ >= end_ || *p_ == '\n' || *p_ == '\r')
         fail("expected " + std::to_string(C) + " values on frame line " + std::to_string(frame + 1) + ", got " +
              std::to_string(i));
       const char* start = p_;
       while (p_ < end_ && !is_space(*p_)) ++p_;
-      if (!parse_double(start, p_, values[i]))
+      if (!parse_finite_double({start, static_cast<std::size_t>(p_ - start)}, values[i]))
         fail("expected a number for value " + std::to_string(i + 1) + " of frame " + std::to_string(frame + 1) +
-             ", got " + quoted({start, static_cast<std::size_t>(p_ - start)}));
+             ", got " + quote_token({start, static_cast<std::size_t>(p_ - start)}));
     }
-    while (p_ < end_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\r')) ++p_;
+    while (p_ < end_ && (is_blank(*p_) || *p_ == '\r')) ++p_;
     if (p_ < end_ && *p_ != '\n')
       fail("expected " + std::to_string(C) + " values on frame line " + std::to_string(frame + 1) +
-           ", got more: " + quoted(next_token()));
+           ", got more: " + quote_token(next_token()));
     if (p_ < end_) {
       ++p_;
       ++line_;

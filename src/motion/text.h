@@ -1,0 +1,24 @@
+// Small text helpers shared by every reader: strict number parsing and
+// showing untrusted bytes in error messages.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace troupe::motion {
+
+// Parses the whole of `token` as a finite decimal number (std::from_chars
+// syntax plus an optional leading '+'; "+-1", hex, NaN and ±inf are refused,
+// and so are values that overflow or underflow a double).
+bool parse_finite_double(std::string_view token, double& out);
+
+// `s` with control bytes (below 0x20, and 0x7f) and bytes that are not
+// well-formed UTF-8 written as \xNN, so binary junk cannot garble a terminal
+// or cut a message short at a NUL, while UTF-8 names read normally.
+std::string escape_control(std::string_view s);
+
+// A token as it appears in a message: quoted, at most `max_chars` bytes
+// (then "..."), control bytes escaped; "end of file" for an empty token.
+std::string quote_token(std::string_view token, std::size_t max_chars = 32);
+
+}  // namespace troupe::motion
