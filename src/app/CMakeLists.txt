@@ -9,6 +9,9 @@ add_executable(troupe
   cmd_convert.cpp
   cmd_data.cpp
   cmd_info.cpp
+  cmd_perf.cpp
+  perf_cli.cpp
 )
-target_link_libraries(troupe PRIVATE troupe_app_lib troupe_motion fmt::fmt nlohmann_json::nlohmann_json
+target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(troupe PRIVATE troupe_app_lib troupe_perf troupe_motion fmt::fmt nlohmann_json::nlohmann_json
                       CLI11::CLI11 troupe_warnings)

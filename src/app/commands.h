@@ -12,5 +12,6 @@ namespace troupe::app {
 void register_info(CLI::App& app);
 void register_convert(CLI::App& app);
 void register_data(CLI::App& app);
+void register_perf(CLI::App& app);
 
 }  // namespace troupe::app

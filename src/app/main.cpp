@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   troupe::app::register_info(app);
   troupe::app::register_convert(app);
   troupe::app::register_data(app);
+  troupe::app::register_perf(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,7 @@
 add_library(troupe_motion STATIC
   bvh_reader.cpp
   bvh_writer.cpp
+  checksum.cpp
   clip.cpp
   clip_stats.cpp
   data_folder.cpp

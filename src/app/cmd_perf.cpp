@@ -1,0 +1,268 @@
+// troupe perf build-db | reconstruct | eval
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "app/perf_cli.h"
+#include "motion/bvh.h"
+#include "motion/data_folder.h"
+#include "motion/error.h"
+#include "perf/evaluation.h"
+#include "perf/motion_database.h"
+#include "perf/sensor_layout.h"
+#include "perf/sensor_stream.h"
+#include "perf/synthesis.h"
+
+namespace troupe::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The held-out clips: the split file given, else the project's default split.
+std::vector<std::string> held_out_clips(const std::string& split, const std::string& data) {
+  std::string path = split;
+  if (path.empty()) {
+    for (const std::string& c : {std::string(TROUPE_SOURCE_DIR) + "/splits/perf-default.txt", std::string("splits/perf-default.txt")})
+      if (fs::exists(c)) {
+        path = c;
+        break;
+      }
+    if (path.empty()) throw motion::Error("no split file: give one with --split (the project ships splits/perf-default.txt)");
+  }
+  return perf::read_split_file(path, data);
+}
+
+// ---------------------------------------------------------------------------
+struct BuildDbOptions {
+  std::string data, split, layout, weights = "p=0.6,q=0.2,v=0.2", knn, out;
+  std::vector<std::string> files;
+  bool mirror = false;
+  bool all = false;
+  bool json = false;
+};
+
+perf::MotionDatabase build_db(const BuildDbOptions& o, const std::string& data, std::vector<std::string> files) {
+  const perf::SensorLayout layout = o.layout.empty() ? perf::default_layout() : perf::read_layout_file(o.layout);
+  perf::DatabaseBuildOptions bo;
+  bo.weights = perf::parse_feature_weights(o.weights);
+  bo.mirror = o.mirror;
+  bo.knn_backend = o.knn;
+  bo.progress = [](int done, int total) {
+    progress_line(fmt::format("building database: clip {}/{}", done, total), done == total);
+  };
+  (void)data;
+  return perf::build_database(files, layout, bo);
+}
+
+void run_build_db(const BuildDbOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::string> files = o.files;
+  std::string data;
+  if (files.empty()) {
+    data = motion::locate_data_folder(o.data).path;
+    files = perf::database_files(data, o.all ? std::vector<std::string>{} : held_out_clips(o.split, data));
+  }
+  const perf::MotionDatabase db = build_db(o, data, files);
+  const double build_s = seconds_since(t0);
+  perf::save_database(db, o.out);
+  const auto size = fs::file_size(o.out);
+  if (o.json) {
+    nlohmann::json j{{"db", o.out},           {"clips", db.clips.size()},      {"db_frames", db.frames},
+                     {"query_dim", db.space.query_dim()}, {"knn", db.knn_backend}, {"build_s", build_s},
+                     {"bytes", size},         {"weights", perf::feature_weights_text(db.space.weights)}};
+    fmt::print("{}\n", j.dump(2));
+  } else {
+    fmt::print("wrote {}: {} frames from {} clips{}, {} sensors, query dimension {}, k-NN index '{}', {:.1f} MB, built in {:.1f} s\n",
+               o.out, db.frames, db.clips.size(), o.mirror ? " (with mirrored copies)" : "", db.layout.size(),
+               db.space.query_dim(), db.knn_backend, static_cast<double>(size) / 1e6, build_s);
+  }
+}
+
+// ---------------------------------------------------------------------------
+struct ReconstructOptions {
+  std::string db, sensors, from_bvh, out, sensors_out;
+  double calibration_s = 1.0;
+  bool json = false;
+  perf::PerformerOptions performer = default_performer();
+  perf::PipelineOptions pipeline;
+};
+
+void run_reconstruct(const ReconstructOptions& o) {
+  if (o.sensors.empty() == o.from_bvh.empty()) throw motion::Error("give exactly one of --sensors FILE.csv or --from-bvh CLIP.bvh");
+  const perf::MotionDatabase db = perf::load_database(o.db);
+  perf::SensorStream stream;
+  motion::Clip truth;
+  int calibration_frames = 0;
+  if (!o.from_bvh.empty()) {
+    const motion::Clip clip = motion::read_bvh_file(o.from_bvh);
+    auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, o.performer);
+    stream = std::move(synth.stream);
+    truth = motion::slice(synth.truth, o.performer.calibration_frames, synth.truth.frame_count());
+    calibration_frames = o.performer.calibration_frames;
+    const std::string sensors_out = o.sensors_out.empty() ? fs::path(o.out).replace_extension(".sensors.csv").string()
+                                                          : o.sensors_out;
+    perf::write_sensor_csv(stream, sensors_out);
+    if (!o.json) fmt::print("synthesised sensors: {} ({} frames, calibration hold {} frames)\n", sensors_out,
+                            stream.frame_count(), calibration_frames);
+  } else {
+    stream = perf::read_sensor_csv(o.sensors);
+    const double dt = stream.frame_count() > 1 ? (stream.times.back() - stream.times.front()) / (stream.frame_count() - 1) : 1;
+    calibration_frames = std::max(1, static_cast<int>(std::lround(o.calibration_s / dt)));
+  }
+  const perf::Reconstruction r = perf::reconstruct(db, stream, calibration_frames, o.pipeline);
+  motion::write_bvh_file(r.clip, o.out);
+  nlohmann::json j{{"out", o.out}, {"frames", r.clip.frame_count()}, {"method", o.pipeline.method},
+                   {"held_frames", r.held_frames}};
+  if (truth.frame_count() == r.clip.frame_count()) {
+    const perf::Metrics m = perf::evaluate(truth, r.clip, db.site_joints, r.frame_ms);
+    j["metrics"] = {{"mjae_deg", m.mjae_deg}, {"mpjpe_cm", m.mpjpe_cm}, {"mpjve_cm_s", m.mpjve_cm_s},
+                    {"jitter", m.jitter},     {"jitter_truth", m.jitter_truth}, {"ee_cm", m.ee_cm},
+                    {"ms_median", m.ms_median}, {"ms_p99", m.ms_p99}};
+    if (!o.json)
+      fmt::print("errors against the clip: joint angle {:.2f}°, joint position {:.2f} cm, end effectors {:.2f} cm, "
+                 "jitter {:.0f} (truth {:.0f}) cm/s³; {:.3f} ms/frame median, {:.3f} p99\n",
+                 m.mjae_deg, m.mpjpe_cm, m.ee_cm, m.jitter, m.jitter_truth, m.ms_median, m.ms_p99);
+  }
+  if (o.json) fmt::print("{}\n", j.dump(2));
+  else fmt::print("wrote {}: {} frames ({}{})\n", o.out, r.clip.frame_count(), o.pipeline.method,
+                  r.held_frames ? fmt::format(", {} frames held for missing sensors", r.held_frames) : "");
+}
+
+// ---------------------------------------------------------------------------
+struct EvalOptions {
+  std::string data, split, db, weights = "p=0.6,q=0.2,v=0.2", knn;
+  std::vector<std::string> methods;
+  bool json = false;
+  perf::PerformerOptions performer = default_performer();
+  perf::PipelineOptions pipeline;
+};
+
+void run_eval(const EvalOptions& o) {
+  const std::string data = motion::locate_data_folder(o.data).path;
+  const auto test = held_out_clips(o.split, data);
+  perf::MotionDatabase db;
+  if (!o.db.empty()) {
+    db = perf::load_database(o.db);
+  } else {
+    BuildDbOptions bo;
+    bo.weights = o.weights;
+    bo.knn = o.knn;
+    db = build_db(bo, data, perf::database_files(data, test));
+  }
+  // The database must not contain a test clip.
+  for (const auto& t : test) {
+    const std::string name = fs::path(t).filename().string();
+    for (const auto& c : db.clips)
+      if (c.name == name || c.name == name + " (mirrored)")
+        throw motion::Error("the database contains the test clip " + name + ": build it without the split's clips");
+  }
+  const std::vector<std::string> methods = o.methods.empty() ? perf::method_names() : o.methods;
+  std::vector<perf::MetricsAccumulator> acc(methods.size());
+  long long test_frames = 0;
+  for (std::size_t c = 0; c < test.size(); ++c) {
+    const motion::Clip clip = motion::read_bvh_file(test[c]);
+    perf::PerformerOptions po = o.performer;
+    po.seed = o.performer.seed + c;
+    const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, po);
+    const motion::Clip truth = motion::slice(synth.truth, po.calibration_frames, synth.truth.frame_count());
+    test_frames += truth.frame_count();
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      progress_line(fmt::format("evaluating clip {}/{} ({}), {}", c + 1, test.size(), fs::path(test[c]).filename().string(),
+                                methods[m]));
+      perf::PipelineOptions p = o.pipeline;
+      p.method = methods[m];
+      const perf::Reconstruction r = perf::reconstruct(db, synth.stream, po.calibration_frames, p);
+      perf::Metrics met = perf::evaluate(truth, r.clip, db.site_joints, r.frame_ms);
+      met.held_frames = r.held_frames;
+      acc[m].add(met, r.frame_ms);
+    }
+  }
+  progress_line("", true);
+  nlohmann::json out{{"db_frames", db.frames}, {"test_frames", test_frames}, {"test_clips", test.size()}};
+  nlohmann::json jm = nlohmann::json::object();
+  if (!o.json)
+    fmt::print("database {} frames, test {} frames from {} held-out clips\n\n{:<14} {:>9} {:>9} {:>11} {:>10} {:>8} {:>9} {:>8}\n",
+               db.frames, test_frames, test.size(), "method", "angle °", "pos cm", "vel cm/s", "jitter", "ee cm",
+               "ms med", "ms p99");
+  double truth_jitter = 0;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const perf::Metrics r = acc[m].result();
+    truth_jitter = r.jitter_truth;
+    jm[methods[m]] = {{"mjae_deg", r.mjae_deg}, {"mpjpe_cm", r.mpjpe_cm}, {"mpjve_cm_s", r.mpjve_cm_s},
+                      {"jitter", r.jitter},     {"ee_cm", r.ee_cm},       {"ms_median", r.ms_median},
+                      {"ms_p99", r.ms_p99},     {"held_frames", r.held_frames}};
+    if (!o.json)
+      fmt::print("{:<14} {:>9.2f} {:>9.2f} {:>11.1f} {:>10.0f} {:>8.2f} {:>9.3f} {:>8.3f}\n", methods[m], r.mjae_deg,
+                 r.mpjpe_cm, r.mpjve_cm_s, r.jitter, r.ee_cm, r.ms_median, r.ms_p99);
+  }
+  out["methods"] = jm;
+  out["jitter_truth"] = truth_jitter;
+  if (o.json) fmt::print("{}\n", out.dump(2));
+  else fmt::print("{:<14} {:>9} {:>9} {:>11} {:>10.0f}\n", "ground truth", "", "", "", truth_jitter);
+}
+
+}  // namespace
+
+void register_perf(CLI::App& app) {
+  auto* perf = app.add_subcommand("perf", "Performance animation from sparse 6-DOF sensors (thesis chapter 3).");
+  perf->require_subcommand(1);
+
+  {
+    auto o = std::make_shared<BuildDbOptions>();
+    auto* cmd = perf->add_subcommand("build-db", "Build a motion database (features, poses, k-NN index) from BVH clips.");
+    cmd->add_option("--data", o->data, "Data folder (default: $TROUPE_DATA, else ../shared/data)");
+    cmd->add_option("--split", o->split, "Split file of held-out clips to leave out (default: splits/perf-default.txt)");
+    cmd->add_flag("--all", o->all, "Use every clip under mocap/, ignoring the split");
+    cmd->add_option("--files", o->files, "Build from these BVH files instead of the data folder");
+    cmd->add_option("--layout", o->layout, "Sensor layout JSON (default: pelvis, hands, ankles)");
+    cmd->add_option("--weights", o->weights, "Query metric weights c_p…c_e as p=…,q=…,v=…,w=…,a=…,e=…")->capture_default_str();
+    cmd->add_flag("--mirror", o->mirror, "Also add every clip mirrored left/right");
+    cmd->add_option("--knn", o->knn, "k-NN back-end (default: the benchmark's choice)");
+    cmd->add_option("--out", o->out, "Database file to write")->required();
+    cmd->add_flag("--json", o->json, "Print a JSON summary");
+    cmd->footer("Example:\n  troupe perf build-db --out perf.db");
+    cmd->callback([o] { run_build_db(*o); });
+  }
+  {
+    auto o = std::make_shared<ReconstructOptions>();
+    auto* cmd = perf->add_subcommand("reconstruct", "Reconstruct full-body motion from sensors and write BVH.");
+    cmd->add_option("--db", o->db, "Motion database (troupe perf build-db)")->required();
+    cmd->add_option("--sensors", o->sensors, "Sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid); starts with the calibration hold");
+    cmd->add_option("--calibration-seconds", o->calibration_s, "Length of the calibration hold at the start of --sensors")
+        ->capture_default_str();
+    cmd->add_option("--from-bvh", o->from_bvh, "Synthesise the sensors of a performer acting out this clip");
+    cmd->add_option("--sensors-out", o->sensors_out, "Where to write the synthesised sensors (default: OUT.sensors.csv)");
+    cmd->add_option("--out", o->out, "Reconstructed BVH to write")->required();
+    cmd->add_flag("--json", o->json, "Print a JSON summary (with errors against the clip for --from-bvh)");
+    add_pipeline_options(*cmd, o->pipeline);
+    add_performer_options(*cmd, o->performer);
+    cmd->footer("Example:\n  troupe perf reconstruct --db perf.db --from-bvh walk.bvh --out walk_kcca.bvh");
+    cmd->callback([o] { run_reconstruct(*o); });
+  }
+  {
+    auto o = std::make_shared<EvalOptions>();
+    auto* cmd = perf->add_subcommand("eval", "Evaluate every method on the held-out clips of a split (DESIGN §4 protocol).");
+    cmd->add_option("--data", o->data, "Data folder (default: $TROUPE_DATA, else ../shared/data)");
+    cmd->add_option("--split", o->split, "Split file (default: splits/perf-default.txt)");
+    cmd->add_option("--db", o->db, "Use this database (built without the split's clips) instead of building one");
+    cmd->add_option("--methods", o->methods, "Methods to compare (default: all)");
+    cmd->add_option("--weights", o->weights, "Query metric weights when building the database")->capture_default_str();
+    cmd->add_flag("--json", o->json, "Print one JSON object: db_frames, test_frames, methods.{name}.{mjae_deg,...}");
+    add_pipeline_options(*cmd, o->pipeline);
+    add_performer_options(*cmd, o->performer);
+    cmd->footer("Example:\n  troupe perf eval --json");
+    cmd->callback([o] { run_eval(*o); });
+  }
+}
+
+}  // namespace troupe::app

@@ -1,0 +1,56 @@
+#include "app/perf_cli.h"
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace troupe::app {
+
+perf::PerformerOptions default_performer() {
+  perf::PerformerOptions o;
+  o.scale = 1.05;
+  o.heading_deg = 30;
+  o.room_offset = {120, 0, -60};
+  o.mount_rotation_deg = 10;
+  o.mount_offset_cm = 2;
+  o.position_noise_cm = 0.5;
+  o.orientation_noise_deg = 1.0;
+  o.calibration_frames = 30;
+  return o;
+}
+
+void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o) {
+  cmd.add_option("--noise-cm", o.position_noise_cm, "Sensor position noise, σ in cm")->capture_default_str();
+  cmd.add_option("--noise-deg", o.orientation_noise_deg, "Sensor orientation noise, σ in degrees")->capture_default_str();
+  cmd.add_option("--performer-scale", o.scale, "Performer size ÷ character size")->capture_default_str();
+  cmd.add_option("--performer-heading", o.heading_deg, "Performer's heading in the room, degrees")->capture_default_str();
+  cmd.add_option("--mount-deg", o.mount_rotation_deg, "Random sensor mounting rotation, degrees")->capture_default_str();
+  cmd.add_option("--mount-cm", o.mount_offset_cm, "Random sensor mounting offset, cm")->capture_default_str();
+  cmd.add_option("--drift-cm-s", o.drift_cm_per_s, "Sensor position drift, cm/s")->capture_default_str();
+  cmd.add_option("--drift-deg-s", o.drift_deg_per_s, "Sensor yaw drift, degrees/s")->capture_default_str();
+  cmd.add_option("--dropouts-per-s", o.dropouts_per_s, "Tracking losses per second per sensor")->capture_default_str();
+  cmd.add_option("--latency-frames", o.latency_frames, "Sensor latency, frames")->capture_default_str();
+  cmd.add_option("--seed", o.seed, "Random seed of the synthetic performer")->capture_default_str();
+}
+
+void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
+  cmd.add_option("--method", o.method, "kcca (default), knn_blend, local_pca, local_linear, global_linear or ik")
+      ->capture_default_str();
+  cmd.add_option("-k,--neighbors", o.k, "Nearest database frames per query (1-8)")->capture_default_str();
+  cmd.add_option("--bases", o.model.bases, "Kernel CCA bases / PCA components")->capture_default_str();
+  cmd.add_flag("!--no-filter", o.filter, "Skip the temporal filter (eq. 3.6)");
+  cmd.add_flag("!--no-ik", o.ik, "Skip pinning the limbs to the sensors");
+  cmd.add_flag("!--no-previous", o.previous_neighbors, "Do not train on the previous frame's neighbours");
+}
+
+void progress_line(const std::string& message, bool done) {
+  static const bool tty = ::isatty(STDERR_FILENO) != 0;
+  if (!tty) return;
+  fmt::print(stderr, "\r\033[K{}", message);
+  if (done) fmt::print(stderr, "\r\033[K");
+  std::fflush(stderr);
+}
+
+}  // namespace troupe::app

@@ -1,0 +1,27 @@
+// Options shared by the `troupe perf` subcommands: the synthetic performer
+// and the pipeline method, each registered on a CLI11 subcommand.
+#pragma once
+
+#include <string>
+
+#include "perf/pipeline.h"
+#include "perf/synthesis.h"
+
+namespace CLI {
+class App;
+}
+
+namespace troupe::app {
+
+// The default synthetic performer of the evaluation protocol: sensor noise
+// (0.5 cm, 1°), mounting errors (10°, 2 cm), another size (×1.05), place
+// and heading in the room.
+perf::PerformerOptions default_performer();
+
+void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o);
+void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o);
+
+// Prints "\r<message>" to stderr when it is a terminal (progress of long jobs).
+void progress_line(const std::string& message, bool done = false);
+
+}  // namespace troupe::app

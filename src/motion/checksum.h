@@ -1,0 +1,12 @@
+// A fast 64-bit checksum for file integrity (not cryptographic): detects
+// truncation, bit flips and partial writes of database and scene files.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace troupe::motion {
+
+std::uint64_t checksum64(const void* data, std::size_t size, std::uint64_t seed = 0);
+
+}  // namespace troupe::motion

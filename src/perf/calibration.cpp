@@ -1,0 +1,107 @@
+#include "perf/calibration.h"
+
+#include <cmath>
+#include <string>
+
+#include "motion/error.h"
+#include "motion/quat.h"
+
+namespace troupe::perf {
+
+using motion::Quat;
+using motion::Vec3;
+
+Calibration calibrate(const SensorStream& stream, int first, int count, const std::vector<motion::Transform>& targets) {
+  const int n = stream.sensor_count();
+  if (static_cast<int>(targets.size()) != n)
+    throw motion::Error("calibration: the stream has " + std::to_string(n) + " sensors, the layout " +
+                        std::to_string(targets.size()));
+  if (first < 0 || count < 1 || first + count > stream.frame_count())
+    throw motion::Error("calibration: frames [" + std::to_string(first) + ", " + std::to_string(first + count) +
+                        ") are not inside the stream's " + std::to_string(stream.frame_count()) + " frames");
+  // Mean reading of each sensor over the hold.
+  std::vector<Vec3> b(static_cast<std::size_t>(n));
+  std::vector<Quat> qs(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    Vec3 sum;
+    Quat qsum{0, 0, 0, 0};
+    int used = 0;
+    Quat ref;
+    for (int f = first; f < first + count; ++f) {
+      const SensorSample& s = stream.frame(f)[i];
+      if (!s.valid) continue;
+      if (used == 0) ref = s.orientation;
+      sum += s.position;
+      qsum = qsum + motion::align_hemisphere(s.orientation, ref);
+      ++used;
+    }
+    if (used == 0)
+      throw motion::Error("calibration: sensor '" + stream.names[static_cast<std::size_t>(i)] +
+                          "' is invalid during the whole calibration hold");
+    b[static_cast<std::size_t>(i)] = sum / used;
+    qs[static_cast<std::size_t>(i)] = motion::normalized(qsum);
+  }
+
+  // Similarity b = s·R_θ·a + t with R_θ about +Y (closed form).
+  Vec3 ma, mb;
+  for (int i = 0; i < n; ++i) {
+    ma += targets[static_cast<std::size_t>(i)].translation;
+    mb += b[static_cast<std::size_t>(i)];
+  }
+  ma = ma / n;
+  mb = mb / n;
+  double sxx = 0, sxz = 0, spread_xz = 0, spread = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 a = targets[static_cast<std::size_t>(i)].translation - ma, c = b[static_cast<std::size_t>(i)] - mb;
+    sxx += c.x * a.x + c.z * a.z;
+    sxz += c.x * a.z - c.z * a.x;
+    spread_xz += a.x * a.x + a.z * a.z;
+    spread += motion::dot(a, a);
+  }
+  Calibration cal;
+  if (spread_xz > 1.0) {
+    cal.heading = motion::quat_from_axis_angle({0, 1, 0}, std::atan2(sxz, sxx));
+  } else {
+    // One sensor, or all on a vertical line: heading from the first sensor's
+    // orientation, assuming it is mounted as the layout says.
+    const Quat w = qs[0] * motion::conjugate(targets[0].rotation);
+    const double h = std::hypot(w.w, w.y);
+    cal.heading = h > 1e-9 ? Quat{w.w / h, 0, w.y / h, 0} : Quat::identity();
+  }
+  double num = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 a = motion::rotate(cal.heading, targets[static_cast<std::size_t>(i)].translation - ma);
+    num += motion::dot(b[static_cast<std::size_t>(i)] - mb, a);
+  }
+  cal.scale = spread > 1.0 && num > 0 ? num / spread : 1.0;
+  cal.translation = mb - motion::rotate(cal.heading, ma) * cal.scale;
+
+  // Per-sensor mounting.
+  const Quat inv_heading = motion::conjugate(cal.heading);
+  for (int i = 0; i < n; ++i) {
+    const motion::Transform& tj = targets[static_cast<std::size_t>(i)];
+    const Vec3 p_char = motion::rotate(inv_heading, b[static_cast<std::size_t>(i)] - cal.translation) / cal.scale;
+    cal.mount_rotation.push_back(motion::normalized(motion::conjugate(tj.rotation) * inv_heading * qs[static_cast<std::size_t>(i)]));
+    cal.mount_offset.push_back(motion::rotate(motion::conjugate(tj.rotation), p_char - tj.translation));
+    cal.residual.push_back(motion::distance(p_char, tj.translation) * cal.scale);
+  }
+  return cal;
+}
+
+void apply_calibration(const Calibration& cal, const SensorSample* in, int n, SensorSample* out) {
+  const Quat inv_heading = motion::conjugate(cal.heading);
+  const double inv_scale = 1.0 / cal.scale;
+  for (int i = 0; i < n; ++i) {
+    if (!in[i].valid) {
+      out[i] = in[i];
+      continue;
+    }
+    const auto ui = static_cast<std::size_t>(i);
+    const Quat q = motion::normalized(inv_heading * in[i].orientation * motion::conjugate(cal.mount_rotation[ui]));
+    const Vec3 p = motion::rotate(inv_heading, in[i].position - cal.translation) * inv_scale -
+                   motion::rotate(q, cal.mount_offset[ui]);
+    out[i] = {p, q, true};
+  }
+}
+
+}  // namespace troupe::perf

@@ -1,0 +1,43 @@
+// T-pose calibration (thesis eq. 3.1): p̃ = T_p·p + b, q̃ = T_q·q per sensor.
+//
+// The performer holds the calibration pose for a moment. From those frames
+// calibrate() finds
+//   - the room → character mapping shared by all sensors: a uniform scale s
+//     (performer size), a heading θ about the vertical (trackers know which
+//     way is up) and a translation t, by a least-squares similarity fit of
+//     the sensor positions to the calibration pose's joint positions;
+//   - per sensor, the mounting: the sensor's rotation relative to its joint
+//     and its position in the joint's frame.
+// apply_calibration() then maps every reading to the character-space global
+// transform of the joint it rides on:
+//   p_char = R_θ⁻¹(p − t)/s,  q_joint = R_θ⁻¹·q·M⁻¹,  p_joint = p_char − q_joint·m.
+// (So T_p = R_θ⁻¹/s and b = −T_p·t − q_joint·m, T_q = R_θ⁻¹·(·)·M⁻¹ in eq. 3.1.)
+#pragma once
+
+#include <vector>
+
+#include "motion/vec.h"
+#include "perf/sensor_stream.h"
+
+namespace troupe::perf {
+
+struct Calibration {
+  double scale = 1;                          // room units per character unit
+  motion::Quat heading;                      // character space → room, about +Y
+  motion::Vec3 translation;                  // room position of the character-space origin, cm
+  std::vector<motion::Quat> mount_rotation;  // #n: sensor frame relative to its joint's frame
+  std::vector<motion::Vec3> mount_offset;    // #n: sensor position in its joint's frame, character units
+  std::vector<double> residual;              // #n: position misfit of the similarity at the calibration pose, cm
+};
+
+// `targets` are the #n character-space global transforms of the sensor joints
+// in the calibration pose; frames [first, first + count) of the stream hold
+// that pose. Throws motion::Error when the range is outside the stream, a
+// sensor is invalid in every frame of it, or the sensor count differs.
+Calibration calibrate(const SensorStream& stream, int first, int count, const std::vector<motion::Transform>& targets);
+
+// One frame of readings (#n) → character-space joint transforms (#n).
+// Invalid samples stay invalid (their values are not touched).
+void apply_calibration(const Calibration& calibration, const SensorSample* in, int n, SensorSample* out);
+
+}  // namespace troupe::perf

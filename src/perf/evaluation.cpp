@@ -1,0 +1,202 @@
+#include "perf/evaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "motion/fk.h"
+#include "motion/quat.h"
+
+namespace troupe::perf {
+
+namespace fs = std::filesystem;
+using motion::Vec3;
+
+Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
+                           const PipelineOptions& options) {
+  const int n = db.layout.size();
+  if (stream.sensor_count() != n)
+    throw motion::Error("reconstruct: the stream has " + std::to_string(stream.sensor_count()) +
+                        " sensors, the database layout " + std::to_string(n));
+  for (int i = 0; i < n; ++i)
+    if (stream.names[static_cast<std::size_t>(i)] != db.layout.sites[static_cast<std::size_t>(i)].name)
+      throw motion::Error("reconstruct: sensor " + std::to_string(i + 1) + " of the stream is '" +
+                          stream.names[static_cast<std::size_t>(i)] + "', the database layout expects '" +
+                          db.layout.sites[static_cast<std::size_t>(i)].name + "'");
+  if (calibration_frames < 1 || calibration_frames >= stream.frame_count())
+    throw motion::Error("reconstruct: the stream has " + std::to_string(stream.frame_count()) +
+                        " frames, too few for a calibration hold of " + std::to_string(calibration_frames));
+  // Calibration targets: the sensor joints in the calibration pose.
+  const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
+  std::vector<motion::Transform> targets(static_cast<std::size_t>(n));
+  site_transforms(db.site_joints, globals, targets.data());
+
+  Reconstruction out;
+  out.calibration = calibrate(stream, 0, calibration_frames, targets);
+  PerformancePipeline pipeline(db, out.calibration, options);
+  out.clip.skeleton = db.skeleton;
+  out.clip.frame_time = stream.frame_count() > 1 ? (stream.times.back() - stream.times.front()) / (stream.frame_count() - 1)
+                                                 : db.frame_time;
+  out.frame_ms.reserve(static_cast<std::size_t>(stream.frame_count() - calibration_frames));
+  for (int f = calibration_frames; f < stream.frame_count(); ++f) {
+    const double dt = stream.times[static_cast<std::size_t>(f)] - stream.times[static_cast<std::size_t>(f - 1)];
+    const auto t0 = std::chrono::steady_clock::now();
+    const FrameReport r = pipeline.run(stream.frame(f), dt);
+    const auto t1 = std::chrono::steady_clock::now();
+    out.frame_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    if (!r.posed) ++out.held_frames;
+    out.clip.append(pipeline.pose().ref());
+  }
+  return out;
+}
+
+namespace {
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
+}
+
+double mean_jerk(const std::vector<Vec3>& p, std::size_t J, std::size_t F, double dt) {
+  if (F < 4) return 0;
+  double sum = 0;
+  for (std::size_t f = 3; f < F; ++f)
+    for (std::size_t j = 0; j < J; ++j) {
+      const Vec3 d = p[f * J + j] - p[(f - 1) * J + j] * 3.0 + p[(f - 2) * J + j] * 3.0 - p[(f - 3) * J + j];
+      sum += motion::norm(d);
+    }
+  return sum / (static_cast<double>((F - 3) * J) * dt * dt * dt);
+}
+
+}  // namespace
+
+Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const std::vector<int>& sites,
+                 const std::vector<double>& frame_ms, std::vector<double>* frame_error) {
+  if (truth.joint_count() != result.joint_count() || truth.frame_count() != result.frame_count())
+    throw motion::Error("evaluate: truth has " + std::to_string(truth.frame_count()) + " frames of " +
+                        std::to_string(truth.joint_count()) + " joints, the result " +
+                        std::to_string(result.frame_count()) + " of " + std::to_string(result.joint_count()));
+  Metrics m;
+  const auto J = static_cast<std::size_t>(truth.joint_count());
+  const auto F = static_cast<std::size_t>(truth.frame_count());
+  m.frames = static_cast<int>(F);
+  if (F == 0) return m;
+  const double dt = truth.frame_time;
+  const auto pt = motion::joint_positions(truth), pr = motion::joint_positions(result);
+  // The pelvis for root alignment: the first site.
+  const auto pelvis = static_cast<std::size_t>(sites.empty() ? 0 : sites[0]);
+  double angle = 0, pos = 0, vel = 0, ee = 0;
+  std::size_t vel_count = 0;
+  if (frame_error) frame_error->assign(F, 0);
+  for (std::size_t f = 0; f < F; ++f) {
+    double frame_angle = 0;
+    for (std::size_t j = 0; j < J; ++j) {
+      frame_angle += motion::geodesic_angle(truth.rotations[f * J + j], result.rotations[f * J + j]);
+      const Vec3 a = pt[f * J + j] - pt[f * J + pelvis], b = pr[f * J + j] - pr[f * J + pelvis];
+      pos += motion::distance(a, b);
+      if (f > 0) {
+        const Vec3 va = (pt[f * J + j] - pt[(f - 1) * J + j]) / dt, vb = (pr[f * J + j] - pr[(f - 1) * J + j]) / dt;
+        vel += motion::distance(va, vb);
+        ++vel_count;
+      }
+    }
+    angle += frame_angle;
+    if (frame_error) (*frame_error)[f] = frame_angle / static_cast<double>(J) * 180.0 / 3.14159265358979323846;
+    for (std::size_t s = 1; s < sites.size(); ++s) {
+      const auto j = static_cast<std::size_t>(sites[s]);
+      ee += motion::distance(pt[f * J + j], pr[f * J + j]);
+    }
+  }
+  m.mjae_deg = angle / static_cast<double>(F * J) * 180.0 / 3.14159265358979323846;
+  m.mpjpe_cm = pos / static_cast<double>(F * J);
+  m.mpjve_cm_s = vel_count ? vel / static_cast<double>(vel_count) : 0;
+  m.ee_cm = sites.size() > 1 ? ee / static_cast<double>(F * (sites.size() - 1)) : 0;
+  m.jitter = mean_jerk(pr, J, F, dt);
+  m.jitter_truth = mean_jerk(pt, J, F, dt);
+  m.ms_median = percentile(frame_ms, 0.5);
+  m.ms_p99 = percentile(frame_ms, 0.99);
+  return m;
+}
+
+void MetricsAccumulator::add(const Metrics& m, const std::vector<double>& frame_ms) {
+  const double w = m.frames;
+  sum_.frames += m.frames;
+  sum_.mjae_deg += m.mjae_deg * w;
+  sum_.mpjpe_cm += m.mpjpe_cm * w;
+  sum_.mpjve_cm_s += m.mpjve_cm_s * w;
+  sum_.jitter += m.jitter * w;
+  sum_.jitter_truth += m.jitter_truth * w;
+  sum_.ee_cm += m.ee_cm * w;
+  sum_.held_frames += m.held_frames;
+  ms_.insert(ms_.end(), frame_ms.begin(), frame_ms.end());
+}
+
+Metrics MetricsAccumulator::result() const {
+  Metrics m = sum_;
+  if (m.frames > 0) {
+    const double w = m.frames;
+    m.mjae_deg /= w;
+    m.mpjpe_cm /= w;
+    m.mpjve_cm_s /= w;
+    m.jitter /= w;
+    m.jitter_truth /= w;
+    m.ee_cm /= w;
+  }
+  m.ms_median = percentile(ms_, 0.5);
+  m.ms_p99 = percentile(ms_, 0.99);
+  return m;
+}
+
+std::vector<std::string> read_split_file(const std::string& path, const std::string& data_folder) {
+  const std::string text = motion::read_file(path);
+  std::vector<std::string> out;
+  long line = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string l = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line;
+    while (!l.empty() && (l.back() == '\r' || l.back() == ' ' || l.back() == '\t')) l.pop_back();
+    while (!l.empty() && (l.front() == ' ' || l.front() == '\t')) l.erase(l.begin());
+    if (l.empty() || l[0] == '#') {
+      if (end == text.size()) break;
+      continue;
+    }
+    const fs::path full = fs::path(data_folder) / l;
+    std::error_code ec;
+    if (!fs::is_regular_file(full, ec))
+      throw motion::ParseError(path, line, "expected a file under the data folder, " + full.string() + " does not exist");
+    out.push_back(full.lexically_normal().string());
+    if (end == text.size()) break;
+  }
+  if (out.empty()) throw motion::ParseError(path, 0, "no files listed");
+  return out;
+}
+
+std::vector<std::string> database_files(const std::string& data_folder, const std::vector<std::string>& held_out) {
+  std::set<std::string> skip;
+  for (const auto& h : held_out) skip.insert(fs::path(h).lexically_normal().string());
+  std::vector<std::string> out;
+  const fs::path root = fs::path(data_folder) / "mocap";
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) throw motion::Error("no mocap folder in the data folder: " + root.string());
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file() || e.path().extension() != ".bvh") continue;
+    const std::string p = e.path().lexically_normal().string();
+    if (!skip.count(p)) out.push_back(p);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace troupe::perf

@@ -1,0 +1,169 @@
+// The k-NN factory and the exact linear scan ("scan").
+//
+// The scan is the reference of every other back-end: bench_knn measures their
+// recall against it and their speed-up over it, so it is written to be as fast
+// as a plain scan honestly gets on one core: one pass over the contiguous
+// #n by #dim float rows, a distance kernel the compiler vectorises (eight
+// independent partial sums, so no -ffast-math reassociation is needed), and the
+// running top k kept sorted in the caller's output array (insertion, k is 8 in
+// the per-frame path) — no heap, no allocation, no second pass.
+#include "perf/knn_index.h"
+
+#include <cstring>
+#include <limits>
+#include <span>
+#include <stdexcept>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
+namespace troupe::perf {
+
+namespace detail {
+// The back-ends of knn_backends.cpp, in listing order (defined there).
+struct KnnBackend {
+  std::string_view name;
+  std::unique_ptr<KnnIndex> (*make)();
+};
+std::span<const KnnBackend> extra_knn_backends();
+}  // namespace detail
+
+namespace {
+
+// Squared Euclidean distance of two #dim float rows. Eight lanes of partial
+// sums: GCC turns the inner loop into packed SSE (two 4-wide sub/mul/add per
+// step) at -O3 without reassociating a single accumulator.
+// knn_backends.cpp has the same kernel: keep them identical so every exact
+// back-end reports bit-identical distances (tests/test_knn_index.cpp checks).
+inline float squared_distance(const float* a, const float* b, int dim) {
+  float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  int d = 0;
+  for (; d + 8 <= dim; d += 8)
+    for (int l = 0; l < 8; ++l) {
+      const float t = a[d + l] - b[d + l];
+      acc[l] += t * t;
+    }
+  float tail = 0;
+  for (; d < dim; ++d) {
+    const float t = a[d] - b[d];
+    tail += t * t;
+  }
+  return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail;
+}
+
+// Flushes subnormal floats to zero (FTZ, DAZ) for one query, restoring the
+// caller's mode after. Feature rows can hold values like 1e-20 where a
+// component is zero up to rounding; their squares are subnormal, and x86
+// takes a ~100-cycle assist on every such operation, making a query several
+// times slower for no change in the result (they contribute < 1e-37).
+class FlushSubnormals {
+ public:
+#if defined(__SSE__)
+  FlushSubnormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }
+  ~FlushSubnormals() { _mm_setcsr(saved_); }
+#else
+  FlushSubnormals() = default;
+#endif
+  FlushSubnormals(const FlushSubnormals&) = delete;
+  FlushSubnormals& operator=(const FlushSubnormals&) = delete;
+
+ private:
+#if defined(__SSE__)
+  unsigned saved_;
+#endif
+};
+
+class ScanIndex final : public KnnIndex {
+ public:
+  std::string_view name() const override { return "scan"; }
+
+  void build(const float* points, std::int64_t n, int dim, const KnnBuildOptions&) override {
+    set(points, n, dim);
+  }
+
+  // A header only (the scan has no data of its own), so restore() can check
+  // that it is given the points it was built over.
+  std::string serialize() const override {
+    std::string s(kHeaderSize, '\0');
+    std::memcpy(s.data(), kMagic, 8);
+    std::memcpy(s.data() + 8, &n_, 8);
+    const std::int64_t dim = dim_;
+    std::memcpy(s.data() + 16, &dim, 8);
+    return s;
+  }
+
+  void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) override {
+    if (bytes.size() != kHeaderSize || std::memcmp(bytes.data(), kMagic, 8) != 0)
+      throw std::runtime_error("knn scan: serialized data is not a scan index");
+    std::int64_t sn = 0, sdim = 0;
+    std::memcpy(&sn, bytes.data() + 8, 8);
+    std::memcpy(&sdim, bytes.data() + 16, 8);
+    if (sn != n || sdim != dim)
+      throw std::runtime_error("knn scan: index was built over " + std::to_string(sn) + " points of dimension " +
+                               std::to_string(sdim) + ", restored over " + std::to_string(n) + " of " +
+                               std::to_string(dim));
+    set(points, n, dim);
+  }
+
+  int query(const float* q, int k, Neighbor* out) const override {
+    if (k <= 0 || n_ == 0) return 0;
+    const FlushSubnormals flush;
+    const std::int64_t kk = k < n_ ? k : n_;
+    const int want = static_cast<int>(kk);
+    const float* row = points_;
+    int count = 0;
+    float worst = std::numeric_limits<float>::infinity();  // out[want-1] once full
+    for (std::int64_t i = 0; i < n_; ++i, row += dim_) {
+      const float d2 = squared_distance(q, row, dim_);
+      if (count == want && !(d2 < worst)) continue;
+      // Insert into the sorted out[0..count), dropping the last when full.
+      int j = count < want ? count++ : want - 1;
+      while (j > 0 && out[j - 1].distance2 > d2) {
+        out[j] = out[j - 1];
+        --j;
+      }
+      out[j] = Neighbor{static_cast<std::int32_t>(i), d2};
+      if (count == want) worst = out[want - 1].distance2;
+    }
+    return count;
+  }
+
+ private:
+  static constexpr std::size_t kHeaderSize = 24;
+  static constexpr char kMagic[9] = "tknnscn1";
+
+  void set(const float* points, std::int64_t n, int dim) {
+    if (n < 0 || dim <= 0 || (n > 0 && points == nullptr))
+      throw std::invalid_argument("knn scan: need n >= 0 points of dimension >= 1");
+    if (n > std::numeric_limits<std::int32_t>::max())
+      throw std::invalid_argument("knn scan: more points than a 32-bit Neighbor::index can name");
+    points_ = points;
+    n_ = n;
+    dim_ = dim;
+  }
+
+  const float* points_ = nullptr;
+  std::int64_t n_ = 0;
+  int dim_ = 0;
+};
+
+}  // namespace
+
+std::vector<std::string> knn_index_names() {
+  std::vector<std::string> names{"scan"};
+  for (const auto& b : detail::extra_knn_backends()) names.emplace_back(b.name);
+  return names;
+}
+
+std::unique_ptr<KnnIndex> make_knn_index(std::string_view name) {
+  if (name == "scan") return std::make_unique<ScanIndex>();
+  for (const auto& b : detail::extra_knn_backends())
+    if (b.name == name) return b.make();
+  std::string valid;
+  for (const auto& n : knn_index_names()) valid += (valid.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown k-NN index '" + std::string(name) + "' (valid: " + valid + ")");
+}
+
+std::string_view default_knn_index() { return "hnsw"; }
+
+}  // namespace troupe::perf

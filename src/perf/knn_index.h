@@ -1,0 +1,55 @@
+// k-nearest-neighbour search over the motion database's query features
+// (thesis §3.4.1: the k nearest database frames of the current input).
+//
+// Points are #N by #D float rows (row-major), already weighted and
+// normalised so that the squared Euclidean distance is the query metric of
+// thesis eq. 3.2. Several back-ends sit behind this one interface; the
+// database file stores which one it was built with and its serialised data.
+// query() must not allocate (per-frame path).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace troupe::perf {
+
+struct Neighbor {
+  std::int32_t index = -1;  // database frame
+  float distance2 = 0;      // squared distance in feature space
+};
+
+struct KnnBuildOptions {
+  int threads = 1;  // build-time threads (queries are always single-threaded)
+};
+
+class KnnIndex {
+ public:
+  virtual ~KnnIndex() = default;
+  virtual std::string_view name() const = 0;
+
+  // Builds over `points` (#n by #dim). The index may keep a pointer to
+  // `points`: the caller keeps them alive and unchanged while it is used.
+  virtual void build(const float* points, std::int64_t n, int dim, const KnnBuildOptions& options) = 0;
+
+  // Writes the index's own data (not the points) for the database file;
+  // restore() rebuilds the same index from it over the same points. A
+  // back-end whose build is cheap may store nothing and rebuild.
+  virtual std::string serialize() const = 0;
+  virtual void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) = 0;
+
+  // The k nearest points to `q` (#dim floats), nearest first, into out[0..k).
+  // Returns how many were found (min(k, n)).
+  virtual int query(const float* q, int k, Neighbor* out) const = 0;
+};
+
+// Back-ends by name: "scan" (exact linear scan), and those added by
+// knn_backends.cpp. Throws std::invalid_argument listing the valid names.
+std::unique_ptr<KnnIndex> make_knn_index(std::string_view name);
+std::vector<std::string> knn_index_names();
+// The back-end used when none is asked for (chosen by bench/bench_knn).
+std::string_view default_knn_index();
+
+}  // namespace troupe::perf

@@ -1,0 +1,214 @@
+#include "perf/pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "motion/error.h"
+#include "motion/quat.h"
+#include "perf/body_frame.h"
+#include "perf/global_linear.h"
+#include "perf/limb_ik.h"
+
+namespace troupe::perf {
+
+using motion::Quat;
+using motion::Vec3;
+
+std::vector<std::string> method_names() {
+  return {"ik", "knn_blend", "local_pca", "local_linear", "global_linear", "kcca"};
+}
+
+PerformancePipeline::PerformancePipeline(const MotionDatabase& db, const Calibration& calibration,
+                                         const PipelineOptions& options)
+    : db_(db), calibration_(calibration), options_(options) {
+  n_ = db.layout.size();
+  J_ = db.skeleton.joint_count();
+  dx_ = db.space.input_dim();
+  dy_ = db.output_dim();
+  D_ = db.space.query_dim();
+  pelvis_ = db.site_joints[0];
+  if (static_cast<int>(calibration.mount_rotation.size()) != n_)
+    throw motion::Error("pipeline: the calibration is for " + std::to_string(calibration.mount_rotation.size()) +
+                        " sensors, the database layout has " + std::to_string(n_));
+  if (options.k < 1 || options.k > 8) throw motion::Error("pipeline: k must be 1 to 8, got " + std::to_string(options.k));
+  const auto names = method_names();
+  if (std::find(names.begin(), names.end(), options.method) == names.end()) {
+    std::string all;
+    for (const auto& m : names) all += (all.empty() ? "" : ", ") + m;
+    throw motion::Error("pipeline: unknown method '" + options.method + "' (expected one of " + all + ")");
+  }
+  if (options.method == "global_linear") {
+    global_model_ = std::make_unique<GlobalLinearModel>();
+    global_model_->fit(db, options.model.ridge);
+  } else if (options.method != "ik") {
+    model_ = make_local_model(options.method, options.model);
+  }
+  calibrated_.resize(static_cast<std::size_t>(n_));
+  targets_.resize(static_cast<std::size_t>(n_));
+  last_.resize(static_cast<std::size_t>(n_));
+  before_last_.resize(static_cast<std::size_t>(n_));
+  missing_.assign(static_cast<std::size_t>(n_), 0);
+  history_.assign(static_cast<std::size_t>(n_), 0);
+  kinematics_.resize(static_cast<std::size_t>(n_));
+  query_.resize(static_cast<std::size_t>(D_));
+  x_.resize(static_cast<std::size_t>(dx_));
+  neighbors_.resize(static_cast<std::size_t>(options.k));
+  previous_.resize(static_cast<std::size_t>(options.k));
+  training_rows_.reserve(static_cast<std::size_t>(2 * options.k));
+  train_x_.resize(static_cast<std::size_t>(2 * options.k * dx_));
+  train_y_.resize(static_cast<std::size_t>(2 * options.k * dy_));
+  y_.resize(static_cast<std::size_t>(dy_));
+  pose_ = db.calibration_pose;
+  reset();
+}
+
+PerformancePipeline::~PerformancePipeline() = default;
+
+void PerformancePipeline::reset() {
+  tracker_.reset(n_);
+  filter_ = TemporalFilter(options_.filter_options);
+  filter_.reset(J_, true);
+  std::fill(missing_.begin(), missing_.end(), 0);
+  std::fill(history_.begin(), history_.end(), 0);
+  previous_count_ = 0;
+  have_pose_ = false;
+  pose_ = db_.calibration_pose;
+}
+
+// Fills targets_ from the calibrated readings, predicting missing sensors
+// from their last two valid transforms (a damped constant-velocity guess, the
+// same β as the temporal filter). Returns false when some sensor cannot be
+// bridged (missing too long, or never seen).
+bool PerformancePipeline::bridge_sensors(const SensorSample* cal, FrameReport& report) {
+  bool ok = true;
+  const double beta = options_.filter_options.beta;
+  for (int i = 0; i < n_; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    const SensorSample& s = cal[i];
+    const bool finite = s.valid && motion::is_finite(s.position) && motion::is_finite(s.orientation);
+    if (finite) {
+      missing_[u] = 0;
+      targets_[u] = {motion::normalized(s.orientation), s.position};
+    } else {
+      ++missing_[u];
+      if (history_[u] == 0 || missing_[u] > options_.bridge_frames) {
+        ok = false;
+        continue;
+      }
+      ++report.bridged;
+      const motion::Transform& a = last_[u];
+      const motion::Transform& b = history_[u] >= 2 ? before_last_[u] : last_[u];
+      targets_[u] = {motion::normalized(motion::oplus(a.rotation, motion::ominus(a.rotation, b.rotation) * beta)),
+                     a.translation + (a.translation - b.translation) * beta};
+    }
+    before_last_[u] = last_[u];
+    last_[u] = targets_[u];
+    history_[u] = std::min(history_[u] + 1, 2);
+  }
+  return ok;
+}
+
+void PerformancePipeline::predict_pose(FrameReport& report) {
+  const BodyFrame body = body_frame(targets_[0].translation, targets_[0].rotation);
+  if (options_.method == "ik") {
+    // IK only: the calibration pose, re-placed and re-aimed below.
+    std::copy(db_.calibration_pose.rotations.begin(), db_.calibration_pose.rotations.end(), pose_.rotations.begin());
+  } else {
+    if (model_) {
+      // k nearest frames of the query, plus those of the previous frame.
+      const int found = db_.index->query(query_.data(), options_.k, neighbors_.data());
+      report.nearest = found > 0 ? neighbors_[0].index : -1;
+      training_rows_.clear();
+      for (int i = 0; i < found; ++i) training_rows_.push_back(neighbors_[static_cast<std::size_t>(i)].index);
+      if (options_.previous_neighbors)
+        for (int i = 0; i < previous_count_; ++i) {
+          const std::int64_t r = previous_[static_cast<std::size_t>(i)].index;
+          if (std::find(training_rows_.begin(), training_rows_.end(), r) == training_rows_.end()) training_rows_.push_back(r);
+        }
+      std::copy(neighbors_.begin(), neighbors_.begin() + found, previous_.begin());
+      previous_count_ = found;
+      const int m = static_cast<int>(training_rows_.size());
+      report.neighbors = m;
+      // Training pairs; each joint's quaternions aligned to the first pair's.
+      const float* y0 = db_.output(training_rows_[0]);
+      for (int r = 0; r < m; ++r) {
+        const float* xi = db_.input(training_rows_[static_cast<std::size_t>(r)]);
+        const float* yi = db_.output(training_rows_[static_cast<std::size_t>(r)]);
+        double* tx = train_x_.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(dx_);
+        double* ty = train_y_.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(dy_);
+        for (int d = 0; d < dx_; ++d) tx[d] = xi[d];
+        for (int j = 0; j < J_; ++j) {
+          const float* a = yi + 4 * j;
+          const float* b = y0 + 4 * j;
+          const double sign = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0 ? -1.0 : 1.0;
+          for (int c = 0; c < 4; ++c) ty[4 * j + c] = sign * a[c];
+        }
+      }
+      model_->fit({m, dx_, dy_, train_x_.data(), train_y_.data()});
+      model_->predict(x_.data(), y_.data());
+    } else {
+      global_model_->predict(x_.data(), y_.data());
+    }
+    for (int j = 0; j < J_; ++j) {
+      const double* q = y_.data() + 4 * j;
+      Quat r{q[0], q[1], q[2], q[3]};
+      r = motion::is_finite(r) && motion::norm(r) > 1e-9 ? motion::normalized(r) : Quat::identity();
+      pose_.rotations[static_cast<std::size_t>(j)] = r;
+    }
+  }
+  for (int j = 0; j < J_; ++j) pose_.translations[static_cast<std::size_t>(j)] = db_.skeleton.joint(j).offset;
+  // The pelvis: at its sensor; turned as the sensor says when pinning to the
+  // sensors, else as the model says (its body-frame rotation, turned back).
+  const Quat pelvis_rotation = options_.ik || options_.method == "ik"
+                                   ? targets_[0].rotation
+                                   : body.to_world(pose_.rotations[static_cast<std::size_t>(pelvis_)]);
+  place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, targets_[0].translation,
+             pelvis_rotation);
+}
+
+void PerformancePipeline::apply_ik() {
+  for (int i = 1; i < n_; ++i) {
+    const int end = db_.site_joints[static_cast<std::size_t>(i)];
+    const int mid = db_.skeleton.joint(end).parent;
+    const int upper = mid >= 0 ? db_.skeleton.joint(mid).parent : -1;
+    if (upper < 0 || upper == pelvis_ || mid == pelvis_) continue;
+    LimbIkJob job;
+    job.skeleton = &db_.skeleton;
+    job.translations = pose_.translations.data();
+    job.joint_count = J_;
+    job.upper = upper;
+    job.mid = mid;
+    job.end = end;
+    job.target_position = targets_[static_cast<std::size_t>(i)].translation;
+    job.use_target_orientation = true;
+    job.target_orientation = targets_[static_cast<std::size_t>(i)].rotation;
+    job.rotations = pose_.rotations.data();
+    job.Run();
+  }
+  place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, targets_[0].translation,
+             targets_[0].rotation);
+}
+
+FrameReport PerformancePipeline::run(const SensorSample* raw, double dt) {
+  FrameReport report;
+  if (!(dt > 0) || !std::isfinite(dt)) dt = db_.frame_time;
+  apply_calibration(calibration_, raw, n_, calibrated_.data());
+  if (!bridge_sensors(calibrated_.data(), report)) {
+    report.holding = true;
+    return report;  // pose_ keeps the last output
+  }
+  tracker_.update(targets_.data(), dt, kinematics_.data());
+  db_.space.query(kinematics_.data(), query_.data());
+  db_.space.input(kinematics_.data(), x_.data());
+  predict_pose(report);
+  if (options_.filter) {
+    Vec3& root = pose_.translations[static_cast<std::size_t>(pelvis_)];
+    filter_.apply(pose_.rotations.data(), J_, &root);
+  }
+  if (options_.ik || options_.method == "ik") apply_ik();
+  have_pose_ = true;
+  report.posed = true;
+  return report;
+}
+
+}  // namespace troupe::perf

@@ -1,0 +1,114 @@
+// The per-frame performance-animation pipeline (DESIGN §4, thesis fig. 3.1):
+//
+//   raw room-frame sensor readings (#n)
+//     → calibration (eq. 3.1): character-space joint transforms
+//     → dropout bridging: a sensor missing for a few frames is predicted
+//     → body-frame kinematics → k-NN query (eq. 3.2)
+//     → k nearest database frames (+ the previous frame's k)
+//     → local model fit on those pairs, predict the pose vector y
+//     → pose: joint rotations from y, pelvis placed at its sensor
+//     → temporal filter (eq. 3.6) → two-bone IK of the limbs to their sensors
+//
+// One PerformancePipeline per performer. Everything the frame needs is
+// allocated by the constructor: run() does not allocate.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "motion/clip.h"
+#include "perf/calibration.h"
+#include "perf/features.h"
+#include "perf/knn_index.h"
+#include "perf/local_model.h"
+#include "perf/motion_database.h"
+#include "perf/sensor_stream.h"
+#include "perf/temporal_filter.h"
+
+namespace troupe::perf {
+
+class GlobalLinearModel;
+
+// "kcca", "knn_blend", "local_pca", "local_linear", "global_linear", "ik".
+std::vector<std::string> method_names();
+
+struct PipelineOptions {
+  std::string method = "kcca";
+  int k = 8;                        // nearest database frames per query
+  bool previous_neighbors = true;   // also train on the previous frame's k (thesis §3.4.3)
+  bool filter = true;               // temporal filter eq. 3.6
+  TemporalFilterOptions filter_options;
+  bool ik = true;                   // pin pelvis and limbs to their sensors
+  LocalModelOptions model;
+  int bridge_frames = 15;           // a sensor missing up to this many frames is predicted; longer: hold
+};
+
+struct FrameReport {
+  bool posed = false;     // a pose was produced this frame (false: holding the previous one)
+  bool holding = false;   // a sensor has been missing longer than bridge_frames
+  int bridged = 0;        // sensors predicted this frame
+  int neighbors = 0;      // training pairs of the local model
+  std::int64_t nearest = -1;  // the nearest database frame
+};
+
+class PerformancePipeline {
+ public:
+  // Throws motion::Error for an unknown method, a calibration for another
+  // sensor count, or k outside 1..8.
+  PerformancePipeline(const MotionDatabase& db, const Calibration& calibration, const PipelineOptions& options);
+  ~PerformancePipeline();
+  PerformancePipeline(const PerformancePipeline&) = delete;
+  PerformancePipeline& operator=(const PerformancePipeline&) = delete;
+
+  // Forgets the history (filter, previous neighbours, kinematics).
+  void reset();
+
+  // One frame. `raw`: #n readings in the room frame, in layout order; `dt`:
+  // seconds since the previous frame (≤ 0 or non-finite: the database's frame
+  // time). NaN or infinite readings count as missing.
+  FrameReport run(const SensorSample* raw, double dt);
+
+  // The current pose (#J local rotations and translations, cm).
+  const motion::Pose& pose() const { return pose_; }
+  // This frame's calibrated sensor-joint transforms (#n; bridged ones predicted).
+  const std::vector<motion::Transform>& sensor_targets() const { return targets_; }
+  const PipelineOptions& options() const { return options_; }
+
+ private:
+  bool bridge_sensors(const SensorSample* calibrated, FrameReport& report);
+  void predict_pose(FrameReport& report);
+  void apply_ik();
+
+  const MotionDatabase& db_;
+  Calibration calibration_;
+  PipelineOptions options_;
+  int n_ = 0, J_ = 0, dx_ = 0, dy_ = 0, D_ = 0;
+  int pelvis_ = 0;
+
+  std::unique_ptr<LocalModel> model_;
+  std::unique_ptr<GlobalLinearModel> global_model_;
+  TemporalFilter filter_;
+  KinematicsTracker tracker_;
+
+  // Per-frame buffers (sized once).
+  std::vector<SensorSample> calibrated_;               // #n
+  std::vector<motion::Transform> targets_;             // #n
+  std::vector<motion::Transform> last_, before_last_;  // #n valid history per sensor
+  std::vector<int> missing_;                           // #n frames missing
+  std::vector<int> history_;                           // #n valid frames seen (0, 1, 2+)
+  std::vector<SiteKinematics> kinematics_;             // #n
+  std::vector<float> query_;                           // #D
+  std::vector<double> x_;                              // #dx
+  std::vector<Neighbor> neighbors_, previous_;         // #k each
+  int previous_count_ = 0;
+  std::vector<std::int64_t> training_rows_;            // ≤ 2k
+  std::vector<double> train_x_, train_y_;              // ≤ 2k × dx, ≤ 2k × dy
+  std::vector<double> y_;                              // #dy
+  motion::Pose pose_;
+  bool have_pose_ = false;
+};
+
+}  // namespace troupe::perf

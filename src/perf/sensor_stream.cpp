@@ -1,0 +1,171 @@
+#include "perf/sensor_stream.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "motion/text.h"
+
+namespace troupe::perf {
+
+using motion::ParseError;
+
+int SensorStream::find(std::string_view name) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+
+constexpr const char* kHeader = "time,sensor,px,py,pz,qw,qx,qy,qz,valid";
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+// A numeric field; "nan"/"inf" (any case) give NaN so the sample is flagged invalid.
+bool field_number(std::string_view t, double& v) {
+  if (motion::parse_finite_double(t, v)) return true;
+  std::string low(t);
+  for (auto& c : low) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (low == "nan" || low == "-nan" || low == "inf" || low == "-inf" || low == "+inf") {
+    v = NAN;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
+  static const char* kColumns[10] = {"time", "sensor", "px", "py", "pz", "qw", "qx", "qy", "qz", "valid"};
+  SensorStream s;
+  long line = 0;
+  std::size_t pos = 0;
+  bool header = false;
+  bool first_frame_done = false;
+  double frame_time = NAN;
+  std::vector<bool> seen;  // sensors seen in the current frame (after the first)
+  int seen_count = 0;
+  long frame_line = 0;  // the last row of the current frame
+  auto close_frame = [&](long at) {
+    if (!first_frame_done) return;
+    if (seen_count != s.sensor_count()) {
+      std::string missing;
+      for (int i = 0; i < s.sensor_count(); ++i)
+        if (!seen[static_cast<std::size_t>(i)]) missing += (missing.empty() ? "" : ", ") + s.names[static_cast<std::size_t>(i)];
+      throw ParseError(name, at, "frame at time " + std::to_string(s.times.back()) + " lacks sensor(s) " + missing);
+    }
+  };
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view l = trim(text.substr(pos, end - pos));
+    pos = end + 1;
+    ++line;
+    if (l.empty() || l.front() == '#') continue;
+    if (!header) {
+      std::string compact;
+      for (char c : l)
+        if (c != ' ' && c != '\t') compact += c;
+      if (compact != kHeader) throw ParseError(name, line, std::string("expected the header '") + kHeader + "'");
+      header = true;
+      continue;
+    }
+    std::string_view f[11];
+    std::size_t n = 0, start = 0;
+    for (std::size_t i = 0; i <= l.size(); ++i) {
+      if (i == l.size() || l[i] == ',') {
+        if (n < 11) f[n] = trim(l.substr(start, i - start));
+        ++n;
+        start = i + 1;
+      }
+    }
+    if (n != 10) throw ParseError(name, line, "expected 10 comma-separated fields, got " + std::to_string(n));
+    double v[10] = {};
+    for (int i = 0; i < 10; ++i) {
+      if (i == 1) continue;
+      if (!field_number(f[i], v[i]))
+        throw ParseError(name, line, std::string("expected a number for ") + kColumns[i] + ", got " + motion::quote_token(f[i]));
+    }
+    if (!std::isfinite(v[0])) throw ParseError(name, line, "expected a finite time");
+    if (f[1].empty()) throw ParseError(name, line, "expected a sensor name");
+    if (!(v[9] == 0 || v[9] == 1)) throw ParseError(name, line, "expected valid to be 0 or 1, got " + motion::quote_token(f[9]));
+    const std::string sensor(f[1]);
+
+    const bool new_frame = s.times.empty() || v[0] != frame_time;
+    if (new_frame) {
+      if (!s.times.empty() && !(v[0] > frame_time))
+        throw ParseError(name, line, "time " + std::string(f[0]) + " does not increase (previous frame at " +
+                                         std::to_string(frame_time) + ")");
+      if (!s.times.empty()) {
+        close_frame(frame_line);
+        first_frame_done = true;
+      }
+      frame_time = v[0];
+      s.times.push_back(v[0]);
+      if (first_frame_done) {
+        s.samples.resize(s.samples.size() + s.names.size());
+        seen.assign(s.names.size(), false);
+        seen_count = 0;
+      }
+    }
+    SensorSample sample;
+    sample.position = {v[2], v[3], v[4]};
+    sample.orientation = {v[5], v[6], v[7], v[8]};
+    const double qn = motion::norm(sample.orientation);
+    sample.valid = v[9] == 1 && motion::is_finite(sample.position) && motion::is_finite(sample.orientation) &&
+                   std::fabs(qn - 1.0) < 0.05;
+    if (sample.valid) sample.orientation = motion::normalized(sample.orientation);
+    else sample.orientation = motion::Quat::identity(), sample.position = {};
+
+    frame_line = line;
+    if (!first_frame_done) {
+      if (s.find(sensor) >= 0) throw ParseError(name, line, "sensor '" + sensor + "' appears twice in the first frame");
+      if (s.sensor_count() >= 64) throw ParseError(name, line, "more than 64 sensors");
+      s.names.push_back(sensor);
+      s.samples.push_back(sample);
+    } else {
+      const int k = s.find(sensor);
+      if (k < 0) throw ParseError(name, line, "sensor '" + sensor + "' is not among the first frame's sensors");
+      if (seen[static_cast<std::size_t>(k)])
+        throw ParseError(name, line, "sensor '" + sensor + "' appears twice in the frame at time " + std::string(f[0]));
+      seen[static_cast<std::size_t>(k)] = true;
+      ++seen_count;
+      s.samples[s.samples.size() - s.names.size() + static_cast<std::size_t>(k)] = sample;
+    }
+  }
+  if (!header) throw ParseError(name, 0, std::string("empty file: expected the header '") + kHeader + "'");
+  if (s.times.empty()) throw ParseError(name, 0, "no sensor rows after the header");
+  close_frame(frame_line);
+  return s;
+}
+
+SensorStream read_sensor_csv(const std::string& path) { return parse_sensor_csv(motion::read_file(path), path); }
+
+std::string sensor_csv(const SensorStream& s) {
+  std::string out = std::string(kHeader) + "\n";
+  char buf[256];
+  for (int f = 0; f < s.frame_count(); ++f) {
+    const SensorSample* row = s.frame(f);
+    for (int i = 0; i < s.sensor_count(); ++i) {
+      const auto& x = row[i];
+      std::snprintf(buf, sizeof buf, "%.6f,%s,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f,%.7f,%d\n", s.times[static_cast<std::size_t>(f)],
+                    s.names[static_cast<std::size_t>(i)].c_str(), x.position.x, x.position.y, x.position.z,
+                    x.orientation.w, x.orientation.x, x.orientation.y, x.orientation.z, x.valid ? 1 : 0);
+      out += buf;
+    }
+  }
+  return out;
+}
+
+void write_sensor_csv(const SensorStream& stream, const std::string& path) {
+  motion::write_file_atomic(path, sensor_csv(stream));
+}
+
+}  // namespace troupe::perf

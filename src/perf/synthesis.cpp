@@ -1,0 +1,116 @@
+#include "perf/synthesis.h"
+
+#include <cmath>
+#include <random>
+
+#include "motion/error.h"
+#include "motion/fk.h"
+#include "motion/quat.h"
+
+namespace troupe::perf {
+
+using motion::Quat;
+using motion::Vec3;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+Vec3 random_unit(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0, 1);
+  for (;;) {
+    const Vec3 v{n(rng), n(rng), n(rng)};
+    const double l = motion::norm(v);
+    if (l > 1e-6) return v / l;
+  }
+}
+
+}  // namespace
+
+SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const SensorLayout& layout,
+                                              const motion::Pose& calibration_pose, const PerformerOptions& o) {
+  const auto joints = layout.joint_indices(clip.skeleton);
+  const int n = layout.size();
+  const int J = clip.joint_count();
+  if (static_cast<int>(calibration_pose.rotations.size()) != J)
+    throw motion::Error("synthesis: the calibration pose has " + std::to_string(calibration_pose.rotations.size()) +
+                        " joints, the clip " + std::to_string(J));
+  if (!(o.scale > 0)) throw motion::Error("synthesis: performer scale must be positive");
+  std::mt19937_64 rng(o.seed);
+  std::normal_distribution<double> gauss(0, 1);
+  std::uniform_real_distribution<double> uniform(0, 1);
+
+  SynthesizedPerformance out;
+  // Truth: the calibration hold, then the clip.
+  out.truth.skeleton = clip.skeleton;
+  out.truth.frame_time = clip.frame_time;
+  for (int f = 0; f < o.calibration_frames; ++f) out.truth.append(calibration_pose.ref());
+  for (int f = 0; f < clip.frame_count(); ++f) out.truth.append(clip.pose(f));
+  const int F = out.truth.frame_count();
+
+  // The performer's mounting of each sensor: the layout's mount composed with
+  // a random error.
+  for (int i = 0; i < n; ++i) {
+    const auto& site = layout.sites[static_cast<std::size_t>(i)];
+    out.mount_rotation.push_back(site.rotation * motion::quat_from_axis_angle(random_unit(rng), o.mount_rotation_deg * kDeg));
+    out.mount_offset.push_back(site.offset + random_unit(rng) * o.mount_offset_cm);
+  }
+  std::vector<Vec3> drift_dir(static_cast<std::size_t>(n));
+  std::vector<double> drift_sign(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    drift_dir[static_cast<std::size_t>(i)] = random_unit(rng);
+    drift_sign[static_cast<std::size_t>(i)] = uniform(rng) < 0.5 ? -1.0 : 1.0;
+  }
+
+  const Quat room = motion::quat_from_axis_angle({0, 1, 0}, o.heading_deg * kDeg);
+  out.stream.names = layout.names();
+  out.stream.times.resize(static_cast<std::size_t>(F));
+  out.stream.samples.resize(static_cast<std::size_t>(F) * static_cast<std::size_t>(n));
+  std::vector<int> dropout_left(static_cast<std::size_t>(n), 0);
+  const double dt = clip.frame_time;
+  std::vector<motion::Transform> globals(static_cast<std::size_t>(J));
+  motion::ForwardKinematicsJob fk;
+  fk.skeleton = &out.truth.skeleton;
+  fk.output = globals.data();
+  fk.output_size = J;
+  for (int f = 0; f < F; ++f) {
+    const double t = f * dt;
+    out.stream.times[static_cast<std::size_t>(f)] = t;
+    fk.pose = out.truth.pose(std::max(0, f - o.latency_frames));
+    fk.Run();
+    SensorSample* row = out.stream.frame(f);
+    for (int i = 0; i < n; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const motion::Transform& g = globals[static_cast<std::size_t>(joints[ui])];
+      // Sensor in character space, then in the room: scaled about the origin,
+      // turned by the room heading, moved by the room offset.
+      const Vec3 p_char = g.apply(out.mount_offset[ui]);
+      const Quat q_char = g.rotation * out.mount_rotation[ui];
+      Vec3 p = motion::rotate(room, p_char * o.scale) + o.room_offset;
+      Quat q = room * q_char;
+      // Drift and noise.
+      p += drift_dir[ui] * (o.drift_cm_per_s * t);
+      q = motion::quat_from_axis_angle({0, 1, 0}, drift_sign[ui] * o.drift_deg_per_s * kDeg * t) * q;
+      p += Vec3{gauss(rng), gauss(rng), gauss(rng)} * o.position_noise_cm;
+      const double s = 0.5 * o.orientation_noise_deg * kDeg;
+      q = motion::normalized(motion::oplus(q, Vec3{gauss(rng), gauss(rng), gauss(rng)} * s));
+      // Dropouts: a Poisson process of losses with exponential lengths;
+      // never during the calibration hold.
+      bool valid = true;
+      if (f >= o.calibration_frames && o.dropouts_per_s > 0) {
+        if (dropout_left[ui] == 0 && uniform(rng) < o.dropouts_per_s * dt) {
+          std::exponential_distribution<double> len(dt / std::max(o.dropout_mean_s, dt));
+          dropout_left[ui] = 1 + static_cast<int>(len(rng));
+        }
+        if (dropout_left[ui] > 0) {
+          --dropout_left[ui];
+          valid = false;
+        }
+      }
+      row[i] = valid ? SensorSample{p, q, true} : SensorSample{{}, Quat::identity(), false};
+    }
+  }
+  return out;
+}
+
+}  // namespace troupe::perf

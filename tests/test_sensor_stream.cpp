@@ -1,0 +1,94 @@
+// The sensor CSV format: round trip, and clear errors for malformed streams.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "motion/error.h"
+#include "perf/sensor_layout.h"
+#include "perf/sensor_stream.h"
+
+using namespace troupe;
+
+namespace {
+
+const char* kHeader = "time,sensor,px,py,pz,qw,qx,qy,qz,valid\n";
+
+void expect_error(const std::string& text, long line, const std::string& part) {
+  try {
+    perf::parse_sensor_csv(text, "s.csv");
+    FAIL() << "expected an error containing " << part;
+  } catch (const motion::ParseError& e) {
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+TEST(SensorCsv, RoundTrip) {
+  perf::SensorStream s;
+  s.names = {"pelvis", "hand_l"};
+  s.times = {0.0, 1.0 / 30};
+  s.samples = {{{1, 2, 3}, {1, 0, 0, 0}, true},
+               {{4, 5, 6}, {0.7071068, 0.7071068, 0, 0}, true},
+               {{1.5, 2, 3}, {1, 0, 0, 0}, true},
+               {{}, {1, 0, 0, 0}, false}};
+  const perf::SensorStream back = perf::parse_sensor_csv(perf::sensor_csv(s), "rt.csv");
+  ASSERT_EQ(back.sensor_count(), 2);
+  ASSERT_EQ(back.frame_count(), 2);
+  EXPECT_NEAR(back.frame(1)[0].position.x, 1.5, 1e-9);
+  EXPECT_NEAR(back.frame(0)[1].orientation.x, 0.7071068, 1e-6);
+  EXPECT_FALSE(back.frame(1)[1].valid);
+  EXPECT_EQ(back.find("hand_l"), 1);
+}
+
+TEST(SensorCsv, NanOrInfiniteReadingsBecomeInvalidSamples) {
+  const std::string text = std::string(kHeader) + "0,pelvis,nan,0,0,1,0,0,0,1\n0,hand,0,0,0,inf,0,0,0,1\n";
+  const auto s = perf::parse_sensor_csv(text, "nan.csv");
+  EXPECT_FALSE(s.frame(0)[0].valid);
+  EXPECT_FALSE(s.frame(0)[1].valid);
+  EXPECT_TRUE(std::isfinite(s.frame(0)[0].position.x));  // NaN never stays in the sample
+}
+
+TEST(SensorCsv, MalformedStreamsAreClearErrors) {
+  expect_error("", 0, "expected the header");
+  expect_error("t,s\n", 1, "expected the header");
+  expect_error(std::string(kHeader) + "0,pelvis,1,2,3,1,0,0\n", 2, "expected 10 comma-separated fields, got 8");
+  expect_error(std::string(kHeader) + "0,pelvis,x,2,3,1,0,0,0,1\n", 2, "expected a number for px");
+  expect_error(std::string(kHeader) + "0,pelvis,1,2,3,1,0,0,0,2\n", 2, "valid to be 0 or 1");
+  // Time must increase.
+  expect_error(std::string(kHeader) + "0.1,pelvis,1,2,3,1,0,0,0,1\n0.05,pelvis,1,2,3,1,0,0,0,1\n", 3, "does not increase");
+  // A frame lacking a sensor of the first frame.
+  expect_error(std::string(kHeader) +
+                   "0,pelvis,1,2,3,1,0,0,0,1\n0,hand,1,2,3,1,0,0,0,1\n0.1,pelvis,1,2,3,1,0,0,0,1\n0.2,pelvis,1,2,3,1,0,0,0,1\n"
+                   "0.2,hand,1,2,3,1,0,0,0,1\n",
+               4, "lacks sensor(s) hand");
+  // A sensor repeated within a frame, and an unknown one.
+  expect_error(std::string(kHeader) + "0,pelvis,1,2,3,1,0,0,0,1\n0,pelvis,1,2,3,1,0,0,0,1\n", 3, "appears twice");
+  expect_error(std::string(kHeader) + "0,pelvis,1,2,3,1,0,0,0,1\n0.1,ghost,1,2,3,1,0,0,0,1\n", 3, "not among");
+  expect_error(std::string(kHeader), 0, "no sensor rows");
+}
+
+TEST(SensorLayout, DefaultSubsetsAndJson) {
+  const perf::SensorLayout l = perf::default_layout();
+  ASSERT_EQ(l.size(), 5);
+  EXPECT_EQ(l.sites[0].joint, "Hips");
+  const perf::SensorLayout s = l.subset({"hand_r"});
+  ASSERT_EQ(s.size(), 2);  // the pelvis is always kept
+  EXPECT_EQ(s.sites[1].name, "hand_r");
+  EXPECT_THROW(l.subset({"tail"}), motion::Error);
+  const perf::SensorLayout back = perf::parse_layout_json(perf::layout_to_json(l), "l.json");
+  ASSERT_EQ(back.size(), 5);
+  EXPECT_EQ(back.sites[4].joint, "Foot_R");
+  EXPECT_THROW(perf::parse_layout_json("{}", "bad.json"), motion::ParseError);
+  EXPECT_THROW(perf::parse_layout_json(R"({"sensors":[{"name":"a","joint":"b","rotation":[2,0,0,0]}]})", "bad.json"),
+               motion::ParseError);
+  motion::Skeleton sk;
+  sk.add_joint({"Hips", -1, {}, {}});
+  try {
+    l.joint_indices(sk);
+    FAIL();
+  } catch (const motion::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Hand_L (sensor hand_l)"), std::string::npos) << e.what();
+  }
+}
