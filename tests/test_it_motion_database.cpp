@@ -39,10 +39,11 @@ TEST(MotionDatabase, BuildSaveLoadRoundTrip) {
   EXPECT_EQ(db.space.query_dim(), 5 * (3 + 4 + 3));
   EXPECT_EQ(db.space.input_dim(), 35);
   EXPECT_EQ(db.output_dim(), 88);
-  // Two leading frames per clip lack complete derivatives and are left out.
+  // Every frame of every clip is in the database.
   std::int64_t frames = 0;
   for (const auto& c : db.clips) frames += c.count;
   EXPECT_EQ(frames, db.frames);
+  EXPECT_EQ(db.frames, 195 + 24 + 138) << "walk, run and bow clips";
   // Every stored quaternion is unit and in the w ≥ 0 hemisphere.
   for (std::int64_t i = 0; i < db.frames; i += 17)
     for (int j = 0; j < 22; ++j) {

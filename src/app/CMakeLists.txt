@@ -10,6 +10,7 @@ add_executable(troupe
   cmd_data.cpp
   cmd_info.cpp
   cmd_perf.cpp
+  cmd_perf_bench.cpp
   perf_cli.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

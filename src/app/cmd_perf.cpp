@@ -263,6 +263,7 @@ void register_perf(CLI::App& app) {
     cmd->footer("Example:\n  troupe perf eval --json");
     cmd->callback([o] { run_eval(*o); });
   }
+  register_perf_bench(*perf);
 }
 
 }  // namespace troupe::app

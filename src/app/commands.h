@@ -13,5 +13,7 @@ void register_info(CLI::App& app);
 void register_convert(CLI::App& app);
 void register_data(CLI::App& app);
 void register_perf(CLI::App& app);
+// Adds `bench` to the `perf` subcommand.
+void register_perf_bench(CLI::App& perf);
 
 }  // namespace troupe::app

@@ -43,6 +43,14 @@ void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
   cmd.add_flag("!--no-filter", o.filter, "Skip the temporal filter (eq. 3.6)");
   cmd.add_flag("!--no-ik", o.ik, "Skip pinning the limbs to the sensors");
   cmd.add_flag("!--no-previous", o.previous_neighbors, "Do not train on the previous frame's neighbours");
+  cmd.add_flag("!--no-smoothing", o.smoothing.enabled, "Do not smooth the sensors (One Euro filter) before use");
+  cmd.add_option("--smooth-cutoff", o.smoothing.min_cutoff_hz, "Sensor smoothing cutoff at rest, Hz")->capture_default_str();
+  cmd.add_option("--smooth-beta", o.smoothing.beta, "Sensor smoothing cutoff growth, Hz per cm/s")->capture_default_str();
+  cmd.add_option("--smooth-cutoff-rot", o.smoothing.min_cutoff_rot_hz, "Orientation smoothing cutoff at rest, Hz")
+      ->capture_default_str();
+  cmd.add_option("--smooth-beta-rot", o.smoothing.beta_rot, "Orientation smoothing cutoff growth, Hz per rad/s")
+      ->capture_default_str();
+  cmd.add_option("--smooth-stages", o.smoothing.stages, "Cascaded smoothing stages (1 or 2)")->capture_default_str();
 }
 
 void progress_line(const std::string& message, bool done) {

@@ -349,31 +349,136 @@ class NanoflannIndex final : public KnnIndex {
 };
 
 // ---------------------------------------------------------------------------
-// "pca-kdtree": exact k-d tree over a PCA-reduced space.
+// Principal axes of a point set, used by "pca-kdtree" and by "hnsw"'s seeds.
 //
-// Every point is rotated into its principal axes, z = Vᵀ(x − mean) (V #dim by
-// #dim orthonormal, axes by falling variance), which keeps all distances.
-// The tree splits on r+1 coordinates: the first r components z_0..z_{r-1}
-// and ρ = ‖(z_r, …, z_{dim-1})‖, the norm of the rest. For any two points
+// z = Vᵀ(x − mean) rotates a point into its principal axes (V #dim by #dim
+// orthonormal, axes by falling variance), which keeps all distances. A k-d
+// tree over r+1 coordinates — the first r components z_0..z_{r-1} and
+// ρ = ‖(z_r, …, z_{dim-1})‖, the norm of the rest — has cell bounds that are
+// lower bounds of the true distance, because for any two points
 //   Σ_{j<r} (z_a,j − z_b,j)² + (ρ_a − ρ_b)² ≤ ‖z_a − z_b‖² = ‖a − b‖²
-// (the reverse triangle inequality on the tails), so the tree's cell bounds
-// are lower bounds of the true distance and its pruning is exact, while the
-// tree lives in a low dimension where k-d trees work. Leaves score points in
-// the rotated space, accumulating the components in order of falling variance
-// and stopping once the sum passes the current k-th best: most candidates
-// are rejected after 8 or 16 of the #dim components. The k results then get
-// their distance recomputed in the original space with the scan's kernel.
-// Exact up to float rounding (the rotation moves distances by ~1e-6
-// relative, which can swap near-ties).
+// (the reverse triangle inequality on the tails). So the tree prunes exactly
+// while living in a low dimension, where k-d trees work.
+
+struct PcaFrame {
+  int dim = 0;
+  int reduced = 1;            // r
+  std::vector<float> mean;    // #dim
+  std::vector<float> basis;   // #dim by #dim, row a = principal axis a (falling variance)
+
+  // r = the fewest leading axes explaining `variance_kept` of the variance,
+  // at most max_reduced.
+  void fit(const float* points, std::int64_t n, int d, int max_reduced, double variance_kept) {
+    using Eigen::Index;
+    dim = d;
+    Eigen::VectorXd mu = Eigen::VectorXd::Zero(d);
+    Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(d, d);
+    if (n > 0) {
+      using RowsF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      const Eigen::Map<const RowsF> all(points, static_cast<Index>(n), d);
+      mu = all.cast<double>().colwise().sum().transpose() / static_cast<double>(n);
+      constexpr Index kChunk = 4096;
+      for (Index i = 0; i < static_cast<Index>(n); i += kChunk) {
+        const Index rows = std::min<Index>(kChunk, static_cast<Index>(n) - i);
+        const Eigen::MatrixXd c = all.middleRows(i, rows).cast<double>().rowwise() - mu.transpose();
+        cov.selfadjointView<Eigen::Lower>().rankUpdate(c.transpose());
+      }
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);  // reads the lower triangle; ascending
+    const Eigen::VectorXd values = eig.eigenvalues().cwiseMax(0.0);
+    const double total = values.sum();
+    int r = 0;
+    double kept = 0;
+    while (r < std::min(d, max_reduced) && (r == 0 || kept < variance_kept * total)) {
+      kept += values(d - 1 - r);
+      ++r;
+    }
+    reduced = r;
+    mean.resize(static_cast<std::size_t>(d));
+    for (Index j = 0; j < d; ++j) mean[static_cast<std::size_t>(j)] = static_cast<float>(mu(j));
+    basis.resize(static_cast<std::size_t>(d) * static_cast<std::size_t>(d));
+    for (Index a = 0; a < d; ++a)
+      for (Index j = 0; j < d; ++j)
+        basis[static_cast<std::size_t>(a * d + j)] = static_cast<float>(eig.eigenvectors()(j, d - 1 - a));
+  }
+
+  void write(Writer& w) const {
+    w.put(static_cast<std::int32_t>(reduced));
+    w.put_array(mean.data(), mean.size());
+    w.put_array(basis.data(), basis.size());
+  }
+  void read(Reader& r, int d) {
+    const auto red = r.get<std::int32_t>();
+    if (red < 1 || red > d) throw std::runtime_error("knn: serialized principal axes are corrupt");
+    dim = d;
+    reduced = red;
+    mean.resize(static_cast<std::size_t>(d));
+    basis.resize(static_cast<std::size_t>(d) * static_cast<std::size_t>(d));
+    r.get_array(mean.data(), mean.size());
+    r.get_array(basis.data(), basis.size());
+  }
+
+  // The first `axes` components of x into z; returns Σ of their squares
+  // (double) and puts ‖x − mean‖² into centred_norm2. `centred` is #dim scratch.
+  double components(const float* x, int axes, float* z, float* centred, double& centred_norm2) const {
+    const std::size_t d = static_cast<std::size_t>(dim);
+    centred_norm2 = 0;
+    for (std::size_t j = 0; j < d; ++j) {
+      centred[j] = x[j] - mean[j];
+      centred_norm2 += static_cast<double>(centred[j]) * centred[j];
+    }
+    double head = 0;
+    for (std::size_t a = 0; a < static_cast<std::size_t>(axes); ++a) {
+      const float* v = basis.data() + a * d;
+      float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+      std::size_t j = 0;
+      for (; j + 8 <= d; j += 8)
+        for (std::size_t l = 0; l < 8; ++l) acc[l] += v[j + l] * centred[j + l];
+      float rest = 0;
+      for (; j < d; ++j) rest += v[j] * centred[j];
+      z[a] = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + rest;
+      if (a < static_cast<std::size_t>(reduced)) head += static_cast<double>(z[a]) * z[a];
+    }
+    return head;
+  }
+
+  // All #dim components of x into z; returns the tail norm ρ (from the
+  // components themselves, no cancellation).
+  float rotate(const float* x, float* z, float* centred) const {
+    double norm2 = 0;
+    components(x, dim, z, centred, norm2);
+    double tail = 0;
+    for (int a = reduced; a < dim; ++a) tail += static_cast<double>(z[a]) * z[a];
+    return static_cast<float>(std::sqrt(tail));
+  }
+
+  // The r+1 tree coordinates of x only (ρ from ‖x − mean‖² minus the head:
+  // r dot products instead of #dim).
+  void tree_coords(const float* x, float* coords, float* centred) const {
+    double norm2 = 0;
+    const double head = components(x, reduced, coords, centred, norm2);
+    coords[reduced] = static_cast<float>(std::sqrt(std::max(0.0, norm2 - head)));
+  }
+};
+
+// ---------------------------------------------------------------------------
+// "pca-kdtree": exact k-d tree over the PCA-reduced coordinates (PcaFrame).
+//
+// Leaves score points in the rotated space, accumulating the components in
+// order of falling variance and stopping once the sum passes the current
+// k-th best: most candidates are rejected after 8 or 16 of the #dim
+// components. The k results then get their distance recomputed in the
+// original space with the scan's kernel. Exact up to float rounding (the
+// rotation moves distances by ~1e-6 relative, which can swap near-ties).
 
 struct PcaRows {
   const float* rotated = nullptr;  // #n by #dim rotated points
   const float* rho = nullptr;      // #n tail norms
   std::size_t n = 0;
   int dim = 0;
-  int reduced = 0;                           // r
-  mutable const float* query = nullptr;      // the rotated query (#dim)
-  mutable const TopK* top = nullptr;         // the query's running k best
+  int reduced = 0;                       // r
+  mutable const float* query = nullptr;  // the rotated query (#dim)
+  mutable const TopK* top = nullptr;     // the query's running k best
 
   std::size_t kdtree_get_point_count() const { return n; }
   float kdtree_get_pt(std::size_t i, std::size_t d) const {
@@ -415,34 +520,26 @@ class PcaKdTreeIndex final : public KnnIndex {
   void build(const float* points, std::int64_t n, int dim, const KnnBuildOptions&) override {
     check_points(name(), points, n, dim);
     tree_.reset();
-    fit_pca(points, n, dim);
+    pca_.fit(points, n, dim, kMaxReduced, kVarianceKept);
     set(points, n, dim);
     if (n > 0)
-      tree_ = std::make_unique<Tree>(reduced_ + 1, rows_, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
+      tree_ = std::make_unique<Tree>(pca_.reduced + 1, rows_, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
   }
 
   std::string serialize() const override {
     Writer w;
-    w.put(static_cast<std::int32_t>(reduced_));
-    w.put_array(mean_.data(), mean_.size());
-    w.put_array(basis_.data(), basis_.size());
+    pca_.write(w);
     if (tree_) w.put_bytes(save_tree(*tree_));
-    return seal(kMagic, static_cast<std::int64_t>(rows_.n), dim_, w.bytes());
+    return seal(kMagic, static_cast<std::int64_t>(rows_.n), pca_.dim, w.bytes());
   }
 
   void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) override {
     Reader r(unseal(bytes, kMagic, n, dim, name()), name());
     check_points(name(), points, n, dim);
     tree_.reset();
-    const auto reduced = r.get<std::int32_t>();
-    if (reduced < 1 || reduced > dim) throw std::runtime_error("knn pca-kdtree: serialized data is corrupt");
-    reduced_ = reduced;
-    mean_.resize(static_cast<std::size_t>(dim));
-    basis_.resize(static_cast<std::size_t>(dim) * static_cast<std::size_t>(dim));
-    r.get_array(mean_.data(), mean_.size());
-    r.get_array(basis_.data(), basis_.size());
+    pca_.read(r, dim);
     set(points, n, dim);
-    if (n > 0) tree_ = load_tree(rows_, reduced_ + 1, r.rest(), kLeafSize, name());
+    if (n > 0) tree_ = load_tree(rows_, pca_.reduced + 1, r.rest(), kLeafSize, name());
   }
 
   int query(const float* q, int k, Neighbor* out) const override {
@@ -450,18 +547,18 @@ class PcaKdTreeIndex final : public KnnIndex {
     const FlushSubnormals flush;
     float* zq = query_rotated_.data();
     float* cq = query_coords_.data();
-    const float rho = rotate(q, zq);
-    std::copy(zq, zq + reduced_, cq);
-    cq[reduced_] = rho;
+    const float rho = pca_.rotate(q, zq, centred_.data());
+    std::copy(zq, zq + pca_.reduced, cq);
+    cq[pca_.reduced] = rho;
     TopK top(out, k);
     rows_.query = zq;
     rows_.top = &top;
-    tree_search(*tree_, cq, cell_dists_, top, 1.0f);
+    tree_search(*tree_, cq, cell_dists_, top, kPruneFactor);
     // Report the distances of the original space (the scan's kernel).
     const int found = top.size();
     for (int i = 0; i < found; ++i) {
-      const float* x = points_ + static_cast<std::size_t>(out[i].index) * static_cast<std::size_t>(dim_);
-      out[i].distance2 = squared_distance(q, x, dim_);
+      const float* x = points_ + static_cast<std::size_t>(out[i].index) * static_cast<std::size_t>(pca_.dim);
+      out[i].distance2 = squared_distance(q, x, pca_.dim);
     }
     for (int i = 1; i < found; ++i)  // the rotation's rounding may swap near-ties
       for (int j = i; j > 0 && out[j - 1].distance2 > out[j].distance2; --j) std::swap(out[j - 1], out[j]);
@@ -470,89 +567,30 @@ class PcaKdTreeIndex final : public KnnIndex {
 
  private:
   using Tree = TreeOf<PcaRows>;
-  static constexpr std::size_t kLeafSize = 8;
-  static constexpr int kMaxReduced = 12;         // a k-d tree stays efficient up to ~12-16 coordinates
-  static constexpr double kVarianceKept = 0.95;  // fewer when these already explain 95% of the variance
+  static constexpr std::size_t kLeafSize = 16;
+  static constexpr int kMaxReduced = 8;          // measured best of 6..16 on the mocap features (D 50 and 95)
+  static constexpr double kVarianceKept = 0.999;  // i.e. fewer only for nearly degenerate data
+  static constexpr float kPruneFactor = 1.0f;     // nanoflann's 1+eps: 1 = exact
   static constexpr char kMagic[9] = "tknnpca2";
-
-  void fit_pca(const float* points, std::int64_t n, int dim) {
-    using Eigen::Index;
-    const Index d = dim;
-    Eigen::VectorXd mean = Eigen::VectorXd::Zero(d);
-    Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(d, d);
-    if (n > 0) {
-      using RowsF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-      const Eigen::Map<const RowsF> all(points, static_cast<Index>(n), d);
-      mean = all.cast<double>().colwise().sum().transpose() / static_cast<double>(n);
-      constexpr Index kChunk = 4096;
-      for (Index i = 0; i < static_cast<Index>(n); i += kChunk) {
-        const Index rows = std::min<Index>(kChunk, static_cast<Index>(n) - i);
-        const Eigen::MatrixXd c = all.middleRows(i, rows).cast<double>().rowwise() - mean.transpose();
-        cov.selfadjointView<Eigen::Lower>().rankUpdate(c.transpose());
-      }
-    }
-    // Reads the lower triangle only; eigenvalues ascending.
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
-    const Eigen::VectorXd values = eig.eigenvalues().cwiseMax(0.0);
-    const double total = values.sum();
-    int r = 0;
-    double kept = 0;
-    while (r < std::min(dim, kMaxReduced) && (r == 0 || kept < kVarianceKept * total)) {
-      kept += values(d - 1 - r);
-      ++r;
-    }
-    reduced_ = r;
-    mean_.resize(static_cast<std::size_t>(dim));
-    for (Index j = 0; j < d; ++j) mean_[static_cast<std::size_t>(j)] = static_cast<float>(mean(j));
-    basis_.resize(static_cast<std::size_t>(dim) * static_cast<std::size_t>(dim));
-    for (Index c = 0; c < d; ++c)
-      for (Index j = 0; j < d; ++j)
-        basis_[static_cast<std::size_t>(c * d + j)] = static_cast<float>(eig.eigenvectors()(j, d - 1 - c));
-  }
-
-  // z = Vᵀ(x − mean) into z (#dim); returns the norm of z's components from
-  // r on. The same float arithmetic for the points and the queries.
-  float rotate(const float* x, float* z) const {
-    const std::size_t dim = static_cast<std::size_t>(dim_);
-    float* c = centred_.data();
-    for (std::size_t j = 0; j < dim; ++j) c[j] = x[j] - mean_[j];
-    double tail = 0;
-    for (std::size_t a = 0; a < dim; ++a) {
-      const float* v = basis_.data() + a * dim;
-      float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-      std::size_t j = 0;
-      for (; j + 8 <= dim; j += 8)
-        for (std::size_t l = 0; l < 8; ++l) acc[l] += v[j + l] * c[j + l];
-      float rest = 0;
-      for (; j < dim; ++j) rest += v[j] * c[j];
-      z[a] = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + rest;
-      if (a >= static_cast<std::size_t>(reduced_)) tail += static_cast<double>(z[a]) * z[a];
-    }
-    return static_cast<float>(std::sqrt(tail));
-  }
 
   void set(const float* points, std::int64_t n, int dim) {
     points_ = points;
-    n_ = static_cast<std::size_t>(n);
-    dim_ = dim;
-    const std::size_t d = static_cast<std::size_t>(dim);
+    const std::size_t count = static_cast<std::size_t>(n), d = static_cast<std::size_t>(dim);
     centred_.assign(d, 0.0f);
-    rotated_.resize(n_ * d);
-    rho_.resize(n_);
-    const FlushSubnormals flush;  // as in query()
-    for (std::size_t i = 0; i < n_; ++i) rho_[i] = rotate(points + i * d, rotated_.data() + i * d);
-    rows_ = PcaRows{rotated_.data(), rho_.data(), n_, dim, reduced_, nullptr, nullptr};
-    cell_dists_.assign(static_cast<std::size_t>(reduced_) + 1, 0.0f);
-    query_coords_.assign(static_cast<std::size_t>(reduced_) + 1, 0.0f);
+    rotated_.resize(count * d);
+    rho_.resize(count);
+    {
+      const FlushSubnormals flush;  // as in query()
+      for (std::size_t i = 0; i < count; ++i) rho_[i] = pca_.rotate(points + i * d, rotated_.data() + i * d, centred_.data());
+    }
+    rows_ = PcaRows{rotated_.data(), rho_.data(), count, dim, pca_.reduced, nullptr, nullptr};
+    cell_dists_.assign(static_cast<std::size_t>(pca_.reduced) + 1, 0.0f);
+    query_coords_.assign(static_cast<std::size_t>(pca_.reduced) + 1, 0.0f);
     query_rotated_.assign(d, 0.0f);
   }
 
   const float* points_ = nullptr;
-  std::size_t n_ = 0;
-  int dim_ = 0;
-  int reduced_ = 1;
-  std::vector<float> mean_;     // #dim
-  std::vector<float> basis_;    // #dim by #dim, row a = principal axis a (falling variance)
+  PcaFrame pca_;
   std::vector<float> rotated_;  // #n by #dim
   std::vector<float> rho_;      // #n tail norms
   PcaRows rows_;
@@ -560,11 +598,33 @@ class PcaKdTreeIndex final : public KnnIndex {
   mutable std::vector<float> cell_dists_;
   mutable std::vector<float> query_coords_;
   mutable std::vector<float> query_rotated_;
-  mutable std::vector<float> centred_;  // #dim scratch of rotate()
+  mutable std::vector<float> centred_;
 };
 
 // ---------------------------------------------------------------------------
-// "hnsw": hnswlib's graph, our own search.
+// "hnsw": hnswlib's graph, our own search, seeded by a PCA k-d tree.
+//
+// On motion features plain HNSW search misses whole neighbourhoods (recall
+// ~0.96 on the mocap features at any beam width): frames lie on thin curves
+// (clips), hnswlib's neighbour-selection heuristic leaves them few links
+// across, and a greedy search from the top-level entry can settle on the
+// wrong curve. So the beam also starts from the points of the k-d tree leaf
+// the query falls in (one root-to-leaf descent in PcaFrame coordinates, no
+// backtracking), which lie near the query along the leading principal axes.
+
+struct SeedRows {
+  const float* coords = nullptr;  // #n by (r+1) PcaFrame tree coordinates
+  std::size_t n = 0;
+  std::size_t stride = 0;
+
+  std::size_t kdtree_get_point_count() const { return n; }
+  float kdtree_get_pt(std::size_t i, std::size_t d) const { return coords[i * stride + d]; }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const {
+    return false;
+  }
+  float leaf_distance(std::uint32_t) const { return 0; }  // the seed tree is only descended, never searched
+};
 
 class HnswIndex final : public KnnIndex {
  public:
@@ -596,7 +656,8 @@ class HnswIndex final : public KnnIndex {
     upper_offset_.assign(count, kNoUpper);
     upper_.clear();
     std::vector<std::uint32_t> label_of(count);
-    for (std::size_t i = 0; i < count; ++i) label_of[i] = static_cast<std::uint32_t>(g.getExternalLabel(static_cast<hnswlib::tableint>(i)));
+    for (std::size_t i = 0; i < count; ++i)
+      label_of[i] = static_cast<std::uint32_t>(g.getExternalLabel(static_cast<hnswlib::tableint>(i)));
     auto copy_list = [&](hnswlib::linklistsizeint* ll, std::uint32_t* dst, std::size_t cap) {
       const std::size_t c = std::min<std::size_t>(g.getListCount(ll), cap);
       dst[0] = static_cast<std::uint32_t>(c);
@@ -618,10 +679,16 @@ class HnswIndex final : public KnnIndex {
     }
     entry_ = label_of[g.enterpoint_node_];
     max_level_ = g.maxlevel_;
+    // The seed tree.
+    seed_pca_.fit(points, n, dim, kSeedReduced, 1.0);
+    set_seed_coords();
+    seed_tree_ = std::make_unique<SeedTree>(seed_pca_.reduced + 1, seed_rows_,
+                                            nanoflann::KDTreeSingleIndexAdaptorParams(kSeedLeaf));
   }
 
-  // Payload: entry, max level, then per point its level-0 list (count, ids)
-  // and its number of upper levels with their lists.
+  // Payload: entry, max level; then (when there is a graph) per point its
+  // level-0 list (count, ids) and its number of upper levels with their
+  // lists; the seed tree's principal axes, and its nanoflann dump.
   std::string serialize() const override {
     Writer w;
     w.put(entry_);
@@ -638,6 +705,8 @@ class HnswIndex final : public KnnIndex {
           w.put_array(lu, 1 + lu[0]);
         }
       }
+      seed_pca_.write(w);
+      w.put_bytes(save_tree(*seed_tree_));
     }
     return seal(kMagic, n_, dim_, w.bytes());
   }
@@ -676,7 +745,6 @@ class HnswIndex final : public KnnIndex {
         for (std::uint32_t l = 0; l < levels; ++l) read_list(upper_.data() + upper_offset_[i] + l * kStrideUpper, kM);
       }
     }
-    r.expect_end();
     // The search walks level l only through points that have level l.
     if (levels_[entry_] != max_level_) bad();
     for (std::size_t i = 0; i < count; ++i)
@@ -685,6 +753,9 @@ class HnswIndex final : public KnnIndex {
         for (std::uint32_t j = 1; j <= lu[0]; ++j)
           if (levels_[lu[j]] < l) bad();
       }
+    seed_pca_.read(r, dim);
+    set_seed_coords();
+    seed_tree_ = load_tree(seed_rows_, seed_pca_.reduced + 1, r.rest(), kSeedLeaf, name());
   }
 
   int query(const float* q, int k, Neighbor* out) const override {
@@ -692,18 +763,49 @@ class HnswIndex final : public KnnIndex {
     if (n_ <= kExactBelow || k >= n_) return exact_->query(q, k, out);
     const FlushSubnormals flush;
     const int ef = std::max(kEfSearch, k);
-    if (pool_.size() < static_cast<std::size_t>(ef) + 1) pool_.resize(static_cast<std::size_t>(ef) + 1);  // only for a k above every earlier one
+    if (pool_.size() < static_cast<std::size_t>(ef) + 1)
+      pool_.resize(static_cast<std::size_t>(ef) + 1);  // only for a k above every earlier one
     if (++epoch_ == 0) {  // wrapped: clear the marks
       std::fill(visited_.begin(), visited_.end(), 0);
       epoch_ = 1;
     }
-    // Greedy descent through the upper layers.
+    Candidate* pool = pool_.data();
+    int size = 0;
+    auto offer = [&](std::uint32_t id, float d) {  // into the sorted pool; returns its slot or ef
+      if (size == ef && !(d < pool[ef - 1].distance2)) return ef;
+      int p = size < ef ? size++ : ef - 1;
+      while (p > 0 && pool[p - 1].distance2 > d) {
+        pool[p] = pool[p - 1];
+        --p;
+      }
+      pool[p] = Candidate{d, id, false};
+      return p;
+    };
+    // Seeds: the query's leaf of the seed tree.
+    {
+      float* c = seed_query_.data();
+      seed_pca_.tree_coords(q, c, seed_centred_.data());
+      const auto* node = seed_tree_->root_node;
+      while (node->child1 != nullptr && node->child2 != nullptr) {
+        const auto& cut = node->node_type.sub;
+        const float v = c[cut.divfeat];
+        node = (v - cut.divlow) + (v - cut.divhigh) < 0 ? node->child1 : node->child2;
+      }
+      for (auto i = node->node_type.lr.left; i < node->node_type.lr.right; ++i) prefetch_row(seed_tree_->vAcc[i]);
+      for (auto i = node->node_type.lr.left; i < node->node_type.lr.right; ++i) {
+        const std::uint32_t id = seed_tree_->vAcc[i];
+        visited_[id] = epoch_;
+        offer(id, squared_distance(q, row(id), dim_));
+      }
+    }
+    // And the end of hnswlib's greedy descent through the upper layers.
     std::uint32_t cur = entry_;
     float cur_d = squared_distance(q, row(cur), dim_);
     for (int level = max_level_; level >= 1; --level) {
       for (bool changed = true; changed;) {
         changed = false;
-        const std::uint32_t* list = upper_.data() + upper_offset_[cur] + static_cast<std::size_t>(level - 1) * kStrideUpper;
+        const std::uint32_t* list =
+            upper_.data() + upper_offset_[cur] + static_cast<std::size_t>(level - 1) * kStrideUpper;
         for (std::uint32_t j = 1; j <= list[0]; ++j) {
           const float d = squared_distance(q, row(list[j]), dim_);
           if (d < cur_d) {
@@ -714,12 +816,12 @@ class HnswIndex final : public KnnIndex {
         }
       }
     }
-    // Beam search on level 0: a sorted pool of the ef best seen, each
-    // expanded once (hnswlib's searchBaseLayerST, without its two heaps).
-    Candidate* pool = pool_.data();
-    int size = 1;
-    pool[0] = Candidate{cur_d, cur, false};
-    visited_[cur] = epoch_;
+    if (visited_[cur] != epoch_) {
+      visited_[cur] = epoch_;
+      offer(cur, cur_d);
+    }
+    // Beam search on level 0: the sorted pool keeps the ef best seen, each
+    // expanded once (hnswlib's searchBaseLayerST without its two heaps).
     std::uint32_t fresh[kMaxM0];
     for (int at = 0; at < size;) {
       int next = size;
@@ -734,17 +836,7 @@ class HnswIndex final : public KnnIndex {
           fresh[nf++] = v;
           prefetch_row(v);
         }
-        for (int f = 0; f < nf; ++f) {
-          const float d = squared_distance(q, row(fresh[f]), dim_);
-          if (size == ef && !(d < pool[ef - 1].distance2)) continue;
-          int p = size < ef ? size++ : ef - 1;
-          while (p > 0 && pool[p - 1].distance2 > d) {
-            pool[p] = pool[p - 1];
-            --p;
-          }
-          pool[p] = Candidate{d, fresh[f], false};
-          if (p < next) next = p;
-        }
+        for (int f = 0; f < nf; ++f) next = std::min(next, offer(fresh[f], squared_distance(q, row(fresh[f]), dim_)));
       }
       at = next <= at ? next : at + 1;
     }
@@ -754,16 +846,19 @@ class HnswIndex final : public KnnIndex {
   }
 
  private:
-  static constexpr std::size_t kM = 16;          // hnswlib M: links per node on the upper levels
+  using SeedTree = TreeOf<SeedRows>;
+  static constexpr std::size_t kM = 16;          // hnswlib M: links per point on the upper levels
   static constexpr std::size_t kMaxM0 = 2 * kM;  // and on level 0
   static constexpr std::size_t kEfConstruction = 100;
   static constexpr std::size_t kSeed = 100;
-  static constexpr int kEfSearch = 48;             // beam width of a query (≥ k)
+  static constexpr int kEfSearch = 48;              // beam width of a query (at least k)
+  static constexpr int kSeedReduced = 8;            // seed tree: 8 principal components + tail norm
+  static constexpr std::size_t kSeedLeaf = 16;      // and up to 16 seeds
   static constexpr std::int64_t kExactBelow = 256;  // smaller databases: exact scan, no graph
   static constexpr std::size_t kStride0 = 1 + kMaxM0;
   static constexpr std::size_t kStrideUpper = 1 + kM;
   static constexpr std::uint32_t kNoUpper = std::numeric_limits<std::uint32_t>::max();
-  static constexpr char kMagic[9] = "tknnhns1";
+  static constexpr char kMagic[9] = "tknnhns2";
 
   struct Candidate {
     float distance2;
@@ -771,11 +866,14 @@ class HnswIndex final : public KnnIndex {
     bool expanded;
   };
 
-  const float* row(std::uint32_t i) const { return points_ + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim_); }
+  const float* row(std::uint32_t i) const {
+    return points_ + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim_);
+  }
   void prefetch_row(std::uint32_t i) const {
     const char* p = reinterpret_cast<const char*>(row(i));
     for (std::size_t b = 0; b < static_cast<std::size_t>(dim_) * sizeof(float); b += 64) __builtin_prefetch(p + b);
   }
+
   void set(const float* points, std::int64_t n, int dim) {
     check_points(name(), points, n, dim);
     points_ = points;
@@ -787,11 +885,25 @@ class HnswIndex final : public KnnIndex {
     upper_.clear();
     entry_ = 0;
     max_level_ = 0;
+    seed_tree_.reset();
+    seed_coords_.clear();
     exact_ = make_knn_index("scan");
     exact_->build(points, n, dim, {});
     visited_.assign(static_cast<std::size_t>(n), 0);
     epoch_ = 0;
     pool_.assign(static_cast<std::size_t>(kEfSearch) + 1, Candidate{});
+  }
+
+  void set_seed_coords() {
+    const std::size_t stride = static_cast<std::size_t>(seed_pca_.reduced) + 1;
+    const std::size_t count = static_cast<std::size_t>(n_);
+    seed_coords_.resize(count * stride);
+    seed_centred_.assign(static_cast<std::size_t>(dim_), 0.0f);
+    seed_query_.assign(stride, 0.0f);
+    const FlushSubnormals flush;  // as in query()
+    for (std::size_t i = 0; i < count; ++i)
+      seed_pca_.tree_coords(row(static_cast<std::uint32_t>(i)), seed_coords_.data() + i * stride, seed_centred_.data());
+    seed_rows_ = SeedRows{seed_coords_.data(), count, stride};
   }
 
   const float* points_ = nullptr;
@@ -803,10 +915,16 @@ class HnswIndex final : public KnnIndex {
   std::vector<std::uint32_t> upper_;         // per point with levels: levels × (1 + kM)
   std::uint32_t entry_ = 0;
   int max_level_ = 0;
+  PcaFrame seed_pca_;
+  std::vector<float> seed_coords_;  // #n by (r+1)
+  SeedRows seed_rows_;
+  std::unique_ptr<SeedTree> seed_tree_;
   std::unique_ptr<KnnIndex> exact_;  // tiny databases and k ≥ n
   mutable std::vector<std::uint16_t> visited_;
   mutable std::uint16_t epoch_ = 0;
   mutable std::vector<Candidate> pool_;
+  mutable std::vector<float> seed_query_;
+  mutable std::vector<float> seed_centred_;
 };
 
 // ---------------------------------------------------------------------------

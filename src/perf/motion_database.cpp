@@ -40,8 +40,9 @@ void site_transforms(const std::vector<int>& site_joints, const std::vector<moti
 
 namespace {
 
-// Kinematics of every frame of one clip (#F·#n); the first two frames, whose
-// derivatives are incomplete, are dropped by the caller.
+constexpr int kSkipFrames = 2;  // leading frames of a clip without complete derivatives
+
+// Kinematics of every frame of one clip (#F·#n).
 std::vector<SiteKinematics> clip_kinematics(const motion::Clip& clip, const std::vector<int>& site_joints,
                                             std::vector<std::vector<motion::Transform>>* globals_out) {
   const int n = static_cast<int>(site_joints.size());
@@ -56,6 +57,18 @@ std::vector<SiteKinematics> clip_kinematics(const motion::Clip& clip, const std:
     site_transforms(site_joints, g, sites.data());
     tracker.update(sites.data(), clip.frame_time, out.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(n));
   }
+  // The first two frames lack complete backward differences: they take the
+  // derivatives of the first frame that has them (their own p and q).
+  if (clip.frame_count() > kSkipFrames)
+    for (int f = 0; f < kSkipFrames; ++f)
+      for (int i = 0; i < n; ++i) {
+        SiteKinematics& k = out[static_cast<std::size_t>(f * n + i)];
+        const SiteKinematics& full = out[static_cast<std::size_t>(kSkipFrames * n + i)];
+        k.v = full.v;
+        k.w = full.w;
+        k.a = full.a;
+        k.e = full.e;
+      }
   return out;
 }
 
@@ -65,8 +78,6 @@ bool same_skeleton(const motion::Skeleton& a, const motion::Skeleton& b) {
     if (a.joint(j).name != b.joint(j).name || a.joint(j).parent != b.joint(j).parent) return false;
   return true;
 }
-
-constexpr int kSkipFrames = 2;  // leading frames of a clip without complete derivatives
 
 }  // namespace
 
@@ -129,12 +140,12 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
       const motion::Clip clip = m == 0 ? input_clips[c] : motion::mirror(input_clips[c], mirror_map);
       ++done;
       if (options.progress) options.progress(done, total);
-      if (clip.frame_count() <= kSkipFrames) continue;
+      if (clip.frame_count() == 0) continue;
       std::vector<std::vector<motion::Transform>> globals;
       const auto k = clip_kinematics(clip, db.site_joints, &globals);
-      DatabaseClip entry{names[c] + (m ? " (mirrored)" : ""), db.frames, clip.frame_count() - kSkipFrames, m == 1};
+      DatabaseClip entry{names[c] + (m ? " (mirrored)" : ""), db.frames, clip.frame_count(), m == 1};
       std::vector<float> y(static_cast<std::size_t>(4 * J));
-      for (int f = kSkipFrames; f < clip.frame_count(); ++f) {
+      for (int f = 0; f < clip.frame_count(); ++f) {
         kin.insert(kin.end(), k.begin() + static_cast<long>(f) * n, k.begin() + static_cast<long>(f + 1) * n);
         pose_to_output(db.skeleton, pelvis, clip.pose(f), globals[static_cast<std::size_t>(f)], y.data());
         outputs.insert(outputs.end(), y.begin(), y.end());
@@ -143,7 +154,7 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
       db.clips.push_back(std::move(entry));
     }
   }
-  if (db.frames == 0) throw motion::Error("build database: no clip has more than 2 frames");
+  if (db.frames == 0) throw motion::Error("build database: the clips have no frames");
 
   // Feature space: per-site hemisphere references (normalised mean
   // orientation) and per-type RMS spread about the mean.

@@ -66,6 +66,7 @@ PerformancePipeline::~PerformancePipeline() = default;
 
 void PerformancePipeline::reset() {
   tracker_.reset(n_);
+  smoother_.reset(n_);
   filter_ = TemporalFilter(options_.filter_options);
   filter_.reset(J_, true);
   std::fill(missing_.begin(), missing_.end(), 0);
@@ -197,6 +198,7 @@ FrameReport PerformancePipeline::run(const SensorSample* raw, double dt) {
     report.holding = true;
     return report;  // pose_ keeps the last output
   }
+  smoother_.apply(targets_.data(), dt, options_.smoothing);
   tracker_.update(targets_.data(), dt, kinematics_.data());
   db_.space.query(kinematics_.data(), query_.data());
   db_.space.input(kinematics_.data(), x_.data());

@@ -25,6 +25,7 @@
 #include "perf/knn_index.h"
 #include "perf/local_model.h"
 #include "perf/motion_database.h"
+#include "perf/sensor_smoother.h"
 #include "perf/sensor_stream.h"
 #include "perf/temporal_filter.h"
 
@@ -44,6 +45,7 @@ struct PipelineOptions {
   bool ik = true;                   // pin pelvis and limbs to their sensors
   LocalModelOptions model;
   int bridge_frames = 15;           // a sensor missing up to this many frames is predicted; longer: hold
+  SmoothingOptions smoothing;       // of the calibrated sensors, before features and IK
 };
 
 struct FrameReport {
@@ -92,6 +94,7 @@ class PerformancePipeline {
   std::unique_ptr<GlobalLinearModel> global_model_;
   TemporalFilter filter_;
   KinematicsTracker tracker_;
+  SensorSmoother smoother_;
 
   // Per-frame buffers (sized once).
   std::vector<SensorSample> calibrated_;               // #n
