@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job on the default data: installs what is missing, builds the
 # release preset, checks the whole data folder, summarises a clip, converts
-# it (exact round trip, then sliced + mirrored + 60 fps) and says where the
-# results went.
+# it (exact round trip, then sliced + mirrored + 60 fps), builds a motion
+# database and reconstructs a held-out clip from five synthetic sensors, and
+# says where the results went.
 # Data folder: $TROUPE_DATA, else ../shared/data beside the project.
 # Output folder: $TROUPE_OUT, else out/demo in the project.
 set -euo pipefail
@@ -37,6 +38,15 @@ echo "== troupe convert: exact round trip"
 echo
 echo "== troupe convert: frames 30-120, mirrored, resampled to 60 fps"
 "$troupe" convert "$clip" "$out/walk_mirrored_60fps.bvh" --from 30 --to 120 --mirror --fps 60 --verify
+
+echo
+echo "== troupe perf build-db: motion database of every clip but the held-out split"
+"$troupe" perf build-db "${data_args[@]}" --out "$out/perf.db"
+
+heldout="$data/mocap/bandai1/dataset-1_walk_proud_001.bvh"
+echo
+echo "== troupe perf reconstruct: a held-out clip from five synthetic sensors (kcca, filter, IK)"
+"$troupe" perf reconstruct --db "$out/perf.db" --from-bvh "$heldout" --out "$out/walk_proud_kcca.bvh"
 
 echo
 echo "Results are in $out/:"

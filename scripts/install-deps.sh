@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   cmake ninja-build g++ pkg-config git   # toolchain
   libfmt-dev nlohmann-json3-dev libcli11-dev   # troupe itself
+  libeigen3-dev libnanoflann-dev libhnswlib-dev libann-dev   # perf: local models, k-NN
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
   libassimp-dev                                # independent BVH cross-check and speed reference
 )

@@ -41,6 +41,8 @@ void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
   cmd.add_option("-k,--neighbors", o.k, "Nearest database frames per query (1-8)")->capture_default_str();
   cmd.add_option("--bases", o.model.bases, "Kernel CCA bases / PCA components")->capture_default_str();
   cmd.add_flag("!--no-filter", o.filter, "Skip the temporal filter (eq. 3.6)");
+  cmd.add_option("--alpha", o.filter_options.alpha, "Temporal filter α: weight of the prediction")->capture_default_str();
+  cmd.add_option("--beta", o.filter_options.beta, "Temporal filter β: share of the last step predicted")->capture_default_str();
   cmd.add_flag("!--no-ik", o.ik, "Skip pinning the limbs to the sensors");
   cmd.add_flag("!--no-previous", o.previous_neighbors, "Do not train on the previous frame's neighbours");
   cmd.add_flag("!--no-smoothing", o.smoothing.enabled, "Do not smooth the sensors (One Euro filter) before use");

@@ -609,8 +609,9 @@ class PcaKdTreeIndex final : public KnnIndex {
 // (clips), hnswlib's neighbour-selection heuristic leaves them few links
 // across, and a greedy search from the top-level entry can settle on the
 // wrong curve. So the beam also starts from the points of the k-d tree leaf
-// the query falls in (one root-to-leaf descent in PcaFrame coordinates, no
-// backtracking), which lie near the query along the leading principal axes.
+// the query falls in and its neighbours in the tree (one root-to-leaf descent
+// in PcaFrame coordinates, no backtracking), which lie near the query along
+// the leading principal axes.
 
 struct SeedRows {
   const float* coords = nullptr;  // #n by (r+1) PcaFrame tree coordinates
@@ -781,7 +782,9 @@ class HnswIndex final : public KnnIndex {
       pool[p] = Candidate{d, id, false};
       return p;
     };
-    // Seeds: the query's leaf of the seed tree.
+    // Seeds: the kSeeds points around the query's leaf of the seed tree. A
+    // subtree's points are contiguous in vAcc, so a window there is a small
+    // neighbourhood even where the leaf itself holds a point or two.
     {
       float* c = seed_query_.data();
       seed_pca_.tree_coords(q, c, seed_centred_.data());
@@ -791,11 +794,14 @@ class HnswIndex final : public KnnIndex {
         const float v = c[cut.divfeat];
         node = (v - cut.divlow) + (v - cut.divhigh) < 0 ? node->child1 : node->child2;
       }
-      for (auto i = node->node_type.lr.left; i < node->node_type.lr.right; ++i) prefetch_row(seed_tree_->vAcc[i]);
-      for (auto i = node->node_type.lr.left; i < node->node_type.lr.right; ++i) {
-        const std::uint32_t id = seed_tree_->vAcc[i];
-        visited_[id] = epoch_;
-        offer(id, squared_distance(q, row(id), dim_));
+      const std::size_t count = seed_tree_->vAcc.size(), seeds = std::min(kSeeds, count);
+      const std::size_t centre = (node->node_type.lr.left + node->node_type.lr.right) / 2;
+      const std::size_t first = std::min(centre - std::min(centre, seeds / 2), count - seeds);
+      const std::uint32_t* ids = seed_tree_->vAcc.data() + first;
+      for (std::size_t i = 0; i < seeds; ++i) prefetch_row(ids[i]);
+      for (std::size_t i = 0; i < seeds; ++i) {
+        visited_[ids[i]] = epoch_;
+        offer(ids[i], squared_distance(q, row(ids[i]), dim_));
       }
     }
     // And the end of hnswlib's greedy descent through the upper layers.
@@ -853,7 +859,8 @@ class HnswIndex final : public KnnIndex {
   static constexpr std::size_t kSeed = 100;
   static constexpr int kEfSearch = 48;              // beam width of a query (at least k)
   static constexpr int kSeedReduced = 8;            // seed tree: 8 principal components + tail norm
-  static constexpr std::size_t kSeedLeaf = 16;      // and up to 16 seeds
+  static constexpr std::size_t kSeedLeaf = 8;       // its leaf size
+  static constexpr std::size_t kSeeds = 32;         // seeds per query
   static constexpr std::int64_t kExactBelow = 256;  // smaller databases: exact scan, no graph
   static constexpr std::size_t kStride0 = 1 + kMaxM0;
   static constexpr std::size_t kStrideUpper = 1 + kM;

@@ -18,9 +18,9 @@ namespace troupe::perf {
 struct SmoothingOptions {
   bool enabled = true;
   double min_cutoff_hz = 1.5;      // cutoff at rest
-  double beta = 0.02;              // cutoff growth per cm/s of speed (Hz·s/cm)
+  double beta = 0.1;               // cutoff growth per cm/s of speed (Hz·s/cm)
   double min_cutoff_rot_hz = 1.5;  // the same for orientations
-  double beta_rot = 0.2;           // Hz per rad/s
+  double beta_rot = 1.0;           // Hz per rad/s
   double derivative_cutoff_hz = 1.0;
   int stages = 2;                  // cascaded filters: 1 or 2
 };

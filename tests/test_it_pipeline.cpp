@@ -1,0 +1,179 @@
+// The per-frame pipeline on real clips: invariance to where the performer
+// stands, dropout handling, error cases, and no allocation per frame.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "motion/bvh.h"
+#include "motion/error.h"
+#include "motion/fk.h"
+#include "motion/quat.h"
+#include "perf/evaluation.h"
+#include "perf/features.h"
+#include "perf/motion_database.h"
+#include "perf/pipeline.h"
+#include "perf/synthesis.h"
+#include "test_support.h"
+
+// Counting allocator: the pipeline must not allocate per frame.
+namespace {
+std::atomic<long> g_allocations{0};
+}
+[[gnu::noinline]] void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+// Not inlined, so that GCC does not see new-expressions paired with free().
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace troupe;
+
+namespace {
+
+const perf::MotionDatabase& small_db() {
+  static const perf::MotionDatabase db = [] {
+    const std::string d = test::data_dir() + "/mocap/bandai1/";
+    perf::DatabaseBuildOptions o;
+    o.knn_backend = "scan";
+    return perf::build_database(std::vector<std::string>{d + "dataset-1_walk_normal_001.bvh", d + "dataset-1_walk_normal_002.bvh",
+                                                         d + "dataset-1_run_normal_001.bvh", d + "dataset-1_bow_normal_001.bvh"},
+                                perf::default_layout(), o);
+  }();
+  return db;
+}
+
+motion::Clip test_clip() {
+  return motion::read_bvh_file(test::data_dir() + "/mocap/bandai1/dataset-1_walk_happy_001.bvh");
+}
+
+perf::PerformerOptions clean_performer() {
+  perf::PerformerOptions po;
+  po.position_noise_cm = 0;
+  po.orientation_noise_deg = 0;
+  return po;
+}
+
+}  // namespace
+
+TEST(Pipeline, FeaturesDoNotDependOnWhereThePerformerStandsOrFaces) {
+  TROUPE_REQUIRE_DATA();
+  const auto& db = small_db();
+  const motion::Clip clip = test_clip();
+  perf::PerformerOptions a = clean_performer(), b = clean_performer();
+  b.heading_deg = 125;
+  b.room_offset = {-300, 0, 420};
+  const auto ra = perf::reconstruct(db, perf::synthesize_performance(clip, db.layout, db.calibration_pose, a).stream,
+                                    a.calibration_frames, {});
+  const auto rb = perf::reconstruct(db, perf::synthesize_performance(clip, db.layout, db.calibration_pose, b).stream,
+                                    b.calibration_frames, {});
+  ASSERT_EQ(ra.clip.frame_count(), rb.clip.frame_count());
+  // Same local joint rotations below the pelvis, frame by frame.
+  double worst = 0;
+  for (int f = 0; f < ra.clip.frame_count(); ++f)
+    for (int j = 2; j < ra.clip.joint_count(); ++j)
+      worst = std::max(worst, motion::geodesic_angle(ra.clip.rotation(f, j), rb.clip.rotation(f, j)));
+  EXPECT_LT(worst, 1e-3) << "radians";
+}
+
+TEST(Pipeline, ReconstructsAHeldOutWalkBetterThanIkAlone) {
+  TROUPE_REQUIRE_DATA();
+  const auto& db = small_db();
+  const motion::Clip clip = test_clip();
+  const auto po = clean_performer();
+  const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, po);
+  const motion::Clip truth = motion::slice(synth.truth, po.calibration_frames, synth.truth.frame_count());
+  perf::PipelineOptions kcca, ik;
+  ik.method = "ik";
+  const auto rk = perf::reconstruct(db, synth.stream, po.calibration_frames, kcca);
+  const auto ri = perf::reconstruct(db, synth.stream, po.calibration_frames, ik);
+  const auto mk = perf::evaluate(truth, rk.clip, db.site_joints, rk.frame_ms);
+  const auto mi = perf::evaluate(truth, ri.clip, db.site_joints, ri.frame_ms);
+  EXPECT_LT(mk.mjae_deg, mi.mjae_deg);
+  EXPECT_LT(mk.mpjpe_cm, mi.mpjpe_cm);
+  EXPECT_LT(mk.ee_cm, 3.0);  // the limbs reach their sensors
+  for (const auto& q : rk.clip.rotations) ASSERT_TRUE(motion::is_finite(q));
+}
+
+TEST(Pipeline, ShortDropoutsAreBridgedLongOnesHeldAndNaNNeverReachesThePose) {
+  TROUPE_REQUIRE_DATA();
+  const auto& db = small_db();
+  auto po = clean_performer();
+  auto synth = perf::synthesize_performance(test_clip(), db.layout, db.calibration_pose, po);
+  auto& s = synth.stream;
+  const int n = s.sensor_count();
+  // Frames 60-64: the left hand lost (bridged). Frames 100-139: the right
+  // ankle lost (held after bridge_frames). Frame 150: NaN in the pelvis.
+  for (int f = 60; f < 65; ++f) s.frame(f)[1].valid = false;
+  for (int f = 100; f < 140; ++f) s.frame(f)[4].valid = false;
+  s.frame(150)[0].position.x = NAN;
+  const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
+  std::vector<motion::Transform> targets(static_cast<std::size_t>(n));
+  perf::site_transforms(db.site_joints, globals, targets.data());
+  const perf::Calibration cal = perf::calibrate(s, 0, po.calibration_frames, targets);
+  perf::PerformancePipeline pipeline(db, cal, {});
+  int bridged = 0, held = 0;
+  for (int f = po.calibration_frames; f < s.frame_count(); ++f) {
+    const perf::FrameReport r = pipeline.run(s.frame(f), s.times[static_cast<std::size_t>(f)] - s.times[static_cast<std::size_t>(f - 1)]);
+    bridged += r.bridged;
+    held += r.holding ? 1 : 0;
+    for (const auto& q : pipeline.pose().rotations) ASSERT_TRUE(motion::is_finite(q)) << "frame " << f;
+    for (const auto& t : pipeline.pose().translations) ASSERT_TRUE(motion::is_finite(t)) << "frame " << f;
+    if (f >= 60 && f < 65) {
+      EXPECT_TRUE(r.posed) << "short gap bridged at frame " << f;
+    }
+  }
+  EXPECT_EQ(held, 40 - 15) << "a 40-frame loss: 15 frames bridged, then held";
+  EXPECT_EQ(bridged, 5 + 15 + 1);
+}
+
+TEST(Pipeline, RefusesMismatchedInput) {
+  TROUPE_REQUIRE_DATA();
+  const auto& db = small_db();
+  perf::Calibration three;
+  three.mount_rotation.resize(3);
+  three.mount_offset.resize(3);
+  EXPECT_THROW(perf::PerformancePipeline(db, three, {}), motion::Error);
+  perf::PipelineOptions bad;
+  bad.method = "magic";
+  perf::Calibration five;
+  five.mount_rotation.resize(5);
+  five.mount_offset.resize(5);
+  try {
+    perf::PerformancePipeline p(db, five, bad);
+    FAIL();
+  } catch (const motion::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("kcca"), std::string::npos) << e.what();
+  }
+  // A stream whose sensors are not the layout's.
+  perf::SensorStream s;
+  s.names = {"pelvis", "hand_l"};
+  s.times = {0, 0.1, 0.2};
+  s.samples.resize(6);
+  EXPECT_THROW(perf::reconstruct(db, s, 1, {}), motion::Error);
+}
+
+TEST(Pipeline, NoAllocationPerFrameAfterWarmUp) {
+  TROUPE_REQUIRE_DATA();
+  const auto& db = small_db();
+  const auto po = clean_performer();
+  const auto synth = perf::synthesize_performance(test_clip(), db.layout, db.calibration_pose, po);
+  const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
+  std::vector<motion::Transform> targets(5);
+  perf::site_transforms(db.site_joints, globals, targets.data());
+  const perf::Calibration cal = perf::calibrate(synth.stream, 0, po.calibration_frames, targets);
+  for (const std::string method : {"kcca", "knn_blend", "local_pca", "local_linear", "global_linear", "ik"}) {
+    perf::PipelineOptions o;
+    o.method = method;
+    perf::PerformancePipeline pipeline(db, cal, o);
+    const double dt = synth.stream.times[1] - synth.stream.times[0];
+    for (int f = po.calibration_frames; f < po.calibration_frames + 10; ++f) pipeline.run(synth.stream.frame(f), dt);
+    const long before = g_allocations.load();
+    for (int f = po.calibration_frames + 10; f < synth.stream.frame_count(); ++f) pipeline.run(synth.stream.frame(f), dt);
+    EXPECT_EQ(g_allocations.load() - before, 0) << method;
+  }
+}
