@@ -2,16 +2,20 @@
 #   build/release/bench/bench_bvh_parse [FOLDER]
 find_package(benchmark QUIET)
 find_package(assimp QUIET)
-if(NOT benchmark_FOUND OR NOT assimp_FOUND)
-  message(WARNING "bench_bvh_parse not built: needs Google Benchmark (libbenchmark-dev) and Assimp (libassimp-dev)")
+if(NOT benchmark_FOUND)
+  message(WARNING "benchmarks not built: they need Google Benchmark (libbenchmark-dev)")
   return()
 endif()
 
 # BVH parse throughput, troupe against Assimp, on mocap/bandai2.
-add_executable(bench_bvh_parse bench_bvh_parse.cpp)
-target_link_libraries(bench_bvh_parse PRIVATE troupe_motion assimp::assimp benchmark::benchmark troupe_warnings)
-target_compile_definitions(bench_bvh_parse PRIVATE
-  TROUPE_BENCH_BVH_DIR="${TROUPE_DEFAULT_DATA_DIR}/mocap/bandai2")
+if(assimp_FOUND)
+  add_executable(bench_bvh_parse bench_bvh_parse.cpp)
+  target_link_libraries(bench_bvh_parse PRIVATE troupe_motion assimp::assimp benchmark::benchmark troupe_warnings)
+  target_compile_definitions(bench_bvh_parse PRIVATE
+    TROUPE_BENCH_BVH_DIR="${TROUPE_DEFAULT_DATA_DIR}/mocap/bandai2")
+else()
+  message(WARNING "bench_bvh_parse not built: it needs Assimp (libassimp-dev)")
+endif()
 
 # Per-frame cost of limb IK (place_root + 4 limbs) and the temporal filter on
 # the real skeleton (mocap/bandai1 walk clip).

@@ -40,6 +40,10 @@ void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
       ->capture_default_str();
   cmd.add_option("-k,--neighbors", o.k, "Nearest database frames per query (1-8)")->capture_default_str();
   cmd.add_option("--bases", o.model.bases, "Kernel CCA bases / PCA components")->capture_default_str();
+  cmd.add_option("--sigma-scale", o.model.sigma_scale, "Gaussian kernel width ÷ the spread of the training inputs")
+      ->capture_default_str();
+  cmd.add_option("--kcca-reg", o.model.kcca_regularization, "Kernel CCA regularisation κ (relative)")->capture_default_str();
+  cmd.add_option("--ridge", o.model.ridge, "Ridge λ of the least-squares steps (relative)")->capture_default_str();
   cmd.add_flag("!--no-filter", o.filter, "Skip the temporal filter (eq. 3.6)");
   cmd.add_option("--alpha", o.filter_options.alpha, "Temporal filter α: weight of the prediction")->capture_default_str();
   cmd.add_option("--beta", o.filter_options.beta, "Temporal filter β: share of the last step predicted")->capture_default_str();

@@ -608,16 +608,15 @@ class PcaKdTreeIndex final : public KnnIndex {
 // ~0.96 on the mocap features at any beam width): frames lie on thin curves
 // (clips), hnswlib's neighbour-selection heuristic leaves them few links
 // across, and a greedy search from the top-level entry can settle on the
-// wrong curve. So the beam also starts from the points of the k-d tree leaf
-// the query falls in and its neighbours in the tree (one root-to-leaf descent
-// in PcaFrame coordinates, no backtracking), which lie near the query along
-// the leading principal axes.
+// wrong curve. So the beam also starts from the points around the k-d tree
+// leaf the query falls in (one root-to-leaf descent in PcaFrame coordinates,
+// no backtracking), which lie near the query along the leading principal
+// axes, wherever the graph's entry point leads.
 
 struct SeedRows {
   const float* coords = nullptr;  // #n by (r+1) PcaFrame tree coordinates
   std::size_t n = 0;
   std::size_t stride = 0;
-  mutable const float* query = nullptr;  // the query's tree coordinates
 
   std::size_t kdtree_get_point_count() const { return n; }
   float kdtree_get_pt(std::size_t i, std::size_t d) const { return coords[i * stride + d]; }
@@ -625,16 +624,7 @@ struct SeedRows {
   bool kdtree_get_bbox(BBox&) const {
     return false;
   }
-  // In the reduced space (a lower bound of the full distance).
-  float leaf_distance(std::uint32_t i) const {
-    const float* b = coords + static_cast<std::size_t>(i) * stride;
-    float d2 = 0;
-    for (std::size_t d = 0; d < stride; ++d) {
-      const float t = query[d] - b[d];
-      d2 += t * t;
-    }
-    return d2;
-  }
+  float leaf_distance(std::uint32_t) const { return 0; }  // the seed tree is only descended, never searched
 };
 
 class HnswIndex final : public KnnIndex {
@@ -792,18 +782,27 @@ class HnswIndex final : public KnnIndex {
       pool[p] = Candidate{d, id, false};
       return p;
     };
-    // Seeds: the kSeeds nearest points in the seed tree's reduced space.
+    // Seeds: the kSeeds points around the query's leaf of the seed tree (one
+    // root-to-leaf descent, no backtracking). A subtree's points are
+    // contiguous in vAcc, so a window there is a small neighbourhood even
+    // where the leaf itself holds a point or two.
     {
       float* c = seed_query_.data();
       seed_pca_.tree_coords(q, c, seed_centred_.data());
-      seed_rows_.query = c;
-      TopK near(seeds_.data(), static_cast<int>(seeds_.size()));
-      tree_search(*seed_tree_, c, seed_cell_dists_, near, kSeedPruneFactor);
-      for (int i = 0; i < near.size(); ++i) prefetch_row(static_cast<std::uint32_t>(seeds_[static_cast<std::size_t>(i)].index));
-      for (int i = 0; i < near.size(); ++i) {
-        const auto id = static_cast<std::uint32_t>(seeds_[static_cast<std::size_t>(i)].index);
-        visited_[id] = epoch_;
-        offer(id, squared_distance(q, row(id), dim_));
+      const auto* node = seed_tree_->root_node;
+      while (node->child1 != nullptr && node->child2 != nullptr) {
+        const auto& cut = node->node_type.sub;
+        const float v = c[cut.divfeat];
+        node = (v - cut.divlow) + (v - cut.divhigh) < 0 ? node->child1 : node->child2;
+      }
+      const std::size_t count = seed_tree_->vAcc.size(), seeds = std::min(kSeeds, count);
+      const std::size_t centre = (node->node_type.lr.left + node->node_type.lr.right) / 2;
+      const std::size_t first = std::min(centre - std::min(centre, seeds / 2), count - seeds);
+      const std::uint32_t* ids = seed_tree_->vAcc.data() + first;
+      for (std::size_t i = 0; i < seeds; ++i) prefetch_row(ids[i]);
+      for (std::size_t i = 0; i < seeds; ++i) {
+        visited_[ids[i]] = epoch_;
+        offer(ids[i], squared_distance(q, row(ids[i]), dim_));
       }
     }
     // And the end of hnswlib's greedy descent through the upper layers.
@@ -857,13 +856,12 @@ class HnswIndex final : public KnnIndex {
   using SeedTree = TreeOf<SeedRows>;
   static constexpr std::size_t kM = 16;          // hnswlib M: links per point on the upper levels
   static constexpr std::size_t kMaxM0 = 2 * kM;  // and on level 0
-  static constexpr std::size_t kEfConstruction = 100;
+  static constexpr std::size_t kEfConstruction = 200;
   static constexpr std::size_t kSeed = 100;
   static constexpr int kEfSearch = 48;              // beam width of a query (at least k)
   static constexpr int kSeedReduced = 8;            // seed tree: 8 principal components + tail norm
   static constexpr std::size_t kSeedLeaf = 8;       // its leaf size
-  static constexpr std::size_t kSeeds = 16;         // seeds per query
-  static constexpr float kSeedPruneFactor = 2.0f;   // approximate seed search: nanoflann's 1+eps
+  static constexpr std::size_t kSeeds = 32;         // seeds per query
   static constexpr std::int64_t kExactBelow = 256;  // smaller databases: exact scan, no graph
   static constexpr std::size_t kStride0 = 1 + kMaxM0;
   static constexpr std::size_t kStrideUpper = 1 + kM;
@@ -910,12 +908,10 @@ class HnswIndex final : public KnnIndex {
     seed_coords_.resize(count * stride);
     seed_centred_.assign(static_cast<std::size_t>(dim_), 0.0f);
     seed_query_.assign(stride, 0.0f);
-    seed_cell_dists_.assign(stride, 0.0f);
-    seeds_.assign(std::min(kSeeds, count), Neighbor{});
     const FlushSubnormals flush;  // as in query()
     for (std::size_t i = 0; i < count; ++i)
       seed_pca_.tree_coords(row(static_cast<std::uint32_t>(i)), seed_coords_.data() + i * stride, seed_centred_.data());
-    seed_rows_ = SeedRows{seed_coords_.data(), count, stride, nullptr};
+    seed_rows_ = SeedRows{seed_coords_.data(), count, stride};
   }
 
   const float* points_ = nullptr;
@@ -937,8 +933,7 @@ class HnswIndex final : public KnnIndex {
   mutable std::vector<Candidate> pool_;
   mutable std::vector<float> seed_query_;
   mutable std::vector<float> seed_centred_;
-  mutable std::vector<float> seed_cell_dists_;
-  mutable std::vector<Neighbor> seeds_;
+
 };
 
 // ---------------------------------------------------------------------------
