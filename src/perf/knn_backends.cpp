@@ -8,7 +8,8 @@
 //   hnsw        approximate: a hierarchical navigable small-world graph built
 //               by hnswlib, searched by our own allocation-free beam search
 //               over a copy of that graph (hnswlib's searchKnn returns a
-//               std::priority_queue, i.e. allocates on every query).
+//               std::priority_queue, i.e. allocates on every query), seeded
+//               from a PCA k-d tree as well as from the graph's entry point.
 //   ann         exact k-d tree of the ANN library (the one the thesis used).
 //               ANN allocates on every query (annkSearch news its k-best
 //               list) and keeps its search state in globals: one ANN query at
@@ -24,17 +25,23 @@
 // magic, sizes or hash do not match.
 #include <ANN/ANN.h>
 // hnswlib.h defines non-inline functions: include it in this one file only.
+// hnswlib 0.6.2's SSE prefetches read the link-list entry after the last one
+// (hnswalg.h:214, searchBaseLayer, used by addPoint): harmless, but
+// AddressSanitizer reports it, so under ASan use hnswlib's plain code paths.
+#if defined(__SANITIZE_ADDRESS__)
+#define NO_MANUAL_VECTORIZATION
+#endif
 #include <hnswlib/hnswlib.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <nanoflann.hpp>
 #include <span>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 #if defined(__SSE__)
@@ -260,26 +267,89 @@ void tree_search(const TreeOf<Rows>& tree, const float* coords_query, std::vecto
   tree.searchLevel(top, coords_query, tree.root_node, d0, cell_dists, eps_error);
 }
 
+// nanoflann's own saveIndex() writes its nodes raw, child pointers
+// included, so the bytes change from one run to the next. This writes the
+// same tree without pointers (bounding box, leaf size, vAcc, then the nodes
+// in pre-order: a tag, then a leaf's vAcc range or a split's dimension and
+// values), so equal trees give equal bytes.
 template <class Rows>
-std::string save_tree(TreeOf<Rows>& tree) {
-  std::ostringstream os;
-  tree.saveIndex(os);
-  return std::move(os).str();
+void save_tree(const TreeOf<Rows>& tree, Writer& w) {
+  using Node = typename TreeOf<Rows>::Node;
+  w.put(static_cast<std::uint64_t>(tree.m_leaf_max_size));
+  w.put(static_cast<std::uint64_t>(tree.root_bbox.size()));
+  for (const auto& b : tree.root_bbox) {
+    w.put(b.low);
+    w.put(b.high);
+  }
+  w.put(static_cast<std::uint64_t>(tree.vAcc.size()));
+  w.put_array(tree.vAcc.data(), tree.vAcc.size());
+  std::vector<const Node*> stack{tree.root_node};
+  while (!stack.empty()) {
+    const Node* node = stack.back();
+    stack.pop_back();
+    if (node->child1 == nullptr && node->child2 == nullptr) {
+      w.put(std::uint8_t{0});
+      w.put(static_cast<std::uint64_t>(node->node_type.lr.left));
+      w.put(static_cast<std::uint64_t>(node->node_type.lr.right));
+    } else {
+      w.put(std::uint8_t{1});
+      w.put(static_cast<std::int32_t>(node->node_type.sub.divfeat));
+      w.put(node->node_type.sub.divlow);
+      w.put(node->node_type.sub.divhigh);
+      stack.push_back(node->child2);
+      stack.push_back(node->child1);
+    }
+  }
 }
 
 template <class Rows>
-std::unique_ptr<TreeOf<Rows>> load_tree(const Rows& rows, int tree_dim, std::string_view bytes, std::size_t leaf_size,
+std::unique_ptr<TreeOf<Rows>> load_tree(const Rows& rows, int tree_dim, Reader& r, std::size_t leaf_size,
                                         std::string_view who) {
-  auto tree = std::make_unique<TreeOf<Rows>>(
+  using Tree = TreeOf<Rows>;
+  using Node = typename Tree::Node;
+  auto bad = [&] { throw std::runtime_error("knn " + std::string(who) + ": serialized tree is corrupt"); };
+  auto tree = std::make_unique<Tree>(
       tree_dim, rows,
       nanoflann::KDTreeSingleIndexAdaptorParams(leaf_size, nanoflann::KDTreeSingleIndexAdaptorFlags::SkipInitialBuildIndex));
-  std::istringstream is{std::string(bytes)};
-  tree->loadIndex(is);
   const std::size_t n = rows.kdtree_get_point_count();
-  if (!is || tree->m_size != n || tree->dim != tree_dim || tree->vAcc.size() != n)
-    throw std::runtime_error("knn " + std::string(who) + ": serialized tree does not match the points");
+  if (r.get<std::uint64_t>() != leaf_size || r.get<std::uint64_t>() != static_cast<std::uint64_t>(tree_dim)) bad();
+  tree->root_bbox.resize(static_cast<std::size_t>(tree_dim));
+  for (auto& b : tree->root_bbox) {
+    b.low = r.get<float>();
+    b.high = r.get<float>();
+  }
+  if (r.get<std::uint64_t>() != n) bad();
+  tree->vAcc.resize(n);
+  r.get_array(tree->vAcc.data(), n);
   for (const auto i : tree->vAcc)
-    if (i >= n) throw std::runtime_error("knn " + std::string(who) + ": serialized tree is corrupt");
+    if (i >= n) bad();
+  // Pre-order: each slot is where the next node read goes.
+  std::vector<Node**> slots{&tree->root_node};
+  std::size_t nodes = 0;
+  while (!slots.empty()) {
+    Node** slot = slots.back();
+    slots.pop_back();
+    if (++nodes > 2 * n + 1) bad();
+    Node* node = tree->pool.template allocate<Node>();
+    node->child1 = node->child2 = nullptr;
+    *slot = node;
+    if (r.get<std::uint8_t>() == 0) {
+      const auto left = r.get<std::uint64_t>(), right = r.get<std::uint64_t>();
+      if (left > right || right > n) bad();
+      node->node_type.lr.left = left;
+      node->node_type.lr.right = right;
+    } else {
+      const auto feat = r.get<std::int32_t>();
+      if (feat < 0 || feat >= tree_dim) bad();
+      node->node_type.sub.divfeat = feat;
+      node->node_type.sub.divlow = r.get<float>();
+      node->node_type.sub.divhigh = r.get<float>();
+      slots.push_back(&node->child2);
+      slots.push_back(&node->child1);
+    }
+  }
+  tree->m_size = n;
+  tree->m_size_at_index_build = n;
   return tree;
 }
 
@@ -313,13 +383,16 @@ class NanoflannIndex final : public KnnIndex {
   }
 
   std::string serialize() const override {
-    return seal(kMagic, static_cast<std::int64_t>(rows_.n), rows_.dim, tree_ ? save_tree(*tree_) : "");
+    Writer w;
+    if (tree_) save_tree(*tree_, w);
+    return seal(kMagic, static_cast<std::int64_t>(rows_.n), rows_.dim, w.bytes());
   }
 
   void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) override {
-    const std::string_view payload = unseal(bytes, kMagic, n, dim, name());
+    Reader r(unseal(bytes, kMagic, n, dim, name()), name());
     set(points, n, dim);
-    if (n > 0) tree_ = load_tree(rows_, dim, payload, kLeafSize, name());
+    if (n > 0) tree_ = load_tree(rows_, dim, r, kLeafSize, name());
+    r.expect_end();
   }
 
   int query(const float* q, int k, Neighbor* out) const override {
@@ -334,7 +407,7 @@ class NanoflannIndex final : public KnnIndex {
  private:
   using Tree = TreeOf<PlainRows>;
   static constexpr std::size_t kLeafSize = 16;
-  static constexpr char kMagic[9] = "tknnnfl1";
+  static constexpr char kMagic[9] = "tknnnfl2";
 
   void set(const float* points, std::int64_t n, int dim) {
     check_points(name(), points, n, dim);
@@ -529,7 +602,7 @@ class PcaKdTreeIndex final : public KnnIndex {
   std::string serialize() const override {
     Writer w;
     pca_.write(w);
-    if (tree_) w.put_bytes(save_tree(*tree_));
+    if (tree_) save_tree(*tree_, w);
     return seal(kMagic, static_cast<std::int64_t>(rows_.n), pca_.dim, w.bytes());
   }
 
@@ -539,7 +612,8 @@ class PcaKdTreeIndex final : public KnnIndex {
     tree_.reset();
     pca_.read(r, dim);
     set(points, n, dim);
-    if (n > 0) tree_ = load_tree(rows_, pca_.reduced + 1, r.rest(), kLeafSize, name());
+    if (n > 0) tree_ = load_tree(rows_, pca_.reduced + 1, r, kLeafSize, name());
+    r.expect_end();
   }
 
   int query(const float* q, int k, Neighbor* out) const override {
@@ -605,13 +679,17 @@ class PcaKdTreeIndex final : public KnnIndex {
 // "hnsw": hnswlib's graph, our own search, seeded by a PCA k-d tree.
 //
 // On motion features plain HNSW search misses whole neighbourhoods (recall
-// ~0.96 on the mocap features at any beam width): frames lie on thin curves
-// (clips), hnswlib's neighbour-selection heuristic leaves them few links
-// across, and a greedy search from the top-level entry can settle on the
-// wrong curve. So the beam also starts from the points around the k-d tree
-// leaf the query falls in (one root-to-leaf descent in PcaFrame coordinates,
-// no backtracking), which lie near the query along the leading principal
-// axes, wherever the graph's entry point leads.
+// 0.96 on noisy database rows of the mocap features, and no better at 5× the
+// beam width): frames lie on thin curves (the clips), hnswlib's
+// neighbour-selection heuristic leaves them few links across (10 on average
+// of 32 allowed), and a greedy search from the top-level entry can settle on
+// the wrong curve. So the beam also starts from the points around the k-d
+// tree leaf the query falls in (one root-to-leaf descent in PcaFrame
+// coordinates, no backtracking), which lie near the query along the leading
+// principal axes wherever the graph's entry point leads; and it follows the
+// rows adjacent in the database as if linked (consecutive frames). With
+// these the recall@8 is ≥ 0.994 on the mocap features, D = 50 and 95
+// (bench/bench_knn).
 
 struct SeedRows {
   const float* coords = nullptr;  // #n by (r+1) PcaFrame tree coordinates
@@ -683,6 +761,7 @@ class HnswIndex final : public KnnIndex {
     // The seed tree.
     seed_pca_.fit(points, n, dim, kSeedReduced, 1.0);
     set_seed_coords();
+    set_nav_rows();
     seed_tree_ = std::make_unique<SeedTree>(seed_pca_.reduced + 1, seed_rows_,
                                             nanoflann::KDTreeSingleIndexAdaptorParams(kSeedLeaf));
   }
@@ -707,7 +786,7 @@ class HnswIndex final : public KnnIndex {
         }
       }
       seed_pca_.write(w);
-      w.put_bytes(save_tree(*seed_tree_));
+      save_tree(*seed_tree_, w);
     }
     return seal(kMagic, n_, dim_, w.bytes());
   }
@@ -756,7 +835,9 @@ class HnswIndex final : public KnnIndex {
       }
     seed_pca_.read(r, dim);
     set_seed_coords();
-    seed_tree_ = load_tree(seed_rows_, seed_pca_.reduced + 1, r.rest(), kSeedLeaf, name());
+    set_nav_rows();
+    seed_tree_ = load_tree(seed_rows_, seed_pca_.reduced + 1, r, kSeedLeaf, name());
+    r.expect_end();
   }
 
   int query(const float* q, int k, Neighbor* out) const override {
@@ -764,6 +845,9 @@ class HnswIndex final : public KnnIndex {
     if (n_ <= kExactBelow || k >= n_) return exact_->query(q, k, out);
     const FlushSubnormals flush;
     const int ef = std::max(kEfSearch, k);
+    // The query, centred like the navigation rows, zero-padded to nav_dim_.
+    float* qc = query_nav_.data();
+    for (int d = 0; d < dim_; ++d) qc[d] = q[d] - seed_pca_.mean[static_cast<std::size_t>(d)];
     if (pool_.size() < static_cast<std::size_t>(ef) + 1)
       pool_.resize(static_cast<std::size_t>(ef) + 1);  // only for a k above every earlier one
     if (++epoch_ == 0) {  // wrapped: clear the marks
@@ -799,22 +883,22 @@ class HnswIndex final : public KnnIndex {
       const std::size_t centre = (node->node_type.lr.left + node->node_type.lr.right) / 2;
       const std::size_t first = std::min(centre - std::min(centre, seeds / 2), count - seeds);
       const std::uint32_t* ids = seed_tree_->vAcc.data() + first;
-      for (std::size_t i = 0; i < seeds; ++i) prefetch_row(ids[i]);
+      for (std::size_t i = 0; i < seeds; ++i) prefetch_nav(ids[i]);
       for (std::size_t i = 0; i < seeds; ++i) {
         visited_[ids[i]] = epoch_;
-        offer(ids[i], squared_distance(q, row(ids[i]), dim_));
+        offer(ids[i], nav_distance(qc, ids[i]));
       }
     }
     // And the end of hnswlib's greedy descent through the upper layers.
     std::uint32_t cur = entry_;
-    float cur_d = squared_distance(q, row(cur), dim_);
+    float cur_d = nav_distance(qc, cur);
     for (int level = max_level_; level >= 1; --level) {
       for (bool changed = true; changed;) {
         changed = false;
         const std::uint32_t* list =
             upper_.data() + upper_offset_[cur] + static_cast<std::size_t>(level - 1) * kStrideUpper;
         for (std::uint32_t j = 1; j <= list[0]; ++j) {
-          const float d = squared_distance(q, row(list[j]), dim_);
+          const float d = nav_distance(qc, list[j]);
           if (d < cur_d) {
             cur_d = d;
             cur = list[j];
@@ -829,7 +913,7 @@ class HnswIndex final : public KnnIndex {
     }
     // Beam search on level 0: the sorted pool keeps the ef best seen, each
     // expanded once (hnswlib's searchBaseLayerST without its two heaps).
-    std::uint32_t fresh[kMaxM0];
+    std::uint32_t fresh[kMaxM0 + 2];
     for (int at = 0; at < size;) {
       int next = size;
       if (!pool[at].expanded) {
@@ -841,15 +925,30 @@ class HnswIndex final : public KnnIndex {
           if (visited_[v] == epoch_) continue;
           visited_[v] = epoch_;
           fresh[nf++] = v;
-          prefetch_row(v);
+          prefetch_nav(v);
         }
-        for (int f = 0; f < nf; ++f) next = std::min(next, offer(fresh[f], squared_distance(q, row(fresh[f]), dim_)));
+        // The rows before and after count as linked too: in a motion
+        // database they are the neighbouring frames (elsewhere they are two
+        // wasted distances).
+        const std::uint32_t u = pool[at].id;
+        if (u > 0 && visited_[u - 1] != epoch_) {
+          visited_[u - 1] = epoch_;
+          fresh[nf++] = u - 1;
+        }
+        if (u + 1 < static_cast<std::uint32_t>(n_) && visited_[u + 1] != epoch_) {
+          visited_[u + 1] = epoch_;
+          fresh[nf++] = u + 1;
+        }
+        for (int f = 0; f < nf; ++f) next = std::min(next, offer(fresh[f], nav_distance(qc, fresh[f])));
       }
       at = next <= at ? next : at + 1;
     }
-    const int found = std::min(k, size);
-    for (int i = 0; i < found; ++i) out[i] = Neighbor{static_cast<std::int32_t>(pool[i].id), pool[i].distance2};
-    return found;
+    // Re-rank the pool with the exact float kernel (the scan's): the
+    // navigation distances are bfloat16-rounded.
+    for (int i = 0; i < size; ++i) prefetch_row(pool[i].id);
+    TopK top(out, k);
+    for (int i = 0; i < size; ++i) top.addPoint(squared_distance(q, row(pool[i].id), dim_), pool[i].id);
+    return top.size();
   }
 
  private:
@@ -858,7 +957,7 @@ class HnswIndex final : public KnnIndex {
   static constexpr std::size_t kMaxM0 = 2 * kM;  // and on level 0
   static constexpr std::size_t kEfConstruction = 200;
   static constexpr std::size_t kSeed = 100;
-  static constexpr int kEfSearch = 48;              // beam width of a query (at least k)
+  static constexpr int kEfSearch = 64;              // beam width of a query (at least k)
   static constexpr int kSeedReduced = 8;            // seed tree: 8 principal components + tail norm
   static constexpr std::size_t kSeedLeaf = 8;       // its leaf size
   static constexpr std::size_t kSeeds = 32;         // seeds per query
@@ -877,9 +976,38 @@ class HnswIndex final : public KnnIndex {
   const float* row(std::uint32_t i) const {
     return points_ + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim_);
   }
+  const std::uint16_t* nav_row(std::uint32_t i) const {
+    return nav_.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(nav_dim_);
+  }
   void prefetch_row(std::uint32_t i) const {
     const char* p = reinterpret_cast<const char*>(row(i));
     for (std::size_t b = 0; b < static_cast<std::size_t>(dim_) * sizeof(float); b += 64) __builtin_prefetch(p + b);
+  }
+  void prefetch_nav(std::uint32_t i) const {
+    const char* p = reinterpret_cast<const char*>(nav_row(i));
+    for (std::size_t b = 0; b < static_cast<std::size_t>(nav_dim_) * sizeof(std::uint16_t); b += 64) __builtin_prefetch(p + b);
+  }
+  // Squared distance of the centred, padded query to navigation row i.
+  float nav_distance(const float* qc, std::uint32_t i) const {
+    const std::uint16_t* b = nav_row(i);
+    float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (int d = 0; d < nav_dim_; d += 8)
+      for (int l = 0; l < 8; ++l) {
+        const float t = qc[d + l] - std::bit_cast<float>(static_cast<std::uint32_t>(b[d + l]) << 16);
+        acc[l] += t * t;
+      }
+    return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+  }
+  // The navigation copy: rows centred on the mean, rounded to bfloat16
+  // (nearest, ties to even), zero-padded to a multiple of 8.
+  void set_nav_rows() {
+    const std::size_t count = static_cast<std::size_t>(n_), stride = static_cast<std::size_t>(nav_dim_);
+    nav_.assign(count * stride, 0);
+    for (std::size_t i = 0; i < count; ++i)
+      for (std::size_t d = 0; d < static_cast<std::size_t>(dim_); ++d) {
+        const auto bits = std::bit_cast<std::uint32_t>(row(static_cast<std::uint32_t>(i))[d] - seed_pca_.mean[d]);
+        nav_[i * stride + d] = static_cast<std::uint16_t>((bits + 0x7fffu + ((bits >> 16) & 1u)) >> 16);
+      }
   }
 
   void set(const float* points, std::int64_t n, int dim) {
@@ -900,6 +1028,9 @@ class HnswIndex final : public KnnIndex {
     visited_.assign(static_cast<std::size_t>(n), 0);
     epoch_ = 0;
     pool_.assign(static_cast<std::size_t>(kEfSearch) + 1, Candidate{});
+    nav_dim_ = (dim + 7) / 8 * 8;
+    nav_.clear();
+    query_nav_.assign(static_cast<std::size_t>(nav_dim_), 0.0f);
   }
 
   void set_seed_coords() {
@@ -927,7 +1058,10 @@ class HnswIndex final : public KnnIndex {
   std::vector<float> seed_coords_;  // #n by (r+1)
   SeedRows seed_rows_;
   std::unique_ptr<SeedTree> seed_tree_;
+  int nav_dim_ = 0;                  // dim rounded up to 8
+  std::vector<std::uint16_t> nav_;   // #n by nav_dim_ bfloat16: what the search walks on
   std::unique_ptr<KnnIndex> exact_;  // tiny databases and k ≥ n
+  mutable std::vector<float> query_nav_;  // #nav_dim_
   mutable std::vector<std::uint16_t> visited_;
   mutable std::uint16_t epoch_ = 0;
   mutable std::vector<Candidate> pool_;
