@@ -10,7 +10,7 @@
 // (default 140,000) of 5 sensors × [position 3, quaternion 4, velocity 3]
 // (--features 6 adds angular velocity, acceleration, angular acceleration:
 // 95 dims) driven by a 10-dimensional latent motion (periodic primitives,
-// cross-fades, holds) at 120 fps, each feature type normalised to unit RMS
+// cross-fades, holds) at 30 fps, each feature type normalised to unit RMS
 // and weighted (0.6, 0.2, 0.2, ...) like DESIGN.md §4.
 //
 // Two query sets, Q each (default 1000):
@@ -81,7 +81,7 @@ Matrix read_features(const std::string& path) {
 
 Matrix synthesize(std::int64_t frames, int feature_types, std::uint32_t seed) {
   constexpr int kLatent = 10, kHidden = 32, kSensors = 5, kPrimitives = 24, kHarmonics = 3;
-  constexpr double kFps = 120;
+  constexpr double kFps = 30;  // the shared mocap's rate
   std::mt19937 rng(seed);
   std::normal_distribution<double> gauss(0, 1);
   std::uniform_real_distribution<double> uni(0, 1);

@@ -240,6 +240,24 @@ TEST_P(KnnBackend, GraphSizedDataRecall) {
   EXPECT_GE(sum / queries, is_exact(name) ? 1.0 : 0.97) << name;
 }
 
+TEST_P(KnnBackend, BuildWithThreads) {
+  const std::string name = GetParam();
+  const Points p = curve_points(3000, 16, 7);
+  auto index = make_knn_index(name);
+  index->build(p.v.data(), p.n, p.dim, troupe::perf::KnnBuildOptions{2});
+  std::mt19937 rng(17);
+  double sum = 0;
+  for (int t = 0; t < 100; ++t) {
+    const std::vector<float> q = near_row(p, (t * 31) % p.n, 0.02f, rng);
+    Neighbor out[8];
+    const int got = index->query(q.data(), 8, out);
+    if (is_exact(name)) expect_exact(p, q.data(), out, got, 8, name);
+    else expect_well_formed(p, q.data(), out, got, name);
+    sum += recall(p, q.data(), out, got, 8);
+  }
+  EXPECT_GE(sum / 100, is_exact(name) ? 1.0 : 0.97) << name;
+}
+
 TEST_P(KnnBackend, KAboveNAndSinglePointAndEmpty) {
   const std::string name = GetParam();
   const Points five = uniform_points(5, 4, 21);

@@ -88,6 +88,13 @@ int FeatureSpace::query_dim() const {
   return d * sites;
 }
 
+namespace {
+// Values this small are rounding residue (e.g. the pelvis's own x/z in the
+// body frame, the twist part of its body-frame orientation); written as exact
+// zeros they keep subnormal floats, which are slow on x86, out of the index.
+inline float feature(double v) { return std::fabs(v) < 1e-9 ? 0.0f : static_cast<float>(v); }
+}  // namespace
+
 void FeatureSpace::query(const SiteKinematics* k, float* out) const {
   std::array<double, kFeatureTypes> f{};
   for (int t = 0; t < kFeatureTypes; ++t)
@@ -97,16 +104,16 @@ void FeatureSpace::query(const SiteKinematics* k, float* out) const {
     const SiteKinematics& s = k[i];
     const Quat q = motion::align_hemisphere(s.q, reference[static_cast<std::size_t>(i)]);
     auto put3 = [&](const Vec3& v, double g) {
-      out[o++] = static_cast<float>(v.x * g);
-      out[o++] = static_cast<float>(v.y * g);
-      out[o++] = static_cast<float>(v.z * g);
+      out[o++] = feature(v.x * g);
+      out[o++] = feature(v.y * g);
+      out[o++] = feature(v.z * g);
     };
     if (weights.c[kPosition] > 0) put3(s.p, f[kPosition]);
     if (weights.c[kOrientation] > 0) {
-      out[o++] = static_cast<float>(q.w * f[kOrientation]);
-      out[o++] = static_cast<float>(q.x * f[kOrientation]);
-      out[o++] = static_cast<float>(q.y * f[kOrientation]);
-      out[o++] = static_cast<float>(q.z * f[kOrientation]);
+      out[o++] = feature(q.w * f[kOrientation]);
+      out[o++] = feature(q.x * f[kOrientation]);
+      out[o++] = feature(q.y * f[kOrientation]);
+      out[o++] = feature(q.z * f[kOrientation]);
     }
     if (weights.c[kVelocity] > 0) put3(s.v, f[kVelocity]);
     if (weights.c[kAngularVelocity] > 0) put3(s.w, f[kAngularVelocity]);

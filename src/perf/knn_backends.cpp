@@ -36,7 +36,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <atomic>
-#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -688,7 +687,8 @@ class PcaKdTreeIndex final : public KnnIndex {
 // coordinates, no backtracking), which lie near the query along the leading
 // principal axes wherever the graph's entry point leads; and it follows the
 // rows adjacent in the database as if linked (consecutive frames). With
-// these the recall@8 is ≥ 0.994 on the mocap features, D = 50 and 95
+// these, M 16, ef_construction 200 (100 costs ~0.005 of recall) and a beam
+// of 48, recall@8 is ≥ 0.994 on the mocap features, D = 50 and 95
 // (bench/bench_knn).
 
 struct SeedRows {
@@ -761,14 +761,13 @@ class HnswIndex final : public KnnIndex {
     // The seed tree.
     seed_pca_.fit(points, n, dim, kSeedReduced, 1.0);
     set_seed_coords();
-    set_nav_rows();
     seed_tree_ = std::make_unique<SeedTree>(seed_pca_.reduced + 1, seed_rows_,
                                             nanoflann::KDTreeSingleIndexAdaptorParams(kSeedLeaf));
   }
 
   // Payload: entry, max level; then (when there is a graph) per point its
   // level-0 list (count, ids) and its number of upper levels with their
-  // lists; the seed tree's principal axes, and its nanoflann dump.
+  // lists; the seed tree's principal axes, and the tree (save_tree).
   std::string serialize() const override {
     Writer w;
     w.put(entry_);
@@ -835,7 +834,6 @@ class HnswIndex final : public KnnIndex {
       }
     seed_pca_.read(r, dim);
     set_seed_coords();
-    set_nav_rows();
     seed_tree_ = load_tree(seed_rows_, seed_pca_.reduced + 1, r, kSeedLeaf, name());
     r.expect_end();
   }
@@ -845,9 +843,6 @@ class HnswIndex final : public KnnIndex {
     if (n_ <= kExactBelow || k >= n_) return exact_->query(q, k, out);
     const FlushSubnormals flush;
     const int ef = std::max(kEfSearch, k);
-    // The query, centred like the navigation rows, zero-padded to nav_dim_.
-    float* qc = query_nav_.data();
-    for (int d = 0; d < dim_; ++d) qc[d] = q[d] - seed_pca_.mean[static_cast<std::size_t>(d)];
     if (pool_.size() < static_cast<std::size_t>(ef) + 1)
       pool_.resize(static_cast<std::size_t>(ef) + 1);  // only for a k above every earlier one
     if (++epoch_ == 0) {  // wrapped: clear the marks
@@ -883,22 +878,22 @@ class HnswIndex final : public KnnIndex {
       const std::size_t centre = (node->node_type.lr.left + node->node_type.lr.right) / 2;
       const std::size_t first = std::min(centre - std::min(centre, seeds / 2), count - seeds);
       const std::uint32_t* ids = seed_tree_->vAcc.data() + first;
-      for (std::size_t i = 0; i < seeds; ++i) prefetch_nav(ids[i]);
+      for (std::size_t i = 0; i < seeds; ++i) prefetch_row(ids[i]);
       for (std::size_t i = 0; i < seeds; ++i) {
         visited_[ids[i]] = epoch_;
-        offer(ids[i], nav_distance(qc, ids[i]));
+        offer(ids[i], squared_distance(q, row(ids[i]), dim_));
       }
     }
     // And the end of hnswlib's greedy descent through the upper layers.
     std::uint32_t cur = entry_;
-    float cur_d = nav_distance(qc, cur);
+    float cur_d = squared_distance(q, row(cur), dim_);
     for (int level = max_level_; level >= 1; --level) {
       for (bool changed = true; changed;) {
         changed = false;
         const std::uint32_t* list =
             upper_.data() + upper_offset_[cur] + static_cast<std::size_t>(level - 1) * kStrideUpper;
         for (std::uint32_t j = 1; j <= list[0]; ++j) {
-          const float d = nav_distance(qc, list[j]);
+          const float d = squared_distance(q, row(list[j]), dim_);
           if (d < cur_d) {
             cur_d = d;
             cur = list[j];
@@ -925,7 +920,7 @@ class HnswIndex final : public KnnIndex {
           if (visited_[v] == epoch_) continue;
           visited_[v] = epoch_;
           fresh[nf++] = v;
-          prefetch_nav(v);
+          prefetch_row(v);
         }
         // The rows before and after count as linked too: in a motion
         // database they are the neighbouring frames (elsewhere they are two
@@ -939,16 +934,13 @@ class HnswIndex final : public KnnIndex {
           visited_[u + 1] = epoch_;
           fresh[nf++] = u + 1;
         }
-        for (int f = 0; f < nf; ++f) next = std::min(next, offer(fresh[f], nav_distance(qc, fresh[f])));
+        for (int f = 0; f < nf; ++f) next = std::min(next, offer(fresh[f], squared_distance(q, row(fresh[f]), dim_)));
       }
       at = next <= at ? next : at + 1;
     }
-    // Re-rank the pool with the exact float kernel (the scan's): the
-    // navigation distances are bfloat16-rounded.
-    for (int i = 0; i < size; ++i) prefetch_row(pool[i].id);
-    TopK top(out, k);
-    for (int i = 0; i < size; ++i) top.addPoint(squared_distance(q, row(pool[i].id), dim_), pool[i].id);
-    return top.size();
+    const int found = std::min(k, size);
+    for (int i = 0; i < found; ++i) out[i] = Neighbor{static_cast<std::int32_t>(pool[i].id), pool[i].distance2};
+    return found;
   }
 
  private:
@@ -957,7 +949,7 @@ class HnswIndex final : public KnnIndex {
   static constexpr std::size_t kMaxM0 = 2 * kM;  // and on level 0
   static constexpr std::size_t kEfConstruction = 200;
   static constexpr std::size_t kSeed = 100;
-  static constexpr int kEfSearch = 64;              // beam width of a query (at least k)
+  static constexpr int kEfSearch = 48;              // beam width of a query (at least k)
   static constexpr int kSeedReduced = 8;            // seed tree: 8 principal components + tail norm
   static constexpr std::size_t kSeedLeaf = 8;       // its leaf size
   static constexpr std::size_t kSeeds = 32;         // seeds per query
@@ -976,40 +968,10 @@ class HnswIndex final : public KnnIndex {
   const float* row(std::uint32_t i) const {
     return points_ + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim_);
   }
-  const std::uint16_t* nav_row(std::uint32_t i) const {
-    return nav_.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(nav_dim_);
-  }
   void prefetch_row(std::uint32_t i) const {
     const char* p = reinterpret_cast<const char*>(row(i));
     for (std::size_t b = 0; b < static_cast<std::size_t>(dim_) * sizeof(float); b += 64) __builtin_prefetch(p + b);
   }
-  void prefetch_nav(std::uint32_t i) const {
-    const char* p = reinterpret_cast<const char*>(nav_row(i));
-    for (std::size_t b = 0; b < static_cast<std::size_t>(nav_dim_) * sizeof(std::uint16_t); b += 64) __builtin_prefetch(p + b);
-  }
-  // Squared distance of the centred, padded query to navigation row i.
-  float nav_distance(const float* qc, std::uint32_t i) const {
-    const std::uint16_t* b = nav_row(i);
-    float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    for (int d = 0; d < nav_dim_; d += 8)
-      for (int l = 0; l < 8; ++l) {
-        const float t = qc[d + l] - std::bit_cast<float>(static_cast<std::uint32_t>(b[d + l]) << 16);
-        acc[l] += t * t;
-      }
-    return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
-  }
-  // The navigation copy: rows centred on the mean, rounded to bfloat16
-  // (nearest, ties to even), zero-padded to a multiple of 8.
-  void set_nav_rows() {
-    const std::size_t count = static_cast<std::size_t>(n_), stride = static_cast<std::size_t>(nav_dim_);
-    nav_.assign(count * stride, 0);
-    for (std::size_t i = 0; i < count; ++i)
-      for (std::size_t d = 0; d < static_cast<std::size_t>(dim_); ++d) {
-        const auto bits = std::bit_cast<std::uint32_t>(row(static_cast<std::uint32_t>(i))[d] - seed_pca_.mean[d]);
-        nav_[i * stride + d] = static_cast<std::uint16_t>((bits + 0x7fffu + ((bits >> 16) & 1u)) >> 16);
-      }
-  }
-
   void set(const float* points, std::int64_t n, int dim) {
     check_points(name(), points, n, dim);
     points_ = points;
@@ -1028,9 +990,6 @@ class HnswIndex final : public KnnIndex {
     visited_.assign(static_cast<std::size_t>(n), 0);
     epoch_ = 0;
     pool_.assign(static_cast<std::size_t>(kEfSearch) + 1, Candidate{});
-    nav_dim_ = (dim + 7) / 8 * 8;
-    nav_.clear();
-    query_nav_.assign(static_cast<std::size_t>(nav_dim_), 0.0f);
   }
 
   void set_seed_coords() {
@@ -1058,10 +1017,7 @@ class HnswIndex final : public KnnIndex {
   std::vector<float> seed_coords_;  // #n by (r+1)
   SeedRows seed_rows_;
   std::unique_ptr<SeedTree> seed_tree_;
-  int nav_dim_ = 0;                  // dim rounded up to 8
-  std::vector<std::uint16_t> nav_;   // #n by nav_dim_ bfloat16: what the search walks on
   std::unique_ptr<KnnIndex> exact_;  // tiny databases and k ≥ n
-  mutable std::vector<float> query_nav_;  // #nav_dim_
   mutable std::vector<std::uint16_t> visited_;
   mutable std::uint16_t epoch_ = 0;
   mutable std::vector<Candidate> pool_;

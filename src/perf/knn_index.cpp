@@ -164,6 +164,11 @@ std::unique_ptr<KnnIndex> make_knn_index(std::string_view name) {
   throw std::invalid_argument("unknown k-NN index '" + std::string(name) + "' (valid: " + valid + ")");
 }
 
+// Chosen with bench/bench_knn on the query features of all shared mocap
+// (136k frames, D = 50 and D = 95) and its synthetic stand-in: "hnsw" is the
+// fastest with recall@8 >= 0.99 on noisy and held-out queries (0.995-1.0,
+// 12-30 us, 50-75x the scan). "pca-kdtree" is the fastest exact one (17-20x
+// at D = 50 but 9x at D = 95); the plain k-d trees gain 1-11x.
 std::string_view default_knn_index() { return "hnsw"; }
 
 }  // namespace troupe::perf
