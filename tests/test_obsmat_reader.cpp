@@ -134,7 +134,7 @@ TEST(MalformedTrajectoriesCorpus, MissingFileIsAParseErrorWithoutLine) {
 }
 
 TEST(ValidTrajectories, ObsmatValuesCrlfAndTrailingBlankLine) {
-  const auto obs = troupe::crowd::read_obsmat_file(corpus("valid_obsmat.txt"));
+  const auto obs = troupe::crowd::read_obsmat_file(corpus("valid_observations.txt"));
   ASSERT_EQ(obs.size(), 4u);
   EXPECT_EQ(obs[0].frame, 780);
   EXPECT_EQ(obs[0].id, 1);
@@ -181,7 +181,7 @@ TEST(ValidTrajectories, ParsesFromMemoryWithTheGivenName) {
 // Every prefix and a few thousand byte flips of the valid files either parse
 // or fail with a well-formed ParseError.
 TEST(MalformedTrajectoriesFuzz, TruncationsAndByteFlipsFailCleanly) {
-  const std::string obsmat = troupe::motion::read_file(corpus("valid_obsmat.txt"));
+  const std::string obsmat = troupe::motion::read_file(corpus("valid_observations.txt"));
   const std::string groups = troupe::motion::read_file(corpus("valid_groups.txt")) + "6 7 8 9\n10\n";
   auto check = [](const std::string& text, bool is_obsmat, const std::string& context) {
     try {
