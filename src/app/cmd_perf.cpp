@@ -51,7 +51,7 @@ struct BuildDbOptions {
   bool json = false;
 };
 
-perf::MotionDatabase build_db(const BuildDbOptions& o, const std::string& data, std::vector<std::string> files) {
+perf::MotionDatabase build_db(const BuildDbOptions& o, const std::vector<std::string>& files) {
   const perf::SensorLayout layout = o.layout.empty() ? perf::default_layout() : perf::read_layout_file(o.layout);
   perf::DatabaseBuildOptions bo;
   bo.weights = perf::parse_feature_weights(o.weights);
@@ -60,7 +60,6 @@ perf::MotionDatabase build_db(const BuildDbOptions& o, const std::string& data, 
   bo.progress = [](int done, int total) {
     progress_line(fmt::format("building database: clip {}/{}", done, total), done == total);
   };
-  (void)data;
   return perf::build_database(files, layout, bo);
 }
 
@@ -72,7 +71,7 @@ void run_build_db(const BuildDbOptions& o) {
     data = motion::locate_data_folder(o.data).path;
     files = perf::database_files(data, o.all ? std::vector<std::string>{} : held_out_clips(o.split, data));
   }
-  const perf::MotionDatabase db = build_db(o, data, files);
+  const perf::MotionDatabase db = build_db(o, files);
   const double build_s = seconds_since(t0);
   perf::save_database(db, o.out);
   const auto size = fs::file_size(o.out);
@@ -157,7 +156,7 @@ void run_eval(const EvalOptions& o) {
     BuildDbOptions bo;
     bo.weights = o.weights;
     bo.knn = o.knn;
-    db = build_db(bo, data, perf::database_files(data, test));
+    db = build_db(bo, perf::database_files(data, test));
   }
   // The database must not contain a test clip.
   for (const auto& t : test) {
