@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev libnanoflann-dev libhnswlib-dev libann-dev   # perf: local models, k-NN
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
   libassimp-dev                                # independent BVH cross-check and speed reference
+  libcairo2-dev                                # PNG charts for reports and experiments
 )
 
 missing=()

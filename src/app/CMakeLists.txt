@@ -1,8 +1,16 @@
+# cairo draws the PNG charts (plot.cpp only). GLOBAL so the tests can decode
+# the PNGs with it too. A static library's PRIVATE link is still passed on to
+# whatever links troupe_app_lib (as $<LINK_ONLY:...>); its headers are not.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
+
 add_library(troupe_app_lib STATIC
   data_check.cpp
+  perf_report.cpp
+  plot.cpp
 )
 target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_crowd PRIVATE troupe_warnings)
+target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf troupe_crowd PRIVATE troupe_warnings PkgConfig::CAIRO)
 
 add_executable(troupe
   main.cpp

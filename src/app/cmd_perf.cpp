@@ -9,6 +9,7 @@
 
 #include "app/commands.h"
 #include "app/perf_cli.h"
+#include "app/perf_report.h"
 #include "motion/bvh.h"
 #include "motion/data_folder.h"
 #include "motion/error.h"
@@ -141,6 +142,8 @@ void run_reconstruct(const ReconstructOptions& o) {
 struct EvalOptions {
   std::string data, split, db, weights = "p=0.6,q=0.2,v=0.2", knn;
   std::vector<std::string> methods;
+  std::string report;
+  int max_frames = 0;
   bool json = false;
   perf::PerformerOptions performer = default_performer();
   perf::PipelineOptions pipeline;
@@ -148,7 +151,8 @@ struct EvalOptions {
 
 void run_eval(const EvalOptions& o) {
   const std::string data = motion::locate_data_folder(o.data).path;
-  const auto test = held_out_clips(o.split, data);
+  perf::EvalSetup setup;
+  setup.test_clips = held_out_clips(o.split, data);
   perf::MotionDatabase db;
   if (!o.db.empty()) {
     db = perf::load_database(o.db);
@@ -156,58 +160,48 @@ void run_eval(const EvalOptions& o) {
     BuildDbOptions bo;
     bo.weights = o.weights;
     bo.knn = o.knn;
-    db = build_db(bo, perf::database_files(data, test));
+    db = build_db(bo, perf::database_files(data, setup.test_clips));
   }
-  // The database must not contain a test clip.
-  for (const auto& t : test) {
-    const std::string name = fs::path(t).filename().string();
-    for (const auto& c : db.clips)
-      if (c.name == name || c.name == name + " (mirrored)")
-        throw motion::Error("the database contains the test clip " + name + ": build it without the split's clips");
-  }
-  const std::vector<std::string> methods = o.methods.empty() ? perf::method_names() : o.methods;
-  std::vector<perf::MetricsAccumulator> acc(methods.size());
-  long long test_frames = 0;
-  for (std::size_t c = 0; c < test.size(); ++c) {
-    const motion::Clip clip = motion::read_bvh_file(test[c]);
-    perf::PerformerOptions po = o.performer;
-    po.seed = o.performer.seed + c;
-    const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, po);
-    const motion::Clip truth = motion::slice(synth.truth, po.calibration_frames, synth.truth.frame_count());
-    test_frames += truth.frame_count();
-    for (std::size_t m = 0; m < methods.size(); ++m) {
-      progress_line(fmt::format("evaluating clip {}/{} ({}), {}", c + 1, test.size(), fs::path(test[c]).filename().string(),
-                                methods[m]));
-      perf::PipelineOptions p = o.pipeline;
-      p.method = methods[m];
-      const perf::Reconstruction r = perf::reconstruct(db, synth.stream, po.calibration_frames, p);
-      perf::Metrics met = perf::evaluate(truth, r.clip, db.site_joints, r.frame_ms);
-      met.held_frames = r.held_frames;
-      acc[m].add(met, r.frame_ms);
-    }
-  }
+  setup.variants = perf::method_variants(o.methods.empty() ? perf::method_names() : o.methods, o.pipeline);
+  setup.performer = o.performer;
+  setup.max_frames = o.max_frames;
+  setup.keep_clips = !o.report.empty();
+  setup.progress = [](int c, int n, const std::string& clip, const std::string& label) {
+    progress_line(fmt::format("evaluating clip {}/{} ({}), {}", c + 1, n, clip, label));
+  };
+  const perf::EvalResult r = perf::evaluate_variants(db, setup);
   progress_line("", true);
-  nlohmann::json out{{"db_frames", db.frames}, {"test_frames", test_frames}, {"test_clips", test.size()}};
+
+  nlohmann::json out{{"db_frames", db.frames}, {"test_frames", r.test_frames}, {"test_clips", r.clips.size()}};
   nlohmann::json jm = nlohmann::json::object();
   if (!o.json)
     fmt::print("database {} frames, test {} frames from {} held-out clips\n\n{:<14} {:>9} {:>9} {:>11} {:>10} {:>8} {:>9} {:>8}\n",
-               db.frames, test_frames, test.size(), "method", "angle °", "pos cm", "vel cm/s", "jitter", "ee cm",
+               db.frames, r.test_frames, r.clips.size(), "method", "angle °", "pos cm", "vel cm/s", "jitter", "ee cm",
                "ms med", "ms p99");
-  double truth_jitter = 0;
-  for (std::size_t m = 0; m < methods.size(); ++m) {
-    const perf::Metrics r = acc[m].result();
-    truth_jitter = r.jitter_truth;
-    jm[methods[m]] = {{"mjae_deg", r.mjae_deg}, {"mpjpe_cm", r.mpjpe_cm}, {"mpjve_cm_s", r.mpjve_cm_s},
-                      {"jitter", r.jitter},     {"ee_cm", r.ee_cm},       {"ms_median", r.ms_median},
-                      {"ms_p99", r.ms_p99},     {"held_frames", r.held_frames}};
+  for (std::size_t v = 0; v < setup.variants.size(); ++v) {
+    const perf::Metrics& m = r.overall[v];
+    jm[setup.variants[v].label] = {{"mjae_deg", m.mjae_deg}, {"mpjpe_cm", m.mpjpe_cm}, {"mpjve_cm_s", m.mpjve_cm_s},
+                                   {"jitter", m.jitter},     {"ee_cm", m.ee_cm},       {"ms_median", m.ms_median},
+                                   {"ms_p99", m.ms_p99},     {"held_frames", m.held_frames}};
     if (!o.json)
-      fmt::print("{:<14} {:>9.2f} {:>9.2f} {:>11.1f} {:>10.0f} {:>8.2f} {:>9.3f} {:>8.3f}\n", methods[m], r.mjae_deg,
-                 r.mpjpe_cm, r.mpjve_cm_s, r.jitter, r.ee_cm, r.ms_median, r.ms_p99);
+      fmt::print("{:<14} {:>9.2f} {:>9.2f} {:>11.1f} {:>10.0f} {:>8.2f} {:>9.3f} {:>8.3f}\n", setup.variants[v].label,
+                 m.mjae_deg, m.mpjpe_cm, m.mpjve_cm_s, m.jitter, m.ee_cm, m.ms_median, m.ms_p99);
   }
   out["methods"] = jm;
-  out["jitter_truth"] = truth_jitter;
-  if (o.json) fmt::print("{}\n", out.dump(2));
-  else fmt::print("{:<14} {:>9} {:>9} {:>11} {:>10.0f}\n", "ground truth", "", "", "", truth_jitter);
+  out["jitter_truth"] = r.truth_jitter;
+  if (!o.report.empty()) {
+    ReportInfo info;
+    info.command = "troupe perf eval --report " + o.report;
+    info.db_frames = db.frames;
+    write_eval_report(o.report, db, setup.variants, r, info);
+    out["report"] = (fs::path(o.report) / "report.md").string();
+  }
+  if (o.json) {
+    fmt::print("{}\n", out.dump(2));
+    return;
+  }
+  fmt::print("{:<14} {:>9} {:>9} {:>11} {:>10.0f}\n", "ground truth", "", "", "", r.truth_jitter);
+  if (!o.report.empty()) fmt::print("\nreport: {}\n", (fs::path(o.report) / "report.md").string());
 }
 
 }  // namespace
@@ -257,9 +251,13 @@ void register_perf(CLI::App& app) {
     cmd->add_option("--methods", o->methods, "Methods to compare (default: all)");
     cmd->add_option("--weights", o->weights, "Query metric weights when building the database")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print one JSON object: db_frames, test_frames, methods.{name}.{mjae_deg,...}");
+    cmd->add_option("--report", o->report, "Write a report folder: report.md, CSVs, PNG plots and pose pictures");
+    cmd->add_option("--max-frames", o->max_frames, "Use at most this many frames of each clip (0: all)")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
     add_pipeline_options(*cmd, o->pipeline);
     add_performer_options(*cmd, o->performer);
-    cmd->footer("Example:\n  troupe perf eval --json");
+    cmd->footer("Examples:\n  troupe perf eval --json\n  troupe perf eval --db perf.db --report eval-report");
     cmd->callback([o] { run_eval(*o); });
   }
   register_perf_bench(*perf);

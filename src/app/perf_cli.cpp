@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <map>
+#include <string>
 
 namespace troupe::app {
 
@@ -49,8 +51,19 @@ void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
   cmd.add_option("--beta", o.filter_options.beta, "Temporal filter β: share of the last step predicted")->capture_default_str();
   cmd.add_flag("!--no-ik", o.ik, "Skip pinning the limbs to the sensors");
   cmd.add_flag("!--no-previous", o.previous_neighbors, "Do not train on the previous frame's neighbours");
-  cmd.add_flag("!--no-smoothing", o.smoothing.enabled, "Do not smooth the sensors (One Euro filter) before use");
-  cmd.add_option("--smooth-cutoff", o.smoothing.min_cutoff_hz, "Sensor smoothing cutoff at rest, Hz")->capture_default_str();
+  cmd.add_flag("!--no-smoothing", o.smoothing.enabled, "Do not smooth the sensors before use");
+  cmd.add_option("--smoothing", o.smoothing.method, "Sensor smoothing filter: kalman or one_euro")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, perf::SmoothingMethod>{
+          {"kalman", perf::SmoothingMethod::Kalman}, {"one_euro", perf::SmoothingMethod::OneEuro}}))
+      ->default_str("one_euro");
+  cmd.add_option("--smooth-noise-cm", o.smoothing.noise_cm, "Kalman: sensor position noise σ assumed, cm")
+      ->capture_default_str();
+  cmd.add_option("--smooth-jerk-cm", o.smoothing.jerk_cm, "Kalman: motion's jerk noise √q, cm/s^2.5 (higher: less lag, more noise)")
+      ->capture_default_str();
+  cmd.add_option("--smooth-noise-deg", o.smoothing.noise_deg, "Kalman: sensor orientation noise σ assumed, degrees")
+      ->capture_default_str();
+  cmd.add_option("--smooth-jerk-deg", o.smoothing.jerk_deg, "Kalman: angular jerk noise √q, deg/s^2.5")->capture_default_str();
+  cmd.add_option("--smooth-cutoff", o.smoothing.min_cutoff_hz, "One Euro: sensor smoothing cutoff at rest, Hz")->capture_default_str();
   cmd.add_option("--smooth-beta", o.smoothing.beta, "Sensor smoothing cutoff growth, Hz per cm/s")->capture_default_str();
   cmd.add_option("--smooth-cutoff-rot", o.smoothing.min_cutoff_rot_hz, "Orientation smoothing cutoff at rest, Hz")
       ->capture_default_str();

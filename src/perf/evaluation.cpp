@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 
+#include "motion/bvh.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "motion/fk.h"
@@ -65,15 +66,23 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
 }
 
-double mean_jerk(const std::vector<Vec3>& p, std::size_t J, std::size_t F, double dt) {
+// Mean jerk magnitude (cm/s³) of #J joint positions over F frames: over all
+// joints, and per joint into `per_joint` (#J).
+double mean_jerk(const std::vector<Vec3>& p, std::size_t J, std::size_t F, double dt, std::vector<double>& per_joint) {
+  per_joint.assign(J, 0);
   if (F < 4) return 0;
-  double sum = 0;
   for (std::size_t f = 3; f < F; ++f)
     for (std::size_t j = 0; j < J; ++j) {
       const Vec3 d = p[f * J + j] - p[(f - 1) * J + j] * 3.0 + p[(f - 2) * J + j] * 3.0 - p[(f - 3) * J + j];
-      sum += motion::norm(d);
+      per_joint[j] += motion::norm(d);
     }
-  return sum / (static_cast<double>((F - 3) * J) * dt * dt * dt);
+  const double scale = 1.0 / (static_cast<double>(F - 3) * dt * dt * dt);
+  double sum = 0;
+  for (double& v : per_joint) {
+    v *= scale;
+    sum += v;
+  }
+  return sum / static_cast<double>(J);
 }
 
 }  // namespace
@@ -96,10 +105,13 @@ Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const st
   double angle = 0, pos = 0, vel = 0, ee = 0;
   std::size_t vel_count = 0;
   if (frame_error) frame_error->assign(F, 0);
+  m.joint_angle_deg.assign(J, 0);
   for (std::size_t f = 0; f < F; ++f) {
     double frame_angle = 0;
     for (std::size_t j = 0; j < J; ++j) {
-      frame_angle += motion::geodesic_angle(truth.rotations[f * J + j], result.rotations[f * J + j]);
+      const double angle_j = motion::geodesic_angle(truth.rotations[f * J + j], result.rotations[f * J + j]);
+      frame_angle += angle_j;
+      m.joint_angle_deg[j] += angle_j;
       const Vec3 a = pt[f * J + j] - pt[f * J + pelvis], b = pr[f * J + j] - pr[f * J + pelvis];
       pos += motion::distance(a, b);
       if (f > 0) {
@@ -119,12 +131,23 @@ Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const st
   m.mpjpe_cm = pos / static_cast<double>(F * J);
   m.mpjve_cm_s = vel_count ? vel / static_cast<double>(vel_count) : 0;
   m.ee_cm = sites.size() > 1 ? ee / static_cast<double>(F * (sites.size() - 1)) : 0;
-  m.jitter = mean_jerk(pr, J, F, dt);
-  m.jitter_truth = mean_jerk(pt, J, F, dt);
+  for (double& a : m.joint_angle_deg) a *= 180.0 / 3.14159265358979323846 / static_cast<double>(F);
+  m.jitter = mean_jerk(pr, J, F, dt, m.joint_jitter);
+  m.jitter_truth = mean_jerk(pt, J, F, dt, m.joint_jitter_truth);
   m.ms_median = percentile(frame_ms, 0.5);
   m.ms_p99 = percentile(frame_ms, 0.99);
   return m;
 }
+
+namespace {
+
+// sum += w·v elementwise (sum sized to v on first use).
+void add_weighted(std::vector<double>& sum, const std::vector<double>& v, double w) {
+  if (sum.size() < v.size()) sum.resize(v.size(), 0);
+  for (std::size_t i = 0; i < v.size(); ++i) sum[i] += w * v[i];
+}
+
+}  // namespace
 
 void MetricsAccumulator::add(const Metrics& m, const std::vector<double>& frame_ms) {
   const double w = m.frames;
@@ -136,6 +159,9 @@ void MetricsAccumulator::add(const Metrics& m, const std::vector<double>& frame_
   sum_.jitter_truth += m.jitter_truth * w;
   sum_.ee_cm += m.ee_cm * w;
   sum_.held_frames += m.held_frames;
+  add_weighted(sum_.joint_angle_deg, m.joint_angle_deg, w);
+  add_weighted(sum_.joint_jitter, m.joint_jitter, w);
+  add_weighted(sum_.joint_jitter_truth, m.joint_jitter_truth, w);
   ms_.insert(ms_.end(), frame_ms.begin(), frame_ms.end());
 }
 
@@ -149,10 +175,65 @@ Metrics MetricsAccumulator::result() const {
     m.jitter /= w;
     m.jitter_truth /= w;
     m.ee_cm /= w;
+    for (auto* v : {&m.joint_angle_deg, &m.joint_jitter, &m.joint_jitter_truth})
+      for (double& x : *v) x /= w;
   }
   m.ms_median = percentile(ms_, 0.5);
   m.ms_p99 = percentile(ms_, 0.99);
   return m;
+}
+
+std::vector<EvalVariant> method_variants(const std::vector<std::string>& methods, const PipelineOptions& base) {
+  std::vector<EvalVariant> out;
+  for (const auto& m : methods) {
+    EvalVariant v{m, base};
+    v.pipeline.method = m;
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+EvalResult evaluate_variants(const MotionDatabase& db, const EvalSetup& setup) {
+  if (setup.test_clips.empty()) throw motion::Error("evaluate: no test clip");
+  if (setup.variants.empty()) throw motion::Error("evaluate: nothing to evaluate (no method)");
+  for (const auto& t : setup.test_clips) {
+    const std::string name = fs::path(t).filename().string();
+    for (const auto& c : db.clips)
+      if (c.name == name || c.name == name + " (mirrored)")
+        throw motion::Error("the database contains the test clip " + name + ": build it without the split's clips");
+  }
+  const std::size_t V = setup.variants.size();
+  std::vector<MetricsAccumulator> acc(V);
+  EvalResult out;
+  for (std::size_t c = 0; c < setup.test_clips.size(); ++c) {
+    motion::Clip clip = motion::read_bvh_file(setup.test_clips[c]);
+    if (setup.max_frames > 0 && clip.frame_count() > setup.max_frames) clip = motion::slice(clip, 0, setup.max_frames);
+    PerformerOptions po = setup.performer;
+    po.seed = setup.performer.seed + c;
+    const auto synth = synthesize_performance(clip, db.layout, db.calibration_pose, po);
+    ClipEvaluation ce;
+    ce.name = fs::path(setup.test_clips[c]).filename().string();
+    ce.truth = motion::slice(synth.truth, po.calibration_frames, synth.truth.frame_count());
+    ce.frames = ce.truth.frame_count();
+    out.test_frames += ce.frames;
+    for (std::size_t v = 0; v < V; ++v) {
+      if (setup.progress)
+        setup.progress(static_cast<int>(c), static_cast<int>(setup.test_clips.size()), ce.name, setup.variants[v].label);
+      Reconstruction r = reconstruct(db, synth.stream, po.calibration_frames, setup.variants[v].pipeline);
+      std::vector<double> frame_error;
+      Metrics met = evaluate(ce.truth, r.clip, db.site_joints, r.frame_ms, &frame_error);
+      met.held_frames = r.held_frames;
+      acc[v].add(met, r.frame_ms);
+      ce.metrics.push_back(std::move(met));
+      ce.frame_error.push_back(std::move(frame_error));
+      if (setup.keep_clips) ce.results.push_back(std::move(r.clip));
+    }
+    if (!setup.keep_clips) ce.truth = {};
+    out.clips.push_back(std::move(ce));
+  }
+  for (auto& a : acc) out.overall.push_back(a.result());
+  out.truth_jitter = out.overall.front().jitter_truth;
+  return out;
 }
 
 std::vector<std::string> read_split_file(const std::string& path, const std::string& data_folder) {

@@ -1,6 +1,7 @@
 // Evaluation of reconstructions against ground truth (DESIGN §4 protocol).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct Metrics {
   double ms_median = 0;     // per-frame pipeline time, milliseconds
   double ms_p99 = 0;
   int held_frames = 0;      // frames where the pipeline held its pose (sensor missing too long)
+  // Per joint (#J, skeleton order): mean angle error (degrees), mean jerk of
+  // the result and of the truth (cm/s³).
+  std::vector<double> joint_angle_deg, joint_jitter, joint_jitter_truth;
 };
 
 struct Reconstruction {
@@ -55,6 +59,49 @@ class MetricsAccumulator {
   Metrics sum_;
   std::vector<double> ms_;
 };
+
+// One configuration under evaluation: a label (a method name, "gaussian",
+// "5 bases", ...) and the pipeline options it runs with.
+struct EvalVariant {
+  std::string label;
+  PipelineOptions pipeline;
+};
+
+// The methods given (each with `base` options and its name as label).
+std::vector<EvalVariant> method_variants(const std::vector<std::string>& methods, const PipelineOptions& base);
+
+// The evaluation protocol (DESIGN §4) over a set of held-out clips: for each
+// clip a synthetic performer (seed = performer.seed + clip index) acts it
+// out, and every variant reconstructs it from the same sensor stream.
+struct EvalSetup {
+  std::vector<std::string> test_clips;   // BVH paths
+  std::vector<EvalVariant> variants;
+  PerformerOptions performer;
+  int max_frames = 0;                    // frames of each clip used (0: all)
+  bool keep_clips = false;               // keep the truth and every result clip (for pictures)
+  // Called before each (clip, variant): clip index, clip count, clip file name, variant label.
+  std::function<void(int, int, const std::string&, const std::string&)> progress;
+};
+
+struct ClipEvaluation {
+  std::string name;                                // file name of the clip
+  int frames = 0;                                  // evaluated frames (after the calibration hold)
+  std::vector<Metrics> metrics;                    // per variant
+  std::vector<std::vector<double>> frame_error;    // per variant: per-frame mean joint angle error, degrees
+  motion::Clip truth;                              // when keep_clips
+  std::vector<motion::Clip> results;               // per variant, when keep_clips
+};
+
+struct EvalResult {
+  long long test_frames = 0;
+  std::vector<Metrics> overall;        // per variant, frame-weighted over the clips
+  double truth_jitter = 0;             // jitter of the ground truth over the same frames, cm/s³
+  std::vector<ClipEvaluation> clips;   // in test_clips order
+};
+
+// Throws motion::Error when a test clip is in the database (by file name,
+// mirrored copies included), when there is no test clip or no variant.
+EvalResult evaluate_variants(const MotionDatabase& db, const EvalSetup& setup);
 
 // Reads a split file: one path per line relative to the data folder, '#'
 // comments. Throws motion::ParseError for a listed file that does not exist.

@@ -67,24 +67,18 @@ double int_power(double b, int p) {
 }
 
 template <int MaxM>
-class KccaCore {
+class KccaCore : private CoreBase {
  public:
   static constexpr std::string_view kName = "kcca";
 
-  explicit KccaCore(const LocalModelOptions& options) : opt_(options) {}
+  using CoreBase::CoreBase;
 
   void fit(const TrainingSet& set) {
-    m_ = set.m;
-    dx_ = set.dx;
-    dy_ = set.dy;
+    const auto [X, Y] = begin_fit(set);
     const Eigen::Index m = m_;
-    const ConstRowMap X(set.x, m, dx_);
-    const ConstRowMap Y(set.y, m, dy_);
 
     // Outputs: mean and centred copy (used by the polynomial kernel and by B).
-    RowMap Yc(yc_.take(static_cast<std::size_t>(m) * dy_), m, dy_);
-    VecMap mu_y(mu_y_.take(static_cast<std::size_t>(dy_)), dy_);
-    centre_rows(Y, Yc, mu_y);
+    const auto [Yc, mu_y] = centre_rows(Y, yc_, mu_y_);
     VecMap y0(y0_.take(static_cast<std::size_t>(dy_)), dy_);
     y0 = mu_y;
     l_ = 0;
@@ -159,12 +153,8 @@ class KccaCore {
     Ybar_.noalias() = FyT_.transpose() * V_;
 
     // Affine least squares: centre the reduced coordinates.
-    zmean_.resize(l);
-    zmean_.noalias() = Z_.colwise().mean().transpose();
-    Z_.rowwise() -= zmean_.transpose();
-    ybar_mean_.resize(l);
-    ybar_mean_.noalias() = Ybar_.colwise().mean().transpose();
-    Ybar_.rowwise() -= ybar_mean_.transpose();
+    subtract_row_mean(Z_, zmean_);
+    subtract_row_mean(Ybar_, ybar_mean_);
 
     // Aᵀ = (ZᵀZ + λ_A I)⁻¹ ZᵀȲ   (eq. 3.4)
     Q_.resize(l, l);
@@ -252,11 +242,7 @@ class KccaCore {
     RowMap Xs(xs_.take(static_cast<std::size_t>(m) * dx_), m, dx_);
     if (opt_.kernel == KernelType::Gaussian) {
       Xs = X;
-      pairwise_squared_distances(X, D_);
-      const double s2 = mean_squared_spread(D_) * opt_.sigma_scale * opt_.sigma_scale;
-      const double inv = 1.0 / (2.0 * s2);
-      inv_two_sigma2_ = (s2 > 0.0 && std::isfinite(inv)) ? inv : 0.0;
-      Kx_ = (-inv_two_sigma2_ * D_.array()).exp().matrix();
+      inv_two_sigma2_ = gaussian_kernel(X, Kx_);
       return 1.0;
     }
     VecMap mu(mu_x_.take(static_cast<std::size_t>(dx_)), dx_);
@@ -266,11 +252,7 @@ class KccaCore {
 
   double output_kernel(const ConstRowMap& Y, const RowMap& Yc) {
     if (opt_.kernel == KernelType::Gaussian) {
-      pairwise_squared_distances(Y, D_);
-      const double s2 = mean_squared_spread(D_) * opt_.sigma_scale * opt_.sigma_scale;
-      const double inv = 1.0 / (2.0 * s2);
-      const double a = (s2 > 0.0 && std::isfinite(inv)) ? inv : 0.0;
-      Ky_ = (-a * D_.array()).exp().matrix();
+      gaussian_kernel(Y, Ky_);
       return 1.0;
     }
     RowMap Ys(ys_.take(static_cast<std::size_t>(Yc.size())), Yc.rows(), Yc.cols());
@@ -278,14 +260,23 @@ class KccaCore {
     return polynomial_kernel(Ys, Ky_);
   }
 
+  // K = exp(−‖p_i − p_j‖²/2σ²) over the rows p_i of P (m×d), σ = sigma_scale·s
+  // with s² the rows' mean squared distance to their mean (D_ holds the
+  // squared distances). Returns 1/(2σ²), 0 when the rows coincide (K = 1).
+  double gaussian_kernel(const ConstRowMap& P, SqMat<MaxM>& K) {
+    pairwise_squared_distances(P, D_);
+    const double s2 = mean_squared_spread(D_) * opt_.sigma_scale * opt_.sigma_scale;
+    const double a = reciprocal_or_zero(2.0 * s2);
+    K = (-a * D_.array()).exp().matrix();
+    return a;
+  }
+
   // K = (Pc Pcᵀ/s² + c)^p for centred rows Pc (m×d), s² = mean squared norm
   // of the rows; afterwards the rows of Pc are scaled to Pc/s² so that
   // k(x, x_i) = ((x − μ)·Pc_i + c)^p. Returns max diag(K).
   double polynomial_kernel(RowMap& Pc, SqMat<MaxM>& K) {
     const Eigen::Index m = Pc.rows();
-    const double s2 = Pc.squaredNorm() / static_cast<double>(m);
-    const double inv = 1.0 / s2;
-    const double scale = (s2 > 0.0 && std::isfinite(inv)) ? inv : 0.0;
+    const double scale = reciprocal_or_zero(Pc.squaredNorm() / static_cast<double>(m));
     Pc *= std::sqrt(scale);
     K.resize(m, m);
     K.noalias() = Pc * Pc.transpose();
@@ -297,8 +288,7 @@ class KccaCore {
   using Mat = SqMat<MaxM>;
   using Vec = MVec<MaxM>;
 
-  LocalModelOptions opt_;
-  int m_ = 0, dx_ = 0, dy_ = 0, l_ = 0;
+  int l_ = 0;
 
   // State read by predict().
   double inv_two_sigma2_ = 0.0;  // Gaussian input kernel: 1/(2σ²), 0 if degenerate

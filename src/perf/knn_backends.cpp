@@ -15,10 +15,10 @@
 //               list) and keeps its search state in globals: one ANN query at
 //               a time per process.
 //
-// All back-ends score candidates with the same float kernel as the scan, so
-// an exact back-end returns bit-identical distances. Queries keep their
-// scratch space in the index object (sized at build/restore), so one object
-// must not be queried from two threads at once.
+// All back-ends score candidates with the same float kernel as the scan
+// (knn_common.h), so an exact back-end returns bit-identical distances.
+// Queries keep their scratch space in the index object (sized at
+// build/restore), so one object must not be queried from two threads at once.
 //
 // Serialised form of every back-end: an 8-byte magic, n, dim, the payload's
 // size and FNV-1a hash, then the payload; restore() refuses data whose
@@ -43,67 +43,19 @@
 #include <span>
 #include <stdexcept>
 #include <thread>
-#if defined(__SSE__)
-#include <xmmintrin.h>
-#endif
 
+#include "perf/knn_common.h"
 #include "perf/knn_index.h"
 
 namespace troupe::perf {
 
-namespace detail {
-// Listed by knn_index.cpp's factory (declared there too).
-struct KnnBackend {
-  std::string_view name;
-  std::unique_ptr<KnnIndex> (*make)();
-};
-std::span<const KnnBackend> extra_knn_backends();
-}  // namespace detail
-
 namespace {
 
+using detail::FlushSubnormals;
+using detail::squared_distance;
+using detail::sum_lanes;
+
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-// Same kernel as knn_index.cpp's (keep them identical): squared Euclidean
-// distance of two #dim float rows, eight independent partial sums so that
-// -O3 vectorises it without reassociation.
-inline float squared_distance(const float* a, const float* b, int dim) {
-  float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  int d = 0;
-  for (; d + 8 <= dim; d += 8)
-    for (int l = 0; l < 8; ++l) {
-      const float t = a[d + l] - b[d + l];
-      acc[l] += t * t;
-    }
-  float tail = 0;
-  for (; d < dim; ++d) {
-    const float t = a[d] - b[d];
-    tail += t * t;
-  }
-  return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail;
-}
-
-// Flushes subnormal floats to zero (FTZ, DAZ) for one query, restoring the
-// caller's mode after. Feature rows can hold values like 1e-20 where a
-// component is zero up to rounding; their squares are subnormal, and x86
-// takes a ~100-cycle assist on every such operation, making a query several
-// times slower for no change in the result (they contribute < 1e-37).
-class FlushSubnormals {
- public:
-#if defined(__SSE__)
-  FlushSubnormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }
-  ~FlushSubnormals() { _mm_setcsr(saved_); }
-#else
-  FlushSubnormals() = default;
-#endif
-  FlushSubnormals(const FlushSubnormals&) = delete;
-  FlushSubnormals& operator=(const FlushSubnormals&) = delete;
-
- private:
-#if defined(__SSE__)
-  unsigned saved_;
-#endif
-};
 
 void check_points(std::string_view who, const float* points, std::int64_t n, int dim) {
   if (n < 0 || dim <= 0 || (n > 0 && points == nullptr))
@@ -119,13 +71,7 @@ class TopK {
   TopK(Neighbor* out, int k) : out_(out), k_(k) {}
   float worstDist() const { return count_ == k_ ? out_[k_ - 1].distance2 : kInf; }
   bool addPoint(float d2, std::uint32_t index) {
-    if (count_ == k_ && !(d2 < out_[k_ - 1].distance2)) return true;
-    int j = count_ < k_ ? count_++ : k_ - 1;
-    while (j > 0 && out_[j - 1].distance2 > d2) {
-      out_[j] = out_[j - 1];
-      --j;
-    }
-    out_[j] = Neighbor{static_cast<std::int32_t>(index), d2};
+    detail::offer_sorted(out_, count_, k_, Neighbor{static_cast<std::int32_t>(index), d2});
     return true;  // keep searching
   }
   int size() const { return count_; }
@@ -508,7 +454,7 @@ struct PcaFrame {
         for (std::size_t l = 0; l < 8; ++l) acc[l] += v[j + l] * centred[j + l];
       float rest = 0;
       for (; j < d; ++j) rest += v[j] * centred[j];
-      z[a] = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + rest;
+      z[a] = sum_lanes(acc) + rest;
       if (a < static_cast<std::size_t>(reduced)) head += static_cast<double>(z[a]) * z[a];
     }
     return head;
@@ -573,7 +519,7 @@ struct PcaRows {
         acc[l] += t * t;
       }
       d += 8;
-      const float partial = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+      const float partial = sum_lanes(acc);
       if (partial > bound) return partial;
     }
     float tail = 0;
@@ -581,7 +527,7 @@ struct PcaRows {
       const float t = query[d] - b[d];
       tail += t * t;
     }
-    return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail;
+    return sum_lanes(acc) + tail;
   }
 };
 
@@ -852,14 +798,7 @@ class HnswIndex final : public KnnIndex {
     Candidate* pool = pool_.data();
     int size = 0;
     auto offer = [&](std::uint32_t id, float d) {  // into the sorted pool; returns its slot or ef
-      if (size == ef && !(d < pool[ef - 1].distance2)) return ef;
-      int p = size < ef ? size++ : ef - 1;
-      while (p > 0 && pool[p - 1].distance2 > d) {
-        pool[p] = pool[p - 1];
-        --p;
-      }
-      pool[p] = Candidate{d, id, false};
-      return p;
+      return detail::offer_sorted(pool, size, ef, Candidate{d, id, false});
     };
     // Seeds: the kSeeds points around the query's leaf of the seed tree (one
     // root-to-leaf descent, no backtracking). A subtree's points are

@@ -22,26 +22,19 @@ namespace troupe::perf::detail {
 namespace {
 
 template <int MaxM>
-class KnnBlendCore {
+class KnnBlendCore : private CoreBase {
  public:
   static constexpr std::string_view kName = "knn_blend";
 
-  explicit KnnBlendCore(const LocalModelOptions&) {}
+  using CoreBase::CoreBase;
 
   void fit(const TrainingSet& set) {
-    m_ = set.m;
-    dx_ = set.dx;
-    dy_ = set.dy;
-    const Eigen::Index m = m_;
-    const ConstRowMap X(set.x, m, dx_);
-    const ConstRowMap Y(set.y, m, dy_);
-    RowMap Xs(xs_.take(static_cast<std::size_t>(m) * dx_), m, dx_);
-    RowMap Ys(ys_.take(static_cast<std::size_t>(m) * dy_), m, dy_);
+    const auto [X, Y] = begin_fit(set);
+    RowMap Ys(ys_.take(static_cast<std::size_t>(m_) * dy_), m_, dy_);
     Ys = Y;
-    // Spread of the inputs via a centred copy in Xs, then the inputs themselves.
-    VecMap mu(mu_x_.take(static_cast<std::size_t>(dx_)), dx_);
-    centre_rows(X, Xs, mu);
-    epsilon_ = 1e-9 * Xs.squaredNorm() / static_cast<double>(m);
+    // Spread of the inputs via a centred copy in xs_, then the inputs themselves.
+    RowMap Xs = centre_rows(X, xs_, mu_x_).rows;
+    epsilon_ = 1e-9 * Xs.squaredNorm() / static_cast<double>(m_);
     Xs = X;
     VecMap mu_y(mu_y_.take(static_cast<std::size_t>(dy_)), dy_);
     mu_y.noalias() = Y.colwise().mean().transpose();
@@ -74,7 +67,6 @@ class KnnBlendCore {
   }
 
  private:
-  int m_ = 0, dx_ = 0, dy_ = 0;
   double epsilon_ = 0.0;
   Buffer xs_;    // m×dx: training inputs
   Buffer ys_;    // m×dy: training outputs

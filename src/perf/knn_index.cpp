@@ -6,72 +6,22 @@
 // #n by #dim float rows, a distance kernel the compiler vectorises (eight
 // independent partial sums, so no -ffast-math reassociation is needed), and the
 // running top k kept sorted in the caller's output array (insertion, k is 8 in
-// the per-frame path) — no heap, no allocation, no second pass.
+// the per-frame path) — no heap, no allocation, no second pass. The kernel and
+// the insertion are shared with the other back-ends (knn_common.h).
 #include "perf/knn_index.h"
 
 #include <cstring>
 #include <limits>
-#include <span>
 #include <stdexcept>
-#if defined(__SSE__)
-#include <xmmintrin.h>
-#endif
+
+#include "perf/knn_common.h"
 
 namespace troupe::perf {
 
-namespace detail {
-// The back-ends of knn_backends.cpp, in listing order (defined there).
-struct KnnBackend {
-  std::string_view name;
-  std::unique_ptr<KnnIndex> (*make)();
-};
-std::span<const KnnBackend> extra_knn_backends();
-}  // namespace detail
-
 namespace {
 
-// Squared Euclidean distance of two #dim float rows. Eight lanes of partial
-// sums: GCC turns the inner loop into packed SSE (two 4-wide sub/mul/add per
-// step) at -O3 without reassociating a single accumulator.
-// knn_backends.cpp has the same kernel: keep them identical so every exact
-// back-end reports bit-identical distances (tests/test_knn_index.cpp checks).
-inline float squared_distance(const float* a, const float* b, int dim) {
-  float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  int d = 0;
-  for (; d + 8 <= dim; d += 8)
-    for (int l = 0; l < 8; ++l) {
-      const float t = a[d + l] - b[d + l];
-      acc[l] += t * t;
-    }
-  float tail = 0;
-  for (; d < dim; ++d) {
-    const float t = a[d] - b[d];
-    tail += t * t;
-  }
-  return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail;
-}
-
-// Flushes subnormal floats to zero (FTZ, DAZ) for one query, restoring the
-// caller's mode after. Feature rows can hold values like 1e-20 where a
-// component is zero up to rounding; their squares are subnormal, and x86
-// takes a ~100-cycle assist on every such operation, making a query several
-// times slower for no change in the result (they contribute < 1e-37).
-class FlushSubnormals {
- public:
-#if defined(__SSE__)
-  FlushSubnormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }
-  ~FlushSubnormals() { _mm_setcsr(saved_); }
-#else
-  FlushSubnormals() = default;
-#endif
-  FlushSubnormals(const FlushSubnormals&) = delete;
-  FlushSubnormals& operator=(const FlushSubnormals&) = delete;
-
- private:
-#if defined(__SSE__)
-  unsigned saved_;
-#endif
-};
+using detail::FlushSubnormals;
+using detail::squared_distance;
 
 class ScanIndex final : public KnnIndex {
  public:
@@ -116,13 +66,8 @@ class ScanIndex final : public KnnIndex {
     for (std::int64_t i = 0; i < n_; ++i, row += dim_) {
       const float d2 = squared_distance(q, row, dim_);
       if (count == want && !(d2 < worst)) continue;
-      // Insert into the sorted out[0..count), dropping the last when full.
-      int j = count < want ? count++ : want - 1;
-      while (j > 0 && out[j - 1].distance2 > d2) {
-        out[j] = out[j - 1];
-        --j;
-      }
-      out[j] = Neighbor{static_cast<std::int32_t>(i), d2};
+      // Into the sorted out[0..count), dropping the last when full.
+      detail::insert_sorted(out, count, want, Neighbor{static_cast<std::int32_t>(i), d2});
       if (count == want) worst = out[want - 1].distance2;
     }
     return count;

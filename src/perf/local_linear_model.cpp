@@ -22,25 +22,17 @@ namespace troupe::perf::detail {
 namespace {
 
 template <int MaxM>
-class LocalLinearCore {
+class LocalLinearCore : private CoreBase {
  public:
   static constexpr std::string_view kName = "local_linear";
 
-  explicit LocalLinearCore(const LocalModelOptions& options) : opt_(options) {}
+  using CoreBase::CoreBase;
 
   void fit(const TrainingSet& set) {
-    m_ = set.m;
-    dx_ = set.dx;
-    dy_ = set.dy;
+    const auto [X, Y] = begin_fit(set);
     const Eigen::Index m = m_;
-    const ConstRowMap X(set.x, m, dx_);
-    const ConstRowMap Y(set.y, m, dy_);
-    RowMap Xc(xc_.take(static_cast<std::size_t>(m) * dx_), m, dx_);
-    VecMap mu_x(mu_x_.take(static_cast<std::size_t>(dx_)), dx_);
-    centre_rows(X, Xc, mu_x);
-    RowMap Yc(yc_.take(static_cast<std::size_t>(m) * dy_), m, dy_);
-    VecMap mu_y(mu_y_.take(static_cast<std::size_t>(dy_)), dy_);
-    centre_rows(Y, Yc, mu_y);
+    const auto [Xc, mu_x] = centre_rows(X, xc_, mu_x_);
+    const auto Yc = centre_rows(Y, yc_, mu_y_).rows;
     active_ = false;
 
     G_.resize(m, m);
@@ -76,8 +68,6 @@ class LocalLinearCore {
   using Mat = SqMat<MaxM>;
   using Vec = MVec<MaxM>;
 
-  LocalModelOptions opt_;
-  int m_ = 0, dx_ = 0, dy_ = 0;
   bool active_ = false;
 
   // State read by predict().

@@ -25,25 +25,17 @@ namespace troupe::perf::detail {
 namespace {
 
 template <int MaxM>
-class LocalPcaCore {
+class LocalPcaCore : private CoreBase {
  public:
   static constexpr std::string_view kName = "local_pca";
 
-  explicit LocalPcaCore(const LocalModelOptions& options) : opt_(options) {}
+  using CoreBase::CoreBase;
 
   void fit(const TrainingSet& set) {
-    m_ = set.m;
-    dx_ = set.dx;
-    dy_ = set.dy;
+    const auto [X, Y] = begin_fit(set);
     const Eigen::Index m = m_;
-    const ConstRowMap X(set.x, m, dx_);
-    const ConstRowMap Y(set.y, m, dy_);
-    RowMap Xc(xc_.take(static_cast<std::size_t>(m) * dx_), m, dx_);
-    VecMap mu_x(mu_x_.take(static_cast<std::size_t>(dx_)), dx_);
-    centre_rows(X, Xc, mu_x);
-    RowMap Yc(yc_.take(static_cast<std::size_t>(m) * dy_), m, dy_);
-    VecMap mu_y(mu_y_.take(static_cast<std::size_t>(dy_)), dy_);
-    centre_rows(Y, Yc, mu_y);
+    const auto [Xc, mu_x] = centre_rows(X, xc_, mu_x_);
+    const auto Yc = centre_rows(Y, yc_, mu_y_).rows;
     lx_ = 0;
     if (m < 2) return;
 
@@ -110,8 +102,7 @@ class LocalPcaCore {
   using Mat = SqMat<MaxM>;
   using Vec = MVec<MaxM>;
 
-  LocalModelOptions opt_;
-  int m_ = 0, dx_ = 0, dy_ = 0, lx_ = 0;
+  int lx_ = 0;
 
   // State read by predict().
   Buffer mu_x_;  // dx

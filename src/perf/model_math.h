@@ -25,6 +25,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "perf/local_model.h"
@@ -120,6 +121,61 @@ inline void centre_rows(const ConstRowMap& X, RowMap& Xc, VecMap& mu) {
   for (Eigen::Index i = 0; i < m; ++i) Xc.row(i) -= mu.transpose();
   mu += X.row(0).transpose();
 }
+
+// Views of what centre_rows() wrote into a model's grow-only buffers.
+struct CentredRows {
+  RowMap rows;  // m×d: x_i − x̄
+  VecMap mean;  // d: x̄
+};
+
+// centre_rows() of X (m×d) into grow-only storage: the centred rows into
+// `rows` (m·d doubles), the mean into `mean` (d). The views stay valid until
+// the next take() of either buffer.
+inline CentredRows centre_rows(const ConstRowMap& X, Buffer& rows, Buffer& mean) {
+  const Eigen::Index m = X.rows(), d = X.cols();
+  CentredRows c{RowMap(rows.take(static_cast<std::size_t>(m) * static_cast<std::size_t>(d)), m, d),
+                VecMap(mean.take(static_cast<std::size_t>(d)), d)};
+  centre_rows(X, c.rows, c.mean);
+  return c;
+}
+
+// Rows of A (r×c, any Eigen matrix) minus their mean, in place; the plain
+// column means (c) into `mean` (resized). Unlike centre_rows(), no shift by
+// the first row: for derived coordinates, not raw training data.
+template <typename Mat, typename Vec>
+void subtract_row_mean(Mat& A, Vec& mean) {
+  mean.resize(A.cols());
+  mean.noalias() = A.colwise().mean().transpose();
+  A.rowwise() -= mean.transpose();
+}
+
+// 1/v, or 0 when v ≤ 0, v is NaN or 1/v overflows: the inverse of a scale
+// (a spread, 2σ²) that degrades to 0 for coincident data.
+inline double reciprocal_or_zero(double v) {
+  const double inv = 1.0 / v;
+  return (v > 0.0 && std::isfinite(inv)) ? inv : 0.0;
+}
+
+// Base of every Core (SizeDispatch below): the model's options and the
+// shape of the training set it was last fitted to, m pairs (x_i ∈ R^dx,
+// y_i ∈ R^dy).
+class CoreBase {
+ public:
+  explicit CoreBase(const LocalModelOptions& options) : opt_(options) {}
+
+ protected:
+  // Records the shape of `set` (already validated) in m_, dx_, dy_; returns
+  // row-major views of its inputs X (m×dx) and outputs Y (m×dy).
+  std::pair<ConstRowMap, ConstRowMap> begin_fit(const TrainingSet& set) {
+    m_ = set.m;
+    dx_ = set.dx;
+    dy_ = set.dy;
+    return {ConstRowMap(set.x, m_, dx_), ConstRowMap(set.y, m_, dy_)};
+  }
+
+  LocalModelOptions opt_;
+  int m_ = 0, dx_ = 0, dy_ = 0;
+};
 
 // Pivoted (incomplete) Cholesky of a symmetric positive semi-definite K
 // (m×m): K ≈ G Gᵀ with G = G_out.leftCols(r), r ≤ max_rank, stopping when

@@ -1,29 +1,51 @@
-// Smoothing of calibrated sensor readings before they drive features and IK:
-// a One Euro filter (Casiez, Roussel & Vogel, CHI 2012) per sensor, on
-// position and orientation. At low speed its cutoff is low (tracker noise,
-// ~0.5 cm and ~1° here, disappears); at high speed it rises with the speed
-// (little lag on fast punches). Two cascaded stages give a second-order
-// roll-off, which is what keeps the jerk of the output near natural motion:
-// white noise differentiated three times is dominated by its highest
-// frequencies.
+// Smoothing of calibrated sensor readings before they drive features and IK.
+//
+// Two filters, per sensor, on position and orientation:
+//
+// - kalman: a constant-acceleration Kalman filter (state: position,
+//   velocity, acceleration; white-jerk process noise of spectral density
+//   q, cm²/s⁵; measurement noise r, cm). Orientation: the same model on the
+//   rotation vector of each reading relative to the filtered orientation
+//   (rad, rad²/s⁵). It predicts with velocity and acceleration, so smooth
+//   motion passes with little lag, but each update passes a share K₀ of the
+//   reading's noise straight through, and the jerk of that share is large.
+//   Measured on the default split it trades worse than one_euro: at equal
+//   error its jitter is higher (docs/perf.md, "Smoothing"). All axes share
+//   one covariance (same noise on each), so a sensor costs one 3×3 update.
+// - one_euro (default): the One Euro filter (Casiez, Roussel & Vogel, CHI 2012), a
+//   speed-adaptive first-order low-pass, optionally cascaded twice. Low
+//   cutoff at rest, higher cutoff at speed (little lag, more noise).
 #pragma once
 
 #include <array>
+#include <string>
 
 #include "motion/vec.h"
 #include "perf/sensor_layout.h"
 
 namespace troupe::perf {
 
+enum class SmoothingMethod { Kalman, OneEuro };
+
 struct SmoothingOptions {
   bool enabled = true;
-  double min_cutoff_hz = 1.5;      // cutoff at rest
-  double beta = 0.1;               // cutoff growth per cm/s of speed (Hz·s/cm)
-  double min_cutoff_rot_hz = 1.5;  // the same for orientations
-  double beta_rot = 1.0;           // Hz per rad/s
+  SmoothingMethod method = SmoothingMethod::OneEuro;
+  // kalman
+  double noise_cm = 0.5;             // measurement noise σ of a position, cm
+  double jerk_cm = 2000;             // process noise: √q of the white jerk, cm/s^2.5
+  double noise_deg = 1.0;            // measurement noise σ of an orientation, degrees
+  double jerk_deg = 2000;            // √q of the angular jerk, deg/s^2.5
+  // one_euro
+  double min_cutoff_hz = 1.5;        // cutoff at rest
+  double beta = 0.1;                 // cutoff growth per cm/s of speed (Hz·s/cm)
+  double min_cutoff_rot_hz = 1.5;    // the same for orientations
+  double beta_rot = 1.0;             // Hz per rad/s
   double derivative_cutoff_hz = 1.0;
-  int stages = 2;                  // cascaded filters: 1 or 2
+  int stages = 2;                    // cascaded filters: 1 or 2
 };
+
+// "kalman" or "one_euro"; false for anything else.
+bool parse_smoothing_method(const std::string& text, SmoothingMethod& out);
 
 class SensorSmoother {
  public:
@@ -32,14 +54,29 @@ class SensorSmoother {
   void apply(motion::Transform* sensors, double dt, const SmoothingOptions& options);
 
  private:
-  struct Stage {
+  // Constant-acceleration Kalman state of one quantity (3 axes) with the
+  // covariance P (3×3, symmetric) shared by the axes.
+  struct Kalman {
     bool primed = false;
-    motion::Vec3 p, dp;         // filtered position, filtered velocity (cm/s)
-    motion::Quat q;             // filtered orientation
-    double w = 0;               // filtered angular speed (rad/s)
+    motion::Vec3 x, v, a;   // value, rate, rate of rate
+    std::array<double, 9> P{};
   };
+  struct OneEuroStage {
+    bool primed = false;
+    motion::Vec3 p, dp;     // filtered position, filtered velocity (cm/s)
+    motion::Quat q;         // filtered orientation
+    double w = 0;           // filtered angular speed (rad/s)
+  };
+  struct Sensor {
+    Kalman position, rotation;   // rotation: x = 0 after each update, the orientation is in q
+    motion::Quat q;
+    std::array<OneEuroStage, 2> stages{};
+  };
+  void apply_one_euro(Sensor& s, motion::Transform& t, double dt, const SmoothingOptions& o);
+  void apply_kalman(Sensor& s, motion::Transform& t, double dt, const SmoothingOptions& o);
+
   int n_ = 0;
-  std::array<std::array<Stage, 2>, kMaxSensors> stages_{};
+  std::array<Sensor, kMaxSensors> sensors_{};
 };
 
 }  // namespace troupe::perf
