@@ -2,8 +2,9 @@
 # The main job on the default data: installs what is missing, builds the
 # release preset, checks the whole data folder, summarises a clip, converts
 # it (exact round trip, then sliced + mirrored + 60 fps), builds a motion
-# database and reconstructs a held-out clip from five synthetic sensors, and
-# says where the results went.
+# database, reconstructs a held-out clip from five synthetic sensors, replays
+# them as a live session, evaluates every method on the held-out split with a
+# report folder, and says where the results went.
 # Data folder: $TROUPE_DATA, else ../shared/data beside the project.
 # Output folder: $TROUPE_OUT, else out/demo in the project.
 set -euo pipefail
@@ -49,5 +50,15 @@ echo "== troupe perf reconstruct: a held-out clip from five synthetic sensors (k
 "$troupe" perf reconstruct --db "$out/perf.db" --from-bvh "$heldout" --out "$out/walk_proud_kcca.bvh"
 
 echo
+echo "== troupe perf run: the same sensors as a live session, paced at the capture rate"
+"$troupe" perf run --db "$out/perf.db" --sensors "$out/walk_proud_kcca.sensors.csv" --realtime
+
+echo
+echo "== troupe perf eval: every method on the held-out split, with a report folder"
+"$troupe" perf eval "${data_args[@]}" --db "$out/perf.db" --report "$out/perf-report"
+
+echo
+echo "Reconstruction: $out/walk_proud_kcca.bvh (sensors: $out/walk_proud_kcca.sensors.csv)"
+echo "Evaluation report: $out/perf-report/report.md"
 echo "Results are in $out/:"
 ls -l "$out"

@@ -116,3 +116,17 @@ TEST(MotionDatabase, RefusesClipsOfAnotherSkeletonOrMissingJoints) {
     EXPECT_NE(std::string(e.what()).find("Wing_L"), std::string::npos) << e.what();
   }
 }
+
+TEST(MotionDatabase, MissingJointErrorNamesTheJointTheSensorAndTheClip) {
+  TROUPE_REQUIRE_DATA();
+  perf::SensorLayout layout = perf::default_layout().subset({"hand_l", "ankle_r"});
+  layout.sites[0].joint = "Wing_L";
+  try {
+    perf::build_database(std::vector<std::string>{three_clips()[0]}, layout, {});
+    FAIL();
+  } catch (const motion::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no joint Wing_L (sensor hand_l)"), std::string::npos) << what;
+    EXPECT_NE(what.find("dataset-1_walk_normal_001.bvh"), std::string::npos) << what;
+  }
+}

@@ -56,8 +56,34 @@ TEST(PerfCli, BuildReconstructEvaluate) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("(knn_blend)"), std::string::npos) << r.output;
 
+  // A live session from the CSV: as fast as possible, then paced at 8× the
+  // capture rate (the wall time follows the stream's timestamps).
+  r = run_troupe("perf run --json --db '" + db + "' --sensors '" + sensors + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  j = parse_json(r.output);
+  const int frames = j.at("frames").get<int>();
+  EXPECT_EQ(frames, back.frame_count());
+  EXPECT_NEAR(j.at("capture_fps").get<double>(), 30.0, 0.1);
+  EXPECT_FALSE(j.at("realtime").get<bool>());
+  EXPECT_GT(j.at("fps").get<double>(), 30.0);
+  EXPECT_LE(j.at("pipeline_ms_median").get<double>(), j.at("pipeline_ms_p99").get<double>());
+  EXPECT_EQ(j.at("held_frames").get<int>(), 0);
+  r = run_troupe("perf run --json --realtime --speed 8 --db '" + db + "' --sensors '" + sensors + "' --out '" +
+                 dir.file("live.bvh") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  j = parse_json(r.output);
+  EXPECT_TRUE(j.at("realtime").get<bool>());
+  const double paced_s = (frames - 1) / (30.0 * 8);
+  EXPECT_GE(j.at("wall_s").get<double>(), 0.95 * paced_s);
+  EXPECT_LE(j.at("fps").get<double>(), 1.05 * 30.0 * 8);
+  EXPECT_EQ(troupe::motion::read_bvh_file(dir.file("live.bvh")).frame_count(), frames);
+  r = run_troupe("perf run --realtime --speed 0 --db '" + db + "' --sensors '" + sensors + "'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("--speed must be a positive number"), std::string::npos) << r.output;
+
   // Every method on the held-out split, with the documented JSON.
-  r = run_troupe("perf eval --json --db '" + db + "'");
+  const std::string report = dir.file("report");
+  r = run_troupe("perf eval --json --db '" + db + "' --report '" + report + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output.substr(0, 2000);
   j = parse_json(r.output);
   EXPECT_EQ(j.at("db_frames").get<long long>(), 195 + 24 + 111);
@@ -67,6 +93,31 @@ TEST(PerfCli, BuildReconstructEvaluate) {
     for (const char* key : {"mjae_deg", "mpjpe_cm", "mpjve_cm_s", "jitter", "ee_cm", "ms_median", "ms_p99"})
       EXPECT_TRUE(j.at("methods").at(method).contains(key)) << method << " " << key;
   }
+  // The report folder: markdown with the table, CSVs, charts and pose pictures.
+  std::ifstream md(report + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| kcca |"), std::string::npos) << text.substr(0, 500);
+  EXPECT_NE(text.find("![error per method](methods.png)"), std::string::npos);
+  std::ifstream csv(report + "/methods.csv");
+  std::string line;
+  int rows = 0;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("method,mjae_deg,mpjpe_cm,", 0), 0u) << line;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 7);  // six methods and the ground truth
+  int pngs = 0, poses = 0;
+  for (const auto& e : std::filesystem::directory_iterator(report)) {
+    if (e.path().extension() != ".png") continue;
+    ++pngs;
+    if (e.path().filename().string().rfind("poses_", 0) == 0) ++poses;
+    std::ifstream png(e.path(), std::ios::binary);
+    char sig[8] = {};
+    png.read(sig, 8);
+    EXPECT_EQ(std::string(sig + 1, 3), "PNG") << e.path();
+    EXPECT_GT(std::filesystem::file_size(e.path()), 2000u) << e.path();
+  }
+  EXPECT_EQ(poses, 4);
+  EXPECT_EQ(pngs, 2 + 4 + 4);  // methods, clips; per-frame error and poses of 4 sampled clips
 }
 
 TEST(PerfCli, ClearErrors) {

@@ -95,8 +95,16 @@ TEST(Pipeline, ReconstructsAHeldOutWalkBetterThanIkAlone) {
   const auto mi = perf::evaluate(truth, ri.clip, db.site_joints, ri.frame_ms);
   EXPECT_LT(mk.mjae_deg, mi.mjae_deg);
   EXPECT_LT(mk.mpjpe_cm, mi.mpjpe_cm);
-  EXPECT_LT(mk.ee_cm, 3.0);  // the limbs reach their sensors
   for (const auto& q : rk.clip.rotations) ASSERT_TRUE(motion::is_finite(q));
+  // The limbs reach their sensors: exactly what IK pins them to, the
+  // smoothed readings, which lag the clean ones in fast motion; unsmoothed,
+  // within the mounting and calibration errors.
+  kcca.smoothing.enabled = false;
+  const auto raw = perf::reconstruct(db, synth.stream, po.calibration_frames, kcca);
+  const auto mr = perf::evaluate(truth, raw.clip, db.site_joints, raw.frame_ms);
+  EXPECT_LT(mr.ee_cm, 3.0);
+  EXPECT_LT(mr.ee_cm, mk.ee_cm);
+  EXPECT_LT(mk.ee_cm, 10.0);
 }
 
 TEST(Pipeline, ShortDropoutsAreBridgedLongOnesHeldAndNaNNeverReachesThePose) {
@@ -174,6 +182,50 @@ TEST(Pipeline, NoAllocationPerFrameAfterWarmUp) {
     for (int f = po.calibration_frames; f < po.calibration_frames + 10; ++f) pipeline.run(synth.stream.frame(f), dt);
     const long before = g_allocations.load();
     for (int f = po.calibration_frames + 10; f < synth.stream.frame_count(); ++f) pipeline.run(synth.stream.frame(f), dt);
+    EXPECT_EQ(g_allocations.load() - before, 0) << method;
+  }
+}
+
+// Layouts without the pelvis sensor (only the hands): the same invariance,
+// and no allocation per frame either.
+TEST(Pipeline, WithoutAPelvisSensorInvariantToPlacementAndNoAllocationPerFrame) {
+  TROUPE_REQUIRE_DATA();
+  const std::string d = test::data_dir() + "/mocap/bandai1/";
+  perf::DatabaseBuildOptions bo;
+  bo.knn_backend = "scan";
+  const perf::MotionDatabase db = perf::build_database(
+      std::vector<std::string>{d + "dataset-1_walk_normal_001.bvh", d + "dataset-1_walk_normal_002.bvh",
+                               d + "dataset-1_run_normal_001.bvh", d + "dataset-1_bow_normal_001.bvh"},
+      perf::default_layout().subset({"hand_l", "hand_r"}), bo);
+  ASSERT_FALSE(db.has_pelvis_sensor());
+  const motion::Clip clip = test_clip();
+  perf::PerformerOptions a = clean_performer(), b = clean_performer();
+  b.heading_deg = 125;
+  b.room_offset = {-300, 0, 420};
+  const auto ra = perf::reconstruct(db, perf::synthesize_performance(clip, db.layout, db.calibration_pose, a).stream,
+                                    a.calibration_frames, {});
+  const auto rb = perf::reconstruct(db, perf::synthesize_performance(clip, db.layout, db.calibration_pose, b).stream,
+                                    b.calibration_frames, {});
+  ASSERT_EQ(ra.clip.frame_count(), rb.clip.frame_count());
+  double worst = 0;
+  for (int f = 0; f < ra.clip.frame_count(); ++f)
+    for (int j = 2; j < ra.clip.joint_count(); ++j)
+      worst = std::max(worst, motion::geodesic_angle(ra.clip.rotation(f, j), rb.clip.rotation(f, j)));
+  EXPECT_LT(worst, 1e-3) << "radians";
+
+  const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, a);
+  const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
+  std::vector<motion::Transform> targets(2);
+  perf::site_transforms(db.site_joints, globals, targets.data());
+  const perf::Calibration cal = perf::calibrate(synth.stream, 0, a.calibration_frames, targets);
+  for (const std::string method : {"kcca", "knn_blend", "local_pca", "local_linear", "global_linear", "ik"}) {
+    perf::PipelineOptions o;
+    o.method = method;
+    perf::PerformancePipeline pipeline(db, cal, o);
+    const double dt = synth.stream.times[1] - synth.stream.times[0];
+    for (int f = a.calibration_frames; f < a.calibration_frames + 10; ++f) pipeline.run(synth.stream.frame(f), dt);
+    const long before = g_allocations.load();
+    for (int f = a.calibration_frames + 10; f < synth.stream.frame_count(); ++f) pipeline.run(synth.stream.frame(f), dt);
     EXPECT_EQ(g_allocations.load() - before, 0) << method;
   }
 }

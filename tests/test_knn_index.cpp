@@ -240,6 +240,41 @@ TEST_P(KnnBackend, GraphSizedDataRecall) {
   EXPECT_GE(sum / queries, is_exact(name) ? 1.0 : 0.97) << name;
 }
 
+TEST_P(KnnBackend, HintsNeverHurtAndExactAnswersStayExact) {
+  // A tracked query: far from the data (off the curves) and moving along a
+  // clip; the hints are the previous query's answer. Hints out of range are
+  // ignored.
+  const std::string name = GetParam();
+  const Points p = curve_points(5000, 24, 7);
+  const auto index = built(name, p);
+  std::mt19937 rng(17);
+  double plain = 0, hinted = 0;
+  Neighbor previous[8];
+  int previous_count = 0;
+  const int queries = 300;
+  for (int t = 0; t < queries; ++t) {
+    const std::vector<float> q = near_row(p, 1000 + t, 0.3f, rng);
+    Neighbor a[8], b[10];
+    const int got_a = index->query(q.data(), 8, a);
+    Neighbor hints[10];
+    std::copy(previous, previous + previous_count, hints);
+    hints[previous_count] = Neighbor{-5, 0};
+    hints[previous_count + 1] = Neighbor{static_cast<std::int32_t>(p.n + 3), 0};
+    const int got_b = index->query_near(q.data(), 8, b, hints, previous_count + 2);
+    ASSERT_EQ(got_a, 8);
+    ASSERT_EQ(got_b, 8);
+    expect_well_formed(p, q.data(), b, got_b, name + " with hints");
+    if (is_exact(name)) expect_exact(p, q.data(), b, got_b, 8, name + " with hints");
+    plain += recall(p, q.data(), a, got_a, 8);
+    hinted += recall(p, q.data(), b, got_b, 8);
+    std::copy(b, b + got_b, previous);
+    previous_count = got_b;
+  }
+  std::printf("  %s: recall@8 %.4f plain, %.4f with hints (tracked queries off the data)\n", name.c_str(), plain / queries, hinted / queries);
+  EXPECT_GE(hinted, plain - 1e-9) << name;
+  EXPECT_EQ(index->query_near(p.row(0), 8, previous, nullptr, 0), 8);
+}
+
 TEST_P(KnnBackend, BuildWithThreads) {
   const std::string name = GetParam();
   const Points p = curve_points(3000, 16, 7);

@@ -2,6 +2,7 @@
 // images of line charts, bar charts and stick-figure strips, decoded with cairo
 // and checked pixel by pixel; the errors of bad input; the atomic writers.
 #include <cairo.h>
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,6 +32,28 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 const std::string kPngSignature("\x89PNG\r\n\x1a\n", 8);
+
+// ---------------------------------------------------------------- cairo's caches
+
+// Cairo and fontconfig keep fonts and the parsed font configuration in
+// process-wide caches that they free only when asked; free them after the
+// tests so that LeakSanitizer (the ASan build runs this test with
+// detect_leaks=1) reports only real leaks. FcFini is looked up at run time:
+// fontconfig is loaded by cairo, but the test does not link it directly.
+class FreeCairoCaches : public testing::Environment {
+ public:
+  void TearDown() override {
+    cairo_debug_reset_static_data();
+    if (void* sym = ::dlsym(RTLD_DEFAULT, "FcFini")) {
+      void (*fc_fini)() = nullptr;
+      static_assert(sizeof fc_fini == sizeof sym);
+      std::memcpy(&fc_fini, &sym, sizeof fc_fini);
+      fc_fini();
+    }
+  }
+};
+[[maybe_unused]] testing::Environment* const kFreeCairoCaches =
+    testing::AddGlobalTestEnvironment(new FreeCairoCaches);
 
 // ---------------------------------------------------------------- decoding
 
@@ -77,7 +100,9 @@ Image decode(const std::string& png) {
     for (int x = 0; x < img.width; ++x) {
       std::uint32_t p = 0;
       std::memcpy(&p, data + static_cast<std::ptrdiff_t>(y) * stride + 4 * x, 4);
-      if (format == CAIRO_FORMAT_ARGB32) EXPECT_EQ(p >> 24, 0xFFu) << "pixel " << x << "," << y << " not opaque";
+      if (format == CAIRO_FORMAT_ARGB32) {
+        EXPECT_EQ(p >> 24, 0xFFu) << "pixel " << x << "," << y << " not opaque";
+      }
       img.px.push_back({static_cast<unsigned char>((p >> 16) & 0xFF), static_cast<unsigned char>((p >> 8) & 0xFF),
                         static_cast<unsigned char>(p & 0xFF)});
     }
@@ -92,7 +117,8 @@ bool near(Rgb a, Rgb b, int tol = 6) {
 }
 
 constexpr Rgb kWhite{0xFF, 0xFF, 0xFF};
-constexpr Rgb kGroundGrey{0xC8, 0xC8, 0xC8};
+// The ground line (0xC8 grey, antialiased onto white): a light neutral grey.
+bool is_ground(Rgb p) { return p.r == p.g && p.g == p.b && p.r >= 0xC0 && p.r <= 0xF0; }
 
 // Pixels matching `pred` in columns [x0, x1) (all rows).
 struct Found {
@@ -232,6 +258,8 @@ plot::FigureStrip strip_of(std::vector<plot::FigurePanel> panels) {
   return s;
 }
 
+// The grey of figure 0. Antialiased text passes through such greys too, so the
+// strips checked with it have no title, legend or panel labels.
 bool is_truth(Rgb p) { return near(p, plot::truth_colour()); }
 
 }  // namespace
@@ -273,7 +301,9 @@ TEST(NiceTicks, KnownValues) {
   EXPECT_EQ(plot::nice_ticks(-3, 7, 5), (std::vector<double>{-4, -2, 0, 2, 4, 6, 8}));
   // Zero is exactly 0, never -0 or 1e-17.
   for (double v : plot::nice_ticks(-0.3, 0.3, 6))
-    if (std::fabs(v) < 1e-3) EXPECT_FALSE(std::signbit(v)) << v;
+    if (std::fabs(v) < 1e-3) {
+      EXPECT_FALSE(std::signbit(v)) << v;
+    }
 }
 
 TEST(NiceTicks, DegenerateRangeIsWidenedAroundIt) {
@@ -293,12 +323,31 @@ TEST(NiceTicks, RejectsNonFiniteAndReversedRanges) {
     expect_error([&] { plot::nice_ticks(lo, hi); }, {"cannot place ticks on the range"});
 }
 
-TEST(NiceTicks, HugeTargetStillCoversTheRange) {
-  const std::vector<double> t = plot::nice_ticks(0, 1, 100000);
-  ASSERT_GE(t.size(), 2u);
-  EXPECT_LE(t.front(), 0);
-  EXPECT_GE(t.back(), 1);
-  EXPECT_LE(t.size(), 1000u);
+TEST(NiceTicks, OutOfRangeTargetsStillCoverTheRange) {
+  for (int target : {100000, 1000, 0, -7}) {
+    SCOPED_TRACE(target);
+    const std::vector<double> t = plot::nice_ticks(0, 1, target);
+    ASSERT_GE(t.size(), 2u);
+    EXPECT_LE(t.front(), 0);
+    EXPECT_GE(t.back(), 1);
+    EXPECT_LE(t.size(), 1000u);
+  }
+}
+
+TEST(NiceTicks, RangesNearTheLargestDoubleThrowInsteadOfGivingInfiniteTicks) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  for (const auto& [lo, hi] : std::vector<std::pair<double, double>>{{kMax, kMax}, {0, kMax}, {-kMax, 0}, {-kMax, kMax}})
+    expect_error([&] { plot::nice_ticks(lo, hi); }, {"cannot place ticks on the range"});
+  const std::vector<double> t = plot::nice_ticks(1e308, 1.5e308);  // large but with room above
+  for (double v : t) EXPECT_TRUE(std::isfinite(v)) << v;
+  EXPECT_LE(t.front(), 1e308);
+  EXPECT_GE(t.back(), 1.5e308);
+  // A chart of such values is an error, not a crash.
+  plot::LineChart c;
+  c.series = {{"", {0}, {kMax}}};
+  EXPECT_THROW(plot::render_line_chart_png(c), Error);
+  c.series = {{"", {0, 1}, {0, kMax}}};
+  EXPECT_THROW(plot::render_line_chart_png(c), Error);
 }
 
 // ---------------------------------------------------------------- colours
@@ -659,7 +708,7 @@ TEST(FigureStrip, FiguresAreCentredInTheirPanelsAndStandOnTheGround) {
     long best = 0;
     for (int y = 0; y < h; ++y) {
       long n = 0;
-      for (int x = p * pw; x < (p + 1) * pw; ++x) n += near(img.at(x, y), kGroundGrey) ? 1 : 0;
+      for (int x = p * pw; x < (p + 1) * pw; ++x) n += is_ground(img.at(x, y)) ? 1 : 0;
       if (n > best) best = n, ground = y;
     }
     EXPECT_GT(best, pw / 2);
@@ -668,7 +717,8 @@ TEST(FigureStrip, FiguresAreCentredInTheirPanelsAndStandOnTheGround) {
 }
 
 TEST(FigureStrip, AllPanelsShareOneScale) {
-  const plot::FigureStrip s = strip_of({{"tall", {person()}}, {"half", {person(0, 0.5)}}});
+  // No labels: antialiased text has greys like the truth colour.
+  const plot::FigureStrip s = strip_of({{"", {person()}}, {"", {person(0, 0.5)}}});
   const Image img = expect_png(plot::render_figure_strip_png(s), 440, 420);
   const Found tall = scan(img, is_truth, 0, 220), half = scan(img, is_truth, 220, 440);
   ASSERT_GT(tall.count, 30);

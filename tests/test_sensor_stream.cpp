@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "motion/error.h"
+#include "motion/skeleton.h"
 #include "perf/sensor_layout.h"
 #include "perf/sensor_stream.h"
 
@@ -73,10 +74,14 @@ TEST(SensorLayout, DefaultSubsetsAndJson) {
   const perf::SensorLayout l = perf::default_layout();
   ASSERT_EQ(l.size(), 5);
   EXPECT_EQ(l.sites[0].joint, "Hips");
+  // Exactly the sensors named, in layout order (the pelvis only if named).
   const perf::SensorLayout s = l.subset({"hand_r"});
-  ASSERT_EQ(s.size(), 2);  // the pelvis is always kept
-  EXPECT_EQ(s.sites[1].name, "hand_r");
+  ASSERT_EQ(s.size(), 1);
+  EXPECT_EQ(s.sites[0].name, "hand_r");
+  EXPECT_EQ(l.subset({"ankle_r", "pelvis", "hand_l"}).names(), (std::vector<std::string>{"pelvis", "hand_l", "ankle_r"}));
   EXPECT_THROW(l.subset({"tail"}), motion::Error);
+  EXPECT_THROW(l.subset({}), motion::Error);
+  EXPECT_THROW(l.subset({"hand_r", "hand_r"}), motion::Error);
   const perf::SensorLayout back = perf::parse_layout_json(perf::layout_to_json(l), "l.json");
   ASSERT_EQ(back.size(), 5);
   EXPECT_EQ(back.sites[4].joint, "Foot_R");
@@ -91,4 +96,21 @@ TEST(SensorLayout, DefaultSubsetsAndJson) {
   } catch (const motion::Error& e) {
     EXPECT_NE(std::string(e.what()).find("Hand_L (sensor hand_l)"), std::string::npos) << e.what();
   }
+}
+
+TEST(SensorLayout, PelvisJointIsTheFirstBranchingJointFromTheRoot) {
+  auto skeleton = [](const std::vector<int>& parents) {
+    motion::Skeleton s;
+    for (std::size_t j = 0; j < parents.size(); ++j) s.add_joint({"j" + std::to_string(j), parents[j], {0, 1, 0}, {}});
+    return s;
+  };
+  // joint_Root → Hips → {Spine, UpperLeg_L, UpperLeg_R} (the Bandai rig's top).
+  EXPECT_EQ(perf::pelvis_joint(skeleton({-1, 0, 1, 1, 1})), 1);
+  // A root that branches itself.
+  EXPECT_EQ(perf::pelvis_joint(skeleton({-1, 0, 0, 1})), 0);
+  // A chain that never branches: the root.
+  EXPECT_EQ(perf::pelvis_joint(skeleton({-1, 0, 1, 2})), 0);
+  EXPECT_EQ(perf::pelvis_joint(skeleton({-1})), 0);
+  EXPECT_EQ(perf::site_on_joint({4, 1, 7}, 1), 1);
+  EXPECT_EQ(perf::site_on_joint({4, 7}, 1), -1);
 }

@@ -6,11 +6,17 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
 
 add_library(troupe_app_lib STATIC
   data_check.cpp
+  perf_cli.cpp
+  perf_experiment_sensors.cpp
   perf_report.cpp
   plot.cpp
 )
 target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf troupe_crowd PRIVATE troupe_warnings PkgConfig::CAIRO)
+# perf_cli.cpp (progress_line, the shared perf options) is in the library so
+# that experiments in it, and their tests, can use it; it registers CLI11 options.
+target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf troupe_crowd
+                      PRIVATE troupe_warnings PkgConfig::CAIRO CLI11::CLI11 fmt::fmt)
+target_compile_definitions(troupe_app_lib PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the default split
 
 add_executable(troupe
   main.cpp
@@ -19,7 +25,9 @@ add_executable(troupe
   cmd_info.cpp
   cmd_perf.cpp
   cmd_perf_bench.cpp
-  perf_cli.cpp
+  cmd_perf_run.cpp
+  cmd_perf_experiment.cpp
+  perf_experiments.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(troupe PRIVATE troupe_app_lib troupe_perf troupe_motion fmt::fmt nlohmann_json::nlohmann_json

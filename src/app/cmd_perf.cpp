@@ -29,20 +29,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The held-out clips: the split file given, else the project's default split.
-std::vector<std::string> held_out_clips(const std::string& split, const std::string& data) {
-  std::string path = split;
-  if (path.empty()) {
-    for (const std::string& c : {std::string(TROUPE_SOURCE_DIR) + "/splits/perf-default.txt", std::string("splits/perf-default.txt")})
-      if (fs::exists(c)) {
-        path = c;
-        break;
-      }
-    if (path.empty()) throw motion::Error("no split file: give one with --split (the project ships splits/perf-default.txt)");
-  }
-  return perf::read_split_file(path, data);
-}
-
 // ---------------------------------------------------------------------------
 struct BuildDbOptions {
   std::string data, split, layout, weights = "p=0.6,q=0.2,v=0.2", knn, out;
@@ -260,7 +246,9 @@ void register_perf(CLI::App& app) {
     cmd->footer("Examples:\n  troupe perf eval --json\n  troupe perf eval --db perf.db --report eval-report");
     cmd->callback([o] { run_eval(*o); });
   }
+  register_perf_run(*perf);
   register_perf_bench(*perf);
+  register_perf_experiment(*perf);
 }
 
 }  // namespace troupe::app

@@ -90,20 +90,24 @@ void run_bench(const BenchOptions& o) {
   }
   auto scan = perf::make_knn_index("scan");
   scan->build(db.queries.data(), db.frames, D, {});
-  std::vector<perf::Neighbor> a(8), b(8);
+  // Each back-end in its own loop, so neither runs with the other's data
+  // evicted from the caches; then recall@8 from the stored answers.
+  const auto Q = static_cast<std::size_t>(o.queries);
+  std::vector<perf::Neighbor> a(8 * Q), b(8 * Q);
   std::vector<double> index_ms, scan_ms;
+  const auto time_queries = [&](const perf::KnnIndex& index, std::vector<perf::Neighbor>& out, std::vector<double>& ms) {
+    for (std::size_t q = 0; q < Q; ++q) {
+      const auto t = Clock::now();
+      index.query(queries.data() + q * static_cast<std::size_t>(D), 8, out.data() + 8 * q);
+      ms.push_back(ms_since(t));
+    }
+  };
+  time_queries(*db.index, a, index_ms);
+  time_queries(*scan, b, scan_ms);
   double hits = 0;
-  for (int q = 0; q < o.queries; ++q) {
-    const float* v = queries.data() + static_cast<std::size_t>(q) * static_cast<std::size_t>(D);
-    auto t = Clock::now();
-    db.index->query(v, 8, a.data());
-    index_ms.push_back(ms_since(t));
-    t = Clock::now();
-    scan->query(v, 8, b.data());
-    scan_ms.push_back(ms_since(t));
-    for (const auto& x : a)
-      for (const auto& y : b) hits += x.index == y.index ? 1 : 0;
-  }
+  for (std::size_t q = 0; q < Q; ++q)
+    for (std::size_t i = 0; i < 8; ++i)
+      for (std::size_t k = 0; k < 8; ++k) hits += a[8 * q + i].index == b[8 * q + k].index ? 1 : 0;
   const double index_mean = std::accumulate(index_ms.begin(), index_ms.end(), 0.0) / o.queries;
   const double scan_mean = std::accumulate(scan_ms.begin(), scan_ms.end(), 0.0) / o.queries;
   const double recall = hits / (8.0 * o.queries);

@@ -15,5 +15,9 @@ void register_data(CLI::App& app);
 void register_perf(CLI::App& app);
 // Adds `bench` to the `perf` subcommand.
 void register_perf_bench(CLI::App& perf);
+// Adds `run` (a live session from a sensor stream) to the `perf` subcommand.
+void register_perf_run(CLI::App& perf);
+// Adds `experiment` (the thesis's chapter-3 experiments) to the `perf` subcommand.
+void register_perf_experiment(CLI::App& perf);
 
 }  // namespace troupe::app

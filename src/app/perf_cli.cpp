@@ -5,8 +5,12 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <string>
+
+#include "motion/error.h"
+#include "perf/evaluation.h"
 
 namespace troupe::app {
 
@@ -21,6 +25,19 @@ perf::PerformerOptions default_performer() {
   o.orientation_noise_deg = 1.0;
   o.calibration_frames = 30;
   return o;
+}
+
+std::vector<std::string> held_out_clips(const std::string& split, const std::string& data) {
+  std::string path = split;
+  if (path.empty()) {
+    for (const std::string& c : {std::string(TROUPE_SOURCE_DIR) + "/splits/perf-default.txt", std::string("splits/perf-default.txt")})
+      if (std::filesystem::exists(c)) {
+        path = c;
+        break;
+      }
+    if (path.empty()) throw motion::Error("no split file: give one with --split (the project ships splits/perf-default.txt)");
+  }
+  return perf::read_split_file(path, data);
 }
 
 void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o) {
@@ -69,12 +86,20 @@ void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
       ->capture_default_str();
   cmd.add_option("--smooth-beta-rot", o.smoothing.beta_rot, "Orientation smoothing cutoff growth, Hz per rad/s")
       ->capture_default_str();
+  cmd.add_flag("!--no-pose-smoothing", o.pose_smoothing.enabled, "Do not smooth the model's joint rotations before IK");
+  cmd.add_option("--pose-cutoff", o.pose_smoothing.min_cutoff_hz, "Pose smoothing: cutoff of a joint at rest, Hz")
+      ->capture_default_str();
+  cmd.add_option("--pose-beta", o.pose_smoothing.beta, "Pose smoothing: cutoff growth, Hz per rad/s")->capture_default_str();
   cmd.add_option("--smooth-stages", o.smoothing.stages, "Cascaded smoothing stages (1 or 2)")->capture_default_str();
 }
 
-void progress_line(const std::string& message, bool done) {
+bool is_terminal_stderr() {
   static const bool tty = ::isatty(STDERR_FILENO) != 0;
-  if (!tty) return;
+  return tty;
+}
+
+void progress_line(const std::string& message, bool done) {
+  if (!is_terminal_stderr()) return;
   fmt::print(stderr, "\r\033[K{}", message);
   if (done) fmt::print(stderr, "\r\033[K");
   std::fflush(stderr);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "perf/pipeline.h"
 #include "perf/synthesis.h"
@@ -18,8 +19,16 @@ namespace troupe::app {
 // and heading in the room.
 perf::PerformerOptions default_performer();
 
+// The held-out clips (absolute BVH paths): those of the split file given,
+// else of the project's default split (splits/perf-default.txt). Throws
+// motion::Error when no split file is found.
+std::vector<std::string> held_out_clips(const std::string& split, const std::string& data);
+
 void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o);
 void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o);
+
+// Whether stderr is a terminal.
+bool is_terminal_stderr();
 
 // Prints "\r<message>" to stderr when it is a terminal (progress of long jobs).
 void progress_line(const std::string& message, bool done = false);

@@ -19,6 +19,7 @@ struct ExperimentContext {
   std::vector<std::string> db_files;     // BVH files the databases may use (never a test clip)
   std::string out_dir;                   // where the CSV, PNG and finding go (created)
   bool quick = false;                    // fewer clips, frames and variants: for tests
+  int max_frames = 0;                    // frames of each test clip used (0: all; --quick: 150 unless given)
   perf::PerformerOptions performer;      // the evaluation protocol's synthetic performer
   perf::PipelineOptions pipeline;        // base pipeline options the variants change
 };
@@ -33,5 +34,15 @@ std::vector<std::string> experiment_names();
 
 // `sensors` (thesis fig. 3.6): all 31 non-empty subsets of the five sensors.
 ExperimentResult run_sensors_experiment(const ExperimentContext& ctx);
+
+// The others (perf_experiments.cpp); each writes NAME.csv (one row per
+// variant: label, the metrics, then its own columns), NAME.png and possibly
+// more charts, and returns the finding (finding.md is written by the command).
+ExperimentResult run_features_experiment(const ExperimentContext& ctx);   // fig. 3.7: query-metric features
+ExperimentResult run_baselines_experiment(const ExperimentContext& ctx);  // fig. 3.8: every method
+ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx);  // fig. 3.9/3.10: an 85-frame database
+ExperimentResult run_kernels_experiment(const ExperimentContext& ctx);    // fig. 3.11: Gaussian vs polynomial
+ExperimentResult run_bases_experiment(const ExperimentContext& ctx);      // fig. 3.12: kcca bases l = 1..10
+ExperimentResult run_db_size_experiment(const ExperimentContext& ctx);    // table 3.1: database length vs query time
 
 }  // namespace troupe::app

@@ -966,14 +966,18 @@ Rgb series_colour(std::size_t i) { return kPalette[i % kPalette.size()]; }
 Rgb truth_colour() { return kTruth; }
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
-  if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi || !std::isfinite(hi - lo))
-    throw Error("cannot place ticks on the range " + format_general(lo, 6) + " .. " + format_general(hi, 6));
+  const auto bad_range = [lo, hi] {
+    return Error("cannot place ticks on the range " + format_general(lo, 6) + " .. " + format_general(hi, 6));
+  };
+  if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi || !std::isfinite(hi - lo)) throw bad_range();
   if (hi - lo <= std::max(std::fabs(lo), std::fabs(hi)) * 1e-12) {  // one value, up to rounding
     const double mid = lo / 2 + hi / 2, d = mid == 0 ? 1 : std::fabs(mid) * 0.1;
     lo = mid - d, hi = mid + d;
   }
-  const double step = nice_step(hi - lo, target);
+  // At most 500: about 750 intervals, so the 1000-tick cap below never cuts the range short.
+  const double step = nice_step(hi - lo, std::clamp(target, 1, 500));
   const double k0 = std::floor(lo / step + 1e-9), k1 = std::ceil(hi / step - 1e-9);
+  if (!std::isfinite(k0 * step) || !std::isfinite(k1 * step)) throw bad_range();  // ticks beyond the largest double
   std::vector<double> t;
   for (double k = k0; k <= k1 && t.size() < 1000; ++k) t.push_back(k * step == 0 ? 0 : k * step);
   if (t.size() < 2) t.push_back(t.back() + step);

@@ -86,8 +86,9 @@ Rgb truth_colour();
 
 // "Nice" tick positions covering [lo, hi]: multiples of a step 1, 2 or 5 × 10^k
 // chosen to give about `target` intervals; the first tick is <= lo and the last
-// >= hi. A degenerate range (lo == hi) is widened around lo. Throws
-// motion::Error when lo or hi is not finite or lo > hi.
+// >= hi (target is clamped to 1..500). A degenerate range (lo == hi) is widened
+// around lo. Throws motion::Error when lo or hi is not finite, lo > hi, or a
+// tick would not be a finite double (a range reaching near ±1.8e308).
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 
 // PNG bytes of the chart; width and height in pixels, each 100..8000.

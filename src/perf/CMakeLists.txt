@@ -17,6 +17,7 @@ add_library(troupe_perf STATIC
   motion_database.cpp
   pipeline.cpp
   sensor_layout.cpp
+  pose_smoother.cpp
   sensor_smoother.cpp
   sensor_stream.cpp
   synthesis.cpp

@@ -10,8 +10,8 @@ motion::Quat heading_of(const motion::Quat& q) {
   return {q.w / n, 0, q.y / n, 0};
 }
 
-BodyFrame body_frame(const motion::Vec3& pelvis_position, const motion::Quat& pelvis_orientation) {
-  return {{pelvis_position.x, 0, pelvis_position.z}, heading_of(pelvis_orientation)};
+BodyFrame body_frame(const motion::Vec3& anchor_position, const motion::Quat& anchor_orientation) {
+  return {{anchor_position.x, 0, anchor_position.z}, heading_of(anchor_orientation)};
 }
 
 }  // namespace troupe::perf

@@ -1,7 +1,10 @@
-// The body frame (DESIGN §4 step 2): origin on the ground under the pelvis,
-// rotated by the pelvis's heading (its twist about the vertical Y axis), so
-// that a pose matches wherever the performer stands and whichever way they
-// face.
+// The body frame (DESIGN §4 step 2): origin on the ground under the anchor
+// sensor's joint (the layout's first sensor: the pelvis in the default
+// layout), rotated by that joint's heading (its twist about the vertical Y
+// axis), so that a pose matches wherever the performer stands and whichever
+// way they face. For a hand the heading is its yaw, which is less steady
+// than the pelvis's: it is undefined when the joint's Y axis points straight
+// down (heading_of).
 #pragma once
 
 #include "motion/vec.h"
@@ -9,7 +12,7 @@
 namespace troupe::perf {
 
 struct BodyFrame {
-  motion::Vec3 origin;   // (pelvis.x, 0, pelvis.z), cm
+  motion::Vec3 origin;   // (anchor.x, 0, anchor.z), cm
   motion::Quat heading;  // rotation about +Y
 
   motion::Vec3 to_body(const motion::Vec3& world) const { return motion::rotate(motion::conjugate(heading), world - origin); }
@@ -23,6 +26,7 @@ struct BodyFrame {
 // identity when q has no defined twist (a half turn about a horizontal axis).
 motion::Quat heading_of(const motion::Quat& q);
 
-BodyFrame body_frame(const motion::Vec3& pelvis_position, const motion::Quat& pelvis_orientation);
+// From the anchor joint's global position (cm) and rotation.
+BodyFrame body_frame(const motion::Vec3& anchor_position, const motion::Quat& anchor_orientation);
 
 }  // namespace troupe::perf

@@ -11,6 +11,19 @@ namespace troupe::perf {
 using motion::Quat;
 using motion::Vec3;
 
+namespace {
+// The least horizontal spread of the sensors (Σ of squared horizontal
+// distances to their centroid, cm²), per sensor, from which the heading
+// comes from their positions rather than their orientations. The position
+// fit's heading error falls as 1/√spread, the orientations' (the mean of the
+// sensors' mounting errors) as 1/√n. Measured with the evaluation protocol's
+// performer (sensors strapped 2 cm and 10° off their joints), the two are
+// equal near 80·n cm²: the pelvis with the ankles (~50 cm² in a T-pose with
+// the feet together) is 7° off from positions, 3° from orientations; the
+// five sensors (~6,400 cm²) 0.6° from positions, 1.9° from orientations.
+constexpr double kMinHeadingSpreadPerSensor = 80.0;
+}  // namespace
+
 Calibration calibrate(const SensorStream& stream, int first, int count, const std::vector<motion::Transform>& targets) {
   const int n = stream.sensor_count();
   if (static_cast<int>(targets.size()) != n)
@@ -59,14 +72,22 @@ Calibration calibrate(const SensorStream& stream, int first, int count, const st
     spread += motion::dot(a, a);
   }
   Calibration cal;
-  if (spread_xz > 1.0) {
+  if (spread_xz >= kMinHeadingSpreadPerSensor * n) {
     cal.heading = motion::quat_from_axis_angle({0, 1, 0}, std::atan2(sxz, sxx));
   } else {
-    // One sensor, or all on a vertical line: heading from the first sensor's
-    // orientation, assuming it is mounted as the layout says.
-    const Quat w = qs[0] * motion::conjugate(targets[0].rotation);
-    const double h = std::hypot(w.w, w.y);
-    cal.heading = h > 1e-9 ? Quat{w.w / h, 0, w.y / h, 0} : Quat::identity();
+    // One sensor, or sensors nearly on a vertical line (the pelvis and one
+    // ankle): the heading from the sensors' orientations, each assumed
+    // mounted as the layout says (the mean of their yaws).
+    Quat sum{0, 0, 0, 0};
+    for (int i = 0; i < n; ++i) {
+      const Quat w = qs[static_cast<std::size_t>(i)] * motion::conjugate(targets[static_cast<std::size_t>(i)].rotation);
+      const double h = std::hypot(w.w, w.y);
+      if (h < 1e-9) continue;
+      const Quat yaw{w.w / h, 0, w.y / h, 0};
+      sum = sum + (motion::dot(yaw, sum) < 0 ? -yaw : yaw);
+    }
+    const double h = std::hypot(sum.w, sum.y);
+    cal.heading = h > 1e-9 ? Quat{sum.w / h, 0, sum.y / h, 0} : Quat::identity();
   }
   double num = 0;
   for (int i = 0; i < n; ++i) {

@@ -5,7 +5,11 @@
 //   - the room → character mapping shared by all sensors: a uniform scale s
 //     (performer size), a heading θ about the vertical (trackers know which
 //     way is up) and a translation t, by a least-squares similarity fit of
-//     the sensor positions to the calibration pose's joint positions;
+//     the sensor positions to the calibration pose's joint positions (any
+//     subset of sensors: with one sensor s = 1; when the sensors spread too
+//     little horizontally for the fit to tell the heading well, e.g. the
+//     pelvis and the ankles, θ is the mean yaw of their orientations, each
+//     assumed mounted as the layout says);
 //   - per sensor, the mounting: the sensor's rotation relative to its joint
 //     and its position in the joint's frame.
 // apply_calibration() then maps every reading to the character-space global

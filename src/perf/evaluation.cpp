@@ -17,8 +17,7 @@ namespace troupe::perf {
 namespace fs = std::filesystem;
 using motion::Vec3;
 
-Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
-                           const PipelineOptions& options) {
+Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames) {
   const int n = db.layout.size();
   if (stream.sensor_count() != n)
     throw motion::Error("reconstruct: the stream has " + std::to_string(stream.sensor_count()) +
@@ -35,9 +34,13 @@ Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream,
   const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
   std::vector<motion::Transform> targets(static_cast<std::size_t>(n));
   site_transforms(db.site_joints, globals, targets.data());
+  return calibrate(stream, 0, calibration_frames, targets);
+}
 
+Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
+                           const PipelineOptions& options) {
   Reconstruction out;
-  out.calibration = calibrate(stream, 0, calibration_frames, targets);
+  out.calibration = calibrate_stream(db, stream, calibration_frames);
   PerformancePipeline pipeline(db, out.calibration, options);
   out.clip.skeleton = db.skeleton;
   out.clip.frame_time = stream.frame_count() > 1 ? (stream.times.back() - stream.times.front()) / (stream.frame_count() - 1)
@@ -100,8 +103,10 @@ Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const st
   if (F == 0) return m;
   const double dt = truth.frame_time;
   const auto pt = motion::joint_positions(truth), pr = motion::joint_positions(result);
-  // The pelvis for root alignment: the first site.
-  const auto pelvis = static_cast<std::size_t>(sites.empty() ? 0 : sites[0]);
+  // Root alignment on the skeleton's pelvis (whichever sensors there are).
+  const auto pelvis = static_cast<std::size_t>(std::max(0, pelvis_joint(truth.skeleton)));
+  std::size_t effectors = 0;  // sites that are not the pelvis
+  for (const int s : sites) effectors += s == static_cast<int>(pelvis) ? 0 : 1;
   double angle = 0, pos = 0, vel = 0, ee = 0;
   std::size_t vel_count = 0;
   if (frame_error) frame_error->assign(F, 0);
@@ -122,15 +127,15 @@ Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const st
     }
     angle += frame_angle;
     if (frame_error) (*frame_error)[f] = frame_angle / static_cast<double>(J) * 180.0 / 3.14159265358979323846;
-    for (std::size_t s = 1; s < sites.size(); ++s) {
-      const auto j = static_cast<std::size_t>(sites[s]);
-      ee += motion::distance(pt[f * J + j], pr[f * J + j]);
+    for (const int s : sites) {
+      const auto j = static_cast<std::size_t>(s);
+      if (j != pelvis) ee += motion::distance(pt[f * J + j], pr[f * J + j]);
     }
   }
   m.mjae_deg = angle / static_cast<double>(F * J) * 180.0 / 3.14159265358979323846;
   m.mpjpe_cm = pos / static_cast<double>(F * J);
   m.mpjve_cm_s = vel_count ? vel / static_cast<double>(vel_count) : 0;
-  m.ee_cm = sites.size() > 1 ? ee / static_cast<double>(F * (sites.size() - 1)) : 0;
+  m.ee_cm = effectors > 0 ? ee / static_cast<double>(F * effectors) : 0;
   for (double& a : m.joint_angle_deg) a *= 180.0 / 3.14159265358979323846 / static_cast<double>(F);
   m.jitter = mean_jerk(pr, J, F, dt, m.joint_jitter);
   m.jitter_truth = mean_jerk(pt, J, F, dt, m.joint_jitter_truth);

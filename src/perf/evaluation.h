@@ -16,11 +16,11 @@ namespace troupe::perf {
 struct Metrics {
   int frames = 0;
   double mjae_deg = 0;      // mean joint angle error: geodesic angle of each joint's local rotation, degrees
-  double mpjpe_cm = 0;      // mean per-joint position error with the pelvis of both aligned, cm
+  double mpjpe_cm = 0;      // mean per-joint position error with the pelvis (pelvis_joint()) of both aligned, cm
   double mpjve_cm_s = 0;    // mean per-joint velocity error (world), cm/s
   double jitter = 0;        // mean jerk magnitude of the reconstructed joints, cm/s³
   double jitter_truth = 0;  // the same of the ground truth
-  double ee_cm = 0;         // mean distance of the sensor joints (hands, ankles) to their true place, cm
+  double ee_cm = 0;         // mean distance of the sensor joints but the pelvis (hands, ankles) to their true place, cm
   double ms_median = 0;     // per-frame pipeline time, milliseconds
   double ms_p99 = 0;
   int held_frames = 0;      // frames where the pipeline held its pose (sensor missing too long)
@@ -37,14 +37,22 @@ struct Reconstruction {
   Calibration calibration;
 };
 
+// The calibration (eq. 3.1) of a stream whose frames [0, calibration_frames)
+// hold the database's calibration pose. Throws motion::Error when the
+// stream's sensors are not the layout's (count, names, order) or the stream
+// is too short for the hold.
+Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames);
+
 // Calibrates on frames [0, calibration_frames) of the stream, then runs the
 // pipeline on every later frame.
 Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
                            const PipelineOptions& options);
 
 // Compares result and truth frame by frame (same skeleton and frame count;
-// throws motion::Error otherwise). `sites`: joints whose positions count as
-// end effectors. Timing fields come from `frame_ms` when given.
+// throws motion::Error otherwise). `sites`: the sensor joints; all but the
+// pelvis count as end effectors. Positions are compared with the pelvis
+// joint of the skeleton (pelvis_joint()) of both aligned. Timing fields come
+// from `frame_ms` when given.
 Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const std::vector<int>& sites,
                  const std::vector<double>& frame_ms, std::vector<double>* frame_error = nullptr);
 

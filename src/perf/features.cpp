@@ -89,7 +89,7 @@ int FeatureSpace::query_dim() const {
 }
 
 namespace {
-// Values this small are rounding residue (e.g. the pelvis's own x/z in the
+// Values this small are rounding residue (e.g. the anchor site's own x/z in the
 // body frame, the twist part of its body-frame orientation); written as exact
 // zeros they keep subnormal floats, which are slow on x86, out of the index.
 inline float feature(double v) { return std::fabs(v) < 1e-9 ? 0.0f : static_cast<float>(v); }

@@ -45,7 +45,7 @@ struct SiteKinematics {
 };
 
 // Turns each frame's character-space joint transforms of the n sites into
-// body-frame kinematics. Site 0 is the pelvis. Stateful (keeps the previous
+// body-frame kinematics. Site 0 anchors the body frame. Stateful (keeps the previous
 // two frames); reset() at the start of a clip or stream.
 class KinematicsTracker {
  public:

@@ -784,7 +784,14 @@ class HnswIndex final : public KnnIndex {
     r.expect_end();
   }
 
-  int query(const float* q, int k, Neighbor* out) const override {
+  int query(const float* q, int k, Neighbor* out) const override { return search(q, k, out, nullptr, 0); }
+
+  int query_near(const float* q, int k, Neighbor* out, const Neighbor* hints, int hint_count) const override {
+    return search(q, k, out, hints, hint_count);
+  }
+
+ private:
+  int search(const float* q, int k, Neighbor* out, const Neighbor* hints, int hint_count) const {
     if (k <= 0 || n_ == 0) return 0;
     if (n_ <= kExactBelow || k >= n_) return exact_->query(q, k, out);
     const FlushSubnormals flush;
@@ -822,6 +829,15 @@ class HnswIndex final : public KnnIndex {
         visited_[ids[i]] = epoch_;
         offer(ids[i], squared_distance(q, row(ids[i]), dim_));
       }
+    }
+    // The hints, when given (valid rows only).
+    for (int i = 0; i < hint_count; ++i) {
+      const std::int64_t h = hints[i].index;
+      if (h < 0 || h >= n_) continue;
+      const auto id = static_cast<std::uint32_t>(h);
+      if (visited_[id] == epoch_) continue;
+      visited_[id] = epoch_;
+      offer(id, squared_distance(q, row(id), dim_));
     }
     // And the end of hnswlib's greedy descent through the upper layers.
     std::uint32_t cur = entry_;
@@ -882,7 +898,6 @@ class HnswIndex final : public KnnIndex {
     return found;
   }
 
- private:
   using SeedTree = TreeOf<SeedRows>;
   static constexpr std::size_t kM = 16;          // hnswlib M: links per point on the upper levels
   static constexpr std::size_t kMaxM0 = 2 * kM;  // and on level 0

@@ -43,6 +43,17 @@ class KnnIndex {
   // The k nearest points to `q` (#dim floats), nearest first, into out[0..k).
   // Returns how many were found (min(k, n)).
   virtual int query(const float* q, int k, Neighbor* out) const = 0;
+
+  // The same, given hints: #hint_count database points likely near the
+  // answer (in the pipeline: the previous frame's neighbours, as the
+  // performer moves continuously). A graph back-end also starts its search
+  // from them, which recovers neighbourhoods its own entry misses; an exact
+  // back-end ignores them. hints may be null when hint_count is 0.
+  virtual int query_near(const float* q, int k, Neighbor* out, const Neighbor* hints, int hint_count) const {
+    (void)hints;
+    (void)hint_count;
+    return query(q, k, out);
+  }
 };
 
 // Back-ends by name: "scan" (exact linear scan), and those added by

@@ -19,11 +19,20 @@ namespace troupe::perf {
 using motion::Quat;
 using motion::Vec3;
 
-void pose_to_output(const motion::Skeleton& skeleton, int pelvis_joint, const motion::PoseRef& pose,
-                    const std::vector<motion::Transform>& globals, float* y) {
+void pose_to_output(const motion::Skeleton& skeleton, int pelvis_joint, int anchor_joint, bool pelvis_position,
+                    double position_scale, const motion::PoseRef& pose, const std::vector<motion::Transform>& globals,
+                    float* y) {
   const motion::Transform& pelvis = globals[static_cast<std::size_t>(pelvis_joint)];
-  const BodyFrame body = body_frame(pelvis.translation, pelvis.rotation);
-  for (int j = 0; j < skeleton.joint_count(); ++j) {
+  const motion::Transform& anchor = globals[static_cast<std::size_t>(anchor_joint)];
+  const BodyFrame body = body_frame(anchor.translation, anchor.rotation);
+  const int J = skeleton.joint_count();
+  if (pelvis_position) {
+    const Vec3 p = body.to_body(pelvis.translation) * position_scale;
+    y[4 * J + 0] = static_cast<float>(p.x);
+    y[4 * J + 1] = static_cast<float>(p.y);
+    y[4 * J + 2] = static_cast<float>(p.z);
+  }
+  for (int j = 0; j < J; ++j) {
     Quat q = j == pelvis_joint ? body.to_body(pelvis.rotation) : pose.rotations[j];
     if (q.w < 0) q = -q;
     y[4 * j + 0] = static_cast<float>(q.w);
@@ -102,10 +111,16 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
   db.skeleton = input_clips.front().skeleton;
   db.frame_time = input_clips.front().frame_time;
   db.layout = layout;
-  db.site_joints = layout.joint_indices(db.skeleton);
+  try {
+    db.site_joints = layout.joint_indices(db.skeleton);
+  } catch (const motion::Error& e) {
+    throw motion::Error("build database: " + std::string(e.what()) + " (skeleton of " + names.front() + ")");
+  }
   const int n = layout.size();
   const int J = db.skeleton.joint_count();
-  const int pelvis = db.site_joints[0];
+  db.pelvis = pelvis_joint(db.skeleton);
+  db.pelvis_site = site_on_joint(db.site_joints, db.pelvis);
+  const int pelvis = db.pelvis;
   for (std::size_t c = 0; c < input_clips.size(); ++c)
     if (!same_skeleton(input_clips[c].skeleton, db.skeleton))
       throw motion::Error("build database: clip " + names[c] + " has another skeleton than " + names[0]);
@@ -116,10 +131,11 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
     motion::Pose standing;
     standing.rotations.assign(input_clips[cal].pose(0).rotations, input_clips[cal].pose(0).rotations + J);
     standing.translations.assign(input_clips[cal].pose(0).translations, input_clips[cal].pose(0).translations + J);
-    // Arms: sensor sites whose limb chain starts above the pelvis.
+    // Arms: sensor sites (not the pelvis) whose limb chain starts above the pelvis.
     const auto g = motion::forward_kinematics(db.skeleton, standing.ref());
     std::vector<int> hands;
-    for (std::size_t i = 1; i < db.site_joints.size(); ++i) {
+    for (std::size_t i = 0; i < db.site_joints.size(); ++i) {
+      if (db.site_joints[i] == pelvis) continue;
       const int mid = db.skeleton.joint(db.site_joints[i]).parent;
       const int upper = mid >= 0 ? db.skeleton.joint(mid).parent : -1;
       if (upper >= 0 && g[static_cast<std::size_t>(upper)].translation.y > g[static_cast<std::size_t>(pelvis)].translation.y)
@@ -144,10 +160,11 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
       std::vector<std::vector<motion::Transform>> globals;
       const auto k = clip_kinematics(clip, db.site_joints, &globals);
       DatabaseClip entry{names[c] + (m ? " (mirrored)" : ""), db.frames, clip.frame_count(), m == 1};
-      std::vector<float> y(static_cast<std::size_t>(4 * J));
+      std::vector<float> y(static_cast<std::size_t>(db.output_dim()));
       for (int f = 0; f < clip.frame_count(); ++f) {
         kin.insert(kin.end(), k.begin() + static_cast<long>(f) * n, k.begin() + static_cast<long>(f + 1) * n);
-        pose_to_output(db.skeleton, pelvis, clip.pose(f), globals[static_cast<std::size_t>(f)], y.data());
+        pose_to_output(db.skeleton, pelvis, db.site_joints[0], !db.has_pelvis_sensor(), db.space.input_position_scale,
+                       clip.pose(f), globals[static_cast<std::size_t>(f)], y.data());
         outputs.insert(outputs.end(), y.begin(), y.end());
       }
       db.frames += entry.count;
@@ -262,6 +279,8 @@ nlohmann::json meta_json(const MotionDatabase& db) {
   j["frames"] = db.frames;
   j["query_dim"] = db.space.query_dim();
   j["knn_backend"] = db.knn_backend;
+  j["pelvis_joint"] = db.skeleton.joint(db.pelvis).name;
+  j["output_dim"] = db.output_dim();
   nlohmann::json clips = nlohmann::json::array();
   for (const auto& c : db.clips) clips.push_back({{"name", c.name}, {"first", c.first}, {"count", c.count}, {"mirrored", c.mirrored}});
   j["clips"] = clips;
@@ -344,6 +363,8 @@ MotionDatabase load_database(const std::string& path) {
 
   MotionDatabase db;
   nlohmann::json j;
+  std::string pelvis_name;
+  int output_dim = 0;
   try {
     j = nlohmann::json::parse(meta);
     db.layout = parse_layout_json(j.at("layout").dump(), path + " (layout)");
@@ -356,6 +377,8 @@ MotionDatabase load_database(const std::string& path) {
     db.frame_time = j.at("frame_time").get<double>();
     db.frames = j.at("frames").get<std::int64_t>();
     db.knn_backend = j.at("knn_backend").get<std::string>();
+    pelvis_name = j.at("pelvis_joint").get<std::string>();
+    output_dim = j.at("output_dim").get<int>();
     for (const auto& c : j.at("clips"))
       db.clips.push_back({c.at("name").get<std::string>(), c.at("first").get<std::int64_t>(),
                           c.at("count").get<std::int64_t>(), c.at("mirrored").get<bool>()});
@@ -369,7 +392,19 @@ MotionDatabase load_database(const std::string& path) {
   db.skeleton = cal.skeleton;
   db.calibration_pose.rotations.assign(cal.pose(0).rotations, cal.pose(0).rotations + cal.joint_count());
   db.calibration_pose.translations.assign(cal.pose(0).translations, cal.pose(0).translations + cal.joint_count());
-  db.site_joints = db.layout.joint_indices(db.skeleton);
+  try {
+    db.site_joints = db.layout.joint_indices(db.skeleton);
+  } catch (const motion::Error& e) {
+    throw fail(std::string("damaged metadata: ") + e.what());
+  }
+  db.pelvis = pelvis_joint(db.skeleton);
+  db.pelvis_site = site_on_joint(db.site_joints, db.pelvis);
+  if (db.pelvis < 0 || db.skeleton.joint(db.pelvis).name != pelvis_name)
+    throw fail("damaged metadata: the pelvis joint is '" + pelvis_name + "', the skeleton's is '" +
+               (db.pelvis < 0 ? std::string("none") : db.skeleton.joint(db.pelvis).name) + "'");
+  if (output_dim != db.output_dim())
+    throw fail("damaged metadata: output width " + std::to_string(output_dim) + ", the layout and skeleton give " +
+               std::to_string(db.output_dim()));
 
   auto load_floats = [&](std::string_view bytes, std::int64_t width, std::vector<float>& out, const char* what) {
     const auto expected = static_cast<std::uint64_t>(db.frames) * static_cast<std::uint64_t>(width) * sizeof(float);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "motion/error.h"
+#include "motion/fk.h"
 #include "motion/quat.h"
 #include "perf/body_frame.h"
 #include "perf/global_linear.h"
@@ -13,6 +14,10 @@ namespace troupe::perf {
 
 using motion::Quat;
 using motion::Vec3;
+
+namespace {
+constexpr double kMaxOffUnit = 0.25;  // mean |‖q‖ − 1| of a local model's joint quaternions beyond which it extrapolated
+}  // namespace
 
 std::vector<std::string> method_names() {
   return {"ik", "knn_blend", "local_pca", "local_linear", "global_linear", "kcca"};
@@ -26,7 +31,10 @@ PerformancePipeline::PerformancePipeline(const MotionDatabase& db, const Calibra
   dx_ = db.space.input_dim();
   dy_ = db.output_dim();
   D_ = db.space.query_dim();
-  pelvis_ = db.site_joints[0];
+  pelvis_ = db.pelvis;
+  pelvis_site_ = db.pelvis_site;
+  if (pelvis_ < 0 || pelvis_ >= J_ || static_cast<int>(db.site_joints.size()) != n_ || n_ < 1)
+    throw motion::Error("pipeline: the database has no pelvis joint or no sensor sites (rebuild it)");
   if (static_cast<int>(calibration.mount_rotation.size()) != n_)
     throw motion::Error("pipeline: the calibration is for " + std::to_string(calibration.mount_rotation.size()) +
                         " sensors, the database layout has " + std::to_string(n_));
@@ -59,6 +67,13 @@ PerformancePipeline::PerformancePipeline(const MotionDatabase& db, const Calibra
   train_y_.resize(static_cast<std::size_t>(2 * options.k * dy_));
   y_.resize(static_cast<std::size_t>(dy_));
   pose_ = db.calibration_pose;
+  {
+    const auto g = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
+    const motion::Transform& anchor = g[static_cast<std::size_t>(db.site_joints[0])];
+    const BodyFrame body = body_frame(anchor.translation, anchor.rotation);
+    rest_pelvis_rotation_ = body.to_body(g[static_cast<std::size_t>(pelvis_)].rotation);
+    rest_pelvis_position_ = body.to_body(g[static_cast<std::size_t>(pelvis_)].translation);
+  }
   reset();
 }
 
@@ -67,6 +82,7 @@ PerformancePipeline::~PerformancePipeline() = default;
 void PerformancePipeline::reset() {
   tracker_.reset(n_);
   smoother_.reset(n_);
+  pose_smoother_.reset(J_);
   filter_ = TemporalFilter(options_.filter_options);
   filter_.reset(J_, true);
   std::fill(missing_.begin(), missing_.end(), 0);
@@ -144,9 +160,27 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
           const double sign = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0 ? -1.0 : 1.0;
           for (int c = 0; c < 4; ++c) ty[4 * j + c] = sign * a[c];
         }
+        for (int d = 4 * J_; d < dy_; ++d) ty[d] = yi[d];  // the pelvis position, if predicted
       }
       model_->fit({m, dx_, dy_, train_x_.data(), train_y_.data()});
       model_->predict(x_.data(), y_.data());
+      // A prediction whose joint quaternions are on average more than 25%
+      // off unit length is a wild extrapolation (the fit was ill-posed, e.g.
+      // neighbours of a standing foot alone that nearly coincide): the mean
+      // of the training outputs stands in. Sane fits stay within ~5%.
+      double off_unit = 0;
+      for (int j = 0; j < J_; ++j) {
+        const double* q = y_.data() + 4 * j;
+        off_unit += std::fabs(std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) - 1.0);
+      }
+      if (!(off_unit <= kMaxOffUnit * J_)) {
+        report.extrapolated = true;
+        std::fill(y_.begin(), y_.end(), 0.0);
+        for (int r = 0; r < m; ++r) {
+          const double* ty = train_y_.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(dy_);
+          for (int d = 0; d < dy_; ++d) y_[static_cast<std::size_t>(d)] += ty[d] / m;
+        }
+      }
     } else {
       global_model_->predict(x_.data(), y_.data());
     }
@@ -158,18 +192,51 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
     }
   }
   for (int j = 0; j < J_; ++j) pose_.translations[static_cast<std::size_t>(j)] = db_.skeleton.joint(j).offset;
-  // The pelvis: at its sensor; turned as the sensor says when pinning to the
-  // sensors, else as the model says (its body-frame rotation, turned back).
-  const Quat pelvis_rotation = options_.ik || options_.method == "ik"
-                                   ? targets_[0].rotation
-                                   : body.to_world(pose_.rotations[static_cast<std::size_t>(pelvis_)]);
-  place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, targets_[0].translation,
+  // The pelvis. With a sensor on it: at the sensor, turned as the sensor says
+  // when pinning to the sensors, else as the model says (its body-frame
+  // rotation, turned back).
+  if (pelvis_site_ >= 0) {
+    const motion::Transform& s = targets_[static_cast<std::size_t>(pelvis_site_)];
+    const Quat pelvis_rotation = options_.ik || options_.method == "ik"
+                                     ? s.rotation
+                                     : body.to_world(pose_.rotations[static_cast<std::size_t>(pelvis_)]);
+    place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, s.translation,
+               pelvis_rotation);
+    return;
+  }
+  // Without a pelvis sensor: turned as the model says, and placed at the mean
+  // of two estimates, (a) the model's pelvis position in the body frame (y's
+  // last 3 numbers, metres) and (b) the translation that puts the pose's
+  // sensor joints best onto their sensors (least squares: the mean misfit).
+  // Their errors are largely independent; the mean is steadier than either.
+  // The ik method takes the calibration pose's pelvis relative to the first
+  // sensor as its model.
+  const bool ik_method = options_.method == "ik";
+  Vec3 modelled = rest_pelvis_position_;  // cm, body frame
+  if (!ik_method) {
+    const double* p = y_.data() + 4 * J_;
+    const Vec3 predicted = Vec3{p[0], p[1], p[2]} / db_.space.input_position_scale;
+    if (motion::is_finite(predicted)) modelled = predicted;
+  }
+  const Quat pelvis_rotation =
+      body.to_world(ik_method ? rest_pelvis_rotation_ : pose_.rotations[static_cast<std::size_t>(pelvis_)]);
+  place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, Vec3{}, pelvis_rotation);
+  Vec3 fit;  // cm
+  for (int i = 0; i < n_; ++i)
+    fit += targets_[static_cast<std::size_t>(i)].translation -
+           global_transform(db_.skeleton, pose_.rotations.data(), pose_.translations.data(),
+                            db_.site_joints[static_cast<std::size_t>(i)])
+               .translation;
+  const Vec3 pelvis_position = (body.to_world(modelled) + fit / n_) * 0.5;
+  place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, pelvis_position,
              pelvis_rotation);
 }
 
 void PerformancePipeline::apply_ik() {
-  for (int i = 1; i < n_; ++i) {
+  // Every limb with a sensor at its end (the pelvis sensor is no limb).
+  for (int i = 0; i < n_; ++i) {
     const int end = db_.site_joints[static_cast<std::size_t>(i)];
+    if (end == pelvis_) continue;
     const int mid = db_.skeleton.joint(end).parent;
     const int upper = mid >= 0 ? db_.skeleton.joint(mid).parent : -1;
     if (upper < 0 || upper == pelvis_ || mid == pelvis_) continue;
@@ -186,8 +253,10 @@ void PerformancePipeline::apply_ik() {
     job.rotations = pose_.rotations.data();
     job.Run();
   }
-  place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, targets_[0].translation,
-             targets_[0].rotation);
+  if (pelvis_site_ >= 0)
+    place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_,
+               targets_[static_cast<std::size_t>(pelvis_site_)].translation,
+               targets_[static_cast<std::size_t>(pelvis_site_)].rotation);
 }
 
 FrameReport PerformancePipeline::run(const SensorSample* raw, double dt) {
@@ -206,6 +275,13 @@ FrameReport PerformancePipeline::run(const SensorSample* raw, double dt) {
   if (options_.filter) {
     Vec3& root = pose_.translations[static_cast<std::size_t>(pelvis_)];
     filter_.apply(pose_.rotations.data(), J_, &root);
+  }
+  {  // When pinned to its sensor the pelvis keeps its rotation (the sensor's,
+     // smoothed already); else it is the model's and smoothed like the rest.
+    const bool pinned = pelvis_site_ >= 0 && (options_.ik || options_.method == "ik");
+    const Quat pelvis = pose_.rotations[static_cast<std::size_t>(pelvis_)];
+    pose_smoother_.apply(pose_.rotations.data(), J_, dt, options_.pose_smoothing);
+    if (pinned) pose_.rotations[static_cast<std::size_t>(pelvis_)] = pelvis;
   }
   if (options_.ik || options_.method == "ik") apply_ik();
   have_pose_ = true;

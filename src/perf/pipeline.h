@@ -6,7 +6,8 @@
 //     → body-frame kinematics → k-NN query (eq. 3.2)
 //     → k nearest database frames (+ the previous frame's k)
 //     → local model fit on those pairs, predict the pose vector y
-//     → pose: joint rotations from y, pelvis placed at its sensor
+//     → pose: joint rotations from y, pelvis placed at its sensor (without a
+//       pelvis sensor: where y puts it relative to the first sensor)
 //     → temporal filter (eq. 3.6) → two-bone IK of the limbs to their sensors
 //
 // One PerformancePipeline per performer. Everything the frame needs is
@@ -25,6 +26,7 @@
 #include "perf/knn_index.h"
 #include "perf/local_model.h"
 #include "perf/motion_database.h"
+#include "perf/pose_smoother.h"
 #include "perf/sensor_smoother.h"
 #include "perf/sensor_stream.h"
 #include "perf/temporal_filter.h"
@@ -42,10 +44,11 @@ struct PipelineOptions {
   bool previous_neighbors = true;   // also train on the previous frame's k (thesis §3.4.3)
   bool filter = true;               // temporal filter eq. 3.6
   TemporalFilterOptions filter_options;
-  bool ik = true;                   // pin pelvis and limbs to their sensors
+  bool ik = true;                   // pin the pelvis and the limbs that have sensors to them
   LocalModelOptions model;
   int bridge_frames = 15;           // a sensor missing up to this many frames is predicted; longer: hold
   SmoothingOptions smoothing;       // of the calibrated sensors, before features and IK
+  PoseSmoothingOptions pose_smoothing;  // of the model's joint rotations, after the filter, before IK
 };
 
 struct FrameReport {
@@ -53,6 +56,7 @@ struct FrameReport {
   bool holding = false;   // a sensor has been missing longer than bridge_frames
   int bridged = 0;        // sensors predicted this frame
   int neighbors = 0;      // training pairs of the local model
+  bool extrapolated = false;  // the local model's output was far off unit quaternions: the neighbours' mean was used
   std::int64_t nearest = -1;  // the nearest database frame
 };
 
@@ -88,13 +92,20 @@ class PerformancePipeline {
   Calibration calibration_;
   PipelineOptions options_;
   int n_ = 0, J_ = 0, dx_ = 0, dy_ = 0, D_ = 0;
-  int pelvis_ = 0;
+  int pelvis_ = 0;                    // the skeleton's pelvis joint
+  int pelvis_site_ = -1;              // the sensor on it, −1: none (the model places the pelvis)
+  // The calibration pose's pelvis in the body frame of the first sensor's
+  // joint: rotation, and position in cm (the ik method's model of the pelvis
+  // without a pelvis sensor, and the fallback for a non-finite prediction).
+  motion::Quat rest_pelvis_rotation_;
+  motion::Vec3 rest_pelvis_position_;
 
   std::unique_ptr<LocalModel> model_;
   std::unique_ptr<GlobalLinearModel> global_model_;
   TemporalFilter filter_;
   KinematicsTracker tracker_;
   SensorSmoother smoother_;
+  PoseSmoother pose_smoother_;
 
   // Per-frame buffers (sized once).
   std::vector<SensorSample> calibrated_;               // #n

@@ -25,6 +25,10 @@ std::vector<int> SensorLayout::joint_indices(const motion::Skeleton& skeleton) c
 }
 
 SensorLayout SensorLayout::subset(const std::vector<std::string>& wanted) const {
+  if (wanted.empty()) throw Error("sensor layout: a subset needs at least one sensor name");
+  for (std::size_t i = 0; i < wanted.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (wanted[i] == wanted[k]) throw Error("sensor layout: sensor '" + wanted[i] + "' is named twice in the subset");
   for (const auto& w : wanted) {
     bool known = false;
     for (const auto& s : sites) known = known || s.name == w;
@@ -36,7 +40,7 @@ SensorLayout SensorLayout::subset(const std::vector<std::string>& wanted) const 
   }
   SensorLayout out;
   for (std::size_t i = 0; i < sites.size(); ++i) {
-    bool keep = i == 0;
+    bool keep = false;
     for (const auto& w : wanted) keep = keep || sites[i].name == w;
     if (keep) out.sites.push_back(sites[i]);
   }
@@ -47,6 +51,28 @@ std::vector<std::string> SensorLayout::names() const {
   std::vector<std::string> out;
   for (const auto& s : sites) out.push_back(s.name);
   return out;
+}
+
+int pelvis_joint(const motion::Skeleton& skeleton) {
+  const int J = skeleton.joint_count();
+  if (J == 0) return -1;
+  std::vector<int> children(static_cast<std::size_t>(J), 0);
+  for (int j = 1; j < J; ++j) ++children[static_cast<std::size_t>(skeleton.joint(j).parent)];
+  int j = 0;
+  while (children[static_cast<std::size_t>(j)] == 1) {
+    int next = -1;
+    for (int c = j + 1; c < J && next < 0; ++c)
+      if (skeleton.joint(c).parent == j) next = c;
+    j = next;
+  }
+  // A chain without any branch: the root.
+  return children[static_cast<std::size_t>(j)] == 0 ? 0 : j;
+}
+
+int site_on_joint(const std::vector<int>& site_joints, int joint) {
+  for (std::size_t i = 0; i < site_joints.size(); ++i)
+    if (site_joints[i] == joint) return static_cast<int>(i);
+  return -1;
 }
 
 SensorLayout default_layout() {

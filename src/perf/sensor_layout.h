@@ -9,6 +9,13 @@
 //
 // offset: the sensor's position in the joint's frame (data units, cm);
 // rotation: the sensor frame relative to the joint frame, quaternion (w, x, y, z).
+//
+// Any non-empty set of sensors works. The FIRST sensor anchors the body frame
+// (its horizontal position and its yaw, body_frame.h): put the pelvis first
+// when the layout has one. Without a sensor on the skeleton's pelvis joint
+// (pelvis_joint()) the model also predicts where the pelvis is relative to
+// that first sensor (motion_database.h), and IK pins only the limbs that
+// carry a sensor.
 #pragma once
 
 #include <string>
@@ -30,16 +37,26 @@ struct SensorSite {
 };
 
 struct SensorLayout {
-  std::vector<SensorSite> sites;  // 1 to kMaxSensors; sites[0] is the pelvis (body frame origin)
+  std::vector<SensorSite> sites;  // 1 to kMaxSensors; sites[0] anchors the body frame
 
   int size() const { return static_cast<int>(sites.size()); }
   // The joint index of every site. Throws motion::Error naming the missing joints.
   std::vector<int> joint_indices(const motion::Skeleton& skeleton) const;
-  // The sites with these names, in layout order (the pelvis is always kept
-  // first). Throws motion::Error for an unknown name.
+  // Exactly the sites with these names, in layout order (so the pelvis, when
+  // kept, stays first). Throws motion::Error for an unknown or repeated name
+  // or an empty list.
   SensorLayout subset(const std::vector<std::string>& names) const;
   std::vector<std::string> names() const;
 };
+
+// The skeleton's pelvis: the first joint, walking down from the root, with
+// more than one child (Hips under joint_Root in the Bandai rig; the root
+// itself when it branches or when nothing does). The joint evaluation aligns
+// roots on and the one the model places when no sensor rides on it.
+int pelvis_joint(const motion::Skeleton& skeleton);
+
+// The index of the site riding on `joint` (#n site_joints), or −1.
+int site_on_joint(const std::vector<int>& site_joints, int joint);
 
 // pelvis → Hips, hand_l → Hand_L, hand_r → Hand_R, ankle_l → Foot_L, ankle_r → Foot_R.
 SensorLayout default_layout();

@@ -37,7 +37,7 @@ struct SmoothingOptions {
   double jerk_deg = 2000;            // √q of the angular jerk, deg/s^2.5
   // one_euro
   double min_cutoff_hz = 1.5;        // cutoff at rest
-  double beta = 0.1;                 // cutoff growth per cm/s of speed (Hz·s/cm)
+  double beta = 0.02;                // cutoff growth per cm/s of speed (Hz·s/cm)
   double min_cutoff_rot_hz = 1.5;    // the same for orientations
   double beta_rot = 1.0;             // Hz per rad/s
   double derivative_cutoff_hz = 1.0;

@@ -1,0 +1,178 @@
+// troupe perf run: drive the pipeline from a sensor stream as a live session
+// would, frame by frame, optionally paced at the capture rate, with live fps
+// and latency.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include <vector>
+
+#include "app/commands.h"
+#include "app/perf_cli.h"
+#include "motion/bvh.h"
+#include "motion/error.h"
+#include "perf/evaluation.h"
+#include "perf/motion_database.h"
+#include "perf/pipeline.h"
+#include "perf/sensor_stream.h"
+
+namespace troupe::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct RunOptions {
+  std::string db, sensors, out;
+  double calibration_s = 1.0;
+  bool realtime = false;
+  double speed = 1.0;
+  bool json = false;
+  perf::PipelineOptions pipeline;
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::clamp(p * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)));
+  return v[i];
+}
+
+double ms_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// The live status line, over the last second: progress, the rate poses are
+// produced at, the pipeline's time per frame and the latency (from a frame's
+// arrival to its pose: the pipeline plus, when paced, the wake-up delay).
+struct LiveStatus {
+  Clock::time_point window_start;
+  int window_frames = 0;
+  double window_max_ms = 0, window_sum_ms = 0, window_pipeline_ms = 0;
+
+  void add(double latency_ms, double pipeline_ms) {
+    ++window_frames;
+    window_sum_ms += latency_ms;
+    window_pipeline_ms += pipeline_ms;
+    window_max_ms = std::max(window_max_ms, latency_ms);
+  }
+  // Prints (every second) to the terminal, or as a log line when stderr is
+  // not a terminal.
+  void maybe_print(Clock::time_point now, int frame, int frames, int held, bool json) {
+    const double span = std::chrono::duration<double>(now - window_start).count();
+    if (span < 1.0 || json) return;
+    const std::string line =
+        fmt::format("frame {}/{}  {:.1f} fps  pipeline {:.3f} ms  latency mean {:.3f} ms, max {:.3f} ms{}", frame,
+                    frames, window_frames / span, window_frames ? window_pipeline_ms / window_frames : 0.0,
+                    window_frames ? window_sum_ms / window_frames : 0.0, window_max_ms,
+                    held ? fmt::format("  held {}", held) : "");
+    if (is_terminal_stderr()) progress_line(line);
+    else fmt::print(stderr, "{}\n", line);
+    window_start = now;
+    window_frames = 0;
+    window_sum_ms = window_max_ms = window_pipeline_ms = 0;
+  }
+};
+
+void run_perf_run(const RunOptions& o) {
+  if (!(o.speed > 0) || !std::isfinite(o.speed)) throw motion::Error("--speed must be a positive number");
+  const perf::MotionDatabase db = perf::load_database(o.db);
+  const perf::SensorStream stream = perf::read_sensor_csv(o.sensors);
+  const int F = stream.frame_count();
+  if (F < 2) throw motion::Error(o.sensors + ": a stream needs at least two frames, it has " + std::to_string(F));
+  const double dt_mean = (stream.times.back() - stream.times.front()) / (F - 1);
+  const int calibration_frames = std::max(1, static_cast<int>(std::lround(o.calibration_s / dt_mean)));
+  const perf::Calibration calibration = perf::calibrate_stream(db, stream, calibration_frames);
+  perf::PerformancePipeline pipeline(db, calibration, o.pipeline);
+
+  motion::Clip clip;
+  clip.skeleton = db.skeleton;
+  clip.frame_time = dt_mean;
+  std::vector<double> latency_ms, pipeline_ms;
+  latency_ms.reserve(static_cast<std::size_t>(F));
+  pipeline_ms.reserve(static_cast<std::size_t>(F));
+  int held = 0, late_frames = 0;
+  if (!o.json)
+    fmt::print("{}: {} frames at {:.1f} fps, calibrated on the first {} ({}), method {}{}\n", o.sensors, F,
+               1.0 / dt_mean, calibration_frames, fmt::format("{:.2f} s", calibration_frames * dt_mean),
+               o.pipeline.method, o.realtime ? fmt::format(", paced at {}× the capture rate", o.speed) : ", as fast as possible");
+  const Clock::time_point start = Clock::now();
+  LiveStatus live{start, 0, 0, 0, 0};
+  const double t0 = stream.times[static_cast<std::size_t>(calibration_frames)];
+  for (int f = calibration_frames; f < F; ++f) {
+    // The frame "arrives" at its capture time (scaled by --speed) when paced.
+    Clock::time_point arrival = Clock::now();
+    if (o.realtime) {
+      const double at_s = (stream.times[static_cast<std::size_t>(f)] - t0) / o.speed;
+      const Clock::time_point due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(at_s));
+      std::this_thread::sleep_until(due);
+      arrival = due;
+    }
+    const double dt = stream.times[static_cast<std::size_t>(f)] - stream.times[static_cast<std::size_t>(f - 1)];
+    const Clock::time_point begin = Clock::now();
+    const perf::FrameReport r = pipeline.run(stream.frame(f), dt);
+    const Clock::time_point done = Clock::now();
+    const double latency = ms_between(arrival, done);
+    latency_ms.push_back(latency);
+    pipeline_ms.push_back(ms_between(begin, done));
+    if (o.realtime && latency > 1000.0 * dt_mean / o.speed) ++late_frames;
+    if (!r.posed) ++held;
+    if (!o.out.empty()) clip.append(pipeline.pose().ref());
+    live.add(latency, pipeline_ms.back());
+    live.maybe_print(done, f - calibration_frames + 1, F - calibration_frames, held, o.json);
+  }
+  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  progress_line("", true);
+  if (!o.out.empty()) motion::write_bvh_file(clip, o.out);
+  const int frames = F - calibration_frames;
+  const double fps = wall_s > 0 ? frames / wall_s : 0;
+  const double med = percentile(latency_ms, 0.5), p99 = percentile(latency_ms, 0.99),
+               worst = latency_ms.empty() ? 0 : *std::max_element(latency_ms.begin(), latency_ms.end());
+  const double pipe_med = percentile(pipeline_ms, 0.5), pipe_p99 = percentile(pipeline_ms, 0.99);
+  if (o.json) {
+    nlohmann::json j{{"frames", frames},         {"capture_fps", 1.0 / dt_mean}, {"realtime", o.realtime},
+                     {"fps", fps},               {"wall_s", wall_s},             {"latency_ms_median", med},
+                     {"latency_ms_p99", p99},    {"latency_ms_max", worst},      {"late_frames", late_frames},
+                     {"held_frames", held},      {"method", o.pipeline.method},
+                     {"pipeline_ms_median", pipe_med}, {"pipeline_ms_p99", pipe_p99}};
+    if (!o.out.empty()) j["out"] = o.out;
+    fmt::print("{}\n", j.dump(2));
+    return;
+  }
+  fmt::print("{} frames in {:.2f} s: {:.1f} fps{}; pipeline median {:.3f} ms, p99 {:.3f} ms; latency median {:.3f} ms, "
+             "p99 {:.3f} ms, max {:.3f} ms",
+             frames, wall_s, fps, o.realtime ? fmt::format(" (capture rate {:.1f})", o.speed / dt_mean) : "", pipe_med,
+             pipe_p99, med, p99, worst);
+  if (o.realtime) fmt::print("; {} frames later than one frame period", late_frames);
+  if (held) fmt::print("; {} frames held for missing sensors", held);
+  fmt::print("\n");
+  if (!o.out.empty()) fmt::print("wrote {}\n", o.out);
+}
+
+}  // namespace
+
+void register_perf_run(CLI::App& perf) {
+  auto o = std::make_shared<RunOptions>();
+  auto* cmd = perf.add_subcommand("run", "Drive the pipeline from a sensor stream like a live session, with fps and latency.");
+  cmd->add_option("--db", o->db, "Motion database (troupe perf build-db)")->required();
+  cmd->add_option("--sensors", o->sensors, "Sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid); starts with the calibration hold")
+      ->required();
+  cmd->add_option("--calibration-seconds", o->calibration_s, "Length of the calibration hold at the start")->capture_default_str();
+  cmd->add_flag("--realtime", o->realtime, "Deliver frames at their capture times (else as fast as possible)");
+  cmd->add_option("--speed", o->speed, "With --realtime: play the stream this many times faster")->capture_default_str();
+  cmd->add_option("--out", o->out, "Also write the poses as BVH");
+  cmd->add_flag("--json", o->json, "Print a JSON summary (no live line)");
+  add_pipeline_options(*cmd, o->pipeline);
+  cmd->footer(
+      "Latency is the time from a frame's arrival (its capture time, when paced) to its pose.\n"
+      "Example:\n  troupe perf reconstruct --db perf.db --from-bvh walk.bvh --out walk.bvh   # writes walk.sensors.csv\n"
+      "  troupe perf run --db perf.db --sensors walk.sensors.csv --realtime");
+  cmd->callback([o] { run_perf_run(*o); });
+}
+
+}  // namespace troupe::app

@@ -1,0 +1,163 @@
+// Sensor smoothing (perf/sensor_smoother.h) and pose smoothing
+// (perf/pose_smoother.h): fixed points, pass-through when disabled, and noise
+// reduction on hand-built signals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "motion/quat.h"
+#include "perf/pose_smoother.h"
+#include "perf/sensor_smoother.h"
+
+namespace {
+
+using troupe::motion::Quat;
+using troupe::motion::Transform;
+using troupe::motion::Vec3;
+using troupe::perf::PoseSmoother;
+using troupe::perf::PoseSmoothingOptions;
+using troupe::perf::SensorSmoother;
+using troupe::perf::SmoothingMethod;
+using troupe::perf::SmoothingOptions;
+
+constexpr double kDt = 1.0 / 30;
+
+// Mean magnitude of the third difference / dt³ (the evaluation's jerk) of a
+// 1D signal.
+double mean_jerk(const std::vector<double>& x) {
+  double sum = 0;
+  for (std::size_t i = 3; i < x.size(); ++i)
+    sum += std::abs(x[i] - 3 * x[i - 1] + 3 * x[i - 2] - x[i - 3]) / (kDt * kDt * kDt);
+  return sum / static_cast<double>(x.size() - 3);
+}
+
+double rms(const std::vector<double>& a, const std::vector<double>& b, std::size_t from) {
+  double s = 0;
+  for (std::size_t i = from; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(s / static_cast<double>(a.size() - from));
+}
+
+SmoothingOptions sensor_options(SmoothingMethod m) {
+  SmoothingOptions o;
+  o.method = m;
+  return o;
+}
+
+class SensorSmoothing : public ::testing::TestWithParam<SmoothingMethod> {};
+
+TEST_P(SensorSmoothing, ConstantReadingsStayConstant) {
+  SensorSmoother s;
+  s.reset(2);
+  const Transform still{troupe::motion::quat_from_axis_angle({0, 1, 0}, 0.7), {12.5, 90.0, -3.25}};
+  for (int f = 0; f < 200; ++f) {
+    Transform t[2] = {still, still};
+    s.apply(t, kDt, sensor_options(GetParam()));
+    for (const Transform& x : t) {
+      EXPECT_NEAR(x.translation.x, 12.5, 1e-9);
+      EXPECT_NEAR(x.translation.y, 90.0, 1e-9);
+      EXPECT_NEAR(x.translation.z, -3.25, 1e-9);
+      EXPECT_LT(troupe::motion::geodesic_angle(x.rotation, still.rotation), 1e-7);
+    }
+  }
+}
+
+TEST_P(SensorSmoothing, ReducesTheJerkOfNoisyPositionsAndFollowsTheMotion) {
+  // A walk-like sway (20 cm at 1 Hz) with white noise of σ 0.5 cm.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0, 0.5);
+  SensorSmoother s;
+  s.reset(1);
+  std::vector<double> truth, raw, out;
+  for (int f = 0; f < 600; ++f) {
+    const double x = 20 * std::sin(2 * 3.14159265358979 * 1.0 * f * kDt);
+    truth.push_back(x);
+    raw.push_back(x + noise(rng));
+    Transform t{Quat::identity(), {raw.back(), 0, 0}};
+    s.apply(&t, kDt, sensor_options(GetParam()));
+    out.push_back(t.translation.x);
+  }
+  // One Euro (defaults tuned for the evaluation's jitter) removes most of the
+  // jerk and pays with lag; Kalman follows closely and removes less.
+  const bool one_euro = GetParam() == SmoothingMethod::OneEuro;
+  EXPECT_LT(mean_jerk(out), (one_euro ? 0.25 : 0.8) * mean_jerk(raw));
+  EXPECT_LT(rms(out, truth, 30), one_euro ? 9.0 : 1.0);  // follows the 14 cm rms sway (lag included), cm
+  EXPECT_GT(rms(out, truth, 30), 0.0);
+}
+
+TEST_P(SensorSmoothing, DisabledPassesThrough) {
+  SensorSmoother s;
+  s.reset(1);
+  SmoothingOptions o = sensor_options(GetParam());
+  o.enabled = false;
+  for (int f = 0; f < 10; ++f) {
+    Transform t{Quat::identity(), {static_cast<double>(f * f), 1, 2}};
+    s.apply(&t, kDt, o);
+    EXPECT_EQ(t.translation.x, static_cast<double>(f * f));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, SensorSmoothing, ::testing::Values(SmoothingMethod::OneEuro, SmoothingMethod::Kalman),
+                         [](const auto& param_info) { return param_info.param == SmoothingMethod::OneEuro ? "one_euro" : "kalman"; });
+
+TEST(SensorSmoothing, ParsesMethodNames) {
+  SmoothingMethod m{};
+  EXPECT_TRUE(troupe::perf::parse_smoothing_method("kalman", m));
+  EXPECT_EQ(m, SmoothingMethod::Kalman);
+  EXPECT_TRUE(troupe::perf::parse_smoothing_method("one_euro", m));
+  EXPECT_EQ(m, SmoothingMethod::OneEuro);
+  EXPECT_FALSE(troupe::perf::parse_smoothing_method("median", m));
+}
+
+TEST(PoseSmoothing, ConstantPoseIsAFixedPointAndTheFirstFramePasses) {
+  PoseSmoother s;
+  s.reset(3);
+  const Quat q[3] = {troupe::motion::quat_from_axis_angle({1, 0, 0}, 0.3), Quat::identity(),
+                     troupe::motion::quat_from_axis_angle({0, 0, 1}, -1.2)};
+  for (int f = 0; f < 50; ++f) {
+    Quat r[3] = {q[0], q[1], q[2]};
+    ASSERT_TRUE(s.apply(r, 3, kDt, {}));
+    for (int j = 0; j < 3; ++j) EXPECT_LT(troupe::motion::geodesic_angle(r[j], q[j]), 1e-7) << "frame " << f;
+  }
+}
+
+TEST(PoseSmoothing, RemovesSmallStepsAndFollowsFastTurns) {
+  // Slow joint with ±0.5° steps every frame (model switching): smoothed away.
+  PoseSmoother s;
+  s.reset(1);
+  std::vector<double> raw, out;
+  for (int f = 0; f < 300; ++f) {
+    const double a = 0.2 + ((f % 2) ? 0.5 : -0.5) * 3.14159265358979 / 180;
+    raw.push_back(a);
+    Quat r = troupe::motion::quat_from_axis_angle({0, 1, 0}, a);
+    ASSERT_TRUE(s.apply(&r, 1, kDt, {}));
+    out.push_back(2 * std::atan2(r.y, r.w));
+  }
+  EXPECT_LT(mean_jerk(out), 0.3 * mean_jerk(raw));
+  // A fast turn (3 rad/s for a second): the cutoff opens, the lag stays small.
+  s.reset(1);
+  double last_error = 0;
+  for (int f = 0; f < 30; ++f) {
+    const double a = 3.0 * f * kDt;
+    Quat r = troupe::motion::quat_from_axis_angle({0, 1, 0}, a);
+    ASSERT_TRUE(s.apply(&r, 1, kDt, {}));
+    last_error = std::abs(2 * std::atan2(r.y, r.w) - a);
+  }
+  EXPECT_LT(last_error, 0.3);  // rad: under 0.1 s of lag at 3 rad/s
+}
+
+TEST(PoseSmoothing, RejectsAWrongJointCountAndHoldsNonFiniteJoints) {
+  PoseSmoother s;
+  s.reset(2);
+  Quat r[2] = {Quat::identity(), Quat::identity()};
+  EXPECT_FALSE(s.apply(r, 3, kDt, {}));
+  EXPECT_FALSE(s.apply(r, 2, 0.0, {}));
+  ASSERT_TRUE(s.apply(r, 2, kDt, {}));
+  r[1] = Quat{std::nan(""), 0, 0, 0};
+  ASSERT_TRUE(s.apply(r, 2, kDt, {}));
+  EXPECT_TRUE(troupe::motion::is_finite(r[1]));
+  EXPECT_LT(troupe::motion::geodesic_angle(r[1], Quat::identity()), 1e-9);
+}
+
+}  // namespace
