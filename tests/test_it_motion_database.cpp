@@ -36,7 +36,7 @@ TEST(MotionDatabase, BuildSaveLoadRoundTrip) {
   o.knn_backend = "scan";
   const perf::MotionDatabase db = perf::build_database(three_clips(), perf::default_layout(), o);
   ASSERT_EQ(db.clips.size(), 3u);
-  EXPECT_EQ(db.space.query_dim(), 5 * (3 + 4 + 3));
+  EXPECT_EQ(db.space.query_dim(), 5 * (3 + 4));  // default weights: position and orientation
   EXPECT_EQ(db.space.input_dim(), 35);
   EXPECT_EQ(db.output_dim(), 88);
   // Every frame of every clip is in the database.

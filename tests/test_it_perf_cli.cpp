@@ -31,7 +31,7 @@ TEST(PerfCli, BuildReconstructEvaluate) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto j = parse_json(r.output);
   EXPECT_EQ(j.at("clips").get<int>(), 3);
-  EXPECT_EQ(j.at("query_dim").get<int>(), 50);
+  EXPECT_EQ(j.at("query_dim").get<int>(), 35);  // 5 sensors × (position 3 + orientation 4)
 
   // From a clip: writes the BVH and the synthesised sensors, prints errors.
   const std::string out = dir.file("walk.bvh");

@@ -281,7 +281,7 @@ TEST(SensorSubsets, CommandLineWithALayoutFile) {
   auto r = test::run_troupe("perf build-db --json --knn scan --layout '" + layout + "' --out '" + db + "' --files" + files);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
-  EXPECT_EQ(j.at("query_dim").get<int>(), 2 * (3 + 4 + 3));
+  EXPECT_EQ(j.at("query_dim").get<int>(), 2 * (3 + 4));  // position and orientation per sensor
 
   r = test::run_troupe("perf reconstruct --json --db '" + db + "' --from-bvh '" + clip_path("dataset-1_walk_happy_001.bvh") +
                        "' --out '" + dir.file("walk.bvh") + "'");

@@ -31,7 +31,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // ---------------------------------------------------------------------------
 struct BuildDbOptions {
-  std::string data, split, layout, weights = "p=0.6,q=0.2,v=0.2", knn, out;
+  std::string data, split, layout, weights = "p=1,q=1", knn, out;
   std::vector<std::string> files;
   bool mirror = false;
   bool all = false;
@@ -126,7 +126,7 @@ void run_reconstruct(const ReconstructOptions& o) {
 
 // ---------------------------------------------------------------------------
 struct EvalOptions {
-  std::string data, split, db, weights = "p=0.6,q=0.2,v=0.2", knn;
+  std::string data, split, db, weights = "p=1,q=1", knn;
   std::vector<std::string> methods;
   std::string report;
   int max_frames = 0;

@@ -115,6 +115,8 @@ void run_bench(const BenchOptions& o) {
   // Model fit + predict and the whole pipeline, on synthesised performances
   // of a spread of clips.
   std::vector<double> frame_ms;
+  std::vector<float> live_queries;          // #L by D: the pipeline's own queries
+  std::vector<perf::Neighbor> live_answers;  // #L by 8: what its index answered (with hints)
   double fit_ms_total = 0;
   int fit_count = 0;
   const perf::PerformerOptions po = default_performer();
@@ -123,8 +125,20 @@ void run_bench(const BenchOptions& o) {
     const std::size_t pick = static_cast<std::size_t>(c) * files.size() / static_cast<std::size_t>(o.clips);
     const motion::Clip clip = motion::read_bvh_file(files[pick]);
     const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, po);
-    const perf::Reconstruction r = perf::reconstruct(db, synth.stream, po.calibration_frames, perf::PipelineOptions{});
-    frame_ms.insert(frame_ms.end(), r.frame_ms.begin(), r.frame_ms.end());
+    // The pipeline frame by frame (as perf::reconstruct), keeping each
+    // frame's k-NN query and answer for the live recall below.
+    const perf::Calibration cal = perf::calibrate_stream(db, synth.stream, po.calibration_frames);
+    perf::PerformancePipeline pipeline(db, cal, perf::PipelineOptions{});
+    for (int f = po.calibration_frames; f < synth.stream.frame_count(); ++f) {
+      const double dt = synth.stream.times[static_cast<std::size_t>(f)] - synth.stream.times[static_cast<std::size_t>(f - 1)];
+      const auto t = Clock::now();
+      pipeline.run(synth.stream.frame(f), dt);
+      frame_ms.push_back(ms_since(t));
+      if (pipeline.neighbor_count() == 8) {
+        live_queries.insert(live_queries.end(), pipeline.query().begin(), pipeline.query().end());
+        live_answers.insert(live_answers.end(), pipeline.neighbors(), pipeline.neighbors() + 8);
+      }
+    }
     // The local model alone on this clip's first frames' neighbourhoods.
     auto model = perf::make_local_model("kcca");
     std::vector<double> tx(16 * 35), ty(16 * 88), y(88), x(35);
@@ -143,6 +157,20 @@ void run_bench(const BenchOptions& o) {
       ++fit_count;
     }
   }
+  // Recall of the pipeline's k-NN on its own queries (sensor noise,
+  // calibration and smoothing included: off the database's rows), against
+  // the exact scan, on an even sample of at most --queries of them.
+  progress_line("checking the live k-NN answers against the exact scan");
+  const std::size_t L = live_answers.size() / 8, sample = std::min<std::size_t>(L, static_cast<std::size_t>(o.queries));
+  double live_hits = 0;
+  for (std::size_t s = 0; s < sample; ++s) {
+    const std::size_t i = sample == 1 ? 0 : s * (L - 1) / (sample - 1);
+    perf::Neighbor exact[8];
+    scan->query(live_queries.data() + i * static_cast<std::size_t>(D), 8, exact);
+    for (std::size_t a2 = 0; a2 < 8; ++a2)
+      for (const auto& e : exact) live_hits += live_answers[8 * i + a2].index == e.index ? 1 : 0;
+  }
+  const double live_recall = sample ? live_hits / (8.0 * static_cast<double>(sample)) : 0;
   progress_line("", true);
   const double frame_mean = std::accumulate(frame_ms.begin(), frame_ms.end(), 0.0) / static_cast<double>(frame_ms.size());
   const double fps = 1000.0 / frame_mean;
@@ -155,6 +183,7 @@ void run_bench(const BenchOptions& o) {
                      {"load_s", load_ms / 1000},      {"knn", db.knn_backend},
                      {"knn_ms", index_mean},          {"scan_ms", scan_mean},
                      {"knn_speedup", scan_mean / index_mean}, {"recall_at_8", recall},
+                     {"live_recall_at_8", live_recall}, {"live_queries_checked", sample},
                      {"model_fit_predict_ms", fit_ms}, {"frames_timed", frame_ms.size()},
                      {"ms_median", median},           {"ms_p99", p99},
                      {"fps", fps}};
@@ -166,9 +195,11 @@ void run_bench(const BenchOptions& o) {
              static_cast<double>(bytes) / 1e6);
   fmt::print("  build                      {:>10.2f} s\n", build_ms / 1000);
   fmt::print("  load                       {:>10.3f} s\n", load_ms / 1000);
-  fmt::print("  k-NN query, k=8 ({})     {:>10.4f} ms   recall@8 {:.4f} against the exact scan\n", db.knn_backend,
+  fmt::print("  k-NN query, k=8 ({})     {:>10.4f} ms   recall@8 {:.4f} on noisy database rows\n", db.knn_backend,
              index_mean, recall);
   fmt::print("  exact scan query           {:>10.4f} ms   ratio {:.1f}x\n", scan_mean, scan_mean / index_mean);
+  fmt::print("  k-NN recall@8, live        {:>10.4f}      the pipeline's own queries ({} checked), previous neighbours as hints\n",
+             live_recall, sample);
   fmt::print("  kcca fit + predict (m=16)  {:>10.4f} ms\n", fit_ms);
   fmt::print("  per frame, median          {:>10.4f} ms   ({} frames of {} clips)\n", median, frame_ms.size(), o.clips);
   fmt::print("  per frame, p99             {:>10.4f} ms\n", p99);

@@ -356,7 +356,7 @@ ExperimentResult run_features_experiment(const ExperimentContext& ctx) {
   if (inv && def)
     f += fmt::format(
         " The thesis's final weights, each ∝ 1/error of that feature alone ({}), give {}, against {} for its first "
-        "setting p=0.6,q=0.2,v=0.2 (the project default){}.",
+        "setting p=0.6,q=0.2,v=0.2{}. The project's default is POS+ANG (p=1,q=1), chosen by this experiment.",
         inv->extra[0], deg(inv->m.mjae_deg), deg(def->m.mjae_deg),
         inv->m.mjae_deg < def->m.mjae_deg ? ": the thesis's choice helps here" : ": the thesis's choice does not help here");
   f += fmt::format(" The combinations span {:.2f}° from best to worst.", worst.m.mjae_deg - best.m.mjae_deg);

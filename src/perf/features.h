@@ -29,8 +29,11 @@ inline constexpr std::array<const char*, kFeatureTypes> kFeatureNames = {
     "position", "orientation", "velocity", "angular_velocity", "acceleration", "angular_acceleration"};
 
 struct FeatureWeights {
-  // c_p, c_q, c_v, c_ω, c_a, c_α of eq. 3.2 (the thesis's first setting).
-  std::array<double, kFeatureTypes> c = {0.6, 0.2, 0.2, 0, 0, 0};
+  // c_p, c_q, c_v, c_ω, c_a, c_α of eq. 3.2. Position and orientation at
+  // equal weight: 0.55° lower joint angle error on the default split than
+  // the thesis's first setting p=0.6,q=0.2,v=0.2 (`troupe perf experiment
+  // features`, docs/perf-experiments.md).
+  std::array<double, kFeatureTypes> c = {1, 1, 0, 0, 0, 0};
 };
 
 // Parses "p=0.6,q=0.2,v=0.2" (keys p q v w a e); throws motion::Error.

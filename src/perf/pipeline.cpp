@@ -88,6 +88,7 @@ void PerformancePipeline::reset() {
   std::fill(missing_.begin(), missing_.end(), 0);
   std::fill(history_.begin(), history_.end(), 0);
   previous_count_ = 0;
+  found_ = 0;
   have_pose_ = false;
   pose_ = db_.calibration_pose;
 }
@@ -133,7 +134,11 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
   } else {
     if (model_) {
       // k nearest frames of the query, plus those of the previous frame.
-      const int found = db_.index->query(query_.data(), options_.k, neighbors_.data());
+      // The previous frame's neighbours are hints: the performer moved
+      // little since, and a graph index starting from them misses less.
+      const int found =
+          db_.index->query_near(query_.data(), options_.k, neighbors_.data(), previous_.data(), previous_count_);
+      found_ = found;
       report.nearest = found > 0 ? neighbors_[0].index : -1;
       training_rows_.clear();
       for (int i = 0; i < found; ++i) training_rows_.push_back(neighbors_[static_cast<std::size_t>(i)].index);

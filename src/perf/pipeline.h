@@ -82,6 +82,11 @@ class PerformancePipeline {
   // This frame's calibrated sensor-joint transforms (#n; bridged ones predicted).
   const std::vector<motion::Transform>& sensor_targets() const { return targets_; }
   const PipelineOptions& options() const { return options_; }
+  // This frame's k-NN query (#D floats, the database's query space) and the
+  // neighbours found for it (nearest first; none for ik and global_linear).
+  const std::vector<float>& query() const { return query_; }
+  const Neighbor* neighbors() const { return neighbors_.data(); }
+  int neighbor_count() const { return found_; }
 
  private:
   bool bridge_sensors(const SensorSample* calibrated, FrameReport& report);
@@ -118,6 +123,7 @@ class PerformancePipeline {
   std::vector<double> x_;                              // #dx
   std::vector<Neighbor> neighbors_, previous_;         // #k each
   int previous_count_ = 0;
+  int found_ = 0;                                      // neighbours found this frame
   std::vector<std::int64_t> training_rows_;            // ≤ 2k
   std::vector<double> train_x_, train_y_;              // ≤ 2k × dx, ≤ 2k × dy
   std::vector<double> y_;                              // #dy
