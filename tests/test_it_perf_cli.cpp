@@ -141,3 +141,24 @@ TEST(PerfCli, ClearErrors) {
     EXPECT_NE(r.output.find("Example"), std::string::npos) << sub;
   }
 }
+
+TEST(PerfCli, BenchPrintsTheDocumentedJson) {
+  TROUPE_REQUIRE_DATA();
+  // Held out: the database without the split, performances of the split's
+  // clips (few queries and clips: this checks the command, not the speed).
+  const auto r = run_troupe("perf bench --json --held-out --queries 200 --clips 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output.substr(0, 2000);
+  const auto j = parse_json(r.output);
+  for (const char* key : {"db_frames", "fps", "ms_median", "ms_p99", "knn_speedup", "recall_at_8", "live_recall_at_8",
+                          "build_s", "load_s", "model_fit_predict_ms"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j.at("held_out").get<bool>());
+  EXPECT_EQ(j.at("db_frames").get<long long>(), 131069);
+  EXPECT_GT(j.at("fps").get<double>(), 0);
+  EXPECT_LE(j.at("ms_median").get<double>(), j.at("ms_p99").get<double>());
+  EXPECT_GT(j.at("knn_speedup").get<double>(), 1.0);
+  for (const char* key : {"recall_at_8", "live_recall_at_8"}) {
+    EXPECT_GT(j.at(key).get<double>(), 0.9) << key;
+    EXPECT_LE(j.at(key).get<double>(), 1.0) << key;
+  }
+}

@@ -41,6 +41,8 @@ struct BenchOptions {
   std::string data, knn, db_out;
   int queries = 2000;
   int clips = 12;
+  bool held_out = false;
+  std::string split;
   bool json = false;
 };
 
@@ -59,7 +61,11 @@ void run_bench(const BenchOptions& o) {
       }
   }
   const std::string data = motion::locate_data_folder(o.data).path;
-  const auto files = perf::database_files(data, {});
+  // The database: every clip; with --held-out every clip but the split's,
+  // whose clips are then the performances timed (queries off the database).
+  const std::vector<std::string> test = o.held_out ? held_out_clips(o.split, data) : std::vector<std::string>{};
+  const auto files = perf::database_files(data, test);
+  const auto& performed = o.held_out ? test : files;
 
   perf::DatabaseBuildOptions bo;
   bo.knn_backend = o.knn;
@@ -122,8 +128,8 @@ void run_bench(const BenchOptions& o) {
   const perf::PerformerOptions po = default_performer();
   for (int c = 0; c < o.clips; ++c) {
     progress_line(fmt::format("timing the pipeline: clip {}/{}", c + 1, o.clips));
-    const std::size_t pick = static_cast<std::size_t>(c) * files.size() / static_cast<std::size_t>(o.clips);
-    const motion::Clip clip = motion::read_bvh_file(files[pick]);
+    const std::size_t pick = static_cast<std::size_t>(c) * performed.size() / static_cast<std::size_t>(o.clips);
+    const motion::Clip clip = motion::read_bvh_file(performed[pick]);
     const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, po);
     // The pipeline frame by frame (as perf::reconstruct), keeping each
     // frame's k-NN query and answer for the live recall below.
@@ -184,13 +190,16 @@ void run_bench(const BenchOptions& o) {
                      {"knn_ms", index_mean},          {"scan_ms", scan_mean},
                      {"knn_speedup", scan_mean / index_mean}, {"recall_at_8", recall},
                      {"live_recall_at_8", live_recall}, {"live_queries_checked", sample},
+                     {"held_out", o.held_out},
                      {"model_fit_predict_ms", fit_ms}, {"frames_timed", frame_ms.size()},
                      {"ms_median", median},           {"ms_p99", p99},
                      {"fps", fps}};
     fmt::print("{}\n", j.dump(2));
     return;
   }
-  fmt::print("troupe perf bench: one core, database of all shared motion capture\n\n");
+  fmt::print("troupe perf bench: one core, database of {}\n\n",
+             o.held_out ? "all shared motion capture but the held-out split, performances of the split"
+                        : "all shared motion capture");
   fmt::print("  database frames            {:>10}   ({} clips, {:.1f} MB)\n", db.frames, db.clips.size(),
              static_cast<double>(bytes) / 1e6);
   fmt::print("  build                      {:>10.2f} s\n", build_ms / 1000);
@@ -216,6 +225,9 @@ void register_perf_bench(CLI::App& perf) {
   cmd->add_option("--queries", o->queries, "k-NN queries to time")->capture_default_str();
   cmd->add_option("--clips", o->clips, "Clips whose synthesised performance is timed")->capture_default_str();
   cmd->add_option("--keep-db", o->db_out, "Keep the database built for the benchmark in this file");
+  cmd->add_flag("--held-out", o->held_out,
+                "Leave the split's clips out of the database and time performances of them (live queries off the database)");
+  cmd->add_option("--split", o->split, "With --held-out: the split file (default: splits/perf-default.txt)");
   cmd->add_flag("--json", o->json, "Print one JSON object (db_frames, fps, ms_median, ms_p99, knn_speedup, ...)");
   cmd->footer("Example:\n  troupe perf bench");
   cmd->callback([o] { run_bench(*o); });
