@@ -58,12 +58,10 @@ perf::PerformerOptions clean_performer() {
   return po;
 }
 
-}  // namespace
-
-TEST(Pipeline, FeaturesDoNotDependOnWhereThePerformerStandsOrFaces) {
-  TROUPE_REQUIRE_DATA();
-  const auto& db = small_db();
-  const motion::Clip clip = test_clip();
+// The largest change (radians) of a local joint rotation below the pelvis,
+// over every frame, when the same performance is given by a performer
+// standing elsewhere in the room and facing another way.
+double rotation_change_when_moved_in_the_room(const perf::MotionDatabase& db, const motion::Clip& clip) {
   perf::PerformerOptions a = clean_performer(), b = clean_performer();
   b.heading_deg = 125;
   b.room_offset = {-300, 0, 420};
@@ -71,13 +69,21 @@ TEST(Pipeline, FeaturesDoNotDependOnWhereThePerformerStandsOrFaces) {
                                     a.calibration_frames, {});
   const auto rb = perf::reconstruct(db, perf::synthesize_performance(clip, db.layout, db.calibration_pose, b).stream,
                                     b.calibration_frames, {});
-  ASSERT_EQ(ra.clip.frame_count(), rb.clip.frame_count());
-  // Same local joint rotations below the pelvis, frame by frame.
+  EXPECT_EQ(ra.clip.frame_count(), rb.clip.frame_count());
   double worst = 0;
-  for (int f = 0; f < ra.clip.frame_count(); ++f)
+  for (int f = 0; f < std::min(ra.clip.frame_count(), rb.clip.frame_count()); ++f)
     for (int j = 2; j < ra.clip.joint_count(); ++j)
       worst = std::max(worst, motion::geodesic_angle(ra.clip.rotation(f, j), rb.clip.rotation(f, j)));
-  EXPECT_LT(worst, 1e-3) << "radians";
+  return worst;
+}
+
+}  // namespace
+
+TEST(Pipeline, FeaturesDoNotDependOnWhereThePerformerStandsOrFaces) {
+  TROUPE_REQUIRE_DATA();
+  const auto& db = small_db();
+  const motion::Clip clip = test_clip();
+  EXPECT_LT(rotation_change_when_moved_in_the_room(db, clip), 1e-3) << "radians";
 }
 
 TEST(Pipeline, ReconstructsAHeldOutWalkBetterThanIkAlone) {
@@ -199,19 +205,8 @@ TEST(Pipeline, WithoutAPelvisSensorInvariantToPlacementAndNoAllocationPerFrame) 
       perf::default_layout().subset({"hand_l", "hand_r"}), bo);
   ASSERT_FALSE(db.has_pelvis_sensor());
   const motion::Clip clip = test_clip();
-  perf::PerformerOptions a = clean_performer(), b = clean_performer();
-  b.heading_deg = 125;
-  b.room_offset = {-300, 0, 420};
-  const auto ra = perf::reconstruct(db, perf::synthesize_performance(clip, db.layout, db.calibration_pose, a).stream,
-                                    a.calibration_frames, {});
-  const auto rb = perf::reconstruct(db, perf::synthesize_performance(clip, db.layout, db.calibration_pose, b).stream,
-                                    b.calibration_frames, {});
-  ASSERT_EQ(ra.clip.frame_count(), rb.clip.frame_count());
-  double worst = 0;
-  for (int f = 0; f < ra.clip.frame_count(); ++f)
-    for (int j = 2; j < ra.clip.joint_count(); ++j)
-      worst = std::max(worst, motion::geodesic_angle(ra.clip.rotation(f, j), rb.clip.rotation(f, j)));
-  EXPECT_LT(worst, 1e-3) << "radians";
+  EXPECT_LT(rotation_change_when_moved_in_the_room(db, clip), 1e-3) << "radians";
+  perf::PerformerOptions a = clean_performer();
 
   const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, a);
   const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());

@@ -30,6 +30,7 @@
 
 #include "app/perf_cli.h"
 #include "app/perf_experiment.h"
+#include "app/spread.h"
 #include "app/perf_report.h"
 #include "app/plot.h"
 #include "motion/bvh.h"
@@ -82,13 +83,6 @@ std::vector<std::string> names_of(Mask m) {
   return out;
 }
 
-template <typename T>
-std::vector<T> spread(const std::vector<T>& v, std::size_t count) {
-  if (count >= v.size()) return v;
-  std::vector<T> out;
-  for (std::size_t i = 0; i < count; ++i) out.push_back(v[count == 1 ? 0 : i * (v.size() - 1) / (count - 1)]);
-  return out;
-}
 
 // The content type of a Bandai clip: "dataset-1_walk-back_angry_001.bvh" → "walk-back".
 std::string content_type(const std::string& file) {

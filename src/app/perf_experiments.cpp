@@ -9,6 +9,7 @@
 // and jitter_truth cm/s³, jitter_ratio, ee_cm cm, ms_median and ms_p99 ms
 // per frame, held_frames, frames), then the experiment's own columns.
 #include "app/perf_experiment.h"
+#include "app/spread.h"
 
 #include <fmt/core.h>
 
@@ -52,15 +53,6 @@ constexpr std::size_t kQuickDbClips = 16;    // --quick: database clips spread o
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// `count` items spread evenly over v (the first, the last and between); all
-// of v when count >= its size.
-template <typename T>
-std::vector<T> spread(const std::vector<T>& v, std::size_t count) {
-  if (count >= v.size()) return v;
-  std::vector<T> out;
-  for (std::size_t i = 0; i < count; ++i) out.push_back(v[count == 1 ? 0 : i * (v.size() - 1) / (count - 1)]);
-  return out;
-}
 
 std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "app/plot.h"
+#include "app/spread.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "motion/fk.h"
@@ -36,20 +37,6 @@ std::string file_stem(const std::string& clip_name) {
   return s;
 }
 
-// `count` indices spread evenly over [0, n): the first, the last and between.
-std::vector<int> spread(int n, int count) {
-  std::vector<int> out;
-  if (n <= 0 || count <= 0) return out;
-  if (count >= n) {
-    for (int i = 0; i < n; ++i) out.push_back(i);
-    return out;
-  }
-  for (int i = 0; i < count; ++i) {
-    const int v = count == 1 ? 0 : static_cast<int>((static_cast<long long>(i) * (n - 1)) / (count - 1));
-    if (out.empty() || out.back() != v) out.push_back(v);
-  }
-  return out;
-}
 
 // The variant the pose pictures and the per-clip and per-joint tables show:
 // "kcca" when evaluated, else the first.
@@ -159,8 +146,8 @@ void write_pictures(Writer& w, const std::vector<perf::EvalVariant>& variants, c
     const int width = std::clamp(static_cast<int>(r.clips.size()) * static_cast<int>(V) * 6 + 300, 960, 4000);
     plot::write_bar_chart_png(c, w.path("clips.png"), width, 600);
   }
-  for (int ci : spread(static_cast<int>(r.clips.size()), info.sampled_clips)) {
-    const perf::ClipEvaluation& clip = r.clips[static_cast<std::size_t>(ci)];
+  for (std::size_t ci : spread_indices(r.clips.size(), static_cast<std::size_t>(std::max(info.sampled_clips, 0)))) {
+    const perf::ClipEvaluation& clip = r.clips[ci];
     const std::string stem = file_stem(clip.name);
     sampled.push_back(stem);
     plot::LineChart c;
@@ -183,9 +170,10 @@ void write_pictures(Writer& w, const std::vector<perf::EvalVariant>& variants, c
     plot::FigureStrip strip;
     strip.title = fs::path(clip.name).stem().string() + ": ground truth and " + variants[pv].label;
     strip.legend = {"ground truth", variants[pv].label};
-    for (int f : spread(clip.frames, info.sampled_frames)) {
+    for (std::size_t fi : spread_indices(static_cast<std::size_t>(clip.frames), static_cast<std::size_t>(std::max(info.sampled_frames, 0)))) {
+      const int f = static_cast<int>(fi);
       plot::FigurePanel p;
-      p.label = fmt::format("frame {} ({:.1f}°)", f, clip.frame_error[pv][static_cast<std::size_t>(f)]);
+      p.label = fmt::format("frame {} ({:.1f}°)", f, clip.frame_error[pv][fi]);
       p.figures = {figure_at(pt, clip.truth.skeleton, f), figure_at(pr, clip.results[pv].skeleton, f)};
       strip.panels.push_back(std::move(p));
     }
