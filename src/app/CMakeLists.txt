@@ -21,6 +21,7 @@ target_compile_definitions(troupe_app_lib PRIVATE TROUPE_SOURCE_DIR="${PROJECT_S
 add_executable(troupe
   main.cpp
   cmd_convert.cpp
+  cmd_crowd.cpp
   cmd_data.cpp
   cmd_info.cpp
   cmd_perf.cpp

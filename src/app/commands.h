@@ -13,6 +13,7 @@ void register_info(CLI::App& app);
 void register_convert(CLI::App& app);
 void register_data(CLI::App& app);
 void register_perf(CLI::App& app);
+void register_crowd(CLI::App& app);
 // Adds `bench` to the `perf` subcommand.
 void register_perf_bench(CLI::App& perf);
 // Adds `run` (a live session from a sensor stream) to the `perf` subcommand.

@@ -1,0 +1,113 @@
+// troupe crowd import: scenes from real pedestrian trajectories.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "crowd/import.h"
+#include "crowd/scene_json.h"
+#include "motion/error.h"
+
+namespace troupe::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ImportCliOptions {
+  std::string file, groups, out;
+  bool no_groups = false;
+  bool json = false;
+  crowd::ImportOptions import;
+};
+
+void run_import(const ImportCliOptions& o) {
+  crowd::ImportOptions io = o.import;
+  // groups.txt beside an obsmat.txt is used unless --groups or --no-groups says otherwise.
+  bool groups_found_beside = false;
+  if (!o.no_groups) {
+    if (!o.groups.empty()) {
+      io.groups_path = o.groups;
+    } else {
+      const fs::path beside = fs::path(o.file).parent_path() / "groups.txt";
+      std::error_code ec;
+      if (fs::is_regular_file(beside, ec)) {
+        io.groups_path = beside.string();
+        groups_found_beside = true;
+      }
+    }
+  }
+  crowd::ImportReport rep;
+  const crowd::Scene scene = crowd::import_trajectories(o.file, io, &rep);
+  crowd::save_scene(scene, o.out);
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  int first = std::numeric_limits<int>::max(), last = std::numeric_limits<int>::min();
+  for (const auto& c : scene.characters) {
+    for (const auto& p : c.path) {
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    }
+    first = std::min(first, c.start_frame);
+    last = std::max(last, c.start_frame + static_cast<int>(c.path.size()) - 1);
+  }
+  const double seconds = (last - first + 1) / scene.fps;
+  if (o.json) {
+    nlohmann::json j{{"out", o.out},
+                     {"format", rep.format},
+                     {"characters", scene.characters.size()},
+                     {"path_points", scene.path_points()},
+                     {"spatial_interactions", scene.spatial.size()},
+                     {"temporal_interactions", scene.temporal.size()},
+                     {"fps", scene.fps},
+                     {"source_fps", rep.source_fps},
+                     {"seconds", seconds},
+                     {"observations", rep.observations},
+                     {"pedestrians", rep.pedestrians},
+                     {"dropped", rep.dropped},
+                     {"groups", rep.groups},
+                     {"groups_file", io.groups_path},
+                     {"bounds_m", {x0, y0, x1, y1}}};
+    fmt::print("{}\n", j.dump(2));
+    return;
+  }
+  fmt::print("{}: {} observations ({}, frame numbers at {:g} fps) of {} pedestrians\n", o.file, rep.observations,
+             rep.format, rep.source_fps, rep.pedestrians);
+  if (!io.groups_path.empty())
+    fmt::print("groups: {}{}: {} groups -> {} walking-together interactions in space and {} in time{}\n", io.groups_path,
+               groups_found_beside ? " (found beside it; --no-groups to skip)" : "", rep.groups, scene.spatial.size(),
+               scene.temporal.size(),
+               rep.group_members_missing ? fmt::format(" ({} group ids without a pedestrian)", rep.group_members_missing) : "");
+  fmt::print("wrote {}: {} characters, {} path points at {:g} fps, {:.1f} s, {:.1f} x {:.1f} m{}\n", o.out,
+             scene.characters.size(), scene.path_points(), scene.fps, seconds, x1 - x0, y1 - y0,
+             rep.dropped ? fmt::format(" ({} seen too briefly dropped)", rep.dropped == 1 ? std::string("1 pedestrian") : fmt::format("{} pedestrians", rep.dropped)) : "");
+}
+
+}  // namespace
+
+void register_crowd(CLI::App& app) {
+  auto* crowd = app.add_subcommand("crowd", "Crowd animation editing (thesis chapter 4).");
+  crowd->require_subcommand(1);
+  auto o = std::make_shared<ImportCliOptions>();
+  auto* cmd = crowd->add_subcommand("import", "Make a scene from pedestrian trajectories (ETH/UCY obsmat.txt or CSV id,frame,x,y).");
+  cmd->add_option("file", o->file, "Trajectory file; the format is told from its content")->required();
+  cmd->add_option("--groups", o->groups, "groups.txt of pedestrians walking together (default: groups.txt beside FILE, if any)");
+  cmd->add_flag("--no-groups", o->no_groups, "Make no walking-together interactions");
+  cmd->add_option("--fps", o->import.fps, "Scene frame rate")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--source-fps", o->import.source_fps,
+                  "Frames per second of the file's frame numbers (default: obsmat: its step is 0.4 s; CSV: --fps)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--interval", o->import.interaction_interval_s, "Seconds between walking-together interactions")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--clip", o->import.clip, "Locomotion clip every character plays (path relative to the data folder)");
+  cmd->add_option("--out", o->out, "Scene file to write (JSON)")->required();
+  cmd->add_flag("--json", o->json, "Print a JSON summary");
+  cmd->footer("Example:\n  troupe crowd import ../shared/data/crowd/ucy/students03/obsmat.txt --out students03.json");
+  cmd->callback([o] { run_import(*o); });
+}
+
+}  // namespace troupe::app

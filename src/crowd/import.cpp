@@ -1,0 +1,294 @@
+#include "crowd/import.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <string_view>
+
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "motion/text.h"
+
+namespace troupe::crowd {
+
+namespace {
+
+constexpr double kAnnotationInterval = 0.4;  // seconds: ETH and UCY annotate every 0.4 s
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+// Calls f(line_number, line) for every line (without its end of line).
+template <typename F>
+void for_each_line(std::string_view text, F&& f) {
+  long number = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    f(++number, text.substr(pos, end - pos));
+    pos = end + 1;
+  }
+}
+
+std::vector<std::string_view> split(std::string_view s, char sep) {
+  std::vector<std::string_view> out;
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t end = s.find(sep, pos);
+    out.push_back(trim(s.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos)));
+    if (end == std::string_view::npos) break;
+    pos = end + 1;
+  }
+  return out;
+}
+
+bool whole_number(double v, long& out) {
+  if (!(std::fabs(v) < 9e15) || v != std::floor(v)) return false;
+  out = static_cast<long>(v);
+  return true;
+}
+
+Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+Vec2 operator*(Vec2 a, double s) { return {a.x * s, a.y * s}; }
+double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+Vec2 rot90(Vec2 a) { return {-a.y, a.x}; }
+
+// One pedestrian's observations, ordered by time: times τ_k (s) and positions.
+struct Track {
+  long id = 0;
+  std::vector<double> t;
+  std::vector<Vec2> p;
+};
+
+// Cubic Hermite through (τ_k, p_k) with Catmull-Rom tangents (non-uniform
+// spacing; one-sided at the ends), evaluated at time s in [τ_0, τ_last].
+Vec2 spline_at(const Track& tr, std::size_t k, double s) {
+  const std::size_t n = tr.t.size();
+  auto tangent = [&](std::size_t i) {
+    const std::size_t lo = i == 0 ? 0 : i - 1, hi = i + 1 >= n ? n - 1 : i + 1;
+    const double dt = tr.t[hi] - tr.t[lo];
+    return dt > 0 ? (tr.p[hi] - tr.p[lo]) * (1.0 / dt) : Vec2{};
+  };
+  const double h = tr.t[k + 1] - tr.t[k];
+  const double u = h > 0 ? std::clamp((s - tr.t[k]) / h, 0.0, 1.0) : 0.0;
+  const double u2 = u * u, u3 = u2 * u;
+  const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+  return tr.p[k] * h00 + tangent(k) * (h10 * h) + tr.p[k + 1] * h01 + tangent(k + 1) * (h11 * h);
+}
+
+// The character of a track resampled at the scene rate, or false when it
+// spans fewer than two scene frames.
+bool resample(const Track& tr, double fps, Character& out) {
+  const double first = tr.t.front(), last = tr.t.back();
+  const auto f0 = static_cast<long>(std::ceil(first * fps - 1e-9)), f1 = static_cast<long>(std::floor(last * fps + 1e-9));
+  if (f1 - f0 + 1 < 2 || f0 < std::numeric_limits<int>::min() || f1 > std::numeric_limits<int>::max()) return false;
+  out.id = tr.id;
+  out.start_frame = static_cast<int>(f0);
+  out.path.clear();
+  out.time.clear();
+  std::size_t k = 0;
+  for (long f = f0; f <= f1; ++f) {
+    const double s = static_cast<double>(f) / fps;
+    while (k + 2 < tr.t.size() && tr.t[k + 1] < s) ++k;
+    out.path.push_back(tr.t.size() == 1 ? tr.p[0] : spline_at(tr, k, s));
+    out.time.push_back(s);
+  }
+  return true;
+}
+
+// c of eq. 4.1 for p_a = p_b + c_x·t + c_y·R90·t, or false when t ≈ 0.
+bool solve_offset(Vec2 pa, Vec2 pb, Vec2 t, double& cx, double& cy) {
+  const double n2 = dot(t, t);
+  if (!(n2 > 1e-12)) return false;
+  const Vec2 d = pa - pb;
+  cx = dot(d, t) / n2;
+  cy = dot(d, rot90(t)) / n2;
+  return true;
+}
+
+void add_group_interactions(Scene& scene, const std::vector<Group>& groups, double interval_s, ImportReport& rep) {
+  std::map<long, int> index;
+  for (std::size_t c = 0; c < scene.characters.size(); ++c) index[scene.characters[c].id] = static_cast<int>(c);
+  const auto step = std::max(1L, std::lround(interval_s * scene.fps));
+  std::set<std::pair<int, int>> done;
+  for (const Group& g : groups) {
+    std::vector<int> members;
+    for (long id : g) {
+      const auto it = index.find(id);
+      if (it == index.end()) ++rep.group_members_missing;
+      else members.push_back(it->second);
+    }
+    for (std::size_t u = 0; u < members.size(); ++u)
+      for (std::size_t v = u + 1; v < members.size(); ++v) {
+        const int a = std::min(members[u], members[v]), b = std::max(members[u], members[v]);
+        if (a == b || !done.insert({a, b}).second) continue;
+        const Character &ca = scene.characters[static_cast<std::size_t>(a)], &cb = scene.characters[static_cast<std::size_t>(b)];
+        const long from = std::max(ca.start_frame, cb.start_frame);
+        const long to = std::min<long>(ca.start_frame + static_cast<long>(ca.path.size()),
+                                       cb.start_frame + static_cast<long>(cb.path.size())) - 1;
+        for (long f = from; f <= to; f += step) {
+          const int i = static_cast<int>(f - ca.start_frame), j = static_cast<int>(f - cb.start_frame);
+          SpatialInteraction s{a, i, b, j, 0, 0, 0, 0};
+          const Vec2 pa = ca.path[static_cast<std::size_t>(i)], pb = cb.path[static_cast<std::size_t>(j)];
+          if (!solve_offset(pa, pb, path_tangent(cb, j), s.cx, s.cy) || !solve_offset(pb, pa, path_tangent(ca, i), s.dx, s.dy))
+            continue;  // one of them stands still: no frame to express the offset in
+          scene.spatial.push_back(s);
+          scene.temporal.push_back({a, i, b, j, ca.time[static_cast<std::size_t>(i)] - cb.time[static_cast<std::size_t>(j)]});
+        }
+      }
+  }
+}
+
+// The most common positive frame step between a pedestrian's consecutive observations.
+long modal_step(const std::vector<TrackPoint>& sorted) {
+  std::map<long, long> count;
+  for (std::size_t k = 1; k < sorted.size(); ++k)
+    if (sorted[k].id == sorted[k - 1].id && sorted[k].frame > sorted[k - 1].frame) ++count[sorted[k].frame - sorted[k - 1].frame];
+  long best = 0, best_count = 0;
+  for (const auto& [step, n] : count)
+    if (n > best_count) best = step, best_count = n;
+  return best;
+}
+
+}  // namespace
+
+std::string detect_trajectory_format(std::string_view text, const std::string& source_name) {
+  std::string format;
+  long bad_line = 0;
+  std::string bad;
+  for_each_line(text, [&](long number, std::string_view line) {
+    if (!format.empty() || bad_line) return;
+    line = trim(line);
+    if (line.empty() || line.front() == '#') return;
+    if (line.find(',') != std::string_view::npos) {
+      format = "csv";
+      return;
+    }
+    int tokens = 0;
+    std::size_t pos = 0;
+    while (pos < line.size()) {
+      while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
+      if (pos >= line.size()) break;
+      ++tokens;
+      while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
+    }
+    if (tokens == 8) format = "obsmat";
+    else {
+      bad_line = number;
+      bad = std::string(line.substr(0, 60));
+    }
+  });
+  if (!format.empty()) return format;
+  throw motion::ParseError(source_name, bad_line,
+                           bad_line ? "expected an ETH/UCY obsmat line (8 numbers) or CSV id,frame,x,y, got " +
+                                          motion::quote_token(bad, 60)
+                                    : "no trajectory data (the file is empty)");
+}
+
+std::vector<TrackPoint> parse_trajectory_csv(std::string_view text, const std::string& source_name) {
+  std::vector<TrackPoint> out;
+  bool first = true;
+  for_each_line(text, [&](long number, std::string_view raw) {
+    const std::string_view line = trim(raw);
+    if (line.empty() || line.front() == '#') return;
+    const auto f = split(line, ',');
+    double v[4];
+    bool numeric = f.size() == 4;
+    for (std::size_t k = 0; numeric && k < 4; ++k) numeric = motion::parse_finite_double(f[k], v[k]);
+    if (!numeric && first && f.size() == 4) {  // a header line
+      first = false;
+      return;
+    }
+    first = false;
+    if (f.size() != 4)
+      throw motion::ParseError(source_name, number,
+                               "expected 4 comma-separated fields id,frame,x,y, got " + std::to_string(f.size()));
+    static const char* names[4] = {"id", "frame", "x", "y"};
+    for (std::size_t k = 0; k < 4; ++k)
+      if (!motion::parse_finite_double(f[k], v[k]))
+        throw motion::ParseError(source_name, number,
+                                 std::string("expected a finite number for ") + names[k] + ", got " + motion::quote_token(f[k]));
+    TrackPoint p;
+    if (!whole_number(v[0], p.id)) throw motion::ParseError(source_name, number, "expected a whole number for id");
+    if (!whole_number(v[1], p.frame)) throw motion::ParseError(source_name, number, "expected a whole number for frame");
+    p.x = v[2];
+    p.y = v[3];
+    out.push_back(p);
+  });
+  if (out.empty()) throw motion::ParseError(source_name, 0, "no trajectory rows (expected id,frame,x,y)");
+  return out;
+}
+
+Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const std::vector<Group>& groups,
+                        const ImportOptions& o, ImportReport* report) {
+  if (!(o.fps > 0) || !std::isfinite(o.fps)) throw motion::Error("import: the scene fps must be a positive number");
+  if (!(source_fps > 0) || !std::isfinite(source_fps)) throw motion::Error("import: the source fps must be a positive number");
+  if (!(o.interaction_interval_s > 0) || !std::isfinite(o.interaction_interval_s))
+    throw motion::Error("import: the interaction interval must be a positive number of seconds");
+  ImportReport rep;
+  rep.observations = static_cast<long>(points.size());
+  rep.source_fps = source_fps;
+  rep.groups = static_cast<long>(groups.size());
+  std::stable_sort(points.begin(), points.end(),
+                   [](const TrackPoint& a, const TrackPoint& b) { return a.id != b.id ? a.id < b.id : a.frame < b.frame; });
+  Scene scene;
+  scene.fps = o.fps;
+  for (std::size_t k = 0; k < points.size();) {
+    Track tr;
+    tr.id = points[k].id;
+    for (; k < points.size() && points[k].id == tr.id; ++k) {
+      const double t = static_cast<double>(points[k].frame) / source_fps;
+      if (!tr.t.empty() && t <= tr.t.back()) continue;  // a repeated frame: keep the first
+      tr.t.push_back(t);
+      tr.p.push_back({points[k].x, points[k].y});
+    }
+    ++rep.pedestrians;
+    Character c;
+    c.clip = o.clip;
+    if (tr.t.size() >= 2 && resample(tr, o.fps, c)) scene.characters.push_back(std::move(c));
+    else ++rep.dropped;
+  }
+  if (scene.characters.empty())
+    throw motion::Error("import: no pedestrian spans two frames at " + std::to_string(o.fps) + " fps");
+  add_group_interactions(scene, groups, o.interaction_interval_s, rep);
+  validate(scene);
+  if (report) *report = rep;
+  return scene;
+}
+
+Scene import_trajectories(const std::string& path, const ImportOptions& o, ImportReport* report) {
+  const std::string text = motion::read_file(path);
+  const std::string format = detect_trajectory_format(text, path);
+  std::vector<TrackPoint> points;
+  double source_fps = o.source_fps;
+  if (format == "obsmat") {
+    for (const Observation& ob : parse_obsmat(text, path)) points.push_back({ob.id, ob.frame, ob.x, ob.y});
+    if (source_fps <= 0) {
+      auto sorted = points;
+      std::stable_sort(sorted.begin(), sorted.end(),
+                       [](const TrackPoint& a, const TrackPoint& b) { return a.id != b.id ? a.id < b.id : a.frame < b.frame; });
+      const long step = modal_step(sorted);
+      if (step <= 0) throw motion::ParseError(path, 0, "cannot tell the frame rate: no pedestrian is seen twice (give --source-fps)");
+      source_fps = static_cast<double>(step) / kAnnotationInterval;
+    }
+  } else {
+    points = parse_trajectory_csv(text, path);
+    if (source_fps <= 0) source_fps = o.fps;
+  }
+  const std::vector<Group> groups = o.groups_path.empty() ? std::vector<Group>{} : read_groups_file(o.groups_path);
+  ImportReport rep;
+  Scene scene = scene_from_tracks(std::move(points), source_fps, groups, o, &rep);
+  rep.format = format;
+  scene.source = path;
+  if (report) *report = rep;
+  return scene;
+}
+
+}  // namespace troupe::crowd

@@ -1,0 +1,145 @@
+#include "crowd/scene.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <unordered_map>
+
+namespace troupe::crowd {
+
+namespace {
+
+// The shortest text that reads back as the same double ("4.2", "1e-300", "nan").
+std::string num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string pt(Vec2 p) { return "(" + num(p.x) + ", " + num(p.y) + ")"; }
+
+bool finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
+std::string idx(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
+
+std::string plural(std::size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// Checks the character and point indices of one interaction (spatial or temporal).
+template <typename Interaction>
+void check_ends(const Scene& s, const Interaction& it, const char* kind, const char* array, std::size_t n) {
+  const std::string name = std::string(kind) + " interaction " + std::to_string(n);
+  const std::string where = idx(array, n);
+  const long long chars = static_cast<long long>(s.characters.size());
+  const auto character = [&](const char* key, int c) {
+    if (c < 0 || c >= chars)
+      throw SceneError(name + ": " + key + " = " + std::to_string(c) + " names no character (the scene has " +
+                           std::to_string(chars) + ")",
+                       where + "." + key);
+  };
+  character("a", it.a);
+  character("b", it.b);
+  const auto point = [&](const char* key, int c, int k) {
+    const Character& ch = s.characters[static_cast<std::size_t>(c)];
+    if (k < 0 || k >= static_cast<long long>(ch.path.size()))
+      throw SceneError(name + ": " + key + " = " + std::to_string(k) + " is not a path point of character " +
+                           std::to_string(c) + " (id " + std::to_string(ch.id) + ", " +
+                           plural(ch.path.size(), "point", "points") + ")",
+                       where + "." + key);
+  };
+  point("i", it.a, it.i);
+  point("j", it.b, it.j);
+  if (it.a == it.b)
+    throw SceneError(name + ": ties character " + std::to_string(it.a) + " (id " +
+                         std::to_string(s.characters[static_cast<std::size_t>(it.a)].id) + ") to itself",
+                     where);
+}
+
+}  // namespace
+
+long long Scene::path_points() const {
+  long long n = 0;
+  for (const Character& c : characters) n += static_cast<long long>(c.path.size());
+  return n;
+}
+
+Vec2 path_tangent(const Character& c, int k) {
+  const long long n = static_cast<long long>(c.path.size());
+  if (k < 0 || k >= n)
+    throw motion::Error("path_tangent: point " + std::to_string(k) + " is not on the path of character id " +
+                        std::to_string(c.id) + " (" + std::to_string(n) + " points)");
+  if (n == 1) return {};
+  const std::size_t lo = k == 0 ? 0 : static_cast<std::size_t>(k) - 1;
+  const std::size_t hi = k == n - 1 ? static_cast<std::size_t>(k) : static_cast<std::size_t>(k) + 1;
+  return {c.path[hi].x - c.path[lo].x, c.path[hi].y - c.path[lo].y};
+}
+
+void validate(const Scene& s) {
+  if (!(std::isfinite(s.fps) && s.fps > 0)) throw SceneError("fps must be positive and finite, got " + num(s.fps), "fps");
+
+  std::unordered_map<long, std::size_t> first_with_id;
+  first_with_id.reserve(s.characters.size());
+  for (std::size_t n = 0; n < s.characters.size(); ++n) {
+    const Character& c = s.characters[n];
+    const std::string name = "character " + std::to_string(n) + " (id " + std::to_string(c.id) + ")";
+    const std::string where = idx("characters", n);
+    if (const auto [it, inserted] = first_with_id.emplace(c.id, n); !inserted)
+      throw SceneError(name + ": id already used by character " + std::to_string(it->second), where + ".id");
+    if (c.path.size() < 2)
+      throw SceneError(name + ": " + plural(c.path.size(), "path point", "path points") + ", expected at least 2",
+                       where + ".path");
+    if (c.time.size() != c.path.size())
+      throw SceneError(name + ": time track has " + plural(c.time.size(), "value", "values") + " for " +
+                           std::to_string(c.path.size()) + " path points",
+                       where + ".time");
+    for (std::size_t k = 0; k < c.path.size(); ++k)
+      if (!finite(c.path[k]))
+        throw SceneError(name + ": path point " + std::to_string(k) + " is not finite " + pt(c.path[k]),
+                         where + ".path[" + std::to_string(k) + "]");
+    for (std::size_t k = 0; k < c.time.size(); ++k) {
+      if (!std::isfinite(c.time[k]))
+        throw SceneError(name + ": time of point " + std::to_string(k) + " is not finite (" + num(c.time[k]) + ")",
+                         where + ".time[" + std::to_string(k) + "]");
+      if (k > 0 && !(c.time[k] > c.time[k - 1]))
+        throw SceneError(name + ": time track not strictly increasing at point " + std::to_string(k) + " (" +
+                             num(c.time[k]) + " s after " + num(c.time[k - 1]) + " s)",
+                         where + ".time[" + std::to_string(k) + "]");
+    }
+    if (!std::isfinite(c.heading_offset_deg))
+      throw SceneError(name + ": heading_offset_deg is not finite (" + num(c.heading_offset_deg) + ")",
+                       where + ".heading_offset_deg");
+  }
+
+  for (std::size_t n = 0; n < s.spatial.size(); ++n) {
+    const SpatialInteraction& it = s.spatial[n];
+    check_ends(s, it, "spatial", "spatial", n);
+    const std::string name = "spatial interaction " + std::to_string(n);
+    if (!finite({it.cx, it.cy}))
+      throw SceneError(name + ": c = " + pt({it.cx, it.cy}) + " is not finite", idx("spatial", n) + ".c");
+    if (!finite({it.dx, it.dy}))
+      throw SceneError(name + ": d = " + pt({it.dx, it.dy}) + " is not finite", idx("spatial", n) + ".d");
+  }
+  for (std::size_t n = 0; n < s.temporal.size(); ++n) {
+    const TemporalInteraction& it = s.temporal[n];
+    check_ends(s, it, "temporal", "temporal", n);
+    if (!std::isfinite(it.g))
+      throw SceneError("temporal interaction " + std::to_string(n) + ": g = " + num(it.g) + " is not finite",
+                       idx("temporal", n) + ".g");
+  }
+
+  for (std::size_t n = 0; n < s.obstacles.size(); ++n) {
+    const Obstacle& o = s.obstacles[n];
+    const std::string name = "obstacle " + std::to_string(n);
+    const std::string where = idx("obstacles", n) + ".polygon";
+    if (o.polygon.size() < 3)
+      throw SceneError(name + ": " + plural(o.polygon.size(), "vertex", "vertices") + ", expected at least 3", where);
+    for (std::size_t k = 0; k < o.polygon.size(); ++k)
+      if (!finite(o.polygon[k]))
+        throw SceneError(name + ": vertex " + std::to_string(k) + " is not finite " + pt(o.polygon[k]),
+                         where + "[" + std::to_string(k) + "]");
+  }
+}
+
+}  // namespace troupe::crowd

@@ -1,0 +1,98 @@
+// The crowd scene (thesis ch. 4, DESIGN.md §5): characters, each a motion
+// clip placed in the world by its motion path and time track, the
+// interactions that tie characters together in space and time, and the
+// obstacles they must avoid.
+//
+// Units: metres on the ground plane (x, y), seconds, scene frames at `fps`.
+// Indices: a character's path point i is its frame start_frame + i.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "motion/error.h"
+
+namespace troupe::crowd {
+
+struct Vec2 {
+  double x = 0, y = 0;
+  friend bool operator==(const Vec2&, const Vec2&) = default;
+};
+
+struct Character {
+  long id = 0;                 // the source's id (pedestrian id); unique in a scene
+  int start_frame = 0;         // scene frame of path[0]
+  std::vector<Vec2> path;      // motion path P: root position on the ground per frame, metres (#F ≥ 2)
+  std::vector<double> time;    // time track T: reference time of each path point, seconds (#F, increasing)
+  std::string clip;            // the locomotion clip it plays (mocap path relative to the data folder; may be empty)
+  double heading_offset_deg = 0;  // the clip's facing relative to the path tangent, degrees
+  friend bool operator==(const Character&, const Character&) = default;
+};
+
+// Eq. 4.1, both ways: p^a_i = p^b_j + c_x·t^b_j + c_y·R90·t^b_j and
+// p^b_j = p^a_i + d_x·t^a_i + d_y·R90·t^a_i, with t^α_k = p^α_{k+1} − p^α_{k−1}
+// (one-sided at the path ends) and R90 the rotation by +90°.
+struct SpatialInteraction {
+  int a = 0, i = 0;            // character index, path point index
+  int b = 0, j = 0;
+  double cx = 0, cy = 0, dx = 0, dy = 0;
+  friend bool operator==(const SpatialInteraction&, const SpatialInteraction&) = default;
+};
+
+// Eq. 4.2: t^a_i = t^b_j + g (seconds).
+struct TemporalInteraction {
+  int a = 0, i = 0;
+  int b = 0, j = 0;
+  double g = 0;
+  friend bool operator==(const TemporalInteraction&, const TemporalInteraction&) = default;
+};
+
+struct Obstacle {
+  std::vector<Vec2> polygon;   // ≥ 3 vertices, metres, either orientation, implicitly closed
+  friend bool operator==(const Obstacle&, const Obstacle&) = default;
+};
+
+inline constexpr int kSceneVersion = 1;
+
+struct Scene {
+  double fps = 30;             // scene frames per second
+  std::string source;          // where it came from (e.g. "ucy/students03/obsmat.txt"), informational
+  std::vector<Character> characters;
+  std::vector<SpatialInteraction> spatial;
+  std::vector<TemporalInteraction> temporal;
+  std::vector<Obstacle> obstacles;
+  friend bool operator==(const Scene&, const Scene&) = default;
+
+  long long path_points() const;  // Σ path sizes
+};
+
+// The tangent t^α_k of eq. 4.1 (p_{k+1} − p_{k−1}; one-sided at the ends:
+// p_1 − p_0 and p_{F−1} − p_{F−2}; zero for a path of one point). Throws
+// motion::Error when k is not a point of the path.
+Vec2 path_tangent(const Character& c, int k);
+
+// What validate() throws: a motion::Error whose message names the problem
+// ("character 3 (id 17): time track not strictly increasing at point 12
+// (4.2 s after 4.2 s)"), and where() the JSON location of it in the scene
+// format (scene_json.h), e.g. "characters[3].time[12]", which load_scene
+// turns into a line of the file.
+class SceneError : public motion::Error {
+ public:
+  SceneError(const std::string& what, std::string where) : motion::Error(what), where_(std::move(where)) {}
+  const std::string& where() const { return where_; }
+
+ private:
+  std::string where_;
+};
+
+// Throws SceneError naming the first problem: fps not positive and
+// finite, a character with fewer than 2 path points, a time track of
+// another length or not strictly increasing, a non-finite coordinate,
+// time or heading offset, a duplicate id, an interaction naming a
+// character or path point that does not exist (or a character with
+// itself) or with a non-finite coefficient, an obstacle with fewer than 3
+// vertices or a non-finite vertex.
+void validate(const Scene& scene);
+
+}  // namespace troupe::crowd

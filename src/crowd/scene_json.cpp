@@ -1,0 +1,571 @@
+#include "crowd/scene_json.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <initializer_list>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "motion/text.h"
+
+namespace troupe::crowd {
+
+using json = nlohmann::json;
+using motion::ParseError;
+
+namespace {
+
+constexpr const char* kFormat = "troupe-scene";
+
+// ---------------------------------------------------------------- writing
+
+void put(std::string& out, double v) {
+  if (v == 0 && std::signbit(v)) {
+    out += "-0.0";  // "-0" would read back as the integer 0
+    return;
+  }
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back to the same bits
+  out.append(buf, r.ptr);
+}
+
+template <typename Int>
+void put_int(std::string& out, Int v) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+void put(std::string& out, Vec2 p) {
+  out += '[';
+  put(out, p.x);
+  out += ',';
+  put(out, p.y);
+  out += ']';
+}
+
+void put_string(std::string& out, const std::string& s, const char* what) {
+  try {
+    out += json(s).dump();
+  } catch (const json::type_error&) {
+    throw motion::Error("cannot write the scene: " + std::string(what) + " is not valid UTF-8: " +
+                        motion::escape_control(s));
+  }
+}
+
+void put_points(std::string& out, const std::vector<Vec2>& pts) {
+  out += '[';
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (k > 0) out += ',';
+    put(out, pts[k]);
+  }
+  out += ']';
+}
+
+// ---------------------------------------------------------------- locating
+
+// Line of the value at a JSON location ("characters[3].path[12]") in text
+// that parsed; 0 when the location is empty or not found.
+std::size_t skip_ws(std::string_view t, std::size_t p) {
+  while (p < t.size() && (t[p] == ' ' || t[p] == '\t' || t[p] == '\n' || t[p] == '\r')) ++p;
+  return p;
+}
+
+std::size_t skip_string(std::string_view t, std::size_t p) {  // p at the opening quote
+  ++p;
+  while (p < t.size()) {
+    if (t[p] == '\\')
+      p += 2;
+    else if (t[p] == '"')
+      return p + 1;
+    else
+      ++p;
+  }
+  return t.size();
+}
+
+std::size_t skip_value(std::string_view t, std::size_t p) {
+  if (p >= t.size()) return t.size();
+  if (t[p] == '"') return skip_string(t, p);
+  if (t[p] == '{' || t[p] == '[') {
+    long depth = 0;
+    while (p < t.size()) {
+      const char c = t[p];
+      if (c == '"') {
+        p = skip_string(t, p);
+        continue;
+      }
+      if (c == '{' || c == '[') ++depth;
+      if ((c == '}' || c == ']') && --depth == 0) return p + 1;
+      ++p;
+    }
+    return t.size();
+  }
+  while (p < t.size() && std::strchr(",]} \t\r\n", t[p]) == nullptr) ++p;
+  return p;
+}
+
+long line_of(std::string_view t, std::string_view where) {
+  if (where.empty()) return 0;
+  std::size_t p = skip_ws(t, 0);
+  std::size_t w = 0;
+  while (w < where.size()) {
+    if (where[w] == '.') ++w;
+    if (w < where.size() && where[w] == '[') {
+      const std::size_t close = where.find(']', w);
+      if (close == std::string_view::npos) return 0;
+      std::size_t n = 0;
+      if (std::from_chars(where.data() + w + 1, where.data() + close, n).ec != std::errc()) return 0;
+      if (p >= t.size() || t[p] != '[') return 0;
+      p = skip_ws(t, p + 1);
+      for (std::size_t k = 0; k < n; ++k) {
+        if (p >= t.size() || t[p] == ']') return 0;
+        p = skip_ws(t, skip_value(t, p));
+        if (p >= t.size() || t[p] != ',') return 0;
+        p = skip_ws(t, p + 1);
+      }
+      if (p >= t.size() || t[p] == ']') return 0;
+      w = close + 1;
+    } else {
+      std::size_t end = where.find_first_of(".[", w);
+      if (end == std::string_view::npos) end = where.size();
+      const std::string_view key = where.substr(w, end - w);
+      if (p >= t.size() || t[p] != '{') return 0;
+      p = skip_ws(t, p + 1);
+      for (;;) {
+        if (p >= t.size() || t[p] != '"') return 0;
+        const std::size_t key_end = skip_string(t, p);
+        if (key_end >= t.size() || key_end < p + 2) return 0;
+        const std::string_view raw = t.substr(p + 1, key_end - p - 2);
+        p = skip_ws(t, key_end);
+        if (p >= t.size() || t[p] != ':') return 0;
+        p = skip_ws(t, p + 1);
+        if (raw == key) break;
+        p = skip_ws(t, skip_value(t, p));
+        if (p >= t.size() || t[p] != ',') return 0;
+        p = skip_ws(t, p + 1);
+      }
+      w = end;
+    }
+  }
+  return 1 + static_cast<long>(std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(p), '\n'));
+}
+
+// ---------------------------------------------------------------- parsing
+
+// Builds the DOM like nlohmann's own parser, but refuses duplicate keys and
+// keeps where a syntax error happened (byte offset and JSON location).
+class DomBuilder final : public nlohmann::json_sax<json> {
+ public:
+  explicit DomBuilder(json& root) : root_(root) {}
+
+  bool null() override { return value(nullptr); }
+  bool boolean(bool v) override { return value(v); }
+  bool number_integer(number_integer_t v) override { return value(v); }
+  bool number_unsigned(number_unsigned_t v) override { return value(v); }
+  bool number_float(number_float_t v, const string_t& /*text*/) override { return value(v); }
+  bool string(string_t& v) override { return value(std::move(v)); }
+  bool binary(binary_t& /*v*/) override { return false; }  // never in JSON text
+  bool start_object(std::size_t /*elements*/) override { return open(json::object()); }
+  bool key(string_t& k) override {
+    json& obj = *stack_.back();
+    if (obj.contains(k)) {
+      error_where_ = location(false);
+      error_ = "duplicate key \"" + motion::escape_control(k) + "\"";
+      return false;
+    }
+    pending_ = &obj[k];
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t /*elements*/) override { return open(json::array()); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t position, const std::string& /*last_token*/, const json::exception& ex) override {
+    error_position_ = position;
+    std::string what = ex.what();
+    if (const std::size_t b = what.find("] "); b != std::string::npos) what.erase(0, b + 2);
+    if (what.rfind("parse error", 0) == 0)
+      if (const std::size_t c = what.find(": "); c != std::string::npos) what.erase(0, c + 2);
+    if (ex.id == 406) {  // number overflow: a literal like 1e999
+      error_where_ = location(true);
+      error_ = what + " (expected a finite number)";
+    } else {
+      error_ = "invalid JSON: " + what;
+    }
+    return false;
+  }
+
+  const std::string& error() const { return error_; }
+  const std::string& error_where() const { return error_where_; }
+  std::size_t error_position() const { return error_position_; }  // bytes read up to the error; 0 if none
+
+ private:
+  json* place(json&& v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    json& top = *stack_.back();
+    if (top.is_array()) {
+      top.push_back(std::move(v));
+      return &top.back();
+    }
+    *pending_ = std::move(v);
+    return pending_;
+  }
+  bool value(json&& v) {
+    place(std::move(v));
+    return true;
+  }
+  bool open(json&& container) {
+    stack_.push_back(place(std::move(container)));
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+
+  // The JSON location of the innermost open container (plus, with `next`,
+  // of the value about to be added to it), for messages only.
+  std::string location(bool next) const {
+    std::string where;
+    const auto step = [&](const json& parent, const json* child) {
+      if (parent.is_array()) {
+        where += "[" + std::to_string(child == nullptr ? parent.size() : parent.size() - 1) + "]";
+        return;
+      }
+      for (const auto& [k, v] : parent.items())
+        if (&v == child) {
+          if (!where.empty()) where += '.';
+          where += k;
+          return;
+        }
+    };
+    for (std::size_t l = 1; l < stack_.size(); ++l) step(*stack_[l - 1], stack_[l]);
+    if (next && !stack_.empty()) step(*stack_.back(), stack_.back()->is_array() ? nullptr : pending_);
+    return where;
+  }
+
+  json& root_;
+  std::vector<json*> stack_;
+  json* pending_ = nullptr;
+  std::string error_, error_where_;
+  std::size_t error_position_ = 0;
+};
+
+std::string describe(const json& j) {
+  std::string s = j.dump();
+  if (s.size() <= 40) return s;
+  if (j.is_string()) return "a string of " + std::to_string(j.get_ref<const std::string&>().size()) + " bytes";
+  if (j.is_array()) return "an array of " + std::to_string(j.size()) + " elements";
+  if (j.is_object()) return "an object";
+  return s.substr(0, 40) + "...";
+}
+
+std::string at(const std::string& base, std::size_t k) { return base + "[" + std::to_string(k) + "]"; }
+std::string dot(const std::string& base, const char* key) { return base.empty() ? key : base + "." + key; }
+
+class Reader {
+ public:
+  Reader(std::string_view text, const std::string& name) : text_(text), name_(name) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw ParseError(name_, line_of(text_, where), where.empty() ? what : where + ": " + what);
+  }
+
+  Scene read() {
+    json doc;
+    DomBuilder sax(doc);
+    if (!json::sax_parse(text_, &sax)) {
+      long line = 0;
+      if (sax.error_position() > 0) {
+        std::size_t end = std::min(sax.error_position() - 1, text_.size());
+        if (end == text_.size() && end > 0 && text_[end - 1] == '\n') --end;  // end of input: its last line
+        line = 1 + static_cast<long>(std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+      } else {
+        line = line_of(text_, sax.error_where());
+      }
+      const std::string& w = sax.error_where();
+      throw ParseError(name_, line, w.empty() ? sax.error() : w + ": " + sax.error());
+    }
+    return scene(doc);
+  }
+
+ private:
+  Scene scene(const json& doc) const {
+    if (!doc.is_object()) fail("", "expected a JSON object (a troupe scene), got " + describe(doc));
+    const auto format = doc.find("format");
+    if (format == doc.end())
+      fail("", std::string("missing required key \"format\" (expected a troupe scene, \"format\": \"") + kFormat +
+                   "\")");
+    if (!format->is_string() || format->get_ref<const std::string&>() != kFormat)
+      fail("format", std::string("expected \"") + kFormat + "\", got " + describe(*format));
+    const int version = whole<int>(required(doc, "version", ""), "version");
+    if (version > kSceneVersion)
+      fail("version", "version " + std::to_string(version) + " is newer than this troupe reads (" +
+                          std::to_string(kSceneVersion) + ")");
+    if (version < 1)
+      fail("version", "version " + std::to_string(version) + " is not a scene version (this troupe reads " +
+                          std::to_string(kSceneVersion) + ")");
+    known(doc, "", {"format", "version", "fps", "source", "characters", "spatial", "temporal", "obstacles"});
+
+    Scene s;
+    s.fps = number(required(doc, "fps", ""), "fps");
+    if (const auto it = doc.find("source"); it != doc.end()) s.source = string(*it, "source");
+
+    const json& chars = array(required(doc, "characters", ""), "characters");
+    s.characters.reserve(chars.size());
+    for (std::size_t n = 0; n < chars.size(); ++n) s.characters.push_back(character(chars[n], at("characters", n)));
+
+    if (const auto it = doc.find("spatial"); it != doc.end()) {
+      const json& arr = array(*it, "spatial");
+      s.spatial.reserve(arr.size());
+      for (std::size_t n = 0; n < arr.size(); ++n) {
+        const std::string w = at("spatial", n);
+        const json& o = object(arr[n], w);
+        known(o, w, {"a", "i", "b", "j", "c", "d"});
+        SpatialInteraction si;
+        ends(o, w, si);
+        const Vec2 c = point(required(o, "c", w), dot(w, "c"), "[cx, cy]");
+        const Vec2 d = point(required(o, "d", w), dot(w, "d"), "[dx, dy]");
+        si.cx = c.x, si.cy = c.y, si.dx = d.x, si.dy = d.y;
+        s.spatial.push_back(si);
+      }
+    }
+    if (const auto it = doc.find("temporal"); it != doc.end()) {
+      const json& arr = array(*it, "temporal");
+      s.temporal.reserve(arr.size());
+      for (std::size_t n = 0; n < arr.size(); ++n) {
+        const std::string w = at("temporal", n);
+        const json& o = object(arr[n], w);
+        known(o, w, {"a", "i", "b", "j", "g"});
+        TemporalInteraction ti;
+        ends(o, w, ti);
+        ti.g = number(required(o, "g", w), dot(w, "g"));
+        s.temporal.push_back(ti);
+      }
+    }
+    if (const auto it = doc.find("obstacles"); it != doc.end()) {
+      const json& arr = array(*it, "obstacles");
+      s.obstacles.reserve(arr.size());
+      for (std::size_t n = 0; n < arr.size(); ++n) {
+        const std::string w = at("obstacles", n);
+        const json& o = object(arr[n], w);
+        known(o, w, {"polygon"});
+        Obstacle ob;
+        ob.polygon = points(required(o, "polygon", w), dot(w, "polygon"));
+        s.obstacles.push_back(std::move(ob));
+      }
+    }
+
+    try {
+      validate(s);
+    } catch (const SceneError& e) {
+      throw ParseError(name_, line_of(text_, e.where()), std::string(e.what()) + " (at " + e.where() + ")");
+    }
+    return s;
+  }
+
+  Character character(const json& j, const std::string& w) const {
+    const json& o = object(j, w);
+    known(o, w, {"id", "start_frame", "clip", "heading_offset_deg", "path", "time"});
+    Character c;
+    c.id = whole<long>(required(o, "id", w), dot(w, "id"));
+    c.start_frame = whole<int>(required(o, "start_frame", w), dot(w, "start_frame"));
+    if (const auto it = o.find("clip"); it != o.end()) c.clip = string(*it, dot(w, "clip"));
+    if (const auto it = o.find("heading_offset_deg"); it != o.end())
+      c.heading_offset_deg = number(*it, dot(w, "heading_offset_deg"));
+    c.path = points(required(o, "path", w), dot(w, "path"));
+    const std::string tw = dot(w, "time");
+    const json& track = array(required(o, "time", w), tw);
+    c.time.reserve(track.size());
+    for (std::size_t k = 0; k < track.size(); ++k) {
+      const json& t = track[k];
+      if (!finite_number(t)) fail(at(tw, k), "expected a finite number (seconds), got " + describe(t));
+      c.time.push_back(t.get<double>());
+    }
+    return c;
+  }
+
+  template <typename Interaction>
+  void ends(const json& o, const std::string& w, Interaction& it) const {
+    it.a = whole<int>(required(o, "a", w), dot(w, "a"));
+    it.i = whole<int>(required(o, "i", w), dot(w, "i"));
+    it.b = whole<int>(required(o, "b", w), dot(w, "b"));
+    it.j = whole<int>(required(o, "j", w), dot(w, "j"));
+  }
+
+  static bool finite_number(const json& j) { return j.is_number() && std::isfinite(j.get<double>()); }
+
+  const json& required(const json& o, const char* key, const std::string& w) const {
+    const auto it = o.find(key);
+    if (it == o.end()) fail(w, std::string("missing required key \"") + key + "\"");
+    return *it;
+  }
+
+  void known(const json& o, const std::string& w, std::initializer_list<const char*> keys) const {
+    for (const auto& [k, v] : o.items()) {
+      if (std::none_of(keys.begin(), keys.end(), [&](const char* key) { return k == key; })) {
+        std::string list;
+        for (const char* key : keys) list += (list.empty() ? "" : ", ") + std::string(key);
+        fail(w, "unknown key \"" + motion::escape_control(k) + "\" (expected " + list + ")");
+      }
+    }
+  }
+
+  const json& object(const json& j, const std::string& w) const {
+    if (!j.is_object()) fail(w, "expected an object, got " + describe(j));
+    return j;
+  }
+
+  const json& array(const json& j, const std::string& w) const {
+    if (!j.is_array()) fail(w, "expected an array, got " + describe(j));
+    return j;
+  }
+
+  double number(const json& j, const std::string& w) const {
+    if (!finite_number(j)) fail(w, "expected a finite number, got " + describe(j));
+    return j.get<double>();
+  }
+
+  std::string string(const json& j, const std::string& w) const {
+    if (!j.is_string()) fail(w, "expected a string, got " + describe(j));
+    return j.get<std::string>();
+  }
+
+  template <typename Int>
+  Int whole(const json& j, const std::string& w) const {
+    if (j.is_number_unsigned()) {
+      const auto v = j.get<std::uint64_t>();
+      if (std::in_range<Int>(v)) return static_cast<Int>(v);
+    } else if (j.is_number_integer()) {
+      const auto v = j.get<std::int64_t>();
+      if (std::in_range<Int>(v)) return static_cast<Int>(v);
+    } else {
+      fail(w, "expected a whole number, got " + describe(j));
+    }
+    fail(w, "expected a whole number from " + std::to_string(std::numeric_limits<Int>::min()) + " to " +
+                std::to_string(std::numeric_limits<Int>::max()) + ", got " + describe(j));
+  }
+
+  Vec2 point(const json& j, const std::string& w, const char* shape) const {
+    if (!j.is_array() || j.size() != 2 || !finite_number(j[0]) || !finite_number(j[1]))
+      fail(w, std::string("expected ") + shape + " of two finite numbers, got " + describe(j));
+    return {j[0].get<double>(), j[1].get<double>()};
+  }
+
+  std::vector<Vec2> points(const json& j, const std::string& w) const {
+    const json& arr = array(j, w);
+    std::vector<Vec2> out;
+    out.reserve(arr.size());
+    for (std::size_t k = 0; k < arr.size(); ++k) {
+      const json& p = arr[k];
+      if (!p.is_array() || p.size() != 2 || !finite_number(p[0]) || !finite_number(p[1]))
+        fail(at(w, k), "expected [x, y] of two finite numbers, got " + describe(p));
+      out.push_back({p[0].get<double>(), p[1].get<double>()});
+    }
+    return out;
+  }
+
+  std::string_view text_;
+  const std::string& name_;
+};
+
+}  // namespace
+
+std::string scene_to_json(const Scene& s) {
+  validate(s);
+  std::string out;
+  out.reserve(static_cast<std::size_t>(s.path_points()) * 64 + 4096);
+  out += "{\n  \"format\": \"";
+  out += kFormat;
+  out += "\",\n  \"version\": ";
+  put_int(out, kSceneVersion);
+  out += ",\n  \"fps\": ";
+  put(out, s.fps);
+  out += ",\n  \"source\": ";
+  put_string(out, s.source, "source");
+  out += ",\n  \"characters\": [";
+  for (std::size_t n = 0; n < s.characters.size(); ++n) {
+    const Character& c = s.characters[n];
+    out += n == 0 ? "\n" : ",\n";
+    out += "    {\"id\": ";
+    put_int(out, c.id);
+    out += ", \"start_frame\": ";
+    put_int(out, c.start_frame);
+    out += ", \"clip\": ";
+    put_string(out, c.clip, ("the clip of character " + std::to_string(n)).c_str());
+    out += ", \"heading_offset_deg\": ";
+    put(out, c.heading_offset_deg);
+    out += ",\n     \"path\": ";
+    put_points(out, c.path);
+    out += ",\n     \"time\": [";
+    for (std::size_t k = 0; k < c.time.size(); ++k) {
+      if (k > 0) out += ',';
+      put(out, c.time[k]);
+    }
+    out += "]}";
+  }
+  out += s.characters.empty() ? "],\n" : "\n  ],\n";
+  const auto ends = [&](const auto& it) {
+    out += "    {\"a\": ";
+    put_int(out, it.a);
+    out += ", \"i\": ";
+    put_int(out, it.i);
+    out += ", \"b\": ";
+    put_int(out, it.b);
+    out += ", \"j\": ";
+    put_int(out, it.j);
+  };
+  out += "  \"spatial\": [";
+  for (std::size_t n = 0; n < s.spatial.size(); ++n) {
+    const SpatialInteraction& it = s.spatial[n];
+    out += n == 0 ? "\n" : ",\n";
+    ends(it);
+    out += ", \"c\": ";
+    put(out, Vec2{it.cx, it.cy});
+    out += ", \"d\": ";
+    put(out, Vec2{it.dx, it.dy});
+    out += '}';
+  }
+  out += s.spatial.empty() ? "],\n" : "\n  ],\n";
+  out += "  \"temporal\": [";
+  for (std::size_t n = 0; n < s.temporal.size(); ++n) {
+    const TemporalInteraction& it = s.temporal[n];
+    out += n == 0 ? "\n" : ",\n";
+    ends(it);
+    out += ", \"g\": ";
+    put(out, it.g);
+    out += '}';
+  }
+  out += s.temporal.empty() ? "],\n" : "\n  ],\n";
+  out += "  \"obstacles\": [";
+  for (std::size_t n = 0; n < s.obstacles.size(); ++n) {
+    out += n == 0 ? "\n" : ",\n";
+    out += "    {\"polygon\": ";
+    put_points(out, s.obstacles[n].polygon);
+    out += '}';
+  }
+  out += s.obstacles.empty() ? "]\n" : "\n  ]\n";
+  out += "}\n";
+  return out;
+}
+
+Scene scene_from_json(std::string_view text, const std::string& source_name) {
+  return Reader(text, source_name).read();
+}
+
+void save_scene(const Scene& scene, const std::string& path) { motion::write_file_atomic(path, scene_to_json(scene)); }
+
+Scene load_scene(const std::string& path) { return scene_from_json(motion::read_file(path), path); }
+
+}  // namespace troupe::crowd
