@@ -10,17 +10,13 @@
 #include "motion/mirror.h"
 #include "test_support.h"
 
+using troupe::test::parse_json;
+
 using troupe::test::run_troupe;
 
 namespace {
 
 std::string walk() { return troupe::test::data_dir() + "/mocap/bandai1/dataset-1_walk_normal_001.bvh"; }
-
-nlohmann::json parse_json(const std::string& s) {
-  const auto start = s.find('{');
-  EXPECT_NE(start, std::string::npos) << s;
-  return nlohmann::json::parse(s.substr(start == std::string::npos ? 0 : start));
-}
 
 }  // namespace
 

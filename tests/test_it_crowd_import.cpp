@@ -9,15 +9,11 @@
 #include "crowd/scene_json.h"
 #include "test_support.h"
 
+using troupe::test::parse_json;
+
 using troupe::test::run_troupe;
 
 namespace {
-
-nlohmann::json parse_json(const std::string& s) {
-  const auto start = s.find('{');
-  EXPECT_NE(start, std::string::npos) << s;
-  return nlohmann::json::parse(s.substr(start == std::string::npos ? 0 : start));
-}
 
 // Largest residual (m) of eq. 4.1 over the scene's spatial interactions.
 double worst_spatial_residual(const troupe::crowd::Scene& s) {

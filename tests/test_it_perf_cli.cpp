@@ -8,15 +8,11 @@
 #include "motion/bvh.h"
 #include "test_support.h"
 
+using troupe::test::parse_json;
+
 using troupe::test::run_troupe;
 
 namespace {
-
-nlohmann::json parse_json(const std::string& s) {
-  const auto start = s.find('{');
-  EXPECT_NE(start, std::string::npos) << s;
-  return nlohmann::json::parse(s.substr(start == std::string::npos ? 0 : start));
-}
 
 std::string clip(const std::string& name) { return troupe::test::data_dir() + "/mocap/bandai1/" + name; }
 

@@ -15,6 +15,8 @@
 
 #include "test_support.h"
 
+using troupe::test::parse_json;
+
 using troupe::test::run_troupe;
 
 namespace {
@@ -28,12 +30,6 @@ std::string read(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-nlohmann::json parse_json(const std::string& s) {
-  const auto start = s.find('{');
-  EXPECT_NE(start, std::string::npos) << s;
-  return nlohmann::json::parse(s.substr(start == std::string::npos ? 0 : start));
 }
 
 // The fields of one CSV line ("..." quoted fields with "" for a quote).

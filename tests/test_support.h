@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace troupe::test {
@@ -78,5 +79,13 @@ inline CommandResult run_troupe(const std::string& args) { return run_command(tr
       GTEST_FAIL() << "shared data not found at " << ::troupe::test::data_dir()   \
                    << " (set TROUPE_DATA)";                                       \
   } while (0)
+
+// The JSON object a command printed (from its first '{', so a line of
+// progress before it does not matter).
+inline nlohmann::json parse_json(const std::string& s) {
+  const auto start = s.find('{');
+  EXPECT_NE(start, std::string::npos) << s;
+  return nlohmann::json::parse(s.substr(start == std::string::npos ? 0 : start));
+}
 
 }  // namespace troupe::test

@@ -15,25 +15,14 @@ namespace troupe::crowd {
 
 namespace {
 
+using motion::for_each_line;
+
 constexpr double kAnnotationInterval = 0.4;  // seconds: ETH and UCY annotate every 0.4 s
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
   return s;
-}
-
-// Calls f(line_number, line) for every line (without its end of line).
-template <typename F>
-void for_each_line(std::string_view text, F&& f) {
-  long number = 0;
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    f(++number, text.substr(pos, end - pos));
-    pos = end + 1;
-  }
 }
 
 std::vector<std::string_view> split(std::string_view s, char sep) {

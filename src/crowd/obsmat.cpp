@@ -9,25 +9,10 @@
 
 namespace troupe::crowd {
 
+using motion::for_each_line;
 using motion::ParseError;
 
 namespace {
-
-// Calls fn(line_number, line) for every line of text, without its line end.
-template <typename Fn>
-void for_each_line(std::string_view text, Fn&& fn) {
-  long line = 1;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view l = text.substr(start, end - start);
-    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-    fn(line, l);
-    ++line;
-    start = end + 1;
-  }
-}
 
 bool is_blank(char c) { return c == ' ' || c == '\t'; }
 

@@ -21,4 +21,22 @@ std::string escape_control(std::string_view s);
 // (then "..."), control bytes escaped; "end of file" for an empty token.
 std::string quote_token(std::string_view token, std::size_t max_chars = 32);
 
+// Calls fn(line_number, line) for every line of text: 1-based numbers, the
+// line without its "\n" or "\r\n". A last line without an end counts; an
+// empty text has no lines.
+template <typename Fn>
+void for_each_line(std::string_view text, Fn&& fn) {
+  long line = 1;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view l = text.substr(start, end - start);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    fn(line, l);
+    ++line;
+    start = end + 1;
+  }
+}
+
 }  // namespace troupe::motion
