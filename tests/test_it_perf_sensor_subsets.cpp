@@ -14,6 +14,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "app/perf_cli.h"
 #include "motion/bvh.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
@@ -57,17 +58,9 @@ const std::vector<std::string> kFive = {"pelvis", "hand_l", "hand_r", "ankle_l",
 const std::vector<std::string> kHands = {"hand_l", "hand_r"};
 const std::vector<std::string> kRightHand = {"hand_r"};
 
-// The evaluation protocol's performer: noise, mounting errors, another size,
-// place and heading.
-perf::PerformerOptions protocol_performer() {
-  perf::PerformerOptions po;
-  po.scale = 1.05;
-  po.heading_deg = 30;
-  po.room_offset = {120, 0, -60};
-  po.mount_rotation_deg = 10;
-  po.mount_offset_cm = 2;
-  return po;
-}
+// The evaluation protocol's performer (noise, mounting errors, another
+// size, place and heading): the command line's default.
+perf::PerformerOptions protocol_performer() { return troupe::app::default_performer(); }
 
 struct Outcome {
   motion::Clip truth;

@@ -77,6 +77,24 @@ double rotation_change_when_moved_in_the_room(const perf::MotionDatabase& db, co
   return worst;
 }
 
+// Every method runs the clean performance of `clip` without allocating,
+// after 10 frames of warm-up.
+void expect_no_allocation_per_frame(const perf::MotionDatabase& db, const motion::Clip& clip) {
+  const auto po = clean_performer();
+  const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, po);
+  const perf::Calibration cal = perf::calibrate_stream(db, synth.stream, po.calibration_frames);
+  for (const std::string method : {"kcca", "knn_blend", "local_pca", "local_linear", "global_linear", "ik"}) {
+    perf::PipelineOptions o;
+    o.method = method;
+    perf::PerformancePipeline pipeline(db, cal, o);
+    const double dt = synth.stream.times[1] - synth.stream.times[0];
+    for (int f = po.calibration_frames; f < po.calibration_frames + 10; ++f) pipeline.run(synth.stream.frame(f), dt);
+    const long before = g_allocations.load();
+    for (int f = po.calibration_frames + 10; f < synth.stream.frame_count(); ++f) pipeline.run(synth.stream.frame(f), dt);
+    EXPECT_EQ(g_allocations.load() - before, 0) << method;
+  }
+}
+
 }  // namespace
 
 TEST(Pipeline, FeaturesDoNotDependOnWhereThePerformerStandsOrFaces) {
@@ -173,23 +191,7 @@ TEST(Pipeline, RefusesMismatchedInput) {
 
 TEST(Pipeline, NoAllocationPerFrameAfterWarmUp) {
   TROUPE_REQUIRE_DATA();
-  const auto& db = small_db();
-  const auto po = clean_performer();
-  const auto synth = perf::synthesize_performance(test_clip(), db.layout, db.calibration_pose, po);
-  const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
-  std::vector<motion::Transform> targets(5);
-  perf::site_transforms(db.site_joints, globals, targets.data());
-  const perf::Calibration cal = perf::calibrate(synth.stream, 0, po.calibration_frames, targets);
-  for (const std::string method : {"kcca", "knn_blend", "local_pca", "local_linear", "global_linear", "ik"}) {
-    perf::PipelineOptions o;
-    o.method = method;
-    perf::PerformancePipeline pipeline(db, cal, o);
-    const double dt = synth.stream.times[1] - synth.stream.times[0];
-    for (int f = po.calibration_frames; f < po.calibration_frames + 10; ++f) pipeline.run(synth.stream.frame(f), dt);
-    const long before = g_allocations.load();
-    for (int f = po.calibration_frames + 10; f < synth.stream.frame_count(); ++f) pipeline.run(synth.stream.frame(f), dt);
-    EXPECT_EQ(g_allocations.load() - before, 0) << method;
-  }
+  expect_no_allocation_per_frame(small_db(), test_clip());
 }
 
 // Layouts without the pelvis sensor (only the hands): the same invariance,
@@ -206,21 +208,5 @@ TEST(Pipeline, WithoutAPelvisSensorInvariantToPlacementAndNoAllocationPerFrame) 
   ASSERT_FALSE(db.has_pelvis_sensor());
   const motion::Clip clip = test_clip();
   EXPECT_LT(rotation_change_when_moved_in_the_room(db, clip), 1e-3) << "radians";
-  perf::PerformerOptions a = clean_performer();
-
-  const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, a);
-  const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
-  std::vector<motion::Transform> targets(2);
-  perf::site_transforms(db.site_joints, globals, targets.data());
-  const perf::Calibration cal = perf::calibrate(synth.stream, 0, a.calibration_frames, targets);
-  for (const std::string method : {"kcca", "knn_blend", "local_pca", "local_linear", "global_linear", "ik"}) {
-    perf::PipelineOptions o;
-    o.method = method;
-    perf::PerformancePipeline pipeline(db, cal, o);
-    const double dt = synth.stream.times[1] - synth.stream.times[0];
-    for (int f = a.calibration_frames; f < a.calibration_frames + 10; ++f) pipeline.run(synth.stream.frame(f), dt);
-    const long before = g_allocations.load();
-    for (int f = a.calibration_frames + 10; f < synth.stream.frame_count(); ++f) pipeline.run(synth.stream.frame(f), dt);
-    EXPECT_EQ(g_allocations.load() - before, 0) << method;
-  }
+  expect_no_allocation_per_frame(db, clip);
 }
