@@ -10,6 +10,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
   libassimp-dev                                # independent BVH cross-check and speed reference
   libcairo2-dev                                # PNG charts for reports and experiments
+  libcgal-dev libgmp-dev libmpfr-dev           # crowd: concave hulls, constrained Delaunay cages
+  libsdp-dev                                   # crowd: SDP lower bound for the snapback test (CSDP)
 )
 
 missing=()

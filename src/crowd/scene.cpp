@@ -140,6 +140,47 @@ void validate(const Scene& s) {
         throw SceneError(name + ": vertex " + std::to_string(k) + " is not finite " + pt(o.polygon[k]),
                          where + "[" + std::to_string(k) + "]");
   }
+
+  for (std::size_t n = 0; n < s.cages.size(); ++n) {
+    const CageShape& c = s.cages[n];
+    const std::string name = "cage " + std::to_string(n);
+    const std::string where = idx("cages", n) + ".boundary";
+    if (c.boundary.size() < 3)
+      throw SceneError(name + ": " + plural(c.boundary.size(), "vertex", "vertices") + ", expected at least 3", where);
+    double area2 = 0;
+    for (std::size_t k = 0; k < c.boundary.size(); ++k) {
+      const Vec2 p = c.boundary[k], q = c.boundary[(k + 1) % c.boundary.size()];
+      if (!finite(p))
+        throw SceneError(name + ": vertex " + std::to_string(k) + " is not finite " + pt(p),
+                         where + "[" + std::to_string(k) + "]");
+      area2 += p.x * q.y - q.x * p.y;
+    }
+    if (!(std::abs(area2) > 1e-12)) throw SceneError(name + ": the boundary encloses no area", where);
+  }
+
+  if (!s.track_order.empty()) {
+    if (s.track_order.size() != s.characters.size())
+      throw SceneError("track_order lists " + std::to_string(s.track_order.size()) + " tracks for " +
+                           plural(s.characters.size(), "character", "characters"),
+                       "track_order");
+    std::vector<char> seen(s.characters.size(), 0);
+    for (std::size_t n = 0; n < s.track_order.size(); ++n) {
+      const int c = s.track_order[n];
+      if (c < 0 || static_cast<std::size_t>(c) >= s.characters.size() || seen[static_cast<std::size_t>(c)])
+        throw SceneError("track_order[" + std::to_string(n) + "] = " + std::to_string(c) +
+                             (c >= 0 && static_cast<std::size_t>(c) < s.characters.size() ? " is listed twice"
+                                                                                          : " names no character"),
+                         "track_order[" + std::to_string(n) + "]");
+      seen[static_cast<std::size_t>(c)] = 1;
+    }
+  }
+}
+
+int Scene::track_row(int c) const {
+  if (track_order.empty()) return c;
+  for (std::size_t n = 0; n < track_order.size(); ++n)
+    if (track_order[n] == c) return static_cast<int>(n);
+  return -1;
 }
 
 }  // namespace troupe::crowd

@@ -20,6 +20,14 @@ struct Vec2 {
   friend bool operator==(const Vec2&, const Vec2&) = default;
 };
 
+// One path point: character index (into Scene::characters) and point index
+// on its path (its frame start_frame + index).
+struct PointRef {
+  int character = 0;
+  int index = 0;
+  friend bool operator==(const PointRef&, const PointRef&) = default;
+};
+
 struct Character {
   long id = 0;                 // the source's id (pedestrian id); unique in a scene
   int start_frame = 0;         // scene frame of path[0]
@@ -53,6 +61,19 @@ struct Obstacle {
   friend bool operator==(const Obstacle&, const Obstacle&) = default;
 };
 
+// A cage as kept in the scene: its boundary polygon only (the enclosed
+// points, the triangulation and the coordinates are derived from it, see
+// cage.h). A space cage lives on the ground plane (metres); a time cage in
+// the time-track plane: x = reference time (seconds), y = the track's row
+// (Scene::track_row: 0, 1, 2, … in the order the tracks are listed).
+enum class CageDomain { space, time };
+
+struct CageShape {
+  CageDomain domain = CageDomain::space;
+  std::vector<Vec2> boundary;  // ≥ 3 vertices, counter-clockwise, simple polygon
+  friend bool operator==(const CageShape&, const CageShape&) = default;
+};
+
 inline constexpr int kSceneVersion = 1;
 
 struct Scene {
@@ -62,9 +83,16 @@ struct Scene {
   std::vector<SpatialInteraction> spatial;
   std::vector<TemporalInteraction> temporal;
   std::vector<Obstacle> obstacles;
+  std::vector<CageShape> cages;
+  // The order the time tracks are listed in (character indices, a
+  // permutation of 0..#characters−1); empty = by character index.
+  std::vector<int> track_order;
   friend bool operator==(const Scene&, const Scene&) = default;
 
   long long path_points() const;  // Σ path sizes
+  // Row of character c's time track in the time-track plane (its position
+  // in track_order; c itself when track_order is empty). O(#characters).
+  int track_row(int c) const;
 };
 
 // The tangent t^α_k of eq. 4.1 (p_{k+1} − p_{k−1}; one-sided at the ends:
@@ -92,7 +120,9 @@ class SceneError : public motion::Error {
 // time or heading offset, a duplicate id, an interaction naming a
 // character or path point that does not exist (or a character with
 // itself) or with a non-finite coefficient, an obstacle with fewer than 3
-// vertices or a non-finite vertex.
+// vertices or a non-finite vertex, a cage with fewer than 3 vertices, a
+// non-finite vertex or a zero area, a track order that is not a
+// permutation of the characters.
 void validate(const Scene& scene);
 
 }  // namespace troupe::crowd

@@ -316,7 +316,7 @@ class Reader {
     if (version < 1)
       fail("version", "version " + std::to_string(version) + " is not a scene version (this troupe reads " +
                           std::to_string(kSceneVersion) + ")");
-    known(doc, "", {"format", "version", "fps", "source", "characters", "spatial", "temporal", "obstacles"});
+    known(doc, "", {"format", "version", "fps", "source", "characters", "spatial", "temporal", "obstacles", "cages", "track_order"});
 
     Scene s;
     s.fps = number(required(doc, "fps", ""), "fps");
@@ -365,6 +365,30 @@ class Reader {
         ob.polygon = points(required(o, "polygon", w), dot(w, "polygon"));
         s.obstacles.push_back(std::move(ob));
       }
+    }
+    if (const auto it = doc.find("cages"); it != doc.end()) {
+      const json& arr = array(*it, "cages");
+      s.cages.reserve(arr.size());
+      for (std::size_t n = 0; n < arr.size(); ++n) {
+        const std::string w = at("cages", n);
+        const json& o = object(arr[n], w);
+        known(o, w, {"domain", "boundary"});
+        CageShape c;
+        const std::string d = string(required(o, "domain", w), dot(w, "domain"));
+        if (d == "space")
+          c.domain = CageDomain::space;
+        else if (d == "time")
+          c.domain = CageDomain::time;
+        else
+          fail(dot(w, "domain"), "expected \"space\" or \"time\", got \"" + d + "\"");
+        c.boundary = points(required(o, "boundary", w), dot(w, "boundary"));
+        s.cages.push_back(std::move(c));
+      }
+    }
+    if (const auto it = doc.find("track_order"); it != doc.end()) {
+      const json& arr = array(*it, "track_order");
+      s.track_order.reserve(arr.size());
+      for (std::size_t n = 0; n < arr.size(); ++n) s.track_order.push_back(whole<int>(arr[n], at("track_order", n)));
     }
 
     try {
@@ -555,8 +579,22 @@ std::string scene_to_json(const Scene& s) {
     put_points(out, s.obstacles[n].polygon);
     out += '}';
   }
-  out += s.obstacles.empty() ? "]\n" : "\n  ]\n";
-  out += "}\n";
+  out += s.obstacles.empty() ? "],\n" : "\n  ],\n";
+  out += "  \"cages\": [";
+  for (std::size_t n = 0; n < s.cages.size(); ++n) {
+    out += n == 0 ? "\n" : ",\n";
+    out += s.cages[n].domain == CageDomain::space ? "    {\"domain\": \"space\", \"boundary\": "
+                                                  : "    {\"domain\": \"time\", \"boundary\": ";
+    put_points(out, s.cages[n].boundary);
+    out += '}';
+  }
+  out += s.cages.empty() ? "],\n" : "\n  ],\n";
+  out += "  \"track_order\": [";
+  for (std::size_t n = 0; n < s.track_order.size(); ++n) {
+    if (n > 0) out += ',';
+    put_int(out, s.track_order[n]);
+  }
+  out += "]\n}\n";
   return out;
 }
 
