@@ -155,3 +155,19 @@ TEST(CageTriangulation, AcceptsClockwiseAndRejectsBadPolygonsClearly) {
   EXPECT_THROW(triangulate_cage({{0, 0}, {1, 0}, {1, 0}, {0, 1}}), troupe::motion::Error);
   EXPECT_THROW(triangulate_cage({{0, 0}, {1, NAN}, {0, 1}}), troupe::motion::Error);
 }
+
+TEST(ConcaveHull, SimplifiesAGridSelectionToTheVertexLimit) {
+  // Rows of regularly spaced points (a group walking in formation): the
+  // traced outline is a staircase that must simplify to the limit (8 is
+  // the fewest a rounded rectangle keeps with margin/2 clearance).
+  std::vector<Vec2> pts;
+  for (int r = 0; r < 5; ++r)
+    for (int k = 0; k <= 20; ++k) pts.push_back({0.5 * k, 0.8 * r});
+  for (int limit : {40, 12, 8}) {
+    const auto hull = concave_hull(pts, {0.5, limit});
+    EXPECT_LE(static_cast<int>(hull.size()), limit) << limit;
+    EXPECT_TRUE(first_self_intersection(hull).none());
+    for (const Vec2& p : pts) EXPECT_GE(distance_to_boundary(hull, p), 0.25 - 1e-9);
+    for (const Vec2& p : pts) EXPECT_TRUE(point_in_polygon(hull, p));
+  }
+}

@@ -199,8 +199,11 @@ std::vector<Vec2> trace(const Grid& g) {
 // Greedy vertex removal (smallest triangle first) keeping the polygon
 // simple and every occupied base cell `clearance` inside.
 struct Simplifier {
-  const Grid& base;      // cells holding selected points
-  double clearance;      // required distance from a cell centre to the boundary
+  const Grid& base;                    // cells holding selected points
+  const std::vector<Vec2>& points;     // the points
+  const std::vector<int>& cell_start;  // #cells + 1: the points of cell c are order[cell_start[c] … cell_start[c+1])
+  const std::vector<int>& order;
+  double clearance;                    // required distance from every point to the boundary
 
   bool removable(const std::vector<Vec2>& poly, std::size_t k) const {
     const std::size_t n = poly.size();
@@ -209,7 +212,8 @@ struct Simplifier {
     // The new edge must not cross any other edge.
     for (std::size_t e = 0; e < n; ++e) {
       const std::size_t f = (e + 1) % n;
-      if (e == k || f == k || e == (k + n - 1) % n || f == (k + 1) % n) continue;
+      // Skip the two edges that go away and the two that share an end (a or b) with the new edge.
+      if (e == k || f == k || e == (k + 1) % n || f == (k + n - 1) % n) continue;
       if (segments_intersect(a, b, poly[e], poly[f])) return false;
     }
     // Nor come closer than the clearance to a selected point, nor (for a
@@ -223,10 +227,12 @@ struct Simplifier {
     const std::vector<Vec2> tri{a, v, b};
     for (int y = iy0; y <= iy1; ++y)
       for (int x = ix0; x <= ix1; ++x) {
-        if (!base.at(x, y)) continue;
-        const Vec2 p = base.centre(x, y);
-        if (norm(p - closest_on_segment(a, b, p)) < clearance) return false;
-        if (convex && point_in_polygon(tri, p)) return false;
+        const std::size_t c = static_cast<std::size_t>(y) * base.nx + x;
+        for (int q = cell_start[c]; q < cell_start[c + 1]; ++q) {
+          const Vec2 p = points[order[q]];
+          if (norm(p - closest_on_segment(a, b, p)) < clearance) return false;
+          if (convex && point_in_polygon(tri, p)) return false;
+        }
       }
     return true;
   }
@@ -267,6 +273,27 @@ struct Simplifier {
   }
 };
 
+// The traced outline of the points' cells dilated by `reach`, closed into
+// one piece without holes.
+std::vector<Vec2> outline(const Grid& base, const std::vector<Vec2>& points, double reach, double margin, double extent) {
+  Grid shape = dilate(base, reach);
+  for (double extra = margin; components(shape) > 1; extra *= 1.5) {
+    if (extra > 0.5 * extent) {
+      // Pieces too far apart to bridge: the margin around their convex hull.
+      shape = dilate(convex_cells(base, points), reach);
+      break;
+    }
+    Grid closed = erode(dilate(shape, extra), extra);
+    for (std::size_t k = 0; k < closed.cell.size(); ++k) closed.cell[k] |= shape.cell[k];
+    if (components(closed) == 1) shape = std::move(closed);
+  }
+  fill_holes(shape);
+  fix_pinches(shape);
+  std::vector<Vec2> poly = trace(shape);
+  if (poly.size() < 3) throw motion::Error("concave hull: could not trace the selection's outline");
+  return poly;
+}
+
 }  // namespace
 
 std::vector<Vec2> concave_hull(const std::vector<Vec2>& points, const HullOptions& o) {
@@ -282,10 +309,10 @@ std::vector<Vec2> concave_hull(const std::vector<Vec2>& points, const HullOption
       throw motion::Error("concave hull: point " + std::to_string(k) + " is not finite");
     x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   }
-  // Cells of a third of the margin, at most ~600 across.
+  // Cells of a quarter of the margin, at most ~1200 across.
   const double extent = std::max(x1 - x0, y1 - y0);
-  double h = std::max(o.margin / 3, extent / 600);
-  const double pad = 2 * o.margin + 2 * h + 0.5 * extent;  // room for closing gaps up to half the extent
+  double h = std::max(o.margin / 4, extent / 1200);
+  const double pad = 4 * o.margin + 6 * h + 0.5 * extent;  // room for closing gaps up to half the extent
   Grid base;
   base.h = h;
   base.x0 = x0 - pad, base.y0 = y0 - pad;
@@ -298,25 +325,34 @@ std::vector<Vec2> concave_hull(const std::vector<Vec2>& points, const HullOption
 
   // Dilate by the margin; close gaps until one piece (closing keeps the
   // dilated set and fills the gaps between pieces).
-  Grid shape = dilate(base, o.margin);
-  for (double extra = o.margin; components(shape) > 1; extra *= 1.5) {
-    if (extra > 0.5 * extent) {
-      // Pieces too far apart to bridge: the margin around their convex hull.
-      shape = dilate(convex_cells(base, points), o.margin);
-      break;
-    }
-    Grid closed = erode(dilate(shape, extra), extra);
-    for (std::size_t k = 0; k < closed.cell.size(); ++k) closed.cell[k] |= shape.cell[k];
-    if (components(closed) == 1) shape = std::move(closed);
+  // The points of each cell (counting sort), for the exact clearance test.
+  std::vector<int> cell_start(base.cell.size() + 1, 0), order(points.size());
+  const auto cell_of = [&](Vec2 p) {
+    return static_cast<std::size_t>(std::clamp(static_cast<int>((p.y - base.y0) / h), 0, base.ny - 1)) * base.nx +
+           static_cast<std::size_t>(std::clamp(static_cast<int>((p.x - base.x0) / h), 0, base.nx - 1));
+  };
+  for (const Vec2& p : points) ++cell_start[cell_of(p) + 1];
+  for (std::size_t c = 0; c < base.cell.size(); ++c) cell_start[c + 1] += cell_start[c];
+  {
+    std::vector<int> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t k = 0; k < points.size(); ++k) order[fill[cell_of(points[k])]++] = static_cast<int>(k);
   }
-  fill_holes(shape);
-  fix_pinches(shape);
-  std::vector<Vec2> poly = trace(shape);
-  if (poly.size() < 3) throw motion::Error("concave hull: could not trace the selection's outline");
-  const Simplifier s{base, 0.5 * o.margin + 0.75 * h};
-  s.run(poly, static_cast<std::size_t>(o.max_vertices));
-  if (signed_area2(poly) < 0) std::reverse(poly.begin(), poly.end());
-  return poly;
+  // Dilated by the margin, the traced outline (along cell edges) keeps
+  // about margin − 1.2 cells from every point; the simplification may come
+  // down to margin/2.
+  const double reach = o.margin;
+  // Wider outlines are smoother and simplify further: widen until the
+  // vertex limit is met (up to 3× the margin), keep the fewest vertices.
+  std::vector<Vec2> best;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    std::vector<Vec2> poly = outline(base, points, reach * std::pow(1.35, attempt), o.margin, extent);
+    const Simplifier s{base, points, cell_start, order, 0.5 * o.margin};
+    s.run(poly, static_cast<std::size_t>(o.max_vertices));
+    if (best.empty() || poly.size() < best.size()) best = std::move(poly);
+    if (best.size() <= static_cast<std::size_t>(o.max_vertices)) break;
+  }
+  if (signed_area2(best) < 0) std::reverse(best.begin(), best.end());
+  return best;
 }
 
 }  // namespace troupe::crowd

@@ -96,6 +96,7 @@ SnapbackSolution solve_snapback(const SnapbackProblem& p, const std::vector<doub
   const double alpha = 1.6;
   std::vector<double> xv(static_cast<std::size_t>(n)), best;
   double best_f = std::numeric_limits<double>::infinity();
+  if (p.max_violation(x0) <= o.tolerance) best = x0, best_f = p.objective(x0);  // a feasible start counts
   int it = 0;
   for (; it < o.max_iterations; ++it) {
     VectorXd r = -s0;

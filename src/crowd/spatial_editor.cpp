@@ -84,6 +84,7 @@ struct SpatialEditor::Impl {
   Rows handles, fixed, motion, distance;        // E_C (handles, then fixed points), E_M, E_B
   std::vector<PointExpr> handle_expr;           // per handle (empty w = cage vertex)
   std::vector<int> handle_vertex;
+  std::vector<char> handle_pinned;              // per handle
   std::vector<std::array<PointExpr, 2>> b_pairs;// E_B pairs (a, b)
   std::vector<double> b_rest_len;
   struct Interaction {
@@ -283,6 +284,7 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
   // E_C: handles.
   d.handles.cols = d.fixed.cols = d.motion.cols = d.distance.cols = n;
   for (const SpatialHandle& s : hs) {
+    d.handle_pinned.push_back(s.pinned ? 1 : 0);
     if (s.kind == SpatialHandle::Kind::cage_vertex) {
       d.handle_expr.push_back({});
       d.handle_vertex.push_back(s.vertex);
@@ -436,8 +438,20 @@ SnapbackProblem SpatialEditor::snapback_problem() const {
   const auto vec = [](const Rows& r) { return Eigen::Map<const VectorXd>(r.rhs.data(), r.count()); };
   // f(x) = E_D(x; R fixed) + ws²‖Hx − h‖² + wc²‖Fx − f‖² + wm²‖Mx − m‖²
   //        + wb²‖Bx − b(x_now)‖² + ε‖x − x_now‖² = xᵀSx − 2rᵀx + f(0).
+  // The dragged handles' rows at the lowered weight ws (pins keep w_c).
+  Rows dragged, pinned;
+  dragged.cols = pinned.cols = n;
+  for (std::size_t h = 0; h < d.handle_pinned.size(); ++h) {
+    Rows& to = d.handle_pinned[h] ? pinned : dragged;
+    for (int q = 0; q < 2; ++q) {
+      const int row = static_cast<int>(2 * h) + q;
+      double* r = to.add(d.handles.rhs[row]);
+      std::copy(d.handles.a.begin() + static_cast<std::ptrdiff_t>(row) * n,
+                d.handles.a.begin() + static_cast<std::ptrdiff_t>(row + 1) * n, r);
+    }
+  }
   MatrixXd S = d.a_later;
-  if (d.handles.count()) S.noalias() -= (wc2 - ws2) * d.handles.mat().transpose() * d.handles.mat();
+  if (dragged.count()) S.noalias() -= (wc2 - ws2) * dragged.mat().transpose() * dragged.mat();
   VectorXd r = d.arap_rhs() + d.eps * d.x;
   double c0 = d.eps * d.x.squaredNorm();
   for (std::size_t t = 0; t < d.tris.size(); ++t)
@@ -450,7 +464,8 @@ SnapbackProblem SpatialEditor::snapback_problem() const {
     r.noalias() += w2 * rows.mat().transpose() * rhs;
     c0 += w2 * rhs.squaredNorm();
   };
-  term(d.handles, vec(d.handles), ws2);
+  term(dragged, vec(dragged), ws2);
+  term(pinned, vec(pinned), wc2);
   term(d.fixed, vec(d.fixed), wc2);
   term(d.motion, vec(d.motion), wm2);
   if (d.distance.count()) term(d.distance, d.distance_rhs(), wb2);

@@ -34,6 +34,7 @@ struct SpatialHandle {
   int vertex = -1;     // cage_vertex: a boundary vertex index (0 ≤ vertex < #m)
   PointRef point;      // path_point: an enclosed path point
   Vec2 target;         // where it should be, metres
+  bool pinned = false; // a pin keeps its full weight in snapback; dragged handles are lowered
   friend bool operator==(const SpatialHandle&, const SpatialHandle&) = default;
 };
 

@@ -1,0 +1,121 @@
+// troupe crowd edit: applies an edit script (docs/crowd.md, "Edit
+// scripts") to a scene and reports, per op, what it did.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "crowd/edit_session.h"
+#include "crowd/scene_json.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+
+namespace troupe::app {
+namespace {
+
+struct EditCliOptions {
+  std::string scene, ops, out, history;
+  bool json = false;
+  crowd::SessionOptions session;
+};
+
+std::string ratio_note(const crowd::OpReport& r) {
+  if (!r.snapback) return "";
+  return fmt::format(", snapback: {} edge{} out of bounds -> ratios {:.3f}..{:.3f} ({:.2f} ms)", r.violated_edges,
+                     r.violated_edges == 1 ? "" : "s", r.min_ratio, r.max_ratio, r.snapback_ms);
+}
+
+std::string describe(const crowd::OpReport& r) {
+  if (r.op == "drag")
+    return fmt::format("{} points in a cage of {} vertices, {} interactions, eq. 4.1 residual {:.2f} cm, handle {:.2f} cm; "
+                       "per move: solve {:.3f} ms, multiply {:.3f} ms{}",
+                       r.enclosed_points, r.cage_vertices, r.interactions, 100 * r.interaction_residual_m,
+                       100 * r.handle_residual, r.solve_ms, r.multiply_ms, ratio_note(r));
+  if (r.op == "time_drag")
+    return fmt::format("{} track points in a cage of {} vertices, {} synchronisations, residual {:.2f} ms, handle {:.2f} ms; "
+                       "per move: solve {:.3f} ms; time ratios {:.2f}..{:.2f}{}",
+                       r.enclosed_points, r.cage_vertices, r.interactions, 1000 * r.sync_residual_s,
+                       1000 * r.handle_residual, r.solve_ms, r.min_ratio, r.max_ratio, r.snapback ? ", monotone snapback" : "");
+  if (r.op == "resolve_collisions")
+    return fmt::format("collisions {} -> {}, mean deviation {:.3f} m", r.collisions_before, r.collisions_after,
+                       r.mean_deviation_m);
+  return fmt::format("{} cage{} in the scene", r.cages, r.cages == 1 ? "" : "s");
+}
+
+void run_edit(const EditCliOptions& o) {
+  crowd::Scene scene = crowd::load_scene(o.scene);
+  const std::vector<crowd::ScriptOp> ops = crowd::load_ops(o.ops);  // all ops parse before any runs
+  crowd::EditSession session(std::move(scene), o.session);
+  nlohmann::json reports = nlohmann::json::array();
+  for (std::size_t n = 0; n < ops.size(); ++n) {
+    const std::string name = crowd::op_name(ops[n].op);
+    crowd::OpReport r;
+    try {
+      r = session.apply(ops[n].op);
+    } catch (const motion::Error& e) {
+      throw motion::Error(fmt::format("{}:{}: op {} ({}): {} (nothing written)", o.ops, ops[n].line, n, name, e.what()));
+    }
+    if (o.json) {
+      reports.push_back({{"op", r.op},
+                         {"line", ops[n].line},
+                         {"ms", r.ms},
+                         {"moved_points", r.moved_points},
+                         {"cages", r.cages},
+                         {"enclosed_points", r.enclosed_points},
+                         {"cage_vertices", r.cage_vertices},
+                         {"interactions", r.interactions},
+                         {"interaction_residual_m", r.interaction_residual_m},
+                         {"handle_residual", r.handle_residual},
+                         {"sync_residual_s", r.sync_residual_s},
+                         {"solve_ms", r.solve_ms},
+                         {"multiply_ms", r.multiply_ms},
+                         {"snapback", r.snapback},
+                         {"violated_edges", r.violated_edges},
+                         {"min_ratio", r.min_ratio},
+                         {"max_ratio", r.max_ratio},
+                         {"snapback_ms", r.snapback_ms},
+                         {"collisions_before", r.collisions_before},
+                         {"collisions_after", r.collisions_after},
+                         {"mean_deviation_m", r.mean_deviation_m},
+                         {"note", r.note}});
+    } else {
+      fmt::print("op {} {} (line {}): {:.1f} ms, {} points changed; {}{}\n", n, r.op, ops[n].line, r.ms, r.moved_points,
+                 describe(r), r.note.empty() ? "" : " (" + r.note + ")");
+    }
+  }
+  if (session.drag_open()) fmt::print(stderr, "warning: the script ends with a drag open; it is written as it stands\n");
+  crowd::save_scene(session.scene(), o.out);
+  if (!o.history.empty()) motion::write_file_atomic(o.history, crowd::ops_to_json(session.history()));
+  if (o.json) {
+    fmt::print("{}\n", nlohmann::json{{"out", o.out}, {"ops", reports}}.dump(2));
+    return;
+  }
+  fmt::print("wrote {}: {} characters, {} cages{}\n", o.out, session.scene().characters.size(),
+             session.scene().cages.size(), o.history.empty() ? "" : fmt::format("; history in {}", o.history));
+}
+
+}  // namespace
+
+void register_crowd_edit(CLI::App& crowd) {
+  auto o = std::make_shared<EditCliOptions>();
+  auto* cmd = crowd.add_subcommand("edit", "Apply an edit script (cages, drags, cuts, time warps, collisions) to a scene.");
+  cmd->add_option("scene", o->scene, "Scene file (JSON)")->required();
+  cmd->add_option("--ops", o->ops, "Edit script: {\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [...]} (docs/crowd.md)")
+      ->required();
+  cmd->add_option("--out", o->out, "Scene file to write")->required();
+  cmd->add_option("--history", o->history, "Also write the ops applied (a script that replays the edit)");
+  cmd->add_option("--padding", o->session.padding,
+                  "Cage padding depth in metres (seconds for time cages); negative = half of each path's length")
+      ->capture_default_str();
+  cmd->add_option("--threads", o->session.threads, "Threads for the path update (0 = all cores)")->capture_default_str();
+  cmd->add_flag("--json", o->json, "Print a JSON report per op");
+  cmd->footer(
+      "Each op's report: what it changed, the interaction residuals and snapback of drags, the time of its\n"
+      "solve and path update per mouse move. If an op fails, nothing is written.\n"
+      "Example:\n  troupe crowd edit students03.json --ops edit.json --out edited.json");
+  cmd->callback([o] { run_edit(*o); });
+}
+
+}  // namespace troupe::app

@@ -1,0 +1,455 @@
+#include "crowd/edit_ops.h"
+
+#include <charconv>
+#include <cmath>
+#include <initializer_list>
+#include <string>
+
+#include "crowd/json_read.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+
+namespace troupe::crowd {
+
+using json = nlohmann::json;
+
+namespace {
+
+constexpr const char* kFormat = "troupe-ops";
+constexpr int kVersion = 1;
+
+template <class... F>
+struct Overload : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overload(F...) -> Overload<F...>;
+
+class Reader {
+ public:
+  Reader(std::string_view text, const std::string& name) : text_(text), name_(name) {}
+
+  std::vector<ScriptOp> read() {
+    const json doc = parse_json_strict(text_, name_);
+    const json* ops = &doc;
+    std::string base;
+    if (doc.is_object()) {
+      known(doc, "", {"format", "version", "ops"});
+      const json& f = req(doc, "format", "");
+      if (!f.is_string() || f.get<std::string>() != kFormat)
+        fail("format", std::string("expected \"") + kFormat + "\"");
+      const int v = whole(req(doc, "version", ""), "version");
+      if (v != kVersion) fail("version", "version " + std::to_string(v) + " is not one this troupe reads (1)");
+      ops = &req(doc, "ops", "");
+      base = "ops";
+    }
+    if (!ops->is_array()) fail(base, "expected an array of ops");
+    std::vector<ScriptOp> out;
+    for (std::size_t n = 0; n < ops->size(); ++n) {
+      const std::string w = base + "[" + std::to_string(n) + "]";
+      out.push_back({op((*ops)[n], w), json_line_of(text_, w)});
+    }
+    return out;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw motion::ParseError(name_, json_line_of(text_, where), where.empty() ? what : where + ": " + what);
+  }
+  static std::string dot(const std::string& w, const char* k) { return w.empty() ? k : w + "." + k; }
+  const json& req(const json& o, const char* key, const std::string& w) const {
+    const auto it = o.find(key);
+    if (it == o.end()) fail(w, std::string("missing required key \"") + key + "\"");
+    return *it;
+  }
+  void known(const json& o, const std::string& w, std::initializer_list<const char*> keys) const {
+    for (const auto& [k, v] : o.items()) {
+      bool ok = false;
+      for (const char* key : keys) ok = ok || k == key;
+      if (!ok) {
+        std::string list;
+        for (const char* key : keys) list += (list.empty() ? "" : ", ") + std::string(key);
+        fail(w, "unknown key \"" + k + "\" (expected " + list + ")");
+      }
+    }
+  }
+  double number(const json& j, const std::string& w) const {
+    if (!j.is_number() || !std::isfinite(j.get<double>())) fail(w, "expected a finite number");
+    return j.get<double>();
+  }
+  int whole(const json& j, const std::string& w) const {
+    if (!j.is_number_integer()) fail(w, "expected a whole number");
+    const auto v = j.get<long long>();
+    if (v < -2147483647LL || v > 2147483647LL) fail(w, "out of range");
+    return static_cast<int>(v);
+  }
+  long id(const json& j, const std::string& w) const {
+    if (!j.is_number_integer()) fail(w, "expected a character id (a whole number)");
+    return j.get<long>();
+  }
+  Vec2 point(const json& j, const std::string& w) const {
+    if (!j.is_array() || j.size() != 2) fail(w, "expected [x, y]");
+    return {number(j[0], w + "[0]"), number(j[1], w + "[1]")};
+  }
+  std::vector<Vec2> points(const json& j, const std::string& w) const {
+    if (!j.is_array()) fail(w, "expected an array of [x, y] points");
+    std::vector<Vec2> p;
+    for (std::size_t k = 0; k < j.size(); ++k) p.push_back(point(j[k], w + "[" + std::to_string(k) + "]"));
+    return p;
+  }
+  CageDomain domain(const json& j, const std::string& w) const {
+    if (j == "space") return CageDomain::space;
+    if (j == "time") return CageDomain::time;
+    fail(w, "expected \"space\" or \"time\"");
+  }
+  int at_least(const json& o, const char* key, const std::string& w, int def, int lo) const {
+    const auto it = o.find(key);
+    if (it == o.end()) return def;
+    const int v = whole(*it, dot(w, key));
+    if (v < lo) fail(dot(w, key), std::string("must be at least ") + std::to_string(lo) + ", got " + std::to_string(v));
+    return v;
+  }
+  double positive(const json& o, const char* key, const std::string& w, double def) const {
+    const auto it = o.find(key);
+    if (it == o.end()) return def;
+    const double v = number(*it, dot(w, key));
+    if (!(v > 0)) fail(dot(w, key), "must be positive");
+    return v;
+  }
+  bool flag(const json& o, const char* key, const std::string& w, bool def) const {
+    const auto it = o.find(key);
+    if (it == o.end()) return def;
+    if (!it->is_boolean()) fail(dot(w, key), "expected true or false");
+    return it->get<bool>();
+  }
+  // {"vertex": k} or {"point": [id, index]}, with "to" or "by" when `move`.
+  HandleSpec handle(const json& j, const std::string& w, bool move, bool time) const {
+    if (!j.is_object()) fail(w, "expected a handle object");
+    if (move)
+      known(j, w, {"vertex", "point", "to", "by"});
+    else
+      known(j, w, {"vertex", "point"});
+    HandleSpec h;
+    const bool v = j.contains("vertex"), p = j.contains("point");
+    if (v == p) fail(w, "expected exactly one of \"vertex\" or \"point\"");
+    if (v) {
+      h.vertex = whole(j["vertex"], dot(w, "vertex"));
+      if (h.vertex < 0) fail(dot(w, "vertex"), "must be ≥ 0");
+    } else {
+      const json& pt = j["point"];
+      if (!pt.is_array() || pt.size() != 2) fail(dot(w, "point"), "expected [character id, point index]");
+      h.character = id(pt[0], dot(w, "point") + "[0]");
+      h.index = whole(pt[1], dot(w, "point") + "[1]");
+      if (h.index < 0) fail(dot(w, "point") + "[1]", "must be ≥ 0");
+    }
+    if (move) {
+      const bool to = j.contains("to"), by = j.contains("by");
+      if (to == by) fail(w, "expected exactly one of \"to\" or \"by\"");
+      h.relative = by;
+      const json& val = to ? j["to"] : j["by"];
+      const std::string vw = dot(w, to ? "to" : "by");
+      h.value = time ? Vec2{number(val, vw), 0} : point(val, vw);
+    }
+    return h;
+  }
+  std::vector<HandleSpec> handles(const json& o, const std::string& w, bool time) const {
+    const json& a = req(o, "handles", w);
+    if (!a.is_array() || a.empty()) fail(dot(w, "handles"), "expected a non-empty array of handles");
+    std::vector<HandleSpec> h;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      h.push_back(handle(a[k], dot(w, "handles") + "[" + std::to_string(k) + "]", true, time));
+    return h;
+  }
+  int cage(const json& o, const std::string& w, const char* key = "cage") const {
+    const int c = whole(req(o, key, w), dot(w, key));
+    if (c < 0) fail(dot(w, key), "must be ≥ 0");
+    return c;
+  }
+
+  EditOp op(const json& j, const std::string& w) const {
+    if (!j.is_object()) fail(w, "expected an op object {\"op\": …}");
+    const json& name = req(j, "op", w);
+    if (!name.is_string()) fail(dot(w, "op"), "expected the op's name");
+    const std::string n = name.get<std::string>();
+    const std::string ww = w + " (" + n + ")";
+    (void)ww;
+    if (n == "make_cage") {
+      known(j, w, {"op", "domain", "lasso", "characters", "frames", "margin", "max_vertices"});
+      MakeCageOp o;
+      if (j.contains("domain")) o.domain = domain(j["domain"], dot(w, "domain"));
+      if (j.contains("lasso")) o.lasso = points(j["lasso"], dot(w, "lasso"));
+      if (j.contains("characters")) {
+        const json& c = j["characters"];
+        if (!c.is_array()) fail(dot(w, "characters"), "expected an array of character ids");
+        for (std::size_t k = 0; k < c.size(); ++k) o.characters.push_back(id(c[k], dot(w, "characters") + "[" + std::to_string(k) + "]"));
+      }
+      if (o.lasso.empty() == o.characters.empty()) fail(w, "expected exactly one of \"lasso\" or \"characters\"");
+      if (j.contains("frames")) {
+        const json& f = j["frames"];
+        if (!f.is_array() || f.size() != 2) fail(dot(w, "frames"), "expected [first, last] scene frames");
+        o.frame_from = whole(f[0], dot(w, "frames") + "[0]");
+        o.frame_to = whole(f[1], dot(w, "frames") + "[1]");
+      }
+      o.margin = positive(j, "margin", w, o.margin);
+      o.max_vertices = at_least(j, "max_vertices", w, o.max_vertices, 4);
+      return o;
+    }
+    if (n == "delete_cage") {
+      known(j, w, {"op", "cage"});
+      return DeleteCageOp{cage(j, w)};
+    }
+    if (n == "drag" || n == "time_drag") {
+      known(j, w, {"op", "cage", "handles", "steps", "release"});
+      const bool time = n == "time_drag";
+      const int c = cage(j, w);
+      auto h = handles(j, w, time);
+      const int steps = at_least(j, "steps", w, 10, 1);
+      const bool rel = flag(j, "release", w, true);
+      if (time) return TimeDragOp{c, std::move(h), steps, rel};
+      return DragOp{c, std::move(h), steps, rel};
+    }
+    if (n == "pin") {
+      known(j, w, {"op", "cage", "vertex", "point"});
+      json hj = j;
+      hj.erase("op");
+      hj.erase("cage");
+      return PinOp{cage(j, w), handle(hj, w, false, false)};
+    }
+    if (n == "unpin") {
+      known(j, w, {"op", "cage"});
+      return UnpinOp{cage(j, w)};
+    }
+    if (n == "release") {
+      known(j, w, {"op"});
+      return ReleaseOp{};
+    }
+    if (n == "cut") {
+      known(j, w, {"op", "cage", "polyline"});
+      return CutOp{cage(j, w), points(req(j, "polyline", w), dot(w, "polyline"))};
+    }
+    if (n == "merge") {
+      known(j, w, {"op", "cages", "margin", "max_vertices"});
+      const json& c = req(j, "cages", w);
+      if (!c.is_array() || c.size() != 2) fail(dot(w, "cages"), "expected [a, b]");
+      MergeOp o{whole(c[0], dot(w, "cages") + "[0]"), whole(c[1], dot(w, "cages") + "[1]")};
+      o.margin = positive(j, "margin", w, o.margin);
+      o.max_vertices = at_least(j, "max_vertices", w, o.max_vertices, 4);
+      return o;
+    }
+    if (n == "append" || n == "crop") {
+      known(j, w, {"op", "cage", "lasso", "margin", "max_vertices"});
+      const int c = cage(j, w);
+      auto l = points(req(j, "lasso", w), dot(w, "lasso"));
+      const double m = positive(j, "margin", w, 1.0);
+      const int mv = at_least(j, "max_vertices", w, 40, 4);
+      if (n == "append") return AppendOp{c, std::move(l), m, mv};
+      return CropOp{c, std::move(l), m, mv};
+    }
+    if (n == "convert") {
+      known(j, w, {"op", "cage", "to", "margin", "max_vertices"});
+      ConvertOp o{cage(j, w), domain(req(j, "to", w), dot(w, "to"))};
+      o.margin = positive(j, "margin", w, o.margin);
+      o.max_vertices = at_least(j, "max_vertices", w, o.max_vertices, 4);
+      return o;
+    }
+    if (n == "sort_tracks") {
+      known(j, w, {"op", "by", "axis"});
+      SortTracksOp o;
+      const json& b = req(j, "by", w);
+      static const std::pair<const char*, TrackSort> keys[] = {{"index", TrackSort::index}, {"id", TrackSort::id},
+                                                               {"x", TrackSort::x},         {"y", TrackSort::y},
+                                                               {"axis", TrackSort::axis},   {"timing", TrackSort::timing},
+                                                               {"end", TrackSort::end}};
+      bool found = false;
+      for (const auto& [k, v] : keys)
+        if (b == k) o.by = v, found = true;
+      if (!found) fail(dot(w, "by"), "expected one of index, id, x, y, axis, timing, end");
+      if (j.contains("axis")) o.axis = point(j["axis"], dot(w, "axis"));
+      return o;
+    }
+    if (n == "resolve_collisions") {
+      known(j, w, {"op", "radius"});
+      return ResolveCollisionsOp{positive(j, "radius", w, 0.5)};
+    }
+    if (n == "undo") {
+      known(j, w, {"op"});
+      return UndoOp{};
+    }
+    if (n == "redo") {
+      known(j, w, {"op"});
+      return RedoOp{};
+    }
+    fail(dot(w, "op"), "unknown op \"" + n +
+                           "\" (expected make_cage, delete_cage, drag, time_drag, pin, unpin, release, cut, merge, "
+                           "append, crop, convert, sort_tracks, resolve_collisions, undo, redo)");
+  }
+
+  std::string_view text_;
+  const std::string& name_;
+};
+
+void put(std::string& out, double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";  // keep it a JSON number with a fraction
+  out += s;
+}
+void put(std::string& out, Vec2 p) {
+  out += '[';
+  put(out, p.x);
+  out += ", ";
+  put(out, p.y);
+  out += ']';
+}
+void put(std::string& out, const std::vector<Vec2>& pts) {
+  out += '[';
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (k) out += ", ";
+    put(out, pts[k]);
+  }
+  out += ']';
+}
+const char* domain_name(CageDomain d) { return d == CageDomain::space ? "space" : "time"; }
+void put_handle(std::string& out, const HandleSpec& h, bool move, bool time) {
+  out += '{';
+  if (h.is_vertex())
+    out += "\"vertex\": " + std::to_string(h.vertex);
+  else
+    out += "\"point\": [" + std::to_string(h.character) + ", " + std::to_string(h.index) + "]";
+  if (move) {
+    out += h.relative ? ", \"by\": " : ", \"to\": ";
+    if (time)
+      put(out, h.value.x);
+    else
+      put(out, h.value);
+  }
+  out += '}';
+}
+void put_handles(std::string& out, const std::vector<HandleSpec>& hs, bool time) {
+  out += "\"handles\": [";
+  for (std::size_t k = 0; k < hs.size(); ++k) {
+    if (k) out += ", ";
+    put_handle(out, hs[k], true, time);
+  }
+  out += ']';
+}
+const char* sort_name(TrackSort s) {
+  switch (s) {
+    case TrackSort::index: return "index";
+    case TrackSort::id: return "id";
+    case TrackSort::x: return "x";
+    case TrackSort::y: return "y";
+    case TrackSort::axis: return "axis";
+    case TrackSort::timing: return "timing";
+    case TrackSort::end: return "end";
+  }
+  return "index";
+}
+
+}  // namespace
+
+std::string op_name(const EditOp& op) {
+  return std::visit(Overload{[](const MakeCageOp&) { return "make_cage"; }, [](const DeleteCageOp&) { return "delete_cage"; },
+                             [](const DragOp&) { return "drag"; }, [](const TimeDragOp&) { return "time_drag"; },
+                             [](const PinOp&) { return "pin"; }, [](const UnpinOp&) { return "unpin"; },
+                             [](const ReleaseOp&) { return "release"; }, [](const CutOp&) { return "cut"; },
+                             [](const MergeOp&) { return "merge"; }, [](const AppendOp&) { return "append"; },
+                             [](const CropOp&) { return "crop"; }, [](const ConvertOp&) { return "convert"; },
+                             [](const SortTracksOp&) { return "sort_tracks"; },
+                             [](const ResolveCollisionsOp&) { return "resolve_collisions"; },
+                             [](const UndoOp&) { return "undo"; }, [](const RedoOp&) { return "redo"; }},
+                    op);
+}
+
+std::vector<ScriptOp> parse_ops(std::string_view text, const std::string& name) { return Reader(text, name).read(); }
+
+std::vector<ScriptOp> load_ops(const std::string& path) { return parse_ops(motion::read_file(path), path); }
+
+std::string ops_to_json(const std::vector<EditOp>& ops) {
+  std::string out = "{\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [";
+  for (std::size_t n = 0; n < ops.size(); ++n) {
+    out += n ? ",\n  " : "\n  ";
+    out += "{\"op\": \"" + op_name(ops[n]) + "\"";
+    std::visit(Overload{
+                   [&](const MakeCageOp& o) {
+                     out += std::string(", \"domain\": \"") + domain_name(o.domain) + "\"";
+                     if (!o.lasso.empty()) {
+                       out += ", \"lasso\": ";
+                       put(out, o.lasso);
+                     } else {
+                       out += ", \"characters\": [";
+                       for (std::size_t k = 0; k < o.characters.size(); ++k)
+                         out += (k ? ", " : "") + std::to_string(o.characters[k]);
+                       out += "]";
+                     }
+                     if (o.frame_from != -1 || o.frame_to != -1)
+                       out += ", \"frames\": [" + std::to_string(o.frame_from) + ", " + std::to_string(o.frame_to) + "]";
+                     out += ", \"margin\": ";
+                     put(out, o.margin);
+                     out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
+                   },
+                   [&](const DeleteCageOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
+                   [&](const DragOp& o) {
+                     out += ", \"cage\": " + std::to_string(o.cage) + ", ";
+                     put_handles(out, o.handles, false);
+                     out += ", \"steps\": " + std::to_string(o.steps) + ", \"release\": " + (o.release ? "true" : "false");
+                   },
+                   [&](const TimeDragOp& o) {
+                     out += ", \"cage\": " + std::to_string(o.cage) + ", ";
+                     put_handles(out, o.handles, true);
+                     out += ", \"steps\": " + std::to_string(o.steps) + ", \"release\": " + (o.release ? "true" : "false");
+                   },
+                   [&](const PinOp& o) {
+                     out += ", \"cage\": " + std::to_string(o.cage) + ", ";
+                     std::string h;
+                     put_handle(h, o.at, false, false);
+                     out += h.substr(1, h.size() - 2);
+                   },
+                   [&](const UnpinOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
+                   [&](const ReleaseOp&) {},
+                   [&](const CutOp& o) {
+                     out += ", \"cage\": " + std::to_string(o.cage) + ", \"polyline\": ";
+                     put(out, o.polyline);
+                   },
+                   [&](const MergeOp& o) {
+                     out += ", \"cages\": [" + std::to_string(o.a) + ", " + std::to_string(o.b) + "], \"margin\": ";
+                     put(out, o.margin);
+                     out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
+                   },
+                   [&](const AppendOp& o) {
+                     out += ", \"cage\": " + std::to_string(o.cage) + ", \"lasso\": ";
+                     put(out, o.lasso);
+                     out += ", \"margin\": ";
+                     put(out, o.margin);
+                     out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
+                   },
+                   [&](const CropOp& o) {
+                     out += ", \"cage\": " + std::to_string(o.cage) + ", \"lasso\": ";
+                     put(out, o.lasso);
+                     out += ", \"margin\": ";
+                     put(out, o.margin);
+                     out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
+                   },
+                   [&](const ConvertOp& o) {
+                     out += ", \"cage\": " + std::to_string(o.cage) + ", \"to\": \"" + domain_name(o.to) + "\", \"margin\": ";
+                     put(out, o.margin);
+                     out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
+                   },
+                   [&](const SortTracksOp& o) {
+                     out += std::string(", \"by\": \"") + sort_name(o.by) + "\", \"axis\": ";
+                     put(out, o.axis);
+                   },
+                   [&](const ResolveCollisionsOp& o) {
+                     out += ", \"radius\": ";
+                     put(out, o.radius);
+                   },
+                   [&](const UndoOp&) {}, [&](const RedoOp&) {}},
+               ops[n]);
+    out += "}";
+  }
+  out += "\n]}\n";
+  return out;
+}
+
+}  // namespace troupe::crowd

@@ -1,0 +1,121 @@
+// Edit operations (issue 4 item 9, docs/crowd.md "Edit scripts"): every
+// editing action on a scene as a plain value, read from and written to
+// JSON. A script is
+//   {"format": "troupe-ops", "version": 1, "ops": [{"op": "make_cage", …}, …]}
+// (a bare array of ops is accepted too). Characters are named by their id,
+// cages by their index in Scene::cages, path points by (character id,
+// point index). Units: metres, seconds.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "crowd/scene.h"
+#include "crowd/track_order.h"
+
+namespace troupe::crowd {
+
+// A handle or pin: a cage boundary vertex, or a path point. `value` is
+// where it goes ("to", absolute) or how far ("by", relative to where it
+// is); time handles use value.x (seconds).
+struct HandleSpec {
+  int vertex = -1;            // ≥ 0: a boundary vertex of the cage
+  long character = 0;         // otherwise a path point: character id …
+  int index = -1;             // … and point index
+  bool relative = false;
+  Vec2 value;
+  bool is_vertex() const { return vertex >= 0; }
+  friend bool operator==(const HandleSpec&, const HandleSpec&) = default;
+};
+
+struct MakeCageOp {           // lasso → concave hull with a margin → cage
+  CageDomain domain = CageDomain::space;
+  std::vector<Vec2> lasso;    // a polygon in the cage's plane, or empty to select by characters:
+  std::vector<long> characters;  // all points of these characters (ids) …
+  int frame_from = -1, frame_to = -1;  // … within these scene frames (inclusive; −1 = open)
+  double margin = 1.0;        // metres (space) or seconds (time)
+  int max_vertices = 40;
+  friend bool operator==(const MakeCageOp&, const MakeCageOp&) = default;
+};
+struct DeleteCageOp { int cage = 0; friend bool operator==(const DeleteCageOp&, const DeleteCageOp&) = default; };
+struct DragOp {               // a whole drag gesture: press, `steps` mouse moves, release (+ snapback)
+  int cage = 0;
+  std::vector<HandleSpec> handles;
+  int steps = 10;
+  bool release = true;        // false: keep the drag open for a later "release"
+  friend bool operator==(const DragOp&, const DragOp&) = default;
+};
+struct TimeDragOp {           // the same on a time cage; values in seconds (value.x)
+  int cage = 0;
+  std::vector<HandleSpec> handles;
+  int steps = 10;
+  bool release = true;
+  friend bool operator==(const TimeDragOp&, const TimeDragOp&) = default;
+};
+struct PinOp { int cage = 0; HandleSpec at; friend bool operator==(const PinOp&, const PinOp&) = default; };
+struct UnpinOp { int cage = 0; friend bool operator==(const UnpinOp&, const UnpinOp&) = default; };
+struct ReleaseOp { friend bool operator==(const ReleaseOp&, const ReleaseOp&) = default; };
+struct CutOp { int cage = 0; std::vector<Vec2> polyline; friend bool operator==(const CutOp&, const CutOp&) = default; };
+struct MergeOp {
+  int a = 0, b = 1;
+  double margin = 1.0;
+  int max_vertices = 40;
+  friend bool operator==(const MergeOp&, const MergeOp&) = default;
+};
+struct AppendOp {
+  int cage = 0;
+  std::vector<Vec2> lasso;
+  double margin = 1.0;
+  int max_vertices = 40;
+  friend bool operator==(const AppendOp&, const AppendOp&) = default;
+};
+struct CropOp {
+  int cage = 0;
+  std::vector<Vec2> lasso;
+  double margin = 1.0;
+  int max_vertices = 40;
+  friend bool operator==(const CropOp&, const CropOp&) = default;
+};
+struct ConvertOp {
+  int cage = 0;
+  CageDomain to = CageDomain::time;
+  double margin = 0.5;
+  int max_vertices = 40;
+  friend bool operator==(const ConvertOp&, const ConvertOp&) = default;
+};
+struct SortTracksOp {
+  TrackSort by = TrackSort::index;
+  Vec2 axis{1, 0};
+  friend bool operator==(const SortTracksOp&, const SortTracksOp&) = default;
+};
+struct ResolveCollisionsOp {
+  double radius = 0.5;        // metres
+  friend bool operator==(const ResolveCollisionsOp&, const ResolveCollisionsOp&) = default;
+};
+struct UndoOp { friend bool operator==(const UndoOp&, const UndoOp&) = default; };
+struct RedoOp { friend bool operator==(const RedoOp&, const RedoOp&) = default; };
+
+using EditOp = std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, ReleaseOp, CutOp, MergeOp,
+                            AppendOp, CropOp, ConvertOp, SortTracksOp, ResolveCollisionsOp, UndoOp, RedoOp>;
+
+// The op's name in the format ("make_cage", "drag", …).
+std::string op_name(const EditOp& op);
+
+struct ScriptOp {
+  EditOp op;
+  long line = 0;              // where it starts in the script (0 when built in code)
+};
+
+// Parses a script; throws motion::ParseError naming the file, the line and
+// the op ("ops[3]: drag: \"steps\" must be a whole number ≥ 1, got 0").
+// Unknown ops and unknown keys are errors.
+std::vector<ScriptOp> parse_ops(std::string_view text, const std::string& name);
+std::vector<ScriptOp> load_ops(const std::string& path);
+
+// A script of these ops (one op per line), which parse_ops reads back to
+// the same ops bit for bit.
+std::string ops_to_json(const std::vector<EditOp>& ops);
+
+}  // namespace troupe::crowd

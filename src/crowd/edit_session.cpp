@@ -1,0 +1,446 @@
+#include "crowd/edit_session.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "crowd/cage.h"
+#include "crowd/cage_binding.h"
+#include "crowd/cage_convert.h"
+#include "crowd/cage_ops.h"
+#include "crowd/collision.h"
+#include "crowd/collision_avoidance.h"
+#include "crowd/polygon.h"
+#include "crowd/selection.h"
+#include "crowd/spatial_editor.h"
+#include "crowd/temporal_editor.h"
+#include "crowd/track_order.h"
+#include "motion/error.h"
+
+namespace troupe::crowd {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+template <class... F>
+struct Overload : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overload(F...) -> Overload<F...>;
+
+struct Pin {
+  int cage = 0;
+  HandleSpec at;
+  friend bool operator==(const Pin&, const Pin&) = default;
+};
+
+struct State {
+  Scene scene;
+  std::vector<Pin> pins;
+};
+
+int character_index(const Scene& s, long id) {
+  for (std::size_t c = 0; c < s.characters.size(); ++c)
+    if (s.characters[c].id == id) return static_cast<int>(c);
+  throw motion::Error("no character with id " + std::to_string(id));
+}
+
+PointRef point_of(const Scene& s, const HandleSpec& h) {
+  const int c = character_index(s, h.character);
+  if (h.index < 0 || h.index >= static_cast<int>(s.characters[c].path.size()))
+    throw motion::Error("character " + std::to_string(h.character) + " has no path point " + std::to_string(h.index) +
+                        " (it has " + std::to_string(s.characters[c].path.size()) + ")");
+  return {c, h.index};
+}
+
+void check_cage(const Scene& s, int cage, CageDomain want) {
+  if (cage < 0 || cage >= static_cast<int>(s.cages.size()))
+    throw motion::Error("no cage " + std::to_string(cage) + " (the scene has " + std::to_string(s.cages.size()) + ")");
+  if (s.cages[cage].domain != want)
+    throw motion::Error("cage " + std::to_string(cage) + " is a " +
+                        (s.cages[cage].domain == CageDomain::space ? "space" : "time") + " cage, expected a " +
+                        (want == CageDomain::space ? "space" : "time") + " cage");
+}
+
+// Max eq. 4.1 residual over the scene's spatial interactions.
+double spatial_residual(const Scene& s) {
+  double worst = 0;
+  for (const auto& it : s.spatial) {
+    const Vec2 pa = s.characters[it.a].path[it.i], pb = s.characters[it.b].path[it.j];
+    const Vec2 tb = path_tangent(s.characters[it.b], it.j), ta = path_tangent(s.characters[it.a], it.i);
+    worst = std::max(worst, norm(pa - (pb + it.cx * tb + it.cy * rot90(tb))));
+    worst = std::max(worst, norm(pb - (pa + it.dx * ta + it.dy * rot90(ta))));
+  }
+  return worst;
+}
+
+long long moved(const Scene& a, const Scene& b) {
+  long long n = 0;
+  for (std::size_t c = 0; c < a.characters.size() && c < b.characters.size(); ++c)
+    for (std::size_t k = 0; k < a.characters[c].path.size() && k < b.characters[c].path.size(); ++k)
+      n += !(a.characters[c].path[k] == b.characters[c].path[k]) || a.characters[c].time[k] != b.characters[c].time[k];
+  return n;
+}
+
+// The cage's boundary as the mesh orders it (counter-clockwise).
+CageShape ccw(const CageShape& c) {
+  CageShape out = c;
+  if (signed_area2(out.boundary) < 0) std::reverse(out.boundary.begin(), out.boundary.end());
+  return out;
+}
+
+}  // namespace
+
+struct EditSession::Impl {
+  SessionOptions opt;
+  std::vector<EditOp> history;
+  std::vector<State> states;  // undo stack; states[cursor] is the current state
+  std::size_t cursor = 0;
+
+  // An open drag (DragOp / TimeDragOp with release = false).
+  struct Open {
+    bool space = true;
+    int cage = 0;
+    CageShape shape;
+    CageMesh mesh;
+    CageBinding binding;
+    SpatialEditor spatial;
+    TemporalEditor temporal;
+    Scene before;             // the scene before the drag
+    std::vector<Vec2> disp;   // #E
+  };
+  std::unique_ptr<Open> open;  // heap: the editors keep pointers into it
+
+  const State& cur() const { return states[cursor]; }
+
+  void push(State s) {
+    states.resize(cursor + 1);
+    states.push_back(std::move(s));
+    ++cursor;
+    const std::size_t limit = static_cast<std::size_t>(std::max(1, opt.history_limit)) + 1;
+    if (states.size() > limit) {
+      states.erase(states.begin(), states.begin() + static_cast<std::ptrdiff_t>(states.size() - limit));
+      cursor = states.size() - 1;
+    }
+  }
+
+  std::vector<Pin> pins_of(const std::vector<Pin>& pins, int cage) const {
+    std::vector<Pin> out;
+    for (const Pin& p : pins)
+      if (p.cage == cage) out.push_back(p);
+    return out;
+  }
+
+  // Pins after cage `cage` disappears (or is replaced): drop its pins,
+  // shift later cages' by `shift`.
+  static std::vector<Pin> drop_pins(const std::vector<Pin>& pins, int cage, int shift) {
+    std::vector<Pin> out;
+    for (Pin p : pins) {
+      if (p.cage == cage) continue;
+      if (p.cage > cage) p.cage += shift;
+      out.push_back(p);
+    }
+    return out;
+  }
+
+  void deform(Open& o, const std::vector<Vec2>& boundary) {
+    CageDeformJob job{&o.binding, boundary.data(), o.disp.data(), opt.threads};
+    job.Validate();
+    job.Run();
+  }
+
+  // Starts a drag on `work`; fills report.
+  void begin_drag(const Scene& work, const std::vector<Pin>& pins, int cage, const std::vector<HandleSpec>& specs,
+                  bool space, std::vector<Vec2>& start2, std::vector<Vec2>& target2, Open& o) {
+    check_cage(work, cage, space ? CageDomain::space : CageDomain::time);
+    o.space = space;
+    o.cage = cage;
+    o.shape = ccw(work.cages[cage]);
+    o.mesh = triangulate_cage(o.shape.boundary);
+    o.binding = bind_cage(work, o.shape, {opt.padding});
+    o.disp.assign(o.binding.points.size(), Vec2{});
+    o.before = work;
+    std::vector<HandleSpec> all = specs;
+    for (const Pin& p : pins_of(pins, cage)) all.push_back(p.at);  // pins: where they are now
+    const int m = o.mesh.boundary_count;
+    std::vector<SpatialHandle> sh;
+    std::vector<TemporalHandle> th;
+    for (std::size_t h = 0; h < all.size(); ++h) {
+      const HandleSpec& s = all[h];
+      const bool pin = h >= specs.size();
+      Vec2 at;
+      if (s.is_vertex()) {
+        if (s.vertex >= m)
+          throw motion::Error("cage " + std::to_string(cage) + " has " + std::to_string(m) + " vertices, no vertex " +
+                              std::to_string(s.vertex));
+        at = o.mesh.vertices[s.vertex];
+      } else {
+        const PointRef p = point_of(work, s);
+        if (o.binding.row(p) < 0)
+          throw motion::Error("path point (" + std::to_string(s.character) + ", " + std::to_string(s.index) +
+                              ") is not inside cage " + std::to_string(cage));
+        at = space ? work.characters[p.character].path[p.index] : Vec2{work.characters[p.character].time[p.index], 0};
+      }
+      Vec2 to = pin ? at : (s.relative ? at + s.value : s.value);
+      if (!space) to.y = 0;
+      start2.push_back(space ? at : Vec2{at.x, 0});
+      target2.push_back(to);
+      if (space) {
+        SpatialHandle x;
+        x.kind = s.is_vertex() ? SpatialHandle::Kind::cage_vertex : SpatialHandle::Kind::path_point;
+        x.vertex = s.vertex;
+        if (!s.is_vertex()) x.point = point_of(work, s);
+        x.target = at;
+        x.pinned = pin;
+        sh.push_back(x);
+      } else {
+        TemporalHandle x;
+        x.kind = s.is_vertex() ? TemporalHandle::Kind::cage_vertex : TemporalHandle::Kind::track_point;
+        x.vertex = s.vertex;
+        if (!s.is_vertex()) x.point = point_of(work, s);
+        x.target = at.x;
+        th.push_back(x);
+      }
+    }
+    if (space)
+      o.spatial.begin(work, o.mesh, o.binding, sh);
+    else
+      o.temporal.begin(work, o.mesh, o.binding, th);
+  }
+
+  // `steps` mouse moves from start to target.
+  void move(Open& o, const std::vector<Vec2>& start, const std::vector<Vec2>& target, int steps, OpReport& r) {
+    double solve = 0, mult = 0;
+    for (int k = 1; k <= steps; ++k) {
+      const double f = static_cast<double>(k) / steps;
+      std::vector<Vec2> t(start.size());
+      for (std::size_t h = 0; h < start.size(); ++h) t[h] = start[h] + f * (target[h] - start[h]);
+      auto t0 = Clock::now();
+      if (o.space) {
+        const auto st = o.spatial.solve(t);
+        r.interactions = st.interactions;
+        r.handle_residual = st.handle_residual_m;
+      } else {
+        std::vector<double> tt(t.size());
+        for (std::size_t h = 0; h < t.size(); ++h) tt[h] = t[h].x;
+        const auto st = o.temporal.solve(tt);
+        r.interactions = st.interactions;
+        r.handle_residual = st.handle_residual_s;
+        r.sync_residual_s = st.sync_residual_s;
+      }
+      solve += ms_since(t0);
+      t0 = Clock::now();
+      if (o.space) deform(o, o.spatial.deformed_boundary());
+      mult += ms_since(t0);
+    }
+    r.solve_ms = solve / steps;
+    r.multiply_ms = o.space ? mult / steps : 0;
+    r.enclosed_points = o.binding.enclosed();
+    r.cage_vertices = o.mesh.boundary_count;
+  }
+
+  // Writes the drag's current deformation into `work` (from o.before).
+  void write(Open& o, Scene& work) {
+    work = o.before;
+    if (o.space) {
+      apply_cage_displacements(o.binding, o.disp, work);
+      work.cages[o.cage].boundary = o.spatial.deformed_boundary();
+    } else {
+      apply_cage_displacements(o.binding, o.temporal.displacements(), work);
+      work.cages[o.cage].boundary = o.temporal.deformed_boundary();
+    }
+    validate(work);
+  }
+
+  void release(Open& o, Scene& work, OpReport& r) {
+    const auto t0 = Clock::now();
+    if (o.space) {
+      const SnapbackStats st = o.spatial.release();
+      r.snapback = st.needed;
+      r.violated_edges = st.violated_edges;
+      r.min_ratio = st.min_ratio_after, r.max_ratio = st.max_ratio_after;
+      deform(o, o.spatial.deformed_boundary());
+    } else {
+      const TemporalSnapbackStats st = o.temporal.release();
+      r.snapback = st.needed;
+      r.violated_edges = st.active_before;
+      r.min_ratio = st.after.min_ratio, r.max_ratio = st.after.max_ratio;
+      r.sync_residual_s = st.after.sync_residual_s;
+      r.handle_residual = st.after.handle_residual_s;
+    }
+    r.snapback_ms = ms_since(t0);
+    write(o, work);
+    if (o.space) r.interaction_residual_m = spatial_residual(work);
+  }
+};
+
+EditSession::EditSession(Scene scene, SessionOptions options) : impl_(std::make_unique<Impl>()) {
+  validate(scene);
+  impl_->opt = options;
+  impl_->states.push_back({std::move(scene), {}});
+}
+EditSession::~EditSession() = default;
+EditSession::EditSession(EditSession&&) noexcept = default;
+EditSession& EditSession::operator=(EditSession&&) noexcept = default;
+
+const Scene& EditSession::scene() const { return impl_->cur().scene; }
+const std::vector<EditOp>& EditSession::history() const { return impl_->history; }
+bool EditSession::can_undo() const { return impl_->cursor > 0 || impl_->open != nullptr; }
+bool EditSession::can_redo() const { return impl_->cursor + 1 < impl_->states.size(); }
+bool EditSession::drag_open() const { return impl_->open != nullptr; }
+
+OpReport EditSession::apply(const EditOp& op) {
+  Impl& d = *impl_;
+  const auto t0 = Clock::now();
+  OpReport r;
+  r.op = op_name(op);
+  const bool is_release = std::holds_alternative<ReleaseOp>(op), is_undo = std::holds_alternative<UndoOp>(op);
+  if (d.open && !is_release && !is_undo)
+    throw motion::Error(r.op + ": a drag is open on cage " + std::to_string(d.open->cage) + " (release or undo it first)");
+
+  State next = d.cur();  // the op works on a copy: the scene is unchanged if it throws
+  Scene& work = next.scene;
+  bool new_state = true;
+  bool replace_state = false;  // release: the open drag's state becomes final
+  std::unique_ptr<Impl::Open> opened;
+  const auto drag = [&](int cage, const std::vector<HandleSpec>& handles, int steps, bool release, bool space) {
+    auto od = std::make_unique<Impl::Open>();
+    std::vector<Vec2> start, target;
+    d.begin_drag(work, next.pins, cage, handles, space, start, target, *od);
+    d.move(*od, start, target, steps, r);
+    if (release) {
+      d.release(*od, work, r);
+    } else {
+      d.write(*od, work);
+      if (space) r.interaction_residual_m = spatial_residual(work);
+      r.note = "drag open: release to finish";
+      opened = std::move(od);
+    }
+  };
+
+  std::visit(
+      Overload{
+          [&](const MakeCageOp& o) {
+            const HullOptions hull{o.margin, o.max_vertices};
+            CageShape c;
+            if (!o.lasso.empty()) {
+              c = make_cage(work, o.lasso, o.domain, hull);
+            } else {
+              std::vector<PointRef> pts;
+              for (long id : o.characters) {
+                const int ci = character_index(work, id);
+                const Character& ch = work.characters[ci];
+                for (int k = 0; k < static_cast<int>(ch.path.size()); ++k) {
+                  const int f = ch.start_frame + k;
+                  if ((o.frame_from < 0 || f >= o.frame_from) && (o.frame_to < 0 || f <= o.frame_to)) pts.push_back({ci, k});
+                }
+              }
+              if (pts.empty()) throw motion::Error("make_cage: the characters have no path point in the frames");
+              c = cage_around(work, pts, o.domain, hull);
+            }
+            work.cages.push_back(std::move(c));
+          },
+          [&](const DeleteCageOp& o) {
+            delete_cage(work, o.cage);
+            next.pins = Impl::drop_pins(next.pins, o.cage, -1);
+          },
+          [&](const DragOp& o) { drag(o.cage, o.handles, o.steps, o.release, true); },
+          [&](const TimeDragOp& o) { drag(o.cage, o.handles, o.steps, o.release, false); },
+          [&](const PinOp& o) {
+            if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+              throw motion::Error("pin: no cage " + std::to_string(o.cage));
+            if (o.at.is_vertex()) {
+              if (o.at.vertex >= static_cast<int>(work.cages[o.cage].boundary.size()))
+                throw motion::Error("pin: cage " + std::to_string(o.cage) + " has no vertex " + std::to_string(o.at.vertex));
+            } else {
+              const PointRef p = point_of(work, o.at);
+              const CageBinding b = bind_cage(work, ccw(work.cages[o.cage]), {d.opt.padding});
+              if (b.row(p) < 0) throw motion::Error("pin: the path point is not inside cage " + std::to_string(o.cage));
+            }
+            const Pin p{o.cage, o.at};
+            if (std::find(next.pins.begin(), next.pins.end(), p) == next.pins.end()) next.pins.push_back(p);
+          },
+          [&](const UnpinOp& o) {
+            if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+              throw motion::Error("unpin: no cage " + std::to_string(o.cage));
+            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+          },
+          [&](const ReleaseOp&) {
+            if (!d.open) throw motion::Error("release: no drag is open");
+            d.release(*d.open, work, r);
+            replace_state = true;
+          },
+          [&](const CutOp& o) {
+            cut_cage(work, o.cage, o.polyline);
+            next.pins = Impl::drop_pins(next.pins, o.cage, +1);
+          },
+          [&](const MergeOp& o) {
+            const int keep = merge_cages(work, o.a, o.b, {o.margin, o.max_vertices});
+            const int gone = std::max(o.a, o.b);
+            next.pins = Impl::drop_pins(Impl::drop_pins(next.pins, keep, 0), gone, -1);
+          },
+          [&](const AppendOp& o) {
+            append_to_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
+            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+          },
+          [&](const CropOp& o) {
+            crop_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
+            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+          },
+          [&](const ConvertOp& o) {
+            if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+              throw motion::Error("convert: no cage " + std::to_string(o.cage));
+            work.cages[o.cage] = convert_cage(work, work.cages[o.cage], o.to, {o.margin, o.max_vertices});
+            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+          },
+          [&](const SortTracksOp& o) { sort_tracks(work, o.by, o.axis); },
+          [&](const ResolveCollisionsOp& o) {
+            CollisionOptions co;
+            co.radius = o.radius;
+            const CollisionStats st = resolve_collisions(work, co);
+            r.collisions_before = st.collisions_before;
+            r.collisions_after = st.collisions_after;
+            r.mean_deviation_m = st.mean_deviation_m;
+            if (!st.converged) r.note = "stopped at the iteration cap with collisions left";
+          },
+          [&](const UndoOp&) {
+            new_state = false;
+            if (d.open) {  // cancel the open drag: drop the state that showed it
+              d.open.reset();
+              d.states.resize(d.cursor);
+              --d.cursor;
+              return;
+            }
+            if (d.cursor == 0) throw motion::Error("undo: nothing to undo");
+            --d.cursor;
+          },
+          [&](const RedoOp&) {
+            new_state = false;
+            if (d.cursor + 1 >= d.states.size()) throw motion::Error("redo: nothing to redo");
+            ++d.cursor;
+          }},
+      op);
+
+  if (new_state) {
+    validate(work);
+    if (replace_state) {
+      r.moved_points = moved(d.open->before, work);
+      d.states[d.cursor] = std::move(next);
+      d.open.reset();
+    } else {
+      r.moved_points = moved(d.cur().scene, work);
+      d.push(std::move(next));
+      d.open = std::move(opened);
+    }
+  }
+  d.history.push_back(op);
+  r.cages = static_cast<int>(scene().cages.size());
+  r.ms = ms_since(t0);
+  return r;
+}
+
+}  // namespace troupe::crowd

@@ -1,0 +1,74 @@
+// An editing session on a scene (issue 4 item 9): applies edit ops
+// (edit_ops.h) — the same calls an interactive editor makes — keeps the
+// history of ops and an undo/redo stack of whole scenes. Deterministic:
+// replaying the same ops on the same scene gives the same scene bit for
+// bit. An op that fails throws motion::Error and leaves the scene as it
+// was before the op.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "crowd/edit_ops.h"
+#include "crowd/scene.h"
+
+namespace troupe::crowd {
+
+struct SessionOptions {
+  double padding = -1;        // cage padding depth (cage_binding.h BindOptions): < 0 = the thesis's half path length
+  int history_limit = 64;     // undo states kept
+  int threads = 0;            // for the path update p̂ = Λ·v̂ (0 = all cores)
+};
+
+// What one op did, for the command line's report and for tests.
+struct OpReport {
+  std::string op;                     // op_name
+  double ms = 0;                      // wall-clock time of the op
+  int cages = 0;                      // cages in the scene after it
+  long long moved_points = 0;         // path points (or time-track points) the op changed
+  // drags
+  int enclosed_points = 0;
+  int cage_vertices = 0;
+  int interactions = 0;               // interactions inside the cage
+  double interaction_residual_m = 0;  // max eq. 4.1 residual after the drag (space)
+  double handle_residual = 0;         // max handle residual (metres or seconds)
+  double sync_residual_s = 0;         // max eq. 4.2 residual (time drags)
+  double solve_ms = 0;                // mean per mouse move: local/global solve …
+  double multiply_ms = 0;             // … and path update p̂ = Λ·v̂
+  bool snapback = false;              // snapback ran at release
+  int violated_edges = 0;             // edges outside the ratio bounds before it
+  double min_ratio = 1, max_ratio = 1;  // edge (space) or time (time) ratios after the op
+  double snapback_ms = 0;
+  // collision resolution
+  long long collisions_before = 0, collisions_after = 0;
+  double mean_deviation_m = 0;
+  std::string note;                   // e.g. "drag open: release to finish"
+};
+
+class EditSession {
+ public:
+  explicit EditSession(Scene scene, SessionOptions options = {});
+  ~EditSession();
+  EditSession(EditSession&&) noexcept;
+  EditSession& operator=(EditSession&&) noexcept;
+
+  // Applies one op. Throws motion::Error naming the problem (bad cage
+  // index, unknown character, empty selection, non-finite result, …); the
+  // scene is then unchanged.
+  OpReport apply(const EditOp& op);
+
+  const Scene& scene() const;
+  // The ops applied so far, in order (undo and redo included): replaying
+  // them on the initial scene reproduces scene().
+  const std::vector<EditOp>& history() const;
+  bool can_undo() const;
+  bool can_redo() const;
+  bool drag_open() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace troupe::crowd

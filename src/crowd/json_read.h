@@ -1,0 +1,22 @@
+// Strict JSON reading shared by troupe's JSON readers (scene, edit ops):
+// duplicate keys and non-finite numbers are errors, and errors name the
+// file, the line and the JSON location. Internal to src/crowd (includes
+// nlohmann-json).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+namespace troupe::crowd {
+
+// Parses `text`; throws motion::ParseError naming `name`, the line and the
+// JSON location of the problem.
+nlohmann::json parse_json_strict(std::string_view text, const std::string& name);
+
+// Line (1-based) of the value at a JSON location such as
+// "characters[3].path[12]" in text that parsed; 0 when the location is
+// empty or not found.
+long json_line_of(std::string_view text, std::string_view where);
+
+}  // namespace troupe::crowd

@@ -1,0 +1,228 @@
+// Edit scripts and the edit session: ops parse with clear errors, replay
+// is deterministic, undo restores the exact previous scene, failed ops
+// leave the scene unchanged.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "crowd/edit_ops.h"
+#include "crowd/edit_session.h"
+#include "crowd/polygon.h"
+#include "crowd/scene_json.h"
+
+using namespace troupe::crowd;
+
+namespace {
+
+void solve_coefficients(Vec2 d, Vec2 t, double& cx, double& cy) {
+  cx = dot(d, t) / dot(t, t);
+  cy = dot(d, rot90(t)) / dot(t, t);
+}
+
+// Four characters walking along +x in two pairs, each pair interacting
+// every 10 frames.
+Scene pairs() {
+  Scene s;
+  for (int c = 0; c < 4; ++c) {
+    Character ch;
+    ch.id = 10 + c;
+    for (int k = 0; k < 90; ++k) {
+      ch.path.push_back({0.1 * k, c * 1.2 + 0.1 * std::sin(0.1 * k)});
+      ch.time.push_back(k / 30.0);
+    }
+    s.characters.push_back(ch);
+  }
+  for (int pair : {0, 2})
+    for (int k = 0; k < 90; k += 10) {
+      SpatialInteraction it{pair, k, pair + 1, k, 0, 0, 0, 0};
+      const Vec2 pa = s.characters[pair].path[k], pb = s.characters[pair + 1].path[k];
+      solve_coefficients(pa - pb, path_tangent(s.characters[pair + 1], k), it.cx, it.cy);
+      solve_coefficients(pb - pa, path_tangent(s.characters[pair], k), it.dx, it.dy);
+      s.spatial.push_back(it);
+      s.temporal.push_back({pair, k, pair + 1, k, 0});
+    }
+  validate(s);
+  return s;
+}
+
+const char* kScript = R"({"format": "troupe-ops", "version": 1, "ops": [
+  {"op": "make_cage", "characters": [10, 11], "margin": 0.8},
+  {"op": "pin", "cage": 0, "vertex": 0},
+  {"op": "drag", "cage": 0, "handles": [{"point": [11, 60], "by": [0.3, 0.6]}], "steps": 8},
+  {"op": "make_cage", "domain": "time", "characters": [12, 13], "margin": 0.3},
+  {"op": "time_drag", "cage": 1, "handles": [{"point": [12, 45], "by": 0.4}], "steps": 4}
+]})";
+
+}  // namespace
+
+TEST(EditOps, ParseAndWriteBackTheSameOps) {
+  const auto ops = parse_ops(kScript, "edit.json");
+  ASSERT_EQ(ops.size(), 5u);
+  EXPECT_EQ(op_name(ops[2].op), "drag");
+  EXPECT_EQ(ops[2].line, 4);
+  std::vector<EditOp> plain;
+  for (const auto& o : ops) plain.push_back(o.op);
+  const auto again = parse_ops(ops_to_json(plain), "again.json");
+  ASSERT_EQ(again.size(), plain.size());
+  for (std::size_t k = 0; k < plain.size(); ++k) EXPECT_TRUE(again[k].op == plain[k]) << k;
+}
+
+TEST(EditOps, RejectBadScriptsNamingLineAndOp) {
+  const auto message = [](const char* text) {
+    try {
+      parse_ops(text, "bad.json");
+    } catch (const troupe::motion::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("[{\"op\": \"teleport\"}]").find("unknown op \"teleport\""), std::string::npos);
+  const std::string steps = message("[\n{\"op\": \"release\"},\n{\"op\": \"drag\", \"cage\": 0, \"steps\": 0,\n \"handles\": [{\"vertex\": 1, \"to\": [0, 0]}]}]");
+  EXPECT_NE(steps.find("bad.json:3"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("[1].steps: must be at least 1"), std::string::npos) << steps;
+  EXPECT_NE(message("[{\"op\": \"drag\", \"cage\": 0, \"handles\": [{\"vertex\": 1}]}]").find("\"to\" or \"by\""),
+            std::string::npos);
+  EXPECT_NE(message("[{\"op\": \"make_cage\", \"lasso\": [[0, 0], [1, 0], [1, 1]], \"colour\": 2}]").find("unknown key \"colour\""),
+            std::string::npos);
+  EXPECT_NE(message("{\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [{\"op\": \"undo\",}]}").find("bad.json:1"),
+            std::string::npos);
+  EXPECT_NE(message("[{\"op\": \"drag\", \"cage\": 0, \"handles\": [{\"vertex\": 1, \"to\": [1e999, 0]}]}]"), "no error");
+}
+
+TEST(EditSession, ReplayingAScriptIsDeterministicBitForBit) {
+  const auto ops = parse_ops(kScript, "edit.json");
+  std::string first;
+  for (int run = 0; run < 2; ++run) {
+    EditSession session(pairs());
+    for (const auto& o : ops) session.apply(o.op);
+    const std::string json = scene_to_json(session.scene());
+    if (run == 0)
+      first = json;
+    else
+      EXPECT_EQ(json, first);
+  }
+}
+
+TEST(EditSession, DragMovesTheCagedPairKeepsInteractionsAndPins) {
+  const Scene start = pairs();
+  EditSession session(start);
+  const auto ops = parse_ops(kScript, "edit.json");
+  session.apply(ops[0].op);
+  ASSERT_EQ(session.scene().cages.size(), 1u);
+  const Vec2 pinned = session.scene().cages[0].boundary[0];
+  session.apply(ops[1].op);
+  const OpReport r = session.apply(ops[2].op);
+  EXPECT_EQ(r.enclosed_points, 180);
+  EXPECT_EQ(r.interactions, 9);
+  EXPECT_LT(r.interaction_residual_m, 0.01);
+  EXPECT_GT(r.moved_points, 50);
+  const Scene& s = session.scene();
+  EXPECT_GT(norm(s.characters[1].path[60] - start.characters[1].path[60]), 0.3);
+  EXPECT_LT(norm(s.cages[0].boundary[0] - pinned), 0.02);  // the pin held
+  for (int c : {2, 3})                                       // characters outside the cage did not move
+    EXPECT_EQ(s.characters[c].path, start.characters[c].path);
+}
+
+TEST(EditSession, TimeDragKeepsTracksMonotoneAndSynchronised) {
+  const Scene start = pairs();
+  EditSession session(start);
+  const auto ops = parse_ops(kScript, "edit.json");
+  session.apply(ops[3].op);  // a time cage around characters 12 and 13
+  HandleSpec h;
+  h.character = 12, h.index = 45, h.relative = true, h.value = {0.4, 0};
+  const OpReport r = session.apply(TimeDragOp{0, {h}, 4, true});
+  EXPECT_GT(r.enclosed_points, 100);
+  EXPECT_LT(r.sync_residual_s, 1e-3);
+  const Scene& s = session.scene();
+  EXPECT_GT(s.characters[2].time[45] - start.characters[2].time[45], 0.1);
+  for (const auto& c : s.characters)
+    for (std::size_t k = 1; k < c.time.size(); ++k) ASSERT_GT(c.time[k], c.time[k - 1]);
+  for (const auto& it : s.temporal)
+    EXPECT_NEAR(s.characters[it.a].time[it.i], s.characters[it.b].time[it.j] + it.g, 1e-3);
+  EXPECT_EQ(s.characters[0].time, start.characters[0].time);
+  for (std::size_t c = 0; c < 4; ++c) EXPECT_EQ(s.characters[c].path, start.characters[c].path);  // time only
+}
+
+TEST(EditSession, UndoRestoresTheExactPreviousSceneAndRedoTheNext) {
+  EditSession session(pairs());
+  const auto ops = parse_ops(kScript, "edit.json");
+  session.apply(ops[0].op);
+  session.apply(ops[1].op);
+  const Scene before = session.scene();
+  session.apply(ops[2].op);
+  const Scene after = session.scene();
+  ASSERT_FALSE(after == before);
+  session.apply(UndoOp{});
+  EXPECT_TRUE(session.scene() == before);
+  EXPECT_EQ(scene_to_json(session.scene()), scene_to_json(before));
+  session.apply(RedoOp{});
+  EXPECT_TRUE(session.scene() == after);
+  for (int k = 0; k < 3; ++k) session.apply(UndoOp{});
+  EXPECT_TRUE(session.scene() == pairs());
+  EXPECT_THROW(session.apply(UndoOp{}), troupe::motion::Error);
+  EXPECT_EQ(session.history().size(), 8u);  // 3 ops, 1 undo, 1 redo, 3 undos; the failed undo is not kept
+}
+
+TEST(EditSession, AnOpenDragShowsItsDeformationAndUndoCancelsIt) {
+  EditSession session(pairs());
+  const auto ops = parse_ops(kScript, "edit.json");
+  session.apply(ops[0].op);
+  const Scene before = session.scene();
+  HandleSpec h;
+  h.vertex = 2, h.relative = true, h.value = {0.5, 0.5};
+  session.apply(DragOp{0, {h}, 3, false});
+  EXPECT_TRUE(session.drag_open());
+  EXPECT_FALSE(session.scene() == before);
+  EXPECT_THROW(session.apply(MakeCageOp{}), troupe::motion::Error);  // a drag is open
+  session.apply(UndoOp{});
+  EXPECT_FALSE(session.drag_open());
+  EXPECT_TRUE(session.scene() == before);
+  session.apply(DragOp{0, {h}, 3, false});
+  const OpReport r = session.apply(ReleaseOp{});
+  EXPECT_EQ(r.op, "release");
+  EXPECT_FALSE(session.drag_open());
+  EXPECT_FALSE(session.scene() == before);
+}
+
+TEST(EditSession, FailedOpsLeaveTheSceneUnchangedWithAClearMessage) {
+  EditSession session(pairs());
+  const auto ops = parse_ops(kScript, "edit.json");
+  session.apply(ops[0].op);
+  const Scene before = session.scene();
+  const auto fails = [&](const EditOp& op, const std::string& needle) {
+    try {
+      session.apply(op);
+      ADD_FAILURE() << "no error for " << op_name(op);
+    } catch (const troupe::motion::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(session.scene() == before);
+  };
+  HandleSpec far;
+  far.vertex = 99, far.value = {1, 1};
+  fails(DragOp{0, {far}, 2, true}, "no vertex 99");
+  HandleSpec ghost;
+  ghost.character = 999, ghost.index = 0, ghost.value = {1, 1};
+  fails(DragOp{0, {ghost}, 2, true}, "no character with id 999");
+  HandleSpec outside;
+  outside.character = 13, outside.index = 10, outside.value = {1, 1};
+  fails(DragOp{0, {outside}, 2, true}, "not inside cage 0");
+  fails(DragOp{5, {far}, 2, true}, "no cage 5");
+  MakeCageOp empty;
+  empty.lasso = {{100, 100}, {101, 100}, {101, 101}};
+  fails(empty, "encloses no");
+  fails(ReleaseOp{}, "no drag is open");
+  HandleSpec absurd;
+  absurd.vertex = 1, absurd.value = {1e12, -1e12};
+  // An absurd drag still ends within the snapback bounds, or fails cleanly.
+  try {
+    const OpReport r = session.apply(DragOp{0, {absurd}, 2, true});
+    EXPECT_TRUE(r.snapback);
+    EXPECT_GE(r.min_ratio, 0.5 - 1e-3);
+    EXPECT_LE(r.max_ratio, 2.0 + 1e-3);
+    for (const auto& c : session.scene().characters)
+      for (const Vec2& p : c.path) ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
+  } catch (const troupe::motion::Error&) {
+    EXPECT_TRUE(session.scene() == before);
+  }
+}
