@@ -31,7 +31,7 @@
 #include "motion/clip.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
-#include "perf/limb_ik.h"
+#include "motion/limb_ik.h"
 #include "perf/temporal_filter.h"
 
 using namespace troupe::motion;
@@ -90,8 +90,8 @@ const Fixture& fixture() {
   return fx;
 }
 
-troupe::perf::LimbIkJob limb_job(const Fixture& f, Pose& pose, const Frame& fr, int limb) {
-  troupe::perf::LimbIkJob job;
+troupe::motion::LimbIkJob limb_job(const Fixture& f, Pose& pose, const Frame& fr, int limb) {
+  troupe::motion::LimbIkJob job;
   job.skeleton = &f.clip.skeleton;
   job.rotations = pose.rotations.data();
   job.translations = pose.translations.data();
@@ -118,7 +118,7 @@ void BM_PlaceRootAndFourLimbs(benchmark::State& state) {
     const std::size_t k = i++ % f.frames.size();
     const Frame& fr = f.frames[k];
     Pose& pose = poses[k];
-    benchmark::DoNotOptimize(troupe::perf::place_root(f.clip.skeleton, pose.rotations.data(),
+    benchmark::DoNotOptimize(troupe::motion::place_root(f.clip.skeleton, pose.rotations.data(),
                                                       pose.translations.data(), J, f.hips, fr.hips.translation,
                                                       fr.hips.rotation));
     for (int l = 0; l < 4; ++l) benchmark::DoNotOptimize(limb_job(f, pose, fr, l).Run());

@@ -1,4 +1,4 @@
-// Limb IK on real mocap (perf/limb_ik.h): every frame of a few clips is
+// Limb IK on real mocap (motion/limb_ik.h): every frame of a few clips is
 // perturbed — the root moved and turned, each upper arm / forearm / thigh /
 // shin turned by 20° about a random axis — then the pelvis is put back with
 // place_root() and the four limbs are solved to the ORIGINAL hand and foot
@@ -19,12 +19,12 @@
 #include "motion/clip.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
-#include "perf/limb_ik.h"
+#include "motion/limb_ik.h"
 #include "test_support.h"
 
 using namespace troupe::motion;
-using troupe::perf::LimbIkJob;
-using troupe::perf::LimbIkResult;
+using troupe::motion::LimbIkJob;
+using troupe::motion::LimbIkResult;
 
 namespace {
 
@@ -94,7 +94,7 @@ Stats run_clip(const std::string& path, std::uint64_t seed) {
         q = q * quat_from_axis_angle(random_unit_vec(rng), deg20);
       }
     const auto& hips0 = g0[static_cast<std::size_t>(hips)];
-    EXPECT_TRUE(troupe::perf::place_root(s, work.rotations.data(), work.translations.data(), J, hips,
+    EXPECT_TRUE(troupe::motion::place_root(s, work.rotations.data(), work.translations.data(), J, hips,
                                          hips0.translation, hips0.rotation));
     {
       // Mid-joint error of the perturbed limbs with the pelvis back in place, for scale.

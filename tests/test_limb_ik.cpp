@@ -1,4 +1,4 @@
-// Analytic two-bone limb IK and root placement (perf/limb_ik.h) on a
+// Analytic two-bone limb IK and root placement (motion/limb_ik.h) on a
 // hand-built skeleton: exact reach, bone lengths, the swivel plane, the end
 // orientation, unreachable and degenerate targets, untouched joints.
 #include <gtest/gtest.h>
@@ -13,11 +13,11 @@
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "motion/skeleton.h"
-#include "perf/limb_ik.h"
+#include "motion/limb_ik.h"
 
 using namespace troupe::motion;
-using troupe::perf::LimbIkJob;
-using troupe::perf::LimbIkResult;
+using troupe::motion::LimbIkJob;
+using troupe::motion::LimbIkResult;
 
 namespace {
 
@@ -410,7 +410,7 @@ TEST(PlaceRoot, SetsTheGlobalTransformThroughTheParents) {
     const auto before = forward_kinematics(s, p.ref());
     const Vec3 position{-20, 95, 130};
     const Quat rotation = random_unit_quat(rng);
-    ASSERT_TRUE(troupe::perf::place_root(s, p.rotations.data(), p.translations.data(),
+    ASSERT_TRUE(troupe::motion::place_root(s, p.rotations.data(), p.translations.data(),
                                          static_cast<int>(p.rotations.size()), kPelvis, position, rotation));
     const auto g = forward_kinematics(s, p.ref());
     EXPECT_LT(distance(g[kPelvis].translation, position), 1e-9);
@@ -424,13 +424,13 @@ TEST(PlaceRoot, SetsTheGlobalTransformThroughTheParents) {
   }
   // The root joint itself (no parent), and rejected input.
   Pose p = rest_pose(s);
-  ASSERT_TRUE(troupe::perf::place_root(s, p.rotations.data(), p.translations.data(), 7, kRoot, {1, 2, 3},
+  ASSERT_TRUE(troupe::motion::place_root(s, p.rotations.data(), p.translations.data(), 7, kRoot, {1, 2, 3},
                                        quat_from_axis_angle({0, 1, 0}, 0.3)));
   EXPECT_LT(distance(p.translations[kRoot], {1, 2, 3}), 1e-15);
   const Pose kept = p;
-  EXPECT_FALSE(troupe::perf::place_root(s, p.rotations.data(), p.translations.data(), 7, 7, {0, 0, 0}, {}));
-  EXPECT_FALSE(troupe::perf::place_root(s, p.rotations.data(), p.translations.data(), 6, kPelvis, {0, 0, 0}, {}));
+  EXPECT_FALSE(troupe::motion::place_root(s, p.rotations.data(), p.translations.data(), 7, 7, {0, 0, 0}, {}));
+  EXPECT_FALSE(troupe::motion::place_root(s, p.rotations.data(), p.translations.data(), 6, kPelvis, {0, 0, 0}, {}));
   EXPECT_FALSE(
-      troupe::perf::place_root(s, p.rotations.data(), p.translations.data(), 7, kPelvis, {NAN, 0, 0}, {}));
+      troupe::motion::place_root(s, p.rotations.data(), p.translations.data(), 7, kPelvis, {NAN, 0, 0}, {}));
   expect_untouched(kept, p, {kRoot, kPelvis});
 }

@@ -9,6 +9,7 @@ add_library(troupe_app_lib STATIC
   perf_cli.cpp
   perf_experiment_sensors.cpp
   perf_report.cpp
+  crowd_render.cpp
   plot.cpp
 )
 target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
@@ -22,6 +23,11 @@ add_executable(troupe
   main.cpp
   cmd_convert.cpp
   cmd_crowd.cpp
+  cmd_crowd_bench.cpp
+  cmd_crowd_edit.cpp
+  cmd_crowd_export.cpp
+  cmd_crowd_generate.cpp
+  cmd_crowd_render.cpp
   cmd_data.cpp
   cmd_info.cpp
   cmd_perf.cpp

@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
 #include "crowd/import.h"
+#include "crowd/locomotion.h"
 #include "crowd/scene_json.h"
+#include "motion/data_folder.h"
 #include "motion/error.h"
 
 namespace troupe::app {
@@ -22,6 +25,8 @@ namespace {
 struct ImportCliOptions {
   std::string file, groups, out;
   bool no_groups = false;
+  bool no_clips = false;
+  std::string data;  // --data: where the locomotion clips are
   bool json = false;
   crowd::ImportOptions import;
 };
@@ -43,7 +48,24 @@ void run_import(const ImportCliOptions& o) {
     }
   }
   crowd::ImportReport rep;
-  const crowd::Scene scene = crowd::import_trajectories(o.file, io, &rep);
+  crowd::Scene scene = crowd::import_trajectories(o.file, io, &rep);
+  // Characters without a clip get the locomotion clip nearest their speed (crowd/locomotion.h).
+  std::string clip_note;
+  int clips_assigned = 0;
+  if (!o.no_clips) {
+    try {
+      const motion::DataFolder data = motion::locate_data_folder(o.data);
+      const crowd::LocomotionLibrary library = crowd::load_locomotion_library(data.path);
+      clips_assigned = crowd::assign_clips(scene, library);
+      std::map<std::string, int> gaits;
+      for (const auto& c : scene.characters)
+        if (const auto* l = library.find(c.clip)) ++gaits[l->gait];
+      for (const auto& [gait, n] : gaits) clip_note += fmt::format("{}{} {}", clip_note.empty() ? "" : ", ", gait, n);
+      clip_note = fmt::format("clips: {} characters matched to their speed ({}) from {}", clips_assigned, clip_note, data.path);
+    } catch (const motion::Error& e) {
+      fmt::print(stderr, "warning: no locomotion clips assigned (characters keep an empty clip): {}\n", e.what());
+    }
+  }
   crowd::save_scene(scene, o.out);
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   int first = std::numeric_limits<int>::max(), last = std::numeric_limits<int>::min();
@@ -70,6 +92,7 @@ void run_import(const ImportCliOptions& o) {
                      {"dropped", rep.dropped},
                      {"groups", rep.groups},
                      {"groups_file", io.groups_path},
+                     {"clips_assigned", clips_assigned},
                      {"bounds_m", {x0, y0, x1, y1}}};
     fmt::print("{}\n", j.dump(2));
     return;
@@ -81,6 +104,7 @@ void run_import(const ImportCliOptions& o) {
                groups_found_beside ? " (found beside it; --no-groups to skip)" : "", rep.groups, scene.spatial.size(),
                scene.temporal.size(),
                rep.group_members_missing ? fmt::format(" ({} group ids without a pedestrian)", rep.group_members_missing) : "");
+  if (!clip_note.empty()) fmt::print("{}\n", clip_note);
   fmt::print("wrote {}: {} characters, {} path points at {:g} fps, {:.1f} s, {:.1f} x {:.1f} m{}\n", o.out,
              scene.characters.size(), scene.path_points(), scene.fps, seconds, x1 - x0, y1 - y0,
              rep.dropped ? fmt::format(" ({} seen too briefly dropped)", rep.dropped == 1 ? std::string("1 pedestrian") : fmt::format("{} pedestrians", rep.dropped)) : "");
@@ -104,10 +128,17 @@ void register_crowd(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--clip", o->import.clip, "Locomotion clip every character plays (path relative to the data folder)");
+  cmd->add_flag("--no-clips", o->no_clips, "Leave the characters' clips empty (default: the locomotion clip nearest each one's speed)");
+  cmd->add_option("--data", o->data, "Data folder with mocap/ for the clips (default: $TROUPE_DATA, then ../shared/data)");
   cmd->add_option("--out", o->out, "Scene file to write (JSON)")->required();
   cmd->add_flag("--json", o->json, "Print a JSON summary");
   cmd->footer("Example:\n  troupe crowd import ../shared/data/crowd/ucy/students03/obsmat.txt --out students03.json");
   cmd->callback([o] { run_import(*o); });
+  register_crowd_generate(*crowd);
+  register_crowd_render(*crowd);
+  register_crowd_export(*crowd);
+  register_crowd_edit(*crowd);
+  register_crowd_bench(*crowd);
 }
 
 }  // namespace troupe::app

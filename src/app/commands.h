@@ -14,6 +14,13 @@ void register_convert(CLI::App& app);
 void register_data(CLI::App& app);
 void register_perf(CLI::App& app);
 void register_crowd(CLI::App& app);
+// Add `generate` (benchmark scenes) and `render` (PNG pictures) to the `crowd` subcommand.
+void register_crowd_generate(CLI::App& crowd);
+void register_crowd_render(CLI::App& crowd);
+void register_crowd_edit(CLI::App& crowd);
+void register_crowd_bench(CLI::App& crowd);
+// Adds `export` (full-body BVH / glTF, paths CSV) to the `crowd` subcommand.
+void register_crowd_export(CLI::App& crowd);
 // Adds `bench` to the `perf` subcommand.
 void register_perf_bench(CLI::App& perf);
 // Adds `run` (a live session from a sensor stream) to the `perf` subcommand.

@@ -81,18 +81,17 @@ struct SpatialEditor::Impl {
   std::vector<std::array<int, 2>> edges;
   VectorXd x;                                   // 2N current
   MatrixXd lap;                                 // 2N × 2N ARAP Laplacian ⊗ I2
-  Rows handles, fixed, motion, distance;        // E_C (handles, then fixed points), E_M, E_B
+  Rows handles, fixed, motion;                  // E_C (handles, then fixed points), E_M (4 rows per interaction)
   std::vector<PointExpr> handle_expr;           // per handle (empty w = cage vertex)
   std::vector<int> handle_vertex;
   std::vector<char> handle_pinned;              // per handle
-  std::vector<std::array<PointExpr, 2>> b_pairs;// E_B pairs (a, b)
-  std::vector<double> b_rest_len;
-  struct Interaction {
-    PointExpr pa, pb, blo, bhi, alo, ahi;
-    double cx, cy, dx, dy;
-    double ta_len, tb_len;  // the tangents' lengths before the edit (m)
-  };
-  std::vector<Interaction> inter;
+  // E_B (eq. 4.7), one row pair per interaction: p̂a − p̂b = W_k·v̂ + cd_k
+  // (x and y alike), wanted at L0_k·(p̄a − p̄b)/‖p̄a − p̄b‖.
+  MatrixXd wb_mat;                              // #pairs × #m
+  std::vector<Vec2> b_cd;                       // #pairs constants
+  std::vector<double> b_rest_len;               // #pairs, metres
+  int n_inter = 0;
+  VectorXd rhs_fixed;                           // wc²Fᵀf + wm²Mᵀm (constant over a drag)
   Eigen::LLT<MatrixXd> first, later;            // without / with E_B
   MatrixXd a_later;                             // the normal matrix with E_B, for the snapback problem
   VectorXd rhs_const;                           // wc²Cᵀc + wm²Mᵀm for the current targets
@@ -153,40 +152,32 @@ struct SpatialEditor::Impl {
     return E;
   }
 
-  // E_B right-hand side from the current iterate (eq. 4.7).
-  VectorXd distance_rhs() const {
-    VectorXd r(distance.count());
-    for (std::size_t k = 0; k < b_pairs.size(); ++k) {
-      const Vec2 pa = eval(b_pairs[k][0], x), pb = eval(b_pairs[k][1], x);
-      const Vec2 d = pa - pb;
-      const double len = norm(d);
-      const double s = len > 1e-9 ? b_rest_len[k] / len : 1.0;
-      const Vec2 c = b_pairs[k][0].c - b_pairs[k][1].c;
-      r[2 * k] = s * d.x - c.x;
-      r[2 * k + 1] = s * d.y - c.y;
+  // E_B targets b_k from the current iterate (eq. 4.7), #pairs × 2.
+  Eigen::MatrixX2d distance_targets() const {
+    Eigen::MatrixX2d V(m, 2);
+    for (int i = 0; i < m; ++i) V(i, 0) = x[2 * i], V(i, 1) = x[2 * i + 1];
+    Eigen::MatrixX2d D = wb_mat * V;
+    for (Eigen::Index k = 0; k < D.rows(); ++k) {
+      const double dx = D(k, 0) + b_cd[k].x, dy = D(k, 1) + b_cd[k].y;
+      const double len = std::hypot(dx, dy);
+      const double sc = len > 1e-9 ? b_rest_len[k] / len : 1.0;
+      D(k, 0) = sc * dx - b_cd[k].x, D(k, 1) = sc * dy - b_cd[k].y;
     }
-    return r;
+    return D;
+  }
+  // wb²·Wᵀb spread onto the x and y unknowns of the boundary vertices.
+  void add_distance_rhs(VectorXd& r, const Eigen::MatrixX2d& targets, double w2) const {
+    const Eigen::MatrixX2d R = wb_mat.transpose() * targets;
+    for (int i = 0; i < m; ++i) r[2 * i] += w2 * R(i, 0), r[2 * i + 1] += w2 * R(i, 1);
   }
 
-  // Eq. 4.1 residuals: `literal` with the deformed tangents as they are;
-  // `rigid` with the deformed tangents' directions at their lengths before
-  // the edit — the relative placement E_M and E_B preserve together (E_M
-  // alone lets the distance scale with a stretched path's tangent; E_B
-  // restores it, thesis §4.4.1).
-  void interaction_residuals(double& literal, double& rigid) const {
-    literal = rigid = 0;
-    for (const Interaction& it : inter) {
-      const Vec2 pa = eval(it.pa, x), pb = eval(it.pb, x);
-      const Vec2 tb = eval(it.bhi, x) - eval(it.blo, x), ta = eval(it.ahi, x) - eval(it.alo, x);
-      const Vec2 r1 = pa - (pb + it.cx * tb + it.cy * rot90(tb));
-      const Vec2 r2 = pb - (pa + it.dx * ta + it.dy * rot90(ta));
-      literal = std::max({literal, norm(r1), norm(r2)});
-      const double lb = norm(tb), la = norm(ta);
-      const Vec2 ub = lb > 0 ? (it.tb_len / lb) * tb : tb, ua = la > 0 ? (it.ta_len / la) * ta : ta;
-      const Vec2 q1 = pa - (pb + it.cx * ub + it.cy * rot90(ub));
-      const Vec2 q2 = pb - (pa + it.dx * ua + it.dy * rot90(ua));
-      rigid = std::max({rigid, norm(q1), norm(q2)});
-    }
+  // Max eq. 4.1 residual (both forms) over the cage's interactions: the E_M rows' residual.
+  double interaction_residual() const {
+    if (!motion.count()) return 0;
+    const VectorXd res = motion.mat() * x - Eigen::Map<const VectorXd>(motion.rhs.data(), motion.count());
+    double worst = 0;
+    for (Eigen::Index r = 0; r + 1 < res.size(); r += 2) worst = std::max(worst, std::hypot(res[r], res[r + 1]));
+    return worst;
   }
 
   double handle_residual() const {
@@ -282,7 +273,8 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
     }
 
   // E_C: handles.
-  d.handles.cols = d.fixed.cols = d.motion.cols = d.distance.cols = n;
+  d.handles.cols = d.fixed.cols = d.motion.cols = n;
+  std::vector<std::vector<double>> wb_rows;
   for (const SpatialHandle& s : hs) {
     d.handle_pinned.push_back(s.pinned ? 1 : 0);
     if (s.kind == SpatialHandle::Kind::cage_vertex) {
@@ -330,14 +322,16 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
     }
     const int na = static_cast<int>(scene.characters[si.a].path.size());
     const int nb = static_cast<int>(scene.characters[si.b].path.size());
-    Impl::Interaction it{expr_of(scene, binding, a),
-                         expr_of(scene, binding, b),
-                         expr_of(scene, binding, {si.b, tangent_lo(si.j)}),
-                         expr_of(scene, binding, {si.b, tangent_hi(si.j, nb)}),
-                         expr_of(scene, binding, {si.a, tangent_lo(si.i)}),
-                         expr_of(scene, binding, {si.a, tangent_hi(si.i, na)}),
-                         si.cx, si.cy, si.dx, si.dy, norm(path_tangent(scene.characters[si.a], si.i)),
-                         norm(path_tangent(scene.characters[si.b], si.j))};
+    struct {
+      PointExpr pa, pb, blo, bhi, alo, ahi;
+      double cx, cy, dx, dy;
+    } it{expr_of(scene, binding, a),
+         expr_of(scene, binding, b),
+         expr_of(scene, binding, {si.b, tangent_lo(si.j)}),
+         expr_of(scene, binding, {si.b, tangent_hi(si.j, nb)}),
+         expr_of(scene, binding, {si.a, tangent_lo(si.i)}),
+         expr_of(scene, binding, {si.a, tangent_hi(si.i, na)}),
+         si.cx, si.cy, si.dx, si.dy};
     // p̂a − p̂b − cx·tb − cy·R90·tb = 0, tb = p̂b_hi − p̂b_lo; and the d form.
     for (int form = 0; form < 2; ++form) {
       const PointExpr& p = form == 0 ? it.pa : it.pb;
@@ -356,13 +350,12 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
       add_expr_rot(rx, ry, hi, -cy), add_expr_rot(rx, ry, lo, cy);
     }
     // E_B: p̂a − p̂b = s·(p̄a − p̄b).
-    d.distance.add(0);
-    d.distance.add(0);
-    double* rx = d.distance.a.data() + d.distance.a.size() - 2 * static_cast<std::size_t>(n);
-    add_expr(rx, rx + n, it.pa, 1), add_expr(rx, rx + n, it.pb, -1);
-    d.b_pairs.push_back({it.pa, it.pb});
+    std::vector<double> w(static_cast<std::size_t>(d.m));
+    for (int i = 0; i < d.m; ++i) w[i] = it.pa.w[i] - it.pb.w[i];
+    wb_rows.push_back(std::move(w));
+    d.b_cd.push_back(it.pa.c - it.pb.c);
     d.b_rest_len.push_back(norm(scene.characters[si.a].path[si.i] - scene.characters[si.b].path[si.j]));
-    d.inter.push_back(std::move(it));
+    ++d.n_inter;
   }
 
   // Normal matrices; a tiny pull towards the previous iterate keeps them
@@ -375,7 +368,20 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
   d.eps = 1e-9 * std::max(1.0, A.diagonal().maxCoeff());
   A.diagonal().array() += d.eps;
   d.first.compute(A);
-  if (d.distance.count()) A.noalias() += wb2 * d.distance.mat().transpose() * d.distance.mat();
+  d.wb_mat.resize(static_cast<Eigen::Index>(wb_rows.size()), d.m);
+  for (std::size_t k = 0; k < wb_rows.size(); ++k)
+    for (int i = 0; i < d.m; ++i) d.wb_mat(static_cast<Eigen::Index>(k), i) = wb_rows[k][i];
+  if (d.wb_mat.rows()) {
+    const MatrixXd G = d.wb_mat.transpose() * d.wb_mat;
+    for (int i = 0; i < d.m; ++i)
+      for (int j = 0; j < d.m; ++j) A(2 * i, 2 * j) += wb2 * G(i, j), A(2 * i + 1, 2 * j + 1) += wb2 * G(i, j);
+  }
+  d.rhs_fixed = VectorXd::Zero(n);
+  {
+    const auto vec = [](const Rows& r) { return Eigen::Map<const VectorXd>(r.rhs.data(), r.count()); };
+    if (d.fixed.count()) d.rhs_fixed.noalias() += wc2 * d.fixed.mat().transpose() * vec(d.fixed);
+    if (d.motion.count()) d.rhs_fixed.noalias() += wm2 * d.motion.mat().transpose() * vec(d.motion);
+  }
   d.later.compute(A);
   d.a_later = std::move(A);
   if (d.first.info() != Eigen::Success || d.later.info() != Eigen::Success)
@@ -402,18 +408,16 @@ SpatialSolveStats SpatialEditor::solve(const std::vector<Vec2>& targets) {
   }
   const double wc2 = d.opt.wc * d.opt.wc, wm2 = d.opt.wm * d.opt.wm, wb2 = d.opt.wb * d.opt.wb;
   const int n = 2 * d.N;
-  d.rhs_const = VectorXd::Zero(n);
+  d.rhs_const = d.rhs_fixed;
   const auto vec = [](const Rows& r) { return Eigen::Map<const VectorXd>(r.rhs.data(), r.count()); };
   if (d.handles.count()) d.rhs_const.noalias() += wc2 * d.handles.mat().transpose() * vec(d.handles);
-  if (d.fixed.count()) d.rhs_const.noalias() += wc2 * d.fixed.mat().transpose() * vec(d.fixed);
-  if (d.motion.count()) d.rhs_const.noalias() += wm2 * d.motion.mat().transpose() * vec(d.motion);
   for (int it = 0; it < std::max(1, d.opt.iterations); ++it) {
     d.local_step();
     VectorXd b = d.arap_rhs() + d.rhs_const + d.eps * d.x;
     if (d.iteration == 0) {
       d.x = d.first.solve(b);
     } else {
-      if (d.distance.count()) b.noalias() += wb2 * d.distance.mat().transpose() * d.distance_rhs();
+      if (d.wb_mat.rows()) d.add_distance_rhs(b, d.distance_targets(), wb2);
       d.x = d.later.solve(b);
     }
     ++d.iteration;
@@ -421,10 +425,12 @@ SpatialSolveStats SpatialEditor::solve(const std::vector<Vec2>& targets) {
   d.local_step();
   d.sync();
   SpatialSolveStats s;
-  s.energy_arap = d.arap_energy();
-  s.handle_residual_m = d.handle_residual();
-  d.interaction_residuals(s.interaction_residual_m, s.rigid_residual_m);
-  s.interactions = static_cast<int>(d.inter.size());
+  if (d.opt.measure) {
+    s.energy_arap = d.arap_energy();
+    s.handle_residual_m = d.handle_residual();
+    s.interaction_residual_m = d.interaction_residual();
+  }
+  s.interactions = d.n_inter;
   s.fixed_points = d.fixed_points;
   return s;
 }
@@ -468,7 +474,11 @@ SnapbackProblem SpatialEditor::snapback_problem() const {
   term(pinned, vec(pinned), wc2);
   term(d.fixed, vec(d.fixed), wc2);
   term(d.motion, vec(d.motion), wm2);
-  if (d.distance.count()) term(d.distance, d.distance_rhs(), wb2);
+  if (d.wb_mat.rows()) {
+    const Eigen::MatrixX2d t = d.distance_targets();
+    d.add_distance_rhs(r, t, wb2);
+    c0 += wb2 * t.squaredNorm();
+  }
   SnapbackProblem p;
   p.n = n;
   p.S0.resize(static_cast<std::size_t>(n) * n);

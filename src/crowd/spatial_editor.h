@@ -47,16 +47,13 @@ struct SpatialOptions {
   int iterations = 4;                  // local/global iterations per solve()
   double tau_min = 0.5, tau_max = 2;   // snapback edge-ratio bounds (eq. 4.8)
   double snapback_handle_weight = 10;  // the released handles' w_c during snapback
+  bool measure = true;                 // fill SpatialSolveStats' residuals and energy (costs one pass over E_M)
 };
 
 struct SpatialSolveStats {
   double energy_arap = 0;          // E_D after the solve (m²)
   double handle_residual_m = 0;    // max ‖handle − target‖ (handles and fixed points)
   double interaction_residual_m = 0;  // max eq. 4.1 residual over the cage's interactions
-  // The same with each deformed tangent at its length before the edit:
-  // the placement E_B pulls towards (E_M alone lets the distance scale
-  // with a stretched tangent, E_B restores it; thesis §4.4.1).
-  double rigid_residual_m = 0;
   int interactions = 0;            // spatial interactions inside the cage
   int fixed_points = 0;            // points fixed because their partner is outside
 };

@@ -8,6 +8,7 @@ add_library(troupe_motion STATIC
   euler.cpp
   file_io.cpp
   fk.cpp
+  limb_ik.cpp
   mirror.cpp
   quat.cpp
   resample.cpp

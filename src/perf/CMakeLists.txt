@@ -10,7 +10,6 @@ add_library(troupe_perf STATIC
   knn_backends.cpp
   knn_index.cpp
   knn_blend_model.cpp
-  limb_ik.cpp
   local_linear_model.cpp
   local_model.cpp
   local_pca_model.cpp

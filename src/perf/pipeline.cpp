@@ -8,9 +8,13 @@
 #include "motion/quat.h"
 #include "perf/body_frame.h"
 #include "perf/global_linear.h"
-#include "perf/limb_ik.h"
+#include "motion/limb_ik.h"
 
 namespace troupe::perf {
+
+using motion::LimbIkJob;
+using motion::global_transform;
+using motion::place_root;
 
 using motion::Quat;
 using motion::Vec3;

@@ -3,9 +3,11 @@
 #include <cmath>
 
 #include "motion/fk.h"
-#include "perf/limb_ik.h"
+#include "motion/limb_ik.h"
 
 namespace troupe::perf {
+
+using motion::LimbIkJob;
 
 using motion::Vec3;
 

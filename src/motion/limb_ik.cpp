@@ -1,4 +1,4 @@
-#include "perf/limb_ik.h"
+#include "motion/limb_ik.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,11 +6,7 @@
 
 #include "motion/quat.h"
 
-namespace troupe::perf {
-
-using motion::Quat;
-using motion::Transform;
-using motion::Vec3;
+namespace troupe::motion {
 
 namespace {
 
@@ -20,13 +16,13 @@ constexpr double kStraightSine = 1e-7;
 
 bool valid_index(int i, int n) { return i >= 0 && i < n; }
 
-Vec3 unit(const Vec3& v) { return v * (1.0 / motion::norm(v)); }
+Vec3 unit(const Vec3& v) { return v * (1.0 / norm(v)); }
 
 // A unit vector perpendicular to the unit vector v.
 Vec3 any_perpendicular(const Vec3& v) {
   const double ax = std::fabs(v.x), ay = std::fabs(v.y), az = std::fabs(v.z);
   const Vec3 e = ax <= ay && ax <= az ? Vec3{1, 0, 0} : (ay <= az ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
-  return unit(motion::cross(v, e));
+  return unit(cross(v, e));
 }
 
 // The smallest rotation taking the direction of `from` to the direction of
@@ -35,26 +31,26 @@ Vec3 any_perpendicular(const Vec3& v) {
 // onto −to and a half turn about an axis exactly perpendicular to `to`, so
 // the image of `from` is `to`'s direction to rounding whatever the axis.
 Quat rotation_between(const Vec3& from, const Vec3& to) {
-  const double nf = motion::norm(from), nt = motion::norm(to);
+  const double nf = norm(from), nt = norm(to);
   if (!(nf > 0) || !(nt > 0)) return Quat::identity();
   const Vec3 f = from * (1.0 / nf), t = to * (1.0 / nt);
-  const double c = motion::dot(f, t);
+  const double c = dot(f, t);
   if (c >= 0) {
-    const Vec3 a = motion::cross(f, t);
-    return motion::normalized(Quat{1.0 + c, a.x, a.y, a.z});
+    const Vec3 a = cross(f, t);
+    return normalized(Quat{1.0 + c, a.x, a.y, a.z});
   }
-  const Vec3 a = motion::cross(f, -t);
-  const Quat onto_minus_t = motion::normalized(Quat{1.0 - c, a.x, a.y, a.z});
-  Vec3 n = motion::cross(f, t);
-  if (motion::norm(n) < 1e-12) n = any_perpendicular(t);
-  n = n - t * motion::dot(n, t);
+  const Vec3 a = cross(f, -t);
+  const Quat onto_minus_t = normalized(Quat{1.0 - c, a.x, a.y, a.z});
+  Vec3 n = cross(f, t);
+  if (norm(n) < 1e-12) n = any_perpendicular(t);
+  n = n - t * dot(n, t);
   n = unit(n);
   return Quat{0.0, n.x, n.y, n.z} * onto_minus_t;
 }
 
 }  // namespace
 
-Transform global_transform(const motion::Skeleton& skeleton, const Quat* rotations, const Vec3* translations,
+Transform global_transform(const Skeleton& skeleton, const Quat* rotations, const Vec3* translations,
                            int joint) {
   Transform g{rotations[joint], translations[joint]};
   for (int p = skeleton.joint(joint).parent; p >= 0; p = skeleton.joint(p).parent)
@@ -68,12 +64,12 @@ bool LimbIkJob::Validate() const {
   if (joint_count != n || !valid_index(upper, n) || !valid_index(mid, n) || !valid_index(end, n)) return false;
   if (skeleton->joint(mid).parent != upper || skeleton->joint(end).parent != mid) return false;
   const Vec3 tm = translations[mid], te = translations[end];
-  if (!motion::is_finite(tm) || !motion::is_finite(te) || !(motion::norm(tm) > 1e-9) ||
-      !(motion::norm(te) > 1e-9))
+  if (!is_finite(tm) || !is_finite(te) || !(norm(tm) > 1e-9) ||
+      !(norm(te) > 1e-9))
     return false;
-  if (!motion::is_finite(target_position) || !motion::is_finite(pole) || !(motion::norm(pole) > 0)) return false;
+  if (!is_finite(target_position) || !is_finite(pole) || !(norm(pole) > 0)) return false;
   if (use_target_orientation &&
-      (!motion::is_finite(target_orientation) || !(motion::norm(target_orientation) > 1e-12)))
+      (!is_finite(target_orientation) || !(norm(target_orientation) > 1e-12)))
     return false;
   return std::isfinite(softness) && softness >= 0 && softness <= 0.5;
 }
@@ -90,14 +86,14 @@ bool LimbIkJob::Run() const {
   Quat ru = parent.rotation * rotations[upper];
   Quat rm = ru * rotations[mid];
   Quat re = rm * rotations[end];
-  Vec3 pm = pu + motion::rotate(ru, tm);
-  Vec3 pe = pm + motion::rotate(rm, te);
+  Vec3 pm = pu + rotate(ru, tm);
+  Vec3 pe = pm + rotate(rm, te);
 
   // 1. Reach.
-  const double a = motion::norm(tm), b = motion::norm(te);
+  const double a = norm(tm), b = norm(te);
   const double reach = a + b, fold = std::fabs(a - b);
   const Vec3 d = target_position - pu;
-  const double distance = motion::norm(d);
+  const double distance = norm(d);
   const double soft = softness * reach;
   double solved = distance;
   if (soft > 0 && distance > reach - soft) solved = reach - soft * std::exp(-(distance - (reach - soft)) / soft);
@@ -108,43 +104,43 @@ bool LimbIkJob::Run() const {
     dir = d * (1.0 / distance);
   } else {
     const Vec3 current = pe - pu;
-    dir = motion::norm(current) > 1e-9 * reach ? unit(current) : unit(pm - pu);
+    dir = norm(current) > 1e-9 * reach ? unit(current) : unit(pm - pu);
   }
 
   // 2. Bend axis k; the mid joint turns about it.
   Vec3 u = pm - pu, v = pe - pm;
-  const Vec3 normal = motion::cross(u, v);
-  const bool straight = !(motion::norm(normal) > kStraightSine * a * b);
+  const Vec3 normal = cross(u, v);
+  const bool straight = !(norm(normal) > kStraightSine * a * b);
   Vec3 k;
   if (!straight) {
     k = unit(normal);
   } else {
     // No plane: point the limb at the target first, then bend toward the pole.
     const Vec3 current = pe - pu;
-    const Quat s0 = rotation_between(motion::norm(current) > 1e-9 * reach ? current : u, dir);
+    const Quat s0 = rotation_between(norm(current) > 1e-9 * reach ? current : u, dir);
     ru = s0 * ru;
     rm = s0 * rm;
     re = s0 * re;
-    u = motion::rotate(s0, u);
-    v = motion::rotate(s0, v);
+    u = rotate(s0, u);
+    v = rotate(s0, v);
     pm = pu + u;
     pe = pm + v;
-    Vec3 p = pole - dir * motion::dot(pole, dir);
-    if (!(motion::norm(p) > 1e-9 * motion::norm(pole))) p = any_perpendicular(dir);
-    k = unit(motion::cross(p, dir));  // bending v about +k moves the mid joint toward p
+    Vec3 p = pole - dir * dot(pole, dir);
+    if (!(norm(p) > 1e-9 * norm(pole))) p = any_perpendicular(dir);
+    k = unit(cross(p, dir));  // bending v about +k moves the mid joint toward p
   }
   // Signed angle between the bones about k, and the one giving distance `solved`.
-  const double bend_old = std::atan2(motion::dot(motion::cross(u, v), k), motion::dot(u, v));
+  const double bend_old = std::atan2(dot(cross(u, v), k), dot(u, v));
   const double cos_inner = std::clamp((a * a + b * b - solved * solved) / (2 * a * b), -1.0, 1.0);
   const double bend_new = std::numbers::pi - std::acos(cos_inner);
-  const Quat bend = motion::quat_from_axis_angle(k, bend_new - bend_old);
+  const Quat bend = quat_from_axis_angle(k, bend_new - bend_old);
   rm = bend * rm;
   re = bend * re;
-  pe = pm + motion::rotate(bend, v);
+  pe = pm + rotate(bend, v);
 
   // 3. Swing the whole limb about the upper joint onto the target ray.
   const Vec3 reach_vector = pe - pu;
-  if (motion::norm(reach_vector) > 1e-12 * reach) {
+  if (norm(reach_vector) > 1e-12 * reach) {
     const Quat swing = rotation_between(reach_vector, dir);
     ru = swing * ru;
     rm = swing * rm;
@@ -152,19 +148,19 @@ bool LimbIkJob::Run() const {
   }
 
   // 4. End orientation.
-  if (use_target_orientation) re = motion::normalized(target_orientation);
+  if (use_target_orientation) re = normalized(target_orientation);
 
   // Back to local rotations, in the hemispheres of the old ones.
-  const Quat lu = motion::align_hemisphere(motion::conjugate(parent.rotation) * ru, rotations[upper]);
-  const Quat lm = motion::align_hemisphere(motion::conjugate(ru) * rm, rotations[mid]);
-  const Quat le = motion::align_hemisphere(motion::conjugate(rm) * re, rotations[end]);
+  const Quat lu = align_hemisphere(conjugate(parent.rotation) * ru, rotations[upper]);
+  const Quat lm = align_hemisphere(conjugate(ru) * rm, rotations[mid]);
+  const Quat le = align_hemisphere(conjugate(rm) * re, rotations[end]);
   rotations[upper] = lu;
   rotations[mid] = lm;
   if (use_target_orientation) rotations[end] = le;
 
   if (result != nullptr) {
     const Quat gu = parent.rotation * lu;
-    const Vec3 end_position = pu + motion::rotate(gu, tm) + motion::rotate(gu * lm, te);
+    const Vec3 end_position = pu + rotate(gu, tm) + rotate(gu * lm, te);
     result->reach = reach;
     result->target_distance = distance;
     result->end_error = motion::distance(end_position, target_position);
@@ -174,19 +170,19 @@ bool LimbIkJob::Run() const {
   return true;
 }
 
-bool place_root(const motion::Skeleton& skeleton, Quat* rotations, Vec3* translations, int joint_count, int joint,
+bool place_root(const Skeleton& skeleton, Quat* rotations, Vec3* translations, int joint_count, int joint,
                 const Vec3& global_position, const Quat& global_rotation) {
   if (rotations == nullptr || translations == nullptr || joint_count != skeleton.joint_count() ||
-      !valid_index(joint, joint_count) || !motion::is_finite(global_position) ||
-      !motion::is_finite(global_rotation) || !(motion::norm(global_rotation) > 1e-12))
+      !valid_index(joint, joint_count) || !is_finite(global_position) ||
+      !is_finite(global_rotation) || !(norm(global_rotation) > 1e-12))
     return false;
   const int p = skeleton.joint(joint).parent;
   const Transform parent = p >= 0 ? global_transform(skeleton, rotations, translations, p) : Transform{};
-  const Quat inverse = motion::conjugate(parent.rotation);
+  const Quat inverse = conjugate(parent.rotation);
   rotations[joint] =
-      motion::align_hemisphere(inverse * motion::normalized(global_rotation), rotations[joint]);
-  translations[joint] = motion::rotate(inverse, global_position - parent.translation);
+      align_hemisphere(inverse * normalized(global_rotation), rotations[joint]);
+  translations[joint] = rotate(inverse, global_position - parent.translation);
   return true;
 }
 
-}  // namespace troupe::perf
+}  // namespace troupe::motion

@@ -1,6 +1,8 @@
-// Analytic two-bone limb IK and root placement (DESIGN.md §4 step 6): the
-// pelvis is put where its sensor says, then each arm and leg is solved so the
-// hand / ankle reaches its sensor's position and takes its orientation.
+// Analytic two-bone limb IK and root placement, shared by the performance
+// animation pipeline (DESIGN.md §4 step 6: the pelvis is put where its sensor
+// says, then each arm and leg is solved so the hand / ankle reaches its
+// sensor's position and takes its orientation) and the crowd's foot-contact
+// cleanup (§5: a planted foot is pinned and its leg re-solved).
 //
 // A limb is a 3-joint chain upper → mid → end (UpperArm_L → LowerArm_L →
 // Hand_L, UpperLeg_L → LowerLeg_L → Foot_L, ...): mid is a child of upper, end
@@ -41,7 +43,7 @@
 #include "motion/skeleton.h"
 #include "motion/vec.h"
 
-namespace troupe::perf {
+namespace troupe::motion {
 
 struct LimbIkResult {
   double reach = 0;          // a + b, cm
@@ -53,18 +55,18 @@ struct LimbIkResult {
 
 struct LimbIkJob {
   // Inputs.
-  const motion::Skeleton* skeleton = nullptr;
-  const motion::Vec3* translations = nullptr;  // #J local translations, cm (read only)
+  const Skeleton* skeleton = nullptr;
+  const Vec3* translations = nullptr;  // #J local translations, cm (read only)
   int joint_count = 0;                         // #J; must equal skeleton->joint_count()
   int upper = -1, mid = -1, end = -1;          // the chain; parent(mid) = upper, parent(end) = mid
-  motion::Vec3 target_position;                // global target of the end joint, cm
+  Vec3 target_position;                // global target of the end joint, cm
   bool use_target_orientation = false;
-  motion::Quat target_orientation;             // global rotation of the end joint (unit), if used
-  motion::Vec3 pole{0, 0, 1};                  // global bend direction for straight limbs (≠ 0)
+  Quat target_orientation;             // global rotation of the end joint (unit), if used
+  Vec3 pole{0, 0, 1};                  // global bend direction for straight limbs (≠ 0)
   double softness = 1e-3;                      // soft-zone width, fraction of a + b, [0, 0.5]
 
   // In/out: #J local rotations; upper's, mid's (and end's) are rewritten.
-  motion::Quat* rotations = nullptr;
+  Quat* rotations = nullptr;
 
   // Optional output.
   LimbIkResult* result = nullptr;
@@ -79,16 +81,16 @@ struct LimbIkJob {
 
 // Global transform of `joint` from local rotations and translations (#J
 // each), walking up its parents. No allocation.
-motion::Transform global_transform(const motion::Skeleton& skeleton, const motion::Quat* rotations,
-                                   const motion::Vec3* translations, int joint);
+Transform global_transform(const Skeleton& skeleton, const Quat* rotations,
+                                   const Vec3* translations, int joint);
 
 // Sets the local rotation and translation of `joint` (e.g. Hips, under
 // joint_Root) so that its GLOBAL position (cm) and rotation equal the given
 // ones, whatever its parents' transforms; its descendants follow. Returns
 // false (writing nothing) when the joint index or the sizes are wrong or the
 // values are not finite; the rotation is normalised.
-bool place_root(const motion::Skeleton& skeleton, motion::Quat* rotations, motion::Vec3* translations,
-                int joint_count, int joint, const motion::Vec3& global_position,
-                const motion::Quat& global_rotation);
+bool place_root(const Skeleton& skeleton, Quat* rotations, Vec3* translations,
+                int joint_count, int joint, const Vec3& global_position,
+                const Quat& global_rotation);
 
-}  // namespace troupe::perf
+}  // namespace troupe::motion

@@ -1,0 +1,224 @@
+// troupe crowd export: a scene's characters as full-body motion (BVH per
+// character, one glTF of the whole crowd) and its paths as CSV.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <charconv>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "app/perf_cli.h"
+#include "crowd/export_bvh.h"
+#include "crowd/export_csv.h"
+#include "crowd/export_gltf.h"
+#include "crowd/full_body.h"
+#include "crowd/locomotion.h"
+#include "crowd/scene_json.h"
+#include "motion/data_folder.h"
+#include "motion/error.h"
+#include "motion/text.h"
+
+namespace troupe::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ExportCliOptions {
+  std::string scene, bvh_dir, gltf, csv, data, characters, play_rate = "speed";
+  bool no_cleanup = false;
+  bool json = false;
+};
+
+// "3,17,40" → indices of the characters with those ids, in that order; all when empty.
+std::vector<int> select_characters(const crowd::Scene& scene, const std::string& list) {
+  std::vector<int> out;
+  if (list.empty()) {
+    for (int c = 0; c < static_cast<int>(scene.characters.size()); ++c) out.push_back(c);
+    return out;
+  }
+  std::map<long, int> by_id;
+  for (int c = 0; c < static_cast<int>(scene.characters.size()); ++c) by_id[scene.characters[c].id] = c;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string_view item = std::string_view(list).substr(start, comma - start);
+    long id = 0;
+    const auto r = std::from_chars(item.data(), item.data() + item.size(), id);
+    if (item.empty() || r.ec != std::errc() || r.ptr != item.data() + item.size())
+      throw motion::Error("crowd export: --characters: expected comma-separated character ids (e.g. 3,17,40), got " +
+                          motion::quote_token(std::string(item)));
+    const auto it = by_id.find(id);
+    if (it == by_id.end()) throw motion::Error("crowd export: --characters: the scene has no character with id " + std::to_string(id));
+    out.push_back(it->second);
+    start = comma + 1;
+  }
+  return out;
+}
+
+// The analysed locomotion clips, read once each; the library only when a character has no clip.
+class ClipSource {
+ public:
+  explicit ClipSource(std::string data_dir) : data_dir_(std::move(data_dir)) {}
+  const crowd::LocomotionClip& get(const std::string& path) {
+    auto it = clips_.find(path);
+    if (it == clips_.end()) it = clips_.emplace(path, crowd::load_locomotion_clip(data_dir_, path)).first;
+    return it->second;
+  }
+  const crowd::LocomotionLibrary& library() {
+    if (!library_) library_ = std::make_unique<crowd::LocomotionLibrary>(crowd::load_locomotion_library(data_dir_));
+    return *library_;
+  }
+
+ private:
+  std::string data_dir_;
+  std::map<std::string, crowd::LocomotionClip> clips_;
+  std::unique_ptr<crowd::LocomotionLibrary> library_;
+};
+
+struct CharacterResult {
+  long id = 0;
+  std::string clip;
+  bool matched_here = false;  // had no clip in the scene, matched to its speed at export
+  crowd::FullBodyReport report;
+};
+
+double pooled(const std::vector<CharacterResult>& rs, bool after) {
+  double sum = 0;
+  long steps = 0;
+  for (const auto& r : rs) {
+    const auto& s = after ? r.report.feet.after : r.report.feet.before;
+    sum += s.mean_speed_cm_s * static_cast<double>(s.steps);
+    steps += s.steps;
+  }
+  return steps > 0 ? sum / static_cast<double>(steps) : 0.0;
+}
+
+void run_export(const ExportCliOptions& o) {
+  if (o.bvh_dir.empty() && o.gltf.empty() && o.csv.empty())
+    throw motion::Error("crowd export: nothing to export; give --bvh DIR, --gltf FILE (.gltf or .glb) or --csv FILE");
+  if (!o.gltf.empty()) crowd::gltf_container_for(o.gltf);  // a bad name is refused before anything is written
+  const crowd::Scene scene = crowd::load_scene(o.scene);
+  const std::vector<int> selected = select_characters(scene, o.characters);
+  crowd::FullBodyOptions fbo;
+  if (o.play_rate == "speed") fbo.play_rate = crowd::PlayRate::speed;
+  else if (o.play_rate == "time-track") fbo.play_rate = crowd::PlayRate::time_track;
+  else throw motion::Error("crowd export: --play-rate: expected speed or time-track, got " + motion::quote_token(o.play_rate));
+  fbo.clean_feet = !o.no_cleanup;
+
+  std::vector<std::string> files;
+  std::vector<CharacterResult> results;
+  long frames = 0;
+  std::string data_dir;
+  if (!o.bvh_dir.empty() || !o.gltf.empty()) {
+    data_dir = motion::locate_data_folder(o.data).path;
+    ClipSource source(data_dir);
+    std::vector<motion::Clip> bodies;  // kept for the glTF
+    for (std::size_t n = 0; n < selected.size(); ++n) {
+      crowd::Character ch = scene.characters[selected[n]];
+      progress_line(fmt::format("crowd export: character {}/{} (id {})", n + 1, selected.size(), ch.id));
+      CharacterResult r;
+      r.id = ch.id;
+      if (ch.clip.empty()) {
+        const crowd::LocomotionClip& m = source.library().closest(crowd::character_speed(ch, scene.fps));
+        ch.clip = m.path;
+        ch.heading_offset_deg = m.facing_offset_deg;
+        r.matched_here = true;
+      }
+      r.clip = ch.clip;
+      motion::Clip body = crowd::synthesize_full_body(ch, scene.fps, source.get(ch.clip), fbo, &r.report);
+      frames += body.frame_count();
+      if (!o.bvh_dir.empty()) files.push_back(crowd::save_character_bvh(body, ch.id, o.bvh_dir));
+      if (!o.gltf.empty()) bodies.push_back(std::move(body));
+      results.push_back(std::move(r));
+    }
+    progress_line("", true);
+    if (!o.gltf.empty()) {
+      std::vector<crowd::GltfCharacter> gc;
+      for (std::size_t n = 0; n < selected.size(); ++n)
+        gc.push_back({scene.characters[selected[n]].id, scene.characters[selected[n]].start_frame, &bodies[n]});
+      crowd::save_gltf(gc, scene.fps, o.gltf);
+      files.push_back(o.gltf);
+    }
+  }
+  long rows = 0;
+  if (!o.csv.empty()) {
+    crowd::save_paths_csv(scene, o.csv, selected);
+    for (const int c : selected) rows += static_cast<long>(scene.characters[c].path.size());
+    files.push_back(o.csv);
+  }
+
+  int matched = 0, contacts = 0;
+  std::map<std::string, int> clip_use;
+  for (const auto& r : results) {
+    matched += r.matched_here ? 1 : 0;
+    contacts += r.report.feet.contacts;
+    ++clip_use[r.clip];
+  }
+  const double before = pooled(results, false), after = pooled(results, true);
+  if (o.json) {
+    nlohmann::json per = nlohmann::json::array();
+    for (const auto& r : results)
+      per.push_back({{"id", r.id},
+                     {"clip", r.clip},
+                     {"matched_at_export", r.matched_here},
+                     {"frames", r.report.frames},
+                     {"mean_play_rate", r.report.mean_play_rate},
+                     {"contacts", r.report.feet.contacts},
+                     {"foot_sliding_before_cm_s", r.report.feet.before.mean_speed_cm_s},
+                     {"foot_sliding_after_cm_s", r.report.feet.after.mean_speed_cm_s},
+                     {"max_pin_error_cm", r.report.feet.max_pin_error_cm}});
+    nlohmann::json j{{"scene", o.scene},
+                     {"characters", selected.size()},
+                     {"frames", frames},
+                     {"fps", scene.fps},
+                     {"csv_rows", rows},
+                     {"files", files},
+                     {"data", data_dir},
+                     {"contacts", contacts},
+                     {"foot_sliding_before_cm_s", before},
+                     {"foot_sliding_after_cm_s", after},
+                     {"per_character", per}};
+    fmt::print("{}\n", j.dump(2));
+    return;
+  }
+  if (!results.empty()) {
+    std::string uses;
+    for (const auto& [clip, n] : clip_use) uses += fmt::format("{}{} x{}", uses.empty() ? "" : ", ", fs::path(clip).stem().string(), n);
+    fmt::print("{}: {} characters, {} frames at {:g} fps; clips: {}{}\n", o.scene, results.size(), frames, scene.fps, uses,
+               matched ? fmt::format(" ({} without a clip matched to their speed here)", matched) : "");
+    fmt::print("foot sliding during {} contacts: {:.1f} cm/s before cleanup, {:.1f} cm/s after{}\n", contacts, before, after,
+               fbo.clean_feet ? "" : " (cleanup off)");
+  }
+  if (!o.bvh_dir.empty()) fmt::print("wrote {} BVH files to {}\n", results.size(), o.bvh_dir);
+  if (!o.gltf.empty()) fmt::print("wrote {} ({} characters)\n", o.gltf, results.size());
+  if (!o.csv.empty()) fmt::print("wrote {} ({} rows)\n", o.csv, rows);
+}
+
+}  // namespace
+
+void register_crowd_export(CLI::App& crowd) {
+  auto o = std::make_shared<ExportCliOptions>();
+  auto* cmd = crowd.add_subcommand("export", "Export a scene: full-body BVH per character, the crowd as glTF, paths as CSV.");
+  cmd->add_option("scene", o->scene, "Scene file (JSON)")->required();
+  cmd->add_option("--bvh", o->bvh_dir, "Folder for one BVH per character (<id>.bvh)");
+  cmd->add_option("--gltf", o->gltf, "glTF 2.0 file of all characters (.gltf with embedded buffer, or .glb)");
+  cmd->add_option("--csv", o->csv, "CSV of the paths: id,frame,time,x,y");
+  cmd->add_option("--data", o->data, "Data folder with mocap/ (default: $TROUPE_DATA, then ../shared/data)");
+  cmd->add_option("--characters", o->characters, "Only these character ids, comma-separated (default: all)");
+  cmd->add_option("--play-rate", o->play_rate,
+                  "speed: the clip's play rate follows the path's speed so feet do not slide; time-track: the clip "
+                  "plays at the time track's pace")
+      ->capture_default_str();
+  cmd->add_flag("--no-cleanup", o->no_cleanup, "Keep the foot sliding (no contact IK)");
+  cmd->add_flag("--json", o->json, "Print a JSON summary");
+  cmd->footer("Example:\n  troupe crowd export zara01.json --bvh zara01-bvh --gltf zara01.glb --csv zara01.csv");
+  cmd->callback([o] { run_export(*o); });
+}
+
+}  // namespace troupe::app

@@ -1,0 +1,58 @@
+#include "crowd/export_csv.h"
+
+#include <array>
+#include <charconv>
+
+#include "motion/error.h"
+#include "motion/file_io.h"
+
+namespace troupe::crowd {
+
+namespace {
+
+// Shortest decimal that reads back to the same double.
+void append_number(std::string& out, double v) {
+  std::array<char, 32> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  out.append(buf.data(), r.ptr);
+}
+
+void append_number(std::string& out, long v) {
+  std::array<char, 24> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  out.append(buf.data(), r.ptr);
+}
+
+}  // namespace
+
+std::string paths_csv(const Scene& scene, const std::vector<int>& characters) {
+  std::vector<int> which = characters;
+  if (which.empty())
+    for (int c = 0; c < static_cast<int>(scene.characters.size()); ++c) which.push_back(c);
+  std::string out = "id,frame,time,x,y\n";
+  for (const int c : which) {
+    if (c < 0 || c >= static_cast<int>(scene.characters.size()))
+      throw motion::Error("character index " + std::to_string(c) + " names no character (the scene has " +
+                          std::to_string(scene.characters.size()) + ")");
+    const Character& ch = scene.characters[c];
+    for (std::size_t k = 0; k < ch.path.size(); ++k) {
+      append_number(out, ch.id);
+      out += ',';
+      append_number(out, static_cast<long>(ch.start_frame) + static_cast<long>(k));
+      out += ',';
+      append_number(out, k < ch.time.size() ? ch.time[k] : 0.0);
+      out += ',';
+      append_number(out, ch.path[k].x);
+      out += ',';
+      append_number(out, ch.path[k].y);
+      out += '\n';
+    }
+  }
+  return out;
+}
+
+void save_paths_csv(const Scene& scene, const std::string& path, const std::vector<int>& characters) {
+  motion::write_file_atomic(path, paths_csv(scene, characters));
+}
+
+}  // namespace troupe::crowd

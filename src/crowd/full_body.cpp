@@ -1,0 +1,139 @@
+#include "crowd/full_body.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "motion/error.h"
+#include "motion/limb_ik.h"
+#include "motion/quat.h"
+
+namespace troupe::crowd {
+
+using motion::Quat;
+using motion::Vec3;
+
+namespace {
+
+constexpr double kRad = std::numbers::pi / 180.0;
+constexpr double kCmPerM = 100.0;
+
+std::string who(const Character& c) { return "character id " + std::to_string(c.id); }
+
+void check_tracks(const Character& c, double fps) {
+  if (!(fps > 0) || !std::isfinite(fps)) throw motion::Error("scene fps must be positive and finite");
+  if (c.path.empty()) throw motion::Error(who(c) + ": empty motion path");
+  if (c.time.size() != c.path.size())
+    throw motion::Error(who(c) + ": time track has " + std::to_string(c.time.size()) + " points, the path " +
+                        std::to_string(c.path.size()));
+}
+
+}  // namespace
+
+std::vector<double> clip_times(const Character& character, double fps, const LocomotionClip& clip,
+                               const FullBodyOptions& options) {
+  check_tracks(character, fps);
+  const auto& p = character.path;
+  const auto& t = character.time;
+  const std::size_t F = p.size();
+  auto rate = [&](std::size_t k) {
+    if (options.play_rate == PlayRate::time_track || !(clip.speed > 0)) return 1.0;
+    const double v = std::hypot(p[k + 1].x - p[k].x, p[k + 1].y - p[k].y) * fps;  // m/s
+    return std::clamp(v / clip.speed, 0.0, options.max_play_rate);
+  };
+  std::vector<double> tau(F);
+  tau[0] = (F > 1 ? rate(0) : 1.0) * t[0];
+  for (std::size_t k = 0; k + 1 < F; ++k) tau[k + 1] = tau[k] + rate(k) * (t[k + 1] - t[k]);
+  return tau;
+}
+
+void sample_loop(const LocomotionClip& clip, double t, motion::Pose& pose) {
+  const motion::Clip& c = clip.clip;
+  const int J = c.joint_count();
+  const int n = clip.loop_last - clip.loop_first;
+  pose.rotations.resize(static_cast<std::size_t>(J));
+  pose.translations.resize(static_cast<std::size_t>(J));
+  double m = n > 0 && std::isfinite(t) ? std::fmod(t / c.frame_time, static_cast<double>(n)) : 0.0;
+  if (m < 0) m += n;
+  if (!(m < n)) m = 0;  // rounding of a negative remainder
+  const int i = static_cast<int>(std::floor(m));
+  const double a = m - i;
+  const int f0 = clip.loop_first + i, f1 = std::min(f0 + 1, clip.loop_last);
+  for (int j = 0; j < J; ++j) {
+    pose.rotations[j] = motion::slerp(c.rotation(f0, j), c.rotation(f1, j), a);
+    pose.translations[j] = c.translation(f0, j) + (c.translation(f1, j) - c.translation(f0, j)) * a;
+  }
+}
+
+std::vector<double> facing_track(const Character& character, const LocomotionClip& clip) {
+  const int F = static_cast<int>(character.path.size());
+  std::vector<double> facing(F, 0.0);
+  std::vector<bool> defined(F, false);
+  int first = -1;
+  for (int k = 0; k < F; ++k) {
+    const Vec2 tg = path_tangent(character, k);
+    if (std::hypot(tg.x, tg.y) > 1e-9) {
+      facing[k] = std::atan2(tg.y, tg.x) / kRad + character.heading_offset_deg;
+      defined[k] = true;
+      if (first < 0) first = k;
+    }
+  }
+  const double fallback = first >= 0 ? facing[first] : clip.facing_deg();
+  double last = fallback;
+  for (int k = 0; k < F; ++k) {
+    if (defined[k]) last = facing[k];
+    else facing[k] = last;
+  }
+  return facing;
+}
+
+motion::Clip synthesize_full_body(const Character& character, double fps, const LocomotionClip& clip,
+                                  const FullBodyOptions& options, FullBodyReport* report) {
+  check_tracks(character, fps);
+  const std::vector<double> tau = clip_times(character, fps, clip, options);
+  const std::vector<double> facing = facing_track(character, clip);
+  const int F = static_cast<int>(character.path.size());
+  const motion::Skeleton& sk = clip.clip.skeleton;
+  const int J = sk.joint_count();
+
+  motion::Clip out;
+  out.skeleton = sk;
+  out.frame_time = 1.0 / fps;
+  out.resize(F);
+  motion::Pose pose;
+  for (int k = 0; k < F; ++k) {
+    sample_loop(clip, tau[k], pose);
+    const motion::Transform pelvis =
+        motion::global_transform(sk, pose.rotations.data(), pose.translations.data(), clip.pelvis);
+    const Quat yaw = motion::quat_from_axis_angle({0, 1, 0}, -(facing[k] - clip.facing_deg()) * kRad);
+    const Vec3 ground{character.path[k].x * kCmPerM, 0, character.path[k].y * kCmPerM};
+    if (clip.pelvis != 0) {
+      pose.rotations[0] = yaw;
+      pose.translations[0] = {ground.x, pose.translations[0].y, ground.z};
+    }
+    motion::place_root(sk, pose.rotations.data(), pose.translations.data(), J, clip.pelvis,
+                       {ground.x, pelvis.translation.y, ground.z}, yaw * pelvis.rotation);
+    std::copy(pose.rotations.begin(), pose.rotations.end(), out.rotations.begin() + static_cast<long>(k) * J);
+    std::copy(pose.translations.begin(), pose.translations.end(), out.translations.begin() + static_cast<long>(k) * J);
+  }
+
+  FullBodyReport r;
+  r.frames = F;
+  const double span = character.time.back() - character.time.front();
+  r.mean_play_rate = F > 1 && span > 0 ? (tau.back() - tau.front()) / span : 1.0;
+  if (options.clean_feet) {
+    r.feet = clean_foot_sliding(out, options.feet);
+  } else {
+    const Legs legs = find_legs(sk);
+    r.feet.legs_found = legs.found();
+    const auto contacts = detect_foot_contacts(out, legs, options.feet);
+    r.feet.contacts = static_cast<int>(contacts.size());
+    for (const auto& c : contacts) r.feet.contact_frames += c.last - c.first + 1;
+    r.feet.before = r.feet.after = foot_sliding(out, legs, contacts);
+  }
+  if (report != nullptr) *report = r;
+  return out;
+}
+
+}  // namespace troupe::crowd

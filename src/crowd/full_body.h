@@ -1,0 +1,81 @@
+// Full-body re-synthesis of a crowd character (DESIGN.md §5 "Full body"):
+// its locomotion clip re-placed along its motion path and re-timed by its
+// time track, then cleaned of foot sliding.
+//
+// For scene frame start_frame + k (k = 0 … #F − 1), at the scene fps:
+//   1. Timing. The clip is sampled at clip time τ_k, looped over its cyclic
+//      segment (frame loop_first + (τ_k / frame_time mod the loop's
+//      length); rotations by slerp, translations linearly between the two
+//      frames around it). τ advances with the time track:
+//        τ_0 = ρ_0 · t_0,   τ_{k+1} = τ_k + ρ_k · (t_{k+1} − t_k),
+//      with the play rate ρ_k
+//        PlayRate::speed (default): the path's own speed over the step k →
+//          k+1 (m per scene second) ÷ the clip's speed, at most
+//          max_play_rate. On a time track that runs with the scene
+//          (t = frame / fps) the clip then covers exactly the distance the
+//          path does, step by step, so the feet do not slide; a time track
+//          slowed to half speed plays the clip at half speed;
+//        PlayRate::time_track: ρ = 1, τ_k = t_k: the clip plays at its own
+//          speed whatever the path does (the feet slide when they differ).
+//   2. Placement. The pelvis keeps the clip's height and its rotation, but
+//      its ground position is path[k] exactly (scene x, y → BVH X, Z; m →
+//      cm): the clip's own forward progress (and sway) is removed. The
+//      whole body is turned about the vertical so that the clip's facing
+//      points along the path tangent (scene.h path_tangent) turned by
+//      heading_offset_deg; with heading_offset_deg = the clip's facing
+//      offset (what assign_clips sets) the clip's direction of travel
+//      follows the tangent. Where the tangent is zero (a character standing
+//      still) the last defined heading is kept (the first one before it).
+//      The BVH root (joint 0) is put on the ground under the pelvis with
+//      that heading when the pelvis is below it.
+//   3. Feet (clean_feet): crowd/foot_contacts.h.
+//
+// The output clip has the locomotion clip's skeleton (cm, Y up), frame time
+// 1 / fps and as many frames as the path has points.
+#pragma once
+
+#include <vector>
+
+#include "crowd/foot_contacts.h"
+#include "crowd/locomotion.h"
+#include "crowd/scene.h"
+#include "motion/clip.h"
+
+namespace troupe::crowd {
+
+enum class PlayRate { speed, time_track };
+
+struct FullBodyOptions {
+  PlayRate play_rate = PlayRate::speed;
+  double max_play_rate = 3.0;  // PlayRate::speed: fastest playback, × the clip's speed
+  bool clean_feet = true;
+  FootContactOptions feet;
+};
+
+struct FullBodyReport {
+  int frames = 0;
+  double mean_play_rate = 0;  // mean ρ over the steps
+  FootCleanupReport feet;     // contacts and sliding (before = after when clean_feet is off)
+};
+
+// Clip time τ_k of every path point (seconds, not wrapped into the loop),
+// step 1 above. Throws motion::Error when fps is not positive or the time
+// track is shorter than the path.
+std::vector<double> clip_times(const Character& character, double fps, const LocomotionClip& clip,
+                               const FullBodyOptions& options = {});
+
+// The clip's pose at clip time `t` (seconds) played in a loop over its
+// cyclic segment, into `pose` (#J rotations and translations, cm; resized).
+void sample_loop(const LocomotionClip& clip, double t, motion::Pose& pose);
+
+// Facing of the character at each path point (scene angle, degrees): the
+// tangent's direction plus heading_offset_deg, step 2 above; NaN-free.
+std::vector<double> facing_track(const Character& character, const LocomotionClip& clip);
+
+// The character's full-body motion, steps 1–3. Throws motion::Error (naming
+// the character) for a path and time track of different lengths, or fps
+// not positive.
+motion::Clip synthesize_full_body(const Character& character, double fps, const LocomotionClip& clip,
+                                  const FullBodyOptions& options = {}, FullBodyReport* report = nullptr);
+
+}  // namespace troupe::crowd

@@ -1,0 +1,405 @@
+// Full-body re-synthesis of crowd characters (crowd/locomotion.h,
+// crowd/full_body.h, crowd/foot_contacts.h) on a synthetic walk built in
+// code: a pelvis travelling along +Z at 1 m/s with a 1 s gait cycle, each
+// foot planted for 60 % of the cycle at a known place and swung forward
+// for the rest, the legs solved to those feet with the two-bone IK.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "crowd/foot_contacts.h"
+#include "crowd/full_body.h"
+#include "crowd/locomotion.h"
+#include "motion/clip.h"
+#include "motion/error.h"
+#include "motion/fk.h"
+#include "motion/limb_ik.h"
+#include "motion/quat.h"
+
+using namespace troupe;
+using crowd::Character;
+using crowd::LocomotionClip;
+using motion::Vec3;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kFps = 30;
+constexpr double kSpeedCmS = 100;  // the synthetic walk's pelvis speed
+constexpr double kCycleS = 1.0;    // its gait cycle
+constexpr double kStance = 0.6;    // fraction of the cycle a foot is planted
+constexpr double kHipHeight = 85;
+constexpr double kAnkleHeight = 10;
+
+enum : int { kRoot, kHips, kSpine, kUpL, kLowL, kFootL, kToeL, kUpR, kLowR, kFootR, kToeR };
+
+motion::Skeleton walker_skeleton() {
+  motion::Skeleton s;
+  s.add_joint({"joint_Root", -1, {0, 0, 0}, {}});
+  s.add_joint({"Hips", kRoot, {0, kHipHeight, 0}, {}});
+  s.add_joint({"Spine", kHips, {0, 12, 0}, {}});
+  s.add_joint({"UpperLeg_L", kHips, {10, 0, 0}, {}});
+  s.add_joint({"LowerLeg_L", kUpL, {0, -42, 0}, {}});
+  s.add_joint({"Foot_L", kLowL, {0, -42, 0}, {}});
+  s.add_joint({"Toes_L", kFootL, {0, -8, 12}, {}});
+  s.add_joint({"UpperLeg_R", kHips, {-10, 0, 0}, {}});
+  s.add_joint({"LowerLeg_R", kUpR, {0, -42, 0}, {}});
+  s.add_joint({"Foot_R", kLowR, {0, -42, 0}, {}});
+  s.add_joint({"Toes_R", kFootR, {0, -8, 12}, {}});
+  return s;
+}
+
+double smoothstep(double x) { return x * x * (3 - 2 * x); }
+
+// World ankle position (cm) at time t of the foot at lateral position x
+// whose gait cycle is shifted by `shift` cycles; the walk travels +Z.
+Vec3 ankle_at(double t, double shift, double x) {
+  const double L = kSpeedCmS * kCycleS;  // stride
+  const double c = t / kCycleS + shift;
+  const double n = std::floor(c), phase = c - n;
+  const double plant = L * (n - shift + kStance / 2);  // where it stands during cycle n
+  if (phase < kStance) return {x, kAnkleHeight, plant};
+  const double s = (phase - kStance) / (1 - kStance);
+  return {x, kAnkleHeight + 8 * std::sin(kPi * s), plant + L * smoothstep(s)};
+}
+
+// The synthetic walk: `seconds` long at kFps. With `backwards` the body
+// faces −Z (hips turned half round) while it still travels +Z.
+motion::Clip synthetic_walk(double seconds = 3.0, bool backwards = false) {
+  motion::Clip clip;
+  clip.skeleton = walker_skeleton();
+  clip.frame_time = 1.0 / kFps;
+  const int F = static_cast<int>(std::lround(seconds * kFps)) + 1;
+  clip.resize(F);
+  const int J = clip.joint_count();
+  const motion::Quat hips_rotation =
+      backwards ? motion::quat_from_axis_angle({0, 1, 0}, kPi) : motion::Quat::identity();
+  const double side = backwards ? -1 : 1;  // world x of the left hip
+  for (int f = 0; f < F; ++f) {
+    const double t = f * clip.frame_time;
+    clip.translation(f, kHips) = {0, kHipHeight, kSpeedCmS * t};
+    clip.rotation(f, kHips) = hips_rotation;
+    const struct {
+      int up, low, foot;
+      double shift, x;
+    } legs[2] = {{kUpL, kLowL, kFootL, 0.0, 10 * side}, {kUpR, kLowR, kFootR, 0.5, -10 * side}};
+    for (const auto& leg : legs) {
+      motion::LimbIkJob job;
+      job.skeleton = &clip.skeleton;
+      job.translations = clip.translations.data() + static_cast<std::size_t>(f) * J;
+      job.rotations = clip.rotations.data() + static_cast<std::size_t>(f) * J;
+      job.joint_count = J;
+      job.upper = leg.up;
+      job.mid = leg.low;
+      job.end = leg.foot;
+      job.target_position = ankle_at(t, leg.shift, leg.x);
+      job.use_target_orientation = true;
+      job.target_orientation = hips_rotation;
+      job.pole = {0, 0, backwards ? -1.0 : 1.0};
+      job.softness = 0;
+      EXPECT_TRUE(job.Run());
+    }
+  }
+  return clip;
+}
+
+LocomotionClip walker(bool backwards = false) {
+  return crowd::analyze_locomotion(synthetic_walk(3.0, backwards), "synthetic/walk.bvh", "walk");
+}
+
+// A character of F points from `start` in direction `heading_deg` at `speed` m/s, time track = its own time.
+Character straight(int F, double speed, double heading_deg, crowd::Vec2 start = {0, 0}) {
+  Character c;
+  c.id = 5;
+  const double a = heading_deg * kPi / 180;
+  for (int k = 0; k < F; ++k) {
+    c.path.push_back({start.x + std::cos(a) * speed * k / kFps, start.y + std::sin(a) * speed * k / kFps});
+    c.time.push_back(k / kFps);
+  }
+  return c;
+}
+
+// Global transforms of every frame.
+std::vector<motion::Transform> globals_at(const motion::Clip& clip, int frame) {
+  return motion::forward_kinematics(clip.skeleton, clip.pose(frame));
+}
+
+// The horizontal facing of the hips (perpendicular to right hip → left hip), unit.
+Vec3 hips_forward(const std::vector<motion::Transform>& g) {
+  const Vec3 left = g[kUpL].translation - g[kUpR].translation;
+  const Vec3 f{-left.z, 0, left.x};
+  return f * (1.0 / motion::norm(f));
+}
+
+double max_rotation_difference(const motion::Clip& a, int fa, const motion::Clip& b, int fb) {
+  double worst = 0;
+  for (int j = 0; j < a.joint_count(); ++j)
+    if (j != kRoot && j != kHips) worst = std::max(worst, motion::geodesic_angle(a.rotation(fa, j), b.rotation(fb, j)));
+  return worst;
+}
+
+}  // namespace
+
+TEST(Locomotion, FindsTheGaitCycleSpeedAndFacingOfASyntheticWalk) {
+  const LocomotionClip w = walker();
+  EXPECT_EQ(w.pelvis, kHips);
+  const int n = w.loop_last - w.loop_first;
+  EXPECT_EQ(n % 30, 0) << "loop [" << w.loop_first << ", " << w.loop_last << "] is not whole 1 s cycles";
+  EXPECT_GE(n, 30);
+  EXPECT_LT(w.loop_error_cm, 1e-6);
+  EXPECT_NEAR(w.speed, 1.0, 1e-9);
+  EXPECT_NEAR(w.travel_deg, 90.0, 1e-9);  // +Z is scene +y
+  EXPECT_NEAR(w.facing_offset_deg, 0.0, 1e-9);
+
+  const LocomotionClip back = walker(true);
+  EXPECT_NEAR(back.speed, 1.0, 1e-9);
+  EXPECT_NEAR(std::fabs(back.facing_offset_deg), 180.0, 1e-9);
+}
+
+TEST(Locomotion, RejectsClipsThatCannotLoop) {
+  motion::Clip still = synthetic_walk(3.0);
+  for (int f = 0; f < still.frame_count(); ++f) still.translation(f, kHips).z = 0;
+  EXPECT_THROW(
+      {
+        try {
+          crowd::analyze_locomotion(still, "still.bvh", "walk");
+        } catch (const motion::Error& e) {
+          EXPECT_NE(std::string(e.what()).find("still.bvh: the pelvis does not travel"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      motion::Error);
+  EXPECT_THROW(crowd::analyze_locomotion(synthetic_walk(0.3), "short.bvh", "walk"), motion::Error);
+  EXPECT_THROW(crowd::analyze_locomotion(motion::slice(synthetic_walk(), 0, 2), "two.bvh", "walk"), motion::Error);
+  EXPECT_THROW(crowd::load_locomotion_library("/nonexistent-folder"), motion::Error);
+}
+
+TEST(Locomotion, SpeedMatchingAndClipAssignment) {
+  crowd::LocomotionLibrary lib;
+  for (double s : {0.7, 1.3, 2.6}) {
+    LocomotionClip c = walker();
+    c.speed = s;
+    c.path = "clip-" + std::to_string(s);
+    c.facing_offset_deg = s;  // to see which one was copied
+    lib.clips.push_back(c);
+  }
+  EXPECT_EQ(lib.closest(0.0).speed, 0.7);
+  EXPECT_EQ(lib.closest(1.0).speed, 0.7);  // a tie goes to the slower
+  EXPECT_EQ(lib.closest(1.1).speed, 1.3);
+  EXPECT_EQ(lib.closest(9.0).speed, 2.6);
+  EXPECT_EQ(lib.find(lib.clips[1].path), &lib.clips[1]);
+  EXPECT_EQ(lib.find("nothing"), nullptr);
+
+  crowd::Scene scene;
+  scene.fps = kFps;
+  scene.characters = {straight(40, 1.25, 0), straight(40, 2.4, 30), straight(40, 0.5, 90)};
+  for (int i = 0; i < 3; ++i) scene.characters[i].id = i + 1;
+  scene.characters[2].clip = "mine.bvh";
+  EXPECT_NEAR(crowd::character_speed(scene.characters[1], kFps), 2.4, 1e-9);
+  EXPECT_EQ(crowd::assign_clips(scene, lib), 2);
+  EXPECT_EQ(scene.characters[0].clip, lib.clips[1].path);
+  EXPECT_EQ(scene.characters[0].heading_offset_deg, 1.3);
+  EXPECT_EQ(scene.characters[1].clip, lib.clips[2].path);
+  EXPECT_EQ(scene.characters[2].clip, "mine.bvh");  // kept
+  EXPECT_EQ(crowd::assign_clips(scene, lib, true), 3);
+  EXPECT_EQ(scene.characters[2].clip, lib.clips[0].path);
+  EXPECT_THROW(crowd::assign_clips(scene, crowd::LocomotionLibrary{}, true), motion::Error);
+}
+
+TEST(FullBody, RootFollowsThePathAndTheBodyFacesAlongIt) {
+  const LocomotionClip w = walker();
+  for (double heading : {0.0, 90.0, -135.0, 200.0}) {
+    const Character c = straight(60, 1.0, heading, {2.0, -3.0});
+    crowd::FullBodyReport rep;
+    const motion::Clip body = crowd::synthesize_full_body(c, kFps, w, {}, &rep);
+    ASSERT_EQ(body.frame_count(), 60);
+    EXPECT_DOUBLE_EQ(body.frame_time, 1 / kFps);
+    const double a = heading * kPi / 180;
+    for (int k = 0; k < 60; ++k) {
+      EXPECT_DOUBLE_EQ(body.translation(k, kRoot).x, c.path[k].x * 100);
+      EXPECT_DOUBLE_EQ(body.translation(k, kRoot).z, c.path[k].y * 100);
+      const auto g = globals_at(body, k);
+      EXPECT_NEAR(g[kHips].translation.x, c.path[k].x * 100, 1e-9);
+      EXPECT_NEAR(g[kHips].translation.z, c.path[k].y * 100, 1e-9);
+      EXPECT_NEAR(g[kHips].translation.y, kHipHeight, 1e-9);
+      const Vec3 f = hips_forward(g);  // scene direction (x, y) = BVH (X, Z)
+      EXPECT_NEAR(f.x, std::cos(a), 1e-9) << "heading " << heading << " frame " << k;
+      EXPECT_NEAR(f.z, std::sin(a), 1e-9) << "heading " << heading << " frame " << k;
+    }
+  }
+}
+
+TEST(FullBody, StraightPathAlongXFacesX) {
+  const motion::Clip body = crowd::synthesize_full_body(straight(10, 1.0, 0), kFps, walker());
+  const Vec3 f = hips_forward(globals_at(body, 5));
+  EXPECT_NEAR(f.x, 1, 1e-12);
+  EXPECT_NEAR(f.z, 0, 1e-12);
+  // The backwards walk travels +Z facing −Z: its travel follows the path, so it faces −x.
+  const LocomotionClip back = walker(true);
+  Character c = straight(10, 1.0, 0);
+  c.heading_offset_deg = back.facing_offset_deg;
+  const Vec3 b = hips_forward(globals_at(crowd::synthesize_full_body(c, kFps, back), 5));
+  EXPECT_NEAR(b.x, -1, 1e-9);
+  EXPECT_NEAR(b.z, 0, 1e-9);
+  // A heading offset of 90° turns the body to face +y while it moves along +x.
+  c = straight(10, 1.0, 0);
+  c.heading_offset_deg = 90;
+  const Vec3 s = hips_forward(globals_at(crowd::synthesize_full_body(c, kFps, walker()), 5));
+  EXPECT_NEAR(s.x, 0, 1e-9);
+  EXPECT_NEAR(s.z, 1, 1e-9);
+}
+
+TEST(FullBody, HeadingFollowsACurvedPathsTangent) {
+  Character c;
+  c.id = 9;
+  const double r = 3.0, omega = 1.0 / 3.0;  // 1 m/s on a 3 m circle
+  for (int k = 0; k < 120; ++k) {
+    const double t = k / kFps;
+    c.path.push_back({r * std::cos(omega * t), r * std::sin(omega * t)});
+    c.time.push_back(t);
+  }
+  const motion::Clip body = crowd::synthesize_full_body(c, kFps, walker());
+  for (int k = 0; k < 120; k += 7) {
+    const crowd::Vec2 tg = crowd::path_tangent(c, k);
+    const double n = std::hypot(tg.x, tg.y);
+    const Vec3 f = hips_forward(globals_at(body, k));
+    EXPECT_NEAR(f.x, tg.x / n, 1e-9) << k;
+    EXPECT_NEAR(f.z, tg.y / n, 1e-9) << k;
+  }
+}
+
+TEST(FullBody, LoopsTheCyclicSegmentForAnyLength) {
+  const LocomotionClip w = walker();
+  const int n = w.loop_last - w.loop_first;
+  crowd::FullBodyOptions o;
+  o.play_rate = crowd::PlayRate::time_track;  // τ_k = t_k = k / 30: one clip frame per scene frame
+  o.clean_feet = false;
+  const Character c = straight(10 * 30 + 1, 1.0, 0);  // 10 s, several times the clip
+  const motion::Clip body = crowd::synthesize_full_body(c, kFps, w, o);
+  for (int k = 0; k < body.frame_count(); k += 13)
+    EXPECT_LT(max_rotation_difference(body, k, w.clip, w.loop_first + k % n), 1e-9) << k;
+  const std::vector<double> tau = crowd::clip_times(c, kFps, w, o);
+  for (int k = 0; k < body.frame_count(); ++k) EXPECT_DOUBLE_EQ(tau[k], c.time[k]);
+}
+
+TEST(FullBody, HalfSpeedTimeTrackPlaysTheClipAtHalfSpeed) {
+  const LocomotionClip w = walker();
+  for (const auto rate : {crowd::PlayRate::speed, crowd::PlayRate::time_track}) {
+    crowd::FullBodyOptions o;
+    o.play_rate = rate;
+    o.clean_feet = false;
+    const Character full = straight(121, 1.0, 0);
+    Character half = full;
+    for (std::size_t k = 0; k < half.time.size(); ++k) half.time[k] = full.time[k] / 2;
+    const motion::Clip a = crowd::synthesize_full_body(full, kFps, w, o);
+    const motion::Clip b = crowd::synthesize_full_body(half, kFps, w, o);
+    for (int k = 0; 2 * k < b.frame_count(); k += 5)
+      EXPECT_LT(max_rotation_difference(b, 2 * k, a, k), 1e-9) << k;
+    // and it is not the same motion played at full speed
+    EXPECT_GT(max_rotation_difference(b, 20, a, 20), 0.05);
+  }
+}
+
+TEST(FullBody, PlayRateFromSpeedKeepsFeetPlanted) {
+  const LocomotionClip w = walker();
+  const Character fast = straight(150, 1.5, 30);  // 1.5 × the clip's speed
+  crowd::FullBodyOptions by_speed, by_track;
+  by_speed.clean_feet = by_track.clean_feet = false;
+  by_track.play_rate = crowd::PlayRate::time_track;
+  crowd::FullBodyReport rs, rt;
+  crowd::synthesize_full_body(fast, kFps, w, by_speed, &rs);
+  crowd::synthesize_full_body(fast, kFps, w, by_track, &rt);
+  EXPECT_NEAR(rs.mean_play_rate, 1.5, 1e-9);
+  EXPECT_NEAR(rt.mean_play_rate, 1.0, 1e-12);
+  ASSERT_GT(rs.feet.contacts, 4);
+  ASSERT_GT(rt.feet.contacts, 4);
+  // Played at the path's speed the planted feet stay put (the synthetic walk has no sway);
+  // at the clip's own speed they slide by the difference, 50 cm/s.
+  EXPECT_LT(rs.feet.before.mean_speed_cm_s, 1.0);
+  EXPECT_GT(rt.feet.before.mean_speed_cm_s, 25.0);
+}
+
+TEST(FullBody, FootCleanupRemovesSlidingAndKeepsTheRootOnThePath) {
+  const LocomotionClip w = walker();
+  crowd::FullBodyOptions o;
+  o.play_rate = crowd::PlayRate::time_track;  // the clip at 1 m/s on a 1.3 m/s path: the feet slide
+  Character c = straight(150, 1.3, -60, {1, 1});
+  crowd::FullBodyReport rep;
+  const motion::Clip body = crowd::synthesize_full_body(c, kFps, w, o, &rep);
+  ASSERT_TRUE(rep.feet.legs_found);
+  ASSERT_GT(rep.feet.contacts, 4);
+  EXPECT_GT(rep.feet.before.mean_speed_cm_s, 15.0);
+  EXPECT_LT(rep.feet.after.mean_speed_cm_s, 0.1 * rep.feet.before.mean_speed_cm_s);
+  EXPECT_LT(rep.feet.after.mean_speed_cm_s, 2.0);
+  EXPECT_LT(rep.feet.max_pin_error_cm, 1.0);
+  o.clean_feet = false;
+  const motion::Clip raw = crowd::synthesize_full_body(c, kFps, w, o);
+  for (int k = 0; k < body.frame_count(); ++k) {
+    const auto g = globals_at(body, k);
+    EXPECT_NEAR(g[kHips].translation.x, c.path[k].x * 100, 1e-9);
+    EXPECT_NEAR(g[kHips].translation.z, c.path[k].y * 100, 1e-9);
+    // only the legs change
+    EXPECT_EQ(body.rotation(k, kSpine).w, raw.rotation(k, kSpine).w);
+    for (const auto& q : body.rotations) ASSERT_TRUE(motion::is_finite(q));
+  }
+}
+
+TEST(FootContacts, FindsThePlantedFeetOfTheSourceWalk) {
+  const motion::Clip clip = synthetic_walk(3.0);
+  const crowd::Legs legs = crowd::find_legs(clip.skeleton);
+  ASSERT_TRUE(legs.found());
+  EXPECT_EQ(legs.left.foot, kFootL);
+  EXPECT_EQ(legs.left.mid, kLowL);
+  EXPECT_EQ(legs.left.upper, kUpL);
+  EXPECT_EQ(legs.right.toe, kToeR);
+  const auto contacts = crowd::detect_foot_contacts(clip, legs);
+  ASSERT_GE(contacts.size(), 5u);
+  for (const auto& c : contacts) {
+    // Each pin is where the synthetic walk planted that foot (z = stride · (n − shift + 0.3)).
+    const double shift = c.side == 0 ? 0.0 : 0.5;
+    const double n = std::round(c.pin.z / kSpeedCmS + shift - kStance / 2);
+    EXPECT_NEAR(c.pin.z, kSpeedCmS * (n - shift + kStance / 2), 1.0) << "side " << c.side << " frames " << c.first;
+    EXPECT_NEAR(c.pin.y, kAnkleHeight, 1e-6);
+    if (c.first > 0 && c.last + 1 < clip.frame_count()) {
+      EXPECT_GE(c.last - c.first + 1, 10);  // a whole stance is 18 frames (its ends may be cut where the foot lifts)
+    }
+  }
+  const crowd::FootSliding s = crowd::foot_sliding(clip, legs, contacts);
+  EXPECT_GT(s.steps, 40);
+  EXPECT_LT(s.mean_speed_cm_s, 1e-6);
+  // No legs: nothing found, nothing changed.
+  motion::Clip legless;
+  legless.skeleton.add_joint({"Hips", -1, {0, 90, 0}, {}});
+  legless.resize(5);
+  EXPECT_TRUE(crowd::detect_foot_contacts(legless, crowd::find_legs(legless.skeleton)).empty());
+  EXPECT_FALSE(crowd::clean_foot_sliding(legless).legs_found);
+}
+
+TEST(FullBody, StandingStillAndBadInput) {
+  const LocomotionClip w = walker();
+  Character still;
+  still.id = 12;
+  for (int k = 0; k < 20; ++k) {
+    still.path.push_back({1, 2});
+    still.time.push_back(k / kFps);
+  }
+  crowd::FullBodyReport rep;
+  const motion::Clip body = crowd::synthesize_full_body(still, kFps, w, {}, &rep);
+  EXPECT_EQ(rep.mean_play_rate, 0);  // no distance to cover: the clip holds still
+  for (const auto& q : body.rotations) ASSERT_TRUE(motion::is_finite(q));
+  for (const auto& t : body.translations) ASSERT_TRUE(motion::is_finite(t));
+  const Vec3 f = hips_forward(globals_at(body, 10));  // the clip's own facing, +Z
+  EXPECT_NEAR(f.z, 1, 1e-9);
+
+  Character bad = straight(10, 1, 0);
+  bad.time.pop_back();
+  try {
+    crowd::synthesize_full_body(bad, kFps, w);
+    ADD_FAILURE() << "no error";
+  } catch (const motion::Error& e) {
+    EXPECT_STREQ(e.what(), "character id 5: time track has 9 points, the path 10");
+  }
+  EXPECT_THROW(crowd::synthesize_full_body(straight(10, 1, 0), 0.0, w), motion::Error);
+}
