@@ -57,7 +57,30 @@ echo
 echo "== troupe perf eval: every method on the held-out split, with a report folder"
 "$troupe" perf eval "${data_args[@]}" --db "$out/perf.db" --report "$out/perf-report"
 
+crowd_src="$data/crowd/ucy/students03/obsmat.txt"
 echo
+echo "== troupe crowd import: students03 (UCY) with its groups as interactions and clips matched to speed"
+"$troupe" crowd import "$crowd_src" "${data_args[@]}" --out "$out/students03.json"
+
+echo
+echo "== troupe crowd edit: a cage around the south-west crowd, pinned, dragged; collisions resolved"
+"$troupe" crowd edit "$out/students03.json" --ops examples/crowd/students03-edit.json \
+  --out "$out/students03-edited.json" --history "$out/students03-history.json"
+
+echo
+echo "== troupe crowd export: three characters as full-body BVH and glTF, their paths as CSV"
+"$troupe" crowd export "$out/students03-edited.json" "${data_args[@]}" --characters 1,2,3 \
+  --bvh "$out/students03-bvh" --gltf "$out/students03.glb" --csv "$out/students03-paths.csv"
+
+echo
+echo "== troupe crowd render: before and after"
+"$troupe" crowd render "$out/students03.json" --out "$out/students03-before.png"
+"$troupe" crowd render "$out/students03-edited.json" --before "$out/students03.json" --cages \
+  --out "$out/students03-after.png"
+
+echo
+echo "Crowd edit: $out/students03-edited.json (history $out/students03-history.json); pictures" \
+  "$out/students03-before.png and $out/students03-after.png; full body $out/students03.glb and $out/students03-bvh/"
 echo "Reconstruction: $out/walk_proud_kcca.bvh (sensors: $out/walk_proud_kcca.sensors.csv)"
 echo "Evaluation report: $out/perf-report/report.md"
 echo "Results are in $out/:"

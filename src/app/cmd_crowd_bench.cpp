@@ -37,7 +37,8 @@ struct Row {
   int characters = 0;
   long long path_points = 0;
   int cage_vertices = 0;
-  double solve_ms = 0, multiply_ms = 0, snapback_ms = 0, laplacian_ms = 0, laplacian_setup_ms = 0, precompute_ms = 0;
+  double solve_ms = 0, multiply_ms = 0, multiply_1t_ms = 0, snapback_ms = 0, laplacian_ms = 0, laplacian_setup_ms = 0,
+         precompute_ms = 0;
   int snapback_violations = 0;
   double snapback_max_ratio = 0;
 };
@@ -99,6 +100,15 @@ Row bench_scene(crowd::GeneratedKind kind, const BenchCliOptions& o) {
     }
     row.solve_ms = solve / n;
     row.multiply_ms = mult / n;
+    // The same path update on one thread, for the ratio.
+    const auto v = ed.deformed_boundary();
+    mult = 0;
+    for (int k = 0; k < n; ++k) {
+      t0 = Clock::now();
+      CageDeformJob{&binding, v.data(), disp.data(), 1}.Run();
+      mult += ms_since(t0);
+    }
+    row.multiply_1t_ms = mult / n;
   }
   {
     // Snapback: a drag far enough to stretch edges beyond 2×, then release.
@@ -161,24 +171,33 @@ void run_table(const BenchCliOptions& o) {
                    {"cage_vertices", r.cage_vertices},
                    {"solve_ms", r.solve_ms},
                    {"multiply_ms", r.multiply_ms},
+                   {"multiply_one_thread_ms", r.multiply_1t_ms},
                    {"snapback_ms", r.snapback_ms},
                    {"laplacian_ms", r.laplacian_ms},
                    {"laplacian_setup_ms", r.laplacian_setup_ms},
+                   {"laplacian_full_ms", r.laplacian_setup_ms + r.laplacian_ms},
                    {"precompute_ms", r.precompute_ms},
                    {"speedup_vs_laplacian", r.laplacian_ms / (r.solve_ms + r.multiply_ms)},
+                   {"speedup_vs_laplacian_full", (r.laplacian_setup_ms + r.laplacian_ms) / (r.solve_ms + r.multiply_ms)},
                    {"snapback_max_ratio", r.snapback_max_ratio}});
     fmt::print("{}\n", nlohmann::json{{"repeats", o.repeats}, {"rows", j}}.dump(2));
     return;
   }
   fmt::print("thesis table 4.2 (each figure the mean of {}; ms per mouse move unless said)\n", o.repeats);
-  fmt::print("{:>6} {:>9} {:>6} {:>8} {:>9} {:>9} {:>10} {:>9} {:>11} {:>9}\n", "chars", "path pts", "cage", "solve",
-             "multiply", "snapback", "Laplacian", "speedup", "Lap. setup", "precomp.");
-  for (const Row& r : rows)
-    fmt::print("{:>6} {:>9} {:>6} {:>8.3f} {:>9.3f} {:>9.3f} {:>10.3f} {:>8.0f}x {:>11.1f} {:>9.2f}\n", r.characters,
-               r.path_points, r.cage_vertices, r.solve_ms, r.multiply_ms, r.snapback_ms, r.laplacian_ms,
-               r.laplacian_ms / (r.solve_ms + r.multiply_ms), r.laplacian_setup_ms, r.precompute_ms);
-  fmt::print("speedup = Laplacian update / (solve + multiply); Lap. setup = its assembly and factorization per drag\n"
-             "start; precomp. = the cage editor's per drag start. Thesis (i7 2014): 600 chars: 3, 42, 621, 7,324 ms.\n");
+  fmt::print("{:>6} {:>9} {:>5} {:>7} {:>9} {:>9} {:>9} {:>10} {:>8} {:>11} {:>8} {:>9}\n", "chars", "path pts", "cage",
+             "solve", "multiply", "(1 thr.)", "snapback", "Laplacian", "speedup", "Lap. + fact", "speedup", "precomp.");
+  for (const Row& r : rows) {
+    const double update = r.solve_ms + r.multiply_ms, full = r.laplacian_setup_ms + r.laplacian_ms;
+    fmt::print("{:>6} {:>9} {:>5} {:>7.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>10.3f} {:>7.1f}x {:>11.1f} {:>7.0f}x {:>9.1f}\n",
+               r.characters, r.path_points, r.cage_vertices, r.solve_ms, r.multiply_ms, r.multiply_1t_ms, r.snapback_ms,
+               r.laplacian_ms, r.laplacian_ms / update, full, full / update, r.precompute_ms);
+  }
+  fmt::print(
+      "solve: the local/global iterations of one mouse move; multiply: the path update p̂ = Λ·v̂ (all threads, then one);\n"
+      "Laplacian: the baseline's update with its factorization reused; Lap. + fact: with the assembly and\n"
+      "factorization of its system (what re-solving the whole system costs); speedup: over our update\n"
+      "(solve + multiply); precomp.: the cage editor's factorization at a drag start.\n"
+      "Thesis (i7 2014), 600 characters: solve 3, multiply 42, snapback 621, Laplacian 7,324 ms.\n");
 }
 
 void run_collisions(const BenchCliOptions& o) {

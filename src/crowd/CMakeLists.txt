@@ -42,3 +42,6 @@ find_package(CGAL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 target_link_libraries(troupe_crowd PRIVATE CGAL::CGAL Eigen3::Eigen OpenMP::OpenMP_CXX)
+# OpenMP is for our own parallel loops; Eigen's small products must not
+# spawn threads of their own (a loss at these sizes, and worse on a busy machine).
+target_compile_definitions(troupe_crowd PRIVATE EIGEN_DONT_PARALLELIZE)

@@ -145,6 +145,7 @@ void CageDeformJob::Run() const {
   for (long long r = 0; r < rows; ++r) {
     const float* row = w + r * m;
     float sx = 0, sy = 0;
+#pragma omp simd reduction(+ : sx, sy)
     for (int i = 0; i < m; ++i) sx += row[i] * px[i], sy += row[i] * py[i];
     o[r] = {sx, sy};
   }

@@ -61,11 +61,6 @@ void add_expr_rot(double* rx, double* ry, const PointExpr& e, double s) {
   for (std::size_t i = 0; i < e.w.size(); ++i) rx[2 * i + 1] += -s * e.w[i], ry[2 * i] += s * e.w[i];
 }
 
-Vec2 eval(const PointExpr& e, const VectorXd& x) {
-  Vec2 p = e.c;
-  for (std::size_t i = 0; i < e.w.size(); ++i) p.x += e.w[i] * x[2 * i], p.y += e.w[i] * x[2 * i + 1];
-  return p;
-}
 
 int tangent_lo(int k) { return k > 0 ? k - 1 : 0; }
 int tangent_hi(int k, int n) { return k + 1 < n ? k + 1 : n - 1; }
@@ -88,6 +83,7 @@ struct SpatialEditor::Impl {
   // E_B (eq. 4.7), one row pair per interaction: p̂a − p̂b = W_k·v̂ + cd_k
   // (x and y alike), wanted at L0_k·(p̄a − p̄b)/‖p̄a − p̄b‖.
   MatrixXd wb_mat;                              // #pairs × #m
+  MatrixXd wb_mat_t;                            // its transpose (#m × #pairs), rows contiguous
   std::vector<Vec2> b_cd;                       // #pairs constants
   std::vector<double> b_rest_len;               // #pairs, metres
   int n_inter = 0;
@@ -152,23 +148,28 @@ struct SpatialEditor::Impl {
     return E;
   }
 
-  // E_B targets b_k from the current iterate (eq. 4.7), #pairs × 2.
-  Eigen::MatrixX2d distance_targets() const {
-    Eigen::MatrixX2d V(m, 2);
-    for (int i = 0; i < m; ++i) V(i, 0) = x[2 * i], V(i, 1) = x[2 * i + 1];
-    Eigen::MatrixX2d D = wb_mat * V;
-    for (Eigen::Index k = 0; k < D.rows(); ++k) {
-      const double dx = D(k, 0) + b_cd[k].x, dy = D(k, 1) + b_cd[k].y;
+  // E_B (eq. 4.7) at the current iterate: its targets b_k = s_k·Δ_k − cd_k
+  // with Δ_k = W_k·v̂ + cd_k the current offset and s_k = L0_k/‖Δ_k‖; adds
+  // w2·Wᵀb to the x and y unknowns of the boundary vertices and returns
+  // Σ‖b_k‖². One fused pass over W (#pairs × #m), row by row.
+  double add_distance_rhs(VectorXd& r, double w2) const {
+    const Eigen::Index P = wb_mat.rows();
+    if (!P) return 0;
+    Eigen::VectorXd vx(m), vy(m), rx = Eigen::VectorXd::Zero(m), ry = Eigen::VectorXd::Zero(m);
+    for (int i = 0; i < m; ++i) vx[i] = x[2 * i], vy[i] = x[2 * i + 1];
+    double sq = 0;
+    for (Eigen::Index k = 0; k < P; ++k) {
+      const auto row = wb_mat_t.col(k);  // W_k as a contiguous column of Wᵀ
+      const double dx = row.dot(vx) + b_cd[k].x, dy = row.dot(vy) + b_cd[k].y;
       const double len = std::hypot(dx, dy);
       const double sc = len > 1e-9 ? b_rest_len[k] / len : 1.0;
-      D(k, 0) = sc * dx - b_cd[k].x, D(k, 1) = sc * dy - b_cd[k].y;
+      const double tx = sc * dx - b_cd[k].x, ty = sc * dy - b_cd[k].y;
+      rx.noalias() += tx * row;
+      ry.noalias() += ty * row;
+      sq += tx * tx + ty * ty;
     }
-    return D;
-  }
-  // wb²·Wᵀb spread onto the x and y unknowns of the boundary vertices.
-  void add_distance_rhs(VectorXd& r, const Eigen::MatrixX2d& targets, double w2) const {
-    const Eigen::MatrixX2d R = wb_mat.transpose() * targets;
-    for (int i = 0; i < m; ++i) r[2 * i] += w2 * R(i, 0), r[2 * i + 1] += w2 * R(i, 1);
+    for (int i = 0; i < m; ++i) r[2 * i] += w2 * rx[i], r[2 * i + 1] += w2 * ry[i];
+    return sq;
   }
 
   // Max eq. 4.1 residual (both forms) over the cage's interactions: the E_M rows' residual.
@@ -371,6 +372,7 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
   d.wb_mat.resize(static_cast<Eigen::Index>(wb_rows.size()), d.m);
   for (std::size_t k = 0; k < wb_rows.size(); ++k)
     for (int i = 0; i < d.m; ++i) d.wb_mat(static_cast<Eigen::Index>(k), i) = wb_rows[k][i];
+  d.wb_mat_t = d.wb_mat.transpose();
   if (d.wb_mat.rows()) {
     const MatrixXd G = d.wb_mat.transpose() * d.wb_mat;
     for (int i = 0; i < d.m; ++i)
@@ -406,19 +408,26 @@ SpatialSolveStats SpatialEditor::solve(const std::vector<Vec2>& targets) {
     d.handles.rhs[2 * h] = targets[h].x - c.x;
     d.handles.rhs[2 * h + 1] = targets[h].y - c.y;
   }
-  const double wc2 = d.opt.wc * d.opt.wc, wm2 = d.opt.wm * d.opt.wm, wb2 = d.opt.wb * d.opt.wb;
-  const int n = 2 * d.N;
+  const double wc2 = d.opt.wc * d.opt.wc, wb2 = d.opt.wb * d.opt.wb;
   d.rhs_const = d.rhs_fixed;
   const auto vec = [](const Rows& r) { return Eigen::Map<const VectorXd>(r.rhs.data(), r.count()); };
   if (d.handles.count()) d.rhs_const.noalias() += wc2 * d.handles.mat().transpose() * vec(d.handles);
+  // E_B's targets (eq. 4.7) come from the paths as they are when this
+  // update starts (p̄ = the previous update's result) and are held over its
+  // iterations: one pass over the interactions per mouse move instead of
+  // one per iteration. The very first iteration of a drag runs without E_B.
+  VectorXd distance_rhs;
   for (int it = 0; it < std::max(1, d.opt.iterations); ++it) {
     d.local_step();
     VectorXd b = d.arap_rhs() + d.rhs_const + d.eps * d.x;
     if (d.iteration == 0) {
       d.x = d.first.solve(b);
     } else {
-      if (d.wb_mat.rows()) d.add_distance_rhs(b, d.distance_targets(), wb2);
-      d.x = d.later.solve(b);
+      if (distance_rhs.size() == 0) {
+        distance_rhs = VectorXd::Zero(2 * d.N);
+        d.add_distance_rhs(distance_rhs, wb2);
+      }
+      d.x = d.later.solve(b + distance_rhs);
     }
     ++d.iteration;
   }
@@ -474,11 +483,7 @@ SnapbackProblem SpatialEditor::snapback_problem() const {
   term(pinned, vec(pinned), wc2);
   term(d.fixed, vec(d.fixed), wc2);
   term(d.motion, vec(d.motion), wm2);
-  if (d.wb_mat.rows()) {
-    const Eigen::MatrixX2d t = d.distance_targets();
-    d.add_distance_rhs(r, t, wb2);
-    c0 += wb2 * t.squaredNorm();
-  }
+  c0 += wb2 * d.add_distance_rhs(r, wb2);
   SnapbackProblem p;
   p.n = n;
   p.S0.resize(static_cast<std::size_t>(n) * n);

@@ -11,7 +11,8 @@
 //   E_M  the spatial interactions between enclosed points (eq. 4.1 with the
 //        coordinates substituted);
 //   E_B  from the second iteration on, the interacting pairs' distances
-//        (eq. 4.7).
+//        (eq. 4.7), their targets taken from the paths at the start of each
+//        update (the previous mouse move's result).
 // libigl style: begin() factorizes for one constraint set (a drag start),
 // solve() runs a few local/global iterations per new handle targets (a
 // mouse move) with back-substitution only; release() runs snapback.
