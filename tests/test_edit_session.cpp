@@ -14,11 +14,6 @@ using namespace troupe::crowd;
 
 namespace {
 
-void solve_coefficients(Vec2 d, Vec2 t, double& cx, double& cy) {
-  cx = dot(d, t) / dot(t, t);
-  cy = dot(d, rot90(t)) / dot(t, t);
-}
-
 // Four characters walking along +x in two pairs, each pair interacting
 // every 10 frames.
 Scene pairs() {
@@ -34,10 +29,8 @@ Scene pairs() {
   }
   for (int pair : {0, 2})
     for (int k = 0; k < 90; k += 10) {
-      SpatialInteraction it{pair, k, pair + 1, k, 0, 0, 0, 0};
-      const Vec2 pa = s.characters[pair].path[k], pb = s.characters[pair + 1].path[k];
-      solve_coefficients(pa - pb, path_tangent(s.characters[pair + 1], k), it.cx, it.cy);
-      solve_coefficients(pb - pa, path_tangent(s.characters[pair], k), it.dx, it.dy);
+      SpatialInteraction it;
+      EXPECT_TRUE(exact_spatial_interaction(s, pair, k, pair + 1, k, it));
       s.spatial.push_back(it);
       s.temporal.push_back({pair, k, pair + 1, k, 0});
     }

@@ -23,7 +23,6 @@ Vec2 sub(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
 Vec2 add(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
 double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 double dist(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
-Vec2 rot90(Vec2 a) { return {-a.y, a.x}; }
 
 // A character of n points at 30 fps whose path point i is at(i), metres.
 Character character(long id, int n, const std::function<Vec2(int)>& at) {
@@ -36,32 +35,14 @@ Character character(long id, int n, const std::function<Vec2(int)>& at) {
   return c;
 }
 
-// Eq. 4.1 both ways between point i of a and point j of b, with c and d
-// solved so that it holds exactly in `s`.
+// Eq. 4.1 both ways between point i of a and point j of b, holding exactly in `s`.
 SpatialInteraction exact_interaction(const Scene& s, int a, int i, int b, int j) {
-  const Vec2 pa = s.characters[static_cast<std::size_t>(a)].path[static_cast<std::size_t>(i)];
-  const Vec2 pb = s.characters[static_cast<std::size_t>(b)].path[static_cast<std::size_t>(j)];
-  const Vec2 ta = path_tangent(s.characters[static_cast<std::size_t>(a)], i);
-  const Vec2 tb = path_tangent(s.characters[static_cast<std::size_t>(b)], j);
-  const Vec2 ab = sub(pa, pb), ba = sub(pb, pa);
-  SpatialInteraction it{a, i, b, j, 0, 0, 0, 0};
-  it.cx = dot(ab, tb) / dot(tb, tb);
-  it.cy = dot(ab, rot90(tb)) / dot(tb, tb);
-  it.dx = dot(ba, ta) / dot(ta, ta);
-  it.dy = dot(ba, rot90(ta)) / dot(ta, ta);
+  SpatialInteraction it;
+  EXPECT_TRUE(exact_spatial_interaction(s, a, i, b, j, it));
   return it;
 }
 
-// Eq. 4.1 residual (the larger of both forms) of an interaction in `s`, metres.
-double residual(const Scene& s, const SpatialInteraction& it) {
-  const Character& a = s.characters[static_cast<std::size_t>(it.a)];
-  const Character& b = s.characters[static_cast<std::size_t>(it.b)];
-  const Vec2 pa = a.path[static_cast<std::size_t>(it.i)], pb = b.path[static_cast<std::size_t>(it.j)];
-  const Vec2 ta = path_tangent(a, it.i), tb = path_tangent(b, it.j);
-  const Vec2 ca = add(pb, add(Vec2{tb.x * it.cx, tb.y * it.cx}, Vec2{rot90(tb).x * it.cy, rot90(tb).y * it.cy}));
-  const Vec2 cb = add(pa, add(Vec2{ta.x * it.dx, ta.y * it.dx}, Vec2{rot90(ta).x * it.dy, rot90(ta).y * it.dy}));
-  return std::max(dist(pa, ca), dist(pb, cb));
-}
+double residual(const Scene& s, const SpatialInteraction& it) { return spatial_residual(s, it); }
 
 // Two characters of n points walking side by side 0.6 m apart along a
 // gentle curve, 1.3 m/s, with interactions every `every` frames.

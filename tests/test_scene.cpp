@@ -574,3 +574,48 @@ TEST(SceneJsonSpeed, SaveAndLoad600CharactersOf384Points) {
 
 }  // namespace
 }  // namespace troupe::crowd
+
+namespace troupe::crowd {
+
+TEST(SceneCages, CagesAndTrackOrderRoundTripAndValidate) {
+  Scene s = small_scene();
+  s.cages.push_back({CageDomain::space, {{-1, -1}, {3, -1}, {3, 2}, {-1, 2}}});
+  s.cages.push_back({CageDomain::time, {{0.05, -0.5}, {0.65, -0.5}, {0.65, 1.5}, {0.05, 1.5}}});
+  s.track_order = {1, 0};
+  EXPECT_EQ(s.track_row(0), 1);
+  EXPECT_EQ(s.track_row(1), 0);
+  expect_identical(scene_from_json(scene_to_json(s), "mem.json"), s);
+
+  Scene bad = s;
+  bad.track_order = {1, 1};
+  EXPECT_NE(validate_message(bad).find("track_order[1] = 1 is listed twice"), std::string::npos) << validate_message(bad);
+  bad.track_order = {0};
+  EXPECT_NE(validate_message(bad).find("track_order lists 1 tracks for 2 characters"), std::string::npos);
+  bad = s;
+  bad.cages[0].boundary = {{0, 0}, {1, 1}, {2, 2}};
+  EXPECT_NE(validate_message(bad).find("cage 0: the boundary encloses no area"), std::string::npos);
+  bad.cages[0].boundary = {{0, 0}, {1, 1}};
+  EXPECT_EQ(validate_where(bad), "cages[0].boundary");
+  const std::string text = scene_to_json(s);
+  std::string wrong = text;
+  wrong.replace(wrong.find("\"time\", \"boundary\""), 6, "\"tyme\"");
+  try {
+    scene_from_json(wrong, "w.json");
+    ADD_FAILURE();
+  } catch (const motion::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("expected \"space\" or \"time\""), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneInteractions, ExactInteractionHasZeroResidualAndStandingStillHasNone) {
+  Scene s = small_scene();
+  SpatialInteraction it;
+  ASSERT_TRUE(exact_spatial_interaction(s, 0, 1, 1, 1, it));
+  EXPECT_LT(spatial_residual(s, it), 1e-12);
+  s.characters[1].path[1] = {1.3, 1.2};
+  EXPECT_GT(spatial_residual(s, it), 0.2);
+  s.characters[0].path = {{0, 0}, {0, 0}, {0, 0}};
+  EXPECT_FALSE(exact_spatial_interaction(s, 0, 1, 1, 1, it));
+}
+
+}  // namespace troupe::crowd

@@ -13,18 +13,9 @@ using namespace troupe::crowd;
 
 namespace {
 
-// Solves eq. 4.1 for (c_x, c_y): p_a − p_b = c_x·t + c_y·R90·t.
-void solve_coefficients(Vec2 d, Vec2 t, double& cx, double& cy) {
-  const double t2 = dot(t, t);
-  cx = dot(d, t) / t2;
-  cy = dot(d, rot90(t)) / t2;
-}
-
 SpatialInteraction interaction(const Scene& s, int a, int i, int b, int j) {
-  SpatialInteraction it{a, i, b, j, 0, 0, 0, 0};
-  const Vec2 pa = s.characters[a].path[i], pb = s.characters[b].path[j];
-  solve_coefficients(pa - pb, path_tangent(s.characters[b], j), it.cx, it.cy);
-  solve_coefficients(pb - pa, path_tangent(s.characters[a], i), it.dx, it.dy);
+  SpatialInteraction it;
+  EXPECT_TRUE(exact_spatial_interaction(s, a, i, b, j, it));
   return it;
 }
 
@@ -77,17 +68,6 @@ std::vector<SpatialHandle> all_vertices(const std::vector<Vec2>& targets) {
   for (int i = 0; i < static_cast<int>(targets.size()); ++i)
     h.push_back({SpatialHandle::Kind::cage_vertex, i, {}, targets[i]});
   return h;
-}
-
-double eq41_residual(const Scene& s) {
-  double worst = 0;
-  for (const auto& it : s.spatial) {
-    const Vec2 pa = s.characters[it.a].path[it.i], pb = s.characters[it.b].path[it.j];
-    const Vec2 tb = path_tangent(s.characters[it.b], it.j), ta = path_tangent(s.characters[it.a], it.i);
-    worst = std::max(worst, norm(pa - (pb + it.cx * tb + it.cy * rot90(tb))));
-    worst = std::max(worst, norm(pb - (pa + it.dx * ta + it.dy * rot90(ta))));
-  }
-  return worst;
 }
 
 }  // namespace
@@ -147,7 +127,7 @@ TEST(SpatialEditor, RotatingAllCageVerticesRotatesPathsRigidlyWithZeroEnergy) {
   }
   Scene out = s.scene;
   apply_cage_displacements(s.binding, d, out);
-  EXPECT_LT(eq41_residual(out), 1e-4);  // eq. 4.1 is rotation invariant
+  EXPECT_LT(max_spatial_residual(out), 1e-4);  // eq. 4.1 is rotation invariant
 }
 
 TEST(SpatialEditor, DraggingOneCornerKeepsInteractionsWithinOneCentimetre) {
@@ -164,7 +144,7 @@ TEST(SpatialEditor, DraggingOneCornerKeepsInteractionsWithinOneCentimetre) {
   EXPECT_GT(st.energy_arap, 1e-6);  // it did deform
   Scene out = s.scene;
   apply_cage_displacements(s.binding, s.displacements(ed), out);
-  EXPECT_LT(eq41_residual(out), 0.01);
+  EXPECT_LT(max_spatial_residual(out), 0.01);
   // The far corner moved, the pinned one did not.
   EXPECT_GT(norm(out.characters[2].path[59] - s.scene.characters[2].path[59]), 0.3);
   EXPECT_LT(norm(ed.deformed_boundary()[0] - kBox[0]), 0.05);

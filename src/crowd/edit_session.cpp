@@ -66,18 +66,6 @@ void check_cage(const Scene& s, int cage, CageDomain want) {
                         (want == CageDomain::space ? "space" : "time") + " cage");
 }
 
-// Max eq. 4.1 residual over the scene's spatial interactions.
-double spatial_residual(const Scene& s) {
-  double worst = 0;
-  for (const auto& it : s.spatial) {
-    const Vec2 pa = s.characters[it.a].path[it.i], pb = s.characters[it.b].path[it.j];
-    const Vec2 tb = path_tangent(s.characters[it.b], it.j), ta = path_tangent(s.characters[it.a], it.i);
-    worst = std::max(worst, norm(pa - (pb + it.cx * tb + it.cy * rot90(tb))));
-    worst = std::max(worst, norm(pb - (pa + it.dx * ta + it.dy * rot90(ta))));
-  }
-  return worst;
-}
-
 long long moved(const Scene& a, const Scene& b) {
   long long n = 0;
   for (std::size_t c = 0; c < a.characters.size() && c < b.characters.size(); ++c)
@@ -274,7 +262,7 @@ struct EditSession::Impl {
     }
     r.snapback_ms = ms_since(t0);
     write(o, work);
-    if (o.space) r.interaction_residual_m = spatial_residual(work);
+    if (o.space) r.interaction_residual_m = max_spatial_residual(work);
   }
 };
 
@@ -316,7 +304,7 @@ OpReport EditSession::apply(const EditOp& op) {
       d.release(*od, work, r);
     } else {
       d.write(*od, work);
-      if (space) r.interaction_residual_m = spatial_residual(work);
+      if (space) r.interaction_residual_m = max_spatial_residual(work);
       r.note = "drag open: release to finish";
       opened = std::move(od);
     }

@@ -134,23 +134,9 @@ int add_group(Scene& scene, const GroupSpec& g, long first_id) {
 
 // ---------------------------------------------------------------- interactions
 
-// Eq. 4.1 solved for (cx, cy): p_a − p_b = cx·t + cy·R90·t, with t ≠ 0.
-void solve_offset(Vec2 pa, Vec2 pb, Vec2 t, double& cx, double& cy) {
-  const double dx = pa.x - pb.x, dy = pa.y - pb.y;
-  const double tt = t.x * t.x + t.y * t.y;
-  cx = (dx * t.x + dy * t.y) / tt;
-  cy = (dx * -t.y + dy * t.x) / tt;
-}
-
 void add_spatial(Scene& scene, int a, int i, int b, int j) {
-  const Character& ca = scene.characters[static_cast<std::size_t>(a)];
-  const Character& cb = scene.characters[static_cast<std::size_t>(b)];
-  SpatialInteraction s{a, i, b, j, 0, 0, 0, 0};
-  solve_offset(ca.path[static_cast<std::size_t>(i)], cb.path[static_cast<std::size_t>(j)], path_tangent(cb, j), s.cx,
-               s.cy);
-  solve_offset(cb.path[static_cast<std::size_t>(j)], ca.path[static_cast<std::size_t>(i)], path_tangent(ca, i), s.dx,
-               s.dy);
-  scene.spatial.push_back(s);
+  SpatialInteraction s;
+  if (exact_spatial_interaction(scene, a, i, b, j, s)) scene.spatial.push_back(s);
 }
 
 void add_temporal(Scene& scene, int a, int i, int b, int j) {

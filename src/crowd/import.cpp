@@ -46,8 +46,6 @@ bool whole_number(double v, long& out) {
 Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
 Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
 Vec2 operator*(Vec2 a, double s) { return {a.x * s, a.y * s}; }
-double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
-Vec2 rot90(Vec2 a) { return {-a.y, a.x}; }
 
 // One pedestrian's observations, ordered by time: times τ_k (s) and positions.
 struct Track {
@@ -92,16 +90,6 @@ bool resample(const Track& tr, double fps, Character& out) {
   return true;
 }
 
-// c of eq. 4.1 for p_a = p_b + c_x·t + c_y·R90·t, or false when t ≈ 0.
-bool solve_offset(Vec2 pa, Vec2 pb, Vec2 t, double& cx, double& cy) {
-  const double n2 = dot(t, t);
-  if (!(n2 > 1e-12)) return false;
-  const Vec2 d = pa - pb;
-  cx = dot(d, t) / n2;
-  cy = dot(d, rot90(t)) / n2;
-  return true;
-}
-
 void add_group_interactions(Scene& scene, const std::vector<Group>& groups, double interval_s, ImportReport& rep) {
   std::map<long, int> index;
   for (std::size_t c = 0; c < scene.characters.size(); ++c) index[scene.characters[c].id] = static_cast<int>(c);
@@ -124,9 +112,8 @@ void add_group_interactions(Scene& scene, const std::vector<Group>& groups, doub
                                        cb.start_frame + static_cast<long>(cb.path.size())) - 1;
         for (long f = from; f <= to; f += step) {
           const int i = static_cast<int>(f - ca.start_frame), j = static_cast<int>(f - cb.start_frame);
-          SpatialInteraction s{a, i, b, j, 0, 0, 0, 0};
-          const Vec2 pa = ca.path[static_cast<std::size_t>(i)], pb = cb.path[static_cast<std::size_t>(j)];
-          if (!solve_offset(pa, pb, path_tangent(cb, j), s.cx, s.cy) || !solve_offset(pb, pa, path_tangent(ca, i), s.dx, s.dy))
+          SpatialInteraction s;
+          if (!exact_spatial_interaction(scene, a, i, b, j, s))
             continue;  // one of them stands still: no frame to express the offset in
           scene.spatial.push_back(s);
           scene.temporal.push_back({a, i, b, j, ca.time[static_cast<std::size_t>(i)] - cb.time[static_cast<std::size_t>(j)]});

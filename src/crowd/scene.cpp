@@ -1,5 +1,7 @@
 #include "crowd/scene.h"
 
+#include <algorithm>
+
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -181,6 +183,47 @@ int Scene::track_row(int c) const {
   for (std::size_t n = 0; n < track_order.size(); ++n)
     if (track_order[n] == c) return static_cast<int>(n);
   return -1;
+}
+
+namespace {
+Vec2 r90(Vec2 a) { return {-a.y, a.x}; }
+double len(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
+// (c_x, c_y) with d = c_x·t + c_y·R90·t; false when t ≈ 0.
+bool solve_offset(Vec2 d, Vec2 t, double& cx, double& cy) {
+  const double t2 = t.x * t.x + t.y * t.y;
+  if (!(t2 > 1e-12)) return false;
+  cx = (d.x * t.x + d.y * t.y) / t2;
+  cy = (d.x * -t.y + d.y * t.x) / t2;
+  return true;
+}
+}  // namespace
+
+bool exact_spatial_interaction(const Scene& scene, int a, int i, int b, int j, SpatialInteraction& out) {
+  const Character& ca = scene.characters[static_cast<std::size_t>(a)];
+  const Character& cb = scene.characters[static_cast<std::size_t>(b)];
+  const Vec2 pa = ca.path[static_cast<std::size_t>(i)], pb = cb.path[static_cast<std::size_t>(j)];
+  SpatialInteraction s{a, i, b, j, 0, 0, 0, 0};
+  if (!solve_offset({pa.x - pb.x, pa.y - pb.y}, path_tangent(cb, j), s.cx, s.cy) ||
+      !solve_offset({pb.x - pa.x, pb.y - pa.y}, path_tangent(ca, i), s.dx, s.dy))
+    return false;
+  out = s;
+  return true;
+}
+
+double spatial_residual(const Scene& scene, const SpatialInteraction& it) {
+  const Character& a = scene.characters[static_cast<std::size_t>(it.a)];
+  const Character& b = scene.characters[static_cast<std::size_t>(it.b)];
+  const Vec2 pa = a.path[static_cast<std::size_t>(it.i)], pb = b.path[static_cast<std::size_t>(it.j)];
+  const Vec2 ta = path_tangent(a, it.i), tb = path_tangent(b, it.j);
+  const Vec2 qa{pb.x + it.cx * tb.x + it.cy * r90(tb).x, pb.y + it.cx * tb.y + it.cy * r90(tb).y};
+  const Vec2 qb{pa.x + it.dx * ta.x + it.dy * r90(ta).x, pa.y + it.dx * ta.y + it.dy * r90(ta).y};
+  return std::max(len({pa.x - qa.x, pa.y - qa.y}), len({pb.x - qb.x, pb.y - qb.y}));
+}
+
+double max_spatial_residual(const Scene& scene) {
+  double worst = 0;
+  for (const auto& it : scene.spatial) worst = std::max(worst, spatial_residual(scene, it));
+  return worst;
 }
 
 }  // namespace troupe::crowd

@@ -100,6 +100,20 @@ struct Scene {
 // motion::Error when k is not a point of the path.
 Vec2 path_tangent(const Character& c, int k);
 
+// The interaction (eq. 4.1 both ways) that ties point i of character a and
+// point j of character b where they are now: c and d solved from the
+// positions and tangents. False (and `out` untouched) when a tangent is
+// shorter than 1e-6 m (a character standing still has no frame to express
+// the offset in). Indices must be valid.
+bool exact_spatial_interaction(const Scene& scene, int a, int i, int b, int j, SpatialInteraction& out);
+
+// Eq. 4.1's residual of an interaction in the scene: the larger of
+// ‖p^a_i − (p^b_j + c_x·t + c_y·R90·t)‖ and the d form, metres.
+double spatial_residual(const Scene& scene, const SpatialInteraction& it);
+
+// The largest spatial_residual over the scene's interactions (0 for none).
+double max_spatial_residual(const Scene& scene);
+
 // What validate() throws: a motion::Error whose message names the problem
 // ("character 3 (id 17): time track not strictly increasing at point 12
 // (4.2 s after 4.2 s)"), and where() the JSON location of it in the scene
