@@ -27,7 +27,7 @@ foreach(src IN LISTS TROUPE_TEST_SOURCES)
     find_library(CSDP_LIBRARY sdp REQUIRED)
     target_link_libraries(${name} PRIVATE ${CSDP_LIBRARY} lapack blas m)
   endif()
-  if(name STREQUAL "test_plot")
+  if(name STREQUAL "test_plot" OR name STREQUAL "test_crowd_render")
     target_link_libraries(${name} PRIVATE PkgConfig::CAIRO)  # decodes the PNGs it checks
   endif()
   if(name MATCHES "^test_it_")

@@ -3,7 +3,7 @@
 // obstacles, cages, the before scene, collisions, the time view; the
 // contacts behind the collisions (src/crowd/proximity.h) on hand-built cases
 // and against brute force; bad input; `troupe crowd render`.
-#include <cairo/cairo.h>
+#include <cairo.h>
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 
@@ -23,12 +23,15 @@
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "test_support.h"
+#include "test_support_png.h"
 
 namespace crowd = troupe::crowd;
 namespace app = troupe::app;
 using crowd::Scene;
 using crowd::Vec2;
 using troupe::app::plot::Rgb;
+using troupe::test::decode;
+using troupe::test::Image;
 
 namespace {
 
@@ -50,51 +53,6 @@ class FreeCairoCaches : public testing::Environment {
 
 // ---------------------------------------------------------------- decoding
 
-struct Image {
-  int width = 0, height = 0;
-  std::vector<Rgb> px;
-  Rgb at(int x, int y) const {
-    return px[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
-  }
-};
-
-struct PngReader {
-  const std::string* bytes;
-  std::size_t pos;
-};
-
-cairo_status_t read_png(void* closure, unsigned char* data, unsigned int length) {
-  auto* r = static_cast<PngReader*>(closure);
-  if (r->bytes->size() - r->pos < length) return CAIRO_STATUS_READ_ERROR;
-  std::memcpy(data, r->bytes->data() + r->pos, length);
-  r->pos += length;
-  return CAIRO_STATUS_SUCCESS;
-}
-
-Image decode(const std::string& png) {
-  Image img;
-  PngReader reader{&png, 0};
-  cairo_surface_t* s = cairo_image_surface_create_from_png_stream(read_png, &reader);
-  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
-    ADD_FAILURE() << "cannot decode the PNG: " << cairo_status_to_string(cairo_surface_status(s));
-    cairo_surface_destroy(s);
-    return img;
-  }
-  cairo_surface_flush(s);
-  img.width = cairo_image_surface_get_width(s);
-  img.height = cairo_image_surface_get_height(s);
-  const int stride = cairo_image_surface_get_stride(s);
-  const unsigned char* data = cairo_image_surface_get_data(s);
-  for (int y = 0; y < img.height; ++y)
-    for (int x = 0; x < img.width; ++x) {
-      std::uint32_t p = 0;
-      std::memcpy(&p, data + static_cast<std::ptrdiff_t>(y) * stride + 4 * x, 4);
-      img.px.push_back({static_cast<unsigned char>((p >> 16) & 0xFF), static_cast<unsigned char>((p >> 8) & 0xFF),
-                        static_cast<unsigned char>(p & 0xFF)});
-    }
-  cairo_surface_destroy(s);
-  return img;
-}
 
 bool near(Rgb a, Rgb b, int tol = 6) {
   return std::abs(a.r - b.r) <= tol && std::abs(a.g - b.g) <= tol && std::abs(a.b - b.b) <= tol;

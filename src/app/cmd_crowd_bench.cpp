@@ -117,7 +117,7 @@ Row bench_scene(crowd::GeneratedKind kind, const BenchCliOptions& o) {
     for (int k = 0; k < n; ++k) {
       SpatialEditor ed;
       ed.begin(scene, mesh, binding, handles, timed);
-      ed.solve({mesh.vertices[0], mesh.vertices[far] + (1.5 * size) * out});
+      ed.solve({mesh.vertices[0], mesh.vertices[far] + (3.0 * size) * out});
       const auto t0 = Clock::now();
       const SnapbackStats st = ed.release();
       total += ms_since(t0);
@@ -179,6 +179,7 @@ void run_table(const BenchCliOptions& o) {
                    {"precompute_ms", r.precompute_ms},
                    {"speedup_vs_laplacian", r.laplacian_ms / (r.solve_ms + r.multiply_ms)},
                    {"speedup_vs_laplacian_full", (r.laplacian_setup_ms + r.laplacian_ms) / (r.solve_ms + r.multiply_ms)},
+                   {"snapback_violated_edges", r.snapback_violations},
                    {"snapback_max_ratio", r.snapback_max_ratio}});
     fmt::print("{}\n", nlohmann::json{{"repeats", o.repeats}, {"rows", j}}.dump(2));
     return;

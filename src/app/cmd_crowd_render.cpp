@@ -37,7 +37,16 @@ void parse_size(const std::string& s, int& w, int& h) {
     throw motion::Error("crowd render: --size: expected WxH in pixels (e.g. 1200x900), got " + motion::quote_token(s));
 }
 
+// Frees the drawing caches when the command ends, however it ends.
+struct DrawingCachesGuard {
+  DrawingCachesGuard() = default;
+  DrawingCachesGuard(const DrawingCachesGuard&) = delete;
+  DrawingCachesGuard& operator=(const DrawingCachesGuard&) = delete;
+  ~DrawingCachesGuard() { free_drawing_caches(); }
+};
+
 void run_render(RenderCliOptions o) {
+  const DrawingCachesGuard guard;
   parse_size(o.size, o.render.width, o.render.height);
   const crowd::Scene scene = crowd::load_scene(o.scene);
   std::optional<crowd::Scene> before;
@@ -87,7 +96,7 @@ void register_crowd_render(CLI::App& crowd) {
   cmd->add_option("--before", o->before, "Scene drawn in light grey underneath (e.g. the scene before an edit)");
   cmd->add_flag("--collisions", o->render.collisions,
                 "Mark pairs of characters closer than --radius in the same frame (top view)");
-  cmd->add_option("--radius", o->render.radius, "Collision radius, metres")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--radius", o->render.radius, "Collision radius, metres (positive)")->capture_default_str();
   cmd->add_option("--size", o->size, "Image size WxH, pixels (each 100..8000)")->capture_default_str();
   cmd->add_option("--title", o->render.title, "Title (default: the scene's file name and source)");
   cmd->add_flag("--json", o->json, "Print a JSON summary");

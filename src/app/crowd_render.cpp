@@ -1,10 +1,13 @@
 #include "app/crowd_render.h"
+#include "app/cairo_canvas.h"
 
 #include <cairo.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -21,6 +24,7 @@ namespace {
 using crowd::Scene;
 using crowd::Vec2;
 using motion::Error;
+using plot::Canvas;
 using plot::Rgb;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -41,52 +45,7 @@ Rgb darker(Rgb c, double f) {
 
 // ---------------------------------------------------------------- canvas
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const noexcept { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const noexcept { cairo_destroy(c); }
-};
 
-cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int length) {
-  try {
-    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-    return CAIRO_STATUS_SUCCESS;
-  } catch (...) {
-    return CAIRO_STATUS_NO_MEMORY;
-  }
-}
-
-// A white RGB image and its drawing context.
-class Canvas {
- public:
-  Canvas(int width, int height)
-      : surface_(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height)), cr_(cairo_create(surface_.get())) {
-    check("create the image");
-    set_colour(cr(), kCrowdBackground);
-    cairo_paint(cr());
-    cairo_set_line_cap(cr(), CAIRO_LINE_CAP_ROUND);
-    cairo_set_line_join(cr(), CAIRO_LINE_JOIN_ROUND);
-  }
-  cairo_t* cr() const { return cr_.get(); }
-  std::string png() const {
-    check("draw the picture");
-    cairo_surface_flush(surface_.get());
-    std::string out;
-    const cairo_status_t st = cairo_surface_write_to_png_stream(surface_.get(), append_png, &out);
-    if (st != CAIRO_STATUS_SUCCESS) throw Error(std::string("cannot encode the PNG: ") + cairo_status_to_string(st));
-    return out;
-  }
-
- private:
-  void check(const char* what) const {
-    cairo_status_t st = cairo_surface_status(surface_.get());
-    if (st == CAIRO_STATUS_SUCCESS) st = cairo_status(cr_.get());
-    if (st != CAIRO_STATUS_SUCCESS) throw Error(std::string("cannot ") + what + ": " + cairo_status_to_string(st));
-  }
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface_;
-  std::unique_ptr<cairo_t, ContextDeleter> cr_;
-};
 
 // ---------------------------------------------------------------- text
 
@@ -104,17 +63,7 @@ double text_width(cairo_t* cr, const std::string& s) {
 // Draws `s` with its box's point (ax, ay) — 0 left/top, 0.5 centre, 1
 // right/bottom — at (x, y), turned by `angle` (radians, clockwise).
 void draw_text(cairo_t* cr, const std::string& s, double x, double y, double ax, double ay, double angle = 0) {
-  const std::string t = motion::escape_control(s);
-  cairo_font_extents_t fe;
-  cairo_font_extents(cr, &fe);
-  cairo_text_extents_t te;
-  cairo_text_extents(cr, t.c_str(), &te);
-  cairo_save(cr);
-  cairo_translate(cr, x, y);
-  cairo_rotate(cr, angle);
-  cairo_move_to(cr, -ax * te.x_advance, -ay * (fe.ascent + fe.descent) + fe.ascent);
-  cairo_show_text(cr, t.c_str());
-  cairo_restore(cr);
+  plot::draw_text_at(cr, motion::escape_control(s), x, y, ax, ay, angle);
 }
 
 // 12345 as "12,345".
@@ -536,7 +485,7 @@ std::string render_top_view(const Scene& s, const Scene* before, const CrowdRend
   pic.obstacles = s.obstacles.size() + (before ? before->obstacles.size() : 0);
   pic.cages = o.cages ? count_cages(s, crowd::CageDomain::space) : 0;
 
-  Canvas canvas(o.width, o.height);
+  Canvas canvas(o.width, o.height, kCrowdBackground);
   cairo_t* cr = canvas.cr();
   const Style st(o.width, o.height);
   const std::string title = o.title.empty() ? (s.source.empty() ? "scene" : s.source) : o.title;
@@ -632,7 +581,7 @@ std::string render_time_view(const Scene& s, const Scene* before, const CrowdRen
   TimeRange r = time_range(s, before, o.cages);
   if (!r.box.empty()) check_box(r.box, "time-track plane");
   pic.cages = o.cages ? count_cages(s, crowd::CageDomain::time) : 0;
-  Canvas canvas(o.width, o.height);
+  Canvas canvas(o.width, o.height, kCrowdBackground);
   cairo_t* cr = canvas.cr();
   const Style st(o.width, o.height);
   const std::string title = (o.title.empty() ? (s.source.empty() ? "scene" : s.source) : o.title) + " — time tracks";
@@ -714,6 +663,17 @@ std::string render_crowd_png(const Scene& scene, const Scene* before, const Crow
                                       : render_top_view(scene, before, options, pic);
   if (picture) *picture = pic;
   return png;
+}
+
+void free_drawing_caches() {
+  cairo_debug_reset_static_data();
+  // fontconfig is loaded by cairo, not linked by troupe: look FcFini up at run time.
+  if (void* sym = ::dlsym(RTLD_DEFAULT, "FcFini")) {
+    void (*fc_fini)() = nullptr;
+    static_assert(sizeof fc_fini == sizeof sym);
+    std::memcpy(&fc_fini, &sym, sizeof fc_fini);
+    fc_fini();
+  }
 }
 
 void write_crowd_png(const Scene& scene, const Scene* before, const CrowdRenderOptions& options,

@@ -73,4 +73,10 @@ std::string render_crowd_png(const crowd::Scene& scene, const crowd::Scene* befo
 void write_crowd_png(const crowd::Scene& scene, const crowd::Scene* before, const CrowdRenderOptions& options,
                      const std::string& path, CrowdPicture* picture = nullptr);
 
+// Frees cairo's and fontconfig's process-wide caches (fonts, the parsed font
+// configuration), which they otherwise keep until the process ends, so that
+// a leak checker reports only real leaks. Call it only when nothing more
+// will be drawn in this process (the end of a command).
+void free_drawing_caches();
+
 }  // namespace troupe::app

@@ -1,4 +1,5 @@
 #include "app/plot.h"
+#include "app/cairo_canvas.h"
 
 #include <cairo.h>
 
@@ -50,55 +51,7 @@ void set_colour(cairo_t* cr, Rgb c) { cairo_set_source_rgb(cr, c.r / 255.0, c.g 
 
 // ---------------------------------------------------------------- canvas
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const noexcept { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const noexcept { cairo_destroy(c); }
-};
 
-cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int length) {
-  try {
-    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-    return CAIRO_STATUS_SUCCESS;
-  } catch (...) {
-    return CAIRO_STATUS_NO_MEMORY;
-  }
-}
-
-// A white RGB image and its drawing context.
-class Canvas {
- public:
-  Canvas(int width, int height)
-      : surface_(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height)), cr_(cairo_create(surface_.get())) {
-    check("create the image");
-    set_colour(cr(), kWhite);
-    cairo_paint(cr());
-    cairo_set_line_cap(cr(), CAIRO_LINE_CAP_ROUND);
-    cairo_set_line_join(cr(), CAIRO_LINE_JOIN_ROUND);
-  }
-
-  cairo_t* cr() const { return cr_.get(); }
-
-  std::string png() const {
-    check("draw the chart");
-    cairo_surface_flush(surface_.get());
-    std::string out;
-    const cairo_status_t st = cairo_surface_write_to_png_stream(surface_.get(), append_png, &out);
-    if (st != CAIRO_STATUS_SUCCESS) throw Error(std::string("cannot encode the PNG: ") + cairo_status_to_string(st));
-    return out;
-  }
-
- private:
-  void check(const char* what) const {
-    cairo_status_t st = cairo_surface_status(surface_.get());
-    if (st == CAIRO_STATUS_SUCCESS) st = cairo_status(cr_.get());
-    if (st != CAIRO_STATUS_SUCCESS) throw Error(std::string("cannot ") + what + ": " + cairo_status_to_string(st));
-  }
-
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface_;
-  std::unique_ptr<cairo_t, ContextDeleter> cr_;
-};
 
 void check_size(int width, int height, const char* what) {
   if (width < kMinSize || width > kMaxSize || height < kMinSize || height > kMaxSize)
@@ -166,17 +119,7 @@ double line_height(cairo_t* cr, Font f) {
 // Draws `s` so that the point (ax, ay) of its box — 0 left/top, 0.5 centre,
 // 1 right/bottom — lies at (x, y); the box turned by `angle` (radians, clockwise).
 void draw_text(cairo_t* cr, const std::string& s, double x, double y, double ax, double ay, double angle = 0) {
-  const std::string t = safe(s);
-  cairo_font_extents_t fe;
-  cairo_font_extents(cr, &fe);
-  cairo_text_extents_t te;
-  cairo_text_extents(cr, t.c_str(), &te);
-  cairo_save(cr);
-  cairo_translate(cr, x, y);
-  cairo_rotate(cr, angle);
-  cairo_move_to(cr, -ax * te.x_advance, -ay * (fe.ascent + fe.descent) + fe.ascent);
-  cairo_show_text(cr, t.c_str());
-  cairo_restore(cr);
+  draw_text_at(cr, safe(s), x, y, ax, ay, angle);
 }
 
 // `s` (made safe) cut at a character boundary and ended with "…" so that it is at most max_w wide.
@@ -987,7 +930,7 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
 std::string render_line_chart_png(const LineChart& chart, int width, int height) {
   check_size(width, height, "line chart");
   const auto runs = chart_runs(chart);
-  Canvas canvas(width, height);
+  Canvas canvas(width, height, kWhite);
   cairo_t* cr = canvas.cr();
   const Style st = style_for(width, height, 960, 540);
   const Legend legend = line_legend(chart);
@@ -1008,7 +951,7 @@ std::string render_line_chart_png(const LineChart& chart, int width, int height)
 std::string render_bar_chart_png(const BarChart& chart, int width, int height) {
   check_size(width, height, "bar chart");
   check_bars(chart);
-  Canvas canvas(width, height);
+  Canvas canvas(width, height, kWhite);
   cairo_t* cr = canvas.cr();
   const Style st = style_for(width, height, 960, 540);
   const Legend legend = bar_legend(chart);
@@ -1034,7 +977,7 @@ std::string render_figure_strip_png(const FigureStrip& strip, int panel_width, i
                 std::to_string(total) + " pixels wide, more than " + std::to_string(kMaxStripWidth));
   check_strip(strip);
   const int width = static_cast<int>(total);
-  Canvas canvas(width, height);
+  Canvas canvas(width, height, kWhite);
   cairo_t* cr = canvas.cr();
   const Style st = style_for(panel_width, height, 220, 420);
   const StripLayout l = strip_layout(cr, strip, panel_width, height, st);
