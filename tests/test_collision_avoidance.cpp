@@ -164,6 +164,34 @@ TEST(CollisionAvoidance, CrossingGroupsAreResolvedAtEveryFrame) {
   EXPECT_TRUE(all_finite(s));
 }
 
+TEST(CollisionAvoidance, InteractingPairsAreNotCollisionsAndMoveTogether) {
+  // Two characters walking 0.3 m apart, tied by interactions (walking
+  // together), and a third crossing them.
+  Scene s;
+  s.fps = kFps;
+  s.characters.push_back(walker(1, {0, 0}, {1.2, 0}, 10));
+  s.characters.push_back(walker(2, {0, 0.3}, {1.2, 0}, 10));
+  s.characters.push_back(walker(3, {6, -6}, {0, 1.2}, 10));
+  for (int k = 0; k < 300; k += 30) {
+    SpatialInteraction it;
+    ASSERT_TRUE(exact_spatial_interaction(s, 0, k, 1, k, it));
+    s.spatial.push_back(it);
+  }
+  const Scene before = s;
+  CollisionOptions o;
+  o.exempt_interacting = false;
+  Scene apart = s;
+  const CollisionStats forced = resolve_collisions(apart, o);
+  EXPECT_GE(forced.collisions_before, 2);  // contact runs: the pair itself counts when not exempt
+  const CollisionStats st = resolve_collisions(s, {});
+  EXPECT_GT(st.collisions_before, 0);
+  EXPECT_LT(st.collisions_before, forced.collisions_before);
+  EXPECT_EQ(st.collisions_after, 0);
+  EXPECT_TRUE(st.converged);
+  EXPECT_LT(largest_spacing_change(before, s, {0, 1}), 0.05);  // the pair kept its spacing
+  EXPECT_GT(largest_spacing_change(before, apart, {0, 1}), 0.5);  // pushed apart when not exempt
+}
+
 TEST(CollisionAvoidance, SameInputSameResult) {
   Scene a = passing_groups(), b = passing_groups();
   const CollisionStats sa = resolve_collisions(a), sb = resolve_collisions(b);

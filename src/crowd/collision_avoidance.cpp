@@ -1,6 +1,7 @@
 #include "crowd/collision_avoidance.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -150,6 +151,7 @@ struct Workspace {
   std::vector<char> check;  // #C: characters to look at for obstacles (moved since, or pushed last time)
   std::vector<char> taken;
   std::vector<int> members;
+  std::vector<std::vector<int>> partners;  // #C: characters tied to each by spatial interactions
 };
 
 // The padding blend of the enclosed points, in time along each path: a
@@ -267,6 +269,15 @@ int resolve_contact(Scene& scene, const Collision& detected, const CageSettings&
     const Vec2 away = side == 0 ? -1.0 * n : n;
     w.members.assign(1, self);
     coherent_neighbours(scene, self, other, f, away, s, w.taken, w.members);
+    // The collider's group (characters tied to it by interactions, and to
+    // them) moves with it, so walking together survives the push.
+    for (std::size_t k = 0; k < w.members.size() && !w.partners.empty(); ++k)
+      for (const int q : w.partners[static_cast<std::size_t>(w.members[k])]) {
+        if (q == other || w.taken[static_cast<std::size_t>(q)] ||
+            std::find(w.members.begin(), w.members.end(), q) != w.members.end())
+          continue;
+        if (alive(scene.characters[static_cast<std::size_t>(q)], f)) w.members.push_back(q);
+      }
     for (const int m : w.members) w.taken[static_cast<std::size_t>(m)] = 1;
     translate_cage(scene, w.members, f, push * away, s, w);
     ++moved;
@@ -314,6 +325,33 @@ void check_finite(const Scene& scene) {
                             " got a non-finite path point (scene left unchanged)");
 }
 
+// Pairs (a < b) tied by a spatial interaction, as a < b keys.
+std::vector<std::uint64_t> interacting_pairs(const Scene& scene) {
+  std::vector<std::uint64_t> keys;
+  for (const SpatialInteraction& it : scene.spatial) {
+    const auto a = static_cast<std::uint64_t>(std::min(it.a, it.b)), b = static_cast<std::uint64_t>(std::max(it.a, it.b));
+    keys.push_back(a << 32 | b);
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
+
+void drop_exempt(std::vector<Collision>& cs, const std::vector<std::uint64_t>& exempt) {
+  if (exempt.empty()) return;
+  std::erase_if(cs, [&](const Collision& c) {
+    const auto a = static_cast<std::uint64_t>(std::min(c.a, c.b)), b = static_cast<std::uint64_t>(std::max(c.a, c.b));
+    return std::binary_search(exempt.begin(), exempt.end(), a << 32 | b);
+  });
+}
+
+long long count_left(const Scene& scene, double r, const std::vector<std::uint64_t>& exempt) {
+  if (exempt.empty()) return count_collisions(scene, r, true);
+  std::vector<Collision> cs = frame_contacts(scene, r);
+  drop_exempt(cs, exempt);
+  return static_cast<long long>(cs.size());
+}
+
 }  // namespace
 
 CollisionStats resolve_collisions(Scene& scene, const CollisionOptions& o) {
@@ -324,7 +362,8 @@ CollisionStats resolve_collisions(Scene& scene, const CollisionOptions& o) {
   CollisionStats st;
   Scene work = scene;
   const double r = o.radius;
-  st.collisions_before = count_collisions(work, r, true);
+  const std::vector<std::uint64_t> exempt = o.exempt_interacting ? interacting_pairs(work) : std::vector<std::uint64_t>{};
+  st.collisions_before = count_left(work, r, exempt);
   st.obstacle_contacts_before = o.obstacles ? count_obstacle_contacts(work, 0.5 * r) : 0;
 
   const int one_step = detection_step(o, scene.fps);
@@ -333,12 +372,21 @@ CollisionStats resolve_collisions(Scene& scene, const CollisionOptions& o) {
   push_options.clearance = 0.5 * r;
   Workspace w;
   w.check.assign(work.characters.size(), 1);
+  if (o.exempt_interacting) {
+    w.partners.assign(work.characters.size(), {});
+    for (const std::uint64_t key : exempt) {
+      const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
+      w.partners[static_cast<std::size_t>(a)].push_back(b);
+      w.partners[static_cast<std::size_t>(b)].push_back(a);
+    }
+  }
   for (int it = 0; it < o.max_iterations; ++it) {
     const CageSettings s = settings(o, it, scene.fps);
 
     // The subsampled curves first; once they are free, every frame.
     std::vector<Collision> contacts =
         fine ? frame_contacts(work, s.separation) : contacts_of(detect_collisions(work, {s.separation, one_step}));
+    drop_exempt(contacts, exempt);
     if (fine)
       for (Collision& c : contacts) c.frame0 = c.frame1 = static_cast<int>(c.frame);
     long long cages = 0;
@@ -348,10 +396,10 @@ CollisionStats resolve_collisions(Scene& scene, const CollisionOptions& o) {
     st.iterations = it + 1;
     if (cages > 0 || obstacle_runs > 0) continue;
     // Per-frame detection finds every per-frame contact: done once it finds none.
-    if (fine || count_collisions(work, r, true) == 0) break;
+    if (fine || count_left(work, r, exempt) == 0) break;
     fine = true;
   }
-  st.collisions_after = count_collisions(work, r, true);
+  st.collisions_after = count_left(work, r, exempt);
   st.obstacle_contacts_after = o.obstacles ? count_obstacle_contacts(work, 0.5 * r) : 0;
   st.converged = st.collisions_after == 0 && st.obstacle_contacts_after == 0;
   check_finite(work);

@@ -46,13 +46,18 @@ struct CollisionOptions {
   double shrink = 0.9;                // per-iteration factor on window and extent (0 < shrink ≤ 1)
   double parallel_angle_deg = 15;     // semi-parallel threshold, degrees (0 … 90)
   bool obstacles = true;              // also push paths out of obstacles (clearance r/2)
+  // Characters tied by a spatial interaction (eq. 4.1: walking together)
+  // are close on purpose: their proximity is not a collision, and a
+  // collider's whole group goes into its local cage, so the push does not
+  // pull it apart.
+  bool exempt_interacting = true;
   int max_iterations = 500;           // iteration cap (≥ 1)
 };
 
 struct CollisionStats {
   int iterations = 0;                 // iterations run
   bool converged = false;             // no per-frame collision and no obstacle contact left
-  long long collisions_before = 0;    // per-frame contacts between characters before (count_collisions)
+  long long collisions_before = 0;    // per-frame contacts between characters before (count_collisions; exempt pairs left out)
   long long collisions_after = 0;     // and after
   long long obstacle_contacts_before = 0;  // path points in contact with an obstacle (clearance r/2)
   long long obstacle_contacts_after = 0;
