@@ -13,21 +13,16 @@
 #include "crowd/cage_binding.h"
 #include "crowd/polygon.h"
 #include "crowd/selection.h"
+#include "test_support_crowd.h"
 
 namespace troupe::crowd {
 namespace {
 
-Character walker(long id, Vec2 a, Vec2 step, int points) {
-  Character c;
-  c.id = id;
-  for (int k = 0; k < points; ++k) {
-    c.path.push_back(a + static_cast<double>(k) * step);
-    c.time.push_back(k / 30.0);
-  }
-  return c;
-}
+using troupe::test::walker;
 
-std::vector<Vec2> box(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+using troupe::test::box;
+
+
 
 // Walkers along y = 0..4 at x = 0, 0.5, …, 10 (group A), and along y = 0..4
 // at x = 30 … 40 (group B, far to the right).

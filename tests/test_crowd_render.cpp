@@ -4,7 +4,6 @@
 // contacts behind the collisions (src/crowd/proximity.h) on hand-built cases
 // and against brute force; bad input; `troupe crowd render`.
 #include <cairo.h>
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -35,21 +34,9 @@ using troupe::test::Image;
 
 namespace {
 
-// Cairo and fontconfig keep process-wide caches; free them at the end so
-// LeakSanitizer reports only real leaks (as in test_plot.cpp).
-class FreeCairoCaches : public testing::Environment {
- public:
-  void TearDown() override {
-    cairo_debug_reset_static_data();
-    if (void* sym = ::dlsym(RTLD_DEFAULT, "FcFini")) {
-      void (*fc_fini)() = nullptr;
-      static_assert(sizeof fc_fini == sizeof sym);
-      std::memcpy(&fc_fini, &sym, sizeof fc_fini);
-      fc_fini();
-    }
-  }
-};
-[[maybe_unused]] testing::Environment* const kFreeCairoCaches = testing::AddGlobalTestEnvironment(new FreeCairoCaches);
+// Cairo's and fontconfig's caches, freed after the tests so LeakSanitizer reports only real leaks.
+[[maybe_unused]] testing::Environment* const kFreeCairoCaches =
+    testing::AddGlobalTestEnvironment(new troupe::test::FreeCairoCaches);
 
 // ---------------------------------------------------------------- decoding
 

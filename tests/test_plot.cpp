@@ -2,7 +2,6 @@
 // images of line charts, bar charts and stick-figure strips, decoded with cairo
 // and checked pixel by pixel; the errors of bad input; the atomic writers.
 #include <cairo.h>
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -38,25 +37,9 @@ const std::string kPngSignature("\x89PNG\r\n\x1a\n", 8);
 
 // ---------------------------------------------------------------- cairo's caches
 
-// Cairo and fontconfig keep fonts and the parsed font configuration in
-// process-wide caches that they free only when asked; free them after the
-// tests so that LeakSanitizer (the ASan build runs this test with
-// detect_leaks=1) reports only real leaks. FcFini is looked up at run time:
-// fontconfig is loaded by cairo, but the test does not link it directly.
-class FreeCairoCaches : public testing::Environment {
- public:
-  void TearDown() override {
-    cairo_debug_reset_static_data();
-    if (void* sym = ::dlsym(RTLD_DEFAULT, "FcFini")) {
-      void (*fc_fini)() = nullptr;
-      static_assert(sizeof fc_fini == sizeof sym);
-      std::memcpy(&fc_fini, &sym, sizeof fc_fini);
-      fc_fini();
-    }
-  }
-};
+// Freed after the tests so LeakSanitizer reports only real leaks.
 [[maybe_unused]] testing::Environment* const kFreeCairoCaches =
-    testing::AddGlobalTestEnvironment(new FreeCairoCaches);
+    testing::AddGlobalTestEnvironment(new troupe::test::FreeCairoCaches);
 
 // ---------------------------------------------------------------- decoding
 

@@ -3,6 +3,7 @@
 // lassos (even-odd rule), bad lassos, and cages around awkward selections
 // (one point, a straight line, repeated points).
 #include "crowd/selection.h"
+#include "test_support_crowd.h"
 
 #include <gtest/gtest.h>
 
@@ -18,17 +19,10 @@
 namespace troupe::crowd {
 namespace {
 
-// A character walking in a straight line from `a` in steps of `step`
-// (metres), one point a frame at 30 fps.
-Character walker(long id, Vec2 a, Vec2 step, int points) {
-  Character c;
-  c.id = id;
-  for (int k = 0; k < points; ++k) {
-    c.path.push_back(a + static_cast<double>(k) * step);
-    c.time.push_back(k / 30.0);
-  }
-  return c;
-}
+using troupe::test::walker;
+
+using troupe::test::box;
+
 
 // Four walkers along y = 0, 1, 2, 3, each at x = 0, 1, …, 10.
 Scene rows_scene() {
@@ -38,7 +32,6 @@ Scene rows_scene() {
   return s;
 }
 
-std::vector<Vec2> box(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
 
 std::string error_of(const auto& f) {
   try {

@@ -70,4 +70,13 @@ Image decode(const std::string& png) {
   return img;
 }
 
+// Frees cairo's and fontconfig's process-wide caches after the tests, so
+// LeakSanitizer (the ASan build runs the picture tests with
+// detect_leaks=1) reports only real leaks. Register it once per test
+// program: testing::AddGlobalTestEnvironment(new FreeCairoCaches).
+class FreeCairoCaches : public testing::Environment {
+ public:
+  void TearDown() override { troupe::app::plot::free_caches(); }
+};
+
 }  // namespace troupe::test

@@ -665,16 +665,7 @@ std::string render_crowd_png(const Scene& scene, const Scene* before, const Crow
   return png;
 }
 
-void free_drawing_caches() {
-  cairo_debug_reset_static_data();
-  // fontconfig is loaded by cairo, not linked by troupe: look FcFini up at run time.
-  if (void* sym = ::dlsym(RTLD_DEFAULT, "FcFini")) {
-    void (*fc_fini)() = nullptr;
-    static_assert(sizeof fc_fini == sizeof sym);
-    std::memcpy(&fc_fini, &sym, sizeof fc_fini);
-    fc_fini();
-  }
-}
+void free_drawing_caches() { plot::free_caches(); }
 
 void write_crowd_png(const Scene& scene, const Scene* before, const CrowdRenderOptions& options,
                      const std::string& path, CrowdPicture* picture) {

@@ -1,6 +1,10 @@
 #include "app/plot.h"
 #include "app/cairo_canvas.h"
 
+#include <dlfcn.h>
+
+#include <cstring>
+
 #include <cairo.h>
 
 #include <algorithm>
@@ -1000,6 +1004,17 @@ void write_bar_chart_png(const BarChart& chart, const std::string& path, int wid
 
 void write_figure_strip_png(const FigureStrip& strip, const std::string& path, int panel_width, int height) {
   motion::write_file_atomic(path, render_figure_strip_png(strip, panel_width, height));
+}
+
+void free_caches() {
+  cairo_debug_reset_static_data();
+  // fontconfig is loaded by cairo, not linked by troupe: look FcFini up at run time.
+  if (void* sym = ::dlsym(RTLD_DEFAULT, "FcFini")) {
+    void (*fc_fini)() = nullptr;
+    static_assert(sizeof fc_fini == sizeof sym);
+    std::memcpy(&fc_fini, &sym, sizeof fc_fini);
+    fc_fini();
+  }
 }
 
 }  // namespace troupe::app::plot

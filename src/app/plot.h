@@ -103,4 +103,9 @@ void write_bar_chart_png(const BarChart& chart, const std::string& path, int wid
 void write_figure_strip_png(const FigureStrip& strip, const std::string& path, int panel_width = 220,
                             int height = 420);
 
+// Frees the process-wide caches cairo and fontconfig keep (fonts, the
+// parsed font configuration), so LeakSanitizer reports only real leaks.
+// Call it when done drawing; drawing again afterwards is allowed.
+void free_caches();
+
 }  // namespace troupe::app::plot
