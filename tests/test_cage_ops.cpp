@@ -14,14 +14,14 @@
 #include "crowd/polygon.h"
 #include "crowd/selection.h"
 #include "test_support_crowd.h"
+#include "test_support.h"
 
 namespace troupe::crowd {
 namespace {
 
-using troupe::test::walker;
-
 using troupe::test::box;
-
+using troupe::test::error_of;
+using troupe::test::walker;
 
 
 // Walkers along y = 0..4 at x = 0, 0.5, …, 10 (group A), and along y = 0..4
@@ -32,15 +32,6 @@ Scene two_groups() {
   for (int r = 0; r < 5; ++r) s.characters.push_back(walker(r + 11, {30, double(r)}, {0.5, 0}, 21));
   validate(s);
   return s;
-}
-
-std::string error_of(const auto& f) {
-  try {
-    f();
-  } catch (const motion::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }

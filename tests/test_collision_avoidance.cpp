@@ -192,6 +192,41 @@ TEST(CollisionAvoidance, InteractingPairsAreNotCollisionsAndMoveTogether) {
   EXPECT_GT(largest_spacing_change(before, apart, {0, 1}), 0.5);  // pushed apart when not exempt
 }
 
+TEST(CollisionAvoidance, AGroupJoinedLateMovesAsOneWithoutSteps) {
+  // Character 2 joins character 1 (0.4 m beside it) 2 s into the walk,
+  // just before a third crosses them: the push window reaches over
+  // character 2's first frame. Both are moved alike at every frame they
+  // share, and nobody's path gets a step where the other's life begins.
+  Scene s;
+  s.fps = kFps;
+  s.characters.push_back(walker(1, {0, 0}, {1.2, 0}, 10));
+  Character late = walker(2, {2.4, 0.4}, {1.2, 0}, 8);
+  late.start_frame = 60;
+  for (double& t : late.time) t += 2.0;
+  s.characters.push_back(late);
+  s.characters.push_back(walker(3, {3.6, -3.6}, {0, 1.2}, 10));
+  for (int k = 60; k <= 300; k += 30) {
+    SpatialInteraction it;
+    ASSERT_TRUE(exact_spatial_interaction(s, 0, k, 1, k - 60, it));
+    s.spatial.push_back(it);
+  }
+  validate(s);
+  const Scene before = s;
+  const CollisionStats st = resolve_collisions(s, {});
+  EXPECT_GT(st.collisions_before, 0);
+  EXPECT_EQ(st.collisions_after, 0);
+  EXPECT_GT(st.max_deviation_m, 0.1);  // they were pushed
+  const auto& a0 = before.characters[0].path;
+  const auto& a1 = s.characters[0].path;
+  const auto& b0 = before.characters[1].path;
+  const auto& b1 = s.characters[1].path;
+  for (std::size_t k = 0; k < b1.size(); ++k)
+    ASSERT_NEAR(norm((a1[k + 60] - b1[k]) - (a0[k + 60] - b0[k])), 0.0, 1e-12) << "frame " << k + 60;
+  EXPECT_LT(max_partner_distance_change(before, s), 1e-12);
+  EXPECT_LT(largest_step_change(before, s), 0.02);  // 1.2 m/s walks 4 cm a frame
+  EXPECT_TRUE(all_finite(s));
+}
+
 TEST(CollisionAvoidance, SameInputSameResult) {
   Scene a = passing_groups(), b = passing_groups();
   const CollisionStats sa = resolve_collisions(a), sb = resolve_collisions(b);

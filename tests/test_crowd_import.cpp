@@ -4,28 +4,22 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
 #include <string>
 
 #include "crowd/import.h"
+#include "crowd/polygon.h"
 #include "motion/error.h"
+#include "test_support.h"
 
 namespace {
+
+using troupe::test::error_of;
 
 using troupe::crowd::Character;
 using troupe::crowd::ImportOptions;
 using troupe::crowd::Scene;
 using troupe::crowd::TrackPoint;
 using troupe::crowd::Vec2;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const troupe::motion::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(CrowdImport, TellsTheFormatFromTheContent) {
   EXPECT_EQ(troupe::crowd::detect_trajectory_format("\n# comment\n1,2,3.5,4\n", "a.txt"), "csv");
@@ -124,11 +118,52 @@ TEST(CrowdImport, GroupsBecomeInteractionsThatHoldExactly) {
     EXPECT_NEAR(pb.y, pa.y + it.dx * ta.y + it.dy * ta.x, 1e-9);
     EXPECT_EQ(a.start_frame + it.i, b.start_frame + it.j);  // simultaneous
   }
+  EXPECT_EQ(rep.apart, 0);
+  EXPECT_EQ(rep.standing, 0);
   for (const auto& it : s.temporal) {
     const double ta = s.characters[static_cast<std::size_t>(it.a)].time[static_cast<std::size_t>(it.i)];
     const double tb = s.characters[static_cast<std::size_t>(it.b)].time[static_cast<std::size_t>(it.j)];
     EXPECT_NEAR(ta, tb + it.g, 1e-12);  // eq. 4.2
   }
+}
+
+TEST(CrowdImport, GroupMembersApartOrStandingGetNoInteraction) {
+  // A pair of a group over 12 s (observations every 0.4 s at 25 fps):
+  // 0–4 s side by side walking 1 m/s, 4–8 s standing together, 8–12 s
+  // the second walks away to 8 m ahead while the first keeps walking.
+  std::vector<TrackPoint> pts;
+  for (int k = 0; k <= 30; ++k) {
+    const double t = 0.4 * k;
+    const double x1 = t < 4 ? t : t < 8 ? 4 : 4 + (t - 8);
+    const double x2 = t < 8 ? x1 : 4 + 3 * (t - 8);
+    pts.push_back({1, 10 * k, x1, 0});
+    pts.push_back({2, 10 * k, x2, 1});
+  }
+  ImportOptions o;
+  troupe::crowd::ImportReport rep;
+  const Scene s = troupe::crowd::scene_from_tracks(pts, 25, {{1, 2}}, o, &rep);
+  // Interactions every 1 s at 0…12 s: walking together at 0–3 s (4), at
+  // 8–9 s (1 and 2 m apart); standing at 5–7 s, plus 4 s where they stop;
+  // 10–12 s over 3 m apart.
+  EXPECT_EQ(rep.apart, 3);
+  EXPECT_GE(rep.standing, 3);
+  EXPECT_EQ(static_cast<long>(s.spatial.size()) + rep.apart + rep.standing, 13);
+  EXPECT_EQ(s.spatial.size(), s.temporal.size());
+  for (const auto& it : s.spatial) {
+    const Character &a = s.characters[static_cast<std::size_t>(it.a)], &b = s.characters[static_cast<std::size_t>(it.b)];
+    EXPECT_LE(norm(a.path[static_cast<std::size_t>(it.i)] - b.path[static_cast<std::size_t>(it.j)]), 3.0);
+    EXPECT_GT(norm(troupe::crowd::path_tangent(a, it.i)), 0.2 / 30);
+  }
+  // Both thresholds can be opened up.
+  o.together_within_m = 100;
+  o.min_walking_speed = 0;
+  troupe::crowd::ImportReport all;
+  const Scene t = troupe::crowd::scene_from_tracks(pts, 25, {{1, 2}}, o, &all);
+  EXPECT_EQ(all.apart + all.standing, 0);
+  EXPECT_GT(t.spatial.size(), s.spatial.size());
+  o.together_within_m = 0;
+  EXPECT_NE(error_of([&] { troupe::crowd::scene_from_tracks(pts, 25, {{1, 2}}, o); }).find("walking-together distance"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -51,7 +51,9 @@ void run_case(const Case& c) {
   const auto& drag = rep["ops"][2];
   EXPECT_GT(drag["moved_points"].get<long>(), 1000) << drag.dump();
   EXPECT_GT(drag["interactions"].get<int>(), 10);
-  EXPECT_LT(drag["interaction_residual_m"].get<double>(), 0.05) << drag.dump();
+  EXPECT_LT(drag["interaction_residual_m"].get<double>(), 0.01) << drag.dump();  // eq. 4.1, metres
+  const auto& resolve = rep["ops"][3];
+  EXPECT_LT(resolve["partner_distance_change_m"].get<double>(), 1e-9) << resolve.dump();  // groups move as one
   EXPECT_GE(drag["min_ratio"].get<double>(), 0.5 - 1e-3);
   EXPECT_LE(drag["max_ratio"].get<double>(), 2.0 + 1e-3);
   EXPECT_EQ(rep["ops"][3]["collisions_after"].get<long>(), 0) << rep["ops"][3].dump();

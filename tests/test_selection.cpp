@@ -15,14 +15,14 @@
 #include "crowd/cage.h"
 #include "crowd/cage_binding.h"
 #include "crowd/polygon.h"
+#include "test_support.h"
 
 namespace troupe::crowd {
 namespace {
 
-using troupe::test::walker;
-
 using troupe::test::box;
-
+using troupe::test::error_of;
+using troupe::test::walker;
 
 // Four walkers along y = 0, 1, 2, 3, each at x = 0, 1, …, 10.
 Scene rows_scene() {
@@ -32,15 +32,6 @@ Scene rows_scene() {
   return s;
 }
 
-
-std::string error_of(const auto& f) {
-  try {
-    f();
-  } catch (const motion::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(Selection, BoxSelectsExactlyThePointsInside) {
   const Scene s = rows_scene();

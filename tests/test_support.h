@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -82,6 +83,17 @@ inline CommandResult run_troupe(const std::string& args) { return run_command(tr
 
 // The JSON object a command printed (from its first '{', so a line of
 // progress before it does not matter).
+// What f() throws (its what()), or "(no error)" when it returns.
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
 inline nlohmann::json parse_json(const std::string& s) {
   const auto start = s.find('{');
   EXPECT_NE(start, std::string::npos) << s;

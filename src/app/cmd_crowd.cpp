@@ -91,6 +91,8 @@ void run_import(const ImportCliOptions& o) {
                      {"pedestrians", rep.pedestrians},
                      {"dropped", rep.dropped},
                      {"groups", rep.groups},
+                     {"skipped_apart", rep.apart},
+                     {"skipped_standing", rep.standing},
                      {"groups_file", io.groups_path},
                      {"clips_assigned", clips_assigned},
                      {"bounds_m", {x0, y0, x1, y1}}};
@@ -100,10 +102,13 @@ void run_import(const ImportCliOptions& o) {
   fmt::print("{}: {} observations ({}, frame numbers at {:g} fps) of {} pedestrians\n", o.file, rep.observations,
              rep.format, rep.source_fps, rep.pedestrians);
   if (!io.groups_path.empty())
-    fmt::print("groups: {}{}: {} groups -> {} walking-together interactions in space and {} in time{}\n", io.groups_path,
-               groups_found_beside ? " (found beside it; --no-groups to skip)" : "", rep.groups, scene.spatial.size(),
-               scene.temporal.size(),
-               rep.group_members_missing ? fmt::format(" ({} group ids without a pedestrian)", rep.group_members_missing) : "");
+    fmt::print("groups: {}{}: {} groups -> {} walking-together interactions in space and {} in time{}\n"
+               "  (every {:g} s of a pair; skipped: {} with the pair over {:g} m apart, {} with one slower than {:g} m/s)\n",
+               io.groups_path, groups_found_beside ? " (found beside it; --no-groups to skip)" : "", rep.groups,
+               scene.spatial.size(), scene.temporal.size(),
+               rep.group_members_missing ? fmt::format(" ({} group ids without a pedestrian)", rep.group_members_missing) : "",
+               o.import.interaction_interval_s, rep.apart, o.import.together_within_m, rep.standing,
+               o.import.min_walking_speed);
   if (!clip_note.empty()) fmt::print("{}\n", clip_note);
   fmt::print("wrote {}: {} characters, {} path points at {:g} fps, {:.1f} s, {:.1f} x {:.1f} m{}\n", o.out,
              scene.characters.size(), scene.path_points(), scene.fps, seconds, x1 - x0, y1 - y0,
@@ -127,6 +132,14 @@ void register_crowd(CLI::App& app) {
   cmd->add_option("--interval", o->import.interaction_interval_s, "Seconds between walking-together interactions")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--together-within", o->import.together_within_m,
+                  "Metres: group members further apart get no interaction at that moment")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--min-speed", o->import.min_walking_speed,
+                  "m/s: nor when either walks slower (a standing partner has no heading for eq. 4.1's frame)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--clip", o->import.clip, "Locomotion clip every character plays (path relative to the data folder)");
   cmd->add_flag("--no-clips", o->no_clips, "Leave the characters' clips empty (default: the locomotion clip nearest each one's speed)");
   cmd->add_option("--data", o->data, "Data folder with mocap/ for the clips (default: $TROUPE_DATA, then ../shared/data)");

@@ -39,8 +39,10 @@ std::string describe(const crowd::OpReport& r) {
                        r.enclosed_points, r.cage_vertices, r.interactions, 1000 * r.sync_residual_s,
                        1000 * r.handle_residual, r.solve_ms, r.min_ratio, r.max_ratio, r.snapback ? ", monotone snapback" : "");
   if (r.op == "resolve_collisions")
-    return fmt::format("collisions {} -> {}, mean deviation {:.3f} m", r.collisions_before, r.collisions_after,
-                       r.mean_deviation_m);
+    return fmt::format("collisions {} -> {}, mean deviation {:.3f} m; interacting pairs' distances changed by "
+                       "{:.2f} cm at most, eq. 4.1 residual {:.2f} cm",
+                       r.collisions_before, r.collisions_after, r.mean_deviation_m, 100 * r.partner_distance_change_m,
+                       100 * r.interaction_residual_m);
   return fmt::format("{} cage{} in the scene", r.cages, r.cages == 1 ? "" : "s");
 }
 
@@ -79,6 +81,7 @@ void run_edit(const EditCliOptions& o) {
                          {"collisions_before", r.collisions_before},
                          {"collisions_after", r.collisions_after},
                          {"mean_deviation_m", r.mean_deviation_m},
+                         {"partner_distance_change_m", r.partner_distance_change_m},
                          {"note", r.note}});
     } else {
       fmt::print("op {} {} (line {}): {:.1f} ms, {} points changed; {}{}\n", n, r.op, ops[n].line, r.ms, r.moved_points,

@@ -152,6 +152,7 @@ struct Workspace {
   std::vector<char> taken;
   std::vector<int> members;
   std::vector<std::vector<int>> partners;  // #C: characters tied to each by spatial interactions
+  std::vector<char> grouped;                // #members: moves as a walking-together group (mark_groups)
 };
 
 // The padding blend of the enclosed points, in time along each path: a
@@ -186,6 +187,30 @@ void padding_blend(const Scene& scene, const std::vector<int>& members, const Sc
   }
 }
 
+// Which members move as a walking-together group: those tied by
+// interactions to another member (grouped[k] = 1). A group is translated
+// as one: every point of its members' parts at global frame g by
+// group_blend(g)·move, whether inside the rectangle or not, so
+// simultaneous partners keep their offset exactly and no member's life
+// beginning or ending inside the window puts a step into another's path.
+void mark_groups(const std::vector<int>& members, Workspace& w) {
+  w.grouped.assign(members.size(), 0);
+  if (w.partners.empty()) return;
+  for (std::size_t k = 0; k < members.size(); ++k)
+    for (const int q : w.partners[static_cast<std::size_t>(members[k])])
+      if (std::find(members.begin(), members.end(), q) != members.end()) {
+        w.grouped[k] = 1;
+        break;
+      }
+}
+
+// The group's blend at global frame g of a cage at frame f: 1 within the
+// window, easing to 0 over the next window (the parts' reach).
+double group_blend(int g, int f, int window) {
+  const int d = std::abs(g - f);
+  return d <= window ? 1.0 : ease(static_cast<double>(2 * window - d) / window);
+}
+
 // Translates the local cage of `members` (collider first) by `move`:
 // binds it to the members' path parts around frame f (a scene of just
 // those parts, so no other character passing through the rectangle is
@@ -214,6 +239,7 @@ void translate_cage(Scene& scene, const std::vector<int>& members, int f, Vec2 m
   // No arc-length padding in the binding (γ = 1): the blend is in time.
   w.binding = bind_cage(part, {CageDomain::space, rect}, {0.0});
   padding_blend(scene, members, part, w.binding, s.window, w.blend);
+  mark_groups(members, w);
 
   w.deformed.resize(rect.size());
   for (std::size_t i = 0; i < rect.size(); ++i) w.deformed[i] = rect[i] + move;
@@ -225,9 +251,19 @@ void translate_cage(Scene& scene, const std::vector<int>& members, int f, Vec2 m
   apply_cage_displacements(w.binding, w.displacement, part);
   for (const int m : members) w.check[static_cast<std::size_t>(m)] = 1;
   for (const PointRef p : w.binding.points) {
+    if (w.grouped[static_cast<std::size_t>(p.character)]) continue;
     Character& ch = scene.characters[static_cast<std::size_t>(members[static_cast<std::size_t>(p.character)])];
     const Character& pc = part.characters[static_cast<std::size_t>(p.character)];
     ch.path[static_cast<std::size_t>(pc.start_frame - ch.start_frame + p.index)] = pc.path[static_cast<std::size_t>(p.index)];
+  }
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    if (!w.grouped[k]) continue;
+    Character& ch = scene.characters[static_cast<std::size_t>(members[k])];
+    const int g0 = part.characters[k].start_frame, g1 = g0 + static_cast<int>(part.characters[k].path.size());
+    for (int g = g0; g < g1; ++g) {
+      Vec2& q = ch.path[static_cast<std::size_t>(g - ch.start_frame)];
+      q = q + group_blend(g, f, s.window) * move;
+    }
   }
 }
 
@@ -276,7 +312,9 @@ int resolve_contact(Scene& scene, const Collision& detected, const CageSettings&
         if (q == other || w.taken[static_cast<std::size_t>(q)] ||
             std::find(w.members.begin(), w.members.end(), q) != w.members.end())
           continue;
-        if (alive(scene.characters[static_cast<std::size_t>(q)], f)) w.members.push_back(q);
+        // Any partner whose life meets the cage's reach (translate_cage) joins.
+        const Character& pc = scene.characters[static_cast<std::size_t>(q)];
+        if (first_frame(pc) <= f + 2 * s.window && last_frame(pc) >= f - 2 * s.window) w.members.push_back(q);
       }
     for (const int m : w.members) w.taken[static_cast<std::size_t>(m)] = 1;
     translate_cage(scene, w.members, f, push * away, s, w);

@@ -48,8 +48,11 @@ struct CollisionOptions {
   bool obstacles = true;              // also push paths out of obstacles (clearance r/2)
   // Characters tied by a spatial interaction (eq. 4.1: walking together)
   // are close on purpose: their proximity is not a collision, and a
-  // collider's whole group goes into its local cage, so the push does not
-  // pull it apart.
+  // collider's whole group goes into its local cage and is translated as
+  // one (every member's point at frame g by the same blend of g), so the
+  // push keeps each pair's simultaneous offset exactly. The headings still
+  // turn where the push eases in and out, which eq. 4.1 (offsets in
+  // multiples of the tangent) reads as a residual.
   bool exempt_interacting = true;
   int max_iterations = 500;           // iteration cap (≥ 1)
 };

@@ -393,6 +393,8 @@ OpReport EditSession::apply(const EditOp& op) {
             r.collisions_before = st.collisions_before;
             r.collisions_after = st.collisions_after;
             r.mean_deviation_m = st.mean_deviation_m;
+            r.interaction_residual_m = max_spatial_residual(work);
+            r.partner_distance_change_m = max_partner_distance_change(d.cur().scene, work);
             if (!st.converged) r.note = "stopped at the iteration cap with collisions left";
           },
           [&](const UndoOp&) {

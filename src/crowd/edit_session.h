@@ -31,7 +31,8 @@ struct OpReport {
   int enclosed_points = 0;
   int cage_vertices = 0;
   int interactions = 0;               // interactions inside the cage
-  double interaction_residual_m = 0;  // max eq. 4.1 residual after the drag (space)
+  double interaction_residual_m = 0;  // max eq. 4.1 residual after the op (drags in space, collision resolution)
+  double partner_distance_change_m = 0;  // max change of an interacting pair's distance (collision resolution)
   double handle_residual = 0;         // max handle residual (metres or seconds)
   double sync_residual_s = 0;         // max eq. 4.2 residual (time drags)
   double solve_ms = 0;                // mean per mouse move: local/global solve …

@@ -7,6 +7,7 @@
 #include <set>
 #include <string_view>
 
+#include "crowd/polygon.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "motion/text.h"
@@ -43,10 +44,6 @@ bool whole_number(double v, long& out) {
   return true;
 }
 
-Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
-Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
-Vec2 operator*(Vec2 a, double s) { return {a.x * s, a.y * s}; }
-
 // One pedestrian's observations, ordered by time: times τ_k (s) and positions.
 struct Track {
   long id = 0;
@@ -61,13 +58,13 @@ Vec2 spline_at(const Track& tr, std::size_t k, double s) {
   auto tangent = [&](std::size_t i) {
     const std::size_t lo = i == 0 ? 0 : i - 1, hi = i + 1 >= n ? n - 1 : i + 1;
     const double dt = tr.t[hi] - tr.t[lo];
-    return dt > 0 ? (tr.p[hi] - tr.p[lo]) * (1.0 / dt) : Vec2{};
+    return dt > 0 ? (1.0 / dt) * (tr.p[hi] - tr.p[lo]) : Vec2{};
   };
   const double h = tr.t[k + 1] - tr.t[k];
   const double u = h > 0 ? std::clamp((s - tr.t[k]) / h, 0.0, 1.0) : 0.0;
   const double u2 = u * u, u3 = u2 * u;
   const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
-  return tr.p[k] * h00 + tangent(k) * (h10 * h) + tr.p[k + 1] * h01 + tangent(k + 1) * (h11 * h);
+  return h00 * tr.p[k] + (h10 * h) * tangent(k) + h01 * tr.p[k + 1] + (h11 * h) * tangent(k + 1);
 }
 
 // The character of a track resampled at the scene rate, or false when it
@@ -90,7 +87,15 @@ bool resample(const Track& tr, double fps, Character& out) {
   return true;
 }
 
-void add_group_interactions(Scene& scene, const std::vector<Group>& groups, double interval_s, ImportReport& rep) {
+// Speed (m/s) of character c at path point k, over the span of its tangent.
+double speed_at(const Character& c, int k, double fps) {
+  const int n = static_cast<int>(c.path.size());
+  const int span = std::min(n - 1, k + 1) - std::max(0, k - 1);
+  return span > 0 ? norm(path_tangent(c, k)) * fps / span : 0.0;
+}
+
+void add_group_interactions(Scene& scene, const std::vector<Group>& groups, const ImportOptions& o, ImportReport& rep) {
+  const double interval_s = o.interaction_interval_s;
   std::map<long, int> index;
   for (std::size_t c = 0; c < scene.characters.size(); ++c) index[scene.characters[c].id] = static_cast<int>(c);
   const auto step = std::max(1L, std::lround(interval_s * scene.fps));
@@ -112,6 +117,15 @@ void add_group_interactions(Scene& scene, const std::vector<Group>& groups, doub
                                        cb.start_frame + static_cast<long>(cb.path.size())) - 1;
         for (long f = from; f <= to; f += step) {
           const int i = static_cast<int>(f - ca.start_frame), j = static_cast<int>(f - cb.start_frame);
+          const Vec2 pa = ca.path[static_cast<std::size_t>(i)], pb = cb.path[static_cast<std::size_t>(j)];
+          if (norm(pa - pb) > o.together_within_m) {
+            ++rep.apart;
+            continue;
+          }
+          if (speed_at(ca, i, scene.fps) < o.min_walking_speed || speed_at(cb, j, scene.fps) < o.min_walking_speed) {
+            ++rep.standing;
+            continue;
+          }
           SpatialInteraction s;
           if (!exact_spatial_interaction(scene, a, i, b, j, s))
             continue;  // one of them stands still: no frame to express the offset in
@@ -208,6 +222,10 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
   if (!(source_fps > 0) || !std::isfinite(source_fps)) throw motion::Error("import: the source fps must be a positive number");
   if (!(o.interaction_interval_s > 0) || !std::isfinite(o.interaction_interval_s))
     throw motion::Error("import: the interaction interval must be a positive number of seconds");
+  if (!(o.together_within_m > 0) || !std::isfinite(o.together_within_m))
+    throw motion::Error("import: the walking-together distance must be a positive number of metres");
+  if (!(o.min_walking_speed >= 0) || !std::isfinite(o.min_walking_speed))
+    throw motion::Error("import: the minimum walking speed must be a non-negative number of m/s");
   ImportReport rep;
   rep.observations = static_cast<long>(points.size());
   rep.source_fps = source_fps;
@@ -233,7 +251,7 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
   }
   if (scene.characters.empty())
     throw motion::Error("import: no pedestrian spans two frames at " + std::to_string(o.fps) + " fps");
-  add_group_interactions(scene, groups, o.interaction_interval_s, rep);
+  add_group_interactions(scene, groups, o, rep);
   validate(scene);
   if (report) *report = rep;
   return scene;

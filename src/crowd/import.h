@@ -19,7 +19,13 @@
 // interactions: for every pair of a group and every `interaction_interval_s`
 // of the time both are in the scene, a spatial interaction (eq. 4.1) with
 // c and d solved so it holds exactly in the imported scene, and a temporal
-// one (eq. 4.2) with g = 0.
+// one (eq. 4.2) with g = 0. Only where the pair is actually walking
+// together: within `together_within_m` of each other (group members also
+// walk apart, join late or leave early) and both walking at least
+// `min_walking_speed`. Eq. 4.1 expresses the offset in multiples of the
+// partner's tangent: for a partner standing still that tangent is
+// millimetres of tracking noise, the offset runs to thousands of tangents
+// and the constraint turns a micrometre of deformation into metres.
 #pragma once
 
 #include <string>
@@ -35,6 +41,8 @@ struct ImportOptions {
   double source_fps = 0;               // frames per second of the file's frame numbers (0: automatic, above)
   std::string groups_path;             // groups.txt to read ("" : none)
   double interaction_interval_s = 1.0; // spacing of the walking-together interactions, seconds
+  double together_within_m = 3.0;      // partners further apart than this are not walking together (metres, > 0)
+  double min_walking_speed = 0.2;      // nor when either walks slower than this (m/s, ≥ 0)
   std::string clip;                    // clip every character plays (relative to the data folder; may be empty)
 };
 
@@ -46,6 +54,8 @@ struct ImportReport {
   double source_fps = 0;               // as used
   long groups = 0;                     // groups read
   long group_members_missing = 0;      // group ids without a character
+  long apart = 0;                      // pair-instants of a group skipped: further apart than together_within_m
+  long standing = 0;                   // and those skipped with a partner slower than min_walking_speed
 };
 
 // One observation of a trajectory: pedestrian id, frame number, position (m).

@@ -220,6 +220,17 @@ double spatial_residual(const Scene& scene, const SpatialInteraction& it) {
   return std::max(len({pa.x - qa.x, pa.y - qa.y}), len({pb.x - qb.x, pb.y - qb.y}));
 }
 
+double max_partner_distance_change(const Scene& before, const Scene& after) {
+  const auto distance = [](const Scene& s, const SpatialInteraction& it) {
+    const Vec2 pa = s.characters[static_cast<std::size_t>(it.a)].path[static_cast<std::size_t>(it.i)];
+    const Vec2 pb = s.characters[static_cast<std::size_t>(it.b)].path[static_cast<std::size_t>(it.j)];
+    return len({pa.x - pb.x, pa.y - pb.y});
+  };
+  double worst = 0;
+  for (const auto& it : after.spatial) worst = std::max(worst, std::fabs(distance(after, it) - distance(before, it)));
+  return worst;
+}
+
 double max_spatial_residual(const Scene& scene) {
   double worst = 0;
   for (const auto& it : scene.spatial) worst = std::max(worst, spatial_residual(scene, it));

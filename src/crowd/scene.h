@@ -114,6 +114,11 @@ double spatial_residual(const Scene& scene, const SpatialInteraction& it);
 // The largest spatial_residual over the scene's interactions (0 for none).
 double max_spatial_residual(const Scene& scene);
 
+// The largest change, from `before` to `after`, of the distance between
+// the two points of a spatial interaction, metres (0 for none). The scenes
+// must have the same characters, path lengths and interactions.
+double max_partner_distance_change(const Scene& before, const Scene& after);
+
 // What validate() throws: a motion::Error whose message names the problem
 // ("character 3 (id 17): time track not strictly increasing at point 12
 // (4.2 s after 4.2 s)"), and where() the JSON location of it in the scene
