@@ -165,11 +165,28 @@ TEST(CrowdGltf, DocumentHoldsNodesSkinsAndAnimationInMetres) {
   ASSERT_EQ(buffer.size(), doc["buffers"][0].at("byteLength").get<std::size_t>());
 
   const json& anim = doc.at("animations").at(0);
-  // Per character: Hips translation + rotation, Spine rotation, Head rotation (its translation is the rest offset).
-  ASSERT_EQ(anim.at("channels").size(), 2u * 4u);
-  for (const auto& s : anim.at("samplers")) EXPECT_EQ(s.at("interpolation"), "LINEAR");
-  const json& ch0 = anim["channels"][0];
-  EXPECT_EQ(ch0.at("target"), json({{"node", 1}, {"path", "translation"}}));
+  // Per character: Hips translation + rotation, Spine rotation, Head
+  // rotation (its translation is the rest offset), and the root node's
+  // scale that hides it outside its frames (the export spans 238…244).
+  ASSERT_EQ(anim.at("channels").size(), 2u * 5u);
+  const auto channel_of = [&](int node, const std::string& path) -> const json& {
+    for (const auto& c : anim.at("channels"))
+      if (c.at("target") == json({{"node", node}, {"path", path}})) return c;
+    ADD_FAILURE() << "no " << path << " channel on node " << node;
+    return anim["channels"][0];
+  };
+  for (const auto& c : anim.at("channels"))
+    EXPECT_EQ(anim["samplers"][c.at("sampler").get<int>()].at("interpolation"),
+              c["target"].at("path") == "scale" ? "STEP" : "LINEAR");
+  // Character 17 (frames 240…244): hidden until frame 240, then shown to the end.
+  const json& hide17 = anim["samplers"][channel_of(0, "scale").at("sampler").get<int>()];
+  EXPECT_EQ(accessor_floats(doc, buffer, hide17.at("input")), (std::vector<float>{0.f, 2 / 30.f}));
+  EXPECT_EQ(accessor_floats(doc, buffer, hide17.at("output")), (std::vector<float>{0, 0, 0, 1, 1, 1}));
+  // Character 3 (frames 238…240): shown from the start, hidden from frame 241.
+  const json& hide3 = anim["samplers"][channel_of(4, "scale").at("sampler").get<int>()];
+  EXPECT_EQ(accessor_floats(doc, buffer, hide3.at("input")), (std::vector<float>{0.f, 3 / 30.f}));
+  EXPECT_EQ(accessor_floats(doc, buffer, hide3.at("output")), (std::vector<float>{1, 1, 1, 0, 0, 0}));
+  const json& ch0 = channel_of(1, "translation");
   const json& sampler = anim["samplers"][ch0.at("sampler").get<int>()];
   const int input = sampler.at("input");
   // Times from the earliest exported frame (238): character 17 starts 2 frames later.

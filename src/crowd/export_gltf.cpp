@@ -107,8 +107,28 @@ std::vector<motion::Vec3> rest_positions(const motion::Skeleton& s) {
 }
 
 // Adds one character's nodes, skin, samplers and channels.
-void add_character(const GltfCharacter& c, double fps, int first_frame, BufferBuilder& buffer, json& nodes,
-                   json& scene_nodes, json& skins, json& samplers, json& channels) {
+// The scale channel of a character's root node that hides it (scale 0,
+// STEP) before its first frame and after its last, when another exported
+// character is in the scene then; frames [first_frame, last_frame] span the export.
+void add_visibility(const GltfCharacter& c, double fps, int first_frame, int last_frame, int node, BufferBuilder& buffer,
+                    json& samplers, json& channels) {
+  const int begin = c.start_frame, end = c.start_frame + c.clip->frame_count() - 1;
+  if (begin == first_frame && end == last_frame) return;
+  std::vector<float> times, scales;
+  const auto key = [&](int frame, float scale) {
+    times.push_back(static_cast<float>((frame - first_frame) / fps));
+    scales.insert(scales.end(), {scale, scale, scale});
+  };
+  if (begin > first_frame) key(first_frame, 0);
+  key(begin, 1);
+  if (end < last_frame) key(end + 1, 0);
+  const int input = buffer.add(times, 1, "SCALAR", true);
+  samplers.push_back({{"input", input}, {"output", buffer.add(scales, 3, "VEC3", false)}, {"interpolation", "STEP"}});
+  channels.push_back({{"sampler", static_cast<int>(samplers.size()) - 1}, {"target", {{"node", node}, {"path", "scale"}}}});
+}
+
+void add_character(const GltfCharacter& c, double fps, int first_frame, int last_frame, BufferBuilder& buffer,
+                   json& nodes, json& scene_nodes, json& skins, json& samplers, json& channels) {
   const motion::Clip& clip = *c.clip;
   const motion::Skeleton& sk = clip.skeleton;
   const int J = sk.joint_count(), F = clip.frame_count();
@@ -117,6 +137,7 @@ void add_character(const GltfCharacter& c, double fps, int first_frame, BufferBu
   const int first_joint = root_node + 1;
   nodes.push_back({{"name", "character_" + std::to_string(c.id)}, {"children", {first_joint}}});
   scene_nodes.push_back(root_node);
+  add_visibility(c, fps, first_frame, last_frame, root_node, buffer, samplers, channels);
   for (int j = 0; j < J; ++j) {
     json n{{"name", prefix + sk.joint(j).name}};
     const motion::Vec3& o = sk.joint(j).offset;
@@ -183,15 +204,17 @@ void append_u32(std::string& out, std::uint32_t v) {
 std::string make_gltf(const std::vector<GltfCharacter>& characters, double fps, GltfContainer container) {
   if (!(fps > 0) || !std::isfinite(fps)) throw motion::Error("glTF export: fps must be positive and finite");
   if (characters.empty()) throw motion::Error("glTF export: no characters to export");
-  int first_frame = std::numeric_limits<int>::max();
+  int first_frame = std::numeric_limits<int>::max(), last_frame = std::numeric_limits<int>::min();
   for (const auto& c : characters) {
     check_character(c);
     first_frame = std::min(first_frame, c.start_frame);
+    last_frame = std::max(last_frame, c.start_frame + c.clip->frame_count() - 1);
   }
   BufferBuilder buffer;
   json nodes = json::array(), scene_nodes = json::array(), skins = json::array(), samplers = json::array(),
        channels = json::array();
-  for (const auto& c : characters) add_character(c, fps, first_frame, buffer, nodes, scene_nodes, skins, samplers, channels);
+  for (const auto& c : characters)
+    add_character(c, fps, first_frame, last_frame, buffer, nodes, scene_nodes, skins, samplers, channels);
 
   const std::size_t length = buffer.bytes().size();
   json doc{{"asset", {{"version", "2.0"}, {"generator", "troupe crowd export"}}},

@@ -15,6 +15,9 @@
 //     and, where the joint's translation is not its rest offset (to
 //     1e-3 cm) in every frame, a translation channel; LINEAR interpolation, rotations kept in
 //     one hemisphere from frame to frame;
+//   - a character is hidden outside its time span: where the export spans
+//     frames before its first or after its last, its root node has a
+//     scale channel (STEP) that is 0 there and 1 while it is in the scene;
 //   - metres (the clips' cm ÷ 100), Y up, as glTF wants; all data float32
 //     in one buffer: base64 inside the .gltf, or the binary chunk of a .glb.
 #pragma once
