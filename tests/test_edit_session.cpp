@@ -177,6 +177,74 @@ TEST(EditSession, AnOpenDragShowsItsDeformationAndUndoCancelsIt) {
   EXPECT_FALSE(session.scene() == before);
 }
 
+TEST(EditSession, MouseMovesOfAnOpenDragReplayBitForBit) {
+  // A gesture as an interactive editor records it: open the drag (one
+  // step towards the first mouse position), one move per further mouse
+  // position, release.
+  const auto ops = parse_ops(kScript, "edit.json");
+  EditSession live(pairs());
+  live.apply(ops[0].op);
+  live.apply(ops[1].op);  // a pin: it stays where it is during the moves
+  const Vec2 pinned = live.scene().cages[0].boundary[0];
+  HandleSpec h;
+  h.vertex = 3, h.value = live.scene().cages[0].boundary[3] + Vec2{0.05, 0.02};
+  live.apply(DragOp{0, {h}, 1, false});
+  Vec2 at = h.value;
+  Scene previous = live.scene();
+  for (int k = 0; k < 12; ++k) {
+    at = at + Vec2{0.04, 0.03 * std::cos(0.5 * k)};
+    const OpReport r = live.apply(MoveOp{{at}});
+    EXPECT_EQ(r.op, "move");
+    EXPECT_TRUE(live.drag_open());
+    EXPECT_LT(r.handle_residual, 0.01) << k;
+    EXPECT_FALSE(live.scene() == previous) << k;  // every move shows
+    EXPECT_LT(norm(live.scene().cages[0].boundary[0] - pinned), 0.01) << k;
+    previous = live.scene();
+  }
+  const Scene before_release = live.scene();
+  live.apply(ReleaseOp{});
+  EXPECT_FALSE(live.drag_open());
+  validate(live.scene());
+  // The history (drag, 12 moves, release, …) replays to the same scene,
+  // through the script format.
+  ASSERT_EQ(live.history().size(), 2u + 1u + 12u + 1u);
+  const auto replay_ops = parse_ops(ops_to_json(live.history()), "history.json");
+  EditSession replay(pairs());
+  for (const auto& o : replay_ops) replay.apply(o.op);
+  EXPECT_EQ(scene_to_json(replay.scene()), scene_to_json(live.scene()));
+  // Undo takes the whole gesture back.
+  live.apply(UndoOp{});
+  EditSession fresh(pairs());
+  fresh.apply(ops[0].op);
+  fresh.apply(ops[1].op);
+  EXPECT_TRUE(live.scene() == fresh.scene());
+  EXPECT_FALSE(before_release == fresh.scene());
+}
+
+TEST(EditSession, MovesNeedAnOpenDragAndOneTargetPerDraggedHandle) {
+  EditSession session(pairs());
+  const auto ops = parse_ops(kScript, "edit.json");
+  session.apply(ops[0].op);
+  const Scene before = session.scene();
+  const auto message = [&](const EditOp& op) {
+    try {
+      session.apply(op);
+    } catch (const troupe::motion::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(MoveOp{{{1, 1}}}).find("move: no drag is open"), std::string::npos);
+  HandleSpec h;
+  h.vertex = 2, h.relative = true, h.value = {0.1, 0};
+  session.apply(DragOp{0, {h}, 1, false});
+  const Scene open = session.scene();
+  EXPECT_NE(message(MoveOp{{{1, 1}, {2, 2}}}).find("1 dragged handle, got 2 targets"), std::string::npos);
+  EXPECT_NE(message(MoveOp{{{std::nan(""), 1}}}).find("not finite"), std::string::npos);
+  EXPECT_TRUE(session.scene() == open);
+  EXPECT_THROW(parse_ops("[{\"op\": \"move\", \"to\": []}]", "m.json"), troupe::motion::ParseError);
+}
+
 TEST(EditSession, FailedOpsLeaveTheSceneUnchangedWithAClearMessage) {
   EditSession session(pairs());
   const auto ops = parse_ops(kScript, "edit.json");

@@ -219,6 +219,12 @@ class Reader {
       known(j, w, {"op", "cage"});
       return UnpinOp{cage(j, w)};
     }
+    if (n == "move") {
+      known(j, w, {"op", "to"});
+      MoveOp o{points(req(j, "to", w), dot(w, "to"))};
+      if (o.to.empty()) fail(dot(w, "to"), "expected the dragged handles' targets, one [x, y] each");
+      return o;
+    }
     if (n == "release") {
       known(j, w, {"op"});
       return ReleaseOp{};
@@ -353,7 +359,7 @@ std::string op_name(const EditOp& op) {
   return std::visit(Overload{[](const MakeCageOp&) { return "make_cage"; }, [](const DeleteCageOp&) { return "delete_cage"; },
                              [](const DragOp&) { return "drag"; }, [](const TimeDragOp&) { return "time_drag"; },
                              [](const PinOp&) { return "pin"; }, [](const UnpinOp&) { return "unpin"; },
-                             [](const ReleaseOp&) { return "release"; }, [](const CutOp&) { return "cut"; },
+                             [](const MoveOp&) { return "move"; }, [](const ReleaseOp&) { return "release"; }, [](const CutOp&) { return "cut"; },
                              [](const MergeOp&) { return "merge"; }, [](const AppendOp&) { return "append"; },
                              [](const CropOp&) { return "crop"; }, [](const ConvertOp&) { return "convert"; },
                              [](const SortTracksOp&) { return "sort_tracks"; },
@@ -407,6 +413,10 @@ std::string ops_to_json(const std::vector<EditOp>& ops) {
                      out += h.substr(1, h.size() - 2);
                    },
                    [&](const UnpinOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
+                   [&](const MoveOp& o) {
+                     out += ", \"to\": ";
+                     put(out, o.to);
+                   },
                    [&](const ReleaseOp&) {},
                    [&](const CutOp& o) {
                      out += ", \"cage\": " + std::to_string(o.cage) + ", \"polyline\": ";

@@ -56,6 +56,12 @@ struct TimeDragOp {           // the same on a time cage; values in seconds (val
 };
 struct PinOp { int cage = 0; HandleSpec at; friend bool operator==(const PinOp&, const PinOp&) = default; };
 struct UnpinOp { int cage = 0; friend bool operator==(const UnpinOp&, const UnpinOp&) = default; };
+// One mouse move of an open drag (a drag or time_drag with "release":
+// false): the dragged handles' new targets, absolute, in the order the
+// drag listed them ([x, y] metres; a time drag uses x, seconds). An
+// interactive editor records a gesture as the opening drag, one move per
+// mouse move and a release, so replaying it repeats the same solves.
+struct MoveOp { std::vector<Vec2> to; friend bool operator==(const MoveOp&, const MoveOp&) = default; };
 struct ReleaseOp { friend bool operator==(const ReleaseOp&, const ReleaseOp&) = default; };
 struct CutOp { int cage = 0; std::vector<Vec2> polyline; friend bool operator==(const CutOp&, const CutOp&) = default; };
 struct MergeOp {
@@ -97,7 +103,7 @@ struct ResolveCollisionsOp {
 struct UndoOp { friend bool operator==(const UndoOp&, const UndoOp&) = default; };
 struct RedoOp { friend bool operator==(const RedoOp&, const RedoOp&) = default; };
 
-using EditOp = std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, ReleaseOp, CutOp, MergeOp,
+using EditOp = std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp, MergeOp,
                             AppendOp, CropOp, ConvertOp, SortTracksOp, ResolveCollisionsOp, UndoOp, RedoOp>;
 
 // The op's name in the format ("make_cage", "drag", …).

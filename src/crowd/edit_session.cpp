@@ -100,6 +100,8 @@ struct EditSession::Impl {
     TemporalEditor temporal;
     Scene before;             // the scene before the drag
     std::vector<Vec2> disp;   // #E
+    std::vector<Vec2> targets;  // the handles' current targets (the dragged ones first, then the pins)
+    std::size_t dragged = 0;    // how many of them the user drags
   };
   std::unique_ptr<Open> open;  // heap: the editors keep pointers into it
 
@@ -231,6 +233,40 @@ struct EditSession::Impl {
     r.cage_vertices = o.mesh.boundary_count;
   }
 
+  // One mouse move of the open drag: solve and update the open drag's
+  // state in place (only the enclosed points and the cage change, so no
+  // copy of the scene). Nothing changes if it throws.
+  void move_open(const MoveOp& m, OpReport& r) {
+    if (!open) throw motion::Error("move: no drag is open (a drag or time_drag with \"release\": false opens one)");
+    Open& o = *open;
+    if (m.to.size() != o.dragged)
+      throw motion::Error("move: the open drag has " + std::to_string(o.dragged) + " dragged handle" +
+                          (o.dragged == 1 ? "" : "s") + ", got " + std::to_string(m.to.size()) + " target" +
+                          (m.to.size() == 1 ? "" : "s"));
+    for (const Vec2& p : m.to)
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw motion::Error("move: a target is not finite");
+    std::vector<Vec2> targets = o.targets;
+    for (std::size_t h = 0; h < m.to.size(); ++h) targets[h] = o.space ? m.to[h] : Vec2{m.to[h].x, 0};
+    const std::vector<Vec2> keep_disp = o.disp;
+    move(o, targets, targets, 1, r);
+    Scene& work = states[cursor].scene;
+    try {
+      if (o.space) {
+        apply_cage_displacements(o.binding, o.disp, work);
+        work.cages[o.cage].boundary = o.spatial.deformed_boundary();
+      } else {
+        apply_cage_displacements(o.binding, o.temporal.displacements(), work);
+        work.cages[o.cage].boundary = o.temporal.deformed_boundary();
+      }
+    } catch (...) {
+      o.disp = keep_disp;  // the points were checked before any was written
+      throw;
+    }
+    o.targets = std::move(targets);
+    if (o.space) r.interaction_residual_m = max_spatial_residual(work);
+    r.note = "drag open: release to finish";
+  }
+
   // Writes the drag's current deformation into `work` (from o.before).
   void write(Open& o, Scene& work) {
     work = o.before;
@@ -286,6 +322,13 @@ OpReport EditSession::apply(const EditOp& op) {
   const auto t0 = Clock::now();
   OpReport r;
   r.op = op_name(op);
+  if (const auto* m = std::get_if<MoveOp>(&op)) {
+    d.move_open(*m, r);
+    d.history.push_back(op);
+    r.cages = static_cast<int>(scene().cages.size());
+    r.ms = ms_since(t0);
+    return r;
+  }
   const bool is_release = std::holds_alternative<ReleaseOp>(op), is_undo = std::holds_alternative<UndoOp>(op);
   if (d.open && !is_release && !is_undo)
     throw motion::Error(r.op + ": a drag is open on cage " + std::to_string(d.open->cage) + " (release or undo it first)");
@@ -300,6 +343,8 @@ OpReport EditSession::apply(const EditOp& op) {
     std::vector<Vec2> start, target;
     d.begin_drag(work, next.pins, cage, handles, space, start, target, *od);
     d.move(*od, start, target, steps, r);
+    od->targets = target;
+    od->dragged = handles.size();
     if (release) {
       d.release(*od, work, r);
     } else {
@@ -357,6 +402,7 @@ OpReport EditSession::apply(const EditOp& op) {
               throw motion::Error("unpin: no cage " + std::to_string(o.cage));
             next.pins = Impl::drop_pins(next.pins, o.cage, 0);
           },
+          [&](const MoveOp&) {},  // handled before the copy above
           [&](const ReleaseOp&) {
             if (!d.open) throw motion::Error("release: no drag is open");
             d.release(*d.open, work, r);
