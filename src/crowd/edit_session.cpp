@@ -247,21 +247,9 @@ struct EditSession::Impl {
       if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw motion::Error("move: a target is not finite");
     std::vector<Vec2> targets = o.targets;
     for (std::size_t h = 0; h < m.to.size(); ++h) targets[h] = o.space ? m.to[h] : Vec2{m.to[h].x, 0};
-    const std::vector<Vec2> keep_disp = o.disp;
     move(o, targets, targets, 1, r);
     Scene& work = states[cursor].scene;
-    try {
-      if (o.space) {
-        apply_cage_displacements(o.binding, o.disp, work);
-        work.cages[o.cage].boundary = o.spatial.deformed_boundary();
-      } else {
-        apply_cage_displacements(o.binding, o.temporal.displacements(), work);
-        work.cages[o.cage].boundary = o.temporal.deformed_boundary();
-      }
-    } catch (...) {
-      o.disp = keep_disp;  // the points were checked before any was written
-      throw;
-    }
+    write_deformation(o, work);  // checks every point before it writes any
     o.targets = std::move(targets);
     if (o.space) r.interaction_residual_m = max_spatial_residual(work);
     r.note = "drag open: release to finish";
@@ -270,6 +258,13 @@ struct EditSession::Impl {
   // Writes the drag's current deformation into `work` (from o.before).
   void write(Open& o, Scene& work) {
     work = o.before;
+    write_deformation(o, work);
+    validate(work);
+  }
+
+  // The enclosed points and the cage boundary of the drag's current
+  // deformation, written into `work` (the rest of it is left alone).
+  void write_deformation(Open& o, Scene& work) {
     if (o.space) {
       apply_cage_displacements(o.binding, o.disp, work);
       work.cages[o.cage].boundary = o.spatial.deformed_boundary();
@@ -277,7 +272,6 @@ struct EditSession::Impl {
       apply_cage_displacements(o.binding, o.temporal.displacements(), work);
       work.cages[o.cage].boundary = o.temporal.deformed_boundary();
     }
-    validate(work);
   }
 
   void release(Open& o, Scene& work, OpReport& r) {
