@@ -27,6 +27,9 @@ foreach(src IN LISTS TROUPE_TEST_SOURCES)
     find_library(CSDP_LIBRARY sdp REQUIRED)
     target_link_libraries(${name} PRIVATE ${CSDP_LIBRARY} lapack blas m)
   endif()
+  if(name MATCHES "editor|ui_script|viewer")
+    target_link_libraries(${name} PRIVATE troupe_gui_core)  # the GUI's logic, without a window
+  endif()
   if(name STREQUAL "test_plot" OR name STREQUAL "test_crowd_render")
     target_link_libraries(${name} PRIVATE PkgConfig::CAIRO)  # decodes the PNGs it checks
   endif()

@@ -29,6 +29,7 @@ add_executable(troupe
   cmd_crowd_generate.cpp
   cmd_crowd_render.cpp
   cmd_data.cpp
+  cmd_edit.cpp
   cmd_info.cpp
   cmd_perf.cpp
   cmd_perf_bench.cpp
@@ -37,5 +38,5 @@ add_executable(troupe
   perf_experiments.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(troupe PRIVATE troupe_app_lib troupe_perf troupe_motion fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(troupe PRIVATE troupe_app_lib troupe_gui troupe_perf troupe_motion fmt::fmt nlohmann_json::nlohmann_json
                       CLI11::CLI11 troupe_warnings)

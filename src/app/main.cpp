@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   troupe::app::register_data(app);
   troupe::app::register_perf(app);
   troupe::app::register_crowd(app);
+  troupe::app::register_edit(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "crowd/edit_ops.h"
@@ -66,6 +67,8 @@ class EditSession {
   bool can_undo() const;
   bool can_redo() const;
   bool drag_open() const;
+  // The pins of the current state: (cage index, where), in the order made.
+  std::vector<std::pair<int, HandleSpec>> pins() const;
 
  private:
   struct Impl;

@@ -1,7 +1,7 @@
 // Strict JSON reading shared by troupe's JSON readers (scene, edit ops):
 // duplicate keys and non-finite numbers are errors, and errors name the
-// file, the line and the JSON location. Internal to src/crowd (includes
-// nlohmann-json).
+// file, the line and the JSON location. Used by src/crowd and src/gui
+// (includes nlohmann-json).
 #pragma once
 
 #include <nlohmann/json.hpp>

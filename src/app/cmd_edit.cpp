@@ -1,0 +1,48 @@
+// `troupe edit SCENE`: the interactive crowd editor (src/gui).
+#include <CLI/CLI.hpp>
+
+#include <cstdlib>
+#include <memory>
+
+#include "app/commands.h"
+#include "gui/crowd_editor_app.h"
+
+namespace troupe::app {
+
+void register_edit(CLI::App& app) {
+  auto o = std::make_shared<gui::EditorAppOptions>();
+  auto recover = std::make_shared<bool>(false);
+  auto no_recover = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand("edit", "The interactive crowd editor: cages, drags, snapback, undo, playback.");
+  cmd->add_option("scene", o->scene_path, "Scene file (troupe crowd import/generate writes them)")->required();
+  cmd->add_option("--script", o->script, "UI script to play (mouse, keys, commands; see docs/gui.md); closes after it");
+  cmd->add_option("--screenshot", o->screenshot, "PNG of the window when the run ends");
+  cmd->add_option("--frames", o->frames, "Close after this many frames (after the script, if any)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--bench", o->bench, "Print frame-time and edit-update statistics at the end");
+  cmd->add_option("--out", o->out, "Save the scene here when the run ends");
+  cmd->add_option("--edit-script", o->edit_script, "Write the session's edit ops here when the run ends (troupe crowd edit replays them)");
+  cmd->add_option("--width", o->width, "Window width, pixels")->capture_default_str()->check(CLI::Range(320, 8192));
+  cmd->add_option("--height", o->height, "Window height, pixels")->capture_default_str()->check(CLI::Range(240, 8192));
+  cmd->add_flag("--recover", *recover, "Load the autosave (SCENE.autosave.json) when it is newer than the scene");
+  cmd->add_flag("--no-recover", *no_recover, "Ignore an autosave without asking");
+  cmd->add_option("--autosave", o->autosave_s, "Seconds between autosaves to SCENE.autosave.json (0: off)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--margin", o->margin, "Cage margin, metres")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-vertices", o->max_vertices, "Cage vertices at most")->capture_default_str()->check(CLI::Range(4, 1000));
+  cmd->add_option("--radius", o->collision_radius, "Collision radius, metres")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->session.threads, "Threads for the path update (0: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->footer(
+      "Examples:\n"
+      "  troupe edit students03.json\n"
+      "  xvfb-run -a troupe edit students03.json --script session.json --screenshot shot.png --out edited.json");
+  cmd->callback([o, recover, no_recover] {
+    if (*recover) o->recover = gui::EditorAppOptions::Recover::yes;
+    if (*no_recover) o->recover = gui::EditorAppOptions::Recover::no;
+    const int code = gui::run_crowd_editor(*o);
+    if (code != 0) std::exit(code);
+  });
+}
+
+}  // namespace troupe::app

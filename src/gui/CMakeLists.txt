@@ -1,0 +1,29 @@
+# The interactive studio (DESIGN.md §6): GLFW + Dear ImGui + OpenGL 3.3.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # Debian's libimgui-dev: imgui + stb
+
+# Dear ImGui's GLFW and OpenGL 3 backends ship as sources with libimgui-dev;
+# they are compiled here, from there, without troupe's warning flags.
+set(TROUPE_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH
+    "Folder of Dear ImGui's backend sources (Debian: libimgui-dev)")
+add_library(troupe_imgui_backends STATIC
+  ${TROUPE_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
+  ${TROUPE_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+target_include_directories(troupe_imgui_backends SYSTEM PUBLIC /usr/include/imgui/backends)
+target_link_libraries(troupe_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GLFW ${CMAKE_DL_LIBS})
+target_compile_options(troupe_imgui_backends PRIVATE -w)
+
+# The editor's logic without a window: tests drive it directly.
+add_library(troupe_gui_core STATIC
+  crowd_editor.cpp
+  ui_script.cpp)
+target_include_directories(troupe_gui_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(troupe_gui_core PUBLIC troupe_crowd troupe_motion PRIVATE nlohmann_json::nlohmann_json troupe_warnings)
+
+add_library(troupe_gui STATIC
+  gl_canvas.cpp
+  crowd_editor_app.cpp)
+target_link_libraries(troupe_gui PUBLIC troupe_gui_core
+                      PRIVATE troupe_imgui_backends PkgConfig::EPOXY PkgConfig::GLFW PkgConfig::IMGUI troupe_warnings)

@@ -1,0 +1,520 @@
+#include "gui/crowd_editor.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "crowd/collision.h"
+#include "crowd/polygon.h"
+#include "crowd/scene_json.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+
+namespace troupe::gui {
+
+using crowd::CageDomain;
+using crowd::EditOp;
+using crowd::HandleSpec;
+
+const char* tool_name(Tool t) {
+  switch (t) {
+    case Tool::select: return "select";
+    case Tool::lasso: return "lasso";
+    case Tool::cut: return "cut";
+    case Tool::pin: return "pin";
+  }
+  return "?";
+}
+
+const std::vector<Shortcut>& shortcuts() {
+  static const std::vector<Shortcut> list = {
+      {"L", "lasso tool: drag around paths to make a cage (Shift: append to the selected cage, Alt: crop it)"},
+      {"S / Esc", "select tool: drag a cage vertex or an enclosed path point; release snaps back"},
+      {"C", "cut tool: draw a polyline across the selected cage"},
+      {"P", "pin tool: click a cage vertex to pin it (Shift+click in the select tool does the same)"},
+      {"U", "unpin the selected cage's vertices"},
+      {"Click", "select the cage under the mouse; Ctrl+click a second one (for merge)"},
+      {"M", "merge the selected cage with the second one"},
+      {"T", "convert the selected cage between space and time"},
+      {"Delete", "delete the selected cage"},
+      {"R", "resolve collisions (radius in the side panel)"},
+      {"K", "show the collisions (per-frame contacts closer than the radius)"},
+      {"Space", "play / pause"},
+      {"F", "fit the whole scene in view"},
+      {"Wheel / right or middle drag", "zoom at the mouse / pan"},
+      {"Ctrl+Z / Ctrl+Shift+Z", "undo / redo (Ctrl+Y redoes too)"},
+      {"Ctrl+S", "save the scene (atomic)"},
+      {"F1", "this help"},
+  };
+  return list;
+}
+
+std::string autosave_path_for(const std::string& scene_path) {
+  std::string base = scene_path;
+  if (base.size() > 5 && base.compare(base.size() - 5, 5, ".json") == 0) base.resize(base.size() - 5);
+  return base + ".autosave.json";
+}
+
+namespace {
+
+double scene_duration(const crowd::Scene& s, double& start) {
+  int first = std::numeric_limits<int>::max(), last = std::numeric_limits<int>::min();
+  for (const auto& c : s.characters) {
+    first = std::min(first, c.start_frame);
+    last = std::max(last, c.start_frame + static_cast<int>(c.path.size()) - 1);
+  }
+  if (first > last) {
+    start = 0;
+    return 0;
+  }
+  start = first / s.fps;
+  return (last - first) / s.fps;
+}
+
+}  // namespace
+
+CrowdEditor::CrowdEditor(crowd::Scene scene, std::string scene_path, EditorOptions options,
+                         crowd::SessionOptions session)
+    : session_(std::move(scene), session), path_(std::move(scene_path)), opt_(std::move(options)) {
+  duration_ = scene_duration(session_.scene(), start_time_);
+  time_ = start_time_;
+  fit_view();
+}
+
+void CrowdEditor::fit_view() {
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (const auto& c : scene().characters)
+    for (const Vec2& p : c.path) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+  for (const auto& o : scene().obstacles)
+    for (const Vec2& p : o.polygon) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+  if (!(x0 <= x1)) x0 = y0 = -5, x1 = y1 = 5;
+  view_.fit({x0, y0}, {x1, y1}, 30);
+}
+
+void CrowdEditor::changed() {
+  ++revision_;
+  collisions_.clear();
+  if (selected_ >= static_cast<int>(scene().cages.size())) selected_ = -1;
+  if (second_ >= static_cast<int>(scene().cages.size()) || second_ == selected_) second_ = -1;
+}
+
+bool CrowdEditor::fail(const std::string& what) {
+  message_ = what;
+  error_ = true;
+  return false;
+}
+
+bool CrowdEditor::report(const crowd::OpReport& r) {
+  last_ = r;
+  error_ = false;
+  message_ = r.op;
+  if (r.op == "move" || r.op == "drag")
+    message_ += " — solve " + std::to_string(r.solve_ms).substr(0, 5) + " ms, path update " +
+                std::to_string(r.multiply_ms).substr(0, 5) + " ms";
+  if (r.snapback) message_ += " — snapback: " + std::to_string(r.violated_edges) + " edges brought back within [0.5, 2]";
+  if (r.op == "resolve_collisions")
+    message_ += " — " + std::to_string(r.collisions_before) + " → " + std::to_string(r.collisions_after) + " collisions";
+  if (!r.note.empty()) message_ += " (" + r.note + ")";
+  return true;
+}
+
+bool CrowdEditor::apply(const EditOp& op) {
+  try {
+    const crowd::OpReport r = session_.apply(op);
+    changed();
+    return report(r);
+  } catch (const motion::Error& e) {
+    return fail(crowd::op_name(op) + ": " + e.what());
+  }
+}
+
+bool CrowdEditor::undo() {
+  cancel_gesture();
+  if (!session_.can_undo()) return fail("nothing to undo");
+  return apply(crowd::UndoOp{});
+}
+
+bool CrowdEditor::redo() {
+  cancel_gesture();
+  if (!session_.can_redo()) return fail("nothing to redo");
+  return apply(crowd::RedoOp{});
+}
+
+bool CrowdEditor::save_as(const std::string& path) {
+  try {
+    crowd::save_scene(scene(), path);
+  } catch (const motion::Error& e) {
+    return fail(std::string("save: ") + e.what());
+  }
+  path_ = path;
+  saved_revision_ = revision_;
+  message_ = "saved " + path;
+  error_ = false;
+  return true;
+}
+
+bool CrowdEditor::save() {
+  if (path_.empty()) return fail("save: the scene has no file name (use Save as)");
+  return save_as(path_);
+}
+
+bool CrowdEditor::save_edit_script(const std::string& path) const {
+  motion::write_file_atomic(path, crowd::ops_to_json(session_.history()));
+  return true;
+}
+
+bool CrowdEditor::resolve_collisions() {
+  cancel_gesture();
+  return apply(crowd::ResolveCollisionsOp{opt_.collision_radius});
+}
+
+void CrowdEditor::check_collisions() {
+  collisions_.clear();
+  try {
+    for (const crowd::Collision& c : crowd::frame_contacts(scene(), opt_.collision_radius)) {
+      collisions_.push_back(c.pa);
+      collisions_.push_back(c.pb);
+    }
+  } catch (const motion::Error& e) {
+    fail(std::string("collisions: ") + e.what());
+    return;
+  }
+  message_ = std::to_string(collisions_.size() / 2) + " per-frame contacts closer than " +
+             std::to_string(opt_.collision_radius).substr(0, 4) + " m";
+  error_ = false;
+}
+
+bool CrowdEditor::delete_selected_cage() {
+  if (selected_ < 0) return fail("delete: select a cage first");
+  return apply(crowd::DeleteCageOp{selected_});
+}
+
+bool CrowdEditor::merge_selected_cages() {
+  if (selected_ < 0 || second_ < 0) return fail("merge: select a cage, then Ctrl+click a second one");
+  crowd::MergeOp op;
+  op.a = std::min(selected_, second_), op.b = std::max(selected_, second_);
+  op.margin = opt_.margin, op.max_vertices = opt_.max_vertices;
+  const bool ok = apply(op);
+  if (ok) selected_ = op.a, second_ = -1;
+  return ok;
+}
+
+bool CrowdEditor::convert_selected_cage() {
+  if (selected_ < 0) return fail("convert: select a cage first");
+  crowd::ConvertOp op;
+  op.cage = selected_;
+  op.to = scene().cages[static_cast<std::size_t>(selected_)].domain == CageDomain::space ? CageDomain::time : CageDomain::space;
+  op.max_vertices = opt_.max_vertices;
+  return apply(op);
+}
+
+bool CrowdEditor::unpin_selected_cage() {
+  if (selected_ < 0) return fail("unpin: select a cage first");
+  return apply(crowd::UnpinOp{selected_});
+}
+
+std::vector<Vec2> CrowdEditor::pinned_points() const {
+  std::vector<Vec2> out;
+  for (const auto& [cage, at] : session_.pins()) {
+    if (cage < 0 || cage >= static_cast<int>(scene().cages.size())) continue;
+    const auto& shape = scene().cages[static_cast<std::size_t>(cage)];
+    if (shape.domain != CageDomain::space) continue;
+    if (at.is_vertex()) {
+      if (at.vertex < static_cast<int>(shape.boundary.size())) out.push_back(shape.boundary[static_cast<std::size_t>(at.vertex)]);
+    } else {
+      for (const auto& c : scene().characters)
+        if (c.id == at.character && at.index >= 0 && at.index < static_cast<int>(c.path.size()))
+          out.push_back(c.path[static_cast<std::size_t>(at.index)]);
+    }
+  }
+  return out;
+}
+
+std::vector<std::pair<int, Vec2>> CrowdEditor::characters_now() const {
+  std::vector<std::pair<int, Vec2>> out;
+  const crowd::Scene& s = scene();
+  const double f = time_ * s.fps;
+  for (std::size_t c = 0; c < s.characters.size(); ++c) {
+    const auto& ch = s.characters[c];
+    const double k = f - ch.start_frame;
+    if (k < 0 || k > static_cast<double>(ch.path.size() - 1)) continue;
+    const auto k0 = static_cast<std::size_t>(std::floor(k));
+    const std::size_t k1 = std::min(k0 + 1, ch.path.size() - 1);
+    const double u = k - static_cast<double>(k0);
+    out.emplace_back(static_cast<int>(c), ch.path[k0] + u * (ch.path[k1] - ch.path[k0]));
+  }
+  return out;
+}
+
+void CrowdEditor::advance(double seconds) {
+  if (!playing || duration_ <= 0) return;
+  time_ += seconds * speed;
+  if (time_ > start_time_ + duration_) time_ = start_time_ + std::fmod(time_ - start_time_, duration_);
+}
+
+void CrowdEditor::set_time(double t) { time_ = std::clamp(t, start_time_, start_time_ + duration_); }
+
+bool CrowdEditor::tick(double now_s) {
+  if (opt_.autosave_path.empty() || opt_.autosave_interval_s <= 0) return false;
+  if (!last_autosave_s_) {
+    last_autosave_s_ = now_s;
+    return false;
+  }
+  if (now_s - *last_autosave_s_ < opt_.autosave_interval_s || revision_ == autosaved_revision_ || session_.drag_open())
+    return false;
+  try {
+    crowd::save_scene(scene(), opt_.autosave_path);
+  } catch (const motion::Error& e) {
+    fail(std::string("autosave: ") + e.what());
+    return false;
+  }
+  last_autosave_s_ = now_s;
+  autosaved_revision_ = revision_;
+  return true;
+}
+
+// ---- picking ----
+
+bool CrowdEditor::pick_vertex(Vec2 px, int& cage, int& vertex) const {
+  double best = opt_.pick_radius_px;
+  bool found = false;
+  for (std::size_t c = 0; c < scene().cages.size(); ++c) {
+    const auto& shape = scene().cages[c];
+    if (shape.domain != CageDomain::space) continue;
+    for (std::size_t k = 0; k < shape.boundary.size(); ++k) {
+      const double d = norm(view_.to_screen(shape.boundary[k]) - px);
+      if (d <= best) best = d, cage = static_cast<int>(c), vertex = static_cast<int>(k), found = true;
+    }
+  }
+  return found;
+}
+
+bool CrowdEditor::pick_point(Vec2 px, int cage, long& id, int& index) const {
+  if (cage < 0) return false;
+  const auto& shape = scene().cages[static_cast<std::size_t>(cage)];
+  if (shape.domain != CageDomain::space) return false;
+  const double r = opt_.pick_radius_px / view_.pixels_per_metre;
+  const Vec2 w = view_.to_world(px);
+  double best = r;
+  bool found = false;
+  for (const auto& c : scene().characters)
+    for (std::size_t k = 0; k < c.path.size(); ++k) {
+      const double d = norm(c.path[k] - w);
+      if (d <= best && crowd::point_in_polygon(shape.boundary, c.path[k]))
+        best = d, id = c.id, index = static_cast<int>(k), found = true;
+    }
+  return found;
+}
+
+int CrowdEditor::cage_at(Vec2 world) const {
+  for (int c = static_cast<int>(scene().cages.size()) - 1; c >= 0; --c) {
+    const auto& shape = scene().cages[static_cast<std::size_t>(c)];
+    if (shape.domain == CageDomain::space && crowd::point_in_polygon(shape.boundary, world)) return c;
+  }
+  return -1;
+}
+
+// ---- input ----
+
+void CrowdEditor::cancel_gesture() {
+  if (gesture_ == Gesture::dragging && session_.drag_open()) apply(crowd::ReleaseOp{});
+  gesture_ = Gesture::none;
+  stroke_.clear();
+}
+
+void CrowdEditor::mouse_down(Vec2 px, int button, int mods) {
+  last_px_ = px;
+  if (gesture_ != Gesture::none) return;
+  if (button == kRight || button == kMiddle) {
+    gesture_ = Gesture::pan;
+    return;
+  }
+  if (button != kLeft) return;
+  const Vec2 w = view_.to_world(px);
+  if (tool_ == Tool::lasso || tool_ == Tool::cut) {
+    gesture_ = Gesture::stroke;
+    stroke_mods_ = mods;
+    stroke_.assign(1, w);
+    return;
+  }
+  int cage = -1, vertex = -1;
+  const bool on_vertex = pick_vertex(px, cage, vertex);
+  if (tool_ == Tool::pin || (tool_ == Tool::select && (mods & kShift))) {
+    if (on_vertex) {
+      HandleSpec at;
+      at.vertex = vertex;
+      selected_ = cage;
+      apply(crowd::PinOp{cage, at});
+    } else {
+      long id = 0;
+      int index = -1;
+      const int under = cage_at(w);
+      if (pick_point(px, under, id, index)) {
+        HandleSpec at;
+        at.character = id, at.index = index;
+        selected_ = under;
+        apply(crowd::PinOp{under, at});
+      } else {
+        fail("pin: click a cage vertex or a path point inside a cage");
+      }
+    }
+    return;
+  }
+  // Select tool: a vertex or an enclosed path point starts a drag once the
+  // mouse moves; elsewhere a click selects the cage under it.
+  drag_handle_ = HandleSpec{};
+  if (on_vertex) {
+    drag_cage_ = cage;
+    drag_handle_.vertex = vertex;
+    drag_offset_ = scene().cages[static_cast<std::size_t>(cage)].boundary[static_cast<std::size_t>(vertex)] - w;
+    selected_ = cage;
+    gesture_ = Gesture::pending_drag;
+    return;
+  }
+  const int under = cage_at(w);
+  long id = 0;
+  int index = -1;
+  if (under >= 0 && under == selected_ && pick_point(px, under, id, index)) {
+    drag_cage_ = under;
+    drag_handle_.character = id, drag_handle_.index = index;
+    for (const auto& c : scene().characters)
+      if (c.id == id) drag_offset_ = c.path[static_cast<std::size_t>(index)] - w;
+    gesture_ = Gesture::pending_drag;
+    return;
+  }
+  if (mods & kCtrl) {
+    if (under >= 0 && under != selected_) second_ = under;
+  } else {
+    selected_ = under;
+    second_ = -1;
+  }
+}
+
+void CrowdEditor::mouse_move(Vec2 px) {
+  const Vec2 delta = px - last_px_;
+  last_px_ = px;
+  const Vec2 w = view_.to_world(px);
+  switch (gesture_) {
+    case Gesture::none: {
+      int cage = -1, vertex = -1;
+      if (pick_vertex(px, cage, vertex))
+        hover_cage_ = cage, hover_vertex_ = vertex;
+      else
+        hover_cage_ = hover_vertex_ = -1;
+      return;
+    }
+    case Gesture::pan:
+      view_.pan_pixels(delta);
+      return;
+    case Gesture::stroke:
+      if (norm(view_.to_screen(stroke_.back()) - px) >= 3) stroke_.push_back(w);
+      return;
+    case Gesture::pending_drag: {
+      HandleSpec h = drag_handle_;
+      h.relative = false;
+      h.value = w + drag_offset_;
+      const auto t0 = std::chrono::steady_clock::now();
+      if (apply(crowd::DragOp{drag_cage_, {h}, 1, false})) {
+        gesture_ = Gesture::dragging;
+        move_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        solve_ms_.push_back(last_.solve_ms);
+        multiply_ms_.push_back(last_.multiply_ms);
+      } else {
+        gesture_ = Gesture::none;
+      }
+      return;
+    }
+    case Gesture::dragging: {
+      const auto t0 = std::chrono::steady_clock::now();
+      if (apply(crowd::MoveOp{{w + drag_offset_}})) {
+        move_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        solve_ms_.push_back(last_.solve_ms);
+        multiply_ms_.push_back(last_.multiply_ms);
+      }
+      return;
+    }
+  }
+}
+
+void CrowdEditor::mouse_up(Vec2 px, int button) {
+  last_px_ = px;
+  switch (gesture_) {
+    case Gesture::pan:
+      if (button == kRight || button == kMiddle) gesture_ = Gesture::none;
+      return;
+    case Gesture::stroke:
+      if (button != kLeft) return;
+      stroke_.push_back(view_.to_world(px));
+      finish_stroke(stroke_mods_);
+      gesture_ = Gesture::none;
+      stroke_.clear();
+      return;
+    case Gesture::pending_drag:
+      gesture_ = Gesture::none;  // a click on a vertex selects its cage
+      return;
+    case Gesture::dragging:
+      if (button != kLeft) return;
+      gesture_ = Gesture::none;
+      apply(crowd::ReleaseOp{});
+      return;
+    case Gesture::none:
+      return;
+  }
+}
+
+void CrowdEditor::finish_stroke(int mods) {
+  // Drop points that repeat (a click without motion makes no stroke).
+  std::vector<Vec2> pts;
+  for (const Vec2& p : stroke_)
+    if (pts.empty() || norm(view_.to_screen(p) - view_.to_screen(pts.back())) >= 1) pts.push_back(p);
+  if (tool_ == Tool::cut) {
+    if (pts.size() < 2) return;
+    const int cage = selected_ >= 0 ? selected_ : cage_at(pts[pts.size() / 2]);
+    if (cage < 0) {
+      fail("cut: select the cage to cut first");
+      return;
+    }
+    apply(crowd::CutOp{cage, pts});
+    return;
+  }
+  if (pts.size() < 3) {
+    fail("lasso: drag around the paths to enclose");
+    return;
+  }
+  if (selected_ >= 0 && (mods & (kShift | kAlt))) {
+    if (mods & kShift)
+      apply(crowd::AppendOp{selected_, pts, opt_.margin, opt_.max_vertices});
+    else
+      apply(crowd::CropOp{selected_, pts, opt_.margin, opt_.max_vertices});
+    return;
+  }
+  crowd::MakeCageOp op;
+  op.lasso = pts;
+  op.margin = opt_.margin;
+  op.max_vertices = opt_.max_vertices;
+  if (apply(op)) selected_ = static_cast<int>(scene().cages.size()) - 1, second_ = -1;
+}
+
+void CrowdEditor::scroll(Vec2 px, double clicks) { view_.zoom_at(px, std::pow(1.15, clicks)); }
+
+bool CrowdEditor::key(const std::string& chord) {
+  if (chord == "ctrl+z") return undo(), true;
+  if (chord == "ctrl+shift+z" || chord == "ctrl+y") return redo(), true;
+  if (chord == "ctrl+s") return save(), true;
+  if (chord == "l") return set_tool(Tool::lasso), true;
+  if (chord == "s" || chord == "escape") return set_tool(Tool::select), true;
+  if (chord == "c") return set_tool(Tool::cut), true;
+  if (chord == "p") return set_tool(Tool::pin), true;
+  if (chord == "u") return unpin_selected_cage(), true;
+  if (chord == "m") return merge_selected_cages(), true;
+  if (chord == "t") return convert_selected_cage(), true;
+  if (chord == "delete") return delete_selected_cage(), true;
+  if (chord == "r") return resolve_collisions(), true;
+  if (chord == "k") return check_collisions(), true;
+  if (chord == "space") return playing = !playing, true;
+  if (chord == "f") return fit_view(), true;
+  return false;
+}
+
+}  // namespace troupe::gui

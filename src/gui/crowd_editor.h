@@ -1,0 +1,162 @@
+// The crowd editor's state and behaviour without any window or OpenGL
+// (issue 5, DESIGN.md §6): the scene under an EditSession, the top view's
+// camera, the tools, and what each mouse and key event does. Every edit
+// goes through the session as the same JSON op `troupe crowd edit`
+// replays (a drag: "drag" with one step and "release": false at the first
+// mouse move, one "move" per further mouse move, "release" at the button's
+// release), so the session's history is the edit script of what the user
+// did. The window (crowd_editor_app.cpp) only draws this state and feeds
+// it events; tests drive it directly.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "crowd/edit_session.h"
+#include "crowd/scene.h"
+#include "gui/view2d.h"
+
+namespace troupe::gui {
+
+enum class Tool { select, lasso, cut, pin };
+const char* tool_name(Tool t);
+
+struct EditorOptions {
+  double margin = 0.5;             // cage margin around the lassoed points, metres
+  int max_vertices = 30;           // cage vertices at most
+  double collision_radius = 0.5;   // r for "resolve collisions", metres
+  double pick_radius_px = 10;      // how near the mouse a vertex or point must be to be picked, pixels
+  double autosave_interval_s = 30; // ≤ 0: no autosave
+  std::string autosave_path;       // side file ("" : no autosave)
+};
+
+// One keyboard shortcut, for the help panel and the docs.
+struct Shortcut {
+  const char* keys;
+  const char* what;
+};
+const std::vector<Shortcut>& shortcuts();
+
+// Mouse buttons as GLFW numbers them.
+enum MouseButton { kLeft = 0, kRight = 1, kMiddle = 2 };
+// Modifier bits as GLFW's.
+enum Modifier { kShift = 1, kCtrl = 2, kAlt = 4 };
+
+class CrowdEditor {
+ public:
+  CrowdEditor(crowd::Scene scene, std::string scene_path, EditorOptions options = {},
+              crowd::SessionOptions session = {});
+
+  // ---- input, window pixels (x right, y down) ----
+  void mouse_down(Vec2 px, int button, int mods = 0);
+  void mouse_move(Vec2 px);
+  void mouse_up(Vec2 px, int button);
+  void scroll(Vec2 px, double clicks);  // > 0 zooms in
+  // A key chord: "ctrl+z", "ctrl+shift+z", "ctrl+s", "delete", "l", … (see
+  // shortcuts()). False when nothing is bound to it.
+  bool key(const std::string& chord);
+
+  // ---- commands (menus, buttons, keys) ----
+  void set_tool(Tool t) { tool_ = t; cancel_gesture(); }
+  Tool tool() const { return tool_; }
+  bool undo();
+  bool redo();
+  bool save();                           // the scene to its path, atomically
+  bool save_as(const std::string& path);
+  bool save_edit_script(const std::string& path) const;
+  bool resolve_collisions();
+  bool delete_selected_cage();
+  bool merge_selected_cages();
+  bool convert_selected_cage();          // space → time (or back)
+  bool unpin_selected_cage();
+  void fit_view();                       // the whole scene in the canvas
+  // Applies an op (as the command line would); false and message() on failure.
+  bool apply(const crowd::EditOp& op);
+
+  // ---- playback ----
+  void advance(double seconds);          // moves the current time when playing
+  void set_time(double t);               // seconds of scene time (frame / fps)
+  double time() const { return time_; }
+  double duration() const { return duration_; }
+  double start_time() const { return start_time_; }
+  bool playing = false;
+  double speed = 1.0;
+
+  // ---- autosave ----
+  // Call once per frame with a monotonic clock (seconds). Writes the scene
+  // to the side file when it changed and the interval has passed since the
+  // last autosave. Returns whether it wrote.
+  bool tick(double now_s);
+
+  // ---- what the window draws ----
+  const crowd::Scene& scene() const { return session_.scene(); }
+  const crowd::EditSession& session() const { return session_; }
+  std::uint64_t revision() const { return revision_; }  // changes whenever the scene does
+  View2D& view() { return view_; }
+  const View2D& view() const { return view_; }
+  const std::vector<Vec2>& stroke() const { return stroke_; }  // lasso or cut polyline in progress (world)
+  int selected_cage() const { return selected_; }
+  int second_cage() const { return second_; }
+  int hovered_vertex() const { return hover_vertex_; }    // of hovered_cage()
+  int hovered_cage() const { return hover_cage_; }
+  bool dragging() const { return session_.drag_open(); }
+  // Pins of the current state, as world points (for drawing).
+  std::vector<Vec2> pinned_points() const;
+  const crowd::OpReport& last_report() const { return last_; }
+  const std::string& message() const { return message_; }
+  bool message_is_error() const { return error_; }
+  const std::string& scene_path() const { return path_; }
+  bool modified() const { return revision_ != saved_revision_; }
+  // Per-frame positions of the characters at time(): (character index, position).
+  std::vector<std::pair<int, Vec2>> characters_now() const;
+  // Per-frame contacts of the last collision check (closer than the radius), world points.
+  const std::vector<Vec2>& collision_points() const { return collisions_; }
+  void check_collisions();
+  // Per mouse move of every drag so far: the whole edit update (the move
+  // op: solve, path update, writing the points), milliseconds.
+  const std::vector<double>& move_ms() const { return move_ms_; }
+  const std::vector<double>& solve_ms() const { return solve_ms_; }
+  const std::vector<double>& multiply_ms() const { return multiply_ms_; }
+
+ private:
+  enum class Gesture { none, pending_drag, dragging, stroke, pan };
+  void cancel_gesture();
+  void changed();
+  bool pick_vertex(Vec2 px, int& cage, int& vertex) const;
+  bool pick_point(Vec2 px, int cage, long& id, int& index) const;
+  int cage_at(Vec2 world) const;
+  void finish_stroke(int mods);
+  bool report(const crowd::OpReport& r);
+  bool fail(const std::string& what);
+
+  crowd::EditSession session_;
+  std::string path_;
+  EditorOptions opt_;
+  View2D view_;
+  Tool tool_ = Tool::select;
+  Gesture gesture_ = Gesture::none;
+  int stroke_mods_ = 0;
+  std::vector<Vec2> stroke_;
+  Vec2 last_px_{};
+  // The handle a pending or open drag holds, and where it sits relative to the mouse.
+  int drag_cage_ = -1;
+  crowd::HandleSpec drag_handle_;
+  Vec2 drag_offset_{};
+  int selected_ = -1, second_ = -1;
+  int hover_cage_ = -1, hover_vertex_ = -1;
+  std::uint64_t revision_ = 1, saved_revision_ = 1, autosaved_revision_ = 1;
+  std::optional<double> last_autosave_s_;
+  crowd::OpReport last_;
+  std::string message_;
+  bool error_ = false;
+  double time_ = 0, duration_ = 0, start_time_ = 0;
+  std::vector<Vec2> collisions_;
+  std::vector<double> move_ms_, solve_ms_, multiply_ms_;
+};
+
+// The autosave side file of a scene file: "<scene>.autosave.json".
+std::string autosave_path_for(const std::string& scene_path);
+
+}  // namespace troupe::gui

@@ -1,0 +1,404 @@
+#include "gui/crowd_editor_app.h"
+
+#include <epoxy/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+#include <stb_image_write.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "crowd/scene_json.h"
+#include "gui/crowd_editor.h"
+#include "gui/gl_canvas.h"
+#include "gui/ui_script.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+
+namespace troupe::gui {
+
+namespace {
+
+constexpr float kPanelWidth = 300;
+constexpr float kStatusHeight = 26;
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+void write_png(const std::string& path, const std::vector<std::uint8_t>& rgba, int w, int h) {
+  std::string bytes;
+  stbi_write_png_to_func(
+      [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), static_cast<std::size_t>(size)); },
+      &bytes, w, h, 4, rgba.data(), w * 4);
+  if (bytes.empty()) throw motion::Error("screenshot: could not encode " + path);
+  motion::write_file_atomic(path, bytes);
+}
+
+// What the window's callbacks need.
+struct Window {
+  CrowdEditor* editor = nullptr;
+  bool show_help = false;
+};
+
+std::string chord(int key, int mods) {
+  std::string name;
+  switch (key) {
+    case GLFW_KEY_DELETE: name = "delete"; break;
+    case GLFW_KEY_BACKSPACE: name = "delete"; break;
+    case GLFW_KEY_ESCAPE: name = "escape"; break;
+    case GLFW_KEY_SPACE: name = "space"; break;
+    case GLFW_KEY_F1: name = "f1"; break;
+    default:
+      if (const char* n = glfwGetKeyName(key, 0)) name = n;
+      else if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z) name = std::string(1, static_cast<char>('a' + (key - GLFW_KEY_A)));
+  }
+  if (name.empty()) return "";
+  std::string c;
+  if (mods & GLFW_MOD_CONTROL) c += "ctrl+";
+  if (mods & GLFW_MOD_SHIFT) c += "shift+";
+  if (mods & GLFW_MOD_ALT) c += "alt+";
+  return c + name;
+}
+
+void on_key(GLFWwindow* w, int key, int, int action, int mods) {
+  auto* win = static_cast<Window*>(glfwGetWindowUserPointer(w));
+  if (action == GLFW_RELEASE || ImGui::GetIO().WantCaptureKeyboard) return;
+  const std::string c = chord(key, mods);
+  if (c == "f1") win->show_help = !win->show_help;
+  else if (!c.empty()) win->editor->key(c);
+}
+
+void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
+  auto* win = static_cast<Window*>(glfwGetWindowUserPointer(w));
+  double x = 0, y = 0;
+  glfwGetCursorPos(w, &x, &y);
+  if (action == GLFW_PRESS) {
+    if (ImGui::GetIO().WantCaptureMouse) return;
+    win->editor->mouse_down({x, y}, button, mods);
+  } else {
+    win->editor->mouse_up({x, y}, button);  // always, so a gesture ends even over a panel
+  }
+}
+
+void on_cursor(GLFWwindow* w, double x, double y) {
+  auto* win = static_cast<Window*>(glfwGetWindowUserPointer(w));
+  win->editor->mouse_move({x, y});
+}
+
+void on_scroll(GLFWwindow* w, double, double dy) {
+  auto* win = static_cast<Window*>(glfwGetWindowUserPointer(w));
+  if (ImGui::GetIO().WantCaptureMouse) return;
+  double x = 0, y = 0;
+  glfwGetCursorPos(w, &x, &y);
+  win->editor->scroll({x, y}, dy);
+}
+
+// ---- drawing the top view ----
+
+void draw_scene(GlCanvas& canvas, const CrowdEditor& ed, double& upload_ms) {
+  const crowd::Scene& s = ed.scene();
+  for (const auto& o : s.obstacles) canvas.line_strip(o.polygon, rgba(90, 90, 90), true);
+  canvas.flush();
+  upload_ms = canvas.draw_paths(s, ed.revision());
+  for (std::size_t c = 0; c < s.cages.size(); ++c) {
+    const auto& cage = s.cages[c];
+    if (cage.domain != crowd::CageDomain::space) continue;
+    const bool selected = static_cast<int>(c) == ed.selected_cage(), second = static_cast<int>(c) == ed.second_cage();
+    const std::uint32_t colour = selected ? rgba(150, 60, 200) : second ? rgba(60, 140, 220) : rgba(120, 90, 160, 200);
+    canvas.line_strip(cage.boundary, colour, true);
+    for (std::size_t k = 0; k < cage.boundary.size(); ++k) {
+      const bool hovered = ed.hovered_cage() == static_cast<int>(c) && ed.hovered_vertex() == static_cast<int>(k);
+      canvas.point(cage.boundary[k], hovered ? rgba(255, 200, 0) : colour, hovered ? 11.f : 7.f);
+    }
+  }
+  for (const Vec2& p : ed.pinned_points()) canvas.point(p, rgba(220, 30, 30), 10.f);
+  if (!ed.stroke().empty()) canvas.line_strip(ed.stroke(), ed.tool() == Tool::cut ? rgba(230, 60, 60) : rgba(40, 40, 40));
+  for (const auto& [c, p] : ed.characters_now()) canvas.point(p, character_colour(c, 255), 6.f);
+  for (const Vec2& p : ed.collision_points()) canvas.point(p, rgba(230, 20, 20, 220), 8.f);
+  canvas.flush();
+}
+
+// ---- panels ----
+
+struct PanelState {
+  float margin = 0.5f;
+  int max_vertices = 30;
+  float radius = 0.5f;
+  char save_as[512] = {};
+  char script_path[512] = {};
+};
+
+void side_panel(CrowdEditor& ed, PanelState& ps, Window& win, float height) {
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImVec2(kPanelWidth, height - kStatusHeight));
+  ImGui::Begin("troupe edit", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  const crowd::Scene& s = ed.scene();
+  ImGui::TextWrapped("%s%s", ed.scene_path().c_str(), ed.modified() ? " (modified)" : "");
+  ImGui::Text("%zu characters, %lld path points", s.characters.size(), s.path_points());
+  ImGui::Text("%zu interactions, %zu cages", s.spatial.size(), s.cages.size());
+  ImGui::Separator();
+  ImGui::Text("Tool");
+  int tool = static_cast<int>(ed.tool());
+  const char* names[] = {"Select / drag (S)", "Lasso (L)", "Cut (C)", "Pin (P)"};
+  for (int t = 0; t < 4; ++t)
+    if (ImGui::RadioButton(names[t], tool == t)) ed.set_tool(static_cast<Tool>(t));
+  ImGui::SliderFloat("margin (m)", &ps.margin, 0.1f, 3.0f, "%.2f");
+  ImGui::SliderInt("max vertices", &ps.max_vertices, 4, 80);
+  ImGui::Separator();
+  if (ImGui::Button("Undo")) ed.undo();
+  ImGui::SameLine();
+  if (ImGui::Button("Redo")) ed.redo();
+  ImGui::SameLine();
+  if (ImGui::Button("Fit view")) ed.fit_view();
+  if (ImGui::Button("Merge (M)")) ed.merge_selected_cages();
+  ImGui::SameLine();
+  if (ImGui::Button("Convert (T)")) ed.convert_selected_cage();
+  ImGui::SameLine();
+  if (ImGui::Button("Delete")) ed.delete_selected_cage();
+  if (ImGui::Button("Unpin (U)")) ed.unpin_selected_cage();
+  ImGui::Separator();
+  ImGui::SliderFloat("radius (m)", &ps.radius, 0.1f, 1.5f, "%.2f");
+  if (ImGui::Button("Resolve collisions (R)")) ed.resolve_collisions();
+  ImGui::SameLine();
+  if (ImGui::Button("Show (K)")) ed.check_collisions();
+  ImGui::Separator();
+  ImGui::Text("Playback");
+  if (ImGui::Button(ed.playing ? "Pause" : "Play")) ed.playing = !ed.playing;
+  ImGui::SameLine();
+  float speed = static_cast<float>(ed.speed);
+  ImGui::SetNextItemWidth(120);
+  if (ImGui::SliderFloat("speed", &speed, 0.1f, 8.0f, "%.1fx")) ed.speed = speed;
+  float t = static_cast<float>(ed.time());
+  if (ImGui::SliderFloat("time (s)", &t, static_cast<float>(ed.start_time()),
+                         static_cast<float>(ed.start_time() + ed.duration()), "%.1f"))
+    ed.set_time(t);
+  ImGui::Separator();
+  if (ImGui::Button("Save (Ctrl+S)")) ed.save();
+  ImGui::InputText("##saveas", ps.save_as, sizeof ps.save_as);
+  ImGui::SameLine();
+  if (ImGui::Button("Save as") && ps.save_as[0]) ed.save_as(ps.save_as);
+  ImGui::InputText("##script", ps.script_path, sizeof ps.script_path);
+  ImGui::SameLine();
+  if (ImGui::Button("Save edit script") && ps.script_path[0]) ed.save_edit_script(ps.script_path);
+  ImGui::Separator();
+  if (ImGui::Button("Shortcuts (F1)")) win.show_help = !win.show_help;
+  ImGui::End();
+}
+
+void status_bar(const CrowdEditor& ed, float width, float height) {
+  ImGui::SetNextWindowPos(ImVec2(0, height - kStatusHeight));
+  ImGui::SetNextWindowSize(ImVec2(width, kStatusHeight));
+  ImGui::Begin("status", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
+  const crowd::OpReport& r = ed.last_report();
+  if (ed.message_is_error())
+    ImGui::TextColored(ImVec4(1, 0.35f, 0.35f, 1), "%s", ed.message().c_str());
+  else
+    ImGui::Text("[%s] %s   | last update: solve %.3f ms, path update %.3f ms", tool_name(ed.tool()), ed.message().c_str(),
+                r.solve_ms, r.multiply_ms);
+  ImGui::End();
+}
+
+void help_window(Window& win) {
+  if (!win.show_help) return;
+  ImGui::SetNextWindowPos(ImVec2(kPanelWidth + 40, 40), ImGuiCond_Once);
+  ImGui::SetNextWindowSize(ImVec2(620, 420), ImGuiCond_Once);
+  ImGui::Begin("Shortcuts", &win.show_help);
+  for (const Shortcut& s : shortcuts()) {
+    ImGui::TextColored(ImVec4(0.9f, 0.8f, 0.3f, 1), "%s", s.keys);
+    ImGui::SameLine(190);
+    ImGui::TextWrapped("%s", s.what);
+  }
+  ImGui::End();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+}  // namespace
+
+int run_crowd_editor(const EditorAppOptions& o) {
+  crowd::Scene scene = crowd::load_scene(o.scene_path);
+  std::vector<UiEvent> events;
+  if (!o.script.empty()) events = load_ui_script(o.script);
+  const bool headless = !o.script.empty() || o.frames > 0;
+
+  // An autosave newer than the scene: recover it, ignore it, or ask.
+  const std::string autosave = autosave_path_for(o.scene_path);
+  bool offer_recovery = false;
+  std::error_code ec;
+  if (std::filesystem::exists(autosave, ec) &&
+      std::filesystem::last_write_time(autosave, ec) >= std::filesystem::last_write_time(o.scene_path, ec)) {
+    if (o.recover == EditorAppOptions::Recover::yes) {
+      scene = crowd::load_scene(autosave);
+      std::fprintf(stderr, "recovered the autosave %s\n", autosave.c_str());
+    } else if (o.recover == EditorAppOptions::Recover::ask) {
+      if (headless)
+        std::fprintf(stderr, "note: an autosave newer than the scene exists (%s); --recover loads it\n", autosave.c_str());
+      else
+        offer_recovery = true;
+    }
+  }
+
+  EditorOptions eo;
+  eo.margin = o.margin;
+  eo.max_vertices = o.max_vertices;
+  eo.collision_radius = o.collision_radius;
+  eo.autosave_interval_s = o.autosave_s;
+  eo.autosave_path = autosave;
+  auto editor = std::make_unique<CrowdEditor>(std::move(scene), o.scene_path, eo, o.session);
+
+  glfwSetErrorCallback([](int code, const char* what) { std::fprintf(stderr, "GLFW error %d: %s\n", code, what); });
+  if (!glfwInit())
+    throw motion::Error("edit: cannot open a window (no display? run it under xvfb-run for headless use)");
+  struct Terminate {
+    ~Terminate() { glfwTerminate(); }
+  } terminate;
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  const std::string title = "troupe edit — " + o.scene_path;
+  GLFWwindow* window = glfwCreateWindow(o.width, o.height, title.c_str(), nullptr, nullptr);
+  if (!window) throw motion::Error("edit: no OpenGL 3.3 core context on this display");
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(headless ? 0 : 1);
+
+  Window win;
+  win.editor = editor.get();
+  glfwSetWindowUserPointer(window, &win);
+  glfwSetKeyCallback(window, on_key);
+  glfwSetMouseButtonCallback(window, on_mouse_button);
+  glfwSetCursorPosCallback(window, on_cursor);
+  glfwSetScrollCallback(window, on_scroll);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::StyleColorsLight();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains to the callbacks above
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  struct Shutdown {
+    ~Shutdown() {
+      ImGui_ImplOpenGL3_Shutdown();
+      ImGui_ImplGlfw_Shutdown();
+      ImGui::DestroyContext();
+    }
+  } shutdown;
+
+  std::optional<GlCanvas> canvas_storage;
+  canvas_storage.emplace();
+  GlCanvas& canvas = *canvas_storage;
+  if (!canvas.init()) throw motion::Error("edit: " + canvas.error());
+
+  UiScriptPlayer player(std::move(events));
+  PanelState panel;
+  panel.margin = static_cast<float>(o.margin);
+  panel.max_vertices = o.max_vertices;
+  panel.radius = static_cast<float>(o.collision_radius);
+  const auto start = Clock::now();
+  auto last = start;
+  std::vector<double> frame_ms, upload_ms;
+  int frame = 0;
+  bool script_done = player.done();
+  bool fitted = false;
+  while (!glfwWindowShouldClose(window)) {
+    const auto frame_start = Clock::now();
+    glfwPollEvents();
+    int w = 0, h = 0, fw = 0, fh = 0;
+    glfwGetWindowSize(window, &w, &h);
+    glfwGetFramebufferSize(window, &fw, &fh);
+    // The canvas: right of the panel, above the status bar.
+    View2D& view = editor->view();
+    view.origin = {kPanelWidth, 0};
+    view.size = {std::max(1.0, w - static_cast<double>(kPanelWidth)), std::max(1.0, h - static_cast<double>(kStatusHeight))};
+    if (!fitted) editor->fit_view(), fitted = true;
+
+    std::string shot;
+    if (!script_done) script_done = !player.step(*editor, shot);
+    const double dt = seconds_since(last);
+    last = Clock::now();
+    editor->advance(dt);
+    editor->tick(seconds_since(start));
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    side_panel(*editor, panel, win, static_cast<float>(h));
+    status_bar(*editor, static_cast<float>(w), static_cast<float>(h));
+    help_window(win);
+    if (offer_recovery) {
+      ImGui::OpenPopup("Recover autosave?");
+      offer_recovery = false;
+    }
+    if (ImGui::BeginPopupModal("Recover autosave?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+      ImGui::Text("%s is newer than the scene. Recover it?", autosave.c_str());
+      if (ImGui::Button("Recover")) {
+        editor = std::make_unique<CrowdEditor>(crowd::load_scene(autosave), o.scene_path, eo, o.session);
+        win.editor = editor.get();
+        fitted = false;
+        ImGui::CloseCurrentPopup();
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Discard")) ImGui::CloseCurrentPopup();
+      ImGui::EndPopup();
+    }
+    ImGui::Render();
+
+    glViewport(0, 0, fw, fh);
+    glClearColor(0.97f, 0.97f, 0.96f, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    double up = 0;
+    canvas.begin(view, w > 0 ? static_cast<double>(fw) / w : 1.0, h);
+    draw_scene(canvas, *editor, up);
+    glViewport(0, 0, fw, fh);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (o.bench) glFinish();
+
+    ++frame;
+    const bool last_frame = (headless && script_done && frame >= std::max(o.frames, 1)) ||
+                            (headless && o.script.empty() && frame >= o.frames);
+    if (!shot.empty()) write_png(shot, GlCanvas::read_pixels(fw, fh), fw, fh);
+    if (last_frame && !o.screenshot.empty()) write_png(o.screenshot, GlCanvas::read_pixels(fw, fh), fw, fh);
+    glfwSwapBuffers(window);
+    frame_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count());
+    if (up > 0) upload_ms.push_back(up);
+    if (last_frame) break;
+  }
+
+  if (!o.out.empty()) crowd::save_scene(editor->scene(), o.out);
+  if (!o.edit_script.empty()) editor->save_edit_script(o.edit_script);
+  if (editor->message_is_error()) std::fprintf(stderr, "last message: %s\n", editor->message().c_str());
+  if (o.bench) {
+    std::printf("frames: %zu, frame time median %.2f ms, 95%% %.2f ms (window %dx%d, renderer: %s)\n", frame_ms.size(),
+                median(frame_ms), quantile(frame_ms, 0.95), o.width, o.height,
+                reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
+    std::printf("path uploads: %zu, median %.2f ms\n", upload_ms.size(), median(upload_ms));
+    std::printf("edit update per mouse move while dragging: %zu moves, median %.3f ms, 95%% %.3f ms "
+                "(solve median %.3f ms, path update median %.3f ms)\n",
+                editor->move_ms().size(), median(editor->move_ms()), quantile(editor->move_ms(), 0.95),
+                median(editor->solve_ms()), median(editor->multiply_ms()));
+  }
+  return 0;
+}
+
+}  // namespace troupe::gui

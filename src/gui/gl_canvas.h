@@ -1,0 +1,85 @@
+// Batched 2D drawing with OpenGL 3.3 core for the editor's top view: one
+// shader, coloured vertices, line strips and round points. The paths (all
+// characters, hundreds of thousands of points) live in one vertex buffer
+// drawn with a single glMultiDrawArrays call and re-uploaded only when the
+// scene's revision changes; small things (cages, the lasso, pins,
+// characters) are collected per frame and drawn at flush(). Requires a
+// current OpenGL context (crowd_editor_app.cpp makes one with GLFW).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "crowd/scene.h"
+#include "gui/view2d.h"
+
+namespace troupe::gui {
+
+// RGBA, 8 bits each, red in the lowest byte (as the GPU reads it).
+constexpr std::uint32_t rgba(int r, int g, int b, int a = 255) {
+  return static_cast<std::uint32_t>(r) | static_cast<std::uint32_t>(g) << 8 | static_cast<std::uint32_t>(b) << 16 |
+         static_cast<std::uint32_t>(a) << 24;
+}
+
+// A colour per character, the same as the command line's pictures use
+// for the same index (hue spread by the golden angle).
+std::uint32_t character_colour(int index, int alpha = 200);
+
+class GlCanvas {
+ public:
+  GlCanvas() = default;
+  ~GlCanvas();
+  GlCanvas(const GlCanvas&) = delete;
+  GlCanvas& operator=(const GlCanvas&) = delete;
+
+  // Compiles the shader and makes the buffers; false and error() on failure.
+  bool init();
+  const std::string& error() const { return error_; }
+
+  // Starts a frame of the view's canvas; `pixel_ratio` = framebuffer
+  // pixels per window pixel, `window_height` in window pixels.
+  void begin(const View2D& view, double pixel_ratio, double window_height);
+
+  // The scene's paths, uploaded when `revision` differs from the last
+  // upload's, drawn now. Returns the upload time in ms (0 when none).
+  double draw_paths(const crowd::Scene& scene, std::uint64_t revision);
+
+  // Queued for flush().
+  void line_strip(const std::vector<Vec2>& points, std::uint32_t colour, bool closed = false);
+  void segment(Vec2 a, Vec2 b, std::uint32_t colour);
+  void point(Vec2 p, std::uint32_t colour, float size_px);
+  void flush();
+
+  // The framebuffer's pixels (RGBA, top row first) of the whole window.
+  static std::vector<std::uint8_t> read_pixels(int width, int height);
+
+ private:
+  struct Vertex {
+    float x, y;           // metres relative to origin_
+    std::uint32_t colour;
+  };
+  void set_uniforms(float point_size) const;
+  void draw(const std::vector<Vertex>& v, unsigned mode, float point_size);
+
+  unsigned program_ = 0, vao_ = 0, vbo_ = 0, paths_vao_ = 0, paths_vbo_ = 0;
+  int u_scale_ = -1, u_offset_ = -1, u_point_ = -1, u_round_ = -1;
+  std::string error_;
+  Vec2 origin_{};                      // the world point the vertices are relative to (float precision)
+  bool origin_set_ = false;
+  View2D view_;
+  std::uint64_t uploaded_revision_ = 0;
+  std::vector<int> firsts_;
+  std::vector<int> counts_;
+  std::size_t path_vertices_ = 0;
+  std::vector<Vertex> scratch_;        // the paths' vertices while uploading
+  std::vector<Vertex> lines_;          // queued segments (GL_LINES)
+  std::vector<Vertex> points_;         // queued points, in runs of one size
+  struct PointRun {
+    std::size_t first, count;
+    float size;
+  };
+  std::vector<PointRun> runs_;
+};
+
+}  // namespace troupe::gui
