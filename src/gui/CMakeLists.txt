@@ -24,6 +24,8 @@ target_link_libraries(troupe_gui_core PUBLIC troupe_crowd troupe_motion PRIVATE 
 
 add_library(troupe_gui STATIC
   gl_canvas.cpp
-  crowd_editor_app.cpp)
+  app_window.cpp
+  crowd_editor_app.cpp
+  gl_program.cpp)
 target_link_libraries(troupe_gui PUBLIC troupe_gui_core
                       PRIVATE troupe_imgui_backends PkgConfig::EPOXY PkgConfig::GLFW PkgConfig::IMGUI troupe_warnings)

@@ -4,20 +4,17 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
-#include <imgui_impl_glfw.h>
-#include <imgui_impl_opengl3.h>
-#include <stb_image_write.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "crowd/scene_json.h"
+#include "gui/app_window.h"
 #include "gui/crowd_editor.h"
 #include "gui/gl_canvas.h"
 #include "gui/ui_script.h"
@@ -34,15 +31,6 @@ constexpr float kStatusHeight = 26;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-void write_png(const std::string& path, const std::vector<std::uint8_t>& rgba, int w, int h) {
-  std::string bytes;
-  stbi_write_png_to_func(
-      [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), static_cast<std::size_t>(size)); },
-      &bytes, w, h, 4, rgba.data(), w * 4);
-  if (bytes.empty()) throw motion::Error("screenshot: could not encode " + path);
-  motion::write_file_atomic(path, bytes);
-}
 
 // What the window's callbacks need.
 struct Window {
@@ -223,17 +211,6 @@ void help_window(Window& win) {
   ImGui::End();
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
-}
-
 }  // namespace
 
 int run_crowd_editor(const EditorAppOptions& o) {
@@ -267,47 +244,20 @@ int run_crowd_editor(const EditorAppOptions& o) {
   eo.autosave_path = autosave;
   auto editor = std::make_unique<CrowdEditor>(std::move(scene), o.scene_path, eo, o.session);
 
-  glfwSetErrorCallback([](int code, const char* what) { std::fprintf(stderr, "GLFW error %d: %s\n", code, what); });
-  if (!glfwInit())
-    throw motion::Error("edit: cannot open a window (no display? run it under xvfb-run for headless use)");
-  struct Terminate {
-    ~Terminate() { glfwTerminate(); }
-  } terminate;
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  const std::string title = "troupe edit — " + o.scene_path;
-  GLFWwindow* window = glfwCreateWindow(o.width, o.height, title.c_str(), nullptr, nullptr);
-  if (!window) throw motion::Error("edit: no OpenGL 3.3 core context on this display");
-  glfwMakeContextCurrent(window);
-  glfwSwapInterval(headless ? 0 : 1);
-
   Window win;
   win.editor = editor.get();
-  glfwSetWindowUserPointer(window, &win);
-  glfwSetKeyCallback(window, on_key);
-  glfwSetMouseButtonCallback(window, on_mouse_button);
-  glfwSetCursorPosCallback(window, on_cursor);
-  glfwSetScrollCallback(window, on_scroll);
-
-  IMGUI_CHECKVERSION();
-  ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;
-  ImGui::StyleColorsLight();
-  ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains to the callbacks above
-  ImGui_ImplOpenGL3_Init("#version 330 core");
-  struct Shutdown {
-    ~Shutdown() {
-      ImGui_ImplOpenGL3_Shutdown();
-      ImGui_ImplGlfw_Shutdown();
-      ImGui::DestroyContext();
-    }
-  } shutdown;
-
-  std::optional<GlCanvas> canvas_storage;
-  canvas_storage.emplace();
-  GlCanvas& canvas = *canvas_storage;
+  AppWindowOptions wo;
+  wo.title = "troupe edit — " + o.scene_path;
+  wo.width = o.width, wo.height = o.height;
+  wo.vsync = !headless;
+  AppWindow window(wo, [&](GLFWwindow* w) {
+    glfwSetWindowUserPointer(w, &win);
+    glfwSetKeyCallback(w, on_key);
+    glfwSetMouseButtonCallback(w, on_mouse_button);
+    glfwSetCursorPosCallback(w, on_cursor);
+    glfwSetScrollCallback(w, on_scroll);
+  });
+  GlCanvas canvas;
   if (!canvas.init()) throw motion::Error("edit: " + canvas.error());
 
   UiScriptPlayer player(std::move(events));
@@ -321,12 +271,10 @@ int run_crowd_editor(const EditorAppOptions& o) {
   int frame = 0;
   bool script_done = player.done();
   bool fitted = false;
-  while (!glfwWindowShouldClose(window)) {
+  while (!window.should_close()) {
     const auto frame_start = Clock::now();
-    glfwPollEvents();
-    int w = 0, h = 0, fw = 0, fh = 0;
-    glfwGetWindowSize(window, &w, &h);
-    glfwGetFramebufferSize(window, &fw, &fh);
+    window.begin_frame();
+    const int w = window.width, h = window.height;
     // The canvas: right of the panel, above the status bar.
     View2D& view = editor->view();
     view.origin = {kPanelWidth, 0};
@@ -340,9 +288,6 @@ int run_crowd_editor(const EditorAppOptions& o) {
     editor->advance(dt);
     editor->tick(seconds_since(start));
 
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
-    ImGui::NewFrame();
     side_panel(*editor, panel, win, static_cast<float>(h));
     status_bar(*editor, static_cast<float>(w), static_cast<float>(h));
     help_window(win);
@@ -362,24 +307,18 @@ int run_crowd_editor(const EditorAppOptions& o) {
       if (ImGui::Button("Discard")) ImGui::CloseCurrentPopup();
       ImGui::EndPopup();
     }
-    ImGui::Render();
 
-    glViewport(0, 0, fw, fh);
-    glClearColor(0.97f, 0.97f, 0.96f, 1);
-    glClear(GL_COLOR_BUFFER_BIT);
+    window.clear(0.97f, 0.97f, 0.96f);
     double up = 0;
-    canvas.begin(view, w > 0 ? static_cast<double>(fw) / w : 1.0, h);
+    canvas.begin(view, window.pixel_ratio(), h);
     draw_scene(canvas, *editor, up);
-    glViewport(0, 0, fw, fh);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    if (o.bench) glFinish();
+    window.end_frame(o.bench);
 
     ++frame;
-    const bool last_frame = (headless && script_done && frame >= std::max(o.frames, 1)) ||
-                            (headless && o.script.empty() && frame >= o.frames);
-    if (!shot.empty()) write_png(shot, GlCanvas::read_pixels(fw, fh), fw, fh);
-    if (last_frame && !o.screenshot.empty()) write_png(o.screenshot, GlCanvas::read_pixels(fw, fh), fw, fh);
-    glfwSwapBuffers(window);
+    const bool last_frame = headless && script_done && frame >= std::max(o.frames, 1);
+    if (!shot.empty()) window.screenshot(shot);
+    if (last_frame && !o.screenshot.empty()) window.screenshot(o.screenshot);
+    window.swap();
     frame_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count());
     if (up > 0) upload_ms.push_back(up);
     if (last_frame) break;
@@ -390,13 +329,12 @@ int run_crowd_editor(const EditorAppOptions& o) {
   if (editor->message_is_error()) std::fprintf(stderr, "last message: %s\n", editor->message().c_str());
   if (o.bench) {
     std::printf("frames: %zu, frame time median %.2f ms, 95%% %.2f ms (window %dx%d, renderer: %s)\n", frame_ms.size(),
-                median(frame_ms), quantile(frame_ms, 0.95), o.width, o.height,
-                reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
-    std::printf("path uploads: %zu, median %.2f ms\n", upload_ms.size(), median(upload_ms));
+                median_of(frame_ms), quantile_of(frame_ms, 0.95), o.width, o.height, window.renderer().c_str());
+    std::printf("path uploads: %zu, median %.2f ms\n", upload_ms.size(), median_of(upload_ms));
     std::printf("edit update per mouse move while dragging: %zu moves, median %.3f ms, 95%% %.3f ms "
                 "(solve median %.3f ms, path update median %.3f ms)\n",
-                editor->move_ms().size(), median(editor->move_ms()), quantile(editor->move_ms(), 0.95),
-                median(editor->solve_ms()), median(editor->multiply_ms()));
+                editor->move_ms().size(), median_of(editor->move_ms()), quantile_of(editor->move_ms(), 0.95),
+                median_of(editor->solve_ms()), median_of(editor->multiply_ms()));
   }
   return 0;
 }

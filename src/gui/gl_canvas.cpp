@@ -3,9 +3,9 @@
 #include <epoxy/gl.h>
 
 #include <chrono>
-#include <cstring>
 
 #include "crowd/palette.h"
+#include "gui/gl_program.h"
 
 namespace troupe::gui {
 
@@ -40,22 +40,6 @@ void main() {
 }
 )";
 
-unsigned compile(unsigned kind, const char* source, std::string& error) {
-  const unsigned s = glCreateShader(kind);
-  glShaderSource(s, 1, &source, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[1024] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    error = std::string("shader: ") + log;
-    glDeleteShader(s);
-    return 0;
-  }
-  return s;
-}
-
 void vertex_layout(unsigned vao, unsigned vbo) {
   glBindVertexArray(vao);
   glBindBuffer(GL_ARRAY_BUFFER, vbo);
@@ -77,24 +61,8 @@ GlCanvas::~GlCanvas() {
 }
 
 bool GlCanvas::init() {
-  const unsigned vs = compile(GL_VERTEX_SHADER, kVertexShader, error_);
-  if (!vs) return false;
-  const unsigned fs = compile(GL_FRAGMENT_SHADER, kFragmentShader, error_);
-  if (!fs) return false;
-  program_ = glCreateProgram();
-  glAttachShader(program_, vs);
-  glAttachShader(program_, fs);
-  glLinkProgram(program_);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(program_, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[1024] = {};
-    glGetProgramInfoLog(program_, sizeof log, nullptr, log);
-    error_ = std::string("shader link: ") + log;
-    return false;
-  }
+  program_ = make_gl_program(kVertexShader, kFragmentShader, error_);
+  if (!program_) return false;
   u_scale_ = glGetUniformLocation(program_, "u_scale");
   u_offset_ = glGetUniformLocation(program_, "u_offset");
   u_point_ = glGetUniformLocation(program_, "u_point");
@@ -208,24 +176,6 @@ void GlCanvas::flush() {
   points_.clear();
   runs_.clear();
   // scratch_ held the points; the paths re-upload from the scene when needed.
-}
-
-std::vector<std::uint8_t> GlCanvas::read_pixels(int width, int height) {
-  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(GL_BACK);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-  // OpenGL's rows run bottom-up.
-  const std::size_t row = static_cast<std::size_t>(width) * 4;
-  std::vector<std::uint8_t> line(row);
-  for (int y = 0; y < height / 2; ++y) {
-    std::uint8_t* a = rgba.data() + static_cast<std::size_t>(y) * row;
-    std::uint8_t* b = rgba.data() + static_cast<std::size_t>(height - 1 - y) * row;
-    std::memcpy(line.data(), a, row);
-    std::memcpy(a, b, row);
-    std::memcpy(b, line.data(), row);
-  }
-  return rgba;
 }
 
 }  // namespace troupe::gui

@@ -51,9 +51,6 @@ class GlCanvas {
   void point(Vec2 p, std::uint32_t colour, float size_px);
   void flush();
 
-  // The framebuffer's pixels (RGBA, top row first) of the whole window.
-  static std::vector<std::uint8_t> read_pixels(int width, int height);
-
  private:
   struct Vertex {
     float x, y;           // metres relative to origin_
