@@ -30,8 +30,8 @@ foreach(src IN LISTS TROUPE_TEST_SOURCES)
   if(name MATCHES "editor|ui_script|viewer")
     target_link_libraries(${name} PRIVATE troupe_gui_core)  # the GUI's logic, without a window
   endif()
-  if(name STREQUAL "test_plot" OR name STREQUAL "test_crowd_render")
-    target_link_libraries(${name} PRIVATE PkgConfig::CAIRO)  # decodes the PNGs it checks
+  if(name STREQUAL "test_plot" OR name STREQUAL "test_crowd_render" OR name MATCHES "_gui$")
+    target_link_libraries(${name} PRIVATE PkgConfig::CAIRO)  # decodes the PNGs it checks (test_support_png.h)
   endif()
   if(name MATCHES "^test_it_")
     set(label integration)

@@ -80,6 +80,9 @@ void AppWindow::screenshot(const std::string& path) const {
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadBuffer(GL_BACK);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  // Blending leaves the framebuffer's alpha below 1 where things were drawn
+  // translucently; the window shows it opaque, so does the picture.
+  for (std::size_t k = 3; k < rgba.size(); k += 4) rgba[k] = 255;
   // OpenGL's rows run bottom-up.
   const std::size_t row = static_cast<std::size_t>(w) * 4;
   std::vector<unsigned char> line(row);
