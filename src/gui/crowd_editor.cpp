@@ -107,6 +107,7 @@ bool CrowdEditor::fail(const std::string& what) {
 
 bool CrowdEditor::report(const crowd::OpReport& r) {
   last_ = r;
+  if (r.op == "move" || r.op == "drag" || r.op == "time_drag") last_update_ = r;
   error_ = false;
   message_ = r.op;
   if (r.op == "move" || r.op == "drag")

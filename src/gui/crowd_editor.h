@@ -105,6 +105,8 @@ class CrowdEditor {
   // Pins of the current state, as world points (for drawing).
   std::vector<Vec2> pinned_points() const;
   const crowd::OpReport& last_report() const { return last_; }
+  // The report of the last drag or mouse move of a drag (its solve and path update times).
+  const crowd::OpReport& last_update() const { return last_update_; }
   const std::string& message() const { return message_; }
   bool message_is_error() const { return error_; }
   const std::string& scene_path() const { return path_; }
@@ -148,7 +150,7 @@ class CrowdEditor {
   int hover_cage_ = -1, hover_vertex_ = -1;
   std::uint64_t revision_ = 1, saved_revision_ = 1, autosaved_revision_ = 1;
   std::optional<double> last_autosave_s_;
-  crowd::OpReport last_;
+  crowd::OpReport last_, last_update_;
   std::string message_;
   bool error_ = false;
   double time_ = 0, duration_ = 0, start_time_ = 0;

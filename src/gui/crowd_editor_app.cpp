@@ -103,16 +103,18 @@ void draw_scene(GlCanvas& canvas, const CrowdEditor& ed, double& upload_ms) {
     if (cage.domain != crowd::CageDomain::space) continue;
     const bool selected = static_cast<int>(c) == ed.selected_cage(), second = static_cast<int>(c) == ed.second_cage();
     const std::uint32_t colour = selected ? rgba(150, 60, 200) : second ? rgba(60, 140, 220) : rgba(120, 90, 160, 200);
-    canvas.line_strip(cage.boundary, colour, true);
+    canvas.thick_strip(cage.boundary, colour, selected || second ? 2.5 : 1.5, true);
     for (std::size_t k = 0; k < cage.boundary.size(); ++k) {
       const bool hovered = ed.hovered_cage() == static_cast<int>(c) && ed.hovered_vertex() == static_cast<int>(k);
       canvas.point(cage.boundary[k], hovered ? rgba(255, 200, 0) : colour, hovered ? 11.f : 7.f);
     }
   }
-  for (const Vec2& p : ed.pinned_points()) canvas.point(p, rgba(220, 30, 30), 10.f);
-  if (!ed.stroke().empty()) canvas.line_strip(ed.stroke(), ed.tool() == Tool::cut ? rgba(230, 60, 60) : rgba(40, 40, 40));
+  if (!ed.stroke().empty()) canvas.thick_strip(ed.stroke(), ed.tool() == Tool::cut ? rgba(230, 60, 60) : rgba(40, 40, 40), 2);
   for (const auto& [c, p] : ed.characters_now()) canvas.point(p, character_colour(c, 255), 6.f);
   for (const Vec2& p : ed.collision_points()) canvas.point(p, rgba(230, 20, 20, 220), 8.f);
+  // Pins on top: a red ring.
+  for (const Vec2& p : ed.pinned_points()) canvas.point(p, rgba(220, 30, 30), 14.f);
+  for (const Vec2& p : ed.pinned_points()) canvas.point(p, rgba(255, 255, 255), 6.f);
   canvas.flush();
 }
 
@@ -189,12 +191,14 @@ void status_bar(const CrowdEditor& ed, float width, float height) {
   ImGui::SetNextWindowSize(ImVec2(width, kStatusHeight));
   ImGui::Begin("status", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
-  const crowd::OpReport& r = ed.last_report();
+  const crowd::OpReport& r = ed.last_update();
   if (ed.message_is_error())
     ImGui::TextColored(ImVec4(1, 0.35f, 0.35f, 1), "%s", ed.message().c_str());
   else
-    ImGui::Text("[%s] %s   | last update: solve %.3f ms, path update %.3f ms", tool_name(ed.tool()), ed.message().c_str(),
-                r.solve_ms, r.multiply_ms);
+    ImGui::Text("[%s] %s", tool_name(ed.tool()), ed.message().c_str());
+  ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20, width - 560));
+  ImGui::Text("last update: solve %.2f ms, path %.2f ms | %d interactions, residual %.2f cm", r.solve_ms, r.multiply_ms,
+              r.interactions, 100 * r.interaction_residual_m);
   ImGui::End();
 }
 

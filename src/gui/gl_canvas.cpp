@@ -85,6 +85,7 @@ void GlCanvas::begin(const View2D& view, double pixel_ratio, double window_heigh
   glEnable(GL_PROGRAM_POINT_SIZE);
   glDisable(GL_DEPTH_TEST);
   lines_.clear();
+  triangles_.clear();
   points_.clear();
   runs_.clear();
 }
@@ -144,6 +145,23 @@ void GlCanvas::segment(Vec2 a, Vec2 b, std::uint32_t colour) {
   lines_.push_back({static_cast<float>(b.x - origin_.x), static_cast<float>(b.y - origin_.y), colour});
 }
 
+void GlCanvas::thick_segment(Vec2 a, Vec2 b, std::uint32_t colour, double width_px) {
+  const Vec2 d = b - a;
+  const double len = norm(d);
+  if (!(len > 0)) return;
+  const Vec2 n = (0.5 * width_px / view_.pixels_per_metre / len) * crowd::rot90(d);
+  const auto v = [&](Vec2 p) {
+    triangles_.push_back({static_cast<float>(p.x - origin_.x), static_cast<float>(p.y - origin_.y), colour});
+  };
+  v(a - n), v(a + n), v(b + n);
+  v(a - n), v(b + n), v(b - n);
+}
+
+void GlCanvas::thick_strip(const std::vector<Vec2>& pts, std::uint32_t colour, double width_px, bool closed) {
+  for (std::size_t k = 1; k < pts.size(); ++k) thick_segment(pts[k - 1], pts[k], colour, width_px);
+  if (closed && pts.size() > 2) thick_segment(pts.back(), pts.front(), colour, width_px);
+}
+
 void GlCanvas::line_strip(const std::vector<Vec2>& pts, std::uint32_t colour, bool closed) {
   for (std::size_t k = 1; k < pts.size(); ++k) segment(pts[k - 1], pts[k], colour);
   if (closed && pts.size() > 2) segment(pts.back(), pts.front(), colour);
@@ -167,6 +185,8 @@ void GlCanvas::draw(const std::vector<Vertex>& v, unsigned mode, float point_siz
 
 void GlCanvas::flush() {
   draw(lines_, GL_LINES, 1);
+  draw(triangles_, GL_TRIANGLES, 1);
+  triangles_.clear();
   for (const PointRun& r : runs_) {
     scratch_.assign(points_.begin() + static_cast<std::ptrdiff_t>(r.first),
                     points_.begin() + static_cast<std::ptrdiff_t>(r.first + r.count));

@@ -48,6 +48,10 @@ class GlCanvas {
   // Queued for flush().
   void line_strip(const std::vector<Vec2>& points, std::uint32_t colour, bool closed = false);
   void segment(Vec2 a, Vec2 b, std::uint32_t colour);
+  // A segment `width_px` pixels wide (two triangles), and a closed or open
+  // polyline of them: core-profile OpenGL draws lines 1 pixel wide only.
+  void thick_segment(Vec2 a, Vec2 b, std::uint32_t colour, double width_px);
+  void thick_strip(const std::vector<Vec2>& points, std::uint32_t colour, double width_px, bool closed = false);
   void point(Vec2 p, std::uint32_t colour, float size_px);
   void flush();
 
@@ -71,6 +75,7 @@ class GlCanvas {
   std::size_t path_vertices_ = 0;
   std::vector<Vertex> scratch_;        // the paths' vertices while uploading
   std::vector<Vertex> lines_;          // queued segments (GL_LINES)
+  std::vector<Vertex> triangles_;      // queued thick segments (GL_TRIANGLES)
   std::vector<Vertex> points_;         // queued points, in runs of one size
   struct PointRun {
     std::size_t first, count;
