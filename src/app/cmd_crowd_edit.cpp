@@ -33,6 +33,9 @@ std::string describe(const crowd::OpReport& r) {
                        "per move: solve {:.3f} ms, multiply {:.3f} ms{}",
                        r.enclosed_points, r.cage_vertices, r.interactions, 100 * r.interaction_residual_m,
                        100 * r.handle_residual, r.solve_ms, r.multiply_ms, ratio_note(r));
+  if (r.op == "move" && r.time)
+    return fmt::format("solve {:.3f} ms, handle {:.2f} ms, synchronisation residual {:.2f} ms", r.solve_ms,
+                       1000 * r.handle_residual, 1000 * r.sync_residual_s);
   if (r.op == "move")
     return fmt::format("solve {:.3f} ms, multiply {:.3f} ms, handle {:.2f} cm, eq. 4.1 residual {:.2f} cm", r.solve_ms,
                        r.multiply_ms, 100 * r.handle_residual, 100 * r.interaction_residual_m);

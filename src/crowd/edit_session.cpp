@@ -245,6 +245,7 @@ struct EditSession::Impl {
                           (m.to.size() == 1 ? "" : "s"));
     for (const Vec2& p : m.to)
       if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw motion::Error("move: a target is not finite");
+    r.time = !o.space;
     std::vector<Vec2> targets = o.targets;
     for (std::size_t h = 0; h < m.to.size(); ++h) targets[h] = o.space ? m.to[h] : Vec2{m.to[h].x, 0};
     move(o, targets, targets, 1, r);
@@ -338,6 +339,7 @@ OpReport EditSession::apply(const EditOp& op) {
   bool replace_state = false;  // release: the open drag's state becomes final
   std::unique_ptr<Impl::Open> opened;
   const auto drag = [&](int cage, const std::vector<HandleSpec>& handles, int steps, bool release, bool space) {
+    r.time = !space;
     auto od = std::make_unique<Impl::Open>();
     std::vector<Vec2> start, target;
     d.begin_drag(work, next.pins, cage, handles, space, start, target, *od);

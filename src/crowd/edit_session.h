@@ -29,6 +29,7 @@ struct OpReport {
   int cages = 0;                      // cages in the scene after it
   long long moved_points = 0;         // path points (or time-track points) the op changed
   // drags
+  bool time = false;                  // the drag (or move) is on a time cage
   int enclosed_points = 0;
   int cage_vertices = 0;
   int interactions = 0;               // interactions inside the cage

@@ -79,7 +79,25 @@ CrowdEditor::CrowdEditor(crowd::Scene scene, std::string scene_path, EditorOptio
     : session_(std::move(scene), session), path_(std::move(scene_path)), opt_(std::move(options)) {
   duration_ = scene_duration(session_.scene(), start_time_);
   time_ = start_time_;
+  update_rows();
   fit_view();
+}
+
+void CrowdEditor::update_rows() {
+  const crowd::Scene& s = scene();
+  rows_.resize(s.characters.size());
+  for (std::size_t c = 0; c < rows_.size(); ++c) rows_[c] = static_cast<int>(c);
+  for (std::size_t r = 0; r < s.track_order.size(); ++r) rows_[static_cast<std::size_t>(s.track_order[r])] = static_cast<int>(r);
+}
+
+crowd::CageDomain CrowdEditor::domain_at(Vec2 px) const {
+  return show_time_tracks && time_view_.contains(px) ? CageDomain::time : CageDomain::space;
+}
+
+bool CrowdEditor::sort_tracks(crowd::TrackSort by) {
+  crowd::SortTracksOp op;
+  op.by = by;
+  return apply(op);
 }
 
 void CrowdEditor::fit_view() {
@@ -90,10 +108,17 @@ void CrowdEditor::fit_view() {
     for (const Vec2& p : o.polygon) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
   if (!(x0 <= x1)) x0 = y0 = -5, x1 = y1 = 5;
   view_.fit({x0, y0}, {x1, y1}, 30);
+  // The time panel: every track's reference times, one row each.
+  double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
+  for (const auto& c : scene().characters)
+    if (!c.time.empty()) t0 = std::min(t0, c.time.front()), t1 = std::max(t1, c.time.back());
+  if (!(t0 < t1)) t0 = 0, t1 = 1;
+  time_view_.fit({t0, -0.5}, {t1, std::max(0.5, static_cast<double>(scene().characters.size()) - 0.5)}, 12, true);
 }
 
 void CrowdEditor::changed() {
   ++revision_;
+  update_rows();
   collisions_.clear();
   if (selected_ >= static_cast<int>(scene().cages.size())) selected_ = -1;
   if (second_ >= static_cast<int>(scene().cages.size()) || second_ == selected_) second_ = -1;
@@ -109,13 +134,14 @@ bool CrowdEditor::report(const crowd::OpReport& r) {
   last_ = r;
   if (r.op == "move" || r.op == "drag" || r.op == "time_drag") last_update_ = r;
   error_ = false;
+  // Dear ImGui's default font is ASCII: no dashes or arrows in messages.
   message_ = r.op;
-  if (r.op == "move" || r.op == "drag")
-    message_ += " — solve " + std::to_string(r.solve_ms).substr(0, 5) + " ms, path update " +
+  if (r.op == "move" || r.op == "drag" || r.op == "time_drag")
+    message_ += " - solve " + std::to_string(r.solve_ms).substr(0, 5) + " ms, path update " +
                 std::to_string(r.multiply_ms).substr(0, 5) + " ms";
-  if (r.snapback) message_ += " — snapback: " + std::to_string(r.violated_edges) + " edges brought back within [0.5, 2]";
+  if (r.snapback) message_ += " - snapback: " + std::to_string(r.violated_edges) + " edges brought back within [0.5, 2]";
   if (r.op == "resolve_collisions")
-    message_ += " — " + std::to_string(r.collisions_before) + " → " + std::to_string(r.collisions_after) + " collisions";
+    message_ += " - " + std::to_string(r.collisions_before) + " -> " + std::to_string(r.collisions_after) + " collisions";
   if (!r.note.empty()) message_ += " (" + r.note + ")";
   return true;
 }
@@ -277,14 +303,15 @@ bool CrowdEditor::tick(double now_s) {
 
 // ---- picking ----
 
-bool CrowdEditor::pick_vertex(Vec2 px, int& cage, int& vertex) const {
+bool CrowdEditor::pick_vertex(Vec2 px, CageDomain domain, int& cage, int& vertex) const {
   double best = opt_.pick_radius_px;
   bool found = false;
+  const View2D& v = view_of(domain);
   for (std::size_t c = 0; c < scene().cages.size(); ++c) {
     const auto& shape = scene().cages[c];
-    if (shape.domain != CageDomain::space) continue;
+    if (shape.domain != domain) continue;
     for (std::size_t k = 0; k < shape.boundary.size(); ++k) {
-      const double d = norm(view_.to_screen(shape.boundary[k]) - px);
+      const double d = norm(v.to_screen(shape.boundary[k]) - px);
       if (d <= best) best = d, cage = static_cast<int>(c), vertex = static_cast<int>(k), found = true;
     }
   }
@@ -308,10 +335,10 @@ bool CrowdEditor::pick_point(Vec2 px, int cage, long& id, int& index) const {
   return found;
 }
 
-int CrowdEditor::cage_at(Vec2 world) const {
+int CrowdEditor::cage_at(Vec2 world, CageDomain domain) const {
   for (int c = static_cast<int>(scene().cages.size()) - 1; c >= 0; --c) {
     const auto& shape = scene().cages[static_cast<std::size_t>(c)];
-    if (shape.domain == CageDomain::space && crowd::point_in_polygon(shape.boundary, world)) return c;
+    if (shape.domain == domain && crowd::point_in_polygon(shape.boundary, world)) return c;
   }
   return -1;
 }
@@ -327,12 +354,14 @@ void CrowdEditor::cancel_gesture() {
 void CrowdEditor::mouse_down(Vec2 px, int button, int mods) {
   last_px_ = px;
   if (gesture_ != Gesture::none) return;
+  domain_ = domain_at(px);
+  const View2D& v = view_of(domain_);
   if (button == kRight || button == kMiddle) {
     gesture_ = Gesture::pan;
     return;
   }
   if (button != kLeft) return;
-  const Vec2 w = view_.to_world(px);
+  const Vec2 w = v.to_world(px);
   if (tool_ == Tool::lasso || tool_ == Tool::cut) {
     gesture_ = Gesture::stroke;
     stroke_mods_ = mods;
@@ -340,30 +369,29 @@ void CrowdEditor::mouse_down(Vec2 px, int button, int mods) {
     return;
   }
   int cage = -1, vertex = -1;
-  const bool on_vertex = pick_vertex(px, cage, vertex);
+  const bool on_vertex = pick_vertex(px, domain_, cage, vertex);
+  const int under = cage_at(w, domain_);
   if (tool_ == Tool::pin || (tool_ == Tool::select && (mods & kShift))) {
+    HandleSpec at;
+    long id = 0;
+    int index = -1;
     if (on_vertex) {
-      HandleSpec at;
       at.vertex = vertex;
       selected_ = cage;
       apply(crowd::PinOp{cage, at});
+    } else if (domain_ == CageDomain::space && pick_point(px, under, id, index)) {
+      at.character = id, at.index = index;
+      selected_ = under;
+      apply(crowd::PinOp{under, at});
     } else {
-      long id = 0;
-      int index = -1;
-      const int under = cage_at(w);
-      if (pick_point(px, under, id, index)) {
-        HandleSpec at;
-        at.character = id, at.index = index;
-        selected_ = under;
-        apply(crowd::PinOp{under, at});
-      } else {
-        fail("pin: click a cage vertex or a path point inside a cage");
-      }
+      fail(domain_ == CageDomain::space ? "pin: click a cage vertex or a path point inside a cage"
+                                        : "pin: click a time cage's vertex");
     }
     return;
   }
-  // Select tool: a vertex or an enclosed path point starts a drag once the
-  // mouse moves; elsewhere a click selects the cage under it.
+  // Select tool: a vertex (or, on the ground, a path point inside the
+  // selected cage) starts a drag once the mouse moves; elsewhere a click
+  // selects the cage under it.
   drag_handle_ = HandleSpec{};
   if (on_vertex) {
     drag_cage_ = cage;
@@ -373,10 +401,9 @@ void CrowdEditor::mouse_down(Vec2 px, int button, int mods) {
     gesture_ = Gesture::pending_drag;
     return;
   }
-  const int under = cage_at(w);
   long id = 0;
   int index = -1;
-  if (under >= 0 && under == selected_ && pick_point(px, under, id, index)) {
+  if (domain_ == CageDomain::space && under >= 0 && under == selected_ && pick_point(px, under, id, index)) {
     drag_cage_ = under;
     drag_handle_.character = id, drag_handle_.index = index;
     for (const auto& c : scene().characters)
@@ -395,28 +422,34 @@ void CrowdEditor::mouse_down(Vec2 px, int button, int mods) {
 void CrowdEditor::mouse_move(Vec2 px) {
   const Vec2 delta = px - last_px_;
   last_px_ = px;
-  const Vec2 w = view_.to_world(px);
+  const CageDomain d = gesture_ == Gesture::none ? domain_at(px) : domain_;
+  const View2D& v = view_of(d);
+  const Vec2 w = v.to_world(px);
+  // A time drag moves along time only.
+  const auto target = [&] { return d == CageDomain::space ? w + drag_offset_ : Vec2{w.x + drag_offset_.x, 0}; };
   switch (gesture_) {
     case Gesture::none: {
       int cage = -1, vertex = -1;
-      if (pick_vertex(px, cage, vertex))
+      if (pick_vertex(px, d, cage, vertex))
         hover_cage_ = cage, hover_vertex_ = vertex;
       else
         hover_cage_ = hover_vertex_ = -1;
       return;
     }
     case Gesture::pan:
-      view_.pan_pixels(delta);
+      (d == CageDomain::space ? view_ : time_view_).pan_pixels(delta);
       return;
     case Gesture::stroke:
-      if (norm(view_.to_screen(stroke_.back()) - px) >= 3) stroke_.push_back(w);
+      if (norm(v.to_screen(stroke_.back()) - px) >= 3) stroke_.push_back(w);
       return;
     case Gesture::pending_drag: {
       HandleSpec h = drag_handle_;
       h.relative = false;
-      h.value = w + drag_offset_;
+      h.value = target();
       const auto t0 = std::chrono::steady_clock::now();
-      if (apply(crowd::DragOp{drag_cage_, {h}, 1, false})) {
+      const bool opened = d == CageDomain::space ? apply(crowd::DragOp{drag_cage_, {h}, 1, false})
+                                                 : apply(crowd::TimeDragOp{drag_cage_, {h}, 1, false});
+      if (opened) {
         gesture_ = Gesture::dragging;
         move_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         solve_ms_.push_back(last_.solve_ms);
@@ -428,7 +461,7 @@ void CrowdEditor::mouse_move(Vec2 px) {
     }
     case Gesture::dragging: {
       const auto t0 = std::chrono::steady_clock::now();
-      if (apply(crowd::MoveOp{{w + drag_offset_}})) {
+      if (apply(crowd::MoveOp{{target()}})) {
         move_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         solve_ms_.push_back(last_.solve_ms);
         multiply_ms_.push_back(last_.multiply_ms);
@@ -446,7 +479,7 @@ void CrowdEditor::mouse_up(Vec2 px, int button) {
       return;
     case Gesture::stroke:
       if (button != kLeft) return;
-      stroke_.push_back(view_.to_world(px));
+      stroke_.push_back(view_of(domain_).to_world(px));
       finish_stroke(stroke_mods_);
       gesture_ = Gesture::none;
       stroke_.clear();
@@ -466,12 +499,13 @@ void CrowdEditor::mouse_up(Vec2 px, int button) {
 
 void CrowdEditor::finish_stroke(int mods) {
   // Drop points that repeat (a click without motion makes no stroke).
+  const View2D& v = view_of(domain_);
   std::vector<Vec2> pts;
   for (const Vec2& p : stroke_)
-    if (pts.empty() || norm(view_.to_screen(p) - view_.to_screen(pts.back())) >= 1) pts.push_back(p);
+    if (pts.empty() || norm(v.to_screen(p) - v.to_screen(pts.back())) >= 1) pts.push_back(p);
   if (tool_ == Tool::cut) {
     if (pts.size() < 2) return;
-    const int cage = selected_ >= 0 ? selected_ : cage_at(pts[pts.size() / 2]);
+    const int cage = selected_ >= 0 ? selected_ : cage_at(pts[pts.size() / 2], domain_);
     if (cage < 0) {
       fail("cut: select the cage to cut first");
       return;
@@ -491,13 +525,16 @@ void CrowdEditor::finish_stroke(int mods) {
     return;
   }
   crowd::MakeCageOp op;
+  op.domain = domain_;
   op.lasso = pts;
   op.margin = opt_.margin;
   op.max_vertices = opt_.max_vertices;
   if (apply(op)) selected_ = static_cast<int>(scene().cages.size()) - 1, second_ = -1;
 }
 
-void CrowdEditor::scroll(Vec2 px, double clicks) { view_.zoom_at(px, std::pow(1.15, clicks)); }
+void CrowdEditor::scroll(Vec2 px, double clicks) {
+  (domain_at(px) == CageDomain::space ? view_ : time_view_).zoom_at(px, std::pow(1.15, clicks));
+}
 
 bool CrowdEditor::key(const std::string& chord) {
   if (chord == "ctrl+z") return undo(), true;

@@ -16,6 +16,7 @@
 
 #include "crowd/edit_session.h"
 #include "crowd/scene.h"
+#include "crowd/track_order.h"
 #include "gui/view2d.h"
 
 namespace troupe::gui {
@@ -71,7 +72,11 @@ class CrowdEditor {
   bool merge_selected_cages();
   bool convert_selected_cage();          // space → time (or back)
   bool unpin_selected_cage();
-  void fit_view();                       // the whole scene in the canvas
+  void fit_view();                       // the whole scene in the top view, all tracks in the time panel
+  bool sort_tracks(crowd::TrackSort by);
+  // The time-track panel (x: reference time, s; y: the track's row): shown
+  // or not; when shown, events inside time_view()'s canvas act on time cages.
+  bool show_time_tracks = true;
   // Applies an op (as the command line would); false and message() on failure.
   bool apply(const crowd::EditOp& op);
 
@@ -96,6 +101,12 @@ class CrowdEditor {
   std::uint64_t revision() const { return revision_; }  // changes whenever the scene does
   View2D& view() { return view_; }
   const View2D& view() const { return view_; }
+  View2D& time_view() { return time_view_; }
+  const View2D& time_view() const { return time_view_; }
+  const View2D& view_of(crowd::CageDomain d) const { return d == crowd::CageDomain::space ? view_ : time_view_; }
+  // Row of each character's time track (Scene::track_row for all), updated with the scene.
+  const std::vector<int>& track_rows() const { return rows_; }
+  crowd::CageDomain stroke_domain() const { return domain_; }
   const std::vector<Vec2>& stroke() const { return stroke_; }  // lasso or cut polyline in progress (world)
   int selected_cage() const { return selected_; }
   int second_cage() const { return second_; }
@@ -126,9 +137,11 @@ class CrowdEditor {
   enum class Gesture { none, pending_drag, dragging, stroke, pan };
   void cancel_gesture();
   void changed();
-  bool pick_vertex(Vec2 px, int& cage, int& vertex) const;
+  bool pick_vertex(Vec2 px, crowd::CageDomain domain, int& cage, int& vertex) const;
   bool pick_point(Vec2 px, int cage, long& id, int& index) const;
-  int cage_at(Vec2 world) const;
+  int cage_at(Vec2 world, crowd::CageDomain domain) const;
+  crowd::CageDomain domain_at(Vec2 px) const;
+  void update_rows();
   void finish_stroke(int mods);
   bool report(const crowd::OpReport& r);
   bool fail(const std::string& what);
@@ -136,7 +149,9 @@ class CrowdEditor {
   crowd::EditSession session_;
   std::string path_;
   EditorOptions opt_;
-  View2D view_;
+  View2D view_, time_view_;
+  std::vector<int> rows_;
+  crowd::CageDomain domain_ = crowd::CageDomain::space;  // of the gesture in progress
   Tool tool_ = Tool::select;
   Gesture gesture_ = Gesture::none;
   int stroke_mods_ = 0;

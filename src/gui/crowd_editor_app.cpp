@@ -109,12 +109,48 @@ void draw_scene(GlCanvas& canvas, const CrowdEditor& ed, double& upload_ms) {
       canvas.point(cage.boundary[k], hovered ? rgba(255, 200, 0) : colour, hovered ? 11.f : 7.f);
     }
   }
-  if (!ed.stroke().empty()) canvas.thick_strip(ed.stroke(), ed.tool() == Tool::cut ? rgba(230, 60, 60) : rgba(40, 40, 40), 2);
+  if (!ed.stroke().empty() && ed.stroke_domain() == crowd::CageDomain::space)
+    canvas.thick_strip(ed.stroke(), ed.tool() == Tool::cut ? rgba(230, 60, 60) : rgba(40, 40, 40), 2);
   for (const auto& [c, p] : ed.characters_now()) canvas.point(p, character_colour(c, 255), 6.f);
   for (const Vec2& p : ed.collision_points()) canvas.point(p, rgba(230, 20, 20, 220), 8.f);
   // Pins on top: a red ring.
   for (const Vec2& p : ed.pinned_points()) canvas.point(p, rgba(220, 30, 30), 14.f);
   for (const Vec2& p : ed.pinned_points()) canvas.point(p, rgba(255, 255, 255), 6.f);
+  canvas.flush();
+}
+
+// The time-track panel: each character's track as a line at its row from
+// its first to its last reference time, the time cages, and each
+// character's reference time at the current scene time.
+void draw_time_tracks(GlCanvas& canvas, const CrowdEditor& ed) {
+  const crowd::Scene& s = ed.scene();
+  const std::vector<int>& rows = ed.track_rows();
+  for (std::size_t c = 0; c < s.characters.size(); ++c) {
+    const auto& ch = s.characters[c];
+    if (ch.time.empty()) continue;
+    const double row = rows[c];
+    canvas.segment({ch.time.front(), row}, {ch.time.back(), row}, character_colour(static_cast<int>(c), 150));
+  }
+  const double f = ed.time() * s.fps;
+  for (std::size_t c = 0; c < s.characters.size(); ++c) {
+    const auto& ch = s.characters[c];
+    const double k = f - ch.start_frame;
+    if (k < 0 || k > static_cast<double>(ch.time.size()) - 1) continue;
+    canvas.point({ch.time[static_cast<std::size_t>(k)], static_cast<double>(rows[c])}, character_colour(static_cast<int>(c), 255), 4.f);
+  }
+  for (std::size_t c = 0; c < s.cages.size(); ++c) {
+    const auto& cage = s.cages[c];
+    if (cage.domain != crowd::CageDomain::time) continue;
+    const bool selected = static_cast<int>(c) == ed.selected_cage();
+    const std::uint32_t colour = selected ? rgba(20, 130, 110) : rgba(60, 150, 130, 200);
+    canvas.thick_strip(cage.boundary, colour, selected ? 2.5 : 1.5, true);
+    for (std::size_t k = 0; k < cage.boundary.size(); ++k) {
+      const bool hovered = ed.hovered_cage() == static_cast<int>(c) && ed.hovered_vertex() == static_cast<int>(k);
+      canvas.point(cage.boundary[k], hovered ? rgba(255, 200, 0) : colour, hovered ? 11.f : 7.f);
+    }
+  }
+  if (!ed.stroke().empty() && ed.stroke_domain() == crowd::CageDomain::time)
+    canvas.thick_strip(ed.stroke(), ed.tool() == Tool::cut ? rgba(230, 60, 60) : rgba(40, 40, 40), 2);
   canvas.flush();
 }
 
@@ -162,6 +198,18 @@ void side_panel(CrowdEditor& ed, PanelState& ps, Window& win, float height) {
   if (ImGui::Button("Resolve collisions (R)")) ed.resolve_collisions();
   ImGui::SameLine();
   if (ImGui::Button("Show (K)")) ed.check_collisions();
+  ImGui::Separator();
+  ImGui::Checkbox("time tracks", &ed.show_time_tracks);
+  static const char* sorts[] = {"index", "id", "x", "y", "timing", "end"};
+  static const crowd::TrackSort sort_by[] = {crowd::TrackSort::index, crowd::TrackSort::id, crowd::TrackSort::x,
+                                            crowd::TrackSort::y, crowd::TrackSort::timing, crowd::TrackSort::end};
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(90);
+  if (ImGui::BeginCombo("sort", "by...")) {
+    for (int k = 0; k < 6; ++k)
+      if (ImGui::Selectable(sorts[k])) ed.sort_tracks(sort_by[k]);
+    ImGui::EndCombo();
+  }
   ImGui::Separator();
   ImGui::Text("Playback");
   if (ImGui::Button(ed.playing ? "Pause" : "Play")) ed.playing = !ed.playing;
@@ -281,8 +329,13 @@ int run_crowd_editor(const EditorAppOptions& o) {
     const int w = window.width, h = window.height;
     // The canvas: right of the panel, above the status bar.
     View2D& view = editor->view();
+    const double cw = std::max(1.0, w - static_cast<double>(kPanelWidth)), ch = std::max(1.0, h - static_cast<double>(kStatusHeight));
+    const double time_h = editor->show_time_tracks ? std::max(120.0, std::round(0.3 * ch)) : 0;
     view.origin = {kPanelWidth, 0};
-    view.size = {std::max(1.0, w - static_cast<double>(kPanelWidth)), std::max(1.0, h - static_cast<double>(kStatusHeight))};
+    view.size = {cw, std::max(1.0, ch - time_h)};
+    View2D& tview = editor->time_view();
+    tview.origin = {kPanelWidth, ch - time_h};
+    tview.size = {cw, std::max(1.0, time_h)};
     if (!fitted) editor->fit_view(), fitted = true;
 
     std::string shot;
@@ -316,6 +369,10 @@ int run_crowd_editor(const EditorAppOptions& o) {
     double up = 0;
     canvas.begin(view, window.pixel_ratio(), h);
     draw_scene(canvas, *editor, up);
+    if (editor->show_time_tracks) {
+      canvas.begin(tview, window.pixel_ratio(), h);
+      draw_time_tracks(canvas, *editor);
+    }
     window.end_frame(o.bench);
 
     ++frame;

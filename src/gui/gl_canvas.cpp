@@ -93,7 +93,7 @@ void GlCanvas::begin(const View2D& view, double pixel_ratio, double window_heigh
 void GlCanvas::set_uniforms(float point_size) const {
   glUseProgram(program_);
   glUniform2f(u_scale_, static_cast<float>(2 * view_.pixels_per_metre / view_.size.x),
-              static_cast<float>(2 * view_.pixels_per_metre / view_.size.y));
+              static_cast<float>(2 * view_.pixels_per_unit_y() / view_.size.y));
   glUniform2f(u_offset_, static_cast<float>(origin_.x - view_.centre.x), static_cast<float>(origin_.y - view_.centre.y));
   glUniform1f(u_point_, point_size);
   glUniform1i(u_round_, point_size > 2 ? 1 : 0);
@@ -146,10 +146,12 @@ void GlCanvas::segment(Vec2 a, Vec2 b, std::uint32_t colour) {
 }
 
 void GlCanvas::thick_segment(Vec2 a, Vec2 b, std::uint32_t colour, double width_px) {
-  const Vec2 d = b - a;
+  // The offset across the segment, in pixels, back to world units per axis.
+  const Vec2 d{(b.x - a.x) * view_.pixels_per_metre, (b.y - a.y) * view_.pixels_per_unit_y()};
   const double len = norm(d);
   if (!(len > 0)) return;
-  const Vec2 n = (0.5 * width_px / view_.pixels_per_metre / len) * crowd::rot90(d);
+  const Vec2 np = (0.5 * width_px / len) * crowd::rot90(d);
+  const Vec2 n{np.x / view_.pixels_per_metre, np.y / view_.pixels_per_unit_y()};
   const auto v = [&](Vec2 p) {
     triangles_.push_back({static_cast<float>(p.x - origin_.x), static_cast<float>(p.y - origin_.y), colour});
   };

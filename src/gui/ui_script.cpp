@@ -62,12 +62,16 @@ class Reader {
       p.xy = pair(j, w);
       return p;
     }
-    if (!j.is_object()) fail(w, "expected a point: [x, y] pixels, {\"world\": [x, y]}, {\"vertex\": [cage, k]} or {\"point\": [id, index]}");
+    if (!j.is_object())
+      fail(w, "expected a point: [x, y] pixels, {\"world\": [x, y]}, {\"track\": [t, row]}, {\"vertex\": [cage, k]} or "
+              "{\"point\": [id, index]}");
     int kinds = 0;
     for (const auto& [key, value] : j.items()) {
       const std::string kw = w + "." + key;
       if (key == "world") {
         p.kind = ScriptPoint::Kind::world, p.xy = pair(value, kw), ++kinds;
+      } else if (key == "track") {
+        p.kind = ScriptPoint::Kind::track, p.xy = pair(value, kw), ++kinds;
       } else if (key == "vertex") {
         const Vec2 v = pair(value, kw);
         p.kind = ScriptPoint::Kind::vertex, p.cage = static_cast<int>(whole(value[0], kw + "[0]")),
@@ -82,10 +86,10 @@ class Reader {
       } else if (key == "by") {
         p.by = pair(value, kw);
       } else {
-        fail(kw, "unknown key \"" + key + "\" (expected world, vertex, point, pixels or by)");
+        fail(kw, "unknown key \"" + key + "\" (expected world, track, vertex, point, pixels or by)");
       }
     }
-    if (kinds != 1) fail(w, "expected exactly one of \"pixels\", \"world\", \"vertex\" or \"point\"");
+    if (kinds != 1) fail(w, "expected exactly one of \"pixels\", \"world\", \"track\", \"vertex\" or \"point\"");
     return p;
   }
 
@@ -213,11 +217,15 @@ Vec2 resolve_point(const CrowdEditor& editor, const ScriptPoint& p) {
     case ScriptPoint::Kind::world:
       at = editor.view().to_screen(p.xy);
       break;
+    case ScriptPoint::Kind::track:
+      at = editor.time_view().to_screen(p.xy);
+      break;
     case ScriptPoint::Kind::vertex:
       if (p.cage < 0 || p.cage >= static_cast<int>(s.cages.size()) || p.vertex < 0 ||
           p.vertex >= static_cast<int>(s.cages[static_cast<std::size_t>(p.cage)].boundary.size()))
         throw motion::Error("script: no vertex " + std::to_string(p.vertex) + " of cage " + std::to_string(p.cage));
-      at = editor.view().to_screen(s.cages[static_cast<std::size_t>(p.cage)].boundary[static_cast<std::size_t>(p.vertex)]);
+      at = editor.view_of(s.cages[static_cast<std::size_t>(p.cage)].domain)
+               .to_screen(s.cages[static_cast<std::size_t>(p.cage)].boundary[static_cast<std::size_t>(p.vertex)]);
       break;
     case ScriptPoint::Kind::path_point: {
       bool found = false;

@@ -14,10 +14,11 @@
 //     {"screenshot": "after.png"}
 //   ]}
 //
-// A point is [x, y] window pixels, {"world": [x, y]} metres, {"vertex":
-// [cage, k]} (where that cage vertex is on screen when the event runs) or
-// {"point": [character id, index]}; any of them with "by": [dx, dy] pixels
-// added. Events:
+// A point is [x, y] window pixels, {"world": [x, y]} metres on the ground,
+// {"track": [t, row]} in the time-track panel (seconds, row), {"vertex":
+// [cage, k]} (where that cage vertex is on screen when the event runs, in
+// its panel) or {"point": [character id, index]}; any of them with "by":
+// [dx, dy] pixels added. Events:
 //   {"down": P, "button": "left"|"right"|"middle", "mods": ["shift", "ctrl", "alt"]}
 //   {"move": P}   {"up": P, "button": …}
 //   {"drag": [P0, P1, …], "steps": N, "button": …, "mods": […]}: press at P0,
@@ -38,8 +39,8 @@
 namespace troupe::gui {
 
 struct ScriptPoint {
-  enum class Kind { pixels, world, vertex, path_point } kind = Kind::pixels;
-  Vec2 xy;                 // pixels or metres
+  enum class Kind { pixels, world, track, vertex, path_point } kind = Kind::pixels;
+  Vec2 xy;                 // pixels, metres, or (seconds, row)
   int cage = 0, vertex = 0;
   long character = 0;
   int index = 0;
