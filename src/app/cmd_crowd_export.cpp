@@ -6,17 +6,14 @@
 #include <charconv>
 #include <filesystem>
 #include <map>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
 #include "app/perf_cli.h"
-#include "crowd/export_bvh.h"
-#include "crowd/export_csv.h"
 #include "crowd/export_gltf.h"
-#include "crowd/full_body.h"
+#include "crowd/export_scene.h"
 #include "crowd/locomotion.h"
 #include "crowd/scene_json.h"
 #include "motion/data_folder.h"
@@ -61,32 +58,7 @@ std::vector<int> select_characters(const crowd::Scene& scene, const std::string&
   return out;
 }
 
-// The analysed locomotion clips, read once each; the library only when a character has no clip.
-class ClipSource {
- public:
-  explicit ClipSource(std::string data_dir) : data_dir_(std::move(data_dir)) {}
-  const crowd::LocomotionClip& get(const std::string& path) {
-    auto it = clips_.find(path);
-    if (it == clips_.end()) it = clips_.emplace(path, crowd::load_locomotion_clip(data_dir_, path)).first;
-    return it->second;
-  }
-  const crowd::LocomotionLibrary& library() {
-    if (!library_) library_ = std::make_unique<crowd::LocomotionLibrary>(crowd::load_locomotion_library(data_dir_));
-    return *library_;
-  }
-
- private:
-  std::string data_dir_;
-  std::map<std::string, crowd::LocomotionClip> clips_;
-  std::unique_ptr<crowd::LocomotionLibrary> library_;
-};
-
-struct CharacterResult {
-  long id = 0;
-  std::string clip;
-  bool matched_here = false;  // had no clip in the scene, matched to its speed at export
-  crowd::FullBodyReport report;
-};
+using CharacterResult = crowd::ExportedCharacter;
 
 double pooled(const std::vector<CharacterResult>& rs, bool after) {
   double sum = 0;
@@ -104,54 +76,25 @@ void run_export(const ExportCliOptions& o) {
     throw motion::Error("crowd export: nothing to export; give --bvh DIR, --gltf FILE (.gltf or .glb) or --csv FILE");
   if (!o.gltf.empty()) crowd::gltf_container_for(o.gltf);  // a bad name is refused before anything is written
   const crowd::Scene scene = crowd::load_scene(o.scene);
-  const std::vector<int> selected = select_characters(scene, o.characters);
-  crowd::FullBodyOptions fbo;
-  if (o.play_rate == "speed") fbo.play_rate = crowd::PlayRate::speed;
-  else if (o.play_rate == "time-track") fbo.play_rate = crowd::PlayRate::time_track;
+  crowd::ExportRequest rq;
+  rq.characters = select_characters(scene, o.characters);
+  if (o.play_rate == "speed") rq.full_body.play_rate = crowd::PlayRate::speed;
+  else if (o.play_rate == "time-track") rq.full_body.play_rate = crowd::PlayRate::time_track;
   else throw motion::Error("crowd export: --play-rate: expected speed or time-track, got " + motion::quote_token(o.play_rate));
-  fbo.clean_feet = !o.no_cleanup;
-
-  std::vector<std::string> files;
-  std::vector<CharacterResult> results;
-  long frames = 0;
+  rq.full_body.clean_feet = !o.no_cleanup;
+  const crowd::FullBodyOptions& fbo = rq.full_body;
+  rq.bvh_dir = o.bvh_dir, rq.gltf = o.gltf, rq.csv = o.csv;
   std::string data_dir;
-  if (!o.bvh_dir.empty() || !o.gltf.empty()) {
-    data_dir = motion::locate_data_folder(o.data).path;
-    ClipSource source(data_dir);
-    std::vector<motion::Clip> bodies;  // kept for the glTF
-    for (std::size_t n = 0; n < selected.size(); ++n) {
-      crowd::Character ch = scene.characters[selected[n]];
-      progress_line(fmt::format("crowd export: character {}/{} (id {})", n + 1, selected.size(), ch.id));
-      CharacterResult r;
-      r.id = ch.id;
-      if (ch.clip.empty()) {
-        const crowd::LocomotionClip& m = source.library().closest(crowd::character_speed(ch, scene.fps));
-        ch.clip = m.path;
-        ch.heading_offset_deg = m.facing_offset_deg;
-        r.matched_here = true;
-      }
-      r.clip = ch.clip;
-      motion::Clip body = crowd::synthesize_full_body(ch, scene.fps, source.get(ch.clip), fbo, &r.report);
-      frames += body.frame_count();
-      if (!o.bvh_dir.empty()) files.push_back(crowd::save_character_bvh(body, ch.id, o.bvh_dir));
-      if (!o.gltf.empty()) bodies.push_back(std::move(body));
-      results.push_back(std::move(r));
-    }
-    progress_line("", true);
-    if (!o.gltf.empty()) {
-      std::vector<crowd::GltfCharacter> gc;
-      for (std::size_t n = 0; n < selected.size(); ++n)
-        gc.push_back({scene.characters[selected[n]].id, scene.characters[selected[n]].start_frame, &bodies[n]});
-      crowd::save_gltf(gc, scene.fps, o.gltf);
-      files.push_back(o.gltf);
-    }
-  }
-  long rows = 0;
-  if (!o.csv.empty()) {
-    crowd::save_paths_csv(scene, o.csv, selected);
-    for (const int c : selected) rows += static_cast<long>(scene.characters[c].path.size());
-    files.push_back(o.csv);
-  }
+  if (!o.bvh_dir.empty() || !o.gltf.empty()) data_dir = rq.data_dir = motion::locate_data_folder(o.data).path;
+  rq.progress = [](int done, int total, long id) {
+    progress_line(fmt::format("crowd export: character {}/{} (id {})", done + 1, total, id));
+  };
+  const crowd::ExportResult ex = crowd::export_scene(scene, rq);
+  progress_line("", true);
+  const std::vector<int>& selected = rq.characters;
+  const std::vector<std::string>& files = ex.files;
+  const std::vector<CharacterResult>& results = ex.characters;
+  const long frames = ex.frames, rows = ex.csv_rows;
 
   int matched = 0, contacts = 0;
   std::map<std::string, int> clip_use;

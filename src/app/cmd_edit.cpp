@@ -32,6 +32,7 @@ void register_edit(CLI::App& app) {
   cmd->add_option("--margin", o->margin, "Cage margin, metres")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--max-vertices", o->max_vertices, "Cage vertices at most")->capture_default_str()->check(CLI::Range(4, 1000));
   cmd->add_option("--radius", o->collision_radius, "Collision radius, metres")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--data", o->data, "Data folder with mocap/ for the full-body export (default: $TROUPE_DATA, then ../shared/data)");
   cmd->add_option("--threads", o->session.threads, "Threads for the path update (0: all cores)")->check(CLI::NonNegativeNumber);
   cmd->footer(
       "Examples:\n"

@@ -12,6 +12,7 @@ add_library(troupe_crowd STATIC
   export_bvh.cpp
   export_csv.cpp
   export_gltf.cpp
+  export_scene.cpp
   foot_contacts.cpp
   full_body.cpp
   locomotion.cpp

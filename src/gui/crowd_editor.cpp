@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "crowd/collision.h"
+#include "crowd/export_scene.h"
 #include "crowd/polygon.h"
 #include "crowd/scene_json.h"
 #include "motion/error.h"
@@ -189,6 +190,45 @@ bool CrowdEditor::save() {
 bool CrowdEditor::save_edit_script(const std::string& path) const {
   motion::write_file_atomic(path, crowd::ops_to_json(session_.history()));
   return true;
+}
+
+bool CrowdEditor::start_export(const std::string& bvh_dir, const std::string& gltf) {
+  if (export_) return fail("export: one is running already");
+  if (bvh_dir.empty() && gltf.empty()) return fail("export: name a BVH folder or a glTF file (.gltf or .glb)");
+  if (opt_.data_dir.empty()) return fail("export: no data folder with mocap/ (start with --data DIR or set TROUPE_DATA)");
+  crowd::ExportRequest rq;
+  rq.bvh_dir = bvh_dir, rq.gltf = gltf, rq.data_dir = opt_.data_dir;
+  auto job = std::make_unique<ExportJob>();
+  ExportJob* j = job.get();
+  rq.progress = [j](int done, int total, long) { j->done = done, j->total = total; };
+  j->result = std::async(std::launch::async, [scene = scene(), rq]() {
+    const crowd::ExportResult r = crowd::export_scene(scene, rq);
+    std::string files;
+    for (const auto& f : r.files) files += (files.empty() ? "" : ", ") + f;
+    return std::to_string(r.characters.size()) + " characters, " + std::to_string(r.frames) + " frames -> " +
+           (r.files.size() > 3 ? std::to_string(r.files.size()) + " files" : files);
+  });
+  export_ = std::move(job);
+  message_ = "export: started";
+  error_ = false;
+  return true;
+}
+
+bool CrowdEditor::poll_export() {
+  if (!export_) return false;
+  if (export_->result.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+    message_ = "export: character " + std::to_string(export_->done + 1) + " of " + std::to_string(export_->total);
+    error_ = false;
+    return true;
+  }
+  try {
+    message_ = "exported " + export_->result.get();
+    error_ = false;
+  } catch (const std::exception& e) {
+    fail(std::string("export: ") + e.what());
+  }
+  export_.reset();
+  return false;
 }
 
 bool CrowdEditor::resolve_collisions() {

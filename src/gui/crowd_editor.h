@@ -9,7 +9,10 @@
 // it events; tests drive it directly.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <future>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +34,7 @@ struct EditorOptions {
   double pick_radius_px = 10;      // how near the mouse a vertex or point must be to be picked, pixels
   double autosave_interval_s = 30; // ≤ 0: no autosave
   std::string autosave_path;       // side file ("" : no autosave)
+  std::string data_dir;            // with mocap/, for the full-body export ("" : export paths only)
 };
 
 // One keyboard shortcut, for the help panel and the docs.
@@ -77,6 +81,13 @@ class CrowdEditor {
   // The time-track panel (x: reference time, s; y: the track's row): shown
   // or not; when shown, events inside time_view()'s canvas act on time cages.
   bool show_time_tracks = true;
+  // Full-body export of the current scene in the background (a copy of
+  // it): one BVH per character into `bvh_dir` and/or all as `gltf`
+  // ("" : not). False when one is running already or nothing is asked.
+  bool start_export(const std::string& bvh_dir, const std::string& gltf);
+  // Call once per frame: reports progress in message() and the result when
+  // done. True while an export runs.
+  bool poll_export();
   // Applies an op (as the command line would); false and message() on failure.
   bool apply(const crowd::EditOp& op);
 
@@ -171,6 +182,11 @@ class CrowdEditor {
   double time_ = 0, duration_ = 0, start_time_ = 0;
   std::vector<Vec2> collisions_;
   std::vector<double> move_ms_, solve_ms_, multiply_ms_;
+  struct ExportJob {
+    std::atomic<int> done{0}, total{0};
+    std::future<std::string> result;  // what was written, or throws
+  };
+  std::unique_ptr<ExportJob> export_;
 };
 
 // The autosave side file of a scene file: "<scene>.autosave.json".

@@ -18,6 +18,7 @@
 #include "gui/crowd_editor.h"
 #include "gui/gl_canvas.h"
 #include "gui/ui_script.h"
+#include "motion/data_folder.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 
@@ -162,6 +163,8 @@ struct PanelState {
   float radius = 0.5f;
   char save_as[512] = {};
   char script_path[512] = {};
+  char bvh_dir[512] = {};
+  char gltf[512] = {};
 };
 
 void side_panel(CrowdEditor& ed, PanelState& ps, Window& win, float height) {
@@ -230,6 +233,11 @@ void side_panel(CrowdEditor& ed, PanelState& ps, Window& win, float height) {
   ImGui::SameLine();
   if (ImGui::Button("Save edit script") && ps.script_path[0]) ed.save_edit_script(ps.script_path);
   ImGui::Separator();
+  ImGui::Text("Export (full body)");
+  ImGui::InputTextWithHint("##bvh", "BVH folder", ps.bvh_dir, sizeof ps.bvh_dir);
+  ImGui::InputTextWithHint("##gltf", "crowd.glb or .gltf", ps.gltf, sizeof ps.gltf);
+  if (ImGui::Button("Export")) ed.start_export(ps.bvh_dir, ps.gltf);
+  ImGui::Separator();
   if (ImGui::Button("Shortcuts (F1)")) win.show_help = !win.show_help;
   ImGui::End();
 }
@@ -294,6 +302,12 @@ int run_crowd_editor(const EditorAppOptions& o) {
   eo.collision_radius = o.collision_radius;
   eo.autosave_interval_s = o.autosave_s;
   eo.autosave_path = autosave;
+  try {
+    eo.data_dir = motion::locate_data_folder(o.data).path;
+  } catch (const motion::Error& e) {
+    if (!o.data.empty()) throw;  // a folder named on the command line must exist
+    std::fprintf(stderr, "note: no data folder, so no full-body export: %s\n", e.what());
+  }
   auto editor = std::make_unique<CrowdEditor>(std::move(scene), o.scene_path, eo, o.session);
 
   Window win;
@@ -344,6 +358,7 @@ int run_crowd_editor(const EditorAppOptions& o) {
     last = Clock::now();
     editor->advance(dt);
     editor->tick(seconds_since(start));
+    editor->poll_export();
 
     side_panel(*editor, panel, win, static_cast<float>(h));
     status_bar(*editor, static_cast<float>(w), static_cast<float>(h));

@@ -23,6 +23,7 @@ struct EditorAppOptions {
   double margin = 0.5;          // cage margin, metres
   int max_vertices = 30;
   double collision_radius = 0.5;
+  std::string data;             // --data: folder with mocap/ for the full-body export ("" : $TROUPE_DATA, ../shared/data)
   crowd::SessionOptions session;
 };
 

@@ -192,10 +192,19 @@ class Reader {
       return ev;
     }
     if (e.contains("screenshot")) return ev.text = text(single("screenshot", K::screenshot), w + ".screenshot"), ev;
+    if (e.contains("export")) {
+      const json& x = single("export", K::export_);
+      if (!x.is_object()) fail(w + ".export", "expected {\"gltf\": FILE, \"bvh\": FOLDER} (either or both)");
+      only(x, w + ".export", {"gltf", "bvh"});
+      if (x.contains("gltf")) ev.text = text(x["gltf"], w + ".export.gltf");
+      if (x.contains("bvh")) ev.text2 = text(x["bvh"], w + ".export.bvh");
+      if (ev.text.empty() && ev.text2.empty()) fail(w + ".export", "expected \"gltf\" or \"bvh\"");
+      return ev;
+    }
     if (e.contains("save_edit_script"))
       return ev.text = text(single("save_edit_script", K::save_edit_script), w + ".save_edit_script"), ev;
-    fail(w, "unknown event (expected down, move, up, drag, scroll, key, tool, command, time, frames, screenshot or "
-            "save_edit_script)");
+    fail(w, "unknown event (expected down, move, up, drag, scroll, key, tool, command, time, frames, screenshot, "
+            "save_edit_script or export)");
   }
 
   std::string_view text_;
@@ -284,6 +293,16 @@ bool UiScriptPlayer::step(CrowdEditor& ed, std::string& screenshot) {
       case K::time: ed.set_time(e.number); break;
       case K::screenshot: screenshot = e.text; break;
       case K::save_edit_script: ed.save_edit_script(e.text); break;
+      case K::export_:
+        // Frame 0 starts it; the event lasts until the export is done.
+        if (sub_++ == 0) {
+          if (!ed.start_export(e.text2, e.text)) throw motion::Error(ed.message());
+          finished = false;
+        } else {
+          finished = !ed.poll_export();
+          if (finished && ed.message_is_error()) throw motion::Error(ed.message());
+        }
+        break;
       case K::frames:
         finished = ++sub_ >= std::max(1, static_cast<int>(e.number));
         break;

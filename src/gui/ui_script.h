@@ -28,6 +28,8 @@
 //       "merge" | "convert" | "delete" | "unpin" | "undo" | "redo" | "play" | "pause"}
 //   {"time": seconds}   {"frames": N}   {"screenshot": "file.png"}
 //   {"save_edit_script": "ops.json"}
+//   {"export": {"gltf": "crowd.glb", "bvh": "folder"}}: full-body export (either or both); the
+//       script waits until it is written
 #pragma once
 
 #include <string>
@@ -48,13 +50,14 @@ struct ScriptPoint {
 };
 
 struct UiEvent {
-  enum class Kind { down, move, up, drag, scroll, key, tool, command, time, frames, screenshot, save_edit_script } kind;
+  enum class Kind { down, move, up, drag, scroll, key, tool, command, time, frames, screenshot, save_edit_script, export_ } kind;
   std::vector<ScriptPoint> points;  // down/move/up/scroll: one; drag: ≥ 2
   int steps = 10;                   // drag: moves per segment
   int button = kLeft;
   int mods = 0;
   double number = 0;                // scroll clicks, time seconds, frames
-  std::string text;                 // key chord, tool, command, file
+  std::string text;                 // key chord, tool, command, file; export: the glTF file
+  std::string text2;                // export: the BVH folder
   long line = 0;                    // where it is in the script
 };
 

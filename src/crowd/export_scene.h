@@ -1,0 +1,63 @@
+// Exporting a scene (issue 4 item 8, shared by `troupe crowd export` and the
+// editor's Export): the selected characters' full-body motion re-synthesised
+// along their paths (full_body.h) as one BVH each and/or one glTF of all,
+// and their paths as CSV.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "crowd/full_body.h"
+#include "crowd/locomotion.h"
+#include "crowd/scene.h"
+
+namespace troupe::crowd {
+
+// The analysed locomotion clips of a data folder, each read once; the
+// whole library only when a character has no clip.
+class ClipSource {
+ public:
+  explicit ClipSource(std::string data_dir) : data_dir_(std::move(data_dir)) {}
+  const LocomotionClip& get(const std::string& path);
+  const LocomotionLibrary& library();
+
+ private:
+  std::string data_dir_;
+  std::map<std::string, LocomotionClip> clips_;
+  std::unique_ptr<LocomotionLibrary> library_;
+};
+
+struct ExportRequest {
+  std::string bvh_dir;                 // one BVH per character, <id>.bvh ("" : none)
+  std::string gltf;                    // .gltf or .glb of all ("" : none)
+  std::string csv;                     // paths ("" : none)
+  std::vector<int> characters;         // character indices to export (empty: all)
+  std::string data_dir;                // with mocap/ (needed for BVH and glTF)
+  FullBodyOptions full_body;
+  // Called before each character's synthesis: (done so far, total, its id).
+  std::function<void(int, int, long)> progress;
+};
+
+struct ExportedCharacter {
+  long id = 0;
+  std::string clip;
+  bool matched_here = false;           // had no clip in the scene: matched to its speed at export
+  FullBodyReport report;
+};
+
+struct ExportResult {
+  std::vector<std::string> files;      // written, in order
+  std::vector<ExportedCharacter> characters;
+  long frames = 0;                     // full-body frames synthesised
+  long csv_rows = 0;
+};
+
+// Writes what the request asks for. Throws motion::Error before writing
+// anything for nothing to export, a glTF name that is neither .gltf nor
+// .glb, or a character index out of range; each file is written atomically.
+ExportResult export_scene(const Scene& scene, const ExportRequest& request);
+
+}  // namespace troupe::crowd
