@@ -81,6 +81,9 @@ CrowdEditor::CrowdEditor(crowd::Scene scene, std::string scene_path, EditorOptio
   duration_ = scene_duration(session_.scene(), start_time_);
   time_ = start_time_;
   update_rows();
+  // Until the window lays them out: the top view above the time panel, apart.
+  view_.origin = {0, 0}, view_.size = {800, 600};
+  time_view_.origin = {0, 600}, time_view_.size = {800, 200};
   fit_view();
 }
 
@@ -187,8 +190,14 @@ bool CrowdEditor::save() {
   return save_as(path_);
 }
 
-bool CrowdEditor::save_edit_script(const std::string& path) const {
-  motion::write_file_atomic(path, crowd::ops_to_json(session_.history()));
+bool CrowdEditor::save_edit_script(const std::string& path) {
+  try {
+    motion::write_file_atomic(path, crowd::ops_to_json(session_.history()));
+  } catch (const motion::Error& e) {
+    return fail(std::string("save edit script: ") + e.what());
+  }
+  message_ = "edit script: " + std::to_string(session_.history().size()) + " ops written to " + path;
+  error_ = false;
   return true;
 }
 
@@ -254,7 +263,12 @@ void CrowdEditor::check_collisions() {
 
 bool CrowdEditor::delete_selected_cage() {
   if (selected_ < 0) return fail("delete: select a cage first");
-  return apply(crowd::DeleteCageOp{selected_});
+  const int gone = selected_;
+  if (!apply(crowd::DeleteCageOp{gone})) return false;
+  // Later cages moved down one: nothing stays selected, the second selection follows its cage.
+  selected_ = -1;
+  second_ = second_ > gone ? second_ - 1 : -1;
+  return true;
 }
 
 bool CrowdEditor::merge_selected_cages() {
@@ -543,11 +557,14 @@ void CrowdEditor::finish_stroke(int mods) {
   std::vector<Vec2> pts;
   for (const Vec2& p : stroke_)
     if (pts.empty() || norm(v.to_screen(p) - v.to_screen(pts.back())) >= 1) pts.push_back(p);
+  const auto domain_name = [](CageDomain d) { return d == CageDomain::space ? "space" : "time"; };
+  const bool selected_here =
+      selected_ >= 0 && scene().cages[static_cast<std::size_t>(selected_)].domain == domain_;
   if (tool_ == Tool::cut) {
     if (pts.size() < 2) return;
-    const int cage = selected_ >= 0 ? selected_ : cage_at(pts[pts.size() / 2], domain_);
+    const int cage = selected_here ? selected_ : cage_at(pts[pts.size() / 2], domain_);
     if (cage < 0) {
-      fail("cut: select the cage to cut first");
+      fail(std::string("cut: select the ") + domain_name(domain_) + " cage to cut first (or draw across it)");
       return;
     }
     apply(crowd::CutOp{cage, pts});
@@ -558,6 +575,11 @@ void CrowdEditor::finish_stroke(int mods) {
     return;
   }
   if (selected_ >= 0 && (mods & (kShift | kAlt))) {
+    if (!selected_here) {
+      fail(std::string(mods & kShift ? "append" : "crop") + ": the selected cage is a " +
+           domain_name(scene().cages[static_cast<std::size_t>(selected_)].domain) + " cage; lasso in its panel");
+      return;
+    }
     if (mods & kShift)
       apply(crowd::AppendOp{selected_, pts, opt_.margin, opt_.max_vertices});
     else

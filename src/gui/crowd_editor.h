@@ -70,7 +70,7 @@ class CrowdEditor {
   bool redo();
   bool save();                           // the scene to its path, atomically
   bool save_as(const std::string& path);
-  bool save_edit_script(const std::string& path) const;
+  bool save_edit_script(const std::string& path);
   bool resolve_collisions();
   bool delete_selected_cage();
   bool merge_selected_cages();

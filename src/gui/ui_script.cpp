@@ -29,8 +29,10 @@ class Reader {
       events = &doc["events"];
     }
     if (!events->is_array()) fail("events", "expected an array of events");
+    // Locations as json_line_of reads them: "events[k]" in the object form, "[k]" in a bare array.
+    const std::string prefix = doc.is_object() ? "events" : "";
     std::vector<UiEvent> out;
-    for (std::size_t k = 0; k < events->size(); ++k) out.push_back(event((*events)[k], "events[" + std::to_string(k) + "]"));
+    for (std::size_t k = 0; k < events->size(); ++k) out.push_back(event((*events)[k], prefix + "[" + std::to_string(k) + "]"));
     return out;
   }
 
@@ -187,7 +189,7 @@ class Reader {
     if (e.contains("time")) return ev.number = number(single("time", K::time), w + ".time"), ev;
     if (e.contains("frames")) {
       const long n = whole(single("frames", K::frames), w + ".frames");
-      if (n < 0) fail(w + ".frames", "expected ≥ 0 frames");
+      if (n < 1) fail(w + ".frames", "expected at least 1 frame");
       ev.number = static_cast<double>(n);
       return ev;
     }
@@ -304,7 +306,7 @@ bool UiScriptPlayer::step(CrowdEditor& ed, std::string& screenshot) {
         }
         break;
       case K::frames:
-        finished = ++sub_ >= std::max(1, static_cast<int>(e.number));
+        finished = ++sub_ >= static_cast<int>(e.number);
         break;
       case K::drag: {
         // Frame 0: press at the first point; then `steps` moves per
