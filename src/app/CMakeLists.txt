@@ -35,6 +35,7 @@ add_executable(troupe
   cmd_perf_bench.cpp
   cmd_perf_run.cpp
   cmd_perf_experiment.cpp
+  cmd_view.cpp
   perf_experiments.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,6 +16,8 @@ void register_perf(CLI::App& app);
 void register_crowd(CLI::App& app);
 // `edit`: the interactive crowd editor (src/gui).
 void register_edit(CLI::App& app);
+// `view`: the performance viewer (src/gui).
+void register_view(CLI::App& app);
 // Add `generate` (benchmark scenes) and `render` (PNG pictures) to the `crowd` subcommand.
 void register_crowd_generate(CLI::App& crowd);
 void register_crowd_render(CLI::App& crowd);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   troupe::app::register_perf(app);
   troupe::app::register_crowd(app);
   troupe::app::register_edit(app);
+  troupe::app::register_view(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -196,10 +196,15 @@ struct EditSession::Impl {
         th.push_back(x);
       }
     }
-    if (space)
-      o.spatial.begin(work, o.mesh, o.binding, sh);
-    else
+    if (space) {
+      // The session measures eq. 4.1 on the scene it writes
+      // (max_spatial_residual), cheaper than the solver's pass over E_M.
+      SpatialOptions so;
+      so.measure_interactions = false;
+      o.spatial.begin(work, o.mesh, o.binding, sh, so);
+    } else {
       o.temporal.begin(work, o.mesh, o.binding, th);
+    }
   }
 
   // `steps` mouse moves from start to target.

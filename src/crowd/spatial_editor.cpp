@@ -437,7 +437,7 @@ SpatialSolveStats SpatialEditor::solve(const std::vector<Vec2>& targets) {
   if (d.opt.measure) {
     s.energy_arap = d.arap_energy();
     s.handle_residual_m = d.handle_residual();
-    s.interaction_residual_m = d.interaction_residual();
+    if (d.opt.measure_interactions) s.interaction_residual_m = d.interaction_residual();
   }
   s.interactions = d.n_inter;
   s.fixed_points = d.fixed_points;

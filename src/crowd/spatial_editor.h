@@ -48,7 +48,8 @@ struct SpatialOptions {
   int iterations = 4;                  // local/global iterations per solve()
   double tau_min = 0.5, tau_max = 2;   // snapback edge-ratio bounds (eq. 4.8)
   double snapback_handle_weight = 10;  // the released handles' w_c during snapback
-  bool measure = true;                 // fill SpatialSolveStats' residuals and energy (costs one pass over E_M)
+  bool measure = true;                 // fill SpatialSolveStats' handle residual and energy
+  bool measure_interactions = true;    // and its interaction residual (costs one pass over E_M)
 };
 
 struct SpatialSolveStats {

@@ -14,18 +14,26 @@ add_library(troupe_imgui_backends STATIC
 target_include_directories(troupe_imgui_backends SYSTEM PUBLIC /usr/include/imgui/backends)
 target_link_libraries(troupe_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GLFW ${CMAKE_DL_LIBS})
 target_compile_options(troupe_imgui_backends PRIVATE -w)
+# Debian's OpenGL loader in the backend indexes past an array UBSan can see;
+# not troupe's code, so not sanitized.
+if(TROUPE_SANITIZE)
+  target_compile_options(troupe_imgui_backends PRIVATE -fno-sanitize=all)
+endif()
 
 # The editor's logic without a window: tests drive it directly.
 add_library(troupe_gui_core STATIC
   crowd_editor.cpp
+  perf_viewer.cpp
   ui_script.cpp)
 target_include_directories(troupe_gui_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(troupe_gui_core PUBLIC troupe_crowd troupe_motion PRIVATE nlohmann_json::nlohmann_json troupe_warnings)
+target_link_libraries(troupe_gui_core PUBLIC troupe_crowd troupe_perf troupe_motion PRIVATE nlohmann_json::nlohmann_json troupe_warnings)
 
 add_library(troupe_gui STATIC
   gl_canvas.cpp
   app_window.cpp
   crowd_editor_app.cpp
-  gl_program.cpp)
+  gl_3d.cpp
+  gl_program.cpp
+  perf_viewer_app.cpp)
 target_link_libraries(troupe_gui PUBLIC troupe_gui_core
                       PRIVATE troupe_imgui_backends PkgConfig::EPOXY PkgConfig::GLFW PkgConfig::IMGUI troupe_warnings)

@@ -17,7 +17,7 @@
 
 namespace troupe::gui {
 
-AppWindow::AppWindow(const AppWindowOptions& o, const std::function<void(GLFWwindow*)>& install_callbacks) {
+AppWindow::AppWindow(const AppWindowOptions& o, const InputCallbacks& input) {
   glfwSetErrorCallback([](int code, const char* what) { std::fprintf(stderr, "GLFW error %d: %s\n", code, what); });
   if (!glfwInit()) throw motion::Error("cannot open a window (no display? run it under xvfb-run for headless use)");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -31,7 +31,11 @@ AppWindow::AppWindow(const AppWindowOptions& o, const std::function<void(GLFWwin
   }
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(o.vsync ? 1 : 0);
-  if (install_callbacks) install_callbacks(window_);
+  glfwSetWindowUserPointer(window_, input.user);
+  if (input.key) glfwSetKeyCallback(window_, input.key);
+  if (input.button) glfwSetMouseButtonCallback(window_, input.button);
+  if (input.cursor) glfwSetCursorPosCallback(window_, input.cursor);
+  if (input.scroll) glfwSetScrollCallback(window_, input.scroll);
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
@@ -97,6 +101,12 @@ void AppWindow::screenshot(const std::string& path) const {
 }
 
 void AppWindow::swap() const { glfwSwapBuffers(window_); }
+
+void AppWindow::present(const std::string& shot, bool last, const std::string& final_shot) const {
+  if (!shot.empty()) screenshot(shot);
+  if (last && !final_shot.empty()) screenshot(final_shot);
+  swap();
+}
 
 std::string AppWindow::renderer() const { return reinterpret_cast<const char*>(glGetString(GL_RENDERER)); }
 

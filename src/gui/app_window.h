@@ -3,7 +3,6 @@
 // errors, one frame's begin/end, screenshots (PNG, written atomically).
 #pragma once
 
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,12 +16,22 @@ struct AppWindowOptions {
   bool vsync = true;               // off for headless runs and benchmarks
 };
 
+// A tool's GLFW input callbacks (any may be null); `user` is what
+// glfwGetWindowUserPointer returns in them.
+struct InputCallbacks {
+  void* user = nullptr;
+  void (*key)(GLFWwindow*, int key, int scancode, int action, int mods) = nullptr;
+  void (*button)(GLFWwindow*, int button, int action, int mods) = nullptr;
+  void (*cursor)(GLFWwindow*, double x, double y) = nullptr;
+  void (*scroll)(GLFWwindow*, double dx, double dy) = nullptr;
+};
+
 class AppWindow {
  public:
-  // Opens the window; `install_callbacks` sets the tool's GLFW input
-  // callbacks before Dear ImGui chains its own to them. Throws
-  // motion::Error when there is no display or no OpenGL 3.3 core.
-  AppWindow(const AppWindowOptions& options, const std::function<void(GLFWwindow*)>& install_callbacks);
+  // Opens the window and installs the input callbacks before Dear ImGui
+  // chains its own to them. Throws motion::Error when there is no display
+  // or no OpenGL 3.3 core.
+  AppWindow(const AppWindowOptions& options, const InputCallbacks& input);
   ~AppWindow();
   AppWindow(const AppWindow&) = delete;
   AppWindow& operator=(const AppWindow&) = delete;
@@ -39,6 +48,9 @@ class AppWindow {
   // The framebuffer as a PNG (call after end_frame, before swap).
   void screenshot(const std::string& path) const;
   void swap() const;
+  // Ends a frame: the screenshots asked for (this frame's `shot` and, on
+  // the `last` frame, `final_shot`; "" : none), then the swap.
+  void present(const std::string& shot, bool last, const std::string& final_shot) const;
 
   int width = 0, height = 0;        // window pixels
   int fb_width = 0, fb_height = 0;  // framebuffer pixels

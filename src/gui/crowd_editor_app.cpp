@@ -316,13 +316,7 @@ int run_crowd_editor(const EditorAppOptions& o) {
   wo.title = "troupe edit — " + o.scene_path;
   wo.width = o.width, wo.height = o.height;
   wo.vsync = !headless;
-  AppWindow window(wo, [&](GLFWwindow* w) {
-    glfwSetWindowUserPointer(w, &win);
-    glfwSetKeyCallback(w, on_key);
-    glfwSetMouseButtonCallback(w, on_mouse_button);
-    glfwSetCursorPosCallback(w, on_cursor);
-    glfwSetScrollCallback(w, on_scroll);
-  });
+  AppWindow window(wo, {&win, on_key, on_mouse_button, on_cursor, on_scroll});
   GlCanvas canvas;
   if (!canvas.init()) throw motion::Error("edit: " + canvas.error());
 
@@ -392,9 +386,7 @@ int run_crowd_editor(const EditorAppOptions& o) {
 
     ++frame;
     const bool last_frame = headless && script_done && frame >= std::max(o.frames, 1);
-    if (!shot.empty()) window.screenshot(shot);
-    if (last_frame && !o.screenshot.empty()) window.screenshot(o.screenshot);
-    window.swap();
+    window.present(shot, last_frame, o.screenshot);
     frame_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count());
     if (up > 0) upload_ms.push_back(up);
     if (last_frame) break;

@@ -12,15 +12,10 @@
 #include <vector>
 
 #include "crowd/scene.h"
+#include "gui/colour.h"
 #include "gui/view2d.h"
 
 namespace troupe::gui {
-
-// RGBA, 8 bits each, red in the lowest byte (as the GPU reads it).
-constexpr std::uint32_t rgba(int r, int g, int b, int a = 255) {
-  return static_cast<std::uint32_t>(r) | static_cast<std::uint32_t>(g) << 8 | static_cast<std::uint32_t>(b) << 16 |
-         static_cast<std::uint32_t>(a) << 24;
-}
 
 // A colour per character, the same as the command line's pictures use
 // for the same index (hue spread by the golden angle).
