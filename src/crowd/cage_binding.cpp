@@ -138,6 +138,8 @@ void CageDeformJob::Run() const {
   }
   const float* w = binding->weights.data();
   Vec2* o = out;
+  Vec2* const* slot = write_to;
+  const Vec2* base = binding->base.data();
 #ifdef _OPENMP
   const int workers = threads > 0 ? threads : omp_get_max_threads();
 #endif
@@ -148,7 +150,16 @@ void CageDeformJob::Run() const {
 #pragma omp simd reduction(+ : sx, sy)
     for (int i = 0; i < m; ++i) sx += row[i] * px[i], sy += row[i] * py[i];
     o[r] = {sx, sy};
+    if (slot) *slot[r] = base[r] + o[r];
   }
+}
+
+std::vector<Vec2*> cage_point_slots(const CageBinding& b, Scene& scene) {
+  if (b.domain != CageDomain::space) throw motion::Error("cage: point slots are for space cages");
+  std::vector<Vec2*> slots(b.points.size());
+  for (std::size_t r = 0; r < b.points.size(); ++r)
+    slots[r] = &scene.characters[static_cast<std::size_t>(b.points[r].character)].path[static_cast<std::size_t>(b.points[r].index)];
+  return slots;
 }
 
 void apply_cage_displacements(const CageBinding& b, const std::vector<Vec2>& d, Scene& scene) {

@@ -54,9 +54,17 @@ struct CageDeformJob {
   const Vec2* deformed = nullptr;   // #m new boundary positions
   Vec2* out = nullptr;              // #E displacements
   int threads = 0;
+  // Optional (space cages): also write base + displacement straight into
+  // these path points (#E, row order; cage_point_slots), in the same pass.
+  Vec2* const* write_to = nullptr;
   void Validate() const;            // throws motion::Error on null or size mismatch
   void Run() const;
 };
+
+// Where each enclosed point of a space cage lives in `scene` (#E, row
+// order), for CageDeformJob::write_to. Valid while the scene's paths are
+// not resized or reallocated.
+std::vector<Vec2*> cage_point_slots(const CageBinding& binding, Scene& scene);
 
 // Writes base + displacement into the scene's paths (space) or time tracks
 // (time). Throws motion::Error if a time track would stop increasing

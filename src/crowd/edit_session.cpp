@@ -102,6 +102,11 @@ struct EditSession::Impl {
     std::vector<Vec2> disp;   // #E
     std::vector<Vec2> targets;  // the handles' current targets (the dragged ones first, then the pins)
     std::size_t dragged = 0;    // how many of them the user drags
+    // Mouse moves write the enclosed points straight into the open drag's
+    // scene in the path update's pass (space cages): where they live there.
+    std::vector<Vec2*> slots;
+    const Scene* slots_of = nullptr;
+    bool write_through = false;
   };
   std::unique_ptr<Open> open;  // heap: the editors keep pointers into it
 
@@ -138,7 +143,8 @@ struct EditSession::Impl {
   }
 
   void deform(Open& o, const std::vector<Vec2>& boundary) {
-    CageDeformJob job{&o.binding, boundary.data(), o.disp.data(), opt.threads};
+    CageDeformJob job{&o.binding, boundary.data(), o.disp.data(), opt.threads,
+                      o.write_through ? o.slots.data() : nullptr};
     job.Validate();
     job.Run();
   }
@@ -253,11 +259,29 @@ struct EditSession::Impl {
     r.time = !o.space;
     std::vector<Vec2> targets = o.targets;
     for (std::size_t h = 0; h < m.to.size(); ++h) targets[h] = o.space ? m.to[h] : Vec2{m.to[h].x, 0};
-    move(o, targets, targets, 1, r);
     Scene& work = states[cursor].scene;
-    write_deformation(o, work);  // checks every point before it writes any
+    if (o.space) {
+      // The path update writes the points itself (after checking the
+      // deformed cage is finite, so a failure writes nothing).
+      if (o.slots_of != &work || o.slots.size() != o.binding.points.size()) {
+        o.slots = cage_point_slots(o.binding, work);
+        o.slots_of = &work;
+      }
+      o.write_through = true;
+      try {
+        move(o, targets, targets, 1, r);
+      } catch (...) {
+        o.write_through = false;
+        throw;
+      }
+      o.write_through = false;
+      work.cages[o.cage].boundary = o.spatial.deformed_boundary();
+    } else {
+      move(o, targets, targets, 1, r);
+      write_deformation(o, work);  // checks every point before it writes any
+    }
     o.targets = std::move(targets);
-    if (o.space) r.interaction_residual_m = max_spatial_residual(work);
+    if (o.space && opt.measure_moves) r.interaction_residual_m = max_spatial_residual(work);
     r.note = "drag open: release to finish";
   }
 

@@ -20,6 +20,7 @@ struct SessionOptions {
   double padding = -1;        // cage padding depth (cage_binding.h BindOptions): < 0 = the thesis's half path length
   int history_limit = 64;     // undo states kept
   int threads = 0;            // for the path update p̂ = Λ·v̂ (0 = all cores)
+  bool measure_moves = true;  // eq. 4.1 residual after every "move" (an editor may leave it to the release)
 };
 
 // What one op did, for the command line's report and for tests.

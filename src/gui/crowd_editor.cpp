@@ -75,9 +75,19 @@ double scene_duration(const crowd::Scene& s, double& start) {
 
 }  // namespace
 
+namespace {
+
+// A live drag measures eq. 4.1 at its release, not at every mouse move.
+crowd::SessionOptions live(crowd::SessionOptions o) {
+  o.measure_moves = false;
+  return o;
+}
+
+}  // namespace
+
 CrowdEditor::CrowdEditor(crowd::Scene scene, std::string scene_path, EditorOptions options,
                          crowd::SessionOptions session)
-    : session_(std::move(scene), session), path_(std::move(scene_path)), opt_(std::move(options)) {
+    : session_(std::move(scene), live(session)), path_(std::move(scene_path)), opt_(std::move(options)) {
   duration_ = scene_duration(session_.scene(), start_time_);
   time_ = start_time_;
   update_rows();
