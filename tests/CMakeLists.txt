@@ -27,7 +27,7 @@ foreach(src IN LISTS TROUPE_TEST_SOURCES)
     find_library(CSDP_LIBRARY sdp REQUIRED)
     target_link_libraries(${name} PRIVATE ${CSDP_LIBRARY} lapack blas m)
   endif()
-  if(name MATCHES "editor|ui_script|viewer")
+  if(name MATCHES "editor|ui_script|viewer|bodies")
     target_link_libraries(${name} PRIVATE troupe_gui_core)  # the GUI's logic, without a window
   endif()
   if(name STREQUAL "test_plot" OR name STREQUAL "test_crowd_render" OR name MATCHES "_gui$")

@@ -22,7 +22,9 @@ endif()
 
 # The editor's logic without a window: tests drive it directly.
 add_library(troupe_gui_core STATIC
+  crowd_bodies.cpp
   crowd_editor.cpp
+  orbit_camera.cpp
   perf_viewer.cpp
   ui_script.cpp)
 target_include_directories(troupe_gui_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -43,6 +43,7 @@ const std::vector<Shortcut>& shortcuts() {
       {"K", "show the collisions (per-frame contacts closer than the radius)"},
       {"Space", "play / pause"},
       {"F", "fit the whole scene in view"},
+      {"3", "3D view of the full-body characters (left drag orbits, right drag pans, wheel zooms)"},
       {"Wheel / right or middle drag", "zoom at the mouse / pan"},
       {"Ctrl+Z / Ctrl+Shift+Z", "undo / redo (Ctrl+Y redoes too)"},
       {"Ctrl+S", "save the scene (atomic)"},
@@ -122,6 +123,10 @@ void CrowdEditor::fit_view() {
     for (const Vec2& p : o.polygon) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
   if (!(x0 <= x1)) x0 = y0 = -5, x1 = y1 = 5;
   view_.fit({x0, y0}, {x1, y1}, 30);
+  // The 3D view: the scene's middle at hip height, from the south, above.
+  camera.target = {50 * (x0 + x1), 90, 50 * (y0 + y1)};
+  camera.yaw = 0, camera.pitch = 0.6;
+  camera.distance = std::clamp(110 * std::max(x1 - x0, y1 - y0), OrbitCamera::kMinDistance, OrbitCamera::kMaxDistance);
   // The time panel: every track's reference times, one row each.
   double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
   for (const auto& c : scene().characters)
@@ -420,6 +425,10 @@ void CrowdEditor::mouse_down(Vec2 px, int button, int mods) {
   if (gesture_ != Gesture::none) return;
   domain_ = domain_at(px);
   const View2D& v = view_of(domain_);
+  if (show_3d && domain_ == CageDomain::space) {  // the 3D view only looks
+    gesture_ = button == kLeft ? Gesture::orbit3d : Gesture::pan3d;
+    return;
+  }
   if (button == kRight || button == kMiddle) {
     gesture_ = Gesture::pan;
     return;
@@ -503,6 +512,12 @@ void CrowdEditor::mouse_move(Vec2 px) {
     case Gesture::pan:
       (d == CageDomain::space ? view_ : time_view_).pan_pixels(delta);
       return;
+    case Gesture::orbit3d:
+      camera.orbit(-0.01 * delta.x, 0.01 * delta.y);
+      return;
+    case Gesture::pan3d:
+      camera.target = camera.target + camera.pan_delta(delta.x, delta.y, view_.size.y);
+      return;
     case Gesture::stroke:
       if (norm(v.to_screen(stroke_.back()) - px) >= 3) stroke_.push_back(w);
       return;
@@ -540,6 +555,10 @@ void CrowdEditor::mouse_up(Vec2 px, int button) {
   switch (gesture_) {
     case Gesture::pan:
       if (button == kRight || button == kMiddle) gesture_ = Gesture::none;
+      return;
+    case Gesture::orbit3d:
+    case Gesture::pan3d:
+      gesture_ = Gesture::none;
       return;
     case Gesture::stroke:
       if (button != kLeft) return;
@@ -605,6 +624,10 @@ void CrowdEditor::finish_stroke(int mods) {
 }
 
 void CrowdEditor::scroll(Vec2 px, double clicks) {
+  if (show_3d && domain_at(px) == CageDomain::space) {
+    camera.zoom(std::pow(1.15, clicks));
+    return;
+  }
   (domain_at(px) == CageDomain::space ? view_ : time_view_).zoom_at(px, std::pow(1.15, clicks));
 }
 
@@ -624,6 +647,7 @@ bool CrowdEditor::key(const std::string& chord) {
   if (chord == "k") return check_collisions(), true;
   if (chord == "space") return playing = !playing, true;
   if (chord == "f") return fit_view(), true;
+  if (chord == "3") return show_3d = !show_3d, true;
   return false;
 }
 

@@ -20,6 +20,7 @@
 #include "crowd/edit_session.h"
 #include "crowd/scene.h"
 #include "crowd/track_order.h"
+#include "gui/orbit_camera.h"
 #include "gui/view2d.h"
 
 namespace troupe::gui {
@@ -81,6 +82,10 @@ class CrowdEditor {
   // The time-track panel (x: reference time, s; y: the track's row): shown
   // or not; when shown, events inside time_view()'s canvas act on time cages.
   bool show_time_tracks = true;
+  // The 3D view of the full-body characters in place of the top view (key
+  // 3): left drag orbits, right or middle drag pans, the wheel zooms.
+  bool show_3d = false;
+  OrbitCamera camera;  // cm, Y up; scene x, y → X, Z
   // Full-body export of the current scene in the background (a copy of
   // it): one BVH per character into `bvh_dir` and/or all as `gltf`
   // ("" : not). False when one is running already or nothing is asked.
@@ -145,7 +150,7 @@ class CrowdEditor {
   const std::vector<double>& multiply_ms() const { return multiply_ms_; }
 
  private:
-  enum class Gesture { none, pending_drag, dragging, stroke, pan };
+  enum class Gesture { none, pending_drag, dragging, stroke, pan, orbit3d, pan3d };
   void cancel_gesture();
   void changed();
   bool pick_vertex(Vec2 px, crowd::CageDomain domain, int& cage, int& vertex) const;

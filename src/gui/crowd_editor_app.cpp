@@ -15,7 +15,9 @@
 
 #include "crowd/scene_json.h"
 #include "gui/app_window.h"
+#include "gui/crowd_bodies.h"
 #include "gui/crowd_editor.h"
+#include "gui/gl_3d.h"
 #include "gui/gl_canvas.h"
 #include "gui/ui_script.h"
 #include "motion/data_folder.h"
@@ -155,6 +157,27 @@ void draw_time_tracks(GlCanvas& canvas, const CrowdEditor& ed) {
   canvas.flush();
 }
 
+// The 3D view: the ground grid and every character alive now as a stick
+// figure in its colour (a dot on the ground while its body is being made).
+void draw_3d(Gl3d& gl, const CrowdEditor& ed, CrowdBodies* bodies, const View2D& view, double ratio, double window_h) {
+  const auto px = [&](double v) { return static_cast<int>(std::lround(v * ratio)); };
+  gl.begin(ed.camera, px(view.origin.x), px(window_h - view.origin.y - view.size.y), px(view.size.x), px(view.size.y));
+  const OrbitCamera& cam = ed.camera;
+  gl.grid({cam.target.x, 0, cam.target.z}, 0.8 * cam.distance + 500, 100, rgba(215, 215, 215), rgba(180, 180, 180));
+  std::vector<motion::Vec3> joints;
+  std::vector<int> parents;
+  for (const auto& [c, p] : ed.characters_now()) {
+    const std::uint32_t colour = character_colour(c, 255);
+    if (bodies && bodies->joints_at(ed.scene(), c, ed.time(), joints, parents)) {
+      for (std::size_t j = 0; j < joints.size(); ++j)
+        if (parents[j] >= 0) gl.bone(joints[static_cast<std::size_t>(parents[j])], joints[j], 5, colour);
+    } else {
+      gl.point({100 * p.x, 2, 100 * p.y}, 25, colour);
+    }
+  }
+  gl.flush();
+}
+
 // ---- panels ----
 
 struct PanelState {
@@ -202,6 +225,8 @@ void side_panel(CrowdEditor& ed, PanelState& ps, Window& win, float height) {
   ImGui::SameLine();
   if (ImGui::Button("Show (K)")) ed.check_collisions();
   ImGui::Separator();
+  ImGui::Checkbox("3D view (3)", &ed.show_3d);
+  ImGui::SameLine();
   ImGui::Checkbox("time tracks", &ed.show_time_tracks);
   static const char* sorts[] = {"index", "id", "x", "y", "timing", "end"};
   static const crowd::TrackSort sort_by[] = {crowd::TrackSort::index, crowd::TrackSort::id, crowd::TrackSort::x,
@@ -319,6 +344,10 @@ int run_crowd_editor(const EditorAppOptions& o) {
   AppWindow window(wo, {&win, on_key, on_mouse_button, on_cursor, on_scroll});
   GlCanvas canvas;
   if (!canvas.init()) throw motion::Error("edit: " + canvas.error());
+  Gl3d gl3d;
+  if (!gl3d.init()) throw motion::Error("edit: " + gl3d.error());
+  std::unique_ptr<CrowdBodies> bodies;
+  if (!eo.data_dir.empty()) bodies = std::make_unique<CrowdBodies>(eo.data_dir);
 
   UiScriptPlayer player(std::move(events));
   PanelState panel;
@@ -376,8 +405,14 @@ int run_crowd_editor(const EditorAppOptions& o) {
 
     window.clear(0.97f, 0.97f, 0.96f);
     double up = 0;
-    canvas.begin(view, window.pixel_ratio(), h);
-    draw_scene(canvas, *editor, up);
+    if (editor->show_3d) {
+      // Bodies follow the scene a few characters a frame, not during a drag.
+      if (bodies && !editor->dragging()) bodies->update(editor->scene(), editor->revision(), editor->time(), 8);
+      draw_3d(gl3d, *editor, bodies.get(), view, window.pixel_ratio(), h);
+    } else {
+      canvas.begin(view, window.pixel_ratio(), h);
+      draw_scene(canvas, *editor, up);
+    }
     if (editor->show_time_tracks) {
       canvas.begin(tview, window.pixel_ratio(), h);
       draw_time_tracks(canvas, *editor);
