@@ -46,9 +46,7 @@ crowd::Scene walkers() {
 
 // The editor laid out as the window lays it out (crowd_editor_app.cpp):
 // the top view above, the time-track panel below, both fitted; then
-// zoomed out so that cages and lassos stay inside the top view. (A new
-// editor has both views on the same default canvas, where the time panel
-// takes every mouse event.)
+// zoomed out so that cages and lassos stay inside the top view.
 CrowdEditor laid_out(crowd::Scene s, std::string path = "", gui::EditorOptions opt = {}) {
   CrowdEditor ed(std::move(s), std::move(path), std::move(opt));
   ed.view().origin = {0, 0}, ed.view().size = {800, 420};
@@ -593,3 +591,35 @@ TEST(CrowdEditorPlayback, AdvanceOnlyWhenPlayingAndWrapsAtTheEnd) {
   ed.set_time(100);  // set_time clamps to the scene
   EXPECT_DOUBLE_EQ(ed.time(), ed.duration());
 }
+
+// ---- time tracks ----
+
+// In the time panel, off the time cages, the select tool drags a track to
+// another row: one move_track op, the track order changes, undo restores it.
+TEST(CrowdEditorTracks, DraggingATrackMovesItToTheRowUnderTheMouse) {
+  CrowdEditor ed = laid_out(walkers());
+  ed.set_tool(Tool::select);
+  const View2D& tv = ed.time_view();
+  // Character 0's track (row 0) at 1 s, dropped on row 2.
+  ed.mouse_down(tv.to_screen({1.0, 0.0}), gui::kLeft);
+  ed.mouse_move(tv.to_screen({1.0, 1.2}));
+  EXPECT_EQ(ed.dragged_track(), 0);
+  EXPECT_EQ(ed.dragged_track_row(), 1);
+  ed.mouse_move(tv.to_screen({1.0, 2.1}));
+  ed.mouse_up(tv.to_screen({1.0, 2.1}), gui::kLeft);
+  EXPECT_EQ(ed.dragged_track(), -1);
+  ASSERT_FALSE(ed.message_is_error()) << ed.message();
+  EXPECT_EQ(crowd::op_name(ed.session().history().back()), "move_track");
+  EXPECT_EQ(ed.scene().track_order, (std::vector<int>{1, 2, 0}));
+  EXPECT_EQ(ed.track_rows(), (std::vector<int>{2, 0, 1}));
+  EXPECT_EQ(ed.scene().track_row(0), 2);
+  // Dropped on its own row: no op.
+  const std::size_t ops = ed.session().history().size();
+  ed.mouse_down(tv.to_screen({1.0, 2.0}), gui::kLeft);
+  ed.mouse_up(tv.to_screen({1.0, 2.0}), gui::kLeft);
+  EXPECT_EQ(ed.session().history().size(), ops);
+  EXPECT_TRUE(ed.key("ctrl+z"));
+  EXPECT_TRUE(ed.scene().track_order.empty());
+  EXPECT_EQ(ed.track_rows(), (std::vector<int>{0, 1, 2}));
+}
+

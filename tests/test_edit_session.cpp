@@ -245,6 +245,23 @@ TEST(EditSession, MovesNeedAnOpenDragAndOneTargetPerDraggedHandle) {
   EXPECT_THROW(parse_ops("[{\"op\": \"move\", \"to\": []}]", "m.json"), troupe::motion::ParseError);
 }
 
+TEST(EditSession, MoveTrackPutsOneTrackAtARowAndKeepsTheOthersInOrder) {
+  EditSession session(pairs());
+  session.apply(MoveTrackOp{13, 0});  // the last character to the first row
+  EXPECT_EQ(session.scene().track_order, (std::vector<int>{3, 0, 1, 2}));
+  session.apply(MoveTrackOp{10, 3});
+  EXPECT_EQ(session.scene().track_order, (std::vector<int>{3, 1, 2, 0}));
+  validate(session.scene());
+  EXPECT_THROW(session.apply(MoveTrackOp{10, 4}), troupe::motion::Error);   // past the last row
+  EXPECT_THROW(session.apply(MoveTrackOp{99, 0}), troupe::motion::Error);   // no such character
+  EXPECT_EQ(session.scene().track_order, (std::vector<int>{3, 1, 2, 0}));
+  // Through the script format and back.
+  const auto again = parse_ops(ops_to_json(session.history()), "h.json");
+  ASSERT_EQ(again.size(), 2u);
+  EXPECT_TRUE((again[0].op == EditOp{MoveTrackOp{13, 0}}));
+  EXPECT_THROW(parse_ops(R"([{"op": "move_track", "character": 10, "row": -1}])", "m.json"), troupe::motion::ParseError);
+}
+
 TEST(EditSession, FailedOpsLeaveTheSceneUnchangedWithAClearMessage) {
   EditSession session(pairs());
   const auto ops = parse_ops(kScript, "edit.json");

@@ -258,6 +258,14 @@ class Reader {
       o.max_vertices = at_least(j, "max_vertices", w, o.max_vertices, 4);
       return o;
     }
+    if (n == "move_track") {
+      known(j, w, {"op", "character", "row"});
+      MoveTrackOp o;
+      o.character = id(req(j, "character", w), dot(w, "character"));
+      o.row = whole(req(j, "row", w), dot(w, "row"));
+      if (o.row < 0) fail(dot(w, "row"), "must be ≥ 0");
+      return o;
+    }
     if (n == "sort_tracks") {
       known(j, w, {"op", "by", "axis"});
       SortTracksOp o;
@@ -363,6 +371,7 @@ std::string op_name(const EditOp& op) {
                              [](const MergeOp&) { return "merge"; }, [](const AppendOp&) { return "append"; },
                              [](const CropOp&) { return "crop"; }, [](const ConvertOp&) { return "convert"; },
                              [](const SortTracksOp&) { return "sort_tracks"; },
+                             [](const MoveTrackOp&) { return "move_track"; },
                              [](const ResolveCollisionsOp&) { return "resolve_collisions"; },
                              [](const UndoOp&) { return "undo"; }, [](const RedoOp&) { return "redo"; }},
                     op);
@@ -449,6 +458,9 @@ std::string ops_to_json(const std::vector<EditOp>& ops) {
                    [&](const SortTracksOp& o) {
                      out += std::string(", \"by\": \"") + sort_name(o.by) + "\", \"axis\": ";
                      put(out, o.axis);
+                   },
+                   [&](const MoveTrackOp& o) {
+                     out += ", \"character\": " + std::to_string(o.character) + ", \"row\": " + std::to_string(o.row);
                    },
                    [&](const ResolveCollisionsOp& o) {
                      out += ", \"radius\": ";

@@ -96,6 +96,11 @@ struct SortTracksOp {
   Vec2 axis{1, 0};
   friend bool operator==(const SortTracksOp&, const SortTracksOp&) = default;
 };
+struct MoveTrackOp {          // puts a character's time track at a row of the track order (the others keep theirs in order)
+  long character = 0;         // id
+  int row = 0;                // 0 … #characters − 1
+  friend bool operator==(const MoveTrackOp&, const MoveTrackOp&) = default;
+};
 struct ResolveCollisionsOp {
   double radius = 0.5;        // metres
   friend bool operator==(const ResolveCollisionsOp&, const ResolveCollisionsOp&) = default;
@@ -104,7 +109,7 @@ struct UndoOp { friend bool operator==(const UndoOp&, const UndoOp&) = default; 
 struct RedoOp { friend bool operator==(const RedoOp&, const RedoOp&) = default; };
 
 using EditOp = std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp, MergeOp,
-                            AppendOp, CropOp, ConvertOp, SortTracksOp, ResolveCollisionsOp, UndoOp, RedoOp>;
+                            AppendOp, CropOp, ConvertOp, SortTracksOp, MoveTrackOp, ResolveCollisionsOp, UndoOp, RedoOp>;
 
 // The op's name in the format ("make_cage", "drag", …).
 std::string op_name(const EditOp& op);

@@ -462,6 +462,19 @@ OpReport EditSession::apply(const EditOp& op) {
             next.pins = Impl::drop_pins(next.pins, o.cage, 0);
           },
           [&](const SortTracksOp& o) { sort_tracks(work, o.by, o.axis); },
+          [&](const MoveTrackOp& o) {
+            const int c = character_index(work, o.character);
+            const int n = static_cast<int>(work.characters.size());
+            if (o.row >= n)
+              throw motion::Error("move_track: row " + std::to_string(o.row) + " is past the last track (" +
+                                  std::to_string(n - 1) + ")");
+            std::vector<int> order = work.track_order;
+            if (order.empty())
+              for (int k = 0; k < n; ++k) order.push_back(k);
+            order.erase(std::find(order.begin(), order.end(), c));
+            order.insert(order.begin() + o.row, c);
+            work.track_order = std::move(order);
+          },
           [&](const ResolveCollisionsOp& o) {
             CollisionOptions co;
             co.radius = o.radius;

@@ -44,6 +44,7 @@ const std::vector<Shortcut>& shortcuts() {
       {"Space", "play / pause"},
       {"F", "fit the whole scene in view"},
       {"3", "3D view of the full-body characters (left drag orbits, right drag pans, wheel zooms)"},
+      {"I", "show or hide the interactions (segments between walking-together partners)"},
       {"Wheel / right or middle drag", "zoom at the mouse / pan"},
       {"Ctrl+Z / Ctrl+Shift+Z", "undo / redo (Ctrl+Y redoes too)"},
       {"Ctrl+S", "save the scene (atomic)"},
@@ -152,6 +153,7 @@ bool CrowdEditor::fail(const std::string& what) {
 bool CrowdEditor::report(const crowd::OpReport& r) {
   last_ = r;
   if (r.op == "move" || r.op == "drag" || r.op == "time_drag") last_update_ = r;
+  if (r.op == "release") last_update_.interaction_residual_m = r.interaction_residual_m;  // measured at the release
   error_ = false;
   // Dear ImGui's default font is ASCII: no dashes or arrows in messages.
   message_ = r.op;
@@ -474,6 +476,15 @@ void CrowdEditor::mouse_down(Vec2 px, int button, int mods) {
     gesture_ = Gesture::pending_drag;
     return;
   }
+  if (domain_ == CageDomain::time && under < 0 && !scene().characters.empty()) {
+    // Off the time cages: drag the track under the mouse to another row.
+    const int row = row_at(px);
+    for (std::size_t c = 0; c < rows_.size(); ++c)
+      if (rows_[c] == row) track_char_ = static_cast<int>(c);
+    track_row_ = row;
+    gesture_ = Gesture::track;
+    return;
+  }
   long id = 0;
   int index = -1;
   if (domain_ == CageDomain::space && under >= 0 && under == selected_ && pick_point(px, under, id, index)) {
@@ -514,6 +525,9 @@ void CrowdEditor::mouse_move(Vec2 px) {
       return;
     case Gesture::orbit3d:
       camera.orbit(-0.01 * delta.x, 0.01 * delta.y);
+      return;
+    case Gesture::track:
+      track_row_ = row_at(px);
       return;
     case Gesture::pan3d:
       camera.target = camera.target + camera.pan_delta(delta.x, delta.y, view_.size.y);
@@ -560,6 +574,14 @@ void CrowdEditor::mouse_up(Vec2 px, int button) {
     case Gesture::pan3d:
       gesture_ = Gesture::none;
       return;
+    case Gesture::track: {
+      gesture_ = Gesture::none;
+      const int row = row_at(px);
+      if (button == kLeft && track_char_ >= 0 && row != rows_[static_cast<std::size_t>(track_char_)])
+        apply(crowd::MoveTrackOp{scene().characters[static_cast<std::size_t>(track_char_)].id, row});
+      track_char_ = -1;
+      return;
+    }
     case Gesture::stroke:
       if (button != kLeft) return;
       stroke_.push_back(view_of(domain_).to_world(px));
@@ -623,6 +645,11 @@ void CrowdEditor::finish_stroke(int mods) {
   if (apply(op)) selected_ = static_cast<int>(scene().cages.size()) - 1, second_ = -1;
 }
 
+int CrowdEditor::row_at(Vec2 px) const {
+  const int n = static_cast<int>(scene().characters.size());
+  return std::clamp(static_cast<int>(std::lround(time_view_.to_world(px).y)), 0, std::max(0, n - 1));
+}
+
 void CrowdEditor::scroll(Vec2 px, double clicks) {
   if (show_3d && domain_at(px) == CageDomain::space) {
     camera.zoom(std::pow(1.15, clicks));
@@ -648,6 +675,7 @@ bool CrowdEditor::key(const std::string& chord) {
   if (chord == "space") return playing = !playing, true;
   if (chord == "f") return fit_view(), true;
   if (chord == "3") return show_3d = !show_3d, true;
+  if (chord == "i") return show_interactions = !show_interactions, true;
   return false;
 }
 

@@ -85,6 +85,9 @@ class CrowdEditor {
   // The 3D view of the full-body characters in place of the top view (key
   // 3): left drag orbits, right or middle drag pans, the wheel zooms.
   bool show_3d = false;
+  // The spatial interactions (eq. 4.1) drawn as segments between the two
+  // partners' points (key I).
+  bool show_interactions = true;
   OrbitCamera camera;  // cm, Y up; scene x, y → X, Z
   // Full-body export of the current scene in the background (a copy of
   // it): one BVH per character into `bvh_dir` and/or all as `gltf`
@@ -123,6 +126,11 @@ class CrowdEditor {
   // Row of each character's time track (Scene::track_row for all), updated with the scene.
   const std::vector<int>& track_rows() const { return rows_; }
   crowd::CageDomain stroke_domain() const { return domain_; }
+  // A time track being dragged to another row (select tool, in the time
+  // panel, off any cage vertex): its character and the row it would go to;
+  // −1 when none.
+  int dragged_track() const { return gesture_ == Gesture::track ? track_char_ : -1; }
+  int dragged_track_row() const { return track_row_; }
   const std::vector<Vec2>& stroke() const { return stroke_; }  // lasso or cut polyline in progress (world)
   int selected_cage() const { return selected_; }
   int second_cage() const { return second_; }
@@ -150,7 +158,7 @@ class CrowdEditor {
   const std::vector<double>& multiply_ms() const { return multiply_ms_; }
 
  private:
-  enum class Gesture { none, pending_drag, dragging, stroke, pan, orbit3d, pan3d };
+  enum class Gesture { none, pending_drag, dragging, stroke, pan, orbit3d, pan3d, track };
   void cancel_gesture();
   void changed();
   bool pick_vertex(Vec2 px, crowd::CageDomain domain, int& cage, int& vertex) const;
@@ -171,6 +179,8 @@ class CrowdEditor {
   Tool tool_ = Tool::select;
   Gesture gesture_ = Gesture::none;
   int stroke_mods_ = 0;
+  int track_char_ = -1, track_row_ = -1;
+  int row_at(Vec2 px) const;  // the time panel's row under a pixel, clamped to the tracks
   std::vector<Vec2> stroke_;
   Vec2 last_px_{};
   // The handle a pending or open drag holds, and where it sits relative to the mouse.

@@ -101,6 +101,10 @@ void draw_scene(GlCanvas& canvas, const CrowdEditor& ed, double& upload_ms) {
   for (const auto& o : s.obstacles) canvas.line_strip(o.polygon, rgba(90, 90, 90), true);
   canvas.flush();
   upload_ms = canvas.draw_paths(s, ed.revision());
+  if (ed.show_interactions)
+    for (const auto& it : s.spatial)
+      canvas.segment(s.characters[static_cast<std::size_t>(it.a)].path[static_cast<std::size_t>(it.i)],
+                     s.characters[static_cast<std::size_t>(it.b)].path[static_cast<std::size_t>(it.j)], rgba(30, 30, 30, 110));
   for (std::size_t c = 0; c < s.cages.size(); ++c) {
     const auto& cage = s.cages[c];
     if (cage.domain != crowd::CageDomain::space) continue;
@@ -151,6 +155,11 @@ void draw_time_tracks(GlCanvas& canvas, const CrowdEditor& ed) {
       const bool hovered = ed.hovered_cage() == static_cast<int>(c) && ed.hovered_vertex() == static_cast<int>(k);
       canvas.point(cage.boundary[k], hovered ? rgba(255, 200, 0) : colour, hovered ? 11.f : 7.f);
     }
+  }
+  if (ed.dragged_track() >= 0) {  // the track being moved, and where it would go
+    const auto& ch = s.characters[static_cast<std::size_t>(ed.dragged_track())];
+    const double row = ed.dragged_track_row();
+    canvas.thick_segment({ch.time.front(), row}, {ch.time.back(), row}, rgba(40, 40, 40, 200), 3);
   }
   if (!ed.stroke().empty() && ed.stroke_domain() == crowd::CageDomain::time)
     canvas.thick_strip(ed.stroke(), ed.tool() == Tool::cut ? rgba(230, 60, 60) : rgba(40, 40, 40), 2);
@@ -225,6 +234,7 @@ void side_panel(CrowdEditor& ed, PanelState& ps, Window& win, float height) {
   ImGui::SameLine();
   if (ImGui::Button("Show (K)")) ed.check_collisions();
   ImGui::Separator();
+  ImGui::Checkbox("interactions (I)", &ed.show_interactions);
   ImGui::Checkbox("3D view (3)", &ed.show_3d);
   ImGui::SameLine();
   ImGui::Checkbox("time tracks", &ed.show_time_tracks);
