@@ -192,7 +192,7 @@ TEST(UiScriptParse, ErrorsNameFileLineAndWhatWasExpected) {
   has(error_for("{}"), "ui.json:3: events[1]: expected an event object");
   has(error_for(R"({"key": "l",})"), "ui.json:3:");  // invalid JSON: still the line
   has(test::error_of([] { gui::parse_ui_script(R"({"format": "troupe-ops", "events": []})", "f.json"); }),
-      "f.json:1: expected {\"format\": \"troupe-ui-script\"");
+      "f.json:1: expected a list of events or {\"format\": \"troupe-ui-script\"");
   has(test::error_of([] { gui::parse_ui_script("{\"format\": \"troupe-ui-script\",\n\"version\": 2, \"events\": []}", "v.json"); }),
       "v.json:2: version: expected version 1");
   EXPECT_THROW(gui::parse_ui_script(R"({"format": "troupe-ui-script", "version": 1, "events": [{"key": "l"}, {"tilt": 1}]})", "t.json"),

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "crowd/json_read.h"
+#include "gui/script_json.h"
 #include "motion/bvh.h"
 #include "motion/data_folder.h"
 #include "motion/error.h"
@@ -422,20 +423,11 @@ class ScriptReader {
 
   std::vector<ViewEvent> read() {
     const json doc = crowd::parse_json_strict(text_, name_);
-    const json* events = &doc;
     wrapped_ = doc.is_object();
-    if (wrapped_) {
-      if (doc.value("format", std::string()) != "troupe-view-script")
-        fail("", "expected a list of events or {\"format\": \"troupe-view-script\", \"version\": 1, \"events\": […]}");
-      if (doc.value("version", 0) != 1) fail("version", "expected version 1");
-      for (const auto& [key, value] : doc.items())
-        if (key != "format" && key != "version" && key != "events") fail(key, "unknown key \"" + key + "\"");
-      if (!doc.contains("events")) fail("", "expected \"events\": […]");
-      events = &doc["events"];
-    }
-    if (!events->is_array()) fail(wrapped_ ? "events" : "", "expected an array of events");
+    const json& events =
+        script_event_list(doc, "troupe-view-script", [&](const std::string& w, const std::string& what) { fail(w, what); });
     std::vector<ViewEvent> out;
-    for (std::size_t k = 0; k < events->size(); ++k) out.push_back(event((*events)[k], "events[" + std::to_string(k) + "]"));
+    for (std::size_t k = 0; k < events.size(); ++k) out.push_back(event(events[k], "events[" + std::to_string(k) + "]"));
     return out;
   }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "crowd/json_read.h"
+#include "gui/script_json.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 
@@ -20,19 +21,12 @@ class Reader {
 
   std::vector<UiEvent> read() {
     const json doc = crowd::parse_json_strict(text_, name_);
-    const json* events = &doc;
-    if (doc.is_object()) {
-      if (doc.value("format", std::string()) != "troupe-ui-script")
-        fail("", "expected {\"format\": \"troupe-ui-script\", \"version\": 1, \"events\": […]}");
-      if (doc.value("version", 0) != 1) fail("version", "expected version 1");
-      if (!doc.contains("events")) fail("", "expected \"events\": […]");
-      events = &doc["events"];
-    }
-    if (!events->is_array()) fail("events", "expected an array of events");
+    const json& events =
+        script_event_list(doc, "troupe-ui-script", [&](const std::string& w, const std::string& what) { fail(w, what); });
     // Locations as json_line_of reads them: "events[k]" in the object form, "[k]" in a bare array.
     const std::string prefix = doc.is_object() ? "events" : "";
     std::vector<UiEvent> out;
-    for (std::size_t k = 0; k < events->size(); ++k) out.push_back(event((*events)[k], prefix + "[" + std::to_string(k) + "]"));
+    for (std::size_t k = 0; k < events.size(); ++k) out.push_back(event(events[k], prefix + "[" + std::to_string(k) + "]"));
     return out;
   }
 

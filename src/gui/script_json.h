@@ -1,0 +1,30 @@
+// What the studio's two script formats (`troupe edit --script`, `troupe
+// view --script`) share: the list of events is a bare JSON array, or
+// {"format": FORMAT, "version": 1, "events": […]} with no other key.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace troupe::gui {
+
+// The event array of `doc`. `fail(where, what)` reports a problem with
+// the JSON location of it ("" : the document, "version", "events", …) and
+// must throw.
+template <class Fail>
+const nlohmann::json& script_event_list(const nlohmann::json& doc, const std::string& format, Fail&& fail) {
+  const nlohmann::json* events = &doc;
+  if (doc.is_object()) {
+    if (doc.value("format", std::string()) != format)
+      fail("", "expected a list of events or {\"format\": \"" + format + "\", \"version\": 1, \"events\": […]}");
+    if (doc.value("version", 0) != 1) fail("version", "expected version 1");
+    for (const auto& [key, value] : doc.items())
+      if (key != "format" && key != "version" && key != "events") fail(key, "unknown key \"" + key + "\"");
+    if (!doc.contains("events")) fail("", "expected \"events\": […]");
+    events = &doc["events"];
+  }
+  if (!events->is_array()) fail(doc.is_object() ? "events" : "", "expected an array of events");
+  return *events;
+}
+
+}  // namespace troupe::gui
