@@ -102,9 +102,11 @@ void draw_scene(GlCanvas& canvas, const CrowdEditor& ed, double& upload_ms) {
   canvas.flush();
   upload_ms = canvas.draw_paths(s, ed.revision());
   if (ed.show_interactions)
-    for (const auto& it : s.spatial)
-      canvas.segment(s.characters[static_cast<std::size_t>(it.a)].path[static_cast<std::size_t>(it.i)],
-                     s.characters[static_cast<std::size_t>(it.b)].path[static_cast<std::size_t>(it.j)], rgba(30, 30, 30, 110));
+    canvas.draw_layer(0, ed.revision(), [&s](GlCanvas& c) {
+      for (const auto& it : s.spatial)
+        c.segment(s.characters[static_cast<std::size_t>(it.a)].path[static_cast<std::size_t>(it.i)],
+                  s.characters[static_cast<std::size_t>(it.b)].path[static_cast<std::size_t>(it.j)], rgba(30, 30, 30, 110));
+    });
   for (std::size_t c = 0; c < s.cages.size(); ++c) {
     const auto& cage = s.cages[c];
     if (cage.domain != crowd::CageDomain::space) continue;
@@ -132,12 +134,14 @@ void draw_scene(GlCanvas& canvas, const CrowdEditor& ed, double& upload_ms) {
 void draw_time_tracks(GlCanvas& canvas, const CrowdEditor& ed) {
   const crowd::Scene& s = ed.scene();
   const std::vector<int>& rows = ed.track_rows();
-  for (std::size_t c = 0; c < s.characters.size(); ++c) {
-    const auto& ch = s.characters[c];
-    if (ch.time.empty()) continue;
-    const double row = rows[c];
-    canvas.segment({ch.time.front(), row}, {ch.time.back(), row}, character_colour(static_cast<int>(c), 150));
-  }
+  canvas.draw_layer(1, ed.revision(), [&](GlCanvas& g) {
+    for (std::size_t c = 0; c < s.characters.size(); ++c) {
+      const auto& ch = s.characters[c];
+      if (ch.time.empty()) continue;
+      const double row = rows[c];
+      g.segment({ch.time.front(), row}, {ch.time.back(), row}, character_colour(static_cast<int>(c), 150));
+    }
+  });
   const double f = ed.time() * s.fps;
   for (std::size_t c = 0; c < s.characters.size(); ++c) {
     const auto& ch = s.characters[c];

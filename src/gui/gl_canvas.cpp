@@ -53,6 +53,10 @@ void vertex_layout(unsigned vao, unsigned vbo) {
 }  // namespace
 
 GlCanvas::~GlCanvas() {
+  for (const Layer& l : layers_) {
+    glDeleteBuffers(1, &l.vbo);
+    glDeleteVertexArrays(1, &l.vao);
+  }
   if (program_) glDeleteProgram(program_);
   const unsigned buffers[] = {vbo_, paths_vbo_};
   const unsigned arrays[] = {vao_, paths_vao_};
@@ -143,6 +147,33 @@ double GlCanvas::draw_paths(const crowd::Scene& scene, std::uint64_t revision) {
 void GlCanvas::segment(Vec2 a, Vec2 b, std::uint32_t colour) {
   lines_.push_back({static_cast<float>(a.x - origin_.x), static_cast<float>(a.y - origin_.y), colour});
   lines_.push_back({static_cast<float>(b.x - origin_.x), static_cast<float>(b.y - origin_.y), colour});
+}
+
+void GlCanvas::draw_layer(int layer, std::uint64_t revision, const std::function<void(GlCanvas&)>& fill) {
+  if (layer < 0) return;
+  if (static_cast<std::size_t>(layer) >= layers_.size()) layers_.resize(static_cast<std::size_t>(layer) + 1);
+  Layer& l = layers_[static_cast<std::size_t>(layer)];
+  if (!l.vao) {
+    glGenVertexArrays(1, &l.vao);
+    glGenBuffers(1, &l.vbo);
+    vertex_layout(l.vao, l.vbo);
+  }
+  if (l.revision != revision || !(l.origin == origin_)) {
+    std::vector<Vertex> queued;
+    queued.swap(lines_);  // what the frame queued so far waits
+    fill(*this);
+    glBindBuffer(GL_ARRAY_BUFFER, l.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lines_.size() * sizeof(Vertex)), lines_.data(), GL_DYNAMIC_DRAW);
+    l.count = lines_.size();
+    l.revision = revision;
+    l.origin = origin_;
+    lines_.swap(queued);
+  }
+  if (l.count == 0) return;
+  set_uniforms(1);
+  glBindVertexArray(l.vao);
+  glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(l.count));
+  glBindVertexArray(0);
 }
 
 void GlCanvas::thick_segment(Vec2 a, Vec2 b, std::uint32_t colour, double width_px) {

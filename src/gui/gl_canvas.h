@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,13 @@ class GlCanvas {
   // The scene's paths, uploaded when `revision` differs from the last
   // upload's, drawn now. Returns the upload time in ms (0 when none).
   double draw_paths(const crowd::Scene& scene, std::uint64_t revision);
+
+  // A layer of 1-pixel segments that changes only with the scene (the
+  // interactions, the time tracks): `fill` queues its segments (segment(),
+  // line_strip()) and they are uploaded to the layer's own buffer when
+  // `revision` differs from the layer's last; then drawn, one draw call.
+  // Layers are numbered from 0.
+  void draw_layer(int layer, std::uint64_t revision, const std::function<void(GlCanvas&)>& fill);
 
   // Queued for flush().
   void line_strip(const std::vector<Vec2>& points, std::uint32_t colour, bool closed = false);
@@ -77,6 +85,13 @@ class GlCanvas {
     float size;
   };
   std::vector<PointRun> runs_;
+  struct Layer {
+    unsigned vao = 0, vbo = 0;
+    std::size_t count = 0;          // vertices
+    std::uint64_t revision = 0;     // of the last upload (0: none)
+    Vec2 origin;                    // origin_ at that upload
+  };
+  std::vector<Layer> layers_;
 };
 
 }  // namespace troupe::gui
