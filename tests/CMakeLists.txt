@@ -17,6 +17,7 @@ foreach(src IN LISTS TROUPE_TEST_SOURCES)
   target_compile_definitions(${name} PRIVATE
     TROUPE_TEST_DATA_DIR="${TROUPE_DEFAULT_DATA_DIR}"
     TROUPE_TEST_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    TROUPE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
     TROUPE_BINARY="$<TARGET_FILE:troupe>")
   add_dependencies(${name} troupe)
   if(name MATCHES "assimp")

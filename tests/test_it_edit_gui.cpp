@@ -110,6 +110,7 @@ TEST(EditGui, ScriptedSessionMatchesTheCommandLineAndTheScreenshotShowsTheCage) 
 
   // The screenshot: the whole window, many colours (the paths), and the
   // selected cage's purple outline.
+  troupe::test::keep_output(shot, "edit-gui-students03.png");
   const auto img = troupe::test::decode(troupe::motion::read_file(shot));
   ASSERT_EQ(img.width, 1280);
   ASSERT_EQ(img.height, 800);

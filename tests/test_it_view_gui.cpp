@@ -115,6 +115,7 @@ TEST(ViewGui, ScreenshotAndBench) {
   // The picture: the whole window, not blank, both figures side by side
   // (the reconstruction left of the truth), the sensor axes, panel text.
   ASSERT_TRUE(std::filesystem::exists(shot));
+  troupe::test::keep_output(shot, "view-gui-walk-proud.png");
   const troupe::test::Image img = troupe::test::decode(read_bytes(shot));
   ASSERT_EQ(img.width, 1280);
   ASSERT_EQ(img.height, 800);

@@ -26,6 +26,16 @@ inline std::string corpus_dir() { return TROUPE_TEST_CORPUS_DIR; }
 // The built troupe command.
 inline std::string troupe_binary() { return TROUPE_BINARY; }
 
+// Keeps a file a test made (a screenshot) in the build's test-output/
+// folder for people to look at; returns where it went ("" if it could not).
+inline std::string keep_output(const std::string& file, const std::string& name) {
+  std::error_code ec;
+  const std::filesystem::path dir = TROUPE_TEST_OUTPUT_DIR;
+  std::filesystem::create_directories(dir, ec);
+  std::filesystem::copy_file(file, dir / name, std::filesystem::copy_options::overwrite_existing, ec);
+  return ec ? "" : (dir / name).string();
+}
+
 // A fresh folder under the system temp dir, removed when the object dies.
 class ScratchDir {
  public:
