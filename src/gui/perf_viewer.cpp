@@ -439,14 +439,10 @@ class ScriptReader {
     return crowd::json_line_of(text_, wrapped_ || !in_events ? where : where.substr(6));
   }
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    const long line = line_of(where);
-    throw motion::ParseError(name_, line > 0 ? line : 1, (where.empty() ? "" : where + ": ") + what);
+    throw_script_error(name_, line_of(where), where, what);
   }
   double number(const json& j, const std::string& w) const {
-    if (!j.is_number()) fail(w, "expected a number");
-    const double v = j.get<double>();
-    if (!std::isfinite(v)) fail(w, "expected a finite number");
-    return v;
+    return script_number(j, w, [this](const std::string& at, const std::string& what) { fail(at, what); });
   }
   long whole(const json& j, const std::string& w, long lo, long hi, const char* what) const {
     if (!j.is_number()) fail(w, std::string("expected ") + what);

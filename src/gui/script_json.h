@@ -3,8 +3,11 @@
 // {"format": FORMAT, "version": 1, "events": […]} with no other key.
 #pragma once
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
+
+#include "motion/error.h"
 
 namespace troupe::gui {
 
@@ -25,6 +28,22 @@ const nlohmann::json& script_event_list(const nlohmann::json& doc, const std::st
   }
   if (!events->is_array()) fail(doc.is_object() ? "events" : "", "expected an array of events");
   return *events;
+}
+
+// The error both readers throw: `name:line: where: what` (line 1 when the
+// location has no line).
+[[noreturn]] inline void throw_script_error(const std::string& name, long line, const std::string& where,
+                                            const std::string& what) {
+  throw motion::ParseError(name, line > 0 ? line : 1, (where.empty() ? "" : where + ": ") + what);
+}
+
+// A finite number at `w`, else `fail(w, what)`.
+template <class Fail>
+double script_number(const nlohmann::json& j, const std::string& w, Fail&& fail) {
+  if (!j.is_number()) fail(w, "expected a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) fail(w, "expected a finite number");
+  return v;
 }
 
 }  // namespace troupe::gui

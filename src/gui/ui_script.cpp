@@ -32,15 +32,11 @@ class Reader {
 
  private:
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    const long line = crowd::json_line_of(text_, where);
-    throw motion::ParseError(name_, line > 0 ? line : 1, (where.empty() ? "" : where + ": ") + what);
+    throw_script_error(name_, crowd::json_line_of(text_, where), where, what);
   }
 
   double number(const json& j, const std::string& w) const {
-    if (!j.is_number()) fail(w, "expected a number");
-    const double v = j.get<double>();
-    if (!std::isfinite(v)) fail(w, "expected a finite number");
-    return v;
+    return script_number(j, w, [this](const std::string& at, const std::string& what) { fail(at, what); });
   }
   Vec2 pair(const json& j, const std::string& w) const {
     if (!j.is_array() || j.size() != 2) fail(w, "expected [x, y]");
