@@ -41,6 +41,7 @@ find_package(CLI11 REQUIRED)
 set(TROUPE_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Data folder used when neither --data nor TROUPE_DATA is given")
 
+add_subdirectory(src/base)
 add_subdirectory(src/motion)
 add_subdirectory(src/crowd)
 add_subdirectory(src/perf)

@@ -36,7 +36,7 @@
 #include <vector>
 
 #include "motion/bvh.h"
-#include "motion/file_io.h"
+#include "base/file_io.h"
 
 #ifndef TROUPE_BENCH_BVH_DIR
 #define TROUPE_BENCH_BVH_DIR "../shared/data/mocap/bandai2"
@@ -217,7 +217,7 @@ bool load_corpus(const std::string& folder) {
   }
   try {
     for (const auto& p : c.paths) {
-      c.bytes.push_back(troupe::motion::read_file(p));
+      c.bytes.push_back(troupe::base::read_file(p));
       c.total_bytes += static_cast<std::int64_t>(c.bytes.back().size());
     }
   } catch (const std::exception& e) {

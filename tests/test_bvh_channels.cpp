@@ -7,7 +7,7 @@
 #include <string>
 
 #include "motion/bvh.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/euler.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
@@ -162,7 +162,7 @@ TEST(BvhChannels, WriteFileIsAtomicAndReadable) {
   try {
     write_bvh_file(c, dir.file("missing/out.bvh"));
     FAIL() << "expected an error";
-  } catch (const Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("missing/out.bvh"), std::string::npos);
   }
 }

@@ -25,9 +25,9 @@
 #include <vector>
 
 #include "motion/bvh.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/euler.h"
-#include "motion/file_io.h"
+#include "base/file_io.h"
 #include "motion/quat.h"
 #include "test_support.h"
 
@@ -101,7 +101,7 @@ Outcome run_guarded(Fn&& parse) {
     }
     o.ok = true;
     o.clip = std::move(c);
-  } catch (const ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     o.parse_error = true;
     o.what = e.what();
     o.file = e.file();
@@ -154,7 +154,7 @@ void expect_well_formed_error(const Outcome& o, const std::string& name, const s
   EXPECT_FALSE(o.detail.empty()) << context;
 }
 
-std::string read_text(const std::string& path) { return read_file(path); }
+std::string read_text(const std::string& path) { return troupe::base::read_file(path); }
 
 std::string malformed(const std::string& name) { return troupe::test::corpus_dir() + "/malformed/" + name; }
 std::string valid(const std::string& name) { return troupe::test::corpus_dir() + "/valid/" + name; }

@@ -15,7 +15,7 @@
 #include "crowd/polygon.h"
 #include "crowd/scene.h"
 #include "crowd/track_order.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -127,7 +127,7 @@ TEST(CageConvert, RefusesSameDomainEmptyCagesAndBadMargins) {
       HullOptions h;
       h.margin = margin;
       convert_cage(s, c, to, h);
-    } catch (const motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");

@@ -112,10 +112,10 @@ TEST(ConcaveHull, HandlesOnePointCollinearPointsAndSeparatePieces) {
 }
 
 TEST(ConcaveHull, RejectsNoPointsNaNAndBadOptions) {
-  EXPECT_THROW(concave_hull({}, {}), troupe::motion::Error);
-  EXPECT_THROW(concave_hull({{0, 0}, {NAN, 1}}, {}), troupe::motion::Error);
-  EXPECT_THROW(concave_hull({{0, 0}}, {0.0, 10}), troupe::motion::Error);
-  EXPECT_THROW(concave_hull({{0, 0}}, {1.0, 3}), troupe::motion::Error);
+  EXPECT_THROW(concave_hull({}, {}), troupe::base::Error);
+  EXPECT_THROW(concave_hull({{0, 0}, {NAN, 1}}, {}), troupe::base::Error);
+  EXPECT_THROW(concave_hull({{0, 0}}, {0.0, 10}), troupe::base::Error);
+  EXPECT_THROW(concave_hull({{0, 0}}, {1.0, 3}), troupe::base::Error);
 }
 
 TEST(CageTriangulation, CoversTheConcavePolygonWithCounterClockwiseTriangles) {
@@ -147,13 +147,13 @@ TEST(CageTriangulation, AcceptsClockwiseAndRejectsBadPolygonsClearly) {
   try {
     triangulate_cage({{0, 0}, {2, 2}, {2, 0}, {0, 2}});
     FAIL();
-  } catch (const troupe::motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("intersect"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(triangulate_cage({{0, 0}, {1, 0}}), troupe::motion::Error);
-  EXPECT_THROW(triangulate_cage({{0, 0}, {1, 0}, {2, 0}}), troupe::motion::Error);
-  EXPECT_THROW(triangulate_cage({{0, 0}, {1, 0}, {1, 0}, {0, 1}}), troupe::motion::Error);
-  EXPECT_THROW(triangulate_cage({{0, 0}, {1, NAN}, {0, 1}}), troupe::motion::Error);
+  EXPECT_THROW(triangulate_cage({{0, 0}, {1, 0}}), troupe::base::Error);
+  EXPECT_THROW(triangulate_cage({{0, 0}, {1, 0}, {2, 0}}), troupe::base::Error);
+  EXPECT_THROW(triangulate_cage({{0, 0}, {1, 0}, {1, 0}, {0, 1}}), troupe::base::Error);
+  EXPECT_THROW(triangulate_cage({{0, 0}, {1, NAN}, {0, 1}}), troupe::base::Error);
 }
 
 TEST(ConcaveHull, SimplifiesAGridSelectionToTheVertexLimit) {

@@ -5,7 +5,7 @@
 
 #include "motion/clip.h"
 #include "motion/clip_stats.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/fk.h"
 #include "motion/mirror.h"
 #include "motion/quat.h"
@@ -55,9 +55,9 @@ TEST(Slice, KeepsTheRange) {
   ASSERT_EQ(s.frame_count(), 3);
   EXPECT_DOUBLE_EQ(s.translation(0, 0).z, 10);
   EXPECT_DOUBLE_EQ(s.translation(2, 0).z, 20);
-  EXPECT_THROW(slice(c, 5, 5), Error);
-  EXPECT_THROW(slice(c, -1, 3), Error);
-  EXPECT_THROW(slice(c, 0, 11), Error);
+  EXPECT_THROW(slice(c, 5, 5), troupe::base::Error);
+  EXPECT_THROW(slice(c, -1, 3), troupe::base::Error);
+  EXPECT_THROW(slice(c, 0, 11), troupe::base::Error);
 }
 
 TEST(Resample, SameRateKeepsEveryFrame) {
@@ -88,12 +88,12 @@ TEST(Resample, HalfRateSamplesEveryOtherFrame) {
 
 TEST(Resample, RejectsBadRates) {
   const Clip c = walking(3);
-  EXPECT_THROW(resample(c, 0), Error);
-  EXPECT_THROW(resample(c, -5), Error);
-  EXPECT_THROW(resample(c, NAN), Error);
+  EXPECT_THROW(resample(c, 0), troupe::base::Error);
+  EXPECT_THROW(resample(c, -5), troupe::base::Error);
+  EXPECT_THROW(resample(c, NAN), troupe::base::Error);
   Clip empty;
   empty.skeleton = body();
-  EXPECT_THROW(resample(empty, 30), Error);
+  EXPECT_THROW(resample(empty, 30), troupe::base::Error);
 }
 
 TEST(Mirror, NamesPairUp) {
@@ -221,7 +221,7 @@ TEST(Mirror, RejectsSkeletonWithoutPairs) {
   Clip c;
   c.skeleton = s;
   c.resize(1);
-  EXPECT_THROW(mirror(c), Error);
+  EXPECT_THROW(mirror(c), troupe::base::Error);
 }
 
 TEST(Mirror, RejectsPairsWhoseParentsDoNotMirror) {
@@ -230,7 +230,7 @@ TEST(Mirror, RejectsPairsWhoseParentsDoNotMirror) {
   s.add_joint({"arm_L", 0, {1, 0, 0}, {}});
   s.add_joint({"hand_L", 1, {1, 0, 0}, {}});
   s.add_joint({"hand_R", 0, {-1, 0, 0}, {}});  // hangs off the root, not an arm
-  EXPECT_THROW(mirror_map(s), Error);
+  EXPECT_THROW(mirror_map(s), troupe::base::Error);
 }
 
 TEST(ClipStats, HeightExtentAndTrack) {

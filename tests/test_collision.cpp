@@ -17,7 +17,7 @@
 
 #include "crowd/polygon.h"
 #include "crowd/proximity.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -300,23 +300,23 @@ TEST(CollisionDetection, BadRadiusOrStepIsRefused) {
     try {
       (void)detect_collisions(s, {r, 0});
       ADD_FAILURE() << "radius " << r << " accepted";
-    } catch (const motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       EXPECT_NE(std::string(e.what()).find("collision radius r must be a positive finite number"), std::string::npos)
           << e.what();
     }
-    EXPECT_THROW((void)count_collisions(s, r, true), motion::Error);
-    EXPECT_THROW((void)frame_contacts(s, r), motion::Error);
+    EXPECT_THROW((void)count_collisions(s, r, true), troupe::base::Error);
+    EXPECT_THROW((void)frame_contacts(s, r), troupe::base::Error);
   }
   try {
     (void)detect_collisions(s, {0.5, -3});
     ADD_FAILURE() << "negative step accepted";
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("step must be ≥ 1 frame"), std::string::npos) << e.what();
   }
   try {
     (void)closest_approach(s, 0, 5, 0, 10);
     ADD_FAILURE() << "character 5 accepted";
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("character 5 does not exist (the scene has 2)"), std::string::npos)
         << e.what();
   }

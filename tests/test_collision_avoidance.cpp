@@ -15,7 +15,7 @@
 #include "crowd/generate.h"
 #include "crowd/obstacle_push.h"
 #include "crowd/polygon.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -255,7 +255,7 @@ TEST(CollisionAvoidance, BadOptionsAndScenesAreRefusedAndLeaveTheSceneAlone) {
     try {
       (void)resolve_collisions(s, o);
       ADD_FAILURE() << "radius " << r << " accepted";
-    } catch (const motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       EXPECT_NE(std::string(e.what()).find("collision avoidance: radius r must be a positive finite number"),
                 std::string::npos)
           << e.what();
@@ -267,7 +267,7 @@ TEST(CollisionAvoidance, BadOptionsAndScenesAreRefusedAndLeaveTheSceneAlone) {
     try {
       (void)resolve_collisions(s, o);
       ADD_FAILURE() << what << " accepted";
-    } catch (const motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
     EXPECT_EQ(s, original);
@@ -425,20 +425,20 @@ TEST(ObstaclePush, BadOptionsAreRefused) {
   const Scene before = s;
   ObstaclePushOptions o;
   o.clearance = -1;
-  EXPECT_THROW((void)push_out_of_obstacles(s, o), motion::Error);
+  EXPECT_THROW((void)push_out_of_obstacles(s, o), troupe::base::Error);
   o.clearance = std::nan("");
-  EXPECT_THROW((void)push_out_of_obstacles_once(s, o), motion::Error);
+  EXPECT_THROW((void)push_out_of_obstacles_once(s, o), troupe::base::Error);
   o = {};
   o.blend_s = 0;
   try {
     (void)push_out_of_obstacles(s, o);
     ADD_FAILURE() << "blend 0 accepted";
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("blend must be a positive finite number of seconds"), std::string::npos)
         << e.what();
   }
   EXPECT_EQ(s, before);
-  EXPECT_THROW((void)count_obstacle_contacts(s, -0.1), motion::Error);
+  EXPECT_THROW((void)count_obstacle_contacts(s, -0.1), troupe::base::Error);
 }
 
 }  // namespace

@@ -18,8 +18,8 @@
 #include "crowd/export_gltf.h"
 #include "crowd/scene.h"
 #include "motion/bvh.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "test_support.h"
@@ -121,11 +121,11 @@ TEST(CrowdCsv, OneRowPerPathPointWithSceneFrameAndTimeTrack) {
             "3,0,0,0,0\n"
             "3,1,0.3333333333333333,0.1,0.2\n");
   EXPECT_EQ(crowd::paths_csv(s, {1}), "id,frame,time,x,y\n3,0,0,0,0\n3,1,0.3333333333333333,0.1,0.2\n");
-  EXPECT_THROW(crowd::paths_csv(s, {2}), motion::Error);
+  EXPECT_THROW(crowd::paths_csv(s, {2}), troupe::base::Error);
   troupe::test::ScratchDir dir("crowd-csv");
   crowd::save_paths_csv(s, dir.file("p.csv"), {0});
-  EXPECT_EQ(motion::read_file(dir.file("p.csv")).size(), crowd::paths_csv(s, {0}).size());
-  EXPECT_THROW(crowd::save_paths_csv(s, dir.file("no/such/dir/p.csv")), motion::Error);
+  EXPECT_EQ(troupe::base::read_file(dir.file("p.csv")).size(), crowd::paths_csv(s, {0}).size());
+  EXPECT_THROW(crowd::save_paths_csv(s, dir.file("no/such/dir/p.csv")), troupe::base::Error);
 }
 
 TEST(CrowdBvh, OneFilePerCharacterNamedByIdThatReadsBack) {
@@ -138,8 +138,8 @@ TEST(CrowdBvh, OneFilePerCharacterNamedByIdThatReadsBack) {
   ASSERT_EQ(back.frame_count(), 4);
   EXPECT_LT(motion::max_joint_distance(back, clip), 1e-4);
   EXPECT_NEAR(back.translation(3, 0).x, 130, 1e-9);
-  motion::write_file_atomic(dir.file("plain"), "x");
-  EXPECT_THROW(crowd::save_character_bvh(clip, 1, dir.file("plain")), motion::Error);
+  troupe::base::write_file_atomic(dir.file("plain"), "x");
+  EXPECT_THROW(crowd::save_character_bvh(clip, 1, dir.file("plain")), troupe::base::Error);
 }
 
 TEST(CrowdGltf, DocumentHoldsNodesSkinsAndAnimationInMetres) {
@@ -232,20 +232,20 @@ TEST(CrowdGltf, BinaryContainerAndBadInput) {
 
   troupe::test::ScratchDir dir("crowd-gltf");
   crowd::save_gltf(chars, 30, dir.file("a.GLB"));
-  EXPECT_EQ(motion::read_file(dir.file("a.GLB")), glb);
+  EXPECT_EQ(troupe::base::read_file(dir.file("a.GLB")), glb);
   EXPECT_EQ(crowd::gltf_container_for("x/y.GlTf"), crowd::GltfContainer::gltf);
   EXPECT_EQ(crowd::gltf_container_for("y.glb"), crowd::GltfContainer::glb);
-  EXPECT_THROW(crowd::save_gltf(chars, 30, dir.file("a.obj")), motion::Error);
+  EXPECT_THROW(crowd::save_gltf(chars, 30, dir.file("a.obj")), troupe::base::Error);
   EXPECT_FALSE(std::filesystem::exists(dir.file("a.obj")));
-  EXPECT_THROW(crowd::make_gltf({}, 30, crowd::GltfContainer::gltf), motion::Error);
-  EXPECT_THROW(crowd::make_gltf(chars, 0, crowd::GltfContainer::gltf), motion::Error);
-  EXPECT_THROW(crowd::make_gltf({{1, 0, nullptr}}, 30, crowd::GltfContainer::gltf), motion::Error);
+  EXPECT_THROW(crowd::make_gltf({}, 30, crowd::GltfContainer::gltf), troupe::base::Error);
+  EXPECT_THROW(crowd::make_gltf(chars, 0, crowd::GltfContainer::gltf), troupe::base::Error);
+  EXPECT_THROW(crowd::make_gltf({{1, 0, nullptr}}, 30, crowd::GltfContainer::gltf), troupe::base::Error);
   motion::Clip nan = a;
   nan.translation(2, 0).y = std::nan("");
   try {
     crowd::make_gltf({{4, 0, &nan}}, 30, crowd::GltfContainer::glb);
     ADD_FAILURE() << "no error";
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_STREQ(e.what(), "glTF export: character id 4 has a non-finite translation");
   }
 }

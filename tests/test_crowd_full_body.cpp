@@ -13,7 +13,7 @@
 #include "crowd/full_body.h"
 #include "crowd/locomotion.h"
 #include "motion/clip.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/fk.h"
 #include "motion/limb_ik.h"
 #include "motion/quat.h"
@@ -165,15 +165,15 @@ TEST(Locomotion, RejectsClipsThatCannotLoop) {
       {
         try {
           crowd::analyze_locomotion(still, "still.bvh", "walk");
-        } catch (const motion::Error& e) {
+        } catch (const troupe::base::Error& e) {
           EXPECT_NE(std::string(e.what()).find("still.bvh: the pelvis does not travel"), std::string::npos) << e.what();
           throw;
         }
       },
-      motion::Error);
-  EXPECT_THROW(crowd::analyze_locomotion(synthetic_walk(0.3), "short.bvh", "walk"), motion::Error);
-  EXPECT_THROW(crowd::analyze_locomotion(motion::slice(synthetic_walk(), 0, 2), "two.bvh", "walk"), motion::Error);
-  EXPECT_THROW(crowd::load_locomotion_library("/nonexistent-folder"), motion::Error);
+      troupe::base::Error);
+  EXPECT_THROW(crowd::analyze_locomotion(synthetic_walk(0.3), "short.bvh", "walk"), troupe::base::Error);
+  EXPECT_THROW(crowd::analyze_locomotion(motion::slice(synthetic_walk(), 0, 2), "two.bvh", "walk"), troupe::base::Error);
+  EXPECT_THROW(crowd::load_locomotion_library("/nonexistent-folder"), troupe::base::Error);
 }
 
 TEST(Locomotion, SpeedMatchingAndClipAssignment) {
@@ -205,7 +205,7 @@ TEST(Locomotion, SpeedMatchingAndClipAssignment) {
   EXPECT_EQ(scene.characters[2].clip, "mine.bvh");  // kept
   EXPECT_EQ(crowd::assign_clips(scene, lib, true), 3);
   EXPECT_EQ(scene.characters[2].clip, lib.clips[0].path);
-  EXPECT_THROW(crowd::assign_clips(scene, crowd::LocomotionLibrary{}, true), motion::Error);
+  EXPECT_THROW(crowd::assign_clips(scene, crowd::LocomotionLibrary{}, true), troupe::base::Error);
 }
 
 TEST(FullBody, RootFollowsThePathAndTheBodyFacesAlongIt) {
@@ -398,8 +398,8 @@ TEST(FullBody, StandingStillAndBadInput) {
   try {
     crowd::synthesize_full_body(bad, kFps, w);
     ADD_FAILURE() << "no error";
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_STREQ(e.what(), "character id 5: time track has 9 points, the path 10");
   }
-  EXPECT_THROW(crowd::synthesize_full_body(straight(10, 1, 0), 0.0, w), motion::Error);
+  EXPECT_THROW(crowd::synthesize_full_body(straight(10, 1, 0), 0.0, w), troupe::base::Error);
 }

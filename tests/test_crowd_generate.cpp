@@ -17,7 +17,7 @@
 #include "crowd/proximity.h"
 #include "crowd/scene.h"
 #include "crowd/scene_json.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "test_support.h"
 
 namespace crowd = troupe::crowd;
@@ -288,7 +288,7 @@ TEST(CrowdGenerate, BadFpsIsRefused) {
     try {
       crowd::generate_scene(GeneratedKind::crossing, {.fps = fps, .seed = 1});
       ADD_FAILURE() << "fps " << fps << " accepted";
-    } catch (const troupe::motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       EXPECT_NE(std::string(e.what()).find("fps must be between 1 and 1000"), std::string::npos) << e.what();
     }
   }

@@ -8,7 +8,7 @@
 
 #include "crowd/import.h"
 #include "crowd/polygon.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "test_support.h"
 
 namespace {

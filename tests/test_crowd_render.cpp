@@ -19,8 +19,8 @@
 #include "crowd/proximity.h"
 #include "crowd/scene.h"
 #include "crowd/scene_json.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "test_support.h"
 #include "test_support_png.h"
 
@@ -366,7 +366,7 @@ TEST(CrowdContacts, BadInput) {
     try {
       crowd::find_contacts(s, r);
       ADD_FAILURE() << "radius " << r << " accepted";
-    } catch (const troupe::motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       EXPECT_NE(std::string(e.what()).find("radius must be a positive number of metres"), std::string::npos) << e.what();
     }
   }
@@ -382,7 +382,7 @@ TEST(CrowdRender, BadOptionsAndScenes) {
   const auto message = [&](app::CrowdRenderOptions o, const Scene& sc) {
     try {
       app::render_crowd_png(sc, nullptr, o);
-    } catch (const troupe::motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -408,15 +408,15 @@ TEST(CrowdRender, WritesAtomically) {
   troupe::test::ScratchDir dir("crowd-render");
   const std::string out = dir.file("view.png");
   app::write_crowd_png(small_scene(), nullptr, {}, out);
-  const std::string first = troupe::motion::read_file(out);
+  const std::string first = troupe::base::read_file(out);
   EXPECT_EQ(decode(first).width, 1200);
   // A failed render leaves the previous picture as it was.
   Scene bad = small_scene();
   bad.characters[0].time[4] = bad.characters[0].time[3];
-  EXPECT_THROW(app::write_crowd_png(bad, nullptr, {}, out), troupe::motion::Error);
-  EXPECT_EQ(troupe::motion::read_file(out), first);
+  EXPECT_THROW(app::write_crowd_png(bad, nullptr, {}, out), troupe::base::Error);
+  EXPECT_EQ(troupe::base::read_file(out), first);
   EXPECT_THROW(app::write_crowd_png(small_scene(), nullptr, {}, dir.file("no-such-folder/view.png")),
-               troupe::motion::Error);
+               troupe::base::Error);
 }
 
 TEST(CrowdRenderCli, RendersAndReports) {
@@ -437,7 +437,7 @@ TEST(CrowdRenderCli, RendersAndReports) {
   EXPECT_EQ(j["before_characters"], 2);
   EXPECT_EQ(j["cages"], 1);
   EXPECT_EQ(j["collisions"], 0);
-  const Image img = decode(troupe::motion::read_file(out));
+  const Image img = decode(troupe::base::read_file(out));
   EXPECT_EQ(img.width, 640);
   EXPECT_EQ(img.height, 480);
   const auto t = troupe::test::run_troupe("crowd render '" + scene + "' --time --cages --out '" + dir.file("t.png") + "'");

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "motion/data_folder.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "test_support.h"
 
 using namespace troupe::motion;
@@ -50,7 +50,7 @@ TEST(DataFolder, MissingFlagFolderIsAnErrorNotAFallback) {
   try {
     locate_data_folder("/nonexistent/troupe-data");
     FAIL() << "expected an error";
-  } catch (const Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("--data"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("/nonexistent/troupe-data"), std::string::npos);
   }
@@ -61,7 +61,7 @@ TEST(DataFolder, MissingEnvironmentFolderIsAnError) {
   try {
     locate_data_folder("");
     FAIL() << "expected an error";
-  } catch (const Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("TROUPE_DATA"), std::string::npos);
   }
 }

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "crowd/dense_qp.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -196,7 +196,7 @@ TEST(DenseQP, RefusesContradictionsInfeasibilityAndBadInput) {
   try {
     qp.solve({0}, eqs);
     FAIL() << "contradictory equalities accepted";
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("contradicts"), std::string::npos) << e.what();
   }
   QPConstraints ge;
@@ -206,15 +206,15 @@ TEST(DenseQP, RefusesContradictionsInfeasibilityAndBadInput) {
   try {
     qp.solve({0}, ge);
     FAIL() << "infeasible constraints accepted";
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("infeasible"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(qp.solve({std::nan("")}, QPConstraints{1, {}, {}, {}, {}}), motion::Error);
-  EXPECT_THROW(qp.solve({0, 0}, QPConstraints{1, {}, {}, {}, {}}), motion::Error);
+  EXPECT_THROW(qp.solve({std::nan("")}, QPConstraints{1, {}, {}, {}, {}}), troupe::base::Error);
+  EXPECT_THROW(qp.solve({0, 0}, QPConstraints{1, {}, {}, {}, {}}), troupe::base::Error);
   DenseQP bad;
-  EXPECT_THROW(bad.factorize(2, {1, 2, 2, 1}), motion::Error);  // indefinite
-  EXPECT_THROW(bad.factorize(2, {1, 0, 0}), motion::Error);
-  EXPECT_THROW(bad.solve({0, 0}, QPConstraints{}), motion::Error);  // not factorized
+  EXPECT_THROW(bad.factorize(2, {1, 2, 2, 1}), troupe::base::Error);  // indefinite
+  EXPECT_THROW(bad.factorize(2, {1, 0, 0}), troupe::base::Error);
+  EXPECT_THROW(bad.solve({0, 0}, QPConstraints{}), troupe::base::Error);  // not factorized
   // The first QP still works after the refused calls.
   EXPECT_NEAR(qp.solve({-4}, QPConstraints{1, {}, {}, {}, {}}).x[0], 2, 1e-14);
 }

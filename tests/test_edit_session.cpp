@@ -64,7 +64,7 @@ TEST(EditOps, RejectBadScriptsNamingLineAndOp) {
   const auto message = [](const char* text) {
     try {
       parse_ops(text, "bad.json");
-    } catch (const troupe::motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -152,7 +152,7 @@ TEST(EditSession, UndoRestoresTheExactPreviousSceneAndRedoTheNext) {
   EXPECT_TRUE(session.scene() == after);
   for (int k = 0; k < 3; ++k) session.apply(UndoOp{});
   EXPECT_TRUE(session.scene() == pairs());
-  EXPECT_THROW(session.apply(UndoOp{}), troupe::motion::Error);
+  EXPECT_THROW(session.apply(UndoOp{}), troupe::base::Error);
   EXPECT_EQ(session.history().size(), 8u);  // 3 ops, 1 undo, 1 redo, 3 undos; the failed undo is not kept
 }
 
@@ -166,7 +166,7 @@ TEST(EditSession, AnOpenDragShowsItsDeformationAndUndoCancelsIt) {
   session.apply(DragOp{0, {h}, 3, false});
   EXPECT_TRUE(session.drag_open());
   EXPECT_FALSE(session.scene() == before);
-  EXPECT_THROW(session.apply(MakeCageOp{}), troupe::motion::Error);  // a drag is open
+  EXPECT_THROW(session.apply(MakeCageOp{}), troupe::base::Error);  // a drag is open
   session.apply(UndoOp{});
   EXPECT_FALSE(session.drag_open());
   EXPECT_TRUE(session.scene() == before);
@@ -229,7 +229,7 @@ TEST(EditSession, MovesNeedAnOpenDragAndOneTargetPerDraggedHandle) {
   const auto message = [&](const EditOp& op) {
     try {
       session.apply(op);
-    } catch (const troupe::motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -242,7 +242,7 @@ TEST(EditSession, MovesNeedAnOpenDragAndOneTargetPerDraggedHandle) {
   EXPECT_NE(message(MoveOp{{{1, 1}, {2, 2}}}).find("1 dragged handle, got 2 targets"), std::string::npos);
   EXPECT_NE(message(MoveOp{{{std::nan(""), 1}}}).find("not finite"), std::string::npos);
   EXPECT_TRUE(session.scene() == open);
-  EXPECT_THROW(parse_ops("[{\"op\": \"move\", \"to\": []}]", "m.json"), troupe::motion::ParseError);
+  EXPECT_THROW(parse_ops("[{\"op\": \"move\", \"to\": []}]", "m.json"), troupe::base::ParseError);
 }
 
 TEST(EditSession, MoveTrackPutsOneTrackAtARowAndKeepsTheOthersInOrder) {
@@ -252,14 +252,14 @@ TEST(EditSession, MoveTrackPutsOneTrackAtARowAndKeepsTheOthersInOrder) {
   session.apply(MoveTrackOp{10, 3});
   EXPECT_EQ(session.scene().track_order, (std::vector<int>{3, 1, 2, 0}));
   validate(session.scene());
-  EXPECT_THROW(session.apply(MoveTrackOp{10, 4}), troupe::motion::Error);   // past the last row
-  EXPECT_THROW(session.apply(MoveTrackOp{99, 0}), troupe::motion::Error);   // no such character
+  EXPECT_THROW(session.apply(MoveTrackOp{10, 4}), troupe::base::Error);   // past the last row
+  EXPECT_THROW(session.apply(MoveTrackOp{99, 0}), troupe::base::Error);   // no such character
   EXPECT_EQ(session.scene().track_order, (std::vector<int>{3, 1, 2, 0}));
   // Through the script format and back.
   const auto again = parse_ops(ops_to_json(session.history()), "h.json");
   ASSERT_EQ(again.size(), 2u);
   EXPECT_TRUE((again[0].op == EditOp{MoveTrackOp{13, 0}}));
-  EXPECT_THROW(parse_ops(R"([{"op": "move_track", "character": 10, "row": -1}])", "m.json"), troupe::motion::ParseError);
+  EXPECT_THROW(parse_ops(R"([{"op": "move_track", "character": 10, "row": -1}])", "m.json"), troupe::base::ParseError);
 }
 
 TEST(EditSession, FailedOpsLeaveTheSceneUnchangedWithAClearMessage) {
@@ -271,7 +271,7 @@ TEST(EditSession, FailedOpsLeaveTheSceneUnchangedWithAClearMessage) {
     try {
       session.apply(op);
       ADD_FAILURE() << "no error for " << op_name(op);
-    } catch (const troupe::motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
     EXPECT_TRUE(session.scene() == before);
@@ -300,7 +300,7 @@ TEST(EditSession, FailedOpsLeaveTheSceneUnchangedWithAClearMessage) {
     EXPECT_LE(r.max_ratio, 2.0 + 1e-3);
     for (const auto& c : session.scene().characters)
       for (const Vec2& p : c.path) ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
-  } catch (const troupe::motion::Error&) {
+  } catch (const troupe::base::Error&) {
     EXPECT_TRUE(session.scene() == before);
   }
 }

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "motion/clip.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/euler.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
@@ -111,11 +111,11 @@ TEST(ForwardKinematics, ClipPositionsAreFrameMajor) {
 
 TEST(Skeleton, RejectsParentsOutOfOrder) {
   Skeleton s;
-  EXPECT_THROW(s.add_joint({"child", 0, {}, {}}), Error);
+  EXPECT_THROW(s.add_joint({"child", 0, {}, {}}), troupe::base::Error);
   s.add_joint({"root", -1, {}, {}});
-  EXPECT_THROW(s.add_joint({"bad", 1, {}, {}}), Error);  // parent not defined yet
-  EXPECT_THROW(s.add_joint({"second_root", -1, {}, {}}), Error);
-  EXPECT_THROW(s.add_end_site({3, {}}), Error);
+  EXPECT_THROW(s.add_joint({"bad", 1, {}, {}}), troupe::base::Error);  // parent not defined yet
+  EXPECT_THROW(s.add_joint({"second_root", -1, {}, {}}), troupe::base::Error);
+  EXPECT_THROW(s.add_end_site({3, {}}), troupe::base::Error);
   s.add_joint({"ok", 0, {}, {Channel::Zrotation}});
   EXPECT_EQ(s.find("ok"), 1);
   EXPECT_EQ(s.find("missing"), -1);

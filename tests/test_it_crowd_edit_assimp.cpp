@@ -11,7 +11,7 @@
 
 #include "crowd/scene_json.h"
 #include "motion/bvh.h"
-#include "motion/file_io.h"
+#include "base/file_io.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -38,7 +38,7 @@ void run_case(const Case& c) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_NE(r.output.find("walking-together interactions"), std::string::npos) << r.output;
 
-  troupe::motion::write_file_atomic(
+  troupe::base::write_file_atomic(
       ops, std::string("{\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [\n") +
                "{\"op\": \"make_cage\", \"lasso\": " + c.lasso + ", \"margin\": 0.5, \"max_vertices\": 30},\n" +
                "{\"op\": \"pin\", \"cage\": 0, \"vertex\": 10},\n" +
@@ -62,7 +62,7 @@ void run_case(const Case& c) {
   const std::string replay = (dir / "replay.json").string();
   r = run_troupe("crowd edit " + scene + " --ops " + history + " --out " + replay);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(troupe::motion::read_file(replay), troupe::motion::read_file(edited));
+  EXPECT_EQ(troupe::base::read_file(replay), troupe::base::read_file(edited));
 
   // Export a few characters as BVH and all as glTF; they load back.
   const std::string bvh = (dir / "bvh").string(), glb = (dir / "crowd.glb").string();

@@ -16,7 +16,7 @@
 #include "crowd/locomotion.h"
 #include "crowd/scene_json.h"
 #include "motion/bvh.h"
-#include "motion/file_io.h"
+#include "base/file_io.h"
 #include "motion/fk.h"
 #include "test_support.h"
 
@@ -135,7 +135,7 @@ TEST(CrowdExportCli, ZaraCharactersToBvhGltfAndCsv) {
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, points);
   EXPECT_EQ(j.at("csv_rows").get<long>(), points);
-  const auto doc = nlohmann::json::parse(motion::read_file(gltf));
+  const auto doc = nlohmann::json::parse(troupe::base::read_file(gltf));
   EXPECT_EQ(doc.at("nodes").size(), 5u * 23u);  // a character node and 22 joints each
   EXPECT_EQ(doc.at("skins").size(), 5u);
 

@@ -16,7 +16,7 @@
 
 #include "crowd/edit_ops.h"
 #include "crowd/scene_json.h"
-#include "motion/file_io.h"
+#include "base/file_io.h"
 #include "test_support.h"
 #include "test_support_png.h"
 
@@ -84,7 +84,7 @@ TEST(EditGui, ScriptedSessionMatchesTheCommandLineAndTheScreenshotShowsTheCage) 
   const std::string scene = import_students(dir);
   const std::string script = dir.file("session.json"), shot = dir.file("edit.png");
   const std::string edited = dir.file("edited.json"), ops = dir.file("ops.json"), replay = dir.file("replay.json");
-  troupe::motion::write_file_atomic(script, kSession);
+  troupe::base::write_file_atomic(script, kSession);
   auto r = run_command(in_xvfb("edit '" + scene + "' --script '" + script + "' --screenshot '" + shot + "' --out '" +
                                edited + "' --edit-script '" + ops + "' --autosave 0 --no-recover --bench"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -103,7 +103,7 @@ TEST(EditGui, ScriptedSessionMatchesTheCommandLineAndTheScreenshotShowsTheCage) 
   // The command line applying the same edit gives the same scene, byte for byte.
   r = run_troupe("crowd edit '" + scene + "' --ops '" + ops + "' --out '" + replay + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(troupe::motion::read_file(replay), troupe::motion::read_file(edited));
+  EXPECT_EQ(troupe::base::read_file(replay), troupe::base::read_file(edited));
   const auto before = troupe::crowd::load_scene(scene), after = troupe::crowd::load_scene(edited);
   ASSERT_EQ(after.cages.size(), 1u);
   EXPECT_GT(moved_points(before, after), 10000);  // the drag moved the caged crowd
@@ -111,7 +111,7 @@ TEST(EditGui, ScriptedSessionMatchesTheCommandLineAndTheScreenshotShowsTheCage) 
   // The screenshot: the whole window, many colours (the paths), and the
   // selected cage's purple outline.
   troupe::test::keep_output(shot, "edit-gui-students03.png");
-  const auto img = troupe::test::decode(troupe::motion::read_file(shot));
+  const auto img = troupe::test::decode(troupe::base::read_file(shot));
   ASSERT_EQ(img.width, 1280);
   ASSERT_EQ(img.height, 800);
   std::set<std::uint32_t> colours;
@@ -132,7 +132,7 @@ TEST(EditGui, AutosaveSurvivesAKillAndIsRecovered) {
   const std::string autosave = dir.file("students03.autosave.json");
   const std::string script = dir.file("lasso.json"), pid_file = dir.file("pid");
   // A lasso, then the editor idles (far longer than the test waits).
-  troupe::motion::write_file_atomic(script, R"({"format": "troupe-ui-script", "version": 1, "events": [
+  troupe::base::write_file_atomic(script, R"({"format": "troupe-ui-script", "version": 1, "events": [
     {"key": "l"},
     {"drag": [{"world": [-8.5, -8.5]}, {"world": [0.5, -8.5]}, {"world": [0.5, 0.5]}, {"world": [-8.5, 0.5]}], "steps": 3},
     {"frames": 1000000}]})");
@@ -146,7 +146,7 @@ TEST(EditGui, AutosaveSurvivesAKillAndIsRecovered) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(autosave) && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_TRUE(fs::exists(autosave)) << "no autosave within 120 s; log:\n" << troupe::motion::read_file(dir.file("log"));
+  ASSERT_TRUE(fs::exists(autosave)) << "no autosave within 120 s; log:\n" << troupe::base::read_file(dir.file("log"));
   long pid = 0;
   std::ifstream(pid_file) >> pid;
   ASSERT_GT(pid, 0);
@@ -174,7 +174,7 @@ TEST(EditGui, BadScriptsAndScenesAreRefusedWithTheirLine) {
   auto r = run_troupe("crowd generate dense-group --out '" + scene + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string script = dir.file("bad.json");
-  troupe::motion::write_file_atomic(script, "{\"format\": \"troupe-ui-script\", \"version\": 1, \"events\": [\n"
+  troupe::base::write_file_atomic(script, "{\"format\": \"troupe-ui-script\", \"version\": 1, \"events\": [\n"
                                             "  {\"key\": \"l\"},\n  {\"drag\": [[1, 2]]}\n]}\n");
   r = run_command(in_xvfb("edit '" + scene + "' --script '" + script + "'"));
   EXPECT_NE(r.exit_code, 0);

@@ -4,8 +4,8 @@
 
 #include <fstream>
 
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "perf/motion_database.h"
 #include "test_support.h"
 
@@ -22,7 +22,7 @@ void expect_refused(const std::string& path, const std::string& reason) {
   try {
     perf::load_database(path);
     FAIL() << "expected the damaged database to be refused (" << reason << ")";
-  } catch (const motion::ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
@@ -84,7 +84,7 @@ TEST(MotionDatabase, DamagedFilesAreRefused) {
   test::ScratchDir dir("dbbad");
   const std::string good = dir.file("good.db");
   perf::save_database(db, good);
-  const std::string bytes = motion::read_file(good);
+  const std::string bytes = troupe::base::read_file(good);
 
   auto write = [&](const std::string& name, const std::string& content) {
     const std::string p = dir.file(name);
@@ -112,7 +112,7 @@ TEST(MotionDatabase, RefusesClipsOfAnotherSkeletonOrMissingJoints) {
   try {
     perf::build_database(std::vector<std::string>{three_clips()[0]}, layout, {});
     FAIL();
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("Wing_L"), std::string::npos) << e.what();
   }
 }
@@ -124,7 +124,7 @@ TEST(MotionDatabase, MissingJointErrorNamesTheJointTheSensorAndTheClip) {
   try {
     perf::build_database(std::vector<std::string>{three_clips()[0]}, layout, {});
     FAIL();
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("no joint Wing_L (sensor hand_l)"), std::string::npos) << what;
     EXPECT_NE(what.find("dataset-1_walk_normal_001.bvh"), std::string::npos) << what;

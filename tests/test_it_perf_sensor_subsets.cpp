@@ -16,8 +16,8 @@
 
 #include "app/perf_cli.h"
 #include "motion/bvh.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "perf/body_frame.h"
@@ -187,14 +187,14 @@ TEST(SensorSubsets, DatabaseWithoutThePelvisSavesAndLoadsAndOldVersionsAreRefuse
   EXPECT_EQ(back.queries, db.queries);
 
   // A file of the format before layouts without the pelvis: rebuild.
-  std::string bytes = motion::read_file(path);
+  std::string bytes = troupe::base::read_file(path);
   bytes[8] = 1;
   const std::string old = dir.file("v1.db");
   std::ofstream(old, std::ios::binary) << bytes;
   try {
     perf::load_database(old);
     FAIL() << "a version-1 database must be refused";
-  } catch (const motion::ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("format version 1, expected " + std::to_string(perf::kDatabaseVersion)), std::string::npos) << what;
     EXPECT_NE(what.find("rebuild"), std::string::npos) << what;
@@ -254,13 +254,13 @@ TEST(SensorSubsets, ALayoutNamingAJointTheSkeletonLacksIsRefusedByName) {
   try {
     perf::build_database(db_clips(), layout, {});
     FAIL() << "expected an error naming the missing joint";
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("no joint Tail (sensor tail)"), std::string::npos) << what;
     EXPECT_NE(what.find("dataset-1_walk_normal_001.bvh"), std::string::npos) << what;
   }
   const motion::Clip clip = motion::read_bvh_file(db_clips()[0]);
-  EXPECT_THROW(perf::synthesize_performance(clip, layout, db_for(kRightHand).calibration_pose, {}), motion::Error);
+  EXPECT_THROW(perf::synthesize_performance(clip, layout, db_for(kRightHand).calibration_pose, {}), troupe::base::Error);
 }
 
 TEST(SensorSubsets, CommandLineWithALayoutFile) {

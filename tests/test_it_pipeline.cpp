@@ -8,7 +8,7 @@
 #include <new>
 
 #include "motion/bvh.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "perf/evaluation.h"
@@ -169,7 +169,7 @@ TEST(Pipeline, RefusesMismatchedInput) {
   perf::Calibration three;
   three.mount_rotation.resize(3);
   three.mount_offset.resize(3);
-  EXPECT_THROW(perf::PerformancePipeline(db, three, {}), motion::Error);
+  EXPECT_THROW(perf::PerformancePipeline(db, three, {}), troupe::base::Error);
   perf::PipelineOptions bad;
   bad.method = "magic";
   perf::Calibration five;
@@ -178,7 +178,7 @@ TEST(Pipeline, RefusesMismatchedInput) {
   try {
     perf::PerformancePipeline p(db, five, bad);
     FAIL();
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("kcca"), std::string::npos) << e.what();
   }
   // A stream whose sensors are not the layout's.
@@ -186,7 +186,7 @@ TEST(Pipeline, RefusesMismatchedInput) {
   s.names = {"pelvis", "hand_l"};
   s.times = {0, 0.1, 0.2};
   s.samples.resize(6);
-  EXPECT_THROW(perf::reconstruct(db, s, 1, {}), motion::Error);
+  EXPECT_THROW(perf::reconstruct(db, s, 1, {}), troupe::base::Error);
 }
 
 TEST(Pipeline, NoAllocationPerFrameAfterWarmUp) {

@@ -3,6 +3,8 @@
 // query does not allocate.
 #include <gtest/gtest.h>
 
+#include "base/error.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -175,7 +177,7 @@ TEST(KnnFactory, NamesDefaultAndUnknown) {
   try {
     make_knn_index("kd-forest");
     FAIL() << "no exception for an unknown name";
-  } catch (const std::invalid_argument& e) {
+  } catch (const troupe::base::Error& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("kd-forest"), std::string::npos) << what;
     for (const auto& n : names) EXPECT_NE(what.find(n), std::string::npos) << what << " lacks " << n;

@@ -12,7 +12,7 @@
 
 #include "crowd/laplacian_editor.h"
 #include "crowd/scene.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -21,7 +21,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 Vec2 sub(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
 Vec2 add(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
-double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 double dist(Vec2 a, Vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
 // A character of n points at 30 fps whose path point i is at(i), metres.
@@ -83,13 +82,13 @@ std::vector<LaplacianHandle> handles_at(const Scene& s, const std::vector<PointR
   return h;
 }
 
-// Expects `f` to throw motion::Error whose message contains `part`.
+// Expects `f` to throw base::Error whose message contains `part`.
 template <typename F>
 void expect_error(F&& f, const std::string& part) {
   try {
     f();
     ADD_FAILURE() << "no error; expected one containing \"" << part << "\"";
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
   }
 }

@@ -2,6 +2,8 @@
 // local_pca, local_linear, knn_blend.
 #include <gtest/gtest.h>
 
+#include "base/error.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -227,7 +229,7 @@ TEST(LocalModels, FactoryRejectsUnknownNamesListingTheValidOnes) {
     try {
       make_local_model(bad);
       FAIL() << "no exception for '" << bad << "'";
-    } catch (const std::invalid_argument& e) {
+    } catch (const troupe::base::Error& e) {
       const std::string msg = e.what();
       for (const std::string& name : kAllModels) EXPECT_NE(msg.find(name), std::string::npos) << msg;
     }
@@ -256,7 +258,7 @@ TEST(LocalModels, FactoryRejectsInvalidOptions) {
       }),
   };
   for (const LocalModelOptions& o : bad)
-    for (const std::string& name : kAllModels) EXPECT_THROW(make_local_model(name, o), std::invalid_argument) << name;
+    for (const std::string& name : kAllModels) EXPECT_THROW(make_local_model(name, o), troupe::base::Error) << name;
 }
 
 TEST(LocalModels, InvalidTrainingSetThrows) {
@@ -272,7 +274,7 @@ TEST(LocalModels, InvalidTrainingSetThrows) {
   };
   for (const std::string& name : kAllModels) {
     const auto model = make_local_model(name);
-    for (const TrainingSet& s : bad) EXPECT_THROW(model->fit(s), std::invalid_argument) << name << " m=" << s.m;
+    for (const TrainingSet& s : bad) EXPECT_THROW(model->fit(s), troupe::base::Error) << name << " m=" << s.m;
     // Never fitted successfully: predict refuses instead of reading garbage.
     std::vector<double> y(2);
     EXPECT_THROW(model->predict(d.xi(0), y.data()), std::logic_error) << name;

@@ -17,13 +17,13 @@
 #include <vector>
 
 #include "crowd/obsmat.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "test_support.h"
 
 using troupe::crowd::Group;
 using troupe::crowd::Observation;
-using troupe::motion::ParseError;
+using troupe::base::ParseError;
 
 namespace {
 
@@ -82,7 +82,7 @@ TEST_P(MalformedTrajectories, IsAParseErrorNamingFileLineAndExpectation) {
       const auto groups = troupe::crowd::read_groups_file(path);
       FAIL() << path << ": parsed " << groups.size() << " groups, expected a ParseError";
     }
-  } catch (const ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     const std::string what = e.what();
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), c.line) << what;
@@ -121,14 +121,14 @@ TEST(MalformedTrajectoriesCorpus, MissingFileIsAParseErrorWithoutLine) {
   try {
     (void)troupe::crowd::read_obsmat_file(path);
     FAIL() << "expected a ParseError";
-  } catch (const ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     EXPECT_EQ(e.line(), 0);
     EXPECT_EQ(e.file(), path);
   }
   try {
     (void)troupe::crowd::read_groups_file(dir.path().string());
     FAIL() << "expected a ParseError";
-  } catch (const ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     EXPECT_EQ(e.line(), 0);
   }
 }
@@ -173,7 +173,7 @@ TEST(ValidTrajectories, ParsesFromMemoryWithTheGivenName) {
   try {
     (void)troupe::crowd::parse_obsmat("1 2 3 4 5 6 7 8\n1 2 3\n", "mem.txt");
     FAIL() << "expected a ParseError";
-  } catch (const ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     EXPECT_EQ(std::string(e.what()).substr(0, 10), "mem.txt:2:") << e.what();
   }
 }
@@ -181,8 +181,8 @@ TEST(ValidTrajectories, ParsesFromMemoryWithTheGivenName) {
 // Every prefix and a few thousand byte flips of the valid files either parse
 // or fail with a well-formed ParseError.
 TEST(MalformedTrajectoriesFuzz, TruncationsAndByteFlipsFailCleanly) {
-  const std::string obsmat = troupe::motion::read_file(corpus("valid_observations.txt"));
-  const std::string groups = troupe::motion::read_file(corpus("valid_groups.txt")) + "6 7 8 9\n10\n";
+  const std::string obsmat = troupe::base::read_file(corpus("valid_observations.txt"));
+  const std::string groups = troupe::base::read_file(corpus("valid_groups.txt")) + "6 7 8 9\n10\n";
   auto check = [](const std::string& text, bool is_obsmat, const std::string& context) {
     try {
       if (is_obsmat) {
@@ -192,7 +192,7 @@ TEST(MalformedTrajectoriesFuzz, TruncationsAndByteFlipsFailCleanly) {
       } else {
         (void)troupe::crowd::parse_groups(text, "fuzz.txt");
       }
-    } catch (const ParseError& e) {
+    } catch (const troupe::base::ParseError& e) {
       const long lines = 1 + static_cast<long>(std::count(text.begin(), text.end(), '\n'));
       EXPECT_GE(e.line(), 0) << context;
       EXPECT_LE(e.line(), lines) << context << ": " << e.what();

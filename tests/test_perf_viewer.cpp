@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "gui/perf_viewer.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/quat.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"

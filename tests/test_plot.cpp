@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "app/plot.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "motion/vec.h"
 #include "test_support.h"
 #include "test_support_png.h"
@@ -26,7 +26,7 @@ namespace plot = troupe::app::plot;
 using plot::Rgb;
 using troupe::test::decode;
 using troupe::test::Image;
-using troupe::motion::Error;
+using troupe::base::Error;
 using troupe::motion::Vec3;
 
 namespace {
@@ -127,13 +127,13 @@ Image expect_png(const std::string& png, int width, int height) {
   return img;
 }
 
-// Runs f, expecting motion::Error whose message contains every one of `parts`.
+// Runs f, expecting base::Error whose message contains every one of `parts`.
 template <typename F>
 void expect_error(F&& f, std::initializer_list<std::string> parts) {
   try {
     f();
-    ADD_FAILURE() << "no motion::Error thrown (expected one containing '" << *parts.begin() << "')";
-  } catch (const Error& e) {
+    ADD_FAILURE() << "no troupe::base::Error thrown (expected one containing '" << *parts.begin() << "')";
+  } catch (const troupe::base::Error& e) {
     const std::string msg = e.what();
     for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
   }
@@ -279,9 +279,9 @@ TEST(NiceTicks, RangesNearTheLargestDoubleThrowInsteadOfGivingInfiniteTicks) {
   // A chart of such values is an error, not a crash.
   plot::LineChart c;
   c.series = {{"", {0}, {kMax}}};
-  EXPECT_THROW(plot::render_line_chart_png(c), Error);
+  EXPECT_THROW(plot::render_line_chart_png(c), troupe::base::Error);
   c.series = {{"", {0, 1}, {0, kMax}}};
-  EXPECT_THROW(plot::render_line_chart_png(c), Error);
+  EXPECT_THROW(plot::render_line_chart_png(c), troupe::base::Error);
 }
 
 // ---------------------------------------------------------------- colours
@@ -764,10 +764,10 @@ TEST(WritePng, WritesTheRenderedBytesAtomically) {
   plot::write_line_chart_png(two_lines(), line, 640, 360);
   plot::write_bar_chart_png(bars(), bar, 500, 300);
   plot::write_figure_strip_png(s, strip, 150, 300);
-  EXPECT_EQ(troupe::motion::read_file(line), plot::render_line_chart_png(two_lines(), 640, 360));
-  EXPECT_EQ(troupe::motion::read_file(bar), plot::render_bar_chart_png(bars(), 500, 300));
-  EXPECT_EQ(troupe::motion::read_file(strip), plot::render_figure_strip_png(s, 150, 300));
-  expect_png(troupe::motion::read_file(strip), 300, 300);
+  EXPECT_EQ(troupe::base::read_file(line), plot::render_line_chart_png(two_lines(), 640, 360));
+  EXPECT_EQ(troupe::base::read_file(bar), plot::render_bar_chart_png(bars(), 500, 300));
+  EXPECT_EQ(troupe::base::read_file(strip), plot::render_figure_strip_png(s, 150, 300));
+  expect_png(troupe::base::read_file(strip), 300, 300);
   // Only the three files: no temporary left behind.
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) names.push_back(e.path().filename().string());
@@ -776,22 +776,22 @@ TEST(WritePng, WritesTheRenderedBytesAtomically) {
 
   // Overwriting replaces the file.
   plot::write_line_chart_png(two_lines(), line, 300, 200);
-  expect_png(troupe::motion::read_file(line), 300, 200);
+  expect_png(troupe::base::read_file(line), 300, 200);
 }
 
 TEST(WritePng, FailuresLeaveTheTargetUntouched) {
   troupe::test::ScratchDir dir("plot-fail");
   const std::string path = dir.file("chart.png");
   plot::write_bar_chart_png(bars(), path);
-  const std::string before = troupe::motion::read_file(path);
+  const std::string before = troupe::base::read_file(path);
   plot::BarChart bad = bars();
   bad.series[0].values.pop_back();
-  EXPECT_THROW(plot::write_bar_chart_png(bad, path), Error);
-  EXPECT_THROW(plot::write_line_chart_png(two_lines(), path, 50, 50), Error);
-  EXPECT_THROW(plot::write_figure_strip_png(plot::FigureStrip{}, path), Error);
-  EXPECT_EQ(troupe::motion::read_file(path), before);
+  EXPECT_THROW(plot::write_bar_chart_png(bad, path), troupe::base::Error);
+  EXPECT_THROW(plot::write_line_chart_png(two_lines(), path, 50, 50), troupe::base::Error);
+  EXPECT_THROW(plot::write_figure_strip_png(plot::FigureStrip{}, path), troupe::base::Error);
+  EXPECT_EQ(troupe::base::read_file(path), before);
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()), 1);
   // A missing folder is an error, not a crash, and creates nothing.
-  EXPECT_THROW(plot::write_line_chart_png(two_lines(), dir.file("no/such/dir/x.png")), Error);
+  EXPECT_THROW(plot::write_line_chart_png(two_lines(), dir.file("no/such/dir/x.png")), troupe::base::Error);
   EXPECT_FALSE(std::filesystem::exists(dir.file("no")));
 }

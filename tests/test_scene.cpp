@@ -18,14 +18,14 @@
 
 #include "crowd/scene.h"
 #include "crowd/scene_json.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "test_support.h"
 
 namespace troupe::crowd {
 namespace {
 
-using motion::ParseError;
+using troupe::base::ParseError;
 
 Character make_character(long id, std::vector<Vec2> path, std::vector<double> time) {
   Character c;
@@ -181,7 +181,7 @@ TEST(SceneValidate, RejectsEachBadCaseNamingIt) {
   for (const Case& c : cases) {
     Scene s = small_scene();
     c.spoil(s);
-    EXPECT_THROW(validate(s), motion::Error) << c.name;
+    EXPECT_THROW(validate(s), troupe::base::Error) << c.name;
     EXPECT_NE(validate_message(s).find(c.message), std::string::npos)
         << c.name << ": got \"" << validate_message(s) << "\", expected \"" << c.message << "\"";
     EXPECT_EQ(validate_where(s), c.where) << c.name;
@@ -208,9 +208,9 @@ TEST(ScenePath, TangentOfShortPaths) {
 
 TEST(ScenePath, TangentOutsideThePathThrows) {
   const Character c = make_character(1, {{0, 0}, {1, 0}}, {0, 1});
-  EXPECT_THROW(path_tangent(c, -1), motion::Error);
-  EXPECT_THROW(path_tangent(c, 2), motion::Error);
-  EXPECT_THROW(path_tangent(Character{}, 0), motion::Error);
+  EXPECT_THROW(path_tangent(c, -1), troupe::base::Error);
+  EXPECT_THROW(path_tangent(c, 2), troupe::base::Error);
+  EXPECT_THROW(path_tangent(Character{}, 0), troupe::base::Error);
 }
 
 TEST(ScenePath, PathPointsCountsEveryCharacter) {
@@ -321,23 +321,23 @@ TEST(SceneJson, SaveLoadFile) {
   const std::string path = dir.file("s.json");
   save_scene(s, path);
   expect_identical(load_scene(path), s);
-  EXPECT_EQ(motion::read_file(path), scene_to_json(s));
+  EXPECT_EQ(troupe::base::read_file(path), scene_to_json(s));
 }
 
 TEST(SceneJson, FailedSaveThrowsAndLeavesTheFileAsItWas) {
   test::ScratchDir dir("scene");
   const std::string path = dir.file("s.json");
   save_scene(small_scene(), path);
-  const std::string before = motion::read_file(path);
+  const std::string before = troupe::base::read_file(path);
 
   // Into a folder that does not exist.
-  EXPECT_THROW(save_scene(small_scene(), dir.file("missing/s.json")), motion::Error);
+  EXPECT_THROW(save_scene(small_scene(), dir.file("missing/s.json")), troupe::base::Error);
   EXPECT_FALSE(std::filesystem::exists(dir.file("missing")));
 
   // An invalid scene never reaches the disk.
   Scene bad = small_scene();
   bad.characters[0].path[0].x = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(save_scene(bad, path), motion::Error);
+  EXPECT_THROW(save_scene(bad, path), troupe::base::Error);
 
   // A string JSON cannot hold.
   Scene not_utf8 = small_scene();
@@ -345,16 +345,16 @@ TEST(SceneJson, FailedSaveThrowsAndLeavesTheFileAsItWas) {
   try {
     save_scene(not_utf8, path);
     ADD_FAILURE() << "saved a clip name that is not UTF-8";
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("the clip of character 1 is not valid UTF-8"), std::string::npos) << e.what();
   }
 
   // A target that cannot be replaced (a folder in its place).
   std::filesystem::create_directory(dir.file("taken.json"));
   std::filesystem::create_directory(dir.file("taken.json/inside"));
-  EXPECT_THROW(save_scene(small_scene(), dir.file("taken.json")), motion::Error);
+  EXPECT_THROW(save_scene(small_scene(), dir.file("taken.json")), troupe::base::Error);
 
-  EXPECT_EQ(motion::read_file(path), before);
+  EXPECT_EQ(troupe::base::read_file(path), before);
   std::vector<std::string> left;
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) left.push_back(e.path().filename().string());
   std::sort(left.begin(), left.end());
@@ -392,7 +392,7 @@ std::string spoiled(const std::string& from, const std::string& to) {
 std::string parse_message(const std::string& text, long* line = nullptr) {
   try {
     scene_from_json(text, "bad.json");
-  } catch (const ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     if (line != nullptr) *line = e.line();
     EXPECT_EQ(e.file(), "bad.json");
     return e.what();
@@ -502,18 +502,18 @@ TEST(SceneJsonMalformed, EachGivesFileLineAndLocation) {
 TEST(SceneJsonMalformed, NaNIsNeverAccepted) {
   for (const char* bad : {"NaN", "nan", "-nan", "Infinity", "-Infinity", "1e999", "-1e999", "null", "\"nan\""}) {
     const std::string text = spoiled("[1,0]", std::string("[") + bad + ",0]");
-    EXPECT_THROW(scene_from_json(text, "bad.json"), ParseError) << bad;
+    EXPECT_THROW(scene_from_json(text, "bad.json"), troupe::base::ParseError) << bad;
   }
 }
 
 TEST(SceneJsonMalformed, LoadNamesTheFile) {
   test::ScratchDir dir("scene");
   const std::string path = dir.file("broken.json");
-  motion::write_file_atomic(path, spoiled("\"version\": 1,", "\"version\": 1,,"));
+  troupe::base::write_file_atomic(path, spoiled("\"version\": 1,", "\"version\": 1,,"));
   try {
     load_scene(path);
     ADD_FAILURE() << "accepted a broken file";
-  } catch (const ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), 3);
     EXPECT_EQ(std::string(e.what()).rfind(path + ":3: invalid JSON", 0), 0u) << e.what();
@@ -521,7 +521,7 @@ TEST(SceneJsonMalformed, LoadNamesTheFile) {
   try {
     load_scene(dir.file("absent.json"));
     ADD_FAILURE() << "loaded a missing file";
-  } catch (const ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     EXPECT_EQ(e.file(), dir.file("absent.json"));
   }
 }
@@ -602,7 +602,7 @@ TEST(SceneCages, CagesAndTrackOrderRoundTripAndValidate) {
   try {
     scene_from_json(wrong, "w.json");
     ADD_FAILURE();
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("expected \"space\" or \"time\""), std::string::npos) << e.what();
   }
 }

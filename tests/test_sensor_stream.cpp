@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/skeleton.h"
 #include "perf/sensor_layout.h"
 #include "perf/sensor_stream.h"
@@ -18,7 +18,7 @@ void expect_error(const std::string& text, long line, const std::string& part) {
   try {
     perf::parse_sensor_csv(text, "s.csv");
     FAIL() << "expected an error containing " << part;
-  } catch (const motion::ParseError& e) {
+  } catch (const troupe::base::ParseError& e) {
     EXPECT_EQ(e.line(), line) << e.what();
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
   }
@@ -79,21 +79,21 @@ TEST(SensorLayout, DefaultSubsetsAndJson) {
   ASSERT_EQ(s.size(), 1);
   EXPECT_EQ(s.sites[0].name, "hand_r");
   EXPECT_EQ(l.subset({"ankle_r", "pelvis", "hand_l"}).names(), (std::vector<std::string>{"pelvis", "hand_l", "ankle_r"}));
-  EXPECT_THROW(l.subset({"tail"}), motion::Error);
-  EXPECT_THROW(l.subset({}), motion::Error);
-  EXPECT_THROW(l.subset({"hand_r", "hand_r"}), motion::Error);
+  EXPECT_THROW(l.subset({"tail"}), troupe::base::Error);
+  EXPECT_THROW(l.subset({}), troupe::base::Error);
+  EXPECT_THROW(l.subset({"hand_r", "hand_r"}), troupe::base::Error);
   const perf::SensorLayout back = perf::parse_layout_json(perf::layout_to_json(l), "l.json");
   ASSERT_EQ(back.size(), 5);
   EXPECT_EQ(back.sites[4].joint, "Foot_R");
-  EXPECT_THROW(perf::parse_layout_json("{}", "bad.json"), motion::ParseError);
+  EXPECT_THROW(perf::parse_layout_json("{}", "bad.json"), troupe::base::ParseError);
   EXPECT_THROW(perf::parse_layout_json(R"({"sensors":[{"name":"a","joint":"b","rotation":[2,0,0,0]}]})", "bad.json"),
-               motion::ParseError);
+               troupe::base::ParseError);
   motion::Skeleton sk;
   sk.add_joint({"Hips", -1, {}, {}});
   try {
     l.joint_indices(sk);
     FAIL();
-  } catch (const motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("Hand_L (sensor hand_l)"), std::string::npos) << e.what();
   }
 }

@@ -219,18 +219,18 @@ TEST(SpatialEditor, ReleaseWithinBoundsChangesNothing) {
 TEST(SpatialEditor, RejectsBadHandlesAndTargetsLeavingTheStateUnchanged) {
   Fixture s;
   SpatialEditor ed;
-  EXPECT_THROW(ed.begin(s.scene, s.mesh, s.binding, {}), troupe::motion::Error);
+  EXPECT_THROW(ed.begin(s.scene, s.mesh, s.binding, {}), troupe::base::Error);
   EXPECT_THROW(ed.begin(s.scene, s.mesh, s.binding, {{SpatialHandle::Kind::cage_vertex, 16, {}, {0, 0}}}),
-               troupe::motion::Error);
+               troupe::base::Error);
   EXPECT_THROW(ed.begin(s.scene, s.mesh, s.binding, {{SpatialHandle::Kind::cage_vertex, 0, {}, {NAN, 0}}}),
-               troupe::motion::Error);
+               troupe::base::Error);
   EXPECT_THROW(ed.begin(s.scene, s.mesh, s.binding, {{SpatialHandle::Kind::path_point, -1, {5, 0}, {0, 0}}}),
-               troupe::motion::Error);
+               troupe::base::Error);
   EXPECT_FALSE(ed.active());
   ed.begin(s.scene, s.mesh, s.binding, {{SpatialHandle::Kind::cage_vertex, 0, {}, kBox[0]}});
   ed.solve({kBox[0] + Vec2{0.5, 0}});
   const auto before = ed.deformed();
-  EXPECT_THROW(ed.solve({{INFINITY, 0}}), troupe::motion::Error);
-  EXPECT_THROW(ed.solve({kBox[0], kBox[4]}), troupe::motion::Error);
+  EXPECT_THROW(ed.solve({{INFINITY, 0}}), troupe::base::Error);
+  EXPECT_THROW(ed.solve({kBox[0], kBox[4]}), troupe::base::Error);
   EXPECT_EQ(ed.deformed(), before);
 }

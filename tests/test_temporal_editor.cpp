@@ -16,7 +16,7 @@
 #include "crowd/cage_binding.h"
 #include "crowd/scene.h"
 #include "crowd/temporal_editor.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -293,7 +293,7 @@ TEST(TemporalEditor, RefusesBadInputAndStaysUnchanged) {
   const auto message = [&](const std::vector<TemporalHandle>& hs, const CageBinding& b) {
     try {
       ed.begin(f.scene, f.mesh, b, hs);
-    } catch (const motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -307,22 +307,22 @@ TEST(TemporalEditor, RefusesBadInputAndStaysUnchanged) {
   const CageBinding sb = bind_cage(f.scene, space);
   EXPECT_NE(message({vertex_handle(0, 3)}, sb).find("space cage"), std::string::npos);
   EXPECT_FALSE(ed.active());
-  EXPECT_THROW(ed.solve({1.0}), motion::Error);
+  EXPECT_THROW(ed.solve({1.0}), troupe::base::Error);
 
   TemporalOptions bad;
   bad.ratio_min = 2;
-  EXPECT_THROW(ed.begin(f.scene, f.mesh, f.binding, {vertex_handle(0, 2)}, bad), motion::Error);
+  EXPECT_THROW(ed.begin(f.scene, f.mesh, f.binding, {vertex_handle(0, 2)}, bad), troupe::base::Error);
   EXPECT_FALSE(ed.active());
 
   const std::vector<TemporalHandle> hs{vertex_handle(0, 2), vertex_handle(4, 8.5)};
   ed.begin(f.scene, f.mesh, f.binding, hs);
   ed.solve(targets_of(hs));
   const std::vector<double> before = ed.times();
-  EXPECT_THROW(ed.solve({2, std::nan("")}), motion::Error);
-  EXPECT_THROW(ed.solve({2}), motion::Error);
+  EXPECT_THROW(ed.solve({2, std::nan("")}), troupe::base::Error);
+  EXPECT_THROW(ed.solve({2}), troupe::base::Error);
   EXPECT_EQ(ed.times(), before);
   // A failed begin keeps the drag in progress.
-  EXPECT_THROW(ed.begin(f.scene, f.mesh, f.binding, {vertex_handle(0, std::nan(""))}), motion::Error);
+  EXPECT_THROW(ed.begin(f.scene, f.mesh, f.binding, {vertex_handle(0, std::nan(""))}), troupe::base::Error);
   EXPECT_TRUE(ed.active());
   EXPECT_EQ(ed.times(), before);
 }

@@ -9,7 +9,7 @@
 #include "crowd/cage_binding.h"
 #include "crowd/scene.h"
 #include "crowd/track_order.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -93,7 +93,7 @@ TEST(TrackOrder, RefusesBadInputAndLeavesTheSceneUnchanged) {
   const auto message = [&](auto&& f) {
     try {
       f();
-    } catch (const motion::Error& e) {
+    } catch (const troupe::base::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");

@@ -13,7 +13,7 @@
 #include "crowd/scene_json.h"
 #include "gui/crowd_editor.h"
 #include "gui/ui_script.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "test_support.h"
 #include "test_support_crowd.h"
 
@@ -196,7 +196,7 @@ TEST(UiScriptParse, ErrorsNameFileLineAndWhatWasExpected) {
   has(test::error_of([] { gui::parse_ui_script("{\"format\": \"troupe-ui-script\",\n\"version\": 2, \"events\": []}", "v.json"); }),
       "v.json:2: version: expected version 1");
   EXPECT_THROW(gui::parse_ui_script(R"({"format": "troupe-ui-script", "version": 1, "events": [{"key": "l"}, {"tilt": 1}]})", "t.json"),
-               motion::ParseError);
+               troupe::base::ParseError);
 }
 
 // A bare array of events is accepted too.

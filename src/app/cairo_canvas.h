@@ -9,7 +9,7 @@
 #include <string>
 
 #include "app/plot.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::app::plot {
 
@@ -50,14 +50,14 @@ class Canvas {
   }
   cairo_t* cr() const { return cr_.get(); }
 
-  // The picture as PNG bytes; throws motion::Error if drawing or encoding failed.
+  // The picture as PNG bytes; throws base::Error if drawing or encoding failed.
   std::string png() const {
     check("draw the picture");
     cairo_surface_flush(surface_.get());
     std::string out;
     const cairo_status_t st = cairo_surface_write_to_png_stream(surface_.get(), append_png, &out);
     if (st != CAIRO_STATUS_SUCCESS)
-      throw motion::Error(std::string("cannot encode the PNG: ") + cairo_status_to_string(st));
+      throw base::Error(std::string("cannot encode the PNG: ") + cairo_status_to_string(st));
     return out;
   }
 
@@ -80,7 +80,7 @@ class Canvas {
     cairo_status_t st = cairo_surface_status(surface_.get());
     if (st == CAIRO_STATUS_SUCCESS) st = cairo_status(cr_.get());
     if (st != CAIRO_STATUS_SUCCESS)
-      throw motion::Error(std::string("cannot ") + what + ": " + cairo_status_to_string(st));
+      throw base::Error(std::string("cannot ") + what + ": " + cairo_status_to_string(st));
   }
   std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface_;
   std::unique_ptr<cairo_t, ContextDeleter> cr_;

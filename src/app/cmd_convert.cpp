@@ -6,7 +6,7 @@
 
 #include "app/commands.h"
 #include "motion/bvh.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/fk.h"
 #include "motion/mirror.h"
 #include "motion/resample.h"
@@ -42,7 +42,7 @@ void run_convert(const ConvertOptions& o) {
     const motion::Clip back = motion::read_bvh_file(o.out);
     const double dev = motion::max_joint_distance(clip, back);
     fmt::print("verify: read back {} frames, largest joint position difference {:.3g}\n", back.frame_count(), dev);
-    if (!(dev <= 1e-4)) throw motion::Error("verify failed: written file differs from the converted clip by " +
+    if (!(dev <= 1e-4)) throw base::Error("verify failed: written file differs from the converted clip by " +
                                             std::to_string(dev) + " (limit 1e-4)");
   }
 }

@@ -14,7 +14,7 @@
 #include "crowd/locomotion.h"
 #include "crowd/scene_json.h"
 #include "motion/data_folder.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::app {
 
@@ -62,7 +62,7 @@ void run_import(const ImportCliOptions& o) {
         if (const auto* l = library.find(c.clip)) ++gaits[l->gait];
       for (const auto& [gait, n] : gaits) clip_note += fmt::format("{}{} {}", clip_note.empty() ? "" : ", ", gait, n);
       clip_note = fmt::format("clips: {} characters matched to their speed ({}) from {}", clips_assigned, clip_note, data.path);
-    } catch (const motion::Error& e) {
+    } catch (const base::Error& e) {
       fmt::print(stderr, "warning: no locomotion clips assigned (characters keep an empty clip): {}\n", e.what());
     }
   }

@@ -10,6 +10,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "base/clock.h"
 #include "app/commands.h"
 #include "crowd/cage.h"
 #include "crowd/cage_binding.h"
@@ -24,8 +25,8 @@
 namespace troupe::app {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+using base::Clock;
+using base::ms_since;
 
 struct BenchCliOptions {
   bool json = false, collisions = false;

@@ -9,8 +9,8 @@
 #include "app/commands.h"
 #include "crowd/edit_session.h"
 #include "crowd/scene_json.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 
 namespace troupe::app {
 namespace {
@@ -62,8 +62,8 @@ void run_edit(const EditCliOptions& o) {
     crowd::OpReport r;
     try {
       r = session.apply(ops[n].op);
-    } catch (const motion::Error& e) {
-      throw motion::Error(fmt::format("{}:{}: op {} ({}): {} (nothing written)", o.ops, ops[n].line, n, name, e.what()));
+    } catch (const base::Error& e) {
+      throw base::Error(fmt::format("{}:{}: op {} ({}): {} (nothing written)", o.ops, ops[n].line, n, name, e.what()));
     }
     if (o.json) {
       reports.push_back({{"op", r.op},
@@ -96,7 +96,7 @@ void run_edit(const EditCliOptions& o) {
   }
   if (session.drag_open()) fmt::print(stderr, "warning: the script ends with a drag open; it is written as it stands\n");
   crowd::save_scene(session.scene(), o.out);
-  if (!o.history.empty()) motion::write_file_atomic(o.history, crowd::ops_to_json(session.history()));
+  if (!o.history.empty()) base::write_file_atomic(o.history, crowd::ops_to_json(session.history()));
   if (o.json) {
     fmt::print("{}\n", nlohmann::json{{"out", o.out}, {"ops", reports}}.dump(2));
     return;

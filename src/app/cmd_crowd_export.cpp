@@ -17,8 +17,8 @@
 #include "crowd/locomotion.h"
 #include "crowd/scene_json.h"
 #include "motion/data_folder.h"
-#include "motion/error.h"
-#include "motion/text.h"
+#include "base/error.h"
+#include "base/text.h"
 
 namespace troupe::app {
 
@@ -48,10 +48,10 @@ std::vector<int> select_characters(const crowd::Scene& scene, const std::string&
     long id = 0;
     const auto r = std::from_chars(item.data(), item.data() + item.size(), id);
     if (item.empty() || r.ec != std::errc() || r.ptr != item.data() + item.size())
-      throw motion::Error("crowd export: --characters: expected comma-separated character ids (e.g. 3,17,40), got " +
-                          motion::quote_token(std::string(item)));
+      throw base::Error("crowd export: --characters: expected comma-separated character ids (e.g. 3,17,40), got " +
+                          base::quote_token(std::string(item)));
     const auto it = by_id.find(id);
-    if (it == by_id.end()) throw motion::Error("crowd export: --characters: the scene has no character with id " + std::to_string(id));
+    if (it == by_id.end()) throw base::Error("crowd export: --characters: the scene has no character with id " + std::to_string(id));
     out.push_back(it->second);
     start = comma + 1;
   }
@@ -73,14 +73,14 @@ double pooled(const std::vector<CharacterResult>& rs, bool after) {
 
 void run_export(const ExportCliOptions& o) {
   if (o.bvh_dir.empty() && o.gltf.empty() && o.csv.empty())
-    throw motion::Error("crowd export: nothing to export; give --bvh DIR, --gltf FILE (.gltf or .glb) or --csv FILE");
+    throw base::Error("crowd export: nothing to export; give --bvh DIR, --gltf FILE (.gltf or .glb) or --csv FILE");
   if (!o.gltf.empty()) crowd::gltf_container_for(o.gltf);  // a bad name is refused before anything is written
   const crowd::Scene scene = crowd::load_scene(o.scene);
   crowd::ExportRequest rq;
   rq.characters = select_characters(scene, o.characters);
   if (o.play_rate == "speed") rq.full_body.play_rate = crowd::PlayRate::speed;
   else if (o.play_rate == "time-track") rq.full_body.play_rate = crowd::PlayRate::time_track;
-  else throw motion::Error("crowd export: --play-rate: expected speed or time-track, got " + motion::quote_token(o.play_rate));
+  else throw base::Error("crowd export: --play-rate: expected speed or time-track, got " + base::quote_token(o.play_rate));
   rq.full_body.clean_feet = !o.no_cleanup;
   const crowd::FullBodyOptions& fbo = rq.full_body;
   rq.bvh_dir = o.bvh_dir, rq.gltf = o.gltf, rq.csv = o.csv;

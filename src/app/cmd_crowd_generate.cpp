@@ -12,8 +12,8 @@
 #include "crowd/generate.h"
 #include "crowd/proximity.h"
 #include "crowd/scene_json.h"
-#include "motion/error.h"
-#include "motion/text.h"
+#include "base/error.h"
+#include "base/text.h"
 
 namespace troupe::app {
 
@@ -31,7 +31,7 @@ constexpr double kCollisionRadius = 0.5;
 void run_generate(const GenerateCliOptions& o) {
   const auto kind = crowd::parse_generated_kind(o.kind);
   if (!kind)
-    throw motion::Error("crowd generate: unknown scene kind " + motion::quote_token(o.kind) +
+    throw base::Error("crowd generate: unknown scene kind " + base::quote_token(o.kind) +
                         " (expected one of: " + crowd::generated_kind_names() + ")");
   const crowd::Scene scene = crowd::generate_scene(*kind, o.generate);
   crowd::save_scene(scene, o.out);

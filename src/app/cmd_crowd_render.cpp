@@ -12,8 +12,8 @@
 #include "app/commands.h"
 #include "app/crowd_render.h"
 #include "crowd/scene_json.h"
-#include "motion/error.h"
-#include "motion/text.h"
+#include "base/error.h"
+#include "base/text.h"
 
 namespace troupe::app {
 
@@ -34,7 +34,7 @@ void parse_size(const std::string& s, int& w, int& h) {
   };
   if (x == std::string::npos || !whole(std::string_view(s).substr(0, x), w) ||
       !whole(std::string_view(s).substr(x + 1), h))
-    throw motion::Error("crowd render: --size: expected WxH in pixels (e.g. 1200x900), got " + motion::quote_token(s));
+    throw base::Error("crowd render: --size: expected WxH in pixels (e.g. 1200x900), got " + base::quote_token(s));
 }
 
 // Frees the drawing caches when the command ends, however it ends.

@@ -10,7 +10,7 @@
 #include "app/commands.h"
 #include "app/data_check.h"
 #include "motion/data_folder.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::app {
 
@@ -74,7 +74,7 @@ void run_check(const DataCheckCliOptions& o) {
     fmt::print("checked in {:.1f} s\n", r.seconds);
   }
   if (r.bvh_files + r.trajectory_files == 0)
-    throw motion::Error("no BVH or trajectory files under " + r.folder + " (expected mocap/**/*.bvh, crowd/**/obsmat.txt)");
+    throw base::Error("no BVH or trajectory files under " + r.folder + " (expected mocap/**/*.bvh, crowd/**/obsmat.txt)");
   if (!r.failures.empty()) exit_with_failures();
 }
 

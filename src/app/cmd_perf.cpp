@@ -8,11 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "base/clock.h"
 #include "app/perf_cli.h"
 #include "app/perf_report.h"
 #include "motion/bvh.h"
 #include "motion/data_folder.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 #include "perf/sensor_layout.h"
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return base::seconds_since(t0);
 }
 
 // ---------------------------------------------------------------------------
@@ -84,7 +85,7 @@ struct ReconstructOptions {
 };
 
 void run_reconstruct(const ReconstructOptions& o) {
-  if (o.sensors.empty() == o.from_bvh.empty()) throw motion::Error("give exactly one of --sensors FILE.csv or --from-bvh CLIP.bvh");
+  if (o.sensors.empty() == o.from_bvh.empty()) throw base::Error("give exactly one of --sensors FILE.csv or --from-bvh CLIP.bvh");
   const perf::MotionDatabase db = perf::load_database(o.db);
   perf::SensorStream stream;
   motion::Clip truth;

@@ -12,11 +12,13 @@
 #include <numeric>
 #include <random>
 
+#include "base/clock.h"
+#include "base/stats.h"
 #include "app/commands.h"
 #include "app/perf_cli.h"
 #include "motion/bvh.h"
 #include "motion/data_folder.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 #include "perf/synthesis.h"
@@ -27,15 +29,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using base::Clock;
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+using base::ms_since;
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
-}
+using base::percentile;
 
 struct BenchOptions {
   std::string data, knn, db_out;

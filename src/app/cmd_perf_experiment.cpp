@@ -15,12 +15,13 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "base/clock.h"
 #include "app/perf_cli.h"
 #include "app/perf_experiment.h"
 #include "motion/data_folder.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
-#include "motion/text.h"
+#include "base/error.h"
+#include "base/file_io.h"
+#include "base/text.h"
 #include "perf/evaluation.h"
 
 namespace troupe::app {
@@ -123,7 +124,7 @@ nlohmann::json csv_rows_json(const std::vector<std::vector<std::string>>& csv) {
                            f != "-";
       if (c > 0 && f.empty()) row[key] = nullptr;
       else if (c > 0 && integer) row[key] = std::stoll(f);
-      else if (c > 0 && motion::parse_finite_double(f, v)) row[key] = v;
+      else if (c > 0 && base::parse_finite_double(f, v)) row[key] = v;
       else row[key] = f;
     }
     rows.push_back(std::move(row));
@@ -144,7 +145,7 @@ void run_experiment(const ExperimentOptions& o) {
   const auto& list = experiments();
   const auto it = std::find_if(list.begin(), list.end(), [&](const ExperimentInfo& e) { return o.name == e.name; });
   if (it == list.end())
-    throw motion::Error("unknown experiment '" + o.name + "': expected one of " + names_text() +
+    throw base::Error("unknown experiment '" + o.name + "': expected one of " + names_text() +
                         " (troupe perf experiment --help)");
   const auto t0 = std::chrono::steady_clock::now();
 
@@ -153,12 +154,12 @@ void run_experiment(const ExperimentOptions& o) {
   ctx.test_clips = held_out_clips(o.split, ctx.data);
   ctx.db_files = perf::database_files(ctx.data, ctx.test_clips);
   if (ctx.db_files.empty())
-    throw motion::Error("no database clips: every BVH file under " + ctx.data + "/mocap is in the split");
+    throw base::Error("no database clips: every BVH file under " + ctx.data + "/mocap is in the split");
   ctx.out_dir = o.out.empty() ? (fs::path("experiments") / o.name).string() : o.out;
   std::error_code ec;
   fs::create_directories(ctx.out_dir, ec);
   if (ec || !fs::is_directory(ctx.out_dir))
-    throw motion::Error("cannot create the output folder " + ctx.out_dir + (ec ? ": " + ec.message() : ""));
+    throw base::Error("cannot create the output folder " + ctx.out_dir + (ec ? ": " + ec.message() : ""));
   ctx.quick = o.quick;
   const bool max_given = o.max_frames_option != nullptr && o.max_frames_option->count() > 0;
   ctx.max_frames = max_given ? o.max_frames : (o.quick ? 150 : 0);
@@ -166,16 +167,16 @@ void run_experiment(const ExperimentOptions& o) {
   ctx.pipeline = o.pipeline;
 
   ExperimentResult r = it->run(ctx);
-  if (r.finding.empty()) throw motion::Error("experiment " + o.name + " produced no finding");
+  if (r.finding.empty()) throw base::Error("experiment " + o.name + " produced no finding");
   if (std::find(r.files.begin(), r.files.end(), "finding.md") == r.files.end()) {
-    motion::write_file_atomic((fs::path(ctx.out_dir) / "finding.md").string(), r.finding + "\n");
+    base::write_file_atomic((fs::path(ctx.out_dir) / "finding.md").string(), r.finding + "\n");
     r.files.push_back("finding.md");
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds = base::seconds_since(t0);
 
   std::vector<std::vector<std::string>> csv;
   const fs::path csv_path = fs::path(ctx.out_dir) / (o.name + ".csv");
-  if (fs::exists(csv_path)) csv = parse_csv(motion::read_file(csv_path.string()));
+  if (fs::exists(csv_path)) csv = parse_csv(base::read_file(csv_path.string()));
 
   if (o.json) {
     const nlohmann::json j{{"experiment", o.name},   {"out_dir", ctx.out_dir}, {"quick", o.quick},

@@ -13,9 +13,11 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "base/clock.h"
+#include "base/stats.h"
 #include "app/perf_cli.h"
 #include "motion/bvh.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 #include "perf/pipeline.h"
@@ -36,16 +38,8 @@ struct RunOptions {
   perf::PipelineOptions pipeline;
 };
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::clamp(p * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)));
-  return v[i];
-}
-
-double ms_between(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
+using base::ms_between;
+using base::percentile;
 
 // The live status line, over the last second: progress, the rate poses are
 // produced at, the pipeline's time per frame and the latency (from a frame's
@@ -80,11 +74,11 @@ struct LiveStatus {
 };
 
 void run_perf_run(const RunOptions& o) {
-  if (!(o.speed > 0) || !std::isfinite(o.speed)) throw motion::Error("--speed must be a positive number");
+  if (!(o.speed > 0) || !std::isfinite(o.speed)) throw base::Error("--speed must be a positive number");
   const perf::MotionDatabase db = perf::load_database(o.db);
   const perf::SensorStream stream = perf::read_sensor_csv(o.sensors);
   const int F = stream.frame_count();
-  if (F < 2) throw motion::Error(o.sensors + ": a stream needs at least two frames, it has " + std::to_string(F));
+  if (F < 2) throw base::Error(o.sensors + ": a stream needs at least two frames, it has " + std::to_string(F));
   const double dt_mean = (stream.times.back() - stream.times.front()) / (F - 1);
   const int calibration_frames = std::max(1, static_cast<int>(std::lround(o.calibration_s / dt_mean)));
   const perf::Calibration calibration = perf::calibrate_stream(db, stream, calibration_frames);
@@ -126,7 +120,7 @@ void run_perf_run(const RunOptions& o) {
     live.add(latency, pipeline_ms.back());
     live.maybe_print(done, f - calibration_frames + 1, F - calibration_frames, held, o.json);
   }
-  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  const double wall_s = base::seconds_since(start);
   progress_line("", true);
   if (!o.out.empty()) motion::write_bvh_file(clip, o.out);
   const int frames = F - calibration_frames;

@@ -1,6 +1,6 @@
 // The `troupe` subcommands. Each register_* adds one subcommand (with its
 // options and --help) to the CLI11 app; its callback does the work and throws
-// motion::Error on failure, which main() reports.
+// base::Error on failure, which main() reports.
 #pragma once
 
 namespace CLI {

@@ -1,4 +1,5 @@
 #include "app/crowd_render.h"
+#include "base/math.h"
 #include "app/cairo_canvas.h"
 
 #include <cairo.h>
@@ -14,9 +15,9 @@
 
 #include "crowd/palette.h"
 #include "crowd/proximity.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
-#include "motion/text.h"
+#include "base/error.h"
+#include "base/file_io.h"
+#include "base/text.h"
 
 namespace troupe::app {
 
@@ -24,11 +25,11 @@ namespace {
 
 using crowd::Scene;
 using crowd::Vec2;
-using motion::Error;
+using base::Error;
 using plot::Canvas;
 using plot::Rgb;
 
-constexpr double kPi = 3.14159265358979323846;
+using base::kPi;
 constexpr double kMaxCoordinate = 1e9;  // metres or seconds; beyond it the scene is refused
 constexpr Rgb kText{0x22, 0x22, 0x22};
 constexpr Rgb kSubtext{0x55, 0x55, 0x55};
@@ -57,14 +58,14 @@ void set_font(cairo_t* cr, double size, bool bold = false) {
 
 double text_width(cairo_t* cr, const std::string& s) {
   cairo_text_extents_t te;
-  cairo_text_extents(cr, motion::escape_control(s).c_str(), &te);
+  cairo_text_extents(cr, base::escape_control(s).c_str(), &te);
   return te.x_advance;
 }
 
 // Draws `s` with its box's point (ax, ay) — 0 left/top, 0.5 centre, 1
 // right/bottom — at (x, y), turned by `angle` (radians, clockwise).
 void draw_text(cairo_t* cr, const std::string& s, double x, double y, double ax, double ay, double angle = 0) {
-  plot::draw_text_at(cr, motion::escape_control(s), x, y, ax, ay, angle);
+  plot::draw_text_at(cr, base::escape_control(s), x, y, ax, ay, angle);
 }
 
 // 12345 as "12,345".
@@ -146,7 +147,7 @@ Layout make_layout(cairo_t* cr, int width, int height, const std::string& title,
   l.right = width - st.pad() - 4 * st.s;
   l.top = band;
   l.bottom = height - st.pad() - 34 * st.s;
-  if (l.w() < 20 || l.h() < 20) throw Error("crowd render: the image is too small for the picture");
+  if (l.w() < 20 || l.h() < 20) throw base::Error("crowd render: the image is too small for the picture");
   return l;
 }
 
@@ -312,18 +313,18 @@ void draw_scale_bar(cairo_t* cr, const Layout& l, double px_per_m, const Style& 
 
 void check_options(const CrowdRenderOptions& o) {
   if (o.width < 100 || o.width > 8000 || o.height < 100 || o.height > 8000)
-    throw Error("crowd render: image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+    throw base::Error("crowd render: image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                 " is outside 100..8000 pixels");
   if (!(std::isfinite(o.radius) && o.radius > 0))
-    throw Error("crowd render: the collision radius must be a positive number of metres, got " + format_g(o.radius));
+    throw base::Error("crowd render: the collision radius must be a positive number of metres, got " + format_g(o.radius));
   if (!(std::isfinite(o.path_width_px) && o.path_width_px >= 0 && o.path_width_px <= 100))
-    throw Error("crowd render: the path width must be 0..100 pixels, got " + format_g(o.path_width_px));
+    throw base::Error("crowd render: the path width must be 0..100 pixels, got " + format_g(o.path_width_px));
 }
 
 void check_box(const Box& b, const char* what) {
   if (std::fabs(b.x0) > kMaxCoordinate || std::fabs(b.x1) > kMaxCoordinate || std::fabs(b.y0) > kMaxCoordinate ||
       std::fabs(b.y1) > kMaxCoordinate)
-    throw Error(std::string("crowd render: the ") + what + " reaches beyond ±1e9 (" + format_g(b.x0) + ".." +
+    throw base::Error(std::string("crowd render: the ") + what + " reaches beyond ±1e9 (" + format_g(b.x0) + ".." +
                 format_g(b.x1) + " x " + format_g(b.y0) + ".." + format_g(b.y1) + "); cannot draw it");
 }
 
@@ -631,7 +632,7 @@ std::string render_time_view(const Scene& s, const Scene* before, const CrowdRen
 }  // namespace
 
 Rgb character_colour(std::size_t c) {
-  const crowd::Rgb8 k = crowd::character_rgb(c);
+  const base::Rgb k = crowd::character_rgb(c);
   return {k.r, k.g, k.b};
 }
 
@@ -655,7 +656,7 @@ void free_drawing_caches() { plot::free_caches(); }
 
 void write_crowd_png(const Scene& scene, const Scene* before, const CrowdRenderOptions& options,
                      const std::string& path, CrowdPicture* picture) {
-  motion::write_file_atomic(path, render_crowd_png(scene, before, options, picture));
+  base::write_file_atomic(path, render_crowd_png(scene, before, options, picture));
 }
 
 }  // namespace troupe::app

@@ -18,7 +18,7 @@
 // uneven ticks), the before scene's tracks in grey underneath, time cages
 // when `cages` is set.
 //
-// Errors (motion::Error): an image size outside 100..8000 pixels, a radius
+// Errors (base::Error): an image size outside 100..8000 pixels, a radius
 // that is not positive and finite, an invalid scene (SceneError), a scene
 // too large to draw (beyond ±1e9 m or s), a PNG that cannot be written.
 #pragma once
@@ -69,7 +69,7 @@ inline constexpr plot::Rgb kCrowdCollision{0xD6, 0x27, 0x28};
 std::string render_crowd_png(const crowd::Scene& scene, const crowd::Scene* before, const CrowdRenderOptions& options,
                              CrowdPicture* picture = nullptr);
 
-// The same, written to `path` atomically (motion::write_file_atomic).
+// The same, written to `path` atomically (base::write_file_atomic).
 void write_crowd_png(const crowd::Scene& scene, const crowd::Scene* before, const CrowdRenderOptions& options,
                      const std::string& path, CrowdPicture* picture = nullptr);
 

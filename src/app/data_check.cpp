@@ -1,4 +1,5 @@
 #include "app/data_check.h"
+#include "base/clock.h"
 
 #include <algorithm>
 #include <chrono>
@@ -8,7 +9,7 @@
 
 #include "crowd/obsmat.h"
 #include "motion/bvh.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/fk.h"
 
 namespace troupe::app {
@@ -22,7 +23,7 @@ enum class Kind { Bvh, Obsmat, Groups };
 double round_trip_error(const motion::Clip& clip, const std::string& name) {
   const motion::Clip back = motion::parse_bvh(motion::write_bvh(clip), name + " (written back)");
   if (back.frame_count() != clip.frame_count() || back.joint_count() != clip.joint_count())
-    throw motion::Error("round trip changed the frame or joint count");
+    throw base::Error("round trip changed the frame or joint count");
   return motion::max_joint_distance(clip, back);
 }
 
@@ -68,7 +69,7 @@ DataCheckReport check_data_folder(const std::string& folder, const DataCheckOpti
       for (const auto& o : obs) ids.insert(o.id);
       r.observations += static_cast<long long>(obs.size());
       r.pedestrians += static_cast<long long>(ids.size());
-    } catch (const motion::Error& e) {
+    } catch (const base::Error& e) {
       r.failures.push_back({rel, e.what()});
     }
   }
@@ -103,13 +104,13 @@ DataCheckReport check_data_folder(const std::string& folder, const DataCheckOpti
                                            ", which obsmat.txt beside it does not have"});
         }
       }
-    } catch (const motion::Error& e) {
+    } catch (const base::Error& e) {
       r.failures.push_back({rel, e.what()});
     }
     ++done;
     if (options.progress) options.progress(done, total, rel);
   }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.seconds = base::seconds_since(t0);
   return r;
 }
 

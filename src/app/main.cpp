@@ -5,7 +5,7 @@
 #include <exception>
 
 #include "app/commands.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
-  } catch (const troupe::motion::Error& e) {
+  } catch (const troupe::base::Error& e) {
     fmt::print(stderr, "troupe: error: {}\n", e.what());
     return 1;
   } catch (const std::exception& e) {

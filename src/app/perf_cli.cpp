@@ -9,7 +9,7 @@
 #include <map>
 #include <string>
 
-#include "motion/error.h"
+#include "base/error.h"
 #include "perf/evaluation.h"
 
 namespace troupe::app {
@@ -35,7 +35,7 @@ std::vector<std::string> held_out_clips(const std::string& split, const std::str
         path = c;
         break;
       }
-    if (path.empty()) throw motion::Error("no split file: give one with --split (the project ships splits/perf-default.txt)");
+    if (path.empty()) throw base::Error("no split file: give one with --split (the project ships splits/perf-default.txt)");
   }
   return perf::read_split_file(path, data);
 }

@@ -21,7 +21,7 @@ perf::PerformerOptions default_performer();
 
 // The held-out clips (absolute BVH paths): those of the split file given,
 // else of the project's default split (splits/perf-default.txt). Throws
-// motion::Error when no split file is found.
+// base::Error when no split file is found.
 std::vector<std::string> held_out_clips(const std::string& split, const std::string& data);
 
 void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o);

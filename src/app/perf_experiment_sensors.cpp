@@ -34,8 +34,8 @@
 #include "app/perf_report.h"
 #include "app/plot.h"
 #include "motion/bvh.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "motion/fk.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
@@ -116,7 +116,7 @@ struct SubsetResult {
 };
 
 std::string number(double v, int decimals, const std::string& what) {
-  if (!std::isfinite(v)) throw motion::Error("sensors: " + what + " is not a finite number");
+  if (!std::isfinite(v)) throw base::Error("sensors: " + what + " is not a finite number");
   return fmt::format("{:.{}f}", v, decimals);
 }
 
@@ -241,13 +241,13 @@ std::string make_finding(const std::vector<SubsetResult>& rs, const ExperimentCo
 }  // namespace
 
 ExperimentResult run_sensors_experiment(const ExperimentContext& ctx) {
-  if (ctx.test_clips.empty()) throw motion::Error("sensors: no held-out test clips");
-  if (ctx.db_files.empty()) throw motion::Error("sensors: no database clips");
-  if (ctx.out_dir.empty()) throw motion::Error("sensors: no output folder");
+  if (ctx.test_clips.empty()) throw base::Error("sensors: no held-out test clips");
+  if (ctx.db_files.empty()) throw base::Error("sensors: no database clips");
+  if (ctx.out_dir.empty()) throw base::Error("sensors: no output folder");
   std::error_code ec;
   fs::create_directories(ctx.out_dir, ec);
   if (!fs::is_directory(ctx.out_dir))
-    throw motion::Error("sensors: cannot create the output folder " + ctx.out_dir + (ec ? ": " + ec.message() : ""));
+    throw base::Error("sensors: cannot create the output folder " + ctx.out_dir + (ec ? ": " + ec.message() : ""));
 
   // The subsets, by sensor count, then in layout order of their masks.
   std::vector<Mask> masks;
@@ -353,7 +353,7 @@ ExperimentResult run_sensors_experiment(const ExperimentContext& ctx) {
     csv += fmt::format("{},{},{},{},{},{}\n", csv_field(r.label), r.count, number(r.mjae_deg, 4, r.label + " mjae_deg"),
                        number(r.mpjpe_cm, 4, r.label + " mpjpe_cm"), number(r.ee_cm, 4, r.label + " ee_cm"),
                        number(r.jitter, 1, r.label + " jitter"));
-  motion::write_file_atomic(out("sensors.csv"), csv);
+  base::write_file_atomic(out("sensors.csv"), csv);
   res.files.push_back("sensors.csv");
 
   std::string mcsv = "sensors,count,motion,clips,frames,mjae_deg,mpjpe_cm\n";
@@ -363,7 +363,7 @@ ExperimentResult run_sensors_experiment(const ExperimentContext& ctx) {
         mcsv += fmt::format("{},{},{},{},{},{},{}\n", csv_field(r.label), r.count, kMotionNames[u], r.motion_clips[u],
                             r.motion_frames[u], number(r.motion_mjae[u], 4, r.label + " mjae_deg"),
                             number(r.motion_mpjpe[u], 4, r.label + " mpjpe_cm"));
-  motion::write_file_atomic(out("sensors_motions.csv"), mcsv);
+  base::write_file_atomic(out("sensors_motions.csv"), mcsv);
   res.files.push_back("sensors_motions.csv");
 
   // The chart: subsets sorted by joint angle error.
@@ -385,7 +385,7 @@ ExperimentResult run_sensors_experiment(const ExperimentContext& ctx) {
   res.files.push_back("sensors.png");
 
   res.finding = make_finding(results, ctx, setup.test_clips.size(), test_frames, clips.size(), db_frames, setup.max_frames);
-  motion::write_file_atomic(out("finding.md"), res.finding + "\n");
+  base::write_file_atomic(out("finding.md"), res.finding + "\n");
   res.files.push_back("finding.md");
   return res;
 }

@@ -9,6 +9,8 @@
 // and jitter_truth cm/s³, jitter_ratio, ee_cm cm, ms_median and ms_p99 ms
 // per frame, held_frames, frames), then the experiment's own columns.
 #include "app/perf_experiment.h"
+#include "base/math.h"
+#include "base/clock.h"
 #include "app/spread.h"
 
 #include <fmt/core.h>
@@ -29,8 +31,8 @@
 #include "app/perf_report.h"
 #include "app/plot.h"
 #include "motion/bvh.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "perf/evaluation.h"
@@ -47,11 +49,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr double kPi = 3.14159265358979323846;
+using base::kPi;
 constexpr std::size_t kQuickTestClips = 3;   // --quick: test clips spread over the split
 constexpr std::size_t kQuickDbClips = 16;    // --quick: database clips spread over the others
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 
 std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
@@ -83,7 +84,7 @@ struct ClipSet {
 };
 
 ClipSet read_clips(const std::vector<std::string>& files, const std::string& what) {
-  if (files.empty()) throw motion::Error(what + ": no database clips to read");
+  if (files.empty()) throw base::Error(what + ": no database clips to read");
   ClipSet s;
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (i % 25 == 0) progress_line(fmt::format("{}: reading clip {}/{}", what, i + 1, files.size()));
@@ -140,14 +141,14 @@ struct Table {
 
 // A CSV number; a value that is not finite is refused (no NaN in outputs).
 std::string number(double v, int decimals, const std::string& what) {
-  if (!std::isfinite(v)) throw motion::Error(what + " is not a finite number (" + std::to_string(v) + ")");
+  if (!std::isfinite(v)) throw base::Error(what + " is not a finite number (" + std::to_string(v) + ")");
   return fmt::format("{:.{}f}", v, decimals);
 }
 
 std::string out_path(const ExperimentContext& ctx, const std::string& file) { return (fs::path(ctx.out_dir) / file).string(); }
 
 void write_text(const ExperimentContext& ctx, const std::string& file, const std::string& contents, ExperimentResult& res) {
-  motion::write_file_atomic(out_path(ctx, file), contents);
+  base::write_file_atomic(out_path(ctx, file), contents);
   res.files.push_back(file);
 }
 
@@ -157,7 +158,7 @@ void write_table(const ExperimentContext& ctx, const std::string& file, const Ta
   s += "\n";
   for (const Row& r : t.rows) {
     if (r.extra.size() != t.extra_columns.size())
-      throw motion::Error(file + ": row '" + r.label + "' has " + std::to_string(r.extra.size()) + " extra fields, the header " +
+      throw base::Error(file + ": row '" + r.label + "' has " + std::to_string(r.extra.size()) + " extra fields, the header " +
                           std::to_string(t.extra_columns.size()));
     const std::string w = file + ", row '" + r.label + "': ";
     const perf::Metrics& m = r.m;
@@ -293,7 +294,7 @@ ExperimentResult run_features_experiment(const ExperimentContext& ctx) {
     const std::string what = fmt::format("features {}/{} ({})", t.rows.size() + 1, combos.size() + (ctx.quick ? 0 : 1), label);
     const auto t0 = Clock::now();
     const perf::MotionDatabase db = build_db(set, w, what);
-    const double build_s = seconds_since(t0);
+    const double build_s = base::seconds_since(t0);
     const perf::EvalResult r = evaluate(ctx, db, clips, {{label, ctx.pipeline}}, what);
     test_frames = r.test_frames;
     test_clips = r.clips.size();
@@ -492,7 +493,7 @@ ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx) {
   for (const auto& [type, count] : parts) {
     const auto src = std::find_if(ctx.db_files.begin(), ctx.db_files.end(), [&](const std::string& p) { return content_type(p) == type; });
     if (src == ctx.db_files.end())
-      throw motion::Error("sparse-db: no database clip of content type '" + type +
+      throw base::Error("sparse-db: no database clip of content type '" + type +
                           "' (a file named *_" + type + "_*.bvh outside the split) in " + ctx.data + "/mocap");
     int stride = 1;
     set.clips.push_back(subsample(motion::read_bvh_file(*src), count, stride));
@@ -506,7 +507,7 @@ ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx) {
         tests.push_back(t);
         any = true;
       }
-    if (!any) throw motion::Error("sparse-db: the split has no held-out clip of content type '" + type + "' to test on");
+    if (!any) throw base::Error("sparse-db: the split has no held-out clip of content type '" + type + "' to test on");
   }
   const perf::MotionDatabase db = build_db(set, perf::FeatureWeights{}, "sparse-db", "scan");
   perf::PipelineOptions base = ctx.pipeline;
@@ -791,7 +792,7 @@ Timing time_queries(const perf::KnnIndex& index, const std::vector<float>& queri
   for (std::size_t q = 0; q < Q; ++q) {
     const auto t0 = Clock::now();
     index.query(queries.data() + q * static_cast<std::size_t>(D), k, out.data());
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    ms.push_back(base::ms_since(t0));
     if (found) std::copy(out.begin(), out.end(), found->begin() + static_cast<long>(q * uk));
   }
   return timing_of(std::move(ms));
@@ -872,7 +873,7 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
     }
     const auto t0 = Clock::now();
     const perf::MotionDatabase db = build_db(sub, perf::FeatureWeights{}, what);
-    const double build_s = seconds_since(t0);
+    const double build_s = base::seconds_since(t0);
 
     if (kin.empty()) kin = clip_kinematics(test, db.site_joints);
     const int D = db.space.query_dim();

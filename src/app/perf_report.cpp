@@ -8,8 +8,8 @@
 
 #include "app/plot.h"
 #include "app/spread.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "motion/fk.h"
 
 namespace troupe::app {
@@ -55,7 +55,7 @@ struct Writer {
   std::string dir;
   std::vector<std::string> written;
   void text(const std::string& name, const std::string& contents) {
-    motion::write_file_atomic((fs::path(dir) / name).string(), contents);
+    base::write_file_atomic((fs::path(dir) / name).string(), contents);
     written.push_back(name);
   }
   std::string path(const std::string& name) {
@@ -240,11 +240,11 @@ std::vector<std::string> write_eval_report(const std::string& dir, const perf::M
                                            const std::vector<perf::EvalVariant>& variants,
                                            const perf::EvalResult& result, const ReportInfo& info) {
   if (variants.size() != result.overall.size())
-    throw motion::Error("report: " + std::to_string(variants.size()) + " methods but results for " +
+    throw base::Error("report: " + std::to_string(variants.size()) + " methods but results for " +
                         std::to_string(result.overall.size()));
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw motion::Error("cannot create the report folder " + dir + ": " + ec.message());
+  if (ec || !fs::is_directory(dir)) throw base::Error("cannot create the report folder " + dir + ": " + ec.message());
   Writer w{dir, {}};
   write_csvs(w, db, variants, result);
   std::vector<std::string> sampled;

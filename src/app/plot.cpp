@@ -1,4 +1,5 @@
 #include "app/plot.h"
+#include "base/math.h"
 #include "app/cairo_canvas.h"
 
 #include <dlfcn.h>
@@ -15,20 +16,20 @@
 #include <memory>
 #include <optional>
 
-#include "motion/error.h"
-#include "motion/file_io.h"
-#include "motion/text.h"
+#include "base/error.h"
+#include "base/file_io.h"
+#include "base/text.h"
 
 namespace troupe::app::plot {
 
 namespace {
 
-using motion::Error;
+using base::Error;
 
 constexpr int kMinSize = 100;
 constexpr int kMaxSize = 8000;
 constexpr long long kMaxStripWidth = 32000;
-constexpr double kPi = 3.14159265358979323846;
+using base::kPi;
 
 // ---------------------------------------------------------------- colours
 
@@ -59,7 +60,7 @@ void set_colour(cairo_t* cr, Rgb c) { cairo_set_source_rgb(cr, c.r / 255.0, c.g 
 
 void check_size(int width, int height, const char* what) {
   if (width < kMinSize || width > kMaxSize || height < kMinSize || height > kMaxSize)
-    throw Error(std::string(what) + " size " + std::to_string(width) + "x" + std::to_string(height) +
+    throw base::Error(std::string(what) + " size " + std::to_string(width) + "x" + std::to_string(height) +
                 " is outside " + std::to_string(kMinSize) + ".." + std::to_string(kMaxSize) + " pixels");
 }
 
@@ -95,7 +96,7 @@ Style style_for(double width, double height, double ref_width, double ref_height
 // ---------------------------------------------------------------- text
 
 // Untrusted text made safe for cairo: control bytes and bytes that are not UTF-8 become \xNN.
-std::string safe(const std::string& s) { return motion::escape_control(s); }
+std::string safe(const std::string& s) { return base::escape_control(s); }
 
 void set_font(cairo_t* cr, Font f) {
   cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL,
@@ -467,18 +468,18 @@ std::vector<Run> series_runs(const Series& s, bool log_x, bool log_y) {
 // The runs of every series, after checking the chart has something to draw.
 std::vector<std::vector<Run>> chart_runs(const LineChart& c) {
   const std::string name = chart_name("line chart", c.title);
-  if (c.series.empty()) throw Error(name + ": nothing to plot (no series)");
+  if (c.series.empty()) throw base::Error(name + ": nothing to plot (no series)");
   std::vector<std::vector<Run>> all;
   bool any = false;
   for (const Series& s : c.series) {
     if (s.x.size() != s.y.size())
-      throw Error(name + ": series '" + safe(s.name) + "' has " + std::to_string(s.x.size()) + " x values but " +
+      throw base::Error(name + ": series '" + safe(s.name) + "' has " + std::to_string(s.x.size()) + " x values but " +
                   std::to_string(s.y.size()) + " y values");
     all.push_back(series_runs(s, c.log_x, c.log_y));
     any = any || !all.back().empty();
   }
   if (!any)
-    throw Error(name + ": nothing to plot (no finite point" +
+    throw base::Error(name + ": nothing to plot (no finite point" +
                 std::string(c.log_x || c.log_y ? ", or none > 0 on the log axes)" : ")"));
   return all;
 }
@@ -552,16 +553,16 @@ void draw_all_runs(cairo_t* cr, const Frame& f, const std::vector<std::vector<Ru
 
 void check_bars(const BarChart& c) {
   const std::string name = chart_name("bar chart", c.title);
-  if (c.series.empty()) throw Error(name + ": nothing to plot (no series)");
-  if (c.categories.empty()) throw Error(name + ": nothing to plot (no categories)");
+  if (c.series.empty()) throw base::Error(name + ": nothing to plot (no series)");
+  if (c.categories.empty()) throw base::Error(name + ": nothing to plot (no categories)");
   bool any = false;
   for (const BarSeries& s : c.series) {
     if (s.values.size() != c.categories.size())
-      throw Error(name + ": series '" + safe(s.name) + "' has " + std::to_string(s.values.size()) + " values for " +
+      throw base::Error(name + ": series '" + safe(s.name) + "' has " + std::to_string(s.values.size()) + " values for " +
                   std::to_string(c.categories.size()) + " categories");
     any = any || std::any_of(s.values.begin(), s.values.end(), [](double v) { return std::isfinite(v); });
   }
-  if (!any) throw Error(name + ": nothing to plot (no finite value)");
+  if (!any) throw base::Error(name + ": nothing to plot (no finite value)");
 }
 
 // The value range of the bars, always including 0; headroom for value labels.
@@ -720,21 +721,21 @@ std::string figure_name(std::size_t panel, const std::string& label, std::size_t
 void check_figure(const StickFigure& f, const std::string& name) {
   const std::size_t n = f.joints.size();
   if (f.parents.size() != n)
-    throw Error(name + ": " + std::to_string(f.parents.size()) + " parent indices for " + std::to_string(n) +
+    throw base::Error(name + ": " + std::to_string(f.parents.size()) + " parent indices for " + std::to_string(n) +
                 " joints");
   for (std::size_t j = 0; j < n; ++j) {
     const int p = f.parents[j];
     if (p < -1 || p >= static_cast<int>(n) || p == static_cast<int>(j))
-      throw Error(name + ": parent index " + std::to_string(p) + " of joint " + std::to_string(j) +
+      throw base::Error(name + ": parent index " + std::to_string(p) + " of joint " + std::to_string(j) +
                   " is out of range (-1.." + std::to_string(static_cast<long>(n) - 1) + ", not the joint itself)");
   }
   if (n > 0 && std::find(f.parents.begin(), f.parents.end(), -1) == f.parents.end())
-    throw Error(name + ": no root joint (parent index -1)");
+    throw base::Error(name + ": no root joint (parent index -1)");
 }
 
 void check_strip(const FigureStrip& s) {
   const std::string name = chart_name("figure strip", s.title);
-  if (s.panels.empty()) throw Error(name + ": nothing to plot (no panels)");
+  if (s.panels.empty()) throw base::Error(name + ": nothing to plot (no panels)");
   bool any = false;
   for (std::size_t p = 0; p < s.panels.size(); ++p)
     for (std::size_t k = 0; k < s.panels[p].figures.size(); ++k) {
@@ -742,7 +743,7 @@ void check_strip(const FigureStrip& s) {
       check_figure(f, figure_name(p, s.panels[p].label, k));
       any = any || std::any_of(f.joints.begin(), f.joints.end(), [](const auto& v) { return motion::is_finite(v); });
     }
-  if (!any) throw Error(name + ": nothing to plot (no finite joint position)");
+  if (!any) throw base::Error(name + ": nothing to plot (no finite joint position)");
 }
 
 // A joint in the view plane: h to the right, v up (cm).
@@ -914,7 +915,7 @@ Rgb truth_colour() { return kTruth; }
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
   const auto bad_range = [lo, hi] {
-    return Error("cannot place ticks on the range " + format_general(lo, 6) + " .. " + format_general(hi, 6));
+    return base::Error("cannot place ticks on the range " + format_general(lo, 6) + " .. " + format_general(hi, 6));
   };
   if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi || !std::isfinite(hi - lo)) throw bad_range();
   if (hi - lo <= std::max(std::fabs(lo), std::fabs(hi)) * 1e-12) {  // one value, up to rounding
@@ -977,7 +978,7 @@ std::string render_figure_strip_png(const FigureStrip& strip, int panel_width, i
   check_size(panel_width, height, "figure strip panel");
   const long long total = static_cast<long long>(panel_width) * static_cast<long long>(strip.panels.size());
   if (total > kMaxStripWidth)
-    throw Error("figure strip of " + std::to_string(strip.panels.size()) + " panels would be " +
+    throw base::Error("figure strip of " + std::to_string(strip.panels.size()) + " panels would be " +
                 std::to_string(total) + " pixels wide, more than " + std::to_string(kMaxStripWidth));
   check_strip(strip);
   const int width = static_cast<int>(total);
@@ -995,15 +996,15 @@ std::string render_figure_strip_png(const FigureStrip& strip, int panel_width, i
 }
 
 void write_line_chart_png(const LineChart& chart, const std::string& path, int width, int height) {
-  motion::write_file_atomic(path, render_line_chart_png(chart, width, height));
+  base::write_file_atomic(path, render_line_chart_png(chart, width, height));
 }
 
 void write_bar_chart_png(const BarChart& chart, const std::string& path, int width, int height) {
-  motion::write_file_atomic(path, render_bar_chart_png(chart, width, height));
+  base::write_file_atomic(path, render_bar_chart_png(chart, width, height));
 }
 
 void write_figure_strip_png(const FigureStrip& strip, const std::string& path, int panel_width, int height) {
-  motion::write_file_atomic(path, render_figure_strip_png(strip, panel_width, height));
+  base::write_file_atomic(path, render_figure_strip_png(strip, panel_width, height));
 }
 
 void free_caches() {

@@ -7,7 +7,7 @@
 // skipped, and a series of only such values counts as empty. Text is drawn
 // with a sans font; bytes that are not UTF-8 are shown as \xNN.
 //
-// Errors (all motion::Error, the message names the chart part at fault): an
+// Errors (all base::Error, the message names the chart part at fault): an
 // empty chart (no series, or no finite point), x and y of a series of
 // different sizes, a bar series whose value count differs from the category
 // count, an image size outside 100..8000 pixels, and a stick figure whose
@@ -87,7 +87,7 @@ Rgb truth_colour();
 // "Nice" tick positions covering [lo, hi]: multiples of a step 1, 2 or 5 × 10^k
 // chosen to give about `target` intervals; the first tick is <= lo and the last
 // >= hi (target is clamped to 1..500). A degenerate range (lo == hi) is widened
-// around lo. Throws motion::Error when lo or hi is not finite, lo > hi, or a
+// around lo. Throws base::Error when lo or hi is not finite, lo > hi, or a
 // tick would not be a finite double (a range reaching near ±1.8e308).
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 
@@ -97,7 +97,7 @@ std::string render_bar_chart_png(const BarChart& chart, int width = 960, int hei
 // The strip is panel_width × panels wide (at most 32000 pixels).
 std::string render_figure_strip_png(const FigureStrip& strip, int panel_width = 220, int height = 420);
 
-// The same, written to `path` atomically (motion::write_file_atomic).
+// The same, written to `path` atomically (base::write_file_atomic).
 void write_line_chart_png(const LineChart& chart, const std::string& path, int width = 960, int height = 540);
 void write_bar_chart_png(const BarChart& chart, const std::string& path, int width = 960, int height = 540);
 void write_figure_strip_png(const FigureStrip& strip, const std::string& path, int panel_width = 220,

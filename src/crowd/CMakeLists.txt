@@ -22,7 +22,6 @@ add_library(troupe_crowd STATIC
   edit_ops.cpp
   edit_session.cpp
   import.cpp
-  json_read.cpp
   laplacian_editor.cpp
   obsmat.cpp
   obstacle_push.cpp

@@ -30,7 +30,7 @@ struct TriangulateOptions {
 };
 
 // Constrained Delaunay triangulation of the cage polygon (CGAL). Throws
-// motion::Error when the polygon has fewer than 3 vertices, a non-finite
+// base::Error when the polygon has fewer than 3 vertices, a non-finite
 // or repeated vertex, intersecting edges (naming them) or no area. A
 // clockwise polygon is accepted and reversed in the result.
 CageMesh triangulate_cage(const std::vector<Vec2>& boundary, const TriangulateOptions& options = {});

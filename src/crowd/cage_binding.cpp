@@ -35,8 +35,8 @@ Vec2 cage_plane_position(const Scene& scene, CageDomain domain, PointRef p) {
 }
 
 CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOptions& o) {
-  if (!std::isfinite(o.padding)) throw motion::Error("cage: padding must be finite");
-  if (shape.boundary.size() < 3) throw motion::Error("cage: fewer than 3 boundary vertices");
+  if (!std::isfinite(o.padding)) throw base::Error("cage: padding must be finite");
+  if (shape.boundary.size() < 3) throw base::Error("cage: fewer than 3 boundary vertices");
   CageBinding b;
   b.domain = shape.domain;
   b.rest = shape.boundary;
@@ -98,7 +98,7 @@ CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOpti
       k = e + 1;
     }
   }
-  if (b.points.empty()) throw motion::Error("cage: encloses no path point");
+  if (b.points.empty()) throw base::Error("cage: encloses no path point");
 
   b.weights.resize(b.points.size() * static_cast<std::size_t>(m));
   std::vector<double> lambda(static_cast<std::size_t>(m));
@@ -106,7 +106,7 @@ CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOpti
     mean_value_coordinates(b.rest.data(), m, b.base[r], lambda.data());
     for (int i = 0; i < m; ++i) {
       const double w = b.gamma[r] * lambda[i];
-      if (!std::isfinite(w)) throw motion::Error("cage: mean value coordinates are not finite (degenerate cage)");
+      if (!std::isfinite(w)) throw base::Error("cage: mean value coordinates are not finite (degenerate cage)");
       b.weights[r * m + i] = static_cast<float>(w);
     }
   }
@@ -114,10 +114,10 @@ CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOpti
 }
 
 void CageDeformJob::Validate() const {
-  if (!binding || !deformed || !out) throw motion::Error("cage deform: null input or output");
+  if (!binding || !deformed || !out) throw base::Error("cage deform: null input or output");
   for (int i = 0; i < binding->boundary_count(); ++i)
     if (!std::isfinite(deformed[i].x) || !std::isfinite(deformed[i].y))
-      throw motion::Error("cage deform: boundary vertex " + std::to_string(i) + " is not finite");
+      throw base::Error("cage deform: boundary vertex " + std::to_string(i) + " is not finite");
 }
 
 void CageDeformJob::Run() const {
@@ -155,7 +155,7 @@ void CageDeformJob::Run() const {
 }
 
 std::vector<Vec2*> cage_point_slots(const CageBinding& b, Scene& scene) {
-  if (b.domain != CageDomain::space) throw motion::Error("cage: point slots are for space cages");
+  if (b.domain != CageDomain::space) throw base::Error("cage: point slots are for space cages");
   std::vector<Vec2*> slots(b.points.size());
   for (std::size_t r = 0; r < b.points.size(); ++r)
     slots[r] = &scene.characters[static_cast<std::size_t>(b.points[r].character)].path[static_cast<std::size_t>(b.points[r].index)];
@@ -163,7 +163,7 @@ std::vector<Vec2*> cage_point_slots(const CageBinding& b, Scene& scene) {
 }
 
 void apply_cage_displacements(const CageBinding& b, const std::vector<Vec2>& d, Scene& scene) {
-  if (d.size() != b.points.size()) throw motion::Error("cage: displacement count does not match the enclosed points");
+  if (d.size() != b.points.size()) throw base::Error("cage: displacement count does not match the enclosed points");
   if (b.domain == CageDomain::time) {
     // Check monotone time first so a failure leaves the scene unchanged.
     for (std::size_t r = 0; r < b.points.size(); ++r) {
@@ -175,10 +175,10 @@ void apply_cage_displacements(const CageBinding& b, const std::vector<Vec2>& d, 
         return rr >= 0 ? b.base[rr].x + d[rr].x : c.time[k];
       };
       if (!std::isfinite(t) || (p.index > 0 && !(t > at(p.index - 1))))
-        throw motion::Error("time cage: character " + std::to_string(p.character) + " (id " + std::to_string(c.id) +
+        throw base::Error("time cage: character " + std::to_string(p.character) + " (id " + std::to_string(c.id) +
                             "): time would stop increasing at point " + std::to_string(p.index));
       if (p.index + 1 < static_cast<int>(c.time.size()) && !(at(p.index + 1) > t))
-        throw motion::Error("time cage: character " + std::to_string(p.character) + " (id " + std::to_string(c.id) +
+        throw base::Error("time cage: character " + std::to_string(p.character) + " (id " + std::to_string(c.id) +
                             "): time would stop increasing at point " + std::to_string(p.index + 1));
     }
     for (std::size_t r = 0; r < b.points.size(); ++r)
@@ -187,7 +187,7 @@ void apply_cage_displacements(const CageBinding& b, const std::vector<Vec2>& d, 
   }
   for (std::size_t r = 0; r < b.points.size(); ++r) {
     const Vec2 p = b.base[r] + d[r];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw motion::Error("cage: a displaced point is not finite");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw base::Error("cage: a displaced point is not finite");
   }
   for (std::size_t r = 0; r < b.points.size(); ++r)
     scene.characters[b.points[r].character].path[b.points[r].index] = b.base[r] + d[r];

@@ -41,7 +41,7 @@ struct CageBinding {
 };
 
 // Finds the enclosed points of `shape` in the scene and their coordinates.
-// Throws motion::Error when the cage encloses no point or the padding is
+// Throws base::Error when the cage encloses no point or the padding is
 // not finite.
 CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOptions& options = {});
 
@@ -57,7 +57,7 @@ struct CageDeformJob {
   // Optional (space cages): also write base + displacement straight into
   // these path points (#E, row order; cage_point_slots), in the same pass.
   Vec2* const* write_to = nullptr;
-  void Validate() const;            // throws motion::Error on null or size mismatch
+  void Validate() const;            // throws base::Error on null or size mismatch
   void Run() const;
 };
 
@@ -67,7 +67,7 @@ struct CageDeformJob {
 std::vector<Vec2*> cage_point_slots(const CageBinding& binding, Scene& scene);
 
 // Writes base + displacement into the scene's paths (space) or time tracks
-// (time). Throws motion::Error if a time track would stop increasing
+// (time). Throws base::Error if a time track would stop increasing
 // (the scene is then unchanged).
 void apply_cage_displacements(const CageBinding& binding, const std::vector<Vec2>& displacement, Scene& scene);
 

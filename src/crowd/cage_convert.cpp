@@ -73,9 +73,9 @@ const char* name(CageDomain d) { return d == CageDomain::space ? "space" : "time
 }  // namespace
 
 CageShape convert_cage(const Scene& scene, const CageShape& from, CageDomain to, const HullOptions& hull) {
-  if (from.domain == to) throw motion::Error(std::string("convert cage: the cage is already a ") + name(to) + " cage");
+  if (from.domain == to) throw base::Error(std::string("convert cage: the cage is already a ") + name(to) + " cage");
   if (!(std::isfinite(hull.margin) && hull.margin > 0))
-    throw motion::Error("convert cage: margin must be positive and finite, got " + std::to_string(hull.margin));
+    throw base::Error("convert cage: margin must be positive and finite, got " + std::to_string(hull.margin));
   const CageBinding b = bind_cage(scene, from, BindOptions{0});
   CageShape out;
   out.domain = to;

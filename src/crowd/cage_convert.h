@@ -25,7 +25,7 @@ namespace troupe::crowd {
 //    points. Otherwise, the concave hull of the points (time, row) with
 //    `hull` (the margin then in seconds and rows alike), which may also
 //    enclose tracks between the selected rows.
-// Throws motion::Error when `from` already lies in `to`, encloses no
+// Throws base::Error when `from` already lies in `to`, encloses no
 // point, or the hull cannot be made.
 CageShape convert_cage(const Scene& scene, const CageShape& from, CageDomain to, const HullOptions& hull = {});
 

@@ -100,7 +100,7 @@ std::string cage_name(int k) { return "cage " + std::to_string(k); }
 
 void check_index(const Scene& scene, int k, const char* op) {
   if (k < 0 || k >= static_cast<int>(scene.cages.size()))
-    throw motion::Error(std::string(op) + ": no " + cage_name(k) + " (the scene has " +
+    throw base::Error(std::string(op) + ": no " + cage_name(k) + " (the scene has " +
                         std::to_string(scene.cages.size()) + (scene.cages.size() == 1 ? " cage)" : " cages)"));
 }
 
@@ -108,8 +108,8 @@ void check_index(const Scene& scene, int k, const char* op) {
 std::vector<PointRef> enclosed(const Scene& scene, int k, const char* op) {
   try {
     return bind_cage(scene, scene.cages[k], {0}).points;
-  } catch (const motion::Error& e) {
-    throw motion::Error(std::string(op) + ": " + cage_name(k) + ": " + e.what());
+  } catch (const base::Error& e) {
+    throw base::Error(std::string(op) + ": " + cage_name(k) + ": " + e.what());
   }
 }
 
@@ -127,8 +127,8 @@ std::vector<PointRef> lasso_selection(const Scene& scene, const std::vector<Vec2
                                       const std::string& op) {
   try {
     return select_points(scene, lasso, domain);
-  } catch (const motion::Error& e) {
-    throw motion::Error(op + ": " + e.what());
+  } catch (const base::Error& e) {
+    throw base::Error(op + ": " + e.what());
   }
 }
 
@@ -141,12 +141,12 @@ double distance_to_polyline(const std::vector<Vec2>& line, Vec2 p) {
 }  // namespace
 
 std::array<std::vector<Vec2>, 2> split_polygon(const std::vector<Vec2>& polygon, const std::vector<Vec2>& polyline) {
-  if (polygon.size() < 3) throw motion::Error("cut: the polygon has fewer than 3 vertices");
+  if (polygon.size() < 3) throw base::Error("cut: the polygon has fewer than 3 vertices");
   if (polyline.size() < 2)
-    throw motion::Error("cut: the polyline needs at least 2 vertices, got " + std::to_string(polyline.size()));
+    throw base::Error("cut: the polyline needs at least 2 vertices, got " + std::to_string(polyline.size()));
   for (std::size_t k = 0; k < polyline.size(); ++k)
     if (!std::isfinite(polyline[k].x) || !std::isfinite(polyline[k].y))
-      throw motion::Error("cut: polyline vertex " + std::to_string(k) + " is not finite");
+      throw base::Error("cut: polyline vertex " + std::to_string(k) + " is not finite");
   std::vector<Vec2> poly = polygon;
   if (signed_area2(poly) < 0) std::reverse(poly.begin(), poly.end());
   const double size = extent_of(poly), tol = 1e-9 * size;
@@ -165,13 +165,13 @@ std::array<std::vector<Vec2>, 2> split_polygon(const std::vector<Vec2>& polygon,
     }
   }
   if (chords == 0)
-    throw motion::Error("cut: the polyline does not cross the cage (it meets its boundary " +
+    throw base::Error("cut: the polyline does not cross the cage (it meets its boundary " +
                         std::to_string(cs.size()) + (cs.size() == 1 ? " time)" : " times)"));
   if (chords > 1)
-    throw motion::Error("cut: the polyline crosses the cage " + std::to_string(chords) +
+    throw base::Error("cut: the polyline crosses the cage " + std::to_string(chords) +
                         " times; it must enter and leave it once");
   const Crossing A = cs[first], B = cs[first + 1];
-  if (norm(A.pos - B.pos) < tol) throw motion::Error("cut: the seam starts and ends at the same point");
+  if (norm(A.pos - B.pos) < tol) throw base::Error("cut: the seam starts and ends at the same point");
   std::vector<Vec2> seam{A.pos};
   for (int k = static_cast<int>(std::floor(A.along)) + 1; k < static_cast<int>(polyline.size()); ++k) {
     if (k <= A.along + 1e-12) continue;
@@ -190,7 +190,7 @@ std::array<std::vector<Vec2>, 2> split_polygon(const std::vector<Vec2>& polygon,
     const char* name = s == 0 ? "left" : "right";
     if (side[s].size() < 3 || !first_self_intersection(side[s]).none() ||
         !(signed_area2(side[s]) > 1e-12 * size * size))
-      throw motion::Error(std::string("cut: the side on the polyline's ") + name +
+      throw base::Error(std::string("cut: the side on the polyline's ") + name +
                           " is not a simple polygon (the polyline runs along the cage's boundary or crosses itself "
                           "inside it)");
   }
@@ -201,7 +201,7 @@ std::array<int, 2> cut_cage(Scene& scene, int k, const std::vector<Vec2>& polyli
   check_index(scene, k, "cut");
   const CageShape& cage = scene.cages[k];
   if (cage.boundary.size() < 3 || !first_self_intersection(cage.boundary).none())
-    throw motion::Error("cut: " + cage_name(k) + " is not a simple polygon");
+    throw base::Error("cut: " + cage_name(k) + " is not a simple polygon");
   const std::vector<PointRef> pts = enclosed(scene, k, "cut");
   const std::vector<Vec2> pos = plane_positions(scene, pts, cage.domain);
   const double size = extent_of(cage.boundary), tol = 1e-9 * size;
@@ -209,10 +209,10 @@ std::array<int, 2> cut_cage(Scene& scene, int k, const std::vector<Vec2>& polyli
   std::array<std::vector<Vec2>, 2> side;
   try {
     side = split_polygon(cage.boundary, polyline);
-  } catch (const motion::Error& e) {
+  } catch (const base::Error& e) {
     std::string what = e.what();
     if (what.rfind("cut: ", 0) == 0) what.erase(0, 5);
-    throw motion::Error("cut: " + cage_name(k) + ": " + what);
+    throw base::Error("cut: " + cage_name(k) + ": " + what);
   }
   // The seam runs from side[0][0] (A) to side[1][0] (B); shift it right
   // while it passes through an enclosed point or a point is not in
@@ -237,17 +237,17 @@ std::array<int, 2> cut_cage(Scene& scene, int k, const std::vector<Vec2>& polyli
     for (Vec2& v : moved) v = v + shift * right;
     try {
       side = split_polygon(cage.boundary, moved);
-    } catch (const motion::Error&) {
+    } catch (const base::Error&) {
       continue;
     }
     ok = clean(side);
   }
-  if (!ok) throw motion::Error("cut: " + cage_name(k) + ": the seam passes through path points and cannot be moved off them");
+  if (!ok) throw base::Error("cut: " + cage_name(k) + ": the seam passes through path points and cannot be moved off them");
   for (int s = 0; s < 2; ++s) {
     bool any = false;
     for (const Vec2& p : pos) any = any || point_in_polygon(side[s], p);
     if (!any)
-      throw motion::Error("cut: " + cage_name(k) + ": the side on the polyline's " + (s == 0 ? "left" : "right") +
+      throw base::Error("cut: " + cage_name(k) + ": the side on the polyline's " + (s == 0 ? "left" : "right") +
                           " encloses no path point");
   }
   const CageDomain domain = cage.domain;
@@ -260,18 +260,18 @@ std::array<int, 2> cut_cage(Scene& scene, int k, const std::vector<Vec2>& polyli
 int merge_cages(Scene& scene, int a, int b, const HullOptions& hull) {
   check_index(scene, a, "merge");
   check_index(scene, b, "merge");
-  if (a == b) throw motion::Error("merge: " + cage_name(a) + " cannot be merged with itself");
+  if (a == b) throw base::Error("merge: " + cage_name(a) + " cannot be merged with itself");
   const CageDomain domain = scene.cages[a].domain;
   if (scene.cages[b].domain != domain)
-    throw motion::Error("merge: " + cage_name(a) + " is a " + (domain == CageDomain::space ? "space" : "time") +
+    throw base::Error("merge: " + cage_name(a) + " is a " + (domain == CageDomain::space ? "space" : "time") +
                         " cage and " + cage_name(b) + " a " + (domain == CageDomain::space ? "time" : "space") +
                         " cage; only cages of the same domain merge");
   const std::vector<PointRef> all = sorted_union(enclosed(scene, a, "merge"), enclosed(scene, b, "merge"));
   CageShape merged;
   try {
     merged = cage_around(scene, all, domain, hull);
-  } catch (const motion::Error& e) {
-    throw motion::Error(std::string("merge: ") + e.what());
+  } catch (const base::Error& e) {
+    throw base::Error(std::string("merge: ") + e.what());
   }
   const int lo = std::min(a, b), hi = std::max(a, b);
   scene.cages[lo] = std::move(merged);
@@ -285,12 +285,12 @@ void append_to_cage(Scene& scene, int k, const std::vector<Vec2>& lasso, const H
   const std::string op = "append to " + cage_name(k);
   const std::vector<PointRef> have = enclosed(scene, k, "append");
   const std::vector<PointRef> all = sorted_union(have, lasso_selection(scene, lasso, domain, op));
-  if (all.size() == have.size()) throw motion::Error(op + ": the lasso selects no path point outside the cage");
+  if (all.size() == have.size()) throw base::Error(op + ": the lasso selects no path point outside the cage");
   CageShape grown;
   try {
     grown = cage_around(scene, all, domain, hull);
-  } catch (const motion::Error& e) {
-    throw motion::Error(op + ": " + e.what());
+  } catch (const base::Error& e) {
+    throw base::Error(op + ": " + e.what());
   }
   scene.cages[k] = std::move(grown);
 }
@@ -308,8 +308,8 @@ int crop_cage(Scene& scene, int k, const std::vector<Vec2>& lasso, const HullOpt
   std::vector<PointRef> keep, removed;
   for (const PointRef& p : have)
     (std::binary_search(cut.begin(), cut.end(), p, less) ? removed : keep).push_back(p);
-  if (removed.empty()) throw motion::Error(op + ": the lasso selects none of the cage's path points");
-  if (keep.empty()) throw motion::Error(op + ": the lasso selects every path point of the cage (delete it instead)");
+  if (removed.empty()) throw base::Error(op + ": the lasso selects none of the cage's path points");
+  if (keep.empty()) throw base::Error(op + ": the lasso selects every path point of the cage (delete it instead)");
   const std::vector<Vec2> gone = plane_positions(scene, removed, domain);
   CageShape best;
   int inside = -1;
@@ -318,8 +318,8 @@ int crop_cage(Scene& scene, int k, const std::vector<Vec2>& lasso, const HullOpt
     CageShape shape;
     try {
       shape = cage_around(scene, keep, domain, h);
-    } catch (const motion::Error& e) {
-      throw motion::Error(op + ": " + e.what());
+    } catch (const base::Error& e) {
+      throw base::Error(op + ": " + e.what());
     }
     int count = 0;
     for (const Vec2& p : gone) count += point_in_polygon(shape.boundary, p) ? 1 : 0;

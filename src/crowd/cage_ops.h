@@ -5,7 +5,7 @@
 //
 // Every operation works in the cage's own plane (ground plane in metres,
 // or time-track plane in (seconds, row)), validates its input first and
-// throws motion::Error naming the problem; on error the scene is left
+// throws base::Error naming the problem; on error the scene is left
 // unchanged. The enclosed points of a cage are those bind_cage finds
 // (cage_binding.h: even-odd rule, boundary inside). The cages an operation
 // produces are simple counter-clockwise polygons.
@@ -28,7 +28,7 @@ namespace troupe::crowd {
 // ignored, and so are stretches inside shorter than 1e-4 of the polygon's
 // size (the polyline grazing a corner); a crossing within 1e-9 of the
 // polygon's size of a vertex uses that vertex. A polyline running along
-// an edge does not cross it. Throws motion::Error when the polyline has a non-finite
+// an edge does not cross it. Throws base::Error when the polyline has a non-finite
 // vertex, does not cross the polygon (naming how often it meets the
 // boundary), crosses it into more than two pieces, or runs along the
 // boundary or crosses itself inside so a side is not a simple polygon.

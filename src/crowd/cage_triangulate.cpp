@@ -24,19 +24,19 @@ std::string pt(Vec2 p) { return "(" + std::to_string(p.x) + ", " + std::to_strin
 
 void check_polygon(const std::vector<Vec2>& b) {
   if (b.size() < 3)
-    throw motion::Error("cage: " + std::to_string(b.size()) + " boundary vertices, expected at least 3");
+    throw base::Error("cage: " + std::to_string(b.size()) + " boundary vertices, expected at least 3");
   for (std::size_t k = 0; k < b.size(); ++k)
     if (!std::isfinite(b[k].x) || !std::isfinite(b[k].y))
-      throw motion::Error("cage: boundary vertex " + std::to_string(k) + " is not finite " + pt(b[k]));
+      throw base::Error("cage: boundary vertex " + std::to_string(k) + " is not finite " + pt(b[k]));
   const EdgePair x = first_self_intersection(b);
   if (!x.none()) {
     if (x.first == x.second)
-      throw motion::Error("cage: boundary vertices " + std::to_string(x.first) + " and " +
+      throw base::Error("cage: boundary vertices " + std::to_string(x.first) + " and " +
                           std::to_string((x.first + 1) % b.size()) + " coincide at " + pt(b[x.first]));
-    throw motion::Error("cage: boundary edges " + std::to_string(x.first) + " and " + std::to_string(x.second) +
+    throw base::Error("cage: boundary edges " + std::to_string(x.first) + " and " + std::to_string(x.second) +
                         " intersect (the polygon is not simple)");
   }
-  if (!(std::abs(signed_area2(b)) > 1e-12)) throw motion::Error("cage: the boundary encloses no area");
+  if (!(std::abs(signed_area2(b)) > 1e-12)) throw base::Error("cage: the boundary encloses no area");
 }
 
 // Interior grid points at least spacing/2 from the boundary.
@@ -92,13 +92,13 @@ CageMesh triangulate_cage(const std::vector<Vec2>& boundary_in, const Triangulat
     const std::size_t before = cdt.number_of_vertices();
     handles[k] = cdt.insert(K::Point_2(mesh.vertices[k].x, mesh.vertices[k].y));
     if (cdt.number_of_vertices() == before)
-      throw motion::Error("cage: vertex " + std::to_string(k) + " coincides with vertex " +
+      throw base::Error("cage: vertex " + std::to_string(k) + " coincides with vertex " +
                           std::to_string(handles[k]->info()));
     handles[k]->info() = static_cast<int>(k);
   }
   for (int k = 0; k < m; ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % m]);
   if (cdt.number_of_vertices() != mesh.vertices.size())
-    throw motion::Error("cage: the triangulation added vertices (the boundary touches itself)");
+    throw base::Error("cage: the triangulation added vertices (the boundary touches itself)");
 
   std::map<std::pair<int, int>, int> edge_index;
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
@@ -121,7 +121,7 @@ CageMesh triangulate_cage(const std::vector<Vec2>& boundary_in, const Triangulat
   });
   for (auto& t : mesh.triangles) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
   std::sort(mesh.edges.begin(), mesh.edges.end());
-  if (mesh.triangles.empty()) throw motion::Error("cage: the triangulation has no triangle inside the boundary");
+  if (mesh.triangles.empty()) throw base::Error("cage: the triangulation has no triangle inside the boundary");
   return mesh;
 }
 

@@ -7,14 +7,14 @@
 #include <string>
 
 #include "crowd/polygon.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
 
 void check_radius(double r, const char* what) {
   if (!(r > 0) || !std::isfinite(r))
-    throw motion::Error(std::string(what) + ": collision radius r must be a positive finite number of metres, got " +
+    throw base::Error(std::string(what) + ": collision radius r must be a positive finite number of metres, got " +
                         std::to_string(r));
 }
 
@@ -268,7 +268,7 @@ std::vector<Collision> contacts_per_frame(const Scene& scene, double r) {
 std::vector<Collision> detect_collisions(const Scene& scene, const DetectOptions& o) {
   check_radius(o.radius, "collision detection");
   if (o.step_frames < 0)
-    throw motion::Error("collision detection: step must be ≥ 1 frame (0 = 1 s), got " + std::to_string(o.step_frames));
+    throw base::Error("collision detection: step must be ≥ 1 frame (0 = 1 s), got " + std::to_string(o.step_frames));
   std::vector<Collision> out;
   int f0 = 0, f1 = 0;
   if (scene.characters.size() < 2 || !frame_range(scene, f0, f1)) return out;
@@ -291,7 +291,7 @@ std::vector<Collision> detect_collisions(const Scene& scene, const DetectOptions
 Collision closest_approach(const Scene& scene, int a, int b, int frame0, int frame1) {
   const int nc = static_cast<int>(scene.characters.size());
   if (a < 0 || b < 0 || a >= nc || b >= nc)
-    throw motion::Error("closest approach: character " + std::to_string(a < 0 || a >= nc ? a : b) +
+    throw base::Error("closest approach: character " + std::to_string(a < 0 || a >= nc ? a : b) +
                         " does not exist (the scene has " + std::to_string(nc) + ")");
   const Character& ca = scene.characters[static_cast<std::size_t>(a)];
   const Character& cb = scene.characters[static_cast<std::size_t>(b)];

@@ -42,7 +42,7 @@ struct DetectOptions {
 };
 
 // Every colliding segment pair, sorted by (a, b, frame0). Throws
-// motion::Error for a radius that is not positive and finite or a negative
+// base::Error for a radius that is not positive and finite or a negative
 // step. Deterministic; a scene of fewer than two characters has none.
 std::vector<Collision> detect_collisions(const Scene& scene, const DetectOptions& options = {});
 
@@ -50,7 +50,7 @@ std::vector<Collision> detect_collisions(const Scene& scene, const DetectOptions
 // every frame of frame0..frame1 (a maximal run of frames; a pair that parts
 // and meets again has one per meeting), closest at the whole frame `frame`
 // (the first such), `distance` apart at pa and pb, their path positions
-// there. Ordered by frame0, then a, then b. Throws motion::Error for a
+// there. Ordered by frame0, then a, then b. Throws base::Error for a
 // radius that is not positive and finite.
 std::vector<Collision> frame_contacts(const Scene& scene, double radius);
 
@@ -65,7 +65,7 @@ Collision closest_approach(const Scene& scene, int a, int b, int frame0, int fra
 // path positions themselves (distance < r; frame_contacts(...).size());
 // per_frame = false counts runs of consecutive colliding 1-s segment pairs
 // of detect_collisions. Throws
-// motion::Error for a radius that is not positive and finite.
+// base::Error for a radius that is not positive and finite.
 long long count_collisions(const Scene& scene, double radius, bool per_frame = true);
 
 // The smallest distance between two characters at the same frame over the

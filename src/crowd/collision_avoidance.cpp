@@ -1,4 +1,6 @@
 #include "crowd/collision_avoidance.h"
+#include "base/math.h"
+#include "base/clock.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -13,17 +15,17 @@
 #include "crowd/collision.h"
 #include "crowd/obstacle_push.h"
 #include "crowd/polygon.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using base::kPi;
 // Fastest a neighbour is assumed to walk when looking for it (m/s).
 constexpr double kReachSpeed = 2.5;
 
 void require(bool ok, const std::string& what, double value) {
-  if (!ok) throw motion::Error("collision avoidance: " + what + ", got " + std::to_string(value));
+  if (!ok) throw base::Error("collision avoidance: " + what + ", got " + std::to_string(value));
 }
 
 void check(const CollisionOptions& o) {
@@ -359,7 +361,7 @@ void check_finite(const Scene& scene) {
   for (const Character& c : scene.characters)
     for (const Vec2& p : c.path)
       if (!std::isfinite(p.x) || !std::isfinite(p.y))
-        throw motion::Error("collision avoidance: character id " + std::to_string(c.id) +
+        throw base::Error("collision avoidance: character id " + std::to_string(c.id) +
                             " got a non-finite path point (scene left unchanged)");
 }
 
@@ -444,7 +446,7 @@ CollisionStats resolve_collisions(Scene& scene, const CollisionOptions& o) {
 
   deviation(scene, work, st);
   scene = std::move(work);
-  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.seconds = base::seconds_since(t0);
   st.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   return st;
 }

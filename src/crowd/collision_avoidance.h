@@ -74,7 +74,7 @@ struct CollisionStats {
 // Resolves the collisions of the scene's paths in place (time tracks,
 // interactions and everything else are left as they are). Deterministic:
 // the same scene and options give the same result bit for bit. Throws
-// motion::Error (SceneError for an invalid scene) naming the bad option;
+// base::Error (SceneError for an invalid scene) naming the bad option;
 // the scene is then unchanged. When the cap is reached first, the scene
 // holds the last iterate and the stats say converged = false.
 CollisionStats resolve_collisions(Scene& scene, const CollisionOptions& options = {});

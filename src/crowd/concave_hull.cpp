@@ -290,23 +290,23 @@ std::vector<Vec2> outline(const Grid& base, const std::vector<Vec2>& points, dou
   fill_holes(shape);
   fix_pinches(shape);
   std::vector<Vec2> poly = trace(shape);
-  if (poly.size() < 3) throw motion::Error("concave hull: could not trace the selection's outline");
+  if (poly.size() < 3) throw base::Error("concave hull: could not trace the selection's outline");
   return poly;
 }
 
 }  // namespace
 
 std::vector<Vec2> concave_hull(const std::vector<Vec2>& points, const HullOptions& o) {
-  if (points.empty()) throw motion::Error("concave hull: no points selected");
+  if (points.empty()) throw base::Error("concave hull: no points selected");
   if (!(std::isfinite(o.margin) && o.margin > 0))
-    throw motion::Error("concave hull: margin must be positive and finite, got " + std::to_string(o.margin));
+    throw base::Error("concave hull: margin must be positive and finite, got " + std::to_string(o.margin));
   if (o.max_vertices < 4)
-    throw motion::Error("concave hull: max_vertices must be at least 4, got " + std::to_string(o.max_vertices));
+    throw base::Error("concave hull: max_vertices must be at least 4, got " + std::to_string(o.max_vertices));
   double x0 = points[0].x, x1 = x0, y0 = points[0].y, y1 = y0;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Vec2 p = points[k];
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
-      throw motion::Error("concave hull: point " + std::to_string(k) + " is not finite");
+      throw base::Error("concave hull: point " + std::to_string(k) + " is not finite");
     x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   }
   // Cells of a quarter of the margin, at most ~1200 across.

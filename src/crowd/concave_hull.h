@@ -17,7 +17,7 @@ struct HullOptions {
 };
 
 // A simple counter-clockwise polygon enclosing every point with at least
-// margin/2 clearance. Throws motion::Error for no points, a non-finite point
+// margin/2 clearance. Throws base::Error for no points, a non-finite point
 // or option. One point or collinear points give a hull around them of
 // width 2·margin.
 std::vector<Vec2> concave_hull(const std::vector<Vec2>& points, const HullOptions& options = {});

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -98,37 +98,37 @@ DenseQP& DenseQP::operator=(DenseQP&&) noexcept = default;
 int DenseQP::size() const { return impl_->n; }
 
 void DenseQP::factorize(int n, const std::vector<double>& G) {
-  if (n < 1) throw motion::Error("dense QP: no unknowns");
+  if (n < 1) throw base::Error("dense QP: no unknowns");
   if (G.size() != static_cast<std::size_t>(n) * n)
-    throw motion::Error("dense QP: G has " + std::to_string(G.size()) + " entries, expected " +
+    throw base::Error("dense QP: G has " + std::to_string(G.size()) + " entries, expected " +
                         std::to_string(static_cast<long long>(n) * n));
-  if (!all_finite(G)) throw motion::Error("dense QP: G has a non-finite entry");
+  if (!all_finite(G)) throw base::Error("dense QP: G has a non-finite entry");
   Impl fresh;
   fresh.n = n;
   fresh.G = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(G.data(), n, n);
   fresh.G = 0.5 * (fresh.G + fresh.G.transpose()).eval();
   fresh.llt.compute(fresh.G);
-  if (fresh.llt.info() != Eigen::Success) throw motion::Error("dense QP: G is not positive definite");
+  if (fresh.llt.info() != Eigen::Success) throw base::Error("dense QP: G is not positive definite");
   fresh.L = fresh.llt.matrixL();
-  if (!(fresh.L.diagonal().array() > 0).all()) throw motion::Error("dense QP: G is not positive definite");
+  if (!(fresh.L.diagonal().array() > 0).all()) throw base::Error("dense QP: G is not positive definite");
   *impl_ = std::move(fresh);
 }
 
 QPResult DenseQP::solve(const std::vector<double>& g, const QPConstraints& c, const QPOptions& o) const {
   const Impl& d = *impl_;
   const int n = d.n;
-  if (n < 1) throw motion::Error("dense QP: solve() before factorize()");
+  if (n < 1) throw base::Error("dense QP: solve() before factorize()");
   if (g.size() != static_cast<std::size_t>(n))
-    throw motion::Error("dense QP: g has " + std::to_string(g.size()) + " entries, expected " + std::to_string(n));
+    throw base::Error("dense QP: g has " + std::to_string(g.size()) + " entries, expected " + std::to_string(n));
   if ((c.eq_count() > 0 || c.ge_count() > 0) && c.n != n)
-    throw motion::Error("dense QP: the constraints have " + std::to_string(c.n) + " columns, expected " +
+    throw base::Error("dense QP: the constraints have " + std::to_string(c.n) + " columns, expected " +
                         std::to_string(n));
   if (c.eq.size() != c.eq_rhs.size() * static_cast<std::size_t>(n) && c.eq_count() > 0)
-    throw motion::Error("dense QP: equality rows and right-hand sides disagree in size");
+    throw base::Error("dense QP: equality rows and right-hand sides disagree in size");
   if (c.ge.size() != c.ge_rhs.size() * static_cast<std::size_t>(n) && c.ge_count() > 0)
-    throw motion::Error("dense QP: inequality rows and right-hand sides disagree in size");
+    throw base::Error("dense QP: inequality rows and right-hand sides disagree in size");
   if (!all_finite(g) || !all_finite(c.eq) || !all_finite(c.eq_rhs) || !all_finite(c.ge) || !all_finite(c.ge_rhs))
-    throw motion::Error("dense QP: non-finite data");
+    throw base::Error("dense QP: non-finite data");
   const int max_iter = o.max_iterations > 0 ? o.max_iterations : 20 * (n + c.eq_count() + c.ge_count()) + 100;
 
   const Eigen::Map<const VectorXd> gv(g.data(), n);
@@ -149,7 +149,7 @@ QPResult DenseQP::solve(const std::vector<double>& g, const QPConstraints& c, co
     const double s = dot_row(row) - c.eq_rhs[k];
     if (dir.zero) {
       if (std::abs(s) <= 1e-8 * (1 + std::abs(c.eq_rhs[k]))) continue;  // dependent and consistent
-      throw motion::Error("dense QP: equality " + std::to_string(k) + " contradicts the equalities before it");
+      throw base::Error("dense QP: equality " + std::to_string(k) + " contradicts the equalities before it");
     }
     const double t = -s / dir.zn;
     x.noalias() += t * dir.z;
@@ -174,7 +174,7 @@ QPResult DenseQP::solve(const std::vector<double>& g, const QPConstraints& c, co
     double up = 0;
     for (;;) {
       if (++res.iterations > max_iter)
-        throw motion::Error("dense QP: no solution after " + std::to_string(max_iter) + " active-set changes");
+        throw base::Error("dense QP: no solution after " + std::to_string(max_iter) + " active-set changes");
       const Direction dir = direction(d.L, ws, wp);
       // Partial step: the largest dual step keeping the active
       // inequalities' multipliers non-negative.
@@ -185,7 +185,7 @@ QPResult DenseQP::solve(const std::vector<double>& g, const QPConstraints& c, co
       const double s = dot_row(row) - c.ge_rhs[p];
       const double t2 = dir.zero ? kInf : -s / dir.zn;
       if (t1 == kInf && t2 == kInf)
-        throw motion::Error("dense QP: the constraints are infeasible (inequality " + std::to_string(p) +
+        throw base::Error("dense QP: the constraints are infeasible (inequality " + std::to_string(p) +
                             " cannot be met together with the active ones)");
       const double t = std::min(t1, t2);
       if (t2 < kInf) x.noalias() += t * dir.z;

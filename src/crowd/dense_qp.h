@@ -55,12 +55,12 @@ class DenseQP {
   DenseQP& operator=(DenseQP&&) noexcept;
 
   // G: #n × #n row-major, symmetric positive definite. Throws
-  // motion::Error when #n < 1, G has a non-finite entry or is not
+  // base::Error when #n < 1, G has a non-finite entry or is not
   // positive definite.
   void factorize(int n, const std::vector<double>& G);
   int size() const;
 
-  // g: #n. Throws motion::Error on a size mismatch or non-finite data,
+  // g: #n. Throws base::Error on a size mismatch or non-finite data,
   // contradictory equalities, infeasible constraints, or when the
   // iteration limit is reached. Linearly dependent but consistent
   // equalities are accepted.

@@ -5,9 +5,9 @@
 #include <initializer_list>
 #include <string>
 
-#include "crowd/json_read.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/json_read.h"
+#include "base/error.h"
+#include "base/file_io.h"
 
 namespace troupe::crowd {
 
@@ -30,7 +30,7 @@ class Reader {
   Reader(std::string_view text, const std::string& name) : text_(text), name_(name) {}
 
   std::vector<ScriptOp> read() {
-    const json doc = parse_json_strict(text_, name_);
+    const json doc = base::parse_json_strict(text_, name_);
     const json* ops = &doc;
     std::string base;
     if (doc.is_object()) {
@@ -47,14 +47,14 @@ class Reader {
     std::vector<ScriptOp> out;
     for (std::size_t n = 0; n < ops->size(); ++n) {
       const std::string w = base + "[" + std::to_string(n) + "]";
-      out.push_back({op((*ops)[n], w), json_line_of(text_, w)});
+      out.push_back({op((*ops)[n], w), base::json_line_of(text_, w)});
     }
     return out;
   }
 
  private:
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    throw motion::ParseError(name_, json_line_of(text_, where), where.empty() ? what : where + ": " + what);
+    throw base::ParseError(name_, base::json_line_of(text_, where), where.empty() ? what : where + ": " + what);
   }
   static std::string dot(const std::string& w, const char* k) { return w.empty() ? k : w + "." + k; }
   const json& req(const json& o, const char* key, const std::string& w) const {
@@ -379,7 +379,7 @@ std::string op_name(const EditOp& op) {
 
 std::vector<ScriptOp> parse_ops(std::string_view text, const std::string& name) { return Reader(text, name).read(); }
 
-std::vector<ScriptOp> load_ops(const std::string& path) { return parse_ops(motion::read_file(path), path); }
+std::vector<ScriptOp> load_ops(const std::string& path) { return parse_ops(base::read_file(path), path); }
 
 std::string ops_to_json(const std::vector<EditOp>& ops) {
   std::string out = "{\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [";

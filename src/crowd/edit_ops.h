@@ -119,7 +119,7 @@ struct ScriptOp {
   long line = 0;              // where it starts in the script (0 when built in code)
 };
 
-// Parses a script; throws motion::ParseError naming the file, the line and
+// Parses a script; throws base::ParseError naming the file, the line and
 // the op ("ops[3]: drag: \"steps\" must be a whole number ≥ 1, got 0").
 // Unknown ops and unknown keys are errors.
 std::vector<ScriptOp> parse_ops(std::string_view text, const std::string& name);

@@ -1,3 +1,4 @@
+#include "base/clock.h"
 #include "crowd/edit_session.h"
 
 #include <algorithm>
@@ -17,13 +18,13 @@
 #include "crowd/spatial_editor.h"
 #include "crowd/temporal_editor.h"
 #include "crowd/track_order.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+using base::Clock;
+using base::ms_since;
 
 template <class... F>
 struct Overload : F... {
@@ -46,22 +47,22 @@ struct State {
 int character_index(const Scene& s, long id) {
   for (std::size_t c = 0; c < s.characters.size(); ++c)
     if (s.characters[c].id == id) return static_cast<int>(c);
-  throw motion::Error("no character with id " + std::to_string(id));
+  throw base::Error("no character with id " + std::to_string(id));
 }
 
 PointRef point_of(const Scene& s, const HandleSpec& h) {
   const int c = character_index(s, h.character);
   if (h.index < 0 || h.index >= static_cast<int>(s.characters[c].path.size()))
-    throw motion::Error("character " + std::to_string(h.character) + " has no path point " + std::to_string(h.index) +
+    throw base::Error("character " + std::to_string(h.character) + " has no path point " + std::to_string(h.index) +
                         " (it has " + std::to_string(s.characters[c].path.size()) + ")");
   return {c, h.index};
 }
 
 void check_cage(const Scene& s, int cage, CageDomain want) {
   if (cage < 0 || cage >= static_cast<int>(s.cages.size()))
-    throw motion::Error("no cage " + std::to_string(cage) + " (the scene has " + std::to_string(s.cages.size()) + ")");
+    throw base::Error("no cage " + std::to_string(cage) + " (the scene has " + std::to_string(s.cages.size()) + ")");
   if (s.cages[cage].domain != want)
-    throw motion::Error("cage " + std::to_string(cage) + " is a " +
+    throw base::Error("cage " + std::to_string(cage) + " is a " +
                         (s.cages[cage].domain == CageDomain::space ? "space" : "time") + " cage, expected a " +
                         (want == CageDomain::space ? "space" : "time") + " cage");
 }
@@ -171,13 +172,13 @@ struct EditSession::Impl {
       Vec2 at;
       if (s.is_vertex()) {
         if (s.vertex >= m)
-          throw motion::Error("cage " + std::to_string(cage) + " has " + std::to_string(m) + " vertices, no vertex " +
+          throw base::Error("cage " + std::to_string(cage) + " has " + std::to_string(m) + " vertices, no vertex " +
                               std::to_string(s.vertex));
         at = o.mesh.vertices[s.vertex];
       } else {
         const PointRef p = point_of(work, s);
         if (o.binding.row(p) < 0)
-          throw motion::Error("path point (" + std::to_string(s.character) + ", " + std::to_string(s.index) +
+          throw base::Error("path point (" + std::to_string(s.character) + ", " + std::to_string(s.index) +
                               ") is not inside cage " + std::to_string(cage));
         at = space ? work.characters[p.character].path[p.index] : Vec2{work.characters[p.character].time[p.index], 0};
       }
@@ -248,14 +249,14 @@ struct EditSession::Impl {
   // state in place (only the enclosed points and the cage change, so no
   // copy of the scene). Nothing changes if it throws.
   void move_open(const MoveOp& m, OpReport& r) {
-    if (!open) throw motion::Error("move: no drag is open (a drag or time_drag with \"release\": false opens one)");
+    if (!open) throw base::Error("move: no drag is open (a drag or time_drag with \"release\": false opens one)");
     Open& o = *open;
     if (m.to.size() != o.dragged)
-      throw motion::Error("move: the open drag has " + std::to_string(o.dragged) + " dragged handle" +
+      throw base::Error("move: the open drag has " + std::to_string(o.dragged) + " dragged handle" +
                           (o.dragged == 1 ? "" : "s") + ", got " + std::to_string(m.to.size()) + " target" +
                           (m.to.size() == 1 ? "" : "s"));
     for (const Vec2& p : m.to)
-      if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw motion::Error("move: a target is not finite");
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw base::Error("move: a target is not finite");
     r.time = !o.space;
     std::vector<Vec2> targets = o.targets;
     for (std::size_t h = 0; h < m.to.size(); ++h) targets[h] = o.space ? m.to[h] : Vec2{m.to[h].x, 0};
@@ -360,7 +361,7 @@ OpReport EditSession::apply(const EditOp& op) {
   }
   const bool is_release = std::holds_alternative<ReleaseOp>(op), is_undo = std::holds_alternative<UndoOp>(op);
   if (d.open && !is_release && !is_undo)
-    throw motion::Error(r.op + ": a drag is open on cage " + std::to_string(d.open->cage) + " (release or undo it first)");
+    throw base::Error(r.op + ": a drag is open on cage " + std::to_string(d.open->cage) + " (release or undo it first)");
 
   State next = d.cur();  // the op works on a copy: the scene is unchanged if it throws
   Scene& work = next.scene;
@@ -402,7 +403,7 @@ OpReport EditSession::apply(const EditOp& op) {
                   if ((o.frame_from < 0 || f >= o.frame_from) && (o.frame_to < 0 || f <= o.frame_to)) pts.push_back({ci, k});
                 }
               }
-              if (pts.empty()) throw motion::Error("make_cage: the characters have no path point in the frames");
+              if (pts.empty()) throw base::Error("make_cage: the characters have no path point in the frames");
               c = cage_around(work, pts, o.domain, hull);
             }
             work.cages.push_back(std::move(c));
@@ -415,26 +416,26 @@ OpReport EditSession::apply(const EditOp& op) {
           [&](const TimeDragOp& o) { drag(o.cage, o.handles, o.steps, o.release, false); },
           [&](const PinOp& o) {
             if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-              throw motion::Error("pin: no cage " + std::to_string(o.cage));
+              throw base::Error("pin: no cage " + std::to_string(o.cage));
             if (o.at.is_vertex()) {
               if (o.at.vertex >= static_cast<int>(work.cages[o.cage].boundary.size()))
-                throw motion::Error("pin: cage " + std::to_string(o.cage) + " has no vertex " + std::to_string(o.at.vertex));
+                throw base::Error("pin: cage " + std::to_string(o.cage) + " has no vertex " + std::to_string(o.at.vertex));
             } else {
               const PointRef p = point_of(work, o.at);
               const CageBinding b = bind_cage(work, ccw(work.cages[o.cage]), {d.opt.padding});
-              if (b.row(p) < 0) throw motion::Error("pin: the path point is not inside cage " + std::to_string(o.cage));
+              if (b.row(p) < 0) throw base::Error("pin: the path point is not inside cage " + std::to_string(o.cage));
             }
             const Pin p{o.cage, o.at};
             if (std::find(next.pins.begin(), next.pins.end(), p) == next.pins.end()) next.pins.push_back(p);
           },
           [&](const UnpinOp& o) {
             if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-              throw motion::Error("unpin: no cage " + std::to_string(o.cage));
+              throw base::Error("unpin: no cage " + std::to_string(o.cage));
             next.pins = Impl::drop_pins(next.pins, o.cage, 0);
           },
           [&](const MoveOp&) {},  // handled before the copy above
           [&](const ReleaseOp&) {
-            if (!d.open) throw motion::Error("release: no drag is open");
+            if (!d.open) throw base::Error("release: no drag is open");
             d.release(*d.open, work, r);
             replace_state = true;
           },
@@ -457,7 +458,7 @@ OpReport EditSession::apply(const EditOp& op) {
           },
           [&](const ConvertOp& o) {
             if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-              throw motion::Error("convert: no cage " + std::to_string(o.cage));
+              throw base::Error("convert: no cage " + std::to_string(o.cage));
             work.cages[o.cage] = convert_cage(work, work.cages[o.cage], o.to, {o.margin, o.max_vertices});
             next.pins = Impl::drop_pins(next.pins, o.cage, 0);
           },
@@ -466,7 +467,7 @@ OpReport EditSession::apply(const EditOp& op) {
             const int c = character_index(work, o.character);
             const int n = static_cast<int>(work.characters.size());
             if (o.row >= n)
-              throw motion::Error("move_track: row " + std::to_string(o.row) + " is past the last track (" +
+              throw base::Error("move_track: row " + std::to_string(o.row) + " is past the last track (" +
                                   std::to_string(n - 1) + ")");
             std::vector<int> order = work.track_order;
             if (order.empty())
@@ -494,12 +495,12 @@ OpReport EditSession::apply(const EditOp& op) {
               --d.cursor;
               return;
             }
-            if (d.cursor == 0) throw motion::Error("undo: nothing to undo");
+            if (d.cursor == 0) throw base::Error("undo: nothing to undo");
             --d.cursor;
           },
           [&](const RedoOp&) {
             new_state = false;
-            if (d.cursor + 1 >= d.states.size()) throw motion::Error("redo: nothing to redo");
+            if (d.cursor + 1 >= d.states.size()) throw base::Error("redo: nothing to redo");
             ++d.cursor;
           }},
       op);

@@ -2,7 +2,7 @@
 // (edit_ops.h) — the same calls an interactive editor makes — keeps the
 // history of ops and an undo/redo stack of whole scenes. Deterministic:
 // replaying the same ops on the same scene gives the same scene bit for
-// bit. An op that fails throws motion::Error and leaves the scene as it
+// bit. An op that fails throws base::Error and leaves the scene as it
 // was before the op.
 #pragma once
 
@@ -57,7 +57,7 @@ class EditSession {
   EditSession(EditSession&&) noexcept;
   EditSession& operator=(EditSession&&) noexcept;
 
-  // Applies one op. Throws motion::Error naming the problem (bad cage
+  // Applies one op. Throws base::Error naming the problem (bad cage
   // index, unknown character, empty selection, non-finite result, …); the
   // scene is then unchanged.
   OpReport apply(const EditOp& op);

@@ -14,7 +14,7 @@ std::string bvh_file_name(long id);
 
 // Writes `clip` (a character's full-body motion, crowd/full_body.h) to
 // `dir`/bvh_file_name(id), creating `dir` if needed; returns the path.
-// Throws motion::Error when the folder cannot be made or the file written
+// Throws base::Error when the folder cannot be made or the file written
 // (an existing file is then left as it was).
 std::string save_character_bvh(const motion::Clip& clip, long id, const std::string& dir);
 

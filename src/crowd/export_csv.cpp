@@ -3,8 +3,8 @@
 #include <array>
 #include <charconv>
 
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 
 namespace troupe::crowd {
 
@@ -32,7 +32,7 @@ std::string paths_csv(const Scene& scene, const std::vector<int>& characters) {
   std::string out = "id,frame,time,x,y\n";
   for (const int c : which) {
     if (c < 0 || c >= static_cast<int>(scene.characters.size()))
-      throw motion::Error("character index " + std::to_string(c) + " names no character (the scene has " +
+      throw base::Error("character index " + std::to_string(c) + " names no character (the scene has " +
                           std::to_string(scene.characters.size()) + ")");
     const Character& ch = scene.characters[c];
     for (std::size_t k = 0; k < ch.path.size(); ++k) {
@@ -52,7 +52,7 @@ std::string paths_csv(const Scene& scene, const std::vector<int>& characters) {
 }
 
 void save_paths_csv(const Scene& scene, const std::string& path, const std::vector<int>& characters) {
-  motion::write_file_atomic(path, paths_csv(scene, characters));
+  base::write_file_atomic(path, paths_csv(scene, characters));
 }
 
 }  // namespace troupe::crowd

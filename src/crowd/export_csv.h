@@ -18,7 +18,7 @@ namespace troupe::crowd {
 
 // The CSV text (header line included) of the given characters (indices
 // into scene.characters, in that order; all of them when empty). Throws
-// motion::Error for an index that names no character.
+// base::Error for an index that names no character.
 std::string paths_csv(const Scene& scene, const std::vector<int>& characters = {});
 
 // Writes paths_csv atomically to `path`.

@@ -9,8 +9,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "motion/quat.h"
 
 namespace troupe::crowd {
@@ -89,11 +89,11 @@ std::string base64(const std::string& in) {
 void check_character(const GltfCharacter& c) {
   const std::string who = "character id " + std::to_string(c.id);
   if (c.clip == nullptr || c.clip->frame_count() == 0 || c.clip->joint_count() == 0)
-    throw motion::Error("glTF export: " + who + " has no motion");
+    throw base::Error("glTF export: " + who + " has no motion");
   for (const auto& q : c.clip->rotations)
-    if (!motion::is_finite(q)) throw motion::Error("glTF export: " + who + " has a non-finite rotation");
+    if (!motion::is_finite(q)) throw base::Error("glTF export: " + who + " has a non-finite rotation");
   for (const auto& t : c.clip->translations)
-    if (!motion::is_finite(t)) throw motion::Error("glTF export: " + who + " has a non-finite translation");
+    if (!motion::is_finite(t)) throw base::Error("glTF export: " + who + " has a non-finite translation");
 }
 
 // Global rest positions of the joints (cm): offsets summed down the hierarchy.
@@ -202,8 +202,8 @@ void append_u32(std::string& out, std::uint32_t v) {
 }  // namespace
 
 std::string make_gltf(const std::vector<GltfCharacter>& characters, double fps, GltfContainer container) {
-  if (!(fps > 0) || !std::isfinite(fps)) throw motion::Error("glTF export: fps must be positive and finite");
-  if (characters.empty()) throw motion::Error("glTF export: no characters to export");
+  if (!(fps > 0) || !std::isfinite(fps)) throw base::Error("glTF export: fps must be positive and finite");
+  if (characters.empty()) throw base::Error("glTF export: no characters to export");
   int first_frame = std::numeric_limits<int>::max(), last_frame = std::numeric_limits<int>::min();
   for (const auto& c : characters) {
     check_character(c);
@@ -254,12 +254,12 @@ GltfContainer gltf_container_for(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
   if (ext == ".gltf") return GltfContainer::gltf;
   if (ext == ".glb") return GltfContainer::glb;
-  throw motion::Error("glTF export: " + path + ": expected a .gltf or .glb file name");
+  throw base::Error("glTF export: " + path + ": expected a .gltf or .glb file name");
 }
 
 void save_gltf(const std::vector<GltfCharacter>& characters, double fps, const std::string& path) {
   const GltfContainer container = gltf_container_for(path);
-  motion::write_file_atomic(path, make_gltf(characters, fps, container));
+  base::write_file_atomic(path, make_gltf(characters, fps, container));
 }
 
 }  // namespace troupe::crowd

@@ -37,13 +37,13 @@ struct GltfCharacter {
 
 enum class GltfContainer { gltf, glb };
 
-// The file's bytes. Throws motion::Error for no characters, a character
+// The file's bytes. Throws base::Error for no characters, a character
 // without a clip or without frames, a non-finite value, or fps not
 // positive.
 std::string make_gltf(const std::vector<GltfCharacter>& characters, double fps, GltfContainer container);
 
 // The container a file name asks for: .gltf or .glb (any case). Throws
-// motion::Error naming the file for another extension.
+// base::Error naming the file for another extension.
 GltfContainer gltf_container_for(const std::string& path);
 
 // Writes make_gltf atomically to `path`, in gltf_container_for(path).

@@ -3,7 +3,7 @@
 #include "crowd/export_bvh.h"
 #include "crowd/export_csv.h"
 #include "crowd/export_gltf.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 
@@ -20,14 +20,14 @@ const LocomotionLibrary& ClipSource::library() {
 
 ExportResult export_scene(const Scene& scene, const ExportRequest& rq) {
   if (rq.bvh_dir.empty() && rq.gltf.empty() && rq.csv.empty())
-    throw motion::Error("export: nothing to export; name a BVH folder, a glTF file (.gltf or .glb) or a CSV file");
+    throw base::Error("export: nothing to export; name a BVH folder, a glTF file (.gltf or .glb) or a CSV file");
   if (!rq.gltf.empty()) gltf_container_for(rq.gltf);  // a bad name is refused before anything is written
   std::vector<int> selected = rq.characters;
   if (selected.empty())
     for (int c = 0; c < static_cast<int>(scene.characters.size()); ++c) selected.push_back(c);
   for (const int c : selected)
     if (c < 0 || c >= static_cast<int>(scene.characters.size()))
-      throw motion::Error("export: no character " + std::to_string(c) + " (the scene has " +
+      throw base::Error("export: no character " + std::to_string(c) + " (the scene has " +
                           std::to_string(scene.characters.size()) + ")");
 
   ExportResult out;

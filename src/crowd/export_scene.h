@@ -55,7 +55,7 @@ struct ExportResult {
   long csv_rows = 0;
 };
 
-// Writes what the request asks for. Throws motion::Error before writing
+// Writes what the request asks for. Throws base::Error before writing
 // anything for nothing to export, a glTF name that is neither .gltf nor
 // .glb, or a character index out of range; each file is written atomically.
 ExportResult export_scene(const Scene& scene, const ExportRequest& request);

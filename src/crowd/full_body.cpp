@@ -5,7 +5,7 @@
 #include <numbers>
 #include <string>
 
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/limb_ik.h"
 #include "motion/quat.h"
 
@@ -22,10 +22,10 @@ constexpr double kCmPerM = 100.0;
 std::string who(const Character& c) { return "character id " + std::to_string(c.id); }
 
 void check_tracks(const Character& c, double fps) {
-  if (!(fps > 0) || !std::isfinite(fps)) throw motion::Error("scene fps must be positive and finite");
-  if (c.path.empty()) throw motion::Error(who(c) + ": empty motion path");
+  if (!(fps > 0) || !std::isfinite(fps)) throw base::Error("scene fps must be positive and finite");
+  if (c.path.empty()) throw base::Error(who(c) + ": empty motion path");
   if (c.time.size() != c.path.size())
-    throw motion::Error(who(c) + ": time track has " + std::to_string(c.time.size()) + " points, the path " +
+    throw base::Error(who(c) + ": time track has " + std::to_string(c.time.size()) + " points, the path " +
                         std::to_string(c.path.size()));
 }
 

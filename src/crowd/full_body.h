@@ -59,7 +59,7 @@ struct FullBodyReport {
 };
 
 // Clip time τ_k of every path point (seconds, not wrapped into the loop),
-// step 1 above. Throws motion::Error when fps is not positive or the time
+// step 1 above. Throws base::Error when fps is not positive or the time
 // track is shorter than the path.
 std::vector<double> clip_times(const Character& character, double fps, const LocomotionClip& clip,
                                const FullBodyOptions& options = {});
@@ -72,7 +72,7 @@ void sample_loop(const LocomotionClip& clip, double t, motion::Pose& pose);
 // tangent's direction plus heading_offset_deg, step 2 above; NaN-free.
 std::vector<double> facing_track(const Character& character, const LocomotionClip& clip);
 
-// The character's full-body motion, steps 1–3. Throws motion::Error (naming
+// The character's full-body motion, steps 1–3. Throws base::Error (naming
 // the character) for a path and time track of different lengths, or fps
 // not positive.
 motion::Clip synthesize_full_body(const Character& character, double fps, const LocomotionClip& clip,

@@ -1,4 +1,5 @@
 #include "crowd/generate.h"
+#include "base/math.h"
 
 #include <algorithm>
 #include <array>
@@ -7,13 +8,13 @@
 #include <random>
 #include <string>
 
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using base::kPi;
 
 // ---------------------------------------------------------------- random numbers
 
@@ -333,7 +334,7 @@ Scene generate_scene(GeneratedKind kind, const GenerateOptions& o) {
   {
     char got[32];
     std::snprintf(got, sizeof got, "%g", o.fps);
-    throw motion::Error(std::string("generate: fps must be between 1 and 1000, got ") + got);
+    throw base::Error(std::string("generate: fps must be between 1 and 1000, got ") + got);
   }
   Rng rng(o.seed);
   Scene scene;
@@ -344,7 +345,7 @@ Scene generate_scene(GeneratedKind kind, const GenerateOptions& o) {
     case GeneratedKind::table_4_2_d: scene = table_scene({{400, 384}, {200, 385}}, rng, o.fps); break;
     case GeneratedKind::crossing: scene = crossing_scene(rng, o.fps); break;
     case GeneratedKind::dense_group: scene = dense_group_scene(rng, o.fps); break;
-    default: throw motion::Error("generate: unknown scene kind " + std::to_string(static_cast<int>(kind)));
+    default: throw base::Error("generate: unknown scene kind " + std::to_string(static_cast<int>(kind)));
   }
   scene.source = "generated " + std::string(generated_kind_name(kind)) + " (seed " + std::to_string(o.seed) + ")";
   validate(scene);

@@ -73,7 +73,7 @@ struct GenerateOptions {
   std::uint64_t seed = 1;   // the random layout, speeds and wander
 };
 
-// The scene of `kind`. Throws motion::Error for an fps outside [1, 1000]
+// The scene of `kind`. Throws base::Error for an fps outside [1, 1000]
 // (or not a number).
 Scene generate_scene(GeneratedKind kind, const GenerateOptions& options = {});
 

@@ -8,15 +8,15 @@
 #include <string_view>
 
 #include "crowd/polygon.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
-#include "motion/text.h"
+#include "base/error.h"
+#include "base/file_io.h"
+#include "base/text.h"
 
 namespace troupe::crowd {
 
 namespace {
 
-using motion::for_each_line;
+using base::for_each_line;
 
 constexpr double kAnnotationInterval = 0.4;  // seconds: ETH and UCY annotate every 0.4 s
 
@@ -153,7 +153,7 @@ std::string detect_trajectory_format(std::string_view text, const std::string& s
   std::string format;
   long bad_line = 0;
   std::string bad;
-  for_each_line(text, [&](long number, std::string_view line) {
+  base::for_each_line(text, [&](long number, std::string_view line) {
     if (!format.empty() || bad_line) return;
     line = trim(line);
     if (line.empty() || line.front() == '#') return;
@@ -176,56 +176,56 @@ std::string detect_trajectory_format(std::string_view text, const std::string& s
     }
   });
   if (!format.empty()) return format;
-  throw motion::ParseError(source_name, bad_line,
+  throw base::ParseError(source_name, bad_line,
                            bad_line ? "expected an ETH/UCY obsmat line (8 numbers) or CSV id,frame,x,y, got " +
-                                          motion::quote_token(bad, 60)
+                                          base::quote_token(bad, 60)
                                     : "no trajectory data (the file is empty)");
 }
 
 std::vector<TrackPoint> parse_trajectory_csv(std::string_view text, const std::string& source_name) {
   std::vector<TrackPoint> out;
   bool first = true;
-  for_each_line(text, [&](long number, std::string_view raw) {
+  base::for_each_line(text, [&](long number, std::string_view raw) {
     const std::string_view line = trim(raw);
     if (line.empty() || line.front() == '#') return;
     const auto f = split(line, ',');
     double v[4];
     bool numeric = f.size() == 4;
-    for (std::size_t k = 0; numeric && k < 4; ++k) numeric = motion::parse_finite_double(f[k], v[k]);
+    for (std::size_t k = 0; numeric && k < 4; ++k) numeric = base::parse_finite_double(f[k], v[k]);
     if (!numeric && first && f.size() == 4) {  // a header line
       first = false;
       return;
     }
     first = false;
     if (f.size() != 4)
-      throw motion::ParseError(source_name, number,
+      throw base::ParseError(source_name, number,
                                "expected 4 comma-separated fields id,frame,x,y, got " + std::to_string(f.size()));
     static const char* names[4] = {"id", "frame", "x", "y"};
     for (std::size_t k = 0; k < 4; ++k)
-      if (!motion::parse_finite_double(f[k], v[k]))
-        throw motion::ParseError(source_name, number,
-                                 std::string("expected a finite number for ") + names[k] + ", got " + motion::quote_token(f[k]));
+      if (!base::parse_finite_double(f[k], v[k]))
+        throw base::ParseError(source_name, number,
+                                 std::string("expected a finite number for ") + names[k] + ", got " + base::quote_token(f[k]));
     TrackPoint p;
-    if (!whole_number(v[0], p.id)) throw motion::ParseError(source_name, number, "expected a whole number for id");
-    if (!whole_number(v[1], p.frame)) throw motion::ParseError(source_name, number, "expected a whole number for frame");
+    if (!whole_number(v[0], p.id)) throw base::ParseError(source_name, number, "expected a whole number for id");
+    if (!whole_number(v[1], p.frame)) throw base::ParseError(source_name, number, "expected a whole number for frame");
     p.x = v[2];
     p.y = v[3];
     out.push_back(p);
   });
-  if (out.empty()) throw motion::ParseError(source_name, 0, "no trajectory rows (expected id,frame,x,y)");
+  if (out.empty()) throw base::ParseError(source_name, 0, "no trajectory rows (expected id,frame,x,y)");
   return out;
 }
 
 Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const std::vector<Group>& groups,
                         const ImportOptions& o, ImportReport* report) {
-  if (!(o.fps > 0) || !std::isfinite(o.fps)) throw motion::Error("import: the scene fps must be a positive number");
-  if (!(source_fps > 0) || !std::isfinite(source_fps)) throw motion::Error("import: the source fps must be a positive number");
+  if (!(o.fps > 0) || !std::isfinite(o.fps)) throw base::Error("import: the scene fps must be a positive number");
+  if (!(source_fps > 0) || !std::isfinite(source_fps)) throw base::Error("import: the source fps must be a positive number");
   if (!(o.interaction_interval_s > 0) || !std::isfinite(o.interaction_interval_s))
-    throw motion::Error("import: the interaction interval must be a positive number of seconds");
+    throw base::Error("import: the interaction interval must be a positive number of seconds");
   if (!(o.together_within_m > 0) || !std::isfinite(o.together_within_m))
-    throw motion::Error("import: the walking-together distance must be a positive number of metres");
+    throw base::Error("import: the walking-together distance must be a positive number of metres");
   if (!(o.min_walking_speed >= 0) || !std::isfinite(o.min_walking_speed))
-    throw motion::Error("import: the minimum walking speed must be a non-negative number of m/s");
+    throw base::Error("import: the minimum walking speed must be a non-negative number of m/s");
   ImportReport rep;
   rep.observations = static_cast<long>(points.size());
   rep.source_fps = source_fps;
@@ -250,7 +250,7 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
     else ++rep.dropped;
   }
   if (scene.characters.empty())
-    throw motion::Error("import: no pedestrian spans two frames at " + std::to_string(o.fps) + " fps");
+    throw base::Error("import: no pedestrian spans two frames at " + std::to_string(o.fps) + " fps");
   add_group_interactions(scene, groups, o, rep);
   validate(scene);
   if (report) *report = rep;
@@ -258,7 +258,7 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
 }
 
 Scene import_trajectories(const std::string& path, const ImportOptions& o, ImportReport* report) {
-  const std::string text = motion::read_file(path);
+  const std::string text = base::read_file(path);
   const std::string format = detect_trajectory_format(text, path);
   std::vector<TrackPoint> points;
   double source_fps = o.source_fps;
@@ -269,7 +269,7 @@ Scene import_trajectories(const std::string& path, const ImportOptions& o, Impor
       std::stable_sort(sorted.begin(), sorted.end(),
                        [](const TrackPoint& a, const TrackPoint& b) { return a.id != b.id ? a.id < b.id : a.frame < b.frame; });
       const long step = modal_step(sorted);
-      if (step <= 0) throw motion::ParseError(path, 0, "cannot tell the frame rate: no pedestrian is seen twice (give --source-fps)");
+      if (step <= 0) throw base::ParseError(path, 0, "cannot tell the frame rate: no pedestrian is seen twice (give --source-fps)");
       source_fps = static_cast<double>(step) / kAnnotationInterval;
     }
   } else {

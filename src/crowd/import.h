@@ -66,15 +66,15 @@ struct TrackPoint {
 };
 
 // "obsmat" or "csv" from the first non-empty, non-comment line; throws
-// motion::ParseError naming the line when it is neither.
+// base::ParseError naming the line when it is neither.
 std::string detect_trajectory_format(std::string_view text, const std::string& source_name);
 
-// Plain CSV "id,frame,x,y"; throws motion::ParseError naming the line and
+// Plain CSV "id,frame,x,y"; throws base::ParseError naming the line and
 // what was expected.
 std::vector<TrackPoint> parse_trajectory_csv(std::string_view text, const std::string& source_name);
 
-// The scene of a trajectory file. Throws motion::ParseError for malformed
-// files and motion::Error for unusable options (fps ≤ 0, an interval ≤ 0)
+// The scene of a trajectory file. Throws base::ParseError for malformed
+// files and base::Error for unusable options (fps ≤ 0, an interval ≤ 0)
 // or a file without any usable pedestrian.
 Scene import_trajectories(const std::string& path, const ImportOptions& options, ImportReport* report = nullptr);
 

@@ -1,3 +1,4 @@
+#include "base/clock.h"
 #include "crowd/laplacian_editor.h"
 
 #include <Eigen/Sparse>
@@ -12,7 +13,7 @@
 #include <string>
 #include <utility>
 
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 
@@ -21,19 +22,10 @@ namespace {
 using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Ldlt = Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>>;
 using Triplet = Eigen::Triplet<double, int>;
-using Clock = std::chrono::steady_clock;
+using base::Clock;
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using base::ms_since;
 
-Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
-Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
-Vec2 operator*(Vec2 a, double s) { return {a.x * s, a.y * s}; }
-double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
-double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-double norm(Vec2 a) { return std::hypot(a.x, a.y); }
-Vec2 rot90(Vec2 a) { return {-a.y, a.x}; }
 bool finite(Vec2 a) { return std::isfinite(a.x) && std::isfinite(a.y); }
 
 // A 2×2 block [[a, b], [c, d]] of a constraint row.
@@ -279,12 +271,12 @@ void check_handles(const Scene& scene, const std::vector<LaplacianHandle>& handl
   for (std::size_t h = 0; h < handles.size(); ++h) {
     const PointRef p = handles[h].point;
     if (p.character < 0 || p.character >= static_cast<long long>(scene.characters.size()))
-      throw motion::Error(name(h) + ": names no character (the scene has " +
+      throw base::Error(name(h) + ": names no character (the scene has " +
                           std::to_string(scene.characters.size()) + ")");
     const std::size_t n = scene.characters[static_cast<std::size_t>(p.character)].path.size();
     if (p.index < 0 || p.index >= static_cast<long long>(n))
-      throw motion::Error(name(h) + ": is not a path point (the character has " + std::to_string(n) + " points)");
-    if (!finite(handles[h].target)) throw motion::Error(name(h) + ": the target is not finite");
+      throw base::Error(name(h) + ": is not a path point (the character has " + std::to_string(n) + " points)");
+    if (!finite(handles[h].target)) throw base::Error(name(h) + ": the target is not finite");
   }
   std::vector<std::pair<std::pair<int, int>, std::size_t>> order;  // ((character, index), handle)
   order.reserve(handles.size());
@@ -293,7 +285,7 @@ void check_handles(const Scene& scene, const std::vector<LaplacianHandle>& handl
   std::sort(order.begin(), order.end());
   for (std::size_t k = 1; k < order.size(); ++k)
     if (order[k].first == order[k - 1].first)
-      throw motion::Error(name(order[k].second) + ": the same point is already handle " +
+      throw base::Error(name(order[k].second) + ": the same point is already handle " +
                           std::to_string(order[k - 1].second));
 }
 
@@ -416,7 +408,7 @@ void factorize(Ldlt& ldlt, const SpMat& a, const char* step) {
     for (Eigen::Index i = 0; ok && i < d.size(); ++i) ok = std::isfinite(d[i]) && d[i] > 1e-18 * dmax;
   }
   if (!ok)
-    throw motion::Error(std::string("begin_drag: the ") + step +
+    throw base::Error(std::string("begin_drag: the ") + step +
                         " system is singular: the handles and interactions leave the shape of a group of "
                         "characters undetermined (e.g. two handles at the same place)");
 }
@@ -453,18 +445,18 @@ void add_edge_rhs(const LaplacianSystem& s, Eigen::VectorXd& rhs) {
 
 void check_targets(const LaplacianSystem& s, const std::vector<Vec2>& targets, const Scene& out) {
   if (static_cast<int>(targets.size()) != s.handles)
-    throw motion::Error("drag: " + std::to_string(targets.size()) + " targets for " + std::to_string(s.handles) +
+    throw base::Error("drag: " + std::to_string(targets.size()) + " targets for " + std::to_string(s.handles) +
                         " handles");
   for (std::size_t t = 0; t < targets.size(); ++t)
     if (!finite(targets[t]))
-      throw motion::Error("drag: target " + std::to_string(t) + " is not finite (" + std::to_string(targets[t].x) +
+      throw base::Error("drag: target " + std::to_string(t) + " is not finite (" + std::to_string(targets[t].x) +
                           ", " + std::to_string(targets[t].y) + ")");
   if (out.characters.size() != s.base.size())
-    throw motion::Error("drag: the output scene has " + std::to_string(out.characters.size()) +
+    throw base::Error("drag: the output scene has " + std::to_string(out.characters.size()) +
                         " characters, the drag began on " + std::to_string(s.base.size()));
   for (std::size_t c = 0; c < s.base.size(); ++c)
     if (static_cast<int>(out.characters[c].path.size()) != s.sizes[c])
-      throw motion::Error("drag: character " + std::to_string(c) + " of the output scene has " +
+      throw base::Error("drag: character " + std::to_string(c) + " of the output scene has " +
                           std::to_string(out.characters[c].path.size()) + " path points, the drag began with " +
                           std::to_string(s.sizes[c]));
 }
@@ -515,7 +507,7 @@ const LaplacianSetup& LaplacianEditor::setup() const {
 LaplacianSetup LaplacianEditor::begin_drag(const Scene& scene, const std::vector<LaplacianHandle>& handles) {
   if (!(std::isfinite(weights_.handle) && weights_.handle > 0 && std::isfinite(weights_.interaction) &&
         weights_.interaction >= 0))
-    throw motion::Error("begin_drag: weights must be finite, the handle weight positive and the interaction weight "
+    throw base::Error("begin_drag: weights must be finite, the handle weight positive and the interaction weight "
                         "not negative");
   const Clock::time_point t0 = Clock::now();
   validate(scene);
@@ -541,7 +533,7 @@ LaplacianSetup LaplacianEditor::begin_drag(const Scene& scene, const std::vector
 }
 
 LaplacianDragResult LaplacianEditor::drag(const std::vector<Vec2>& targets, Scene& out) {
-  if (!state_) throw motion::Error("drag: no drag begun (call begin_drag first)");
+  if (!state_) throw base::Error("drag: no drag begun (call begin_drag first)");
   LaplacianSystem& s = *state_;
   check_targets(s, targets, out);
   const double wc2 = weights_.handle * weights_.handle;
@@ -556,7 +548,7 @@ LaplacianDragResult LaplacianEditor::drag(const std::vector<Vec2>& targets, Scen
   s.u2 = s.step2.solve(s.rhs);
   r.solve_ms = ms_since(t0);
   s.u2 += s.x0;  // the new positions
-  if (!s.u2.allFinite()) throw motion::Error("drag: the solution is not finite (targets too far away?)");
+  if (!s.u2.allFinite()) throw base::Error("drag: the solution is not finite (targets too far away?)");
   measure(s, targets, s.u2, r);
   for (std::size_t c = 0; c < s.base.size(); ++c)
     for (int k = 0; k < s.sizes[c]; ++k)

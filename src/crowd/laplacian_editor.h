@@ -93,7 +93,7 @@ class LaplacianEditor {
   // Assembles and factorizes the two systems for this scene and handle set
   // (the scene is copied as needed; it may change or die afterwards; the
   // handles' targets are only checked here, drag() solves). Throws
-  // motion::Error for an invalid scene (validate()), a handle naming a
+  // base::Error for an invalid scene (validate()), a handle naming a
   // character or point that does not exist, the same point twice, a
   // non-finite target, or a system that is numerically singular (e.g. two
   // handles at the same place on one path); the editor then keeps its
@@ -103,7 +103,7 @@ class LaplacianEditor {
   // Solves for new targets of the handles of begin_drag (#handles, in their
   // order, metres) and writes the new paths into `out`, which must have the
   // characters and path sizes of the begin_drag scene (only the paths are
-  // written). Throws motion::Error
+  // written). Throws base::Error
   // without touching `out` when no drag was begun, the number of targets is
   // wrong, a target is not finite, `out` has another shape or the solution
   // is not finite.

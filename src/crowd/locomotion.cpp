@@ -11,7 +11,7 @@
 
 #include "crowd/foot_contacts.h"
 #include "motion/bvh.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/fk.h"
 
 namespace troupe::crowd {
@@ -146,9 +146,9 @@ LocomotionClip analyze_locomotion(motion::Clip clip, std::string path, std::stri
   lc.path = std::move(path);
   lc.gait = std::move(gait);
   const int F = clip.frame_count(), J = clip.joint_count();
-  if (F < 3) throw motion::Error(lc.path + ": a locomotion clip needs at least 3 frames, it has " + std::to_string(F));
+  if (F < 3) throw base::Error(lc.path + ": a locomotion clip needs at least 3 frames, it has " + std::to_string(F));
   if (!(clip.frame_time > 0) || !std::isfinite(clip.frame_time))
-    throw motion::Error(lc.path + ": frame time must be positive");
+    throw base::Error(lc.path + ": frame time must be positive");
   lc.pelvis = find_pelvis(clip.skeleton);
   const std::vector<Vec3> positions = motion::joint_positions(clip);  // #F·#J, cm
   std::vector<Vec3> pelvis(F);
@@ -157,11 +157,11 @@ LocomotionClip analyze_locomotion(motion::Clip clip, std::string path, std::stri
   double reference = 0;
   const auto [s0, s1] = steady_part(pelvis, clip.frame_time, &reference);
   if (!(reference >= kMinTravelCmS))
-    throw motion::Error(lc.path + ": the pelvis does not travel (" + std::to_string(reference) +
+    throw base::Error(lc.path + ": the pelvis does not travel (" + std::to_string(reference) +
                         " cm/s); a locomotion clip must move over the ground");
   const int min_frames = std::max(2, static_cast<int>(std::ceil(options.min_loop_s / clip.frame_time - 1e-9)));
   if (s1 - s0 < min_frames)
-    throw motion::Error(lc.path + ": its steady part is " + std::to_string(s1 - s0 + 1) + " frames, too short for a " +
+    throw base::Error(lc.path + ": its steady part is " + std::to_string(s1 - s0 + 1) + " frames, too short for a " +
                         std::to_string(min_frames) + "-frame loop");
 
   const std::vector<int> body = body_joints(clip.skeleton, lc.pelvis);
@@ -212,7 +212,7 @@ const LocomotionClip* LocomotionLibrary::find(std::string_view path) const {
 }
 
 const LocomotionClip& LocomotionLibrary::closest(double speed_m_s) const {
-  if (clips.empty()) throw motion::Error("the locomotion library is empty");
+  if (clips.empty()) throw base::Error("the locomotion library is empty");
   const LocomotionClip* best = &clips.front();
   for (const auto& c : clips)
     if (std::fabs(c.speed - speed_m_s) < std::fabs(best->speed - speed_m_s)) best = &c;
@@ -247,7 +247,7 @@ LocomotionLibrary load_locomotion_library(const std::string& data_dir, const Loc
           lib.clips.push_back(analyze_locomotion(motion::read_bvh_file((mocap / folder / file).string()), rel,
                                                  g.gait, options));
           break;
-        } catch (const motion::Error& e) {
+        } catch (const base::Error& e) {
           lib.skipped.push_back(e.what());
         }
       }
@@ -258,7 +258,7 @@ LocomotionLibrary load_locomotion_library(const std::string& data_dir, const Loc
                       ": expected BVH files named dataset-N_CONTENT_STYLE_ID.bvh in its subfolders, with";
     for (const auto& g : kGaits) msg += std::string(" ") + g.content + "_" + g.style;
     if (!lib.skipped.empty()) msg += "; unusable: " + lib.skipped.front();
-    throw motion::Error(msg);
+    throw base::Error(msg);
   }
   std::stable_sort(lib.clips.begin(), lib.clips.end(),
                    [](const LocomotionClip& a, const LocomotionClip& b) { return a.speed < b.speed; });

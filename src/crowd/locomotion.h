@@ -71,7 +71,7 @@ struct LocomotionOptions {
 // root joint 0.
 int find_pelvis(const motion::Skeleton& skeleton);
 
-// Analyses a clip as above. Throws motion::Error naming `path` when the
+// Analyses a clip as above. Throws base::Error naming `path` when the
 // clip has fewer than 3 frames, does not travel, or has no steady part long
 // enough for a loop.
 LocomotionClip analyze_locomotion(motion::Clip clip, std::string path, std::string gait,
@@ -79,7 +79,7 @@ LocomotionClip analyze_locomotion(motion::Clip clip, std::string path, std::stri
 
 // Reads `data_dir`/`relative_path` (BVH) and analyses it; the gait is the
 // file name's content field (or "clip" when the name does not follow the
-// dataset pattern). Throws motion::ParseError / motion::Error.
+// dataset pattern). Throws base::ParseError / base::Error.
 LocomotionClip load_locomotion_clip(const std::string& data_dir, const std::string& relative_path,
                                     const LocomotionOptions& options = {});
 
@@ -91,11 +91,11 @@ struct LocomotionLibrary {
   // The clip with that data-folder-relative path, or nullptr.
   const LocomotionClip* find(std::string_view path) const;
   // The clip whose speed is nearest `speed_m_s` (the slower on a tie).
-  // Throws motion::Error when the library is empty.
+  // Throws base::Error when the library is empty.
   const LocomotionClip& closest(double speed_m_s) const;
 };
 
-// The library above from `data_dir`. Throws motion::Error when
+// The library above from `data_dir`. Throws base::Error when
 // `data_dir`/mocap holds no usable candidate, naming the folder and the
 // file names it looked for.
 LocomotionLibrary load_locomotion_library(const std::string& data_dir, const LocomotionOptions& options = {});
@@ -107,7 +107,7 @@ double character_speed(const Character& character, double fps);
 // Gives every character whose clip is empty (every character, with
 // `replace`) the library clip nearest its speed, and heading_offset_deg =
 // that clip's facing offset. Returns the number of characters assigned.
-// Throws motion::Error when the library is empty and some character needs
+// Throws base::Error when the library is empty and some character needs
 // a clip.
 int assign_clips(Scene& scene, const LocomotionLibrary& library, bool replace = false);
 

@@ -19,13 +19,13 @@ struct Observation {
   double vx = 0, vy = 0;  // ground velocity, metres per second
 };
 
-// Throws motion::ParseError naming the line and what was expected for a line
+// Throws base::ParseError naming the line and what was expected for a line
 // that is not 8 finite numbers or whose frame or id is not a whole number.
 std::vector<Observation> parse_obsmat(std::string_view text, const std::string& source_name);
 std::vector<Observation> read_obsmat_file(const std::string& path);
 
 using Group = std::vector<long>;
-// Throws motion::ParseError for a token that is not a whole number.
+// Throws base::ParseError for a token that is not a whole number.
 std::vector<Group> parse_groups(std::string_view text, const std::string& source_name);
 std::vector<Group> read_groups_file(const std::string& path);
 

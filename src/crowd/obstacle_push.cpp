@@ -6,24 +6,24 @@
 #include <vector>
 
 #include "crowd/polygon.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
 
 void check_clearance(double clearance) {
   if (!(clearance >= 0) || !std::isfinite(clearance))
-    throw motion::Error("obstacle push: clearance must be a finite number of metres ≥ 0, got " +
+    throw base::Error("obstacle push: clearance must be a finite number of metres ≥ 0, got " +
                         std::to_string(clearance));
 }
 
 void check(const ObstaclePushOptions& o) {
   check_clearance(o.clearance);
   if (!(o.blend_s > 0) || !std::isfinite(o.blend_s))
-    throw motion::Error("obstacle push: blend must be a positive finite number of seconds, got " +
+    throw base::Error("obstacle push: blend must be a positive finite number of seconds, got " +
                         std::to_string(o.blend_s));
   if (o.max_iterations < 1)
-    throw motion::Error("obstacle push: max_iterations must be ≥ 1, got " + std::to_string(o.max_iterations));
+    throw base::Error("obstacle push: max_iterations must be ≥ 1, got " + std::to_string(o.max_iterations));
 }
 
 double ease(double x) {
@@ -112,7 +112,7 @@ long long count_obstacle_contacts(const Scene& scene, double clearance) {
 long long push_out_of_obstacles_once(Scene& scene, const ObstaclePushOptions& o, std::vector<char>* only) {
   check(o);
   if (only && only->size() != scene.characters.size())
-    throw motion::Error("obstacle push: " + std::to_string(only->size()) + " character flags for " +
+    throw base::Error("obstacle push: " + std::to_string(only->size()) + " character flags for " +
                         std::to_string(scene.characters.size()) + " characters");
   const std::vector<Prepared> obstacles = prepare(scene, o.clearance);
   if (obstacles.empty()) {

@@ -28,14 +28,14 @@ struct ObstaclePushStats {
 };
 
 // Path points in contact with an obstacle (inside, or closer than
-// `clearance`). Throws motion::Error for a negative or non-finite clearance.
+// `clearance`). Throws base::Error for a negative or non-finite clearance.
 long long count_obstacle_contacts(const Scene& scene, double clearance);
 
 // One round: one push per contact run of every path. Returns the runs
 // pushed (0 when no point is in contact). `check` (#characters, optional)
 // limits the round to the characters c with check[c] ≠ 0 and is set, on
 // return, to 1 for exactly the characters pushed (0 for the others).
-// Throws motion::Error for bad options or a `check` of another size; the
+// Throws base::Error for bad options or a `check` of another size; the
 // scene is then unchanged.
 long long push_out_of_obstacles_once(Scene& scene, const ObstaclePushOptions& options,
                                      std::vector<char>* check = nullptr);

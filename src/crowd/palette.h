@@ -8,13 +8,11 @@
 #include <cmath>
 #include <cstddef>
 
+#include "base/colour.h"
+
 namespace troupe::crowd {
 
-struct Rgb8 {
-  unsigned char r = 0, g = 0, b = 0;
-};
-
-inline Rgb8 character_rgb(std::size_t c) {
+inline base::Rgb character_rgb(std::size_t c) {
   const double h = std::fmod(static_cast<double>(c) * 0.6180339887498949 + 0.58, 1.0) * 6.0;
   const double sat = 0.70, light = 0.45;
   const double chroma = (1 - std::fabs(2 * light - 1)) * sat;

@@ -35,12 +35,5 @@ EdgePair first_self_intersection(const std::vector<Vec2>& polygon);
 // The closest point to p on segment ab and its parameter in [0, 1].
 Vec2 closest_on_segment(Vec2 a, Vec2 b, Vec2 p, double* t = nullptr);
 
-inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
-inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
-inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
-inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
-inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline double norm(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
-inline Vec2 rot90(Vec2 a) { return {-a.y, a.x}; }
 
 }  // namespace troupe::crowd

@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 
@@ -109,7 +109,7 @@ std::vector<Contact> find_contacts(const Scene& scene, double radius) {
   if (!(std::isfinite(radius) && radius > 0)) {
     char got[32];
     std::snprintf(got, sizeof got, "%g", radius);
-    throw motion::Error(std::string("contacts: the radius must be a positive number of metres, got ") + got);
+    throw base::Error(std::string("contacts: the radius must be a positive number of metres, got ") + got);
   }
   validate(scene);
   if (scene.characters.empty()) return {};

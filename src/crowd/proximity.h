@@ -31,7 +31,7 @@ struct Contact {
 
 // Every contact closer than `radius` metres (distance < radius), ordered by
 // first_frame, then a, then b. Validates the scene first (throws SceneError)
-// and throws motion::Error when the radius is not positive and finite.
+// and throws base::Error when the radius is not positive and finite.
 std::vector<Contact> find_contacts(const Scene& scene, double radius);
 
 // How many different pairs of characters the contacts name.

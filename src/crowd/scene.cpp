@@ -70,7 +70,7 @@ long long Scene::path_points() const {
 Vec2 path_tangent(const Character& c, int k) {
   const long long n = static_cast<long long>(c.path.size());
   if (k < 0 || k >= n)
-    throw motion::Error("path_tangent: point " + std::to_string(k) + " is not on the path of character id " +
+    throw base::Error("path_tangent: point " + std::to_string(k) + " is not on the path of character id " +
                         std::to_string(c.id) + " (" + std::to_string(n) + " points)");
   if (n == 1) return {};
   const std::size_t lo = k == 0 ? 0 : static_cast<std::size_t>(k) - 1;

@@ -11,14 +11,12 @@
 #include <utility>
 #include <vector>
 
-#include "motion/error.h"
+#include "base/error.h"
+#include "base/vec2.h"
 
 namespace troupe::crowd {
 
-struct Vec2 {
-  double x = 0, y = 0;
-  friend bool operator==(const Vec2&, const Vec2&) = default;
-};
+using base::Vec2;  // metres on the ground plane (base/vec2.h)
 
 // One path point: character index (into Scene::characters) and point index
 // on its path (its frame start_frame + index).
@@ -97,7 +95,7 @@ struct Scene {
 
 // The tangent t^α_k of eq. 4.1 (p_{k+1} − p_{k−1}; one-sided at the ends:
 // p_1 − p_0 and p_{F−1} − p_{F−2}; zero for a path of one point). Throws
-// motion::Error when k is not a point of the path.
+// base::Error when k is not a point of the path.
 Vec2 path_tangent(const Character& c, int k);
 
 // The interaction (eq. 4.1 both ways) that ties point i of character a and
@@ -119,14 +117,14 @@ double max_spatial_residual(const Scene& scene);
 // must have the same characters, path lengths and interactions.
 double max_partner_distance_change(const Scene& before, const Scene& after);
 
-// What validate() throws: a motion::Error whose message names the problem
+// What validate() throws: a base::Error whose message names the problem
 // ("character 3 (id 17): time track not strictly increasing at point 12
 // (4.2 s after 4.2 s)"), and where() the JSON location of it in the scene
 // format (scene_json.h), e.g. "characters[3].time[12]", which load_scene
 // turns into a line of the file.
-class SceneError : public motion::Error {
+class SceneError : public base::Error {
  public:
-  SceneError(const std::string& what, std::string where) : motion::Error(what), where_(std::move(where)) {}
+  SceneError(const std::string& what, std::string where) : base::Error(what), where_(std::move(where)) {}
   const std::string& where() const { return where_; }
 
  private:

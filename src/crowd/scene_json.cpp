@@ -12,15 +12,15 @@
 #include <utility>
 #include <vector>
 
-#include "motion/error.h"
-#include "motion/file_io.h"
-#include "motion/text.h"
-#include "crowd/json_read.h"
+#include "base/error.h"
+#include "base/file_io.h"
+#include "base/text.h"
+#include "base/json_read.h"
 
 namespace troupe::crowd {
 
 using json = nlohmann::json;
-using motion::ParseError;
+using base::ParseError;
 
 namespace {
 
@@ -57,8 +57,8 @@ void put_string(std::string& out, const std::string& s, const char* what) {
   try {
     out += json(s).dump();
   } catch (const json::type_error&) {
-    throw motion::Error("cannot write the scene: " + std::string(what) + " is not valid UTF-8: " +
-                        motion::escape_control(s));
+    throw base::Error("cannot write the scene: " + std::string(what) + " is not valid UTF-8: " +
+                        base::escape_control(s));
   }
 }
 
@@ -90,11 +90,11 @@ class Reader {
   Reader(std::string_view text, const std::string& name) : text_(text), name_(name) {}
 
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    throw ParseError(name_, json_line_of(text_, where), where.empty() ? what : where + ": " + what);
+    throw base::ParseError(name_, base::json_line_of(text_, where), where.empty() ? what : where + ": " + what);
   }
 
   Scene read() {
-    const json doc = parse_json_strict(text_, name_);
+    const json doc = base::parse_json_strict(text_, name_);
     return scene(doc);
   }
 
@@ -192,7 +192,7 @@ class Reader {
     try {
       validate(s);
     } catch (const SceneError& e) {
-      throw ParseError(name_, json_line_of(text_, e.where()), std::string(e.what()) + " (at " + e.where() + ")");
+      throw base::ParseError(name_, base::json_line_of(text_, e.where()), std::string(e.what()) + " (at " + e.where() + ")");
     }
     return s;
   }
@@ -239,7 +239,7 @@ class Reader {
       if (std::none_of(keys.begin(), keys.end(), [&](const char* key) { return k == key; })) {
         std::string list;
         for (const char* key : keys) list += (list.empty() ? "" : ", ") + std::string(key);
-        fail(w, "unknown key \"" + motion::escape_control(k) + "\" (expected " + list + ")");
+        fail(w, "unknown key \"" + base::escape_control(k) + "\" (expected " + list + ")");
       }
     }
   }
@@ -400,8 +400,8 @@ Scene scene_from_json(std::string_view text, const std::string& source_name) {
   return Reader(text, source_name).read();
 }
 
-void save_scene(const Scene& scene, const std::string& path) { motion::write_file_atomic(path, scene_to_json(scene)); }
+void save_scene(const Scene& scene, const std::string& path) { base::write_file_atomic(path, scene_to_json(scene)); }
 
-Scene load_scene(const std::string& path) { return scene_from_json(motion::read_file(path), path); }
+Scene load_scene(const std::string& path) { return scene_from_json(base::read_file(path), path); }
 
 }  // namespace troupe::crowd

@@ -32,11 +32,11 @@ namespace troupe::crowd {
 
 // The scene as JSON text (the format above), ending in a newline. Runs
 // validate() first, so it never writes a file the reader refuses; throws
-// motion::Error (SceneError) for an invalid scene and for a source or clip
+// base::Error (SceneError) for an invalid scene and for a source or clip
 // string that is not valid UTF-8.
 std::string scene_to_json(const Scene& scene);
 
-// Reads a scene from JSON text. Throws motion::ParseError with file
+// Reads a scene from JSON text. Throws base::ParseError with file
 // `source_name`, the line (when it is tied to one; 0 otherwise) and what was
 // expected where, e.g. "s.json:14: characters[3].path[12]: expected [x, y]
 // of two finite numbers, got [1,null]"; for a scene that parses but fails
@@ -45,11 +45,11 @@ std::string scene_to_json(const Scene& scene);
 Scene scene_from_json(std::string_view text, const std::string& source_name);
 
 // Writes scene_to_json(scene) to `path` atomically (a temporary file renamed
-// over the target): on any failure it throws motion::Error and an existing
+// over the target): on any failure it throws base::Error and an existing
 // file at `path` is left as it was.
 void save_scene(const Scene& scene, const std::string& path);
 
-// Reads a scene file; throws motion::ParseError naming `path`.
+// Reads a scene file; throws base::ParseError naming `path`.
 Scene load_scene(const std::string& path);
 
 }  // namespace troupe::crowd

@@ -23,14 +23,14 @@ std::vector<int> track_rows(const Scene& scene) {
 std::vector<Vec2> clean_lasso(const std::vector<Vec2>& lasso) {
   for (std::size_t k = 0; k < lasso.size(); ++k)
     if (!std::isfinite(lasso[k].x) || !std::isfinite(lasso[k].y))
-      throw motion::Error("lasso: vertex " + std::to_string(k) + " is not finite");
+      throw base::Error("lasso: vertex " + std::to_string(k) + " is not finite");
   std::vector<Vec2> out;
   out.reserve(lasso.size());
   for (const Vec2& v : lasso)
     if (out.empty() || !(out.back() == v)) out.push_back(v);
   while (out.size() > 1 && out.back() == out.front()) out.pop_back();
   if (out.size() < 3)
-    throw motion::Error("lasso: needs at least 3 distinct vertices, got " + std::to_string(out.size()));
+    throw base::Error("lasso: needs at least 3 distinct vertices, got " + std::to_string(out.size()));
   // Collinear: every vertex within a relative 1e-12 of the line through
   // the first vertex and the farthest one.
   std::size_t far = 0;
@@ -41,7 +41,7 @@ std::vector<Vec2> clean_lasso(const std::vector<Vec2>& lasso) {
   bool flat = true;
   for (const Vec2& v : out)
     if (std::abs(cross(axis, v - out[0])) > 1e-12 * d_far * d_far) flat = false;
-  if (flat) throw motion::Error("lasso: its vertices are collinear, it encloses no area");
+  if (flat) throw base::Error("lasso: its vertices are collinear, it encloses no area");
   return out;
 }
 
@@ -66,7 +66,7 @@ std::vector<PointRef> points_inside(const Scene& scene, const std::vector<Vec2>&
 std::vector<PointRef> select_points(const Scene& scene, const std::vector<Vec2>& lasso, CageDomain domain) {
   std::vector<PointRef> out = points_inside(scene, clean_lasso(lasso), domain);
   if (out.empty())
-    throw motion::Error(domain == CageDomain::space ? "the lasso encloses no path point"
+    throw base::Error(domain == CageDomain::space ? "the lasso encloses no path point"
                                                     : "the lasso encloses no path point (time-track plane)");
   return out;
 }
@@ -85,17 +85,17 @@ std::vector<Vec2> plane_positions(const Scene& scene, const std::vector<PointRef
 
 CageShape cage_around(const Scene& scene, const std::vector<PointRef>& points, CageDomain domain,
                       const HullOptions& hull) {
-  if (points.empty()) throw motion::Error("cage: no path point to enclose");
+  if (points.empty()) throw base::Error("cage: no path point to enclose");
   const std::vector<Vec2> pos = plane_positions(scene, points, domain);
   CageShape shape{domain, concave_hull(pos, hull)};
   // concave_hull promises a simple polygon around every point; check it,
   // since a cage that misses its own selection would silently edit less.
   if (shape.boundary.size() < 3 || !first_self_intersection(shape.boundary).none() ||
       !(signed_area2(shape.boundary) > 0))
-    throw motion::Error("cage: the concave hull of the selection is not a simple polygon");
+    throw base::Error("cage: the concave hull of the selection is not a simple polygon");
   for (std::size_t k = 0; k < pos.size(); ++k)
     if (!point_in_polygon(shape.boundary, pos[k]))
-      throw motion::Error("cage: the concave hull misses selected point " + std::to_string(k) + " (character " +
+      throw base::Error("cage: the concave hull misses selected point " + std::to_string(k) + " (character " +
                           std::to_string(points[k].character) + ", point " + std::to_string(points[k].index) + ")");
   return shape;
 }

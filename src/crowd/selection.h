@@ -21,7 +21,7 @@
 namespace troupe::crowd {
 
 // The lasso with repeated consecutive vertices (and a closing copy of the
-// first) removed. Throws motion::Error for a non-finite vertex (naming
+// first) removed. Throws base::Error for a non-finite vertex (naming
 // it), fewer than 3 distinct vertices, or collinear vertices (no area).
 std::vector<Vec2> clean_lasso(const std::vector<Vec2>& lasso);
 
@@ -30,7 +30,7 @@ std::vector<Vec2> clean_lasso(const std::vector<Vec2>& lasso);
 // there are none. `polygon` must have ≥ 3 finite vertices. O(#P).
 std::vector<PointRef> points_inside(const Scene& scene, const std::vector<Vec2>& polygon, CageDomain domain);
 
-// The points inside the lasso (after clean_lasso). Throws motion::Error
+// The points inside the lasso (after clean_lasso). Throws base::Error
 // for a bad lasso (see clean_lasso) or when it selects nothing ("the lasso
 // encloses no path point").
 std::vector<PointRef> select_points(const Scene& scene, const std::vector<Vec2>& lasso, CageDomain domain);
@@ -42,7 +42,7 @@ std::vector<Vec2> plane_positions(const Scene& scene, const std::vector<PointRef
 // the options' margin (same unit as the plane: metres, or seconds and
 // rows for time cages). Every point lies inside with at least margin/2
 // clearance; one point or a straight line of points gets a cage of width
-// 2·margin around it. Throws motion::Error for no points or bad options.
+// 2·margin around it. Throws base::Error for no points or bad options.
 CageShape cage_around(const Scene& scene, const std::vector<PointRef>& points, CageDomain domain,
                       const HullOptions& hull);
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -38,18 +38,18 @@ SnapbackSolution solve_snapback(const SnapbackProblem& p, const std::vector<doub
   const int n = p.n;
   if (n <= 0 || n % 2 || p.S0.size() != static_cast<std::size_t>(n) * n || p.s0.size() != static_cast<std::size_t>(n) ||
       x0.size() != static_cast<std::size_t>(n) || p.lo.size() != p.edges.size() || p.hi.size() != p.edges.size())
-    throw motion::Error("snapback: inconsistent problem sizes");
+    throw base::Error("snapback: inconsistent problem sizes");
   for (std::size_t e = 0; e < p.edges.size(); ++e) {
     const auto [i, j] = p.edges[e];
     if (i < 0 || j < 0 || 2 * i >= n || 2 * j >= n || i == j)
-      throw motion::Error("snapback: edge " + std::to_string(e) + " names a vertex that does not exist");
+      throw base::Error("snapback: edge " + std::to_string(e) + " names a vertex that does not exist");
     if (!(std::isfinite(p.lo[e]) && std::isfinite(p.hi[e]) && p.lo[e] > 0 && p.lo[e] <= p.hi[e]))
-      throw motion::Error("snapback: edge " + std::to_string(e) + " has invalid bounds");
+      throw base::Error("snapback: edge " + std::to_string(e) + " has invalid bounds");
   }
   for (double v : p.S0)
-    if (!std::isfinite(v)) throw motion::Error("snapback: the objective is not finite");
+    if (!std::isfinite(v)) throw base::Error("snapback: the objective is not finite");
   for (double v : x0)
-    if (!std::isfinite(v)) throw motion::Error("snapback: the start point is not finite");
+    if (!std::isfinite(v)) throw base::Error("snapback: the start point is not finite");
 
   // ADMM on the edge vectors z_e = D_e x with the non-convex sets
   // {a_e ≤ ‖z‖ ≤ b_e}: x-step (2S + ρDᵀD) x = −s0 + ρDᵀ(z − u) (one

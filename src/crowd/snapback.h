@@ -39,7 +39,7 @@ struct SnapbackSolution {
   double max_violation = 0;  // relative, ≤ tolerance
 };
 
-// Throws motion::Error on inconsistent sizes, non-finite data or bounds
+// Throws base::Error on inconsistent sizes, non-finite data or bounds
 // with lo > hi or lo ≤ 0.
 SnapbackSolution solve_snapback(const SnapbackProblem& problem, const std::vector<double>& x0,
                                 const SnapbackSolveOptions& options = {});

@@ -213,29 +213,29 @@ std::vector<Vec2> SpatialEditor::deformed_boundary() const {
 void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBinding& binding,
                           const std::vector<SpatialHandle>& hs, const SpatialOptions& o,
                           const std::vector<Vec2>& start) {
-  if (binding.domain != CageDomain::space) throw motion::Error("spatial editor: the cage is a time cage");
+  if (binding.domain != CageDomain::space) throw base::Error("spatial editor: the cage is a time cage");
   if (mesh.boundary_count != binding.boundary_count())
-    throw motion::Error("spatial editor: the mesh and the binding have different boundaries");
+    throw base::Error("spatial editor: the mesh and the binding have different boundaries");
   for (int i = 0; i < mesh.boundary_count; ++i)
     if (!(mesh.vertices[i] == binding.rest[i]))
-      throw motion::Error("spatial editor: the mesh and the binding have different boundaries");
-  if (hs.empty()) throw motion::Error("spatial editor: no handle (drag or pin a cage vertex or an enclosed point)");
+      throw base::Error("spatial editor: the mesh and the binding have different boundaries");
+  if (hs.empty()) throw base::Error("spatial editor: no handle (drag or pin a cage vertex or an enclosed point)");
   if (!start.empty() && start.size() != mesh.vertices.size())
-    throw motion::Error("spatial editor: start has " + std::to_string(start.size()) + " vertices, the mesh " +
+    throw base::Error("spatial editor: start has " + std::to_string(start.size()) + " vertices, the mesh " +
                         std::to_string(mesh.vertices.size()));
   for (std::size_t h = 0; h < hs.size(); ++h) {
     const SpatialHandle& s = hs[h];
     if (!std::isfinite(s.target.x) || !std::isfinite(s.target.y))
-      throw motion::Error("spatial editor: handle " + std::to_string(h) + " has a non-finite target");
+      throw base::Error("spatial editor: handle " + std::to_string(h) + " has a non-finite target");
     if (s.kind == SpatialHandle::Kind::cage_vertex) {
       if (s.vertex < 0 || s.vertex >= mesh.boundary_count)
-        throw motion::Error("spatial editor: handle " + std::to_string(h) + " names cage vertex " +
+        throw base::Error("spatial editor: handle " + std::to_string(h) + " names cage vertex " +
                             std::to_string(s.vertex) + ", the cage has " + std::to_string(mesh.boundary_count));
     } else {
       if (s.point.character < 0 || s.point.character >= static_cast<int>(scene.characters.size()) || s.point.index < 0 ||
           s.point.index >= static_cast<int>(scene.characters[s.point.character].path.size()) ||
           binding.row(s.point) < 0)
-        throw motion::Error("spatial editor: handle " + std::to_string(h) + " is on path point (" +
+        throw base::Error("spatial editor: handle " + std::to_string(h) + " is on path point (" +
                             std::to_string(s.point.character) + ", " + std::to_string(s.point.index) +
                             "), which the cage does not enclose");
     }
@@ -387,7 +387,7 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
   d.later.compute(A);
   d.a_later = std::move(A);
   if (d.first.info() != Eigen::Success || d.later.info() != Eigen::Success)
-    throw motion::Error("spatial editor: the system could not be factorized");
+    throw base::Error("spatial editor: the system could not be factorized");
   d.active = true;
   d.local_step();
   d.sync();
@@ -396,13 +396,13 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
 
 SpatialSolveStats SpatialEditor::solve(const std::vector<Vec2>& targets) {
   Impl& d = *impl_;
-  if (!d.active) throw motion::Error("spatial editor: solve() before begin()");
+  if (!d.active) throw base::Error("spatial editor: solve() before begin()");
   if (targets.size() != d.handle_expr.size())
-    throw motion::Error("spatial editor: " + std::to_string(targets.size()) + " targets for " +
+    throw base::Error("spatial editor: " + std::to_string(targets.size()) + " targets for " +
                         std::to_string(d.handle_expr.size()) + " handles");
   for (std::size_t h = 0; h < targets.size(); ++h)
     if (!std::isfinite(targets[h].x) || !std::isfinite(targets[h].y))
-      throw motion::Error("spatial editor: target " + std::to_string(h) + " is not finite");
+      throw base::Error("spatial editor: target " + std::to_string(h) + " is not finite");
   for (std::size_t h = 0; h < targets.size(); ++h) {
     const Vec2 c = d.handle_expr[h].c;
     d.handles.rhs[2 * h] = targets[h].x - c.x;
@@ -446,7 +446,7 @@ SpatialSolveStats SpatialEditor::solve(const std::vector<Vec2>& targets) {
 
 SnapbackProblem SpatialEditor::snapback_problem() const {
   const Impl& d = *impl_;
-  if (!d.active) throw motion::Error("spatial editor: no drag to snap back");
+  if (!d.active) throw base::Error("spatial editor: no drag to snap back");
   const int n = 2 * d.N;
   const double wc2 = d.opt.wc * d.opt.wc, ws2 = d.opt.snapback_handle_weight * d.opt.snapback_handle_weight;
   const double wm2 = d.opt.wm * d.opt.wm, wb2 = d.opt.wb * d.opt.wb;
@@ -503,7 +503,7 @@ SnapbackProblem SpatialEditor::snapback_problem() const {
 
 SnapbackStats SpatialEditor::release() {
   Impl& d = *impl_;
-  if (!d.active) throw motion::Error("spatial editor: release() without a drag");
+  if (!d.active) throw base::Error("spatial editor: release() without a drag");
   SnapbackStats st;
   st.min_ratio_before = 1e300, st.max_ratio_before = 0;
   for (const auto& [i, j] : d.edges) {

@@ -79,7 +79,7 @@ class SpatialEditor {
   // Precompute for one cage and constraint set. `binding` must be a space
   // cage bound to `scene` (its rest = the mesh's boundary); `start` (#N,
   // optional) is where the mesh vertices are now (default: rest). Throws
-  // motion::Error for no handle, a handle on a vertex that is not a
+  // base::Error for no handle, a handle on a vertex that is not a
   // boundary vertex, on a point the cage does not enclose, or a non-finite
   // target.
   void begin(const Scene& scene, const CageMesh& mesh, const CageBinding& binding,
@@ -87,7 +87,7 @@ class SpatialEditor {
              const std::vector<Vec2>& start = {});
 
   // New targets for the handles of begin() (#handles, metres), then
-  // `iterations` local/global steps. Throws motion::Error on a size
+  // `iterations` local/global steps. Throws base::Error on a size
   // mismatch or a non-finite target (the state is then unchanged).
   SpatialSolveStats solve(const std::vector<Vec2>& targets);
 

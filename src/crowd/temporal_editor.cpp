@@ -60,13 +60,13 @@ bool valid_point(const Scene& s, PointRef p) {
 void check_options(const TemporalOptions& o) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   if (!positive(o.wc) || !positive(o.wm) || !positive(o.snapback_handle_weight))
-    throw motion::Error("temporal editor: weights must be positive and finite");
+    throw base::Error("temporal editor: weights must be positive and finite");
   if (!(positive(o.ratio_min) && o.ratio_min <= 1 && std::isfinite(o.ratio_max) && o.ratio_max >= 1))
-    throw motion::Error("temporal editor: ratio bounds must satisfy 0 < ratio_min ≤ 1 ≤ ratio_max, got " +
+    throw base::Error("temporal editor: ratio bounds must satisfy 0 < ratio_min ≤ 1 ≤ ratio_max, got " +
                         std::to_string(o.ratio_min) + " and " + std::to_string(o.ratio_max));
   if (!(positive(o.track_min_ratio) && o.track_min_ratio <= 1))
-    throw motion::Error("temporal editor: track_min_ratio must be in (0, 1], got " + std::to_string(o.track_min_ratio));
-  if (!std::isfinite(o.flat_edge_s)) throw motion::Error("temporal editor: flat_edge_s must be finite");
+    throw base::Error("temporal editor: track_min_ratio must be in (0, 1], got " + std::to_string(o.track_min_ratio));
+  if (!std::isfinite(o.flat_edge_s)) throw base::Error("temporal editor: flat_edge_s must be finite");
 }
 
 }  // namespace
@@ -167,7 +167,7 @@ struct TemporalEditor::Impl {
       QPResult res;
       try {
         res = qp.solve(g, cons);
-      } catch (const motion::Error&) {
+      } catch (const base::Error&) {
         // Synchronisations that contradict each other or the monotone
         // bounds: keep them as the soft E_M′ only.
         if (cons.eq_count() == 0) throw;
@@ -179,7 +179,7 @@ struct TemporalEditor::Impl {
       for (std::size_t k = 0; k < steps.size(); ++k) {
         const double d = step_time(steps[k], true) - step_time(steps[k], false);
         if (step_added[k]) {
-          if (!(d > 0)) throw motion::Error("temporal editor: could not keep the time tracks increasing");
+          if (!(d > 0)) throw base::Error("temporal editor: could not keep the time tracks increasing");
         } else if (d < steps[k].min_step * (1 - 1e-9) - 1e-12) {
           violated.emplace_back(d - steps[k].min_step, k);
         }
@@ -188,7 +188,7 @@ struct TemporalEditor::Impl {
       std::sort(violated.begin(), violated.end());
       for (std::size_t v = 0; v < std::min<std::size_t>(violated.size(), 64); ++v) add_step_row(violated[v].second);
     }
-    throw motion::Error("temporal editor: could not keep the time tracks increasing");
+    throw base::Error("temporal editor: could not keep the time tracks increasing");
   }
 
   TemporalSolveStats stats(const QPResult& res) const {
@@ -269,32 +269,32 @@ std::vector<Vec2> TemporalEditor::displacements() const {
 void TemporalEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBinding& binding,
                            const std::vector<TemporalHandle>& hs, const TemporalOptions& o,
                            const std::vector<double>& start) {
-  if (binding.domain != CageDomain::time) throw motion::Error("temporal editor: the cage is a space cage");
+  if (binding.domain != CageDomain::time) throw base::Error("temporal editor: the cage is a space cage");
   if (mesh.boundary_count != binding.boundary_count())
-    throw motion::Error("temporal editor: the mesh and the binding have different boundaries");
+    throw base::Error("temporal editor: the mesh and the binding have different boundaries");
   for (int i = 0; i < mesh.boundary_count; ++i)
     if (!(mesh.vertices[i] == binding.rest[i]))
-      throw motion::Error("temporal editor: the mesh and the binding have different boundaries");
+      throw base::Error("temporal editor: the mesh and the binding have different boundaries");
   if (binding.char_offset.size() != scene.characters.size() + 1)
-    throw motion::Error("temporal editor: the binding was made for another scene");
+    throw base::Error("temporal editor: the binding was made for another scene");
   check_options(o);
-  if (hs.empty()) throw motion::Error("temporal editor: no handle (drag or pin a cage vertex or an enclosed point)");
+  if (hs.empty()) throw base::Error("temporal editor: no handle (drag or pin a cage vertex or an enclosed point)");
   const int m = mesh.boundary_count;
   if (!start.empty() && start.size() != static_cast<std::size_t>(m))
-    throw motion::Error("temporal editor: start has " + std::to_string(start.size()) + " times, the cage " +
+    throw base::Error("temporal editor: start has " + std::to_string(start.size()) + " times, the cage " +
                         std::to_string(m) + " vertices");
   for (std::size_t i = 0; i < start.size(); ++i)
-    if (!std::isfinite(start[i])) throw motion::Error("temporal editor: start time " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(start[i])) throw base::Error("temporal editor: start time " + std::to_string(i) + " is not finite");
   for (std::size_t h = 0; h < hs.size(); ++h) {
     const TemporalHandle& s = hs[h];
     if (!std::isfinite(s.target))
-      throw motion::Error("temporal editor: handle " + std::to_string(h) + " has a non-finite target");
+      throw base::Error("temporal editor: handle " + std::to_string(h) + " has a non-finite target");
     if (s.kind == TemporalHandle::Kind::cage_vertex) {
       if (s.vertex < 0 || s.vertex >= m)
-        throw motion::Error("temporal editor: handle " + std::to_string(h) + " names cage vertex " +
+        throw base::Error("temporal editor: handle " + std::to_string(h) + " names cage vertex " +
                             std::to_string(s.vertex) + ", the cage has " + std::to_string(m));
     } else if (!valid_point(scene, s.point) || binding.row(s.point) < 0) {
-      throw motion::Error("temporal editor: handle " + std::to_string(h) + " is on track point (" +
+      throw base::Error("temporal editor: handle " + std::to_string(h) + " is on track point (" +
                           std::to_string(s.point.character) + ", " + std::to_string(s.point.index) +
                           "), which the cage does not enclose");
     }
@@ -302,7 +302,7 @@ void TemporalEditor::begin(const Scene& scene, const CageMesh& mesh, const CageB
   for (std::size_t k = 0; k < scene.temporal.size(); ++k) {
     const TemporalInteraction& ti = scene.temporal[k];
     if (!valid_point(scene, {ti.a, ti.i}) || !valid_point(scene, {ti.b, ti.j}) || !std::isfinite(ti.g))
-      throw motion::Error("temporal editor: temporal interaction " + std::to_string(k) + " is not valid");
+      throw base::Error("temporal editor: temporal interaction " + std::to_string(k) + " is not valid");
   }
 
   Impl fresh;
@@ -400,12 +400,12 @@ void TemporalEditor::begin(const Scene& scene, const CageMesh& mesh, const CageB
 
 TemporalSolveStats TemporalEditor::solve(const std::vector<double>& targets) {
   Impl& d = *impl_;
-  if (!d.active) throw motion::Error("temporal editor: solve() before begin()");
+  if (!d.active) throw base::Error("temporal editor: solve() before begin()");
   if (targets.size() != d.handle_expr.size())
-    throw motion::Error("temporal editor: " + std::to_string(targets.size()) + " targets for " +
+    throw base::Error("temporal editor: " + std::to_string(targets.size()) + " targets for " +
                         std::to_string(d.handle_expr.size()) + " handles");
   for (std::size_t h = 0; h < targets.size(); ++h)
-    if (!std::isfinite(targets[h])) throw motion::Error("temporal editor: target " + std::to_string(h) + " is not finite");
+    if (!std::isfinite(targets[h])) throw base::Error("temporal editor: target " + std::to_string(h) + " is not finite");
   const std::vector<double> old_targets = d.handle_target;
   d.handle_target = targets;
   QPResult res;
@@ -423,7 +423,7 @@ TemporalSolveStats TemporalEditor::solve(const std::vector<double>& targets) {
 
 TemporalSnapbackStats TemporalEditor::release() {
   Impl& d = *impl_;
-  if (!d.active) throw motion::Error("temporal editor: release() without a drag");
+  if (!d.active) throw base::Error("temporal editor: release() without a drag");
   TemporalSnapbackStats st;
   st.active_before = d.last.active_constraints;
   st.min_ratio_before = d.last.min_ratio, st.max_ratio_before = d.last.max_ratio;

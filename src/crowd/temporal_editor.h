@@ -86,7 +86,7 @@ class TemporalEditor {
   // (#m boundary times, optional) is where the boundary vertices are now
   // (default: rest) — the scene's tracks must then be the binding's
   // displaced by it. The editor reads `binding` until the next begin(), so
-  // it must outlive the drag. Throws motion::Error for a space cage, a mismatching
+  // it must outlive the drag. Throws base::Error for a space cage, a mismatching
   // mesh, no handle, a handle on a vertex that is not a boundary vertex or
   // on a point the cage does not enclose, a non-finite target or option, or
   // ratio bounds not 0 < ratio_min ≤ 1 ≤ ratio_max; the editor is then
@@ -96,7 +96,7 @@ class TemporalEditor {
              const std::vector<double>& start = {});
 
   // New targets for the handles of begin() (#handles, seconds). Throws
-  // motion::Error on a size mismatch or a non-finite target (the state is
+  // base::Error on a size mismatch or a non-finite target (the state is
   // then unchanged).
   TemporalSolveStats solve(const std::vector<double>& targets);
 

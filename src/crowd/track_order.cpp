@@ -27,13 +27,13 @@ std::vector<int> track_order_of(const Scene& scene) {
     return order;
   }
   if (scene.track_order.size() != static_cast<std::size_t>(n))
-    throw motion::Error("track order lists " + std::to_string(scene.track_order.size()) + " tracks for " +
+    throw base::Error("track order lists " + std::to_string(scene.track_order.size()) + " tracks for " +
                         std::to_string(n) + " characters");
   std::vector<char> seen(static_cast<std::size_t>(n), 0);
   for (std::size_t r = 0; r < scene.track_order.size(); ++r) {
     const int c = scene.track_order[r];
     if (c < 0 || c >= n || seen[c])
-      throw motion::Error("track order: row " + std::to_string(r) + " names character " + std::to_string(c) +
+      throw base::Error("track order: row " + std::to_string(r) + " names character " + std::to_string(c) +
                           (c >= 0 && c < n ? ", listed twice" : ", which does not exist"));
     seen[c] = 1;
   }
@@ -43,13 +43,13 @@ std::vector<int> track_order_of(const Scene& scene) {
 std::vector<int> sorted_track_order(const Scene& scene, TrackSort by, Vec2 axis) {
   const int n = static_cast<int>(scene.characters.size());
   if (by == TrackSort::axis && !(std::isfinite(axis.x) && std::isfinite(axis.y) && norm(axis) > 0))
-    throw motion::Error("track order: the sort axis must be finite and non-zero");
+    throw base::Error("track order: the sort axis must be finite and non-zero");
   // One key (two for timing) per character.
   std::vector<double> key(static_cast<std::size_t>(n)), key2(static_cast<std::size_t>(n), 0.0);
   for (int c = 0; c < n; ++c) {
     const Character& ch = scene.characters[c];
     if (ch.path.empty() || ch.time.empty())
-      throw motion::Error("track order: character " + std::to_string(c) + " (id " + std::to_string(ch.id) +
+      throw base::Error("track order: character " + std::to_string(c) + " (id " + std::to_string(ch.id) +
                           ") has no path points");
     switch (by) {
       case TrackSort::index: key[c] = c; break;
@@ -81,10 +81,10 @@ void sort_tracks(Scene& scene, TrackSort by, Vec2 axis) { scene.track_order = so
 void move_track(Scene& scene, int character, int new_row) {
   const int n = static_cast<int>(scene.characters.size());
   if (character < 0 || character >= n)
-    throw motion::Error("move track: character " + std::to_string(character) + " does not exist (the scene has " +
+    throw base::Error("move track: character " + std::to_string(character) + " does not exist (the scene has " +
                         std::to_string(n) + ")");
   if (new_row < 0 || new_row >= n)
-    throw motion::Error("move track: row " + std::to_string(new_row) + " is out of range (0.." + std::to_string(n - 1) +
+    throw base::Error("move track: row " + std::to_string(new_row) + " is out of range (0.." + std::to_string(n - 1) +
                         ")");
   std::vector<int> order = track_order_of(scene);
   order.erase(std::find(order.begin(), order.end(), character));

@@ -23,7 +23,7 @@ enum class TrackSort {
 };
 
 // The row order for `by`: a permutation of the character indices, row
-// 0 first. Throws motion::Error for a zero or non-finite axis (TrackSort::axis)
+// 0 first. Throws base::Error for a zero or non-finite axis (TrackSort::axis)
 // or a character without path points.
 std::vector<int> sorted_track_order(const Scene& scene, TrackSort by, Vec2 axis = {1, 0});
 
@@ -32,14 +32,14 @@ void sort_tracks(Scene& scene, TrackSort by, Vec2 axis = {1, 0});
 
 // Moves character `character`'s track to row `new_row` (0 ≤ new_row <
 // #characters), the tracks in between shifting by one row (drag and drop of
-// a row). Throws motion::Error for a character or row out of range or a
+// a row). Throws base::Error for a character or row out of range or a
 // track order that is not a permutation (the scene is then unchanged).
 // Time cages already in scene.cages keep their polygons, so they may then
 // enclose other tracks.
 void move_track(Scene& scene, int character, int new_row);
 
 // The scene's order as an explicit permutation (identity when
-// track_order is empty). Throws motion::Error when it is not a
+// track_order is empty). Throws base::Error when it is not a
 // permutation of the characters.
 std::vector<int> track_order_of(const Scene& scene);
 

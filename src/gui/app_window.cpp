@@ -12,14 +12,14 @@
 #include <cstdio>
 #include <cstring>
 
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 
 namespace troupe::gui {
 
 AppWindow::AppWindow(const AppWindowOptions& o, const InputCallbacks& input) {
   glfwSetErrorCallback([](int code, const char* what) { std::fprintf(stderr, "GLFW error %d: %s\n", code, what); });
-  if (!glfwInit()) throw motion::Error("cannot open a window (no display? run it under xvfb-run for headless use)");
+  if (!glfwInit()) throw base::Error("cannot open a window (no display? run it under xvfb-run for headless use)");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -27,7 +27,7 @@ AppWindow::AppWindow(const AppWindowOptions& o, const InputCallbacks& input) {
   window_ = glfwCreateWindow(o.width, o.height, o.title.c_str(), nullptr, nullptr);
   if (!window_) {
     glfwTerminate();
-    throw motion::Error("no OpenGL 3.3 core context on this display");
+    throw base::Error("no OpenGL 3.3 core context on this display");
   }
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(o.vsync ? 1 : 0);
@@ -117,16 +117,8 @@ void write_png(const std::string& path, const std::vector<unsigned char>& rgba, 
         static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
       },
       &bytes, w, h, 4, rgba.data(), w * 4);
-  if (bytes.empty()) throw motion::Error("screenshot: could not encode " + path);
-  motion::write_file_atomic(path, bytes);
-}
-
-double median_of(std::vector<double> v) { return quantile_of(std::move(v), 0.5); }
-
-double quantile_of(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+  if (bytes.empty()) throw base::Error("screenshot: could not encode " + path);
+  base::write_file_atomic(path, bytes);
 }
 
 }  // namespace troupe::gui

@@ -29,7 +29,7 @@ struct InputCallbacks {
 class AppWindow {
  public:
   // Opens the window and installs the input callbacks before Dear ImGui
-  // chains its own to them. Throws motion::Error when there is no display
+  // chains its own to them. Throws base::Error when there is no display
   // or no OpenGL 3.3 core.
   AppWindow(const AppWindowOptions& options, const InputCallbacks& input);
   ~AppWindow();
@@ -64,8 +64,5 @@ class AppWindow {
 // Writes RGBA pixels (top row first) as a PNG, atomically.
 void write_png(const std::string& path, const std::vector<unsigned char>& rgba, int width, int height);
 
-// Statistics for --bench tables.
-double median_of(std::vector<double> v);
-double quantile_of(std::vector<double> v, double q);
 
 }  // namespace troupe::gui

@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "crowd/full_body.h"
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/fk.h"
 
 namespace troupe::gui {
@@ -67,7 +67,7 @@ int CrowdBodies::update(const crowd::Scene& scene, std::uint64_t revision, doubl
       o.clean_feet = false;  // a preview: the export cleans the feet
       b.clip = crowd::synthesize_full_body(use, scene.fps, clips_.get(use.clip), o);
       b.valid = true;
-    } catch (const motion::Error& e) {
+    } catch (const base::Error& e) {
       error_ = "character id " + std::to_string(ch.id) + ": " + e.what();
     }
   }

@@ -1,4 +1,5 @@
 #include "gui/crowd_editor.h"
+#include "base/clock.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,8 +10,8 @@
 #include "crowd/export_scene.h"
 #include "crowd/polygon.h"
 #include "crowd/scene_json.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 
 namespace troupe::gui {
 
@@ -172,7 +173,7 @@ bool CrowdEditor::apply(const EditOp& op) {
     const crowd::OpReport r = session_.apply(op);
     changed();
     return report(r);
-  } catch (const motion::Error& e) {
+  } catch (const base::Error& e) {
     return fail(crowd::op_name(op) + ": " + e.what());
   }
 }
@@ -192,7 +193,7 @@ bool CrowdEditor::redo() {
 bool CrowdEditor::save_as(const std::string& path) {
   try {
     crowd::save_scene(scene(), path);
-  } catch (const motion::Error& e) {
+  } catch (const base::Error& e) {
     return fail(std::string("save: ") + e.what());
   }
   path_ = path;
@@ -209,8 +210,8 @@ bool CrowdEditor::save() {
 
 bool CrowdEditor::save_edit_script(const std::string& path) {
   try {
-    motion::write_file_atomic(path, crowd::ops_to_json(session_.history()));
-  } catch (const motion::Error& e) {
+    base::write_file_atomic(path, crowd::ops_to_json(session_.history()));
+  } catch (const base::Error& e) {
     return fail(std::string("save edit script: ") + e.what());
   }
   message_ = "edit script: " + std::to_string(session_.history().size()) + " ops written to " + path;
@@ -269,7 +270,7 @@ void CrowdEditor::check_collisions() {
       collisions_.push_back(c.pa);
       collisions_.push_back(c.pb);
     }
-  } catch (const motion::Error& e) {
+  } catch (const base::Error& e) {
     fail(std::string("collisions: ") + e.what());
     return;
   }
@@ -363,7 +364,7 @@ bool CrowdEditor::tick(double now_s) {
     return false;
   try {
     crowd::save_scene(scene(), opt_.autosave_path);
-  } catch (const motion::Error& e) {
+  } catch (const base::Error& e) {
     fail(std::string("autosave: ") + e.what());
     return false;
   }
@@ -544,7 +545,7 @@ void CrowdEditor::mouse_move(Vec2 px) {
                                                  : apply(crowd::TimeDragOp{drag_cage_, {h}, 1, false});
       if (opened) {
         gesture_ = Gesture::dragging;
-        move_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        move_ms_.push_back(base::ms_since(t0));
         solve_ms_.push_back(last_.solve_ms);
         multiply_ms_.push_back(last_.multiply_ms);
       } else {
@@ -555,7 +556,7 @@ void CrowdEditor::mouse_move(Vec2 px) {
     case Gesture::dragging: {
       const auto t0 = std::chrono::steady_clock::now();
       if (apply(crowd::MoveOp{{target()}})) {
-        move_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        move_ms_.push_back(base::ms_since(t0));
         solve_ms_.push_back(last_.solve_ms);
         multiply_ms_.push_back(last_.multiply_ms);
       }

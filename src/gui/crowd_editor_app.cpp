@@ -1,4 +1,6 @@
 #include "gui/crowd_editor_app.h"
+#include "base/stats.h"
+#include "base/clock.h"
 
 #include <epoxy/gl.h>
 #define GLFW_INCLUDE_NONE
@@ -21,8 +23,8 @@
 #include "gui/gl_canvas.h"
 #include "gui/ui_script.h"
 #include "motion/data_folder.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 
 namespace troupe::gui {
 
@@ -33,7 +35,6 @@ constexpr float kStatusHeight = 26;
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // What the window's callbacks need.
 struct Window {
@@ -343,7 +344,7 @@ int run_crowd_editor(const EditorAppOptions& o) {
   eo.autosave_path = autosave;
   try {
     eo.data_dir = motion::locate_data_folder(o.data).path;
-  } catch (const motion::Error& e) {
+  } catch (const base::Error& e) {
     if (!o.data.empty()) throw;  // a folder named on the command line must exist
     std::fprintf(stderr, "note: no data folder, so no full-body export: %s\n", e.what());
   }
@@ -357,9 +358,9 @@ int run_crowd_editor(const EditorAppOptions& o) {
   wo.vsync = !headless;
   AppWindow window(wo, {&win, on_key, on_mouse_button, on_cursor, on_scroll});
   GlCanvas canvas;
-  if (!canvas.init()) throw motion::Error("edit: " + canvas.error());
+  if (!canvas.init()) throw base::Error("edit: " + canvas.error());
   Gl3d gl3d;
-  if (!gl3d.init()) throw motion::Error("edit: " + gl3d.error());
+  if (!gl3d.init()) throw base::Error("edit: " + gl3d.error());
   std::unique_ptr<CrowdBodies> bodies;
   if (!eo.data_dir.empty()) bodies = std::make_unique<CrowdBodies>(eo.data_dir);
 
@@ -391,10 +392,10 @@ int run_crowd_editor(const EditorAppOptions& o) {
 
     std::string shot;
     if (!script_done) script_done = !player.step(*editor, shot);
-    const double dt = seconds_since(last);
+    const double dt = base::seconds_since(last);
     last = Clock::now();
     editor->advance(dt);
-    editor->tick(seconds_since(start));
+    editor->tick(base::seconds_since(start));
     editor->poll_export();
 
     side_panel(*editor, panel, win, static_cast<float>(h));
@@ -436,7 +437,7 @@ int run_crowd_editor(const EditorAppOptions& o) {
     ++frame;
     const bool last_frame = headless && script_done && frame >= std::max(o.frames, 1);
     window.present(shot, last_frame, o.screenshot);
-    frame_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count());
+    frame_ms.push_back(base::ms_since(frame_start));
     if (up > 0) upload_ms.push_back(up);
     if (last_frame) break;
   }
@@ -446,12 +447,12 @@ int run_crowd_editor(const EditorAppOptions& o) {
   if (editor->message_is_error()) std::fprintf(stderr, "last message: %s\n", editor->message().c_str());
   if (o.bench) {
     std::printf("frames: %zu, frame time median %.2f ms, 95%% %.2f ms (window %dx%d, renderer: %s)\n", frame_ms.size(),
-                median_of(frame_ms), quantile_of(frame_ms, 0.95), o.width, o.height, window.renderer().c_str());
-    std::printf("path uploads: %zu, median %.2f ms\n", upload_ms.size(), median_of(upload_ms));
+                base::median(frame_ms), base::percentile(frame_ms, 0.95), o.width, o.height, window.renderer().c_str());
+    std::printf("path uploads: %zu, median %.2f ms\n", upload_ms.size(), base::median(upload_ms));
     std::printf("edit update per mouse move while dragging: %zu moves, median %.3f ms, 95%% %.3f ms "
                 "(solve median %.3f ms, path update median %.3f ms)\n",
-                editor->move_ms().size(), median_of(editor->move_ms()), quantile_of(editor->move_ms(), 0.95),
-                median_of(editor->solve_ms()), median_of(editor->multiply_ms()));
+                editor->move_ms().size(), base::median(editor->move_ms()), base::percentile(editor->move_ms(), 0.95),
+                base::median(editor->solve_ms()), base::median(editor->multiply_ms()));
   }
   return 0;
 }

@@ -28,7 +28,7 @@ struct EditorAppOptions {
 };
 
 // Runs the editor until its window closes or the scripted run ends.
-// Throws motion::Error for an unreadable scene or script, no display, or
+// Throws base::Error for an unreadable scene or script, no display, or
 // no OpenGL 3.3; returns the process exit code otherwise.
 int run_crowd_editor(const EditorAppOptions& options);
 

@@ -1,4 +1,5 @@
 #include "gui/gl_canvas.h"
+#include "base/clock.h"
 
 #include <epoxy/gl.h>
 
@@ -10,7 +11,7 @@
 namespace troupe::gui {
 
 std::uint32_t character_colour(int index, int alpha) {
-  const crowd::Rgb8 c = crowd::character_rgb(static_cast<std::size_t>(index));
+  const base::Rgb c = crowd::character_rgb(static_cast<std::size_t>(index));
   return rgba(c.r, c.g, c.b, alpha);
 }
 
@@ -135,7 +136,7 @@ double GlCanvas::draw_paths(const crowd::Scene& scene, std::uint64_t revision) {
       glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, scratch_.data());
     path_vertices_ = scratch_.size();
     uploaded_revision_ = revision;
-    upload_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    upload_ms = base::ms_since(t0);
   }
   set_uniforms(1);
   glBindVertexArray(paths_vao_);
@@ -181,7 +182,7 @@ void GlCanvas::thick_segment(Vec2 a, Vec2 b, std::uint32_t colour, double width_
   const Vec2 d{(b.x - a.x) * view_.pixels_per_metre, (b.y - a.y) * view_.pixels_per_unit_y()};
   const double len = norm(d);
   if (!(len > 0)) return;
-  const Vec2 np = (0.5 * width_px / len) * crowd::rot90(d);
+  const Vec2 np = (0.5 * width_px / len) * base::rot90(d);
   const Vec2 n{np.x / view_.pixels_per_metre, np.y / view_.pixels_per_unit_y()};
   const auto v = [&](Vec2 p) {
     triangles_.push_back({static_cast<float>(p.x - origin_.x), static_cast<float>(p.y - origin_.y), colour});

@@ -1,4 +1,5 @@
 #include "gui/orbit_camera.h"
+#include "base/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,7 @@ namespace troupe::gui {
 using motion::Vec3;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using base::kPi;
 }  // namespace
 
 Mat4 multiply(const Mat4& a, const Mat4& b) {

@@ -1,3 +1,5 @@
+#include "base/clock.h"
+#include "base/math.h"
 #include "gui/perf_viewer.h"
 
 #include <algorithm>
@@ -7,12 +9,12 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "crowd/json_read.h"
+#include "base/json_read.h"
 #include "gui/script_json.h"
 #include "motion/bvh.h"
 #include "motion/data_folder.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "motion/fk.h"
 #include "perf/evaluation.h"
 #include "perf/sensor_layout.h"
@@ -23,11 +25,9 @@ using motion::Vec3;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using base::kPi;
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+using base::ms_since;
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -41,7 +41,7 @@ bool known_method(const std::string& m) {
 }
 
 void require_method(const std::string& m) {
-  if (!known_method(m)) throw motion::Error("view: unknown method '" + m + "' (expected one of " + join(perf::method_names()) + ")");
+  if (!known_method(m)) throw base::Error("view: unknown method '" + m + "' (expected one of " + join(perf::method_names()) + ")");
 }
 
 Vec3 normalized(const Vec3& v) {
@@ -57,7 +57,7 @@ void pose_points(const motion::Skeleton& s, const motion::PoseRef& pose, std::ve
   job.pose = pose;
   job.output = globals.data();
   job.output_size = static_cast<int>(globals.size());
-  if (!job.Run()) throw motion::Error("view: a pose does not fit the skeleton");
+  if (!job.Run()) throw base::Error("view: a pose does not fit the skeleton");
   for (std::size_t j = 0; j < joints.size(); ++j) joints[j] = globals[j].translation;
   const auto& ends = s.end_sites();
   for (std::size_t e = 0; e < sites.size(); ++e)
@@ -75,9 +75,9 @@ void pose_points(const motion::Skeleton& s, const motion::PoseRef& pose, std::ve
 
 ViewerInput input_from_clip(const perf::MotionDatabase& db, const motion::Clip& clip, const perf::PerformerOptions& performer,
                             std::string name) {
-  if (clip.frame_count() == 0) throw motion::Error("view: " + name + " has no frames");
+  if (clip.frame_count() == 0) throw base::Error("view: " + name + " has no frames");
   if (performer.calibration_frames < 1)
-    throw motion::Error("view: the synthetic performer needs a calibration hold of at least one frame");
+    throw base::Error("view: the synthetic performer needs a calibration hold of at least one frame");
   perf::SynthesizedPerformance synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, performer);
   ViewerInput in;
   in.name = std::move(name);
@@ -89,12 +89,12 @@ ViewerInput input_from_clip(const perf::MotionDatabase& db, const motion::Clip& 
 
 ViewerInput input_from_sensor_file(const std::string& path, double calibration_s) {
   if (!(calibration_s > 0) || !std::isfinite(calibration_s))
-    throw motion::Error("view: the calibration hold must be a positive number of seconds");
+    throw base::Error("view: the calibration hold must be a positive number of seconds");
   ViewerInput in;
   in.name = std::filesystem::path(path).filename().string();
   in.stream = perf::read_sensor_csv(path);
   const int F = in.stream.frame_count();
-  if (F < 2) throw motion::Error(path + ": a stream needs at least two frames, it has " + std::to_string(F));
+  if (F < 2) throw base::Error(path + ": a stream needs at least two frames, it has " + std::to_string(F));
   const double dt = (in.stream.times.back() - in.stream.times.front()) / (F - 1);
   in.calibration_frames = std::max(1, static_cast<int>(std::lround(calibration_s / dt)));
   return in;
@@ -103,13 +103,13 @@ ViewerInput input_from_sensor_file(const std::string& path, double calibration_s
 std::string resolve_clip_path(const std::string& path, const std::string& data_flag) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (path.empty()) throw motion::Error("view: no clip given");
+  if (path.empty()) throw base::Error("view: no clip given");
   if (fs::is_regular_file(path, ec)) return path;
-  if (fs::path(path).is_absolute()) throw motion::Error("view: the clip " + path + " does not exist");
+  if (fs::path(path).is_absolute()) throw base::Error("view: the clip " + path + " does not exist");
   const motion::DataFolder data = motion::locate_data_folder(data_flag);
   const std::string candidate = (fs::path(data.path) / path).string();
   if (fs::is_regular_file(candidate, ec)) return candidate;
-  throw motion::Error("view: cannot find the clip '" + path + "': looked at " + path + " (from the working directory) and " +
+  throw base::Error("view: cannot find the clip '" + path + "': looked at " + path + " (from the working directory) and " +
                       candidate + " (in the data folder, found by " + data.source + ")");
 }
 
@@ -130,19 +130,19 @@ std::string number_or_dash(double value, const char* format) {
 
 PerfViewer::PerfViewer(std::shared_ptr<const perf::MotionDatabase> db, ViewerInput input, const perf::PipelineOptions& options)
     : db_(std::move(db)), input_(std::move(input)), options_(options) {
-  if (!db_) throw motion::Error("view: no motion database");
+  if (!db_) throw base::Error("view: no motion database");
   require_method(options_.method);
   const perf::SensorStream& s = input_.stream;
   hold_ = input_.calibration_frames;
   frames_ = s.frame_count() - hold_;
   if (hold_ < 1 || frames_ < 1)
-    throw motion::Error("view: " + input_.name + " has " + std::to_string(s.frame_count()) +
+    throw base::Error("view: " + input_.name + " has " + std::to_string(s.frame_count()) +
                         " frames, no frame after a calibration hold of " + std::to_string(hold_));
   calibration_ = perf::calibrate_stream(*db_, s, hold_);
   const motion::Skeleton& sk = db_->skeleton;
   const int J = sk.joint_count();
   if (has_truth() && (input_.truth.joint_count() != J || input_.truth.frame_count() != frames_))
-    throw motion::Error("view: the truth of " + input_.name + " has " + std::to_string(input_.truth.frame_count()) +
+    throw base::Error("view: the truth of " + input_.name + " has " + std::to_string(input_.truth.frame_count()) +
                         " frames of " + std::to_string(input_.truth.joint_count()) + " joints, the performance " +
                         std::to_string(frames_) + " frames and the database's skeleton " + std::to_string(J) + " joints");
   const auto t0 = std::chrono::steady_clock::now();
@@ -227,7 +227,7 @@ void PerfViewer::compute_through(int f) {
 FrameStats PerfViewer::compare(const motion::PoseRef& truth, const motion::PoseRef& result) const {
   const int J = db_->skeleton.joint_count();
   if (truth.joint_count != J || result.joint_count != J)
-    throw motion::Error("view: compare: poses of " + std::to_string(truth.joint_count) + " and " +
+    throw base::Error("view: compare: poses of " + std::to_string(truth.joint_count) + " and " +
                         std::to_string(result.joint_count) + " joints, the skeleton has " + std::to_string(J));
   // perf::evaluate compares clips: copy the poses into one-frame clips.
   motion::Clip& t = one_truth_;
@@ -249,7 +249,7 @@ FrameStats PerfViewer::compare(const motion::PoseRef& truth, const motion::PoseR
 
 void PerfViewer::set_frame(int f) {
   if (f < 0 || f >= frames_)
-    throw motion::Error("view: frame " + std::to_string(f) + " is outside 0 … " + std::to_string(frames_ - 1) + " (" +
+    throw base::Error("view: frame " + std::to_string(f) + " is outside 0 … " + std::to_string(frames_ - 1) + " (" +
                         input_.name + " has " + std::to_string(frames_) + " frames after the " + std::to_string(hold_) +
                         "-frame calibration hold)");
   compute_through(f);
@@ -329,7 +329,7 @@ SeenTotals PerfViewer::seen() const {
 
 motion::PoseRef PerfViewer::result_pose(int f) const {
   if (f < 0 || f >= computed_)
-    throw motion::Error("view: frame " + std::to_string(f) + " is not computed (frames 0 … " + std::to_string(computed_ - 1) +
+    throw base::Error("view: frame " + std::to_string(f) + " is not computed (frames 0 … " + std::to_string(computed_ - 1) +
                         " are)");
   return result_.pose(f);
 }
@@ -395,9 +395,9 @@ void PerfViewer::update_camera() {
 
 std::unique_ptr<PerfViewer> open_perf_viewer(const PerfViewerFiles& files) {
   if (files.from_bvh.empty() == files.sensors.empty())
-    throw motion::Error("view: give exactly one of --from-bvh CLIP.bvh or --sensors FILE.csv");
+    throw base::Error("view: give exactly one of --from-bvh CLIP.bvh or --sensors FILE.csv");
   require_method(files.pipeline.method);
-  if (files.db.empty()) throw motion::Error("view: no motion database given (--db, made by 'troupe perf build-db')");
+  if (files.db.empty()) throw base::Error("view: no motion database given (--db, made by 'troupe perf build-db')");
   auto db = std::make_shared<perf::MotionDatabase>(perf::load_database(files.db));
   ViewerInput input;
   if (!files.from_bvh.empty()) {
@@ -422,7 +422,7 @@ class ScriptReader {
   ScriptReader(std::string_view text, std::string name) : text_(text), name_(std::move(name)) {}
 
   std::vector<ViewEvent> read() {
-    const json doc = crowd::parse_json_strict(text_, name_);
+    const json doc = base::parse_json_strict(text_, name_);
     wrapped_ = doc.is_object();
     const json& events =
         script_event_list(doc, "troupe-view-script", [&](const std::string& w, const std::string& what) { fail(w, what); });
@@ -436,7 +436,7 @@ class ScriptReader {
   long line_of(const std::string& where) const {
     if (where.empty()) return 0;
     const bool in_events = where.rfind("events", 0) == 0;
-    return crowd::json_line_of(text_, wrapped_ || !in_events ? where : where.substr(6));
+    return base::json_line_of(text_, wrapped_ || !in_events ? where : where.substr(6));
   }
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
     throw_script_error(name_, line_of(where), where, what);
@@ -507,12 +507,12 @@ std::vector<ViewEvent> parse_view_script(std::string_view text, const std::strin
   return ScriptReader(text, name).read();
 }
 
-std::vector<ViewEvent> load_view_script(const std::string& path) { return parse_view_script(motion::read_file(path), path); }
+std::vector<ViewEvent> load_view_script(const std::string& path) { return parse_view_script(base::read_file(path), path); }
 
 void check_view_script(const std::vector<ViewEvent>& events, const PerfViewer& viewer, const std::string& name) {
   for (const ViewEvent& e : events)
     if (e.kind == ViewEvent::Kind::frame && e.count >= viewer.frame_count())
-      throw motion::ParseError(name, e.line,
+      throw base::ParseError(name, e.line,
                                "frame " + std::to_string(e.count) + " is outside 0 … " +
                                    std::to_string(viewer.frame_count() - 1) + " (" + viewer.input_name() + " has " +
                                    std::to_string(viewer.frame_count()) + " frames after the calibration hold)");

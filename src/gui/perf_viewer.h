@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "motion/clip.h"
+#include "base/math.h"
 #include "gui/orbit_camera.h"
 #include "motion/vec.h"
 #include "perf/calibration.h"
@@ -57,7 +58,7 @@ ViewerInput input_from_sensor_file(const std::string& path, double calibration_s
 
 // Where a --from-bvh clip is: the path as given when it exists, else
 // relative to the data folder (--data, $TROUPE_DATA, ../shared/data;
-// motion::locate_data_folder). Throws motion::Error naming every place looked at.
+// motion::locate_data_folder). Throws base::Error naming every place looked at.
 std::string resolve_clip_path(const std::string& path, const std::string& data_flag);
 
 // ---- per-frame numbers ----
@@ -98,7 +99,7 @@ struct SensorFrame {
 class PerfViewer {
  public:
   // Calibrates on the input's hold and builds the pipeline. Throws
-  // motion::Error for an unknown method (listing the known ones), a stream
+  // base::Error for an unknown method (listing the known ones), a stream
   // whose sensors are not the database's layout, a hold too long for the
   // stream, no frame after the hold, or a truth of another skeleton or
   // length.
@@ -111,7 +112,7 @@ class PerfViewer {
   int frame_count() const { return frames_; }
   int frame() const { return frame_; }
   // Goes to frame f, running the pipeline on the frames before it that are
-  // not computed yet (none when going back). Throws motion::Error when f is
+  // not computed yet (none when going back). Throws base::Error when f is
   // outside [0, frame_count()).
   void set_frame(int f);
   void step(int frames);  // ± frames, clamped to the clip
@@ -130,7 +131,7 @@ class PerfViewer {
   const std::string& method() const { return options_.method; }
   const perf::PipelineOptions& options() const { return options_; }
   // Rebuilds the pipeline with `method`, forgets every computed frame and
-  // replays up to the current frame. Throws motion::Error for an unknown
+  // replays up to the current frame. Throws base::Error for an unknown
   // method (the viewer is then unchanged).
   void set_method(const std::string& method);
   // The last pipeline construction and replay to the current frame (the
@@ -159,7 +160,7 @@ class PerfViewer {
   const std::vector<motion::Vec3>& truth_end_sites() const { return truth_sites_; }     // #E (empty without truth)
   const std::vector<SensorFrame>& sensors() const { return sensors_; }                  // #n, layout order
   // The cached pose of a computed frame (#J rotations and translations);
-  // throws motion::Error for a frame not computed yet.
+  // throws base::Error for a frame not computed yet.
   motion::PoseRef result_pose(int f) const;
   // The truth is drawn moved by truth_offset() beside the reconstruction
   // (perpendicular to the clip's main direction of travel), or over it.
@@ -185,7 +186,7 @@ class PerfViewer {
   const perf::SensorStream& stream() const { return input_.stream; }
 
  private:
-  static constexpr double kDeg = 3.14159265358979323846 / 180;
+  static constexpr double kDeg = base::kRadPerDeg;
   void compute_through(int f);
   void refresh();  // draw state of the current frame
 
@@ -223,7 +224,7 @@ struct PerfViewerFiles {
   perf::PipelineOptions pipeline;
 };
 
-// Loads the database and the input. Throws motion::Error (missing or
+// Loads the database and the input. Throws base::Error (missing or
 // damaged files, both or neither input given, and as PerfViewer).
 std::unique_ptr<PerfViewer> open_perf_viewer(const PerfViewerFiles& files);
 
@@ -247,12 +248,12 @@ struct ViewEvent {
   long line = 0;           // where it is in the script, 1-based
 };
 
-// Throws motion::ParseError naming the file, the line and what was
+// Throws base::ParseError naming the file, the line and what was
 // expected ("view.json:3: events[1].zoom: expected a factor > 0").
 std::vector<ViewEvent> parse_view_script(std::string_view text, const std::string& name);
 std::vector<ViewEvent> load_view_script(const std::string& path);
 // Checks a parsed script against a viewer (every "frame" within the clip);
-// throws motion::ParseError naming the script and the event's line.
+// throws base::ParseError naming the script and the event's line.
 void check_view_script(const std::vector<ViewEvent>& events, const PerfViewer& viewer, const std::string& name);
 
 class ViewScriptPlayer {

@@ -1,3 +1,5 @@
+#include "base/clock.h"
+#include "base/stats.h"
 #include "gui/perf_viewer_app.h"
 
 #include <epoxy/gl.h>
@@ -16,14 +18,14 @@
 #include "gui/app_window.h"
 #include "gui/gl_3d.h"
 #include "gui/perf_viewer.h"
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::gui {
 
 namespace {
 
 using motion::Vec3;
-using Clock = std::chrono::steady_clock;
+using base::Clock;
 
 constexpr float kPanelWidth = 330;  // window pixels
 
@@ -36,7 +38,7 @@ ImVec4 imgui_colour(const int (&c)[3]) {
 }
 ImU32 imgui_u32(const int (&c)[3]) { return IM_COL32(c[0], c[1], c[2], 255); }
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+using base::ms_since;
 
 // What the window's callbacks need (window pixels).
 struct Window {
@@ -267,7 +269,7 @@ void side_panel(PerfViewer& v, PanelState& ps, float height) {
         try {
           v.set_method(m);
           ps.message.clear();
-        } catch (const motion::Error& e) {
+        } catch (const base::Error& e) {
           ps.message = e.what();
         }
       }
@@ -372,7 +374,7 @@ int run_perf_viewer(const ViewerAppOptions& o) {
   AppWindow window(wo, {&win, on_key, on_mouse_button, on_cursor, on_scroll});
   add_em_dash_glyph();
   Gl3d gl;
-  if (!gl.init()) throw motion::Error("view: " + gl.error());
+  if (!gl.init()) throw base::Error("view: " + gl.error());
 
   ViewScriptPlayer player(std::move(events));
   PanelState panel;
@@ -393,7 +395,7 @@ int run_perf_viewer(const ViewerAppOptions& o) {
 
     std::string shot;
     if (!script_done) script_done = !player.step(*viewer, shot);
-    const double dt = std::chrono::duration<double>(Clock::now() - last).count();
+    const double dt = base::seconds_since(last);
     last = Clock::now();
     viewer->advance(headless ? capture_dt : dt);
     viewer->update_camera();
@@ -416,9 +418,9 @@ int run_perf_viewer(const ViewerAppOptions& o) {
                 o.width, o.height);
     std::printf("renderer              %s\n", window.renderer().c_str());
     std::printf("%-22s %8s %10s %10s\n", "", "count", "median", "95%");
-    std::printf("%-22s %8zu %10.3f %10.3f\n", "frames drawn (ms)", frame_ms.size(), median_of(frame_ms),
-                quantile_of(frame_ms, 0.95));
-    std::printf("%-22s %8zu %10.4f %10.4f\n", "pipeline latency (ms)", run.size(), median_of(run), quantile_of(run, 0.95));
+    std::printf("%-22s %8zu %10.3f %10.3f\n", "frames drawn (ms)", frame_ms.size(), base::median(frame_ms),
+                base::percentile(frame_ms, 0.95));
+    std::printf("%-22s %8zu %10.4f %10.4f\n", "pipeline latency (ms)", run.size(), base::median(run), base::percentile(run, 0.95));
   }
   return 0;
 }

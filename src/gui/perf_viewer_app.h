@@ -23,7 +23,7 @@ struct ViewerAppOptions {
 };
 
 // Runs the viewer until its window closes or the headless run ends.
-// Throws motion::Error for an unreadable database, input or script, a
+// Throws base::Error for an unreadable database, input or script, a
 // frame out of range, no display, or no OpenGL 3.3; returns the process
 // exit code otherwise.
 int run_perf_viewer(const ViewerAppOptions& options);

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::gui {
 
@@ -34,7 +34,7 @@ const nlohmann::json& script_event_list(const nlohmann::json& doc, const std::st
 // location has no line).
 [[noreturn]] inline void throw_script_error(const std::string& name, long line, const std::string& where,
                                             const std::string& what) {
-  throw motion::ParseError(name, line > 0 ? line : 1, (where.empty() ? "" : where + ": ") + what);
+  throw base::ParseError(name, line > 0 ? line : 1, (where.empty() ? "" : where + ": ") + what);
 }
 
 // A finite number at `w`, else `fail(w, what)`.

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "crowd/json_read.h"
+#include "base/json_read.h"
 #include "gui/script_json.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 
 namespace troupe::gui {
 
@@ -20,7 +20,7 @@ class Reader {
   Reader(std::string_view text, std::string name) : text_(text), name_(std::move(name)) {}
 
   std::vector<UiEvent> read() {
-    const json doc = crowd::parse_json_strict(text_, name_);
+    const json doc = base::parse_json_strict(text_, name_);
     const json& events =
         script_event_list(doc, "troupe-ui-script", [&](const std::string& w, const std::string& what) { fail(w, what); });
     // Locations as json_line_of reads them: "events[k]" in the object form, "[k]" in a bare array.
@@ -32,7 +32,7 @@ class Reader {
 
  private:
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    throw_script_error(name_, crowd::json_line_of(text_, where), where, what);
+    throw_script_error(name_, base::json_line_of(text_, where), where, what);
   }
 
   double number(const json& j, const std::string& w) const {
@@ -122,7 +122,7 @@ class Reader {
   UiEvent event(const json& e, const std::string& w) const {
     if (!e.is_object() || e.empty()) fail(w, "expected an event object such as {\"key\": \"ctrl+z\"}");
     UiEvent ev{};
-    ev.line = crowd::json_line_of(text_, w);
+    ev.line = base::json_line_of(text_, w);
     using K = UiEvent::Kind;
     if (e.contains("down") || e.contains("up") || e.contains("move")) {
       const char* key = e.contains("down") ? "down" : e.contains("up") ? "up" : "move";
@@ -207,7 +207,7 @@ class Reader {
 
 std::vector<UiEvent> parse_ui_script(std::string_view text, const std::string& name) { return Reader(text, name).read(); }
 
-std::vector<UiEvent> load_ui_script(const std::string& path) { return parse_ui_script(motion::read_file(path), path); }
+std::vector<UiEvent> load_ui_script(const std::string& path) { return parse_ui_script(base::read_file(path), path); }
 
 Vec2 resolve_point(const CrowdEditor& editor, const ScriptPoint& p) {
   Vec2 at = p.xy;
@@ -224,7 +224,7 @@ Vec2 resolve_point(const CrowdEditor& editor, const ScriptPoint& p) {
     case ScriptPoint::Kind::vertex:
       if (p.cage < 0 || p.cage >= static_cast<int>(s.cages.size()) || p.vertex < 0 ||
           p.vertex >= static_cast<int>(s.cages[static_cast<std::size_t>(p.cage)].boundary.size()))
-        throw motion::Error("script: no vertex " + std::to_string(p.vertex) + " of cage " + std::to_string(p.cage));
+        throw base::Error("script: no vertex " + std::to_string(p.vertex) + " of cage " + std::to_string(p.cage));
       at = editor.view_of(s.cages[static_cast<std::size_t>(p.cage)].domain)
                .to_screen(s.cages[static_cast<std::size_t>(p.cage)].boundary[static_cast<std::size_t>(p.vertex)]);
       break;
@@ -234,7 +234,7 @@ Vec2 resolve_point(const CrowdEditor& editor, const ScriptPoint& p) {
         if (c.id == p.character && p.index >= 0 && p.index < static_cast<int>(c.path.size()))
           at = editor.view().to_screen(c.path[static_cast<std::size_t>(p.index)]), found = true;
       if (!found)
-        throw motion::Error("script: no path point " + std::to_string(p.index) + " of character " + std::to_string(p.character));
+        throw base::Error("script: no path point " + std::to_string(p.index) + " of character " + std::to_string(p.character));
       break;
     }
   }
@@ -288,11 +288,11 @@ bool UiScriptPlayer::step(CrowdEditor& ed, std::string& screenshot) {
       case K::export_:
         // Frame 0 starts it; the event lasts until the export is done.
         if (sub_++ == 0) {
-          if (!ed.start_export(e.text2, e.text)) throw motion::Error(ed.message());
+          if (!ed.start_export(e.text2, e.text)) throw base::Error(ed.message());
           finished = false;
         } else {
           finished = !ed.poll_export();
-          if (finished && ed.message_is_error()) throw motion::Error(ed.message());
+          if (finished && ed.message_is_error()) throw base::Error(ed.message());
         }
         break;
       case K::frames:
@@ -319,8 +319,8 @@ bool UiScriptPlayer::step(CrowdEditor& ed, std::string& screenshot) {
         break;
       }
     }
-  } catch (const motion::Error& err) {
-    throw motion::Error("script line " + std::to_string(e.line) + ": " + err.what());
+  } catch (const base::Error& err) {
+    throw base::Error("script line " + std::to_string(e.line) + ": " + err.what());
   }
   if (finished) ++next_, sub_ = 0;
   return true;

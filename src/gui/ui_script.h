@@ -61,7 +61,7 @@ struct UiEvent {
   long line = 0;                    // where it is in the script
 };
 
-// Parses a script; throws motion::ParseError naming the file, the line and
+// Parses a script; throws base::ParseError naming the file, the line and
 // what was expected ("ui.json:4: events[2].drag: expected at least 2 points").
 std::vector<UiEvent> parse_ui_script(std::string_view text, const std::string& name);
 std::vector<UiEvent> load_ui_script(const std::string& path);

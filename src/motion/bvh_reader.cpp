@@ -10,15 +10,16 @@
 #include <vector>
 
 #include "motion/bvh.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
-#include "motion/text.h"
+#include "base/math.h"
+#include "base/error.h"
+#include "base/file_io.h"
+#include "base/text.h"
 
 namespace troupe::motion {
 
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = base::kRadPerDeg;
 constexpr int kMaxJoints = 100000;
 // A skeleton without channels reads no frame lines, so nothing in the file
 // backs its Frames: count: at most this many rest joint poses (frames × joints).
@@ -46,7 +47,7 @@ class Parser {
 
  private:
   // Joint names are copied into messages raw; escape what binary junk left in them.
-  [[noreturn]] void fail(const std::string& what) const { throw ParseError(name_, line_, escape_control(what)); }
+  [[noreturn]] void fail(const std::string& what) const { throw base::ParseError(name_, line_, base::escape_control(what)); }
 
   void skip_space() {
     while (p_ < end_ && is_space(*p_)) {
@@ -74,7 +75,7 @@ class Parser {
     const auto t = next_token();
     if (t != keyword)
       fail("expected '" + std::string(keyword) + "'" + (context.empty() ? "" : " " + std::string(context)) +
-           ", got " + quote_token(t));
+           ", got " + base::quote_token(t));
   }
 
   // The rest of the line, trimmed: joint names may contain spaces. A '{' at
@@ -105,8 +106,8 @@ class Parser {
   double number(std::string_view what) {
     const auto t = next_token();
     double v;
-    if (!parse_finite_double(t, v))
-      fail("expected a number for " + std::string(what) + ", got " + quote_token(t));
+    if (!base::parse_finite_double(t, v))
+      fail("expected a number for " + std::string(what) + ", got " + base::quote_token(t));
     return v;
   }
 
@@ -125,7 +126,7 @@ class Parser {
     int n = -1;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), n);
     if (r.ec != std::errc() || r.ptr != t.data() + t.size() || n < 0 || n > 6)
-      fail("expected a channel count from 0 to 6 for joint '" + joint + "', got " + quote_token(t));
+      fail("expected a channel count from 0 to 6 for joint '" + joint + "', got " + base::quote_token(t));
     std::vector<Channel> out;
     unsigned seen = 0;
     for (int i = 0; i < n; ++i) {
@@ -133,7 +134,7 @@ class Parser {
       const auto ch = parse_channel(c);
       if (!ch)
         fail("expected " + std::to_string(n) + " channel names for joint '" + joint + "' (" +
-             std::to_string(i) + " read), got " + quote_token(c));
+             std::to_string(i) + " read), got " + base::quote_token(c));
       const unsigned bit = 1u << static_cast<unsigned>(*ch);
       if (seen & bit) fail("channel " + std::string(c) + " appears twice on joint '" + joint + "'");
       seen |= bit;
@@ -180,7 +181,7 @@ class Parser {
         fail("expected 'JOINT', 'End Site' or '}', got a second 'ROOT' (one hierarchy per file is supported)");
       } else {
         fail("expected 'JOINT', 'End Site' or '}' inside joint '" + sk.joint(stack.back()).name + "', got " +
-             quote_token(t));
+             base::quote_token(t));
       }
     }
   }
@@ -191,7 +192,7 @@ class Parser {
     const auto t = next_token();
     if (t == label) return next_token();
     if (t.size() > label.size() && t.substr(0, label.size()) == label) return t.substr(label.size());
-    fail("expected '" + std::string(label) + "' " + std::string(context) + ", got " + quote_token(t));
+    fail("expected '" + std::string(label) + "' " + std::string(context) + ", got " + base::quote_token(t));
   }
 
   // Per-channel plan for turning a frame line into a pose.
@@ -204,14 +205,14 @@ class Parser {
     const auto t = next_token();
     if (t == "ROOT") fail("expected 'MOTION', got a second 'ROOT' (one hierarchy per file is supported)");
     if (t == "}") fail("expected 'MOTION', got an extra '}'");
-    if (t != "MOTION") fail("expected 'MOTION' after the hierarchy, got " + quote_token(t));
+    if (t != "MOTION") fail("expected 'MOTION' after the hierarchy, got " + base::quote_token(t));
 
     long long frames = -1;
     {
       const auto num = header_value("Frames:", "after MOTION");
       const auto r = std::from_chars(num.data(), num.data() + num.size(), frames);
       if (r.ec != std::errc() || r.ptr != num.data() + num.size() || frames < 0)
-        fail("expected a non-negative whole number of frames after 'Frames:', got " + quote_token(num));
+        fail("expected a non-negative whole number of frames after 'Frames:', got " + base::quote_token(num));
       const auto joints = static_cast<unsigned long long>(clip_.skeleton.joint_count());
       if (clip_.skeleton.channel_count() == 0 && static_cast<unsigned long long>(frames) > kMaxRestPoses / joints)
         fail("Frames: " + std::to_string(frames) + " is not plausible for a skeleton without channels (at most " +
@@ -221,8 +222,8 @@ class Parser {
     {
       const auto num = header_value("Time:", "after 'Frame'");
       double dt;
-      if (!parse_finite_double(num, dt) || dt <= 0)
-        fail("expected a positive frame time in seconds after 'Frame Time:', got " + quote_token(num));
+      if (!base::parse_finite_double(num, dt) || dt <= 0)
+        fail("expected a positive frame time in seconds after 'Frame Time:', got " + base::quote_token(num));
       clip_.frame_time = dt;
     }
 
@@ -239,7 +240,7 @@ class Parser {
       ++p_;
       ++line_;
     } else if (p_ < end_) {
-      fail("expected the end of the line after the frame time, got " + quote_token(next_token()));
+      fail("expected the end of the line after the frame time, got " + base::quote_token(next_token()));
     }
 
     // Never trust Frames: for allocation: every value takes at least two
@@ -279,7 +280,7 @@ class Parser {
     skip_blank_lines();
     if (p_ < end_)
       fail("expected the end of the file after " + std::to_string(frames) + " frames ('Frames: " +
-           std::to_string(frames) + "'), got more data: " + quote_token(next_token()));
+           std::to_string(frames) + "'), got more data: " + base::quote_token(next_token()));
   }
 
   PoseRef rest_pose_ref(std::vector<Quat>& rot, std::vector<Vec3>& trans) {
@@ -316,14 +317,14 @@ class Parser {
              std::to_string(i));
       const char* start = p_;
       while (p_ < end_ && !is_space(*p_)) ++p_;
-      if (!parse_finite_double({start, static_cast<std::size_t>(p_ - start)}, values[i]))
+      if (!base::parse_finite_double({start, static_cast<std::size_t>(p_ - start)}, values[i]))
         fail("expected a number for value " + std::to_string(i + 1) + " of frame " + std::to_string(frame + 1) +
-             ", got " + quote_token({start, static_cast<std::size_t>(p_ - start)}));
+             ", got " + base::quote_token({start, static_cast<std::size_t>(p_ - start)}));
     }
     while (p_ < end_ && (is_blank(*p_) || *p_ == '\r')) ++p_;
     if (p_ < end_ && *p_ != '\n')
       fail("expected " + std::to_string(C) + " values on frame line " + std::to_string(frame + 1) +
-           ", got more: " + quote_token(next_token()));
+           ", got more: " + base::quote_token(next_token()));
     if (p_ < end_) {
       ++p_;
       ++line_;
@@ -367,6 +368,6 @@ Clip parse_bvh(std::string_view text, const std::string& source_name) {
   return Parser(text, source_name).parse();
 }
 
-Clip read_bvh_file(const std::string& path) { return parse_bvh(read_file(path), path); }
+Clip read_bvh_file(const std::string& path) { return parse_bvh(base::read_file(path), path); }
 
 }  // namespace troupe::motion

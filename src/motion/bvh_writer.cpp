@@ -8,15 +8,16 @@
 #include <vector>
 
 #include "motion/bvh.h"
-#include "motion/error.h"
+#include "base/math.h"
+#include "base/error.h"
 #include "motion/euler.h"
-#include "motion/file_io.h"
+#include "base/file_io.h"
 
 namespace troupe::motion {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using base::kPi;
 constexpr double kRadToDeg = 180.0 / kPi;
 
 // Shortest text that reads back to exactly v.
@@ -125,7 +126,7 @@ void write_hierarchy(std::string& out, const Skeleton& sk, int j, int depth, std
 std::string write_bvh(const Clip& clip) {
   const Skeleton& sk = clip.skeleton;
   const int J = sk.joint_count();
-  if (J == 0) throw Error("write_bvh: the clip has no joints");
+  if (J == 0) throw base::Error("write_bvh: the clip has no joints");
   std::vector<std::vector<int>> children(static_cast<std::size_t>(J)), sites(static_cast<std::size_t>(J));
   for (int j = 1; j < J; ++j) children[static_cast<std::size_t>(sk.joint(j).parent)].push_back(j);
   for (std::size_t s = 0; s < sk.end_sites().size(); ++s)
@@ -176,6 +177,6 @@ std::string write_bvh(const Clip& clip) {
   return out;
 }
 
-void write_bvh_file(const Clip& clip, const std::string& path) { write_file_atomic(path, write_bvh(clip)); }
+void write_bvh_file(const Clip& clip, const std::string& path) { base::write_file_atomic(path, write_bvh(clip)); }
 
 }  // namespace troupe::motion

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::motion {
 
@@ -25,7 +25,7 @@ void Clip::resize(int frames) {
 
 void Clip::append(const PoseRef& pose) {
   if (pose.joint_count != joint_count())
-    throw Error("clip: appended pose has " + std::to_string(pose.joint_count) + " joints, expected " +
+    throw base::Error("clip: appended pose has " + std::to_string(pose.joint_count) + " joints, expected " +
                 std::to_string(joint_count()));
   rotations.insert(rotations.end(), pose.rotations, pose.rotations + pose.joint_count);
   translations.insert(translations.end(), pose.translations, pose.translations + pose.joint_count);
@@ -33,7 +33,7 @@ void Clip::append(const PoseRef& pose) {
 
 Clip slice(const Clip& clip, int first, int last) {
   if (first < 0 || last > clip.frame_count() || first >= last)
-    throw Error("slice: frames [" + std::to_string(first) + ", " + std::to_string(last) +
+    throw base::Error("slice: frames [" + std::to_string(first) + ", " + std::to_string(last) +
                 ") are not a non-empty range inside the clip's " + std::to_string(clip.frame_count()) +
                 " frames");
   Clip out;

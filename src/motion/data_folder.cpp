@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "motion/error.h"
+#include "base/error.h"
 
 #ifndef TROUPE_DEFAULT_DATA_DIR
 #define TROUPE_DEFAULT_DATA_DIR "../shared/data"
@@ -31,11 +31,11 @@ std::vector<std::string> default_data_folders() {
 
 DataFolder locate_data_folder(const std::string& flag) {
   if (!flag.empty()) {
-    if (!is_dir(flag)) throw Error("data folder given by --data does not exist or is not a folder: " + flag);
+    if (!is_dir(flag)) throw base::Error("data folder given by --data does not exist or is not a folder: " + flag);
     return {clean(flag), "--data"};
   }
   if (const char* env = std::getenv("TROUPE_DATA"); env != nullptr && *env != '\0') {
-    if (!is_dir(env)) throw Error(std::string("data folder given by TROUPE_DATA does not exist or is not a folder: ") + env);
+    if (!is_dir(env)) throw base::Error(std::string("data folder given by TROUPE_DATA does not exist or is not a folder: ") + env);
     return {clean(env), "TROUPE_DATA"};
   }
   const auto candidates = default_data_folders();
@@ -44,7 +44,7 @@ DataFolder locate_data_folder(const std::string& flag) {
   std::string msg = "no data folder found. Looked for:\n  --data DIR (not given)\n  $TROUPE_DATA (not set)\n";
   for (const auto& c : candidates) msg += "  " + c + " (not found)\n";
   msg += "Give one with --data DIR or TROUPE_DATA=DIR; it should contain mocap/ (BVH) and crowd/ (trajectories).";
-  throw Error(msg);
+  throw base::Error(msg);
 }
 
 }  // namespace troupe::motion

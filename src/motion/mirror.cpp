@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/quat.h"
 
 namespace troupe::motion {
@@ -97,15 +97,15 @@ MirrorMap mirror_map(const Skeleton& sk, const Clip* motion) {
   }
   map.pair_count /= 2;
   if (map.pair_count == 0)
-    throw Error("mirror: no left/right joint pairs found by name (expected names like Hand_L/Hand_R or LeftHand/RightHand)");
+    throw base::Error("mirror: no left/right joint pairs found by name (expected names like Hand_L/Hand_R or LeftHand/RightHand)");
   for (int j = 0; j < J; ++j) {
     const int k = map.partner[static_cast<std::size_t>(j)];
     if (map.partner[static_cast<std::size_t>(k)] != j)
-      throw Error("mirror: joint '" + sk.joint(j).name + "' and '" + sk.joint(k).name + "' do not pair both ways");
+      throw base::Error("mirror: joint '" + sk.joint(j).name + "' and '" + sk.joint(k).name + "' do not pair both ways");
     const int pj = sk.joint(j).parent, pk = sk.joint(k).parent;
     const int mpj = pj < 0 ? -1 : map.partner[static_cast<std::size_t>(pj)];
     if (mpj != pk)
-      throw Error("mirror: joint '" + sk.joint(j).name + "' pairs with '" + sk.joint(k).name +
+      throw base::Error("mirror: joint '" + sk.joint(j).name + "' pairs with '" + sk.joint(k).name +
                   "' but their parents are not mirror images");
   }
   if (motion && motion->joint_count() != J) motion = nullptr;
@@ -177,7 +177,7 @@ Clip mirror(const Clip& clip, const MirrorMap& map) {
   const Skeleton& sk = clip.skeleton;
   const int J = clip.joint_count();
   if (static_cast<int>(map.partner.size()) != J || static_cast<int>(map.reflection.size()) != J)
-    throw Error("mirror: the mirror map is for another skeleton");
+    throw base::Error("mirror: the mirror map is for another skeleton");
   Clip out = clip;
   for (int f = 0; f < clip.frame_count(); ++f) {
     for (int j = 0; j < J; ++j) {

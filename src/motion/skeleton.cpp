@@ -2,7 +2,7 @@
 
 #include <array>
 
-#include "motion/error.h"
+#include "base/error.h"
 
 namespace troupe::motion {
 
@@ -33,16 +33,16 @@ int Joint::rotation_channel_count() const {
 
 void Skeleton::add_joint(Joint joint) {
   const int index = joint_count();
-  if (index == 0 && joint.parent != -1) throw Error("skeleton: the first joint must be the root");
+  if (index == 0 && joint.parent != -1) throw base::Error("skeleton: the first joint must be the root");
   if (index > 0 && (joint.parent < 0 || joint.parent >= index))
-    throw Error("skeleton: joint '" + joint.name + "' has parent " + std::to_string(joint.parent) +
+    throw base::Error("skeleton: joint '" + joint.name + "' has parent " + std::to_string(joint.parent) +
                 ", expected a joint defined before it");
   joints_.push_back(std::move(joint));
 }
 
 void Skeleton::add_end_site(EndSite site) {
   if (site.parent < 0 || site.parent >= joint_count())
-    throw Error("skeleton: end site has no valid parent joint");
+    throw base::Error("skeleton: end site has no valid parent joint");
   end_sites_.push_back(site);
 }
 

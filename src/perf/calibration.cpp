@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/quat.h"
 
 namespace troupe::perf {
@@ -27,10 +27,10 @@ constexpr double kMinHeadingSpreadPerSensor = 80.0;
 Calibration calibrate(const SensorStream& stream, int first, int count, const std::vector<motion::Transform>& targets) {
   const int n = stream.sensor_count();
   if (static_cast<int>(targets.size()) != n)
-    throw motion::Error("calibration: the stream has " + std::to_string(n) + " sensors, the layout " +
+    throw base::Error("calibration: the stream has " + std::to_string(n) + " sensors, the layout " +
                         std::to_string(targets.size()));
   if (first < 0 || count < 1 || first + count > stream.frame_count())
-    throw motion::Error("calibration: frames [" + std::to_string(first) + ", " + std::to_string(first + count) +
+    throw base::Error("calibration: frames [" + std::to_string(first) + ", " + std::to_string(first + count) +
                         ") are not inside the stream's " + std::to_string(stream.frame_count()) + " frames");
   // Mean reading of each sensor over the hold.
   std::vector<Vec3> b(static_cast<std::size_t>(n));
@@ -49,7 +49,7 @@ Calibration calibrate(const SensorStream& stream, int first, int count, const st
       ++used;
     }
     if (used == 0)
-      throw motion::Error("calibration: sensor '" + stream.names[static_cast<std::size_t>(i)] +
+      throw base::Error("calibration: sensor '" + stream.names[static_cast<std::size_t>(i)] +
                           "' is invalid during the whole calibration hold");
     b[static_cast<std::size_t>(i)] = sum / used;
     qs[static_cast<std::size_t>(i)] = motion::normalized(qsum);

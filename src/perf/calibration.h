@@ -36,7 +36,7 @@ struct Calibration {
 
 // `targets` are the #n character-space global transforms of the sensor joints
 // in the calibration pose; frames [first, first + count) of the stream hold
-// that pose. Throws motion::Error when the range is outside the stream, a
+// that pose. Throws base::Error when the range is outside the stream, a
 // sensor is invalid in every frame of it, or the sensor count differs.
 Calibration calibrate(const SensorStream& stream, int first, int count, const std::vector<motion::Transform>& targets);
 

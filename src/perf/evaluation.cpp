@@ -1,4 +1,7 @@
 #include "perf/evaluation.h"
+#include "base/math.h"
+#include "base/clock.h"
+#include "base/stats.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,8 +10,8 @@
 #include <set>
 
 #include "motion/bvh.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 
@@ -20,15 +23,15 @@ using motion::Vec3;
 Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames) {
   const int n = db.layout.size();
   if (stream.sensor_count() != n)
-    throw motion::Error("reconstruct: the stream has " + std::to_string(stream.sensor_count()) +
+    throw base::Error("reconstruct: the stream has " + std::to_string(stream.sensor_count()) +
                         " sensors, the database layout " + std::to_string(n));
   for (int i = 0; i < n; ++i)
     if (stream.names[static_cast<std::size_t>(i)] != db.layout.sites[static_cast<std::size_t>(i)].name)
-      throw motion::Error("reconstruct: sensor " + std::to_string(i + 1) + " of the stream is '" +
+      throw base::Error("reconstruct: sensor " + std::to_string(i + 1) + " of the stream is '" +
                           stream.names[static_cast<std::size_t>(i)] + "', the database layout expects '" +
                           db.layout.sites[static_cast<std::size_t>(i)].name + "'");
   if (calibration_frames < 1 || calibration_frames >= stream.frame_count())
-    throw motion::Error("reconstruct: the stream has " + std::to_string(stream.frame_count()) +
+    throw base::Error("reconstruct: the stream has " + std::to_string(stream.frame_count()) +
                         " frames, too few for a calibration hold of " + std::to_string(calibration_frames));
   // Calibration targets: the sensor joints in the calibration pose.
   const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
@@ -51,7 +54,7 @@ Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream,
     const auto t0 = std::chrono::steady_clock::now();
     const FrameReport r = pipeline.run(stream.frame(f), dt);
     const auto t1 = std::chrono::steady_clock::now();
-    out.frame_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    out.frame_ms.push_back(base::ms_between(t0, t1));
     if (!r.posed) ++out.held_frames;
     out.clip.append(pipeline.pose().ref());
   }
@@ -60,14 +63,7 @@ Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream,
 
 namespace {
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
-}
+using base::percentile;
 
 // Mean jerk magnitude (cm/s³) of #J joint positions over F frames: over all
 // joints, and per joint into `per_joint` (#J).
@@ -93,7 +89,7 @@ double mean_jerk(const std::vector<Vec3>& p, std::size_t J, std::size_t F, doubl
 Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const std::vector<int>& sites,
                  const std::vector<double>& frame_ms, std::vector<double>* frame_error) {
   if (truth.joint_count() != result.joint_count() || truth.frame_count() != result.frame_count())
-    throw motion::Error("evaluate: truth has " + std::to_string(truth.frame_count()) + " frames of " +
+    throw base::Error("evaluate: truth has " + std::to_string(truth.frame_count()) + " frames of " +
                         std::to_string(truth.joint_count()) + " joints, the result " +
                         std::to_string(result.frame_count()) + " of " + std::to_string(result.joint_count()));
   Metrics m;
@@ -126,17 +122,17 @@ Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const st
       }
     }
     angle += frame_angle;
-    if (frame_error) (*frame_error)[f] = frame_angle / static_cast<double>(J) * 180.0 / 3.14159265358979323846;
+    if (frame_error) (*frame_error)[f] = frame_angle / static_cast<double>(J) * 180.0 / base::kPi;
     for (const int s : sites) {
       const auto j = static_cast<std::size_t>(s);
       if (j != pelvis) ee += motion::distance(pt[f * J + j], pr[f * J + j]);
     }
   }
-  m.mjae_deg = angle / static_cast<double>(F * J) * 180.0 / 3.14159265358979323846;
+  m.mjae_deg = angle / static_cast<double>(F * J) * 180.0 / base::kPi;
   m.mpjpe_cm = pos / static_cast<double>(F * J);
   m.mpjve_cm_s = vel_count ? vel / static_cast<double>(vel_count) : 0;
   m.ee_cm = effectors > 0 ? ee / static_cast<double>(F * effectors) : 0;
-  for (double& a : m.joint_angle_deg) a *= 180.0 / 3.14159265358979323846 / static_cast<double>(F);
+  for (double& a : m.joint_angle_deg) a *= 180.0 / base::kPi / static_cast<double>(F);
   m.jitter = mean_jerk(pr, J, F, dt, m.joint_jitter);
   m.jitter_truth = mean_jerk(pt, J, F, dt, m.joint_jitter_truth);
   m.ms_median = percentile(frame_ms, 0.5);
@@ -199,13 +195,13 @@ std::vector<EvalVariant> method_variants(const std::vector<std::string>& methods
 }
 
 EvalResult evaluate_variants(const MotionDatabase& db, const EvalSetup& setup) {
-  if (setup.test_clips.empty()) throw motion::Error("evaluate: no test clip");
-  if (setup.variants.empty()) throw motion::Error("evaluate: nothing to evaluate (no method)");
+  if (setup.test_clips.empty()) throw base::Error("evaluate: no test clip");
+  if (setup.variants.empty()) throw base::Error("evaluate: nothing to evaluate (no method)");
   for (const auto& t : setup.test_clips) {
     const std::string name = fs::path(t).filename().string();
     for (const auto& c : db.clips)
       if (c.name == name || c.name == name + " (mirrored)")
-        throw motion::Error("the database contains the test clip " + name + ": build it without the split's clips");
+        throw base::Error("the database contains the test clip " + name + ": build it without the split's clips");
   }
   const std::size_t V = setup.variants.size();
   std::vector<MetricsAccumulator> acc(V);
@@ -242,7 +238,7 @@ EvalResult evaluate_variants(const MotionDatabase& db, const EvalSetup& setup) {
 }
 
 std::vector<std::string> read_split_file(const std::string& path, const std::string& data_folder) {
-  const std::string text = motion::read_file(path);
+  const std::string text = base::read_file(path);
   std::vector<std::string> out;
   long line = 0;
   std::size_t pos = 0;
@@ -261,11 +257,11 @@ std::vector<std::string> read_split_file(const std::string& path, const std::str
     const fs::path full = fs::path(data_folder) / l;
     std::error_code ec;
     if (!fs::is_regular_file(full, ec))
-      throw motion::ParseError(path, line, "expected a file under the data folder, " + full.string() + " does not exist");
+      throw base::ParseError(path, line, "expected a file under the data folder, " + full.string() + " does not exist");
     out.push_back(full.lexically_normal().string());
     if (end == text.size()) break;
   }
-  if (out.empty()) throw motion::ParseError(path, 0, "no files listed");
+  if (out.empty()) throw base::ParseError(path, 0, "no files listed");
   return out;
 }
 
@@ -275,7 +271,7 @@ std::vector<std::string> database_files(const std::string& data_folder, const st
   std::vector<std::string> out;
   const fs::path root = fs::path(data_folder) / "mocap";
   std::error_code ec;
-  if (!fs::is_directory(root, ec)) throw motion::Error("no mocap folder in the data folder: " + root.string());
+  if (!fs::is_directory(root, ec)) throw base::Error("no mocap folder in the data folder: " + root.string());
   for (const auto& e : fs::recursive_directory_iterator(root)) {
     if (!e.is_regular_file() || e.path().extension() != ".bvh") continue;
     const std::string p = e.path().lexically_normal().string();

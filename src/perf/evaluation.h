@@ -38,7 +38,7 @@ struct Reconstruction {
 };
 
 // The calibration (eq. 3.1) of a stream whose frames [0, calibration_frames)
-// hold the database's calibration pose. Throws motion::Error when the
+// hold the database's calibration pose. Throws base::Error when the
 // stream's sensors are not the layout's (count, names, order) or the stream
 // is too short for the hold.
 Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames);
@@ -49,7 +49,7 @@ Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream,
                            const PipelineOptions& options);
 
 // Compares result and truth frame by frame (same skeleton and frame count;
-// throws motion::Error otherwise). `sites`: the sensor joints; all but the
+// throws base::Error otherwise). `sites`: the sensor joints; all but the
 // pelvis count as end effectors. Positions are compared with the pelvis
 // joint of the skeleton (pelvis_joint()) of both aligned. Timing fields come
 // from `frame_ms` when given.
@@ -107,12 +107,12 @@ struct EvalResult {
   std::vector<ClipEvaluation> clips;   // in test_clips order
 };
 
-// Throws motion::Error when a test clip is in the database (by file name,
+// Throws base::Error when a test clip is in the database (by file name,
 // mirrored copies included), when there is no test clip or no variant.
 EvalResult evaluate_variants(const MotionDatabase& db, const EvalSetup& setup);
 
 // Reads a split file: one path per line relative to the data folder, '#'
-// comments. Throws motion::ParseError for a listed file that does not exist.
+// comments. Throws base::ParseError for a listed file that does not exist.
 std::vector<std::string> read_split_file(const std::string& path, const std::string& data_folder);
 
 // All BVH files under data_folder/mocap that are not in `held_out`, sorted.

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <sstream>
 
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/quat.h"
-#include "motion/text.h"
+#include "base/text.h"
 #include "perf/body_frame.h"
 
 namespace troupe::perf {
@@ -28,12 +28,12 @@ FeatureWeights parse_feature_weights(const std::string& text) {
       for (int i = 0; i < kFeatureTypes; ++i)
         if (item[0] == keys[i]) k = i;
     double v = 0;
-    if (k < 0 || !motion::parse_finite_double(std::string_view(item).substr(2), v) || v < 0)
-      throw motion::Error("feature weights: expected items like p=0.6 (keys p q v w a e, values ≥ 0), got '" + item + "'");
+    if (k < 0 || !base::parse_finite_double(std::string_view(item).substr(2), v) || v < 0)
+      throw base::Error("feature weights: expected items like p=0.6 (keys p q v w a e, values ≥ 0), got '" + item + "'");
     w.c[static_cast<std::size_t>(k)] = v;
     any = any || v > 0;
   }
-  if (!any) throw motion::Error("feature weights: at least one weight must be positive, got '" + text + "'");
+  if (!any) throw base::Error("feature weights: at least one weight must be positive, got '" + text + "'");
   return w;
 }
 
@@ -50,7 +50,7 @@ std::string feature_weights_text(const FeatureWeights& w) {
 }
 
 void KinematicsTracker::reset(int sites) {
-  if (sites < 1 || sites > kMaxSensors) throw motion::Error("kinematics: 1 to 8 sites, got " + std::to_string(sites));
+  if (sites < 1 || sites > kMaxSensors) throw base::Error("kinematics: 1 to 8 sites, got " + std::to_string(sites));
   n_ = sites;
   seen_ = 0;
 }

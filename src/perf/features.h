@@ -36,7 +36,7 @@ struct FeatureWeights {
   std::array<double, kFeatureTypes> c = {1, 1, 0, 0, 0, 0};
 };
 
-// Parses "p=0.6,q=0.2,v=0.2" (keys p q v w a e); throws motion::Error.
+// Parses "p=0.6,q=0.2,v=0.2" (keys p q v w a e); throws base::Error.
 FeatureWeights parse_feature_weights(const std::string& text);
 std::string feature_weights_text(const FeatureWeights& w);
 

@@ -45,6 +45,7 @@
 #include <thread>
 
 #include "perf/knn_common.h"
+#include "base/error.h"
 #include "perf/knn_index.h"
 
 namespace troupe::perf {
@@ -59,9 +60,9 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 void check_points(std::string_view who, const float* points, std::int64_t n, int dim) {
   if (n < 0 || dim <= 0 || (n > 0 && points == nullptr))
-    throw std::invalid_argument("knn " + std::string(who) + ": need n >= 0 points of dimension >= 1");
+    throw base::Error("knn " + std::string(who) + ": need n >= 0 points of dimension >= 1");
   if (n >= std::numeric_limits<std::int32_t>::max())
-    throw std::invalid_argument("knn " + std::string(who) + ": more points than a 32-bit index can name");
+    throw base::Error("knn " + std::string(who) + ": more points than a 32-bit index can name");
 }
 
 // The running k best, sorted nearest first, in the caller's array. Also the

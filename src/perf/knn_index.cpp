@@ -9,6 +9,7 @@
 // the per-frame path) — no heap, no allocation, no second pass. The kernel and
 // the insertion are shared with the other back-ends (knn_common.h).
 #include "perf/knn_index.h"
+#include "base/error.h"
 
 #include <cstring>
 #include <limits>
@@ -79,9 +80,9 @@ class ScanIndex final : public KnnIndex {
 
   void set(const float* points, std::int64_t n, int dim) {
     if (n < 0 || dim <= 0 || (n > 0 && points == nullptr))
-      throw std::invalid_argument("knn scan: need n >= 0 points of dimension >= 1");
+      throw base::Error("knn scan: need n >= 0 points of dimension >= 1");
     if (n > std::numeric_limits<std::int32_t>::max())
-      throw std::invalid_argument("knn scan: more points than a 32-bit Neighbor::index can name");
+      throw base::Error("knn scan: more points than a 32-bit Neighbor::index can name");
     points_ = points;
     n_ = n;
     dim_ = dim;
@@ -106,7 +107,7 @@ std::unique_ptr<KnnIndex> make_knn_index(std::string_view name) {
     if (b.name == name) return b.make();
   std::string valid;
   for (const auto& n : knn_index_names()) valid += (valid.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown k-NN index '" + std::string(name) + "' (valid: " + valid + ")");
+  throw base::Error("unknown k-NN index '" + std::string(name) + "' (valid: " + valid + ")");
 }
 
 // Chosen with bench/bench_knn on the query features of all shared mocap

@@ -57,7 +57,7 @@ class KnnIndex {
 };
 
 // Back-ends by name: "scan" (exact linear scan), and those added by
-// knn_backends.cpp. Throws std::invalid_argument listing the valid names.
+// knn_backends.cpp. Throws base::Error listing the valid names.
 std::unique_ptr<KnnIndex> make_knn_index(std::string_view name);
 std::vector<std::string> knn_index_names();
 // The back-end used when none is asked for (chosen by bench/bench_knn).

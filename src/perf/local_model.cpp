@@ -1,12 +1,13 @@
 // The local-model factory and the checks every model shares.
 #include "perf/local_model.h"
+#include "base/error.h"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 
-#include "motion/text.h"
+#include "base/text.h"
 #include "perf/model_math.h"
 
 namespace troupe::perf {
@@ -20,7 +21,7 @@ std::string number(double v) {
 }
 
 void check_options(const LocalModelOptions& o) {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("local model options: " + what); };
+  auto fail = [](const std::string& what) { throw base::Error("local model options: " + what); };
   if (o.bases < 1) fail("bases must be at least 1, got " + std::to_string(o.bases));
   if (!(o.sigma_scale > 0.0) || !std::isfinite(o.sigma_scale))
     fail("sigma_scale must be a positive finite number, got " + number(o.sigma_scale));
@@ -44,7 +45,7 @@ namespace detail {
 void validate_training_set(const TrainingSet& set, std::string_view model) {
   // Messages are only built on failure: this runs every frame.
   auto fail = [&](const std::string& what) {
-    throw std::invalid_argument(std::string(model) + ": invalid training set: " + what);
+    throw base::Error(std::string(model) + ": invalid training set: " + what);
   };
   if (set.m < 1) fail("m must be at least 1, got " + std::to_string(set.m));
   if (set.dx < 1) fail("dx must be at least 1, got " + std::to_string(set.dx));
@@ -95,8 +96,8 @@ std::unique_ptr<LocalModel> make_local_model(std::string_view name, const LocalM
   }
   std::string valid;
   for (const ModelEntry& e : kModels) valid += (valid.empty() ? "" : ", ") + std::string(e.name);
-  const std::string shown = name.empty() ? std::string("''") : motion::quote_token(name, 64);
-  throw std::invalid_argument("unknown local model " + shown + " (valid: " + valid + ")");
+  const std::string shown = name.empty() ? std::string("''") : base::quote_token(name, 64);
+  throw base::Error("unknown local model " + shown + " (valid: " + valid + ")");
 }
 
 }  // namespace troupe::perf

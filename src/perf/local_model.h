@@ -48,14 +48,14 @@ class LocalModel {
  public:
   virtual ~LocalModel() = default;
   virtual std::string_view name() const = 0;
-  // Throws std::invalid_argument for m < 1, dx < 1, dy < 1 or null data.
+  // Throws base::Error for m < 1, dx < 1, dy < 1 or null data.
   virtual void fit(const TrainingSet& set) = 0;
   // y_out has dy entries. Only valid after fit().
   virtual void predict(const double* x, double* y_out) const = 0;
 };
 
 // "kcca", "local_pca", "local_linear", "knn_blend". Throws
-// std::invalid_argument naming the valid names for any other.
+// base::Error naming the valid names for any other.
 std::unique_ptr<LocalModel> make_local_model(std::string_view name, const LocalModelOptions& options = {});
 std::vector<std::string> local_model_names();
 

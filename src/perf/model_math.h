@@ -24,11 +24,14 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+
+#include "base/error.h"
 #include <string_view>
 #include <utility>
 #include <vector>
 
 #include "perf/local_model.h"
+#include "base/error.h"
 
 namespace troupe::perf::detail {
 
@@ -70,7 +73,7 @@ class Buffer {
   std::vector<double> data_;
 };
 
-// Throws std::invalid_argument for m < 1, dx < 1, dy < 1, null data or a
+// Throws base::Error for m < 1, dx < 1, dy < 1, null data or a
 // non-finite training value (naming the model, the row and the column).
 void validate_training_set(const TrainingSet& set, std::string_view model);
 

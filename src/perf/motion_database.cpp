@@ -1,13 +1,14 @@
 #include "perf/motion_database.h"
+#include "base/json_read.h"
 
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "motion/bvh.h"
-#include "motion/checksum.h"
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/checksum.h"
+#include "base/error.h"
+#include "base/file_io.h"
 #include "motion/fk.h"
 #include "motion/mirror.h"
 #include "motion/quat.h"
@@ -92,7 +93,7 @@ bool same_skeleton(const motion::Skeleton& a, const motion::Skeleton& b) {
 
 MotionDatabase build_database(const std::vector<std::string>& files, const SensorLayout& layout,
                               const DatabaseBuildOptions& options) {
-  if (files.empty()) throw motion::Error("build database: no BVH files given");
+  if (files.empty()) throw base::Error("build database: no BVH files given");
   std::vector<motion::Clip> clips;
   std::vector<std::string> names;
   clips.reserve(files.size());
@@ -106,15 +107,15 @@ MotionDatabase build_database(const std::vector<std::string>& files, const Senso
 
 MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, const std::vector<std::string>& names,
                               const SensorLayout& layout, const DatabaseBuildOptions& options) {
-  if (input_clips.empty()) throw motion::Error("build database: no clips given");
+  if (input_clips.empty()) throw base::Error("build database: no clips given");
   MotionDatabase db;
   db.skeleton = input_clips.front().skeleton;
   db.frame_time = input_clips.front().frame_time;
   db.layout = layout;
   try {
     db.site_joints = layout.joint_indices(db.skeleton);
-  } catch (const motion::Error& e) {
-    throw motion::Error("build database: " + std::string(e.what()) + " (skeleton of " + names.front() + ")");
+  } catch (const base::Error& e) {
+    throw base::Error("build database: " + std::string(e.what()) + " (skeleton of " + names.front() + ")");
   }
   const int n = layout.size();
   const int J = db.skeleton.joint_count();
@@ -123,10 +124,10 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
   const int pelvis = db.pelvis;
   for (std::size_t c = 0; c < input_clips.size(); ++c)
     if (!same_skeleton(input_clips[c].skeleton, db.skeleton))
-      throw motion::Error("build database: clip " + names[c] + " has another skeleton than " + names[0]);
+      throw base::Error("build database: clip " + names[c] + " has another skeleton than " + names[0]);
   const std::size_t cal = static_cast<std::size_t>(options.calibration_clip);
   if (cal >= input_clips.size() || input_clips[cal].frame_count() == 0)
-    throw motion::Error("build database: calibration clip " + std::to_string(options.calibration_clip) + " does not exist");
+    throw base::Error("build database: calibration clip " + std::to_string(options.calibration_clip) + " does not exist");
   {
     motion::Pose standing;
     standing.rotations.assign(input_clips[cal].pose(0).rotations, input_clips[cal].pose(0).rotations + J);
@@ -171,7 +172,7 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
       db.clips.push_back(std::move(entry));
     }
   }
-  if (db.frames == 0) throw motion::Error("build database: the clips have no frames");
+  if (db.frames == 0) throw base::Error("build database: the clips have no frames");
 
   // Feature space: per-site hemisphere references (normalised mean
   // orientation) and per-type RMS spread about the mean.
@@ -309,14 +310,14 @@ void save_database(const MotionDatabase& db, const std::string& path) {
   put(file, kDatabaseVersion);
   put(file, kByteOrderMark);
   put(file, static_cast<std::uint64_t>(payload.size()));
-  put(file, motion::checksum64(payload.data(), payload.size()));
+  put(file, base::checksum64(payload.data(), payload.size()));
   file += payload;
-  motion::write_file_atomic(path, file);
+  base::write_file_atomic(path, file);
 }
 
 MotionDatabase load_database(const std::string& path) {
-  const std::string file = motion::read_file(path);
-  auto fail = [&](const std::string& what) -> motion::ParseError { return motion::ParseError(path, 0, what); };
+  const std::string file = base::read_file(path);
+  auto fail = [&](const std::string& what) -> base::ParseError { return base::ParseError(path, 0, what); };
   constexpr std::size_t kHeader = 8 + 4 + 4 + 8 + 8;
   if (file.size() < kHeader || std::memcmp(file.data(), kMagic, 8) != 0)
     throw fail("not a troupe motion database (expected the TROUPEDB header; build one with 'troupe perf build-db')");
@@ -334,7 +335,7 @@ MotionDatabase load_database(const std::string& path) {
     throw fail("truncated or padded: the header says " + std::to_string(size) + " payload bytes, the file has " +
                std::to_string(file.size() - kHeader));
   const char* payload = file.data() + kHeader;
-  if (motion::checksum64(payload, size) != sum) throw fail("checksum mismatch: the file is damaged");
+  if (base::checksum64(payload, size) != sum) throw fail("checksum mismatch: the file is damaged");
 
   // Sections.
   std::string_view meta, skel, queries, inputs, outputs, index;
@@ -366,7 +367,7 @@ MotionDatabase load_database(const std::string& path) {
   std::string pelvis_name;
   int output_dim = 0;
   try {
-    j = nlohmann::json::parse(meta);
+    j = base::parse_json_strict(meta, path + " (metadata)");
     db.layout = parse_layout_json(j.at("layout").dump(), path + " (layout)");
     db.space.sites = db.layout.size();
     db.space.weights.c = j.at("weights").get<std::array<double, kFeatureTypes>>();
@@ -394,7 +395,7 @@ MotionDatabase load_database(const std::string& path) {
   db.calibration_pose.translations.assign(cal.pose(0).translations, cal.pose(0).translations + cal.joint_count());
   try {
     db.site_joints = db.layout.joint_indices(db.skeleton);
-  } catch (const motion::Error& e) {
+  } catch (const base::Error& e) {
     throw fail(std::string("damaged metadata: ") + e.what());
   }
   db.pelvis = pelvis_joint(db.skeleton);
@@ -420,7 +421,7 @@ MotionDatabase load_database(const std::string& path) {
   try {
     db.index = make_knn_index(db.knn_backend);
     db.index->restore(index, db.queries.data(), db.frames, db.space.query_dim());
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::Error& e) {
     throw fail(std::string("k-NN index: ") + e.what());
   }
   return db;

@@ -73,7 +73,7 @@ struct DatabaseBuildOptions {
   std::function<void(int, int)> progress;
 };
 
-// Builds from BVH files that share one skeleton. Throws motion::Error (a
+// Builds from BVH files that share one skeleton. Throws base::Error (a
 // file that does not parse, another skeleton, a layout joint missing).
 MotionDatabase build_database(const std::vector<std::string>& bvh_files, const SensorLayout& layout,
                               const DatabaseBuildOptions& options);
@@ -82,7 +82,7 @@ MotionDatabase build_database(const std::vector<motion::Clip>& clips, const std:
                               const SensorLayout& layout, const DatabaseBuildOptions& options);
 
 void save_database(const MotionDatabase& db, const std::string& path);  // atomic
-// Throws motion::ParseError(path, 0, what is wrong) for a damaged file.
+// Throws base::ParseError(path, 0, what is wrong) for a damaged file.
 MotionDatabase load_database(const std::string& path);
 
 // The model output y of a pose, 4J (+ 3) floats:

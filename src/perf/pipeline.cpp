@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "perf/body_frame.h"
@@ -38,16 +38,16 @@ PerformancePipeline::PerformancePipeline(const MotionDatabase& db, const Calibra
   pelvis_ = db.pelvis;
   pelvis_site_ = db.pelvis_site;
   if (pelvis_ < 0 || pelvis_ >= J_ || static_cast<int>(db.site_joints.size()) != n_ || n_ < 1)
-    throw motion::Error("pipeline: the database has no pelvis joint or no sensor sites (rebuild it)");
+    throw base::Error("pipeline: the database has no pelvis joint or no sensor sites (rebuild it)");
   if (static_cast<int>(calibration.mount_rotation.size()) != n_)
-    throw motion::Error("pipeline: the calibration is for " + std::to_string(calibration.mount_rotation.size()) +
+    throw base::Error("pipeline: the calibration is for " + std::to_string(calibration.mount_rotation.size()) +
                         " sensors, the database layout has " + std::to_string(n_));
-  if (options.k < 1 || options.k > 8) throw motion::Error("pipeline: k must be 1 to 8, got " + std::to_string(options.k));
+  if (options.k < 1 || options.k > 8) throw base::Error("pipeline: k must be 1 to 8, got " + std::to_string(options.k));
   const auto names = method_names();
   if (std::find(names.begin(), names.end(), options.method) == names.end()) {
     std::string all;
     for (const auto& m : names) all += (all.empty() ? "" : ", ") + m;
-    throw motion::Error("pipeline: unknown method '" + options.method + "' (expected one of " + all + ")");
+    throw base::Error("pipeline: unknown method '" + options.method + "' (expected one of " + all + ")");
   }
   if (options.method == "global_linear") {
     global_model_ = std::make_unique<GlobalLinearModel>();

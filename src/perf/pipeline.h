@@ -62,7 +62,7 @@ struct FrameReport {
 
 class PerformancePipeline {
  public:
-  // Throws motion::Error for an unknown method, a calibration for another
+  // Throws base::Error for an unknown method, a calibration for another
   // sensor count, or k outside 1..8.
   PerformancePipeline(const MotionDatabase& db, const Calibration& calibration, const PipelineOptions& options);
   ~PerformancePipeline();

@@ -1,16 +1,17 @@
 #include "perf/sensor_layout.h"
+#include "base/json_read.h"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "motion/error.h"
-#include "motion/file_io.h"
+#include "base/error.h"
+#include "base/file_io.h"
 
 namespace troupe::perf {
 
-using motion::Error;
-using motion::ParseError;
+using base::Error;
+using base::ParseError;
 
 std::vector<int> SensorLayout::joint_indices(const motion::Skeleton& skeleton) const {
   std::vector<int> out;
@@ -20,22 +21,22 @@ std::vector<int> SensorLayout::joint_indices(const motion::Skeleton& skeleton) c
     if (j < 0) missing += (missing.empty() ? "" : ", ") + s.joint + " (sensor " + s.name + ")";
     out.push_back(j);
   }
-  if (!missing.empty()) throw Error("sensor layout: the skeleton has no joint " + missing);
+  if (!missing.empty()) throw base::Error("sensor layout: the skeleton has no joint " + missing);
   return out;
 }
 
 SensorLayout SensorLayout::subset(const std::vector<std::string>& wanted) const {
-  if (wanted.empty()) throw Error("sensor layout: a subset needs at least one sensor name");
+  if (wanted.empty()) throw base::Error("sensor layout: a subset needs at least one sensor name");
   for (std::size_t i = 0; i < wanted.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
-      if (wanted[i] == wanted[k]) throw Error("sensor layout: sensor '" + wanted[i] + "' is named twice in the subset");
+      if (wanted[i] == wanted[k]) throw base::Error("sensor layout: sensor '" + wanted[i] + "' is named twice in the subset");
   for (const auto& w : wanted) {
     bool known = false;
     for (const auto& s : sites) known = known || s.name == w;
     if (!known) {
       std::string all;
       for (const auto& s : sites) all += (all.empty() ? "" : ", ") + s.name;
-      throw Error("sensor layout: no sensor named '" + w + "' (the layout has " + all + ")");
+      throw base::Error("sensor layout: no sensor named '" + w + "' (the layout has " + all + ")");
     }
   }
   SensorLayout out;
@@ -86,17 +87,12 @@ SensorLayout default_layout() {
 }
 
 SensorLayout parse_layout_json(std::string_view text, const std::string& name) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ParseError(name, 0, std::string("expected JSON: ") + e.what());
-  }
+  const nlohmann::json j = base::parse_json_strict(text, name);
   if (!j.is_object() || !j.contains("sensors") || !j["sensors"].is_array())
-    throw ParseError(name, 0, "expected an object with a \"sensors\" array");
+    throw base::ParseError(name, 0, "expected an object with a \"sensors\" array");
   const auto& arr = j["sensors"];
   if (arr.empty() || arr.size() > static_cast<std::size_t>(kMaxSensors))
-    throw ParseError(name, 0, "expected 1 to " + std::to_string(kMaxSensors) + " sensors, got " +
+    throw base::ParseError(name, 0, "expected 1 to " + std::to_string(kMaxSensors) + " sensors, got " +
                                   std::to_string(arr.size()));
   SensorLayout l;
   std::set<std::string> seen;
@@ -105,25 +101,25 @@ SensorLayout parse_layout_json(std::string_view text, const std::string& name) {
     const std::string where = "sensor " + std::to_string(i + 1);
     if (!s.is_object() || !s.contains("name") || !s["name"].is_string() || !s.contains("joint") ||
         !s["joint"].is_string())
-      throw ParseError(name, 0, where + ": expected an object with string \"name\" and \"joint\"");
+      throw base::ParseError(name, 0, where + ": expected an object with string \"name\" and \"joint\"");
     SensorSite site;
     site.name = s["name"].get<std::string>();
     site.joint = s["joint"].get<std::string>();
-    if (!seen.insert(site.name).second) throw ParseError(name, 0, where + ": sensor name '" + site.name + "' appears twice");
+    if (!seen.insert(site.name).second) throw base::ParseError(name, 0, where + ": sensor name '" + site.name + "' appears twice");
     if (s.contains("offset")) {
       const auto& o = s["offset"];
       if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() || !o[2].is_number())
-        throw ParseError(name, 0, where + ": expected \"offset\" as [x, y, z]");
+        throw base::ParseError(name, 0, where + ": expected \"offset\" as [x, y, z]");
       site.offset = {o[0].get<double>(), o[1].get<double>(), o[2].get<double>()};
     }
     if (s.contains("rotation")) {
       const auto& r = s["rotation"];
       if (!r.is_array() || r.size() != 4 || !r[0].is_number() || !r[1].is_number() || !r[2].is_number() ||
           !r[3].is_number())
-        throw ParseError(name, 0, where + ": expected \"rotation\" as a quaternion [w, x, y, z]");
+        throw base::ParseError(name, 0, where + ": expected \"rotation\" as a quaternion [w, x, y, z]");
       const motion::Quat q{r[0].get<double>(), r[1].get<double>(), r[2].get<double>(), r[3].get<double>()};
       if (!(std::fabs(motion::norm(q) - 1.0) < 1e-3))
-        throw ParseError(name, 0, where + ": \"rotation\" must be a unit quaternion");
+        throw base::ParseError(name, 0, where + ": \"rotation\" must be a unit quaternion");
       site.rotation = motion::normalized(q);
     }
     l.sites.push_back(std::move(site));
@@ -131,7 +127,7 @@ SensorLayout parse_layout_json(std::string_view text, const std::string& name) {
   return l;
 }
 
-SensorLayout read_layout_file(const std::string& path) { return parse_layout_json(motion::read_file(path), path); }
+SensorLayout read_layout_file(const std::string& path) { return parse_layout_json(base::read_file(path), path); }
 
 std::string layout_to_json(const SensorLayout& layout) {
   nlohmann::json arr = nlohmann::json::array();

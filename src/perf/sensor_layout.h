@@ -40,10 +40,10 @@ struct SensorLayout {
   std::vector<SensorSite> sites;  // 1 to kMaxSensors; sites[0] anchors the body frame
 
   int size() const { return static_cast<int>(sites.size()); }
-  // The joint index of every site. Throws motion::Error naming the missing joints.
+  // The joint index of every site. Throws base::Error naming the missing joints.
   std::vector<int> joint_indices(const motion::Skeleton& skeleton) const;
   // Exactly the sites with these names, in layout order (so the pelvis, when
-  // kept, stays first). Throws motion::Error for an unknown or repeated name
+  // kept, stays first). Throws base::Error for an unknown or repeated name
   // or an empty list.
   SensorLayout subset(const std::vector<std::string>& names) const;
   std::vector<std::string> names() const;
@@ -61,7 +61,7 @@ int site_on_joint(const std::vector<int>& site_joints, int joint);
 // pelvis → Hips, hand_l → Hand_L, hand_r → Hand_R, ankle_l → Foot_L, ankle_r → Foot_R.
 SensorLayout default_layout();
 
-// Throws motion::ParseError naming the file and what was expected.
+// Throws base::ParseError naming the file and what was expected.
 SensorLayout parse_layout_json(std::string_view text, const std::string& source_name);
 SensorLayout read_layout_file(const std::string& path);
 std::string layout_to_json(const SensorLayout& layout);

@@ -1,4 +1,5 @@
 #include "perf/sensor_smoother.h"
+#include "base/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,7 @@ namespace troupe::perf {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = base::kRadPerDeg;
 
 // Smoothing factor of a first-order low-pass with this cutoff at step dt.
 double low_pass_alpha(double cutoff_hz, double dt) {

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <cstdio>
 
-#include "motion/error.h"
-#include "motion/file_io.h"
-#include "motion/text.h"
+#include "base/error.h"
+#include "base/file_io.h"
+#include "base/text.h"
 
 namespace troupe::perf {
 
-using motion::ParseError;
+using base::ParseError;
 
 int SensorStream::find(std::string_view name) const {
   for (std::size_t i = 0; i < names.size(); ++i)
@@ -30,7 +30,7 @@ std::string_view trim(std::string_view s) {
 
 // A numeric field; "nan"/"inf" (any case) give NaN so the sample is flagged invalid.
 bool field_number(std::string_view t, double& v) {
-  if (motion::parse_finite_double(t, v)) return true;
+  if (base::parse_finite_double(t, v)) return true;
   std::string low(t);
   for (auto& c : low) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (low == "nan" || low == "-nan" || low == "inf" || low == "-inf" || low == "+inf") {
@@ -59,7 +59,7 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
       std::string missing;
       for (int i = 0; i < s.sensor_count(); ++i)
         if (!seen[static_cast<std::size_t>(i)]) missing += (missing.empty() ? "" : ", ") + s.names[static_cast<std::size_t>(i)];
-      throw ParseError(name, at, "frame at time " + std::to_string(s.times.back()) + " lacks sensor(s) " + missing);
+      throw base::ParseError(name, at, "frame at time " + std::to_string(s.times.back()) + " lacks sensor(s) " + missing);
     }
   };
   while (pos < text.size()) {
@@ -73,7 +73,7 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
       std::string compact;
       for (char c : l)
         if (c != ' ' && c != '\t') compact += c;
-      if (compact != kHeader) throw ParseError(name, line, std::string("expected the header '") + kHeader + "'");
+      if (compact != kHeader) throw base::ParseError(name, line, std::string("expected the header '") + kHeader + "'");
       header = true;
       continue;
     }
@@ -86,22 +86,22 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
         start = i + 1;
       }
     }
-    if (n != 10) throw ParseError(name, line, "expected 10 comma-separated fields, got " + std::to_string(n));
+    if (n != 10) throw base::ParseError(name, line, "expected 10 comma-separated fields, got " + std::to_string(n));
     double v[10] = {};
     for (int i = 0; i < 10; ++i) {
       if (i == 1) continue;
       if (!field_number(f[i], v[i]))
-        throw ParseError(name, line, std::string("expected a number for ") + kColumns[i] + ", got " + motion::quote_token(f[i]));
+        throw base::ParseError(name, line, std::string("expected a number for ") + kColumns[i] + ", got " + base::quote_token(f[i]));
     }
-    if (!std::isfinite(v[0])) throw ParseError(name, line, "expected a finite time");
-    if (f[1].empty()) throw ParseError(name, line, "expected a sensor name");
-    if (!(v[9] == 0 || v[9] == 1)) throw ParseError(name, line, "expected valid to be 0 or 1, got " + motion::quote_token(f[9]));
+    if (!std::isfinite(v[0])) throw base::ParseError(name, line, "expected a finite time");
+    if (f[1].empty()) throw base::ParseError(name, line, "expected a sensor name");
+    if (!(v[9] == 0 || v[9] == 1)) throw base::ParseError(name, line, "expected valid to be 0 or 1, got " + base::quote_token(f[9]));
     const std::string sensor(f[1]);
 
     const bool new_frame = s.times.empty() || v[0] != frame_time;
     if (new_frame) {
       if (!s.times.empty() && !(v[0] > frame_time))
-        throw ParseError(name, line, "time " + std::string(f[0]) + " does not increase (previous frame at " +
+        throw base::ParseError(name, line, "time " + std::string(f[0]) + " does not increase (previous frame at " +
                                          std::to_string(frame_time) + ")");
       if (!s.times.empty()) {
         close_frame(frame_line);
@@ -126,27 +126,27 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
 
     frame_line = line;
     if (!first_frame_done) {
-      if (s.find(sensor) >= 0) throw ParseError(name, line, "sensor '" + sensor + "' appears twice in the first frame");
-      if (s.sensor_count() >= 64) throw ParseError(name, line, "more than 64 sensors");
+      if (s.find(sensor) >= 0) throw base::ParseError(name, line, "sensor '" + sensor + "' appears twice in the first frame");
+      if (s.sensor_count() >= 64) throw base::ParseError(name, line, "more than 64 sensors");
       s.names.push_back(sensor);
       s.samples.push_back(sample);
     } else {
       const int k = s.find(sensor);
-      if (k < 0) throw ParseError(name, line, "sensor '" + sensor + "' is not among the first frame's sensors");
+      if (k < 0) throw base::ParseError(name, line, "sensor '" + sensor + "' is not among the first frame's sensors");
       if (seen[static_cast<std::size_t>(k)])
-        throw ParseError(name, line, "sensor '" + sensor + "' appears twice in the frame at time " + std::string(f[0]));
+        throw base::ParseError(name, line, "sensor '" + sensor + "' appears twice in the frame at time " + std::string(f[0]));
       seen[static_cast<std::size_t>(k)] = true;
       ++seen_count;
       s.samples[s.samples.size() - s.names.size() + static_cast<std::size_t>(k)] = sample;
     }
   }
-  if (!header) throw ParseError(name, 0, std::string("empty file: expected the header '") + kHeader + "'");
-  if (s.times.empty()) throw ParseError(name, 0, "no sensor rows after the header");
+  if (!header) throw base::ParseError(name, 0, std::string("empty file: expected the header '") + kHeader + "'");
+  if (s.times.empty()) throw base::ParseError(name, 0, "no sensor rows after the header");
   close_frame(frame_line);
   return s;
 }
 
-SensorStream read_sensor_csv(const std::string& path) { return parse_sensor_csv(motion::read_file(path), path); }
+SensorStream read_sensor_csv(const std::string& path) { return parse_sensor_csv(base::read_file(path), path); }
 
 std::string sensor_csv(const SensorStream& s) {
   std::string out = std::string(kHeader) + "\n";
@@ -165,7 +165,7 @@ std::string sensor_csv(const SensorStream& s) {
 }
 
 void write_sensor_csv(const SensorStream& stream, const std::string& path) {
-  motion::write_file_atomic(path, sensor_csv(stream));
+  base::write_file_atomic(path, sensor_csv(stream));
 }
 
 }  // namespace troupe::perf

@@ -39,7 +39,7 @@ struct SensorStream {
   int find(std::string_view name) const;
 };
 
-// Throws motion::ParseError (file, line, what was expected) for a missing
+// Throws base::ParseError (file, line, what was expected) for a missing
 // header, a wrong column count, a non-numeric field, a frame that lacks or
 // repeats a sensor, or time that does not increase.
 SensorStream parse_sensor_csv(std::string_view text, const std::string& source_name);

@@ -1,9 +1,10 @@
 #include "perf/synthesis.h"
+#include "base/math.h"
 
 #include <cmath>
 #include <random>
 
-#include "motion/error.h"
+#include "base/error.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 
@@ -14,7 +15,7 @@ using motion::Vec3;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = base::kRadPerDeg;
 
 Vec3 random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0, 1);
@@ -33,9 +34,9 @@ SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const Se
   const int n = layout.size();
   const int J = clip.joint_count();
   if (static_cast<int>(calibration_pose.rotations.size()) != J)
-    throw motion::Error("synthesis: the calibration pose has " + std::to_string(calibration_pose.rotations.size()) +
+    throw base::Error("synthesis: the calibration pose has " + std::to_string(calibration_pose.rotations.size()) +
                         " joints, the clip " + std::to_string(J));
-  if (!(o.scale > 0)) throw motion::Error("synthesis: performer scale must be positive");
+  if (!(o.scale > 0)) throw base::Error("synthesis: performer scale must be positive");
   std::mt19937_64 rng(o.seed);
   std::normal_distribution<double> gauss(0, 1);
   std::uniform_real_distribution<double> uniform(0, 1);

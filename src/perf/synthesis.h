@@ -37,7 +37,7 @@ struct SynthesizedPerformance {
   std::vector<motion::Quat> mount_rotation;
 };
 
-// Throws motion::Error when the layout names joints the clip's skeleton lacks
+// Throws base::Error when the layout names joints the clip's skeleton lacks
 // or the calibration pose has another joint count.
 SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const SensorLayout& layout,
                                               const motion::Pose& calibration_pose, const PerformerOptions& options);

@@ -8,9 +8,14 @@
 #include <string>
 #include <string_view>
 
-namespace troupe::crowd {
+namespace troupe::base {
 
-// Parses `text`; throws motion::ParseError naming `name`, the line and the
+// How deeply arrays and objects may nest in any JSON troupe reads. Every
+// troupe format needs fewer than 10 levels; the limit keeps recursive code
+// (copies, dumps, readers) far from the stack's end on hostile input.
+inline constexpr std::size_t kMaxJsonDepth = 256;
+
+// Parses `text` (at most kMaxJsonDepth levels deep); throws base::ParseError naming `name`, the line and the
 // JSON location of the problem.
 nlohmann::json parse_json_strict(std::string_view text, const std::string& name);
 
@@ -19,4 +24,4 @@ nlohmann::json parse_json_strict(std::string_view text, const std::string& name)
 // empty or not found.
 long json_line_of(std::string_view text, std::string_view where);
 
-}  // namespace troupe::crowd
+}  // namespace troupe::base

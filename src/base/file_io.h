@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-namespace troupe::motion {
+namespace troupe::base {
 
 // Reads a whole file. Throws ParseError(path, 0, reason) when it cannot be
 // opened or read, or is a directory.
@@ -15,4 +15,4 @@ std::string read_file(const std::string& path);
 // removes the temporary file; the previous target is left untouched.
 void write_file_atomic(const std::string& path, std::string_view contents);
 
-}  // namespace troupe::motion
+}  // namespace troupe::base

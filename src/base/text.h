@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-namespace troupe::motion {
+namespace troupe::base {
 
 // Parses the whole of `token` as a finite decimal number (std::from_chars
 // syntax plus an optional leading '+'; "+-1", hex, NaN and ±inf are refused,
@@ -39,4 +39,4 @@ void for_each_line(std::string_view text, Fn&& fn) {
   }
 }
 
-}  // namespace troupe::motion
+}  // namespace troupe::base

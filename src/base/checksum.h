@@ -5,8 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace troupe::motion {
+namespace troupe::base {
 
 std::uint64_t checksum64(const void* data, std::size_t size, std::uint64_t seed = 0);
 
-}  // namespace troupe::motion
+}  // namespace troupe::base

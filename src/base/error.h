@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace troupe::motion {
+namespace troupe::base {
 
 // An operation that cannot be done on valid input (e.g. mirroring a skeleton
 // without left/right joints).
@@ -36,4 +36,4 @@ class ParseError : public Error {
   std::string detail_;
 };
 
-}  // namespace troupe::motion
+}  // namespace troupe::base

@@ -1,9 +1,9 @@
-#include "motion/text.h"
+#include "base/text.h"
 
 #include <charconv>
 #include <cmath>
 
-namespace troupe::motion {
+namespace troupe::base {
 
 bool parse_finite_double(std::string_view t, double& out) {
   if (!t.empty() && t.front() == '+') {
@@ -61,4 +61,4 @@ std::string quote_token(std::string_view token, std::size_t max_chars) {
   return "'" + escape_control(token.substr(0, max_chars)) + (cut ? "...'" : "'");
 }
 
-}  // namespace troupe::motion
+}  // namespace troupe::base

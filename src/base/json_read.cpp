@@ -1,4 +1,4 @@
-#include "crowd/json_read.h"
+#include "base/json_read.h"
 
 #include <algorithm>
 #include <charconv>
@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "motion/error.h"
-#include "motion/text.h"
+#include "base/error.h"
+#include "base/text.h"
 
-namespace troupe::crowd {
+namespace troupe::base {
 
 using json = nlohmann::json;
 
@@ -125,7 +125,7 @@ class DomBuilder final : public nlohmann::json_sax<json> {
     json& obj = *stack_.back();
     if (obj.contains(k)) {
       error_where_ = location(false);
-      error_ = "duplicate key \"" + motion::escape_control(k) + "\"";
+      error_ = "duplicate key \"" + base::escape_control(k) + "\"";
       return false;
     }
     pending_ = &obj[k];
@@ -172,6 +172,10 @@ class DomBuilder final : public nlohmann::json_sax<json> {
     return true;
   }
   bool open(json&& container) {
+    if (stack_.size() >= kMaxJsonDepth) {
+      error_ = "arrays and objects nested deeper than " + std::to_string(kMaxJsonDepth) + " levels";
+      return false;
+    }
     stack_.push_back(place(std::move(container)));
     return true;
   }
@@ -208,11 +212,37 @@ class DomBuilder final : public nlohmann::json_sax<json> {
   std::size_t error_position_ = 0;
 };
 
+// The 1-based line where `t` first nests deeper than kMaxJsonDepth arrays
+// and objects, 0 when it never does (strings skipped, syntax not checked).
+long too_deep_line(std::string_view t) {
+  std::size_t depth = 0;
+  long line = 1;
+  for (std::size_t p = 0; p < t.size(); ++p) {
+    const char c = t[p];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '"') {
+      for (++p; p < t.size() && t[p] != '"'; ++p) {
+        if (t[p] == '\\') ++p;
+        else if (t[p] == '\n') ++line;
+      }
+    } else if (c == '{' || c == '[') {
+      if (++depth > kMaxJsonDepth) return line;
+    } else if ((c == '}' || c == ']') && depth > 0) {
+      --depth;
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 long json_line_of(std::string_view text, std::string_view where) { return line_of_impl(text, where); }
 
 json parse_json_strict(std::string_view text, const std::string& name) {
+  if (const long line = too_deep_line(text); line > 0)
+    throw base::ParseError(name, line, "arrays and objects nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                           " levels (expected at most " + std::to_string(kMaxJsonDepth) + ")");
   json doc;
   DomBuilder sax(doc);
   if (!json::sax_parse(text, &sax)) {
@@ -225,9 +255,9 @@ json parse_json_strict(std::string_view text, const std::string& name) {
       line = line_of_impl(text, sax.error_where());
     }
     const std::string& w = sax.error_where();
-    throw motion::ParseError(name, line, w.empty() ? sax.error() : w + ": " + sax.error());
+    throw base::ParseError(name, line, w.empty() ? sax.error() : w + ": " + sax.error());
   }
   return doc;
 }
 
-}  // namespace troupe::crowd
+}  // namespace troupe::base

@@ -1,4 +1,4 @@
-#include "motion/file_io.h"
+#include "base/file_io.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -9,9 +9,9 @@
 #include <cstring>
 #include <string>
 
-#include "motion/error.h"
+#include "base/error.h"
 
-namespace troupe::motion {
+namespace troupe::base {
 
 std::string read_file(const std::string& path) {
   struct stat st {};
@@ -58,4 +58,4 @@ void write_file_atomic(const std::string& path, std::string_view contents) {
   }
 }
 
-}  // namespace troupe::motion
+}  // namespace troupe::base

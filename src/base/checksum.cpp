@@ -1,8 +1,8 @@
-#include "motion/checksum.h"
+#include "base/checksum.h"
 
 #include <cstring>
 
-namespace troupe::motion {
+namespace troupe::base {
 
 namespace {
 inline std::uint64_t mix(std::uint64_t h) {
@@ -36,4 +36,4 @@ std::uint64_t checksum64(const void* data, std::size_t size, std::uint64_t seed)
   return mix(h ^ size);
 }
 
-}  // namespace troupe::motion
+}  // namespace troupe::base
