@@ -56,9 +56,8 @@ struct Fixture {
   std::vector<Vec2> displacements(const SpatialEditor& ed) const {
     std::vector<Vec2> d(binding.points.size());
     const auto v = ed.deformed_boundary();
-    CageDeformJob job{&binding, v.data(), d.data(), 0};
-    job.Validate();
-    job.Run();
+    const CageDeformJob job{&binding, v, d, 0, {}};
+    EXPECT_TRUE(job.Run());
     return d;
   }
 };
@@ -182,7 +181,7 @@ TEST(SpatialEditor, PartnerOutsideTheCageFixesThePointAndItsNeighbours) {
   EXPECT_EQ(st.fixed_points, 6 * 3 - 1);  // 6 interactions × (point + 2 neighbours), point 0 has one neighbour
   std::vector<Vec2> d(b.points.size());
   const auto v = ed.deformed_boundary();
-  CageDeformJob{&b, v.data(), d.data(), 1}.Run();
+  EXPECT_TRUE((CageDeformJob{&b, v, d, 1, {}}.Run()));
   for (int k : {10, 20, 30}) EXPECT_LT(norm(d[b.row({0, k})]), 0.01) << k;
 }
 

@@ -96,7 +96,7 @@ Row bench_scene(crowd::GeneratedKind kind, const BenchCliOptions& o) {
       solve += ms_since(t0);
       const auto v = ed.deformed_boundary();
       t0 = Clock::now();
-      CageDeformJob{&binding, v.data(), disp.data(), o.threads}.Run();
+      if (!CageDeformJob{&binding, v, disp, o.threads, {}}.Run()) throw base::Error("crowd bench: path update refused");
       mult += ms_since(t0);
     }
     row.solve_ms = solve / n;
@@ -106,7 +106,7 @@ Row bench_scene(crowd::GeneratedKind kind, const BenchCliOptions& o) {
     mult = 0;
     for (int k = 0; k < n; ++k) {
       t0 = Clock::now();
-      CageDeformJob{&binding, v.data(), disp.data(), 1}.Run();
+      if (!CageDeformJob{&binding, v, disp, 1, {}}.Run()) throw base::Error("crowd bench: path update refused");
       mult += ms_since(t0);
     }
     row.multiply_1t_ms = mult / n;

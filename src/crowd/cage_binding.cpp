@@ -113,45 +113,51 @@ CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOpti
   return b;
 }
 
-void CageDeformJob::Validate() const {
-  if (!binding || !deformed || !out) throw base::Error("cage deform: null input or output");
-  for (int i = 0; i < binding->boundary_count(); ++i)
-    if (!std::isfinite(deformed[i].x) || !std::isfinite(deformed[i].y))
-      throw base::Error("cage deform: boundary vertex " + std::to_string(i) + " is not finite");
+bool CageDeformJob::Validate() const {
+  if (binding == nullptr) return false;
+  const std::size_t m = binding->rest.size(), rows = binding->points.size();
+  if (deformed.size() != m || out.size() != rows || (!write_to.empty() && write_to.size() != rows)) return false;
+  if (binding->weights.size() != rows * m || binding->base.size() != rows) return false;
+  for (const Vec2& v : deformed)
+    if (!std::isfinite(v.x) || !std::isfinite(v.y)) return false;
+  return true;
 }
 
-void CageDeformJob::Run() const {
+bool CageDeformJob::Run() const {
+  if (!Validate()) return false;
   const int m = binding->boundary_count();
   const long long rows = binding->enclosed();
-  // Per-vertex moves in float (the hot loop reads #E × #m floats).
-  float dx[512], dy[512];
-  std::vector<float> big;
-  float* px = dx;
-  float* py = dy;
-  if (m > 512) {
-    big.resize(2 * static_cast<std::size_t>(m));
-    px = big.data(), py = big.data() + m;
-  }
-  for (int i = 0; i < m; ++i) {
-    px[i] = static_cast<float>(deformed[i].x - binding->rest[i].x);
-    py[i] = static_cast<float>(deformed[i].y - binding->rest[i].y);
-  }
   const float* w = binding->weights.data();
-  Vec2* o = out;
-  Vec2* const* slot = write_to;
-  const Vec2* base = binding->base.data();
+  Vec2* o = out.data();
+  Vec2* const* slot = write_to.empty() ? nullptr : write_to.data();
+  const Vec2* at_bind = binding->base.data();
 #ifdef _OPENMP
   const int workers = threads > 0 ? threads : omp_get_max_threads();
 #endif
+  // Per-vertex moves in float (the hot loop reads #E × #m floats), on the
+  // stack, in blocks of kBlock vertices: one block (and one pass) for every
+  // cage up to kBlock vertices; larger cages add their blocks' sums.
+  constexpr int kBlock = 512;
+  float dx[kBlock], dy[kBlock];
+  for (int first = 0; first < m || first == 0; first += kBlock) {
+    const int count = std::min(kBlock, m - first);
+    for (int i = 0; i < count; ++i) {
+      dx[i] = static_cast<float>(deformed[static_cast<std::size_t>(first + i)].x - binding->rest[first + i].x);
+      dy[i] = static_cast<float>(deformed[static_cast<std::size_t>(first + i)].y - binding->rest[first + i].y);
+    }
+    const bool initial = first == 0, last = first + kBlock >= m;
 #pragma omp parallel for schedule(static) num_threads(workers) if (rows > 4096)
-  for (long long r = 0; r < rows; ++r) {
-    const float* row = w + r * m;
-    float sx = 0, sy = 0;
+    for (long long r = 0; r < rows; ++r) {
+      const float* row = w + r * m + first;
+      float sx = 0, sy = 0;
 #pragma omp simd reduction(+ : sx, sy)
-    for (int i = 0; i < m; ++i) sx += row[i] * px[i], sy += row[i] * py[i];
-    o[r] = {sx, sy};
-    if (slot) *slot[r] = base[r] + o[r];
+      for (int i = 0; i < count; ++i) sx += row[i] * dx[i], sy += row[i] * dy[i];
+      o[r] = initial ? Vec2{sx, sy} : Vec2{o[r].x + sx, o[r].y + sy};
+      if (last && slot) *slot[r] = at_bind[r] + o[r];
+    }
+    if (m == 0) break;
   }
+  return true;
 }
 
 std::vector<Vec2*> cage_point_slots(const CageBinding& b, Scene& scene) {

@@ -7,6 +7,7 @@
 // Time cages move time only: t̂_k = t_k + γ_k Σ_i μ_ki (û_i − u_i)_x.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "crowd/scene.h"
@@ -48,17 +49,23 @@ CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOpti
 // Displacement (or, for time cages, time shift in its x) of every enclosed
 // point for a new boundary v̂ (#m): d_k = Σ_i γ_k λ_ki (v̂_i − v_i).
 // Rows are split over `threads` workers (0 = all cores); the result does
-// not depend on the split. No allocation beyond what `out` already holds.
+// not depend on the split. The job contract (docs/architecture.md): spans in
+// and out, Validate() says whether they fit, Run() validates first and
+// allocates nothing, for any cage size.
 struct CageDeformJob {
   const CageBinding* binding = nullptr;
-  const Vec2* deformed = nullptr;   // #m new boundary positions
-  Vec2* out = nullptr;              // #E displacements
+  std::span<const Vec2> deformed;   // input: #m new boundary positions (finite)
+  std::span<Vec2> out;              // output: #E displacements
   int threads = 0;
   // Optional (space cages): also write base + displacement straight into
   // these path points (#E, row order; cage_point_slots), in the same pass.
-  Vec2* const* write_to = nullptr;
-  void Validate() const;            // throws base::Error on null or size mismatch
-  void Run() const;
+  // Empty = do not write.
+  std::span<Vec2* const> write_to;
+
+  // A binding, #m finite boundary vertices, #E outputs and #E or no slots.
+  bool Validate() const;
+  // Returns false (and writes nothing) when Validate() fails.
+  bool Run() const;
 };
 
 // Where each enclosed point of a space cage lives in `scene` (#E, row

@@ -246,9 +246,8 @@ void translate_cage(Scene& scene, const std::vector<int>& members, int f, Vec2 m
   w.deformed.resize(rect.size());
   for (std::size_t i = 0; i < rect.size(); ++i) w.deformed[i] = rect[i] + move;
   w.displacement.resize(w.binding.points.size());
-  CageDeformJob job{&w.binding, w.deformed.data(), w.displacement.data(), 1};
-  job.Validate();
-  job.Run();
+  const CageDeformJob job{&w.binding, w.deformed, w.displacement, 1, {}};
+  if (!job.Run()) throw base::Error("collision avoidance: a push is not finite");
   for (std::size_t r = 0; r < w.displacement.size(); ++r) w.displacement[r] = w.blend[r] * w.displacement[r];
   apply_cage_displacements(w.binding, w.displacement, part);
   for (const int m : members) w.check[static_cast<std::size_t>(m)] = 1;

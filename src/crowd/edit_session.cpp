@@ -144,10 +144,9 @@ struct EditSession::Impl {
   }
 
   void deform(Open& o, const std::vector<Vec2>& boundary) {
-    CageDeformJob job{&o.binding, boundary.data(), o.disp.data(), opt.threads,
-                      o.write_through ? o.slots.data() : nullptr};
-    job.Validate();
-    job.Run();
+    const CageDeformJob job{&o.binding, boundary, o.disp, opt.threads,
+                            o.write_through ? std::span<Vec2* const>(o.slots) : std::span<Vec2* const>()};
+    if (!job.Run()) throw base::Error("cage deform: a boundary vertex is not finite, or the sizes do not match the cage");
   }
 
   // Starts a drag on `work`; fills report.
