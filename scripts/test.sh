@@ -4,6 +4,7 @@
 # AddressSanitizer + UndefinedBehaviorSanitizer and runs the unit tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+scripts/check-layering.sh
 scripts/install-deps.sh
 
 scripts/build.sh ci-release

@@ -41,3 +41,17 @@ foreach(src IN LISTS TROUPE_TEST_SOURCES)
   endif()
   gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The module layering (scripts/check-layering.sh, docs/architecture.md): the
+# tree keeps it, and the check fails on a tree with deliberate violations.
+add_test(NAME layering.SourceTreeKeepsTheLayering
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR}/src)
+add_test(NAME layering.CheckFailsOnAnIncludeAcrossAForbiddenEdge
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${CMAKE_CURRENT_SOURCE_DIR}/data/layering)
+set_tests_properties(layering.CheckFailsOnAnIncludeAcrossAForbiddenEdge PROPERTIES WILL_FAIL TRUE)
+add_test(NAME layering.CheckNamesTheFileLineAndEdge
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${CMAKE_CURRENT_SOURCE_DIR}/data/layering)
+set_tests_properties(layering.CheckNamesTheFileLineAndEdge PROPERTIES
+  PASS_REGULAR_EXPRESSION "perf/bad.cpp:2: perf may not include crowd.*viz/bad.h:3: viz may not include crowd")
+set_tests_properties(layering.SourceTreeKeepsTheLayering layering.CheckFailsOnAnIncludeAcrossAForbiddenEdge
+                     layering.CheckNamesTheFileLineAndEdge PROPERTIES LABELS unit)

@@ -1,0 +1,2 @@
+// A crowd header the violations include.
+#pragma once

@@ -1,0 +1,2 @@
+// A deliberate violation for the layering check: perf may not include crowd.
+#include "crowd/scene.h"
