@@ -44,6 +44,7 @@ set(TROUPE_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 add_subdirectory(src/base)
 add_subdirectory(src/motion)
 add_subdirectory(src/crowd)
+add_subdirectory(src/viz)
 add_subdirectory(src/perf)
 add_subdirectory(src/gui)
 add_subdirectory(src/app)

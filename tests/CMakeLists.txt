@@ -11,15 +11,24 @@ find_package(assimp QUIET)
 foreach(src IN LISTS TROUPE_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE troupe_app_lib troupe_perf troupe_crowd troupe_motion GTest::gtest_main
-                        troupe_warnings nlohmann_json::nlohmann_json)
+  # The picture tests link the drawing libraries alone; every other test the app's library and what is under it.
+  if(name STREQUAL "test_plot")
+    target_link_libraries(${name} PRIVATE troupe_viz)
+  elseif(name STREQUAL "test_crowd_render")
+    target_link_libraries(${name} PRIVATE troupe_app_lib troupe_crowd)
+  else()
+    target_link_libraries(${name} PRIVATE troupe_app_lib troupe_perf troupe_crowd troupe_motion)
+  endif()
+  target_link_libraries(${name} PRIVATE GTest::gtest_main troupe_warnings nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     TROUPE_TEST_DATA_DIR="${TROUPE_DEFAULT_DATA_DIR}"
     TROUPE_TEST_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     TROUPE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
     TROUPE_BINARY="$<TARGET_FILE:troupe>")
-  add_dependencies(${name} troupe)
+  if(NOT name STREQUAL "test_plot")
+    add_dependencies(${name} troupe)  # runs the troupe command (test_support.h: run_troupe)
+  endif()
   if(name MATCHES "assimp")
     target_link_libraries(${name} PRIVATE assimp::assimp)
   endif()

@@ -28,7 +28,7 @@ namespace crowd = troupe::crowd;
 namespace app = troupe::app;
 using crowd::Scene;
 using crowd::Vec2;
-using troupe::app::plot::Rgb;
+using troupe::base::Rgb;
 using troupe::test::decode;
 using troupe::test::Image;
 

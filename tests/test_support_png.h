@@ -11,11 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "app/plot.h"
+#include "base/colour.h"
+#include "viz/canvas.h"
 
 namespace troupe::test {
 
-using Rgb = troupe::app::plot::Rgb;
+using Rgb = troupe::base::Rgb;
 
 struct Image {
   int width = 0, height = 0;
@@ -76,7 +77,7 @@ Image decode(const std::string& png) {
 // program: testing::AddGlobalTestEnvironment(new FreeCairoCaches).
 class FreeCairoCaches : public testing::Environment {
  public:
-  void TearDown() override { troupe::app::plot::free_caches(); }
+  void TearDown() override { troupe::viz::free_caches(); }
 };
 
 }  // namespace troupe::test

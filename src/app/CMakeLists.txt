@@ -1,22 +1,15 @@
-# cairo draws the PNG charts (plot.cpp only). GLOBAL so the tests can decode
-# the PNGs with it too. A static library's PRIVATE link is still passed on to
-# whatever links troupe_app_lib (as $<LINK_ONLY:...>); its headers are not.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
-
 add_library(troupe_app_lib STATIC
   data_check.cpp
   perf_cli.cpp
   perf_experiment_sensors.cpp
   perf_report.cpp
   crowd_render.cpp
-  plot.cpp
 )
 target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # perf_cli.cpp (progress_line, the shared perf options) is in the library so
 # that experiments in it, and their tests, can use it; it registers CLI11 options.
-target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf troupe_crowd
-                      PRIVATE troupe_warnings PkgConfig::CAIRO CLI11::CLI11 fmt::fmt)
+target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf troupe_crowd troupe_viz
+                      PRIVATE troupe_warnings CLI11::CLI11 fmt::fmt)
 target_compile_definitions(troupe_app_lib PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the default split
 
 add_executable(troupe

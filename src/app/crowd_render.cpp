@@ -1,6 +1,8 @@
 #include "app/crowd_render.h"
 #include "base/math.h"
-#include "app/cairo_canvas.h"
+#include "viz/axes.h"
+#include "viz/canvas.h"
+#include "viz/text.h"
 
 #include <cairo.h>
 #include <dlfcn.h>
@@ -26,8 +28,8 @@ namespace {
 using crowd::Scene;
 using crowd::Vec2;
 using base::Error;
-using plot::Canvas;
-using plot::Rgb;
+using viz::Canvas;
+using base::Rgb;
 
 using base::kPi;
 constexpr double kMaxCoordinate = 1e9;  // metres or seconds; beyond it the scene is refused
@@ -65,7 +67,7 @@ double text_width(cairo_t* cr, const std::string& s) {
 // Draws `s` with its box's point (ax, ay) — 0 left/top, 0.5 centre, 1
 // right/bottom — at (x, y), turned by `angle` (radians, clockwise).
 void draw_text(cairo_t* cr, const std::string& s, double x, double y, double ax, double ay, double angle = 0) {
-  plot::draw_text_at(cr, base::escape_control(s), x, y, ax, ay, angle);
+  viz::draw_text(cr, s, x, y, ax, ay, angle);
 }
 
 // 12345 as "12,345".
@@ -241,7 +243,7 @@ std::vector<double> ticks_in(double lo, double hi, double step) {
 }
 
 double tick_step(double lo, double hi, double pixels, double min_gap_px) {
-  const auto t = plot::nice_ticks(lo, hi, std::max(1, static_cast<int>(pixels / min_gap_px)));
+  const auto t = viz::nice_ticks(lo, hi, std::max(1, static_cast<int>(pixels / min_gap_px)));
   return t.size() >= 2 ? t[1] - t[0] : std::max(hi - lo, 1.0);
 }
 
@@ -652,7 +654,7 @@ std::string render_crowd_png(const Scene& scene, const Scene* before, const Crow
   return png;
 }
 
-void free_drawing_caches() { plot::free_caches(); }
+void free_drawing_caches() { viz::free_caches(); }
 
 void write_crowd_png(const Scene& scene, const Scene* before, const CrowdRenderOptions& options,
                      const std::string& path, CrowdPicture* picture) {

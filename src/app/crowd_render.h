@@ -26,7 +26,7 @@
 #include <cstddef>
 #include <string>
 
-#include "app/plot.h"
+#include "base/colour.h"
 #include "crowd/scene.h"
 
 namespace troupe::app {
@@ -55,15 +55,15 @@ struct CrowdPicture {
 
 // The colour of character c's path (hues spread by the golden angle, so
 // neighbours in the character list differ).
-plot::Rgb character_colour(std::size_t c);
+base::Rgb character_colour(std::size_t c);
 
 // The fixed colours of the picture.
-inline constexpr plot::Rgb kCrowdBackground{0xFF, 0xFF, 0xFF};
-inline constexpr plot::Rgb kCrowdBefore{0xC4, 0xC4, 0xC4};         // the before scene's paths
-inline constexpr plot::Rgb kCrowdObstacleFill{0x9E, 0x9E, 0x9E};
-inline constexpr plot::Rgb kCrowdObstacleEdge{0x6B, 0x6B, 0x6B};
-inline constexpr plot::Rgb kCrowdCage{0x6A, 0x3D, 0x9A};           // cage outline; its fill is this at 12 % over the picture
-inline constexpr plot::Rgb kCrowdCollision{0xD6, 0x27, 0x28};
+inline constexpr base::Rgb kCrowdBackground{0xFF, 0xFF, 0xFF};
+inline constexpr base::Rgb kCrowdBefore{0xC4, 0xC4, 0xC4};         // the before scene's paths
+inline constexpr base::Rgb kCrowdObstacleFill{0x9E, 0x9E, 0x9E};
+inline constexpr base::Rgb kCrowdObstacleEdge{0x6B, 0x6B, 0x6B};
+inline constexpr base::Rgb kCrowdCage{0x6A, 0x3D, 0x9A};           // cage outline; its fill is this at 12 % over the picture
+inline constexpr base::Rgb kCrowdCollision{0xD6, 0x27, 0x28};
 
 // PNG bytes of the picture of `scene`, with `before` (may be null) underneath.
 std::string render_crowd_png(const crowd::Scene& scene, const crowd::Scene* before, const CrowdRenderOptions& options,

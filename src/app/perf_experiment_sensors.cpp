@@ -32,7 +32,6 @@
 #include "app/perf_experiment.h"
 #include "app/spread.h"
 #include "app/perf_report.h"
-#include "app/plot.h"
 #include "motion/bvh.h"
 #include "base/error.h"
 #include "base/file_io.h"
@@ -40,6 +39,7 @@
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 #include "perf/sensor_layout.h"
+#include "viz/bar_chart.h"
 
 namespace troupe::app {
 
@@ -371,17 +371,17 @@ ExperimentResult run_sensors_experiment(const ExperimentContext& ctx) {
   for (const auto& r : results) sorted.push_back(&r);
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const SubsetResult* a, const SubsetResult* b) { return a->mjae_deg < b->mjae_deg; });
-  plot::BarChart chart;
+  viz::BarChart chart;
   chart.title = fmt::format("Sensor subsets (thesis fig. 3.6): kcca on {} held-out clips", setup.test_clips.size());
   chart.y_label = "error";
-  plot::BarSeries angle{"joint angle error (°)", {}}, position{"joint position error (cm, pelvis aligned)", {}};
+  viz::BarSeries angle{"joint angle error (°)", {}}, position{"joint position error (cm, pelvis aligned)", {}};
   for (const auto* r : sorted) {
     chart.categories.push_back(r->label);
     angle.values.push_back(r->mjae_deg);
     position.values.push_back(r->mpjpe_cm);
   }
   chart.series = {angle, position};
-  plot::write_bar_chart_png(chart, out("sensors.png"), 1400, 700);
+  viz::write_bar_chart_png(chart, out("sensors.png"), 1400, 700);
   res.files.push_back("sensors.png");
 
   res.finding = make_finding(results, ctx, setup.test_clips.size(), test_frames, clips.size(), db_frames, setup.max_frames);

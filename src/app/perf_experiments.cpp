@@ -29,7 +29,6 @@
 
 #include "app/perf_cli.h"
 #include "app/perf_report.h"
-#include "app/plot.h"
 #include "motion/bvh.h"
 #include "base/error.h"
 #include "base/file_io.h"
@@ -40,6 +39,9 @@
 #include "perf/knn_index.h"
 #include "perf/motion_database.h"
 #include "perf/sensor_layout.h"
+#include "viz/bar_chart.h"
+#include "viz/figure_strip.h"
+#include "viz/line_chart.h"
 
 namespace troupe::app {
 
@@ -183,17 +185,17 @@ std::vector<Row> rows_of(const std::vector<perf::EvalVariant>& variants, const p
 // A bar chart of each row's mean joint angle error (°).
 void angle_bar_chart(const ExperimentContext& ctx, const std::string& file, const std::string& title,
                      const std::vector<Row>& rows, ExperimentResult& res) {
-  plot::BarChart c;
+  viz::BarChart c;
   c.title = title;
   c.y_label = "mean joint angle error (°)";
   c.value_labels = true;
-  plot::BarSeries s;
+  viz::BarSeries s;
   for (const Row& r : rows) {
     c.categories.push_back(r.label);
     s.values.push_back(r.m.mjae_deg);
   }
   c.series = {s};
-  plot::write_bar_chart_png(c, out_path(ctx, file));
+  viz::write_bar_chart_png(c, out_path(ctx, file));
   res.files.push_back(file);
 }
 
@@ -382,7 +384,7 @@ ExperimentResult run_baselines_experiment(const ExperimentContext& ctx) {
       break;
     }
   const perf::ClipEvaluation& ce = r.clips[pick];
-  plot::LineChart lc;
+  viz::LineChart lc;
   lc.title = "Per-frame joint angle error: " + ce.name;
   lc.x_label = "frame (after the calibration hold)";
   lc.y_label = "mean joint angle error (°)";
@@ -390,7 +392,7 @@ ExperimentResult run_baselines_experiment(const ExperimentContext& ctx) {
   for (const auto& v : variants) frames_csv += "," + csv_field(v.label);
   frames_csv += "\n";
   for (std::size_t v = 0; v < variants.size(); ++v) {
-    plot::Series s;
+    viz::Series s;
     s.name = variants[v].label;
     for (std::size_t f = 0; f < ce.frame_error[v].size(); ++f) {
       s.x.push_back(static_cast<double>(f));
@@ -413,7 +415,7 @@ ExperimentResult run_baselines_experiment(const ExperimentContext& ctx) {
     frames_csv += "\n";
   }
   write_text(ctx, "baselines_frames.csv", frames_csv, res);
-  plot::write_line_chart_png(lc, out_path(ctx, "baselines_frames.png"));
+  viz::write_line_chart_png(lc, out_path(ctx, "baselines_frames.png"));
   res.files.push_back("baselines_frames.png");
 
   const auto& rows = t.rows;
@@ -550,7 +552,7 @@ ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx) {
   {
     const perf::ClipEvaluation& ce = r.clips.front();
     const std::vector<std::string> shown = {"kcca", "knn_blend", "local_pca"};
-    plot::FigureStrip strip;
+    viz::FigureStrip strip;
     strip.title = "85-frame database, no IK: " + ce.name;
     strip.legend = {"ground truth"};
     std::vector<std::vector<motion::Vec3>> positions = {motion::joint_positions(ce.truth)};
@@ -566,10 +568,10 @@ ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx) {
     const int panels = 5;
     for (int p = 0; p < panels && ce.frames > 0; ++p) {
       const int f = ce.frames == 1 ? 0 : static_cast<int>(static_cast<long long>(p) * (ce.frames - 1) / (panels - 1));
-      plot::FigurePanel panel;
+      viz::FigurePanel panel;
       panel.label = fmt::format("frame {}", f);
       for (const auto& pos : positions) {
-        plot::StickFigure fig;
+        viz::StickFigure fig;
         fig.parents = parents;
         fig.joints.assign(pos.begin() + static_cast<long>(static_cast<std::size_t>(f) * J),
                           pos.begin() + static_cast<long>(static_cast<std::size_t>(f + 1) * J));
@@ -577,7 +579,7 @@ ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx) {
       }
       strip.panels.push_back(std::move(panel));
     }
-    plot::write_figure_strip_png(strip, out_path(ctx, "sparse-db_poses.png"));
+    viz::write_figure_strip_png(strip, out_path(ctx, "sparse-db_poses.png"));
     res.files.push_back("sparse-db_poses.png");
   }
 
@@ -706,18 +708,18 @@ ExperimentResult run_bases_experiment(const ExperimentContext& ctx) {
   t.rows = rows_of(variants, r);
   for (std::size_t v = 0; v < ls.size(); ++v) t.rows[v].extra = {std::to_string(ls[v])};
   write_table(ctx, "bases.csv", t, res);
-  plot::LineChart lc;
+  viz::LineChart lc;
   lc.title = fmt::format("kcca bases: joint angle error ({} test frames)", r.test_frames);
   lc.x_label = "canonical bases l";
   lc.y_label = "mean joint angle error (°)";
   lc.points = true;
-  plot::Series s;
+  viz::Series s;
   for (std::size_t v = 0; v < ls.size(); ++v) {
     s.x.push_back(ls[v]);
     s.y.push_back(t.rows[v].m.mjae_deg);
   }
   lc.series = {s};
-  plot::write_line_chart_png(lc, out_path(ctx, "bases.png"));
+  viz::write_line_chart_png(lc, out_path(ctx, "bases.png"));
   res.files.push_back("bases.png");
 
   const auto& rows = t.rows;
@@ -917,14 +919,14 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
   }
   write_table(ctx, "db-size.csv", t, res);
 
-  plot::LineChart lc;
+  viz::LineChart lc;
   lc.title = "Database length vs query time (median of " + t.rows.back().extra[5] + " queries)";
   lc.x_label = "database frames";
   lc.y_label = "ms";
   lc.log_x = true;
   lc.log_y = true;
   lc.points = true;
-  plot::Series s8{"k-NN, k = 8", {}, {}}, s16{"k-NN, k = 16", {}, {}}, ss{"exact scan, k = 8", {}, {}},
+  viz::Series s8{"k-NN, k = 8", {}, {}}, s16{"k-NN, k = 16", {}, {}}, ss{"exact scan, k = 8", {}, {}},
       sf{"whole pipeline per frame (" + ctx.pipeline.method + ")", {}, {}};
   for (const auto& m : measured) {
     for (auto* sr : {&s8, &s16, &ss, &sf}) sr->x.push_back(static_cast<double>(m.frames));
@@ -934,21 +936,21 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
     sf.y.push_back(m.ms_frame);
   }
   lc.series = {s8, s16, ss, sf};
-  plot::write_line_chart_png(lc, out_path(ctx, "db-size.png"));
+  viz::write_line_chart_png(lc, out_path(ctx, "db-size.png"));
   res.files.push_back("db-size.png");
-  plot::LineChart acc;
+  viz::LineChart acc;
   acc.title = fmt::format("Database length vs accuracy ({}, {} test frames)", ctx.pipeline.method, test_frames);
   acc.x_label = "database frames";
   acc.y_label = "mean joint angle error (°)";
   acc.log_x = true;
   acc.points = true;
-  plot::Series sa;
+  viz::Series sa;
   for (std::size_t i = 0; i < measured.size(); ++i) {
     sa.x.push_back(static_cast<double>(measured[i].frames));
     sa.y.push_back(t.rows[i].m.mjae_deg);
   }
   acc.series = {sa};
-  plot::write_line_chart_png(acc, out_path(ctx, "db-size_accuracy.png"));
+  viz::write_line_chart_png(acc, out_path(ctx, "db-size_accuracy.png"));
   res.files.push_back("db-size_accuracy.png");
 
   const Measured& lo = measured.front();

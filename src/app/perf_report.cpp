@@ -6,11 +6,13 @@
 #include <cctype>
 #include <filesystem>
 
-#include "app/plot.h"
 #include "app/spread.h"
 #include "base/error.h"
 #include "base/file_io.h"
 #include "motion/fk.h"
+#include "viz/bar_chart.h"
+#include "viz/figure_strip.h"
+#include "viz/line_chart.h"
 
 namespace troupe::app {
 
@@ -105,8 +107,8 @@ void write_csvs(Writer& w, const perf::MotionDatabase& db, const std::vector<per
   w.text("frame_error.csv", frames);
 }
 
-plot::StickFigure figure_at(const std::vector<motion::Vec3>& positions, const motion::Skeleton& sk, int frame) {
-  plot::StickFigure fig;
+viz::StickFigure figure_at(const std::vector<motion::Vec3>& positions, const motion::Skeleton& sk, int frame) {
+  viz::StickFigure fig;
   const int J = sk.joint_count();
   for (int j = 0; j < J; ++j) {
     fig.joints.push_back(positions[static_cast<std::size_t>(frame) * static_cast<std::size_t>(J) + static_cast<std::size_t>(j)]);
@@ -119,11 +121,11 @@ void write_pictures(Writer& w, const std::vector<perf::EvalVariant>& variants, c
                     const ReportInfo& info, std::vector<std::string>& sampled) {
   const std::size_t V = variants.size();
   {
-    plot::BarChart c;
+    viz::BarChart c;
     c.title = "Error per method (held-out clips)";
     c.y_label = "mean error";
     for (const auto& v : variants) c.categories.push_back(v.label);
-    plot::BarSeries angle{"joint angle, degrees", {}}, pos{"joint position, cm", {}}, ee{"end effectors, cm", {}};
+    viz::BarSeries angle{"joint angle, degrees", {}}, pos{"joint position, cm", {}}, ee{"end effectors, cm", {}};
     for (std::size_t v = 0; v < V; ++v) {
       angle.values.push_back(r.overall[v].mjae_deg);
       pos.values.push_back(r.overall[v].mpjpe_cm);
@@ -131,53 +133,53 @@ void write_pictures(Writer& w, const std::vector<perf::EvalVariant>& variants, c
     }
     c.series = {angle, pos, ee};
     c.value_labels = true;
-    plot::write_bar_chart_png(c, w.path("methods.png"));
+    viz::write_bar_chart_png(c, w.path("methods.png"));
   }
   {
-    plot::BarChart c;
+    viz::BarChart c;
     c.title = "Joint angle error per clip";
     c.y_label = "degrees";
     for (const auto& clip : r.clips) c.categories.push_back(fs::path(clip.name).stem().string());
     for (std::size_t v = 0; v < V; ++v) {
-      plot::BarSeries s{variants[v].label, {}};
+      viz::BarSeries s{variants[v].label, {}};
       for (const auto& clip : r.clips) s.values.push_back(clip.metrics[v].mjae_deg);
       c.series.push_back(std::move(s));
     }
     const int width = std::clamp(static_cast<int>(r.clips.size()) * static_cast<int>(V) * 6 + 300, 960, 4000);
-    plot::write_bar_chart_png(c, w.path("clips.png"), width, 600);
+    viz::write_bar_chart_png(c, w.path("clips.png"), width, 600);
   }
   for (std::size_t ci : spread_indices(r.clips.size(), static_cast<std::size_t>(std::max(info.sampled_clips, 0)))) {
     const perf::ClipEvaluation& clip = r.clips[ci];
     const std::string stem = file_stem(clip.name);
     sampled.push_back(stem);
-    plot::LineChart c;
+    viz::LineChart c;
     c.title = "Per-frame joint angle error: " + fs::path(clip.name).stem().string();
     c.x_label = "frame";
     c.y_label = "mean joint angle error, degrees";
     for (std::size_t v = 0; v < V; ++v) {
-      plot::Series s{variants[v].label, {}, {}};
+      viz::Series s{variants[v].label, {}, {}};
       for (int f = 0; f < clip.frames; ++f) {
         s.x.push_back(f);
         s.y.push_back(clip.frame_error[v][static_cast<std::size_t>(f)]);
       }
       c.series.push_back(std::move(s));
     }
-    plot::write_line_chart_png(c, w.path("frame_error_" + stem + ".png"));
+    viz::write_line_chart_png(c, w.path("frame_error_" + stem + ".png"));
     if (clip.results.empty() || clip.frames == 0) continue;
     // Ground truth overlaid with the primary variant's reconstruction.
     const std::size_t pv = primary_variant(variants);
     const auto pt = motion::joint_positions(clip.truth), pr = motion::joint_positions(clip.results[pv]);
-    plot::FigureStrip strip;
+    viz::FigureStrip strip;
     strip.title = fs::path(clip.name).stem().string() + ": ground truth and " + variants[pv].label;
     strip.legend = {"ground truth", variants[pv].label};
     for (std::size_t fi : spread_indices(static_cast<std::size_t>(clip.frames), static_cast<std::size_t>(std::max(info.sampled_frames, 0)))) {
       const int f = static_cast<int>(fi);
-      plot::FigurePanel p;
+      viz::FigurePanel p;
       p.label = fmt::format("frame {} ({:.1f}°)", f, clip.frame_error[pv][fi]);
       p.figures = {figure_at(pt, clip.truth.skeleton, f), figure_at(pr, clip.results[pv].skeleton, f)};
       strip.panels.push_back(std::move(p));
     }
-    plot::write_figure_strip_png(strip, w.path("poses_" + stem + ".png"));
+    viz::write_figure_strip_png(strip, w.path("poses_" + stem + ".png"));
   }
 }
 
