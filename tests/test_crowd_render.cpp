@@ -1,4 +1,4 @@
-// Pictures of scenes (src/app/crowd_render.h), decoded with cairo and
+// Pictures of scenes (src/crowd_viz/render.h), decoded with cairo and
 // checked pixel by pixel on hand-built scenes: paths in their colours,
 // obstacles, cages, the before scene, collisions, the time view; the
 // contacts behind the collisions (src/crowd/proximity.h) on hand-built cases
@@ -14,18 +14,19 @@
 #include <string>
 #include <vector>
 
-#include "app/crowd_render.h"
 #include "crowd/generate.h"
+#include "crowd/palette.h"
 #include "crowd/proximity.h"
 #include "crowd/scene.h"
 #include "crowd/scene_json.h"
+#include "crowd_viz/render.h"
 #include "base/error.h"
 #include "base/file_io.h"
 #include "test_support.h"
 #include "test_support_png.h"
 
 namespace crowd = troupe::crowd;
-namespace app = troupe::app;
+namespace crowd_viz = troupe::crowd_viz;
 using crowd::Scene;
 using crowd::Vec2;
 using troupe::base::Rgb;
@@ -46,12 +47,12 @@ bool near(Rgb a, Rgb b, int tol = 6) {
 }
 
 // The pixel of view point (x, y).
-Rgb pixel(const Image& img, const app::CrowdPicture& pic, double x, double y) {
+Rgb pixel(const Image& img, const crowd_viz::CrowdPicture& pic, double x, double y) {
   return img.at(static_cast<int>(std::floor(pic.pixel_x(x))), static_cast<int>(std::floor(pic.pixel_y(y))));
 }
 
 // Whether some pixel within `r` pixels of view point (x, y) is near colour c.
-bool colour_near(const Image& img, const app::CrowdPicture& pic, double x, double y, Rgb c, int r = 3) {
+bool colour_near(const Image& img, const crowd_viz::CrowdPicture& pic, double x, double y, Rgb c, int r = 3) {
   const int cx = static_cast<int>(std::floor(pic.pixel_x(x))), cy = static_cast<int>(std::floor(pic.pixel_y(y)));
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx) {
@@ -99,8 +100,8 @@ Scene small_scene() {
   return s;
 }
 
-app::CrowdRenderOptions thick() {
-  app::CrowdRenderOptions o;
+crowd_viz::CrowdRenderOptions thick() {
+  crowd_viz::CrowdRenderOptions o;
   o.path_width_px = 6;
   return o;
 }
@@ -111,8 +112,8 @@ app::CrowdRenderOptions thick() {
 
 TEST(CrowdRender, PathsObstaclesAndFrame) {
   const Scene s = small_scene();
-  app::CrowdPicture pic;
-  const std::string png = app::render_crowd_png(s, nullptr, thick(), &pic);
+  crowd_viz::CrowdPicture pic;
+  const std::string png = crowd_viz::render_crowd_png(s, nullptr, thick(), &pic);
   ASSERT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   const Image img = decode(png);
   ASSERT_EQ(img.width, 1200);
@@ -125,14 +126,14 @@ TEST(CrowdRender, PathsObstaclesAndFrame) {
   EXPECT_GT(pic.bx, 0);
   EXPECT_DOUBLE_EQ(pic.by, -pic.bx);
   // Each path in its own colour where it is; the two colours differ.
-  EXPECT_FALSE(near(app::character_colour(0), app::character_colour(1), 40));
+  EXPECT_FALSE(near(crowd::character_rgb(0), crowd::character_rgb(1), 40));
   for (double x : {2.0, 5.0, 8.0}) {
-    EXPECT_TRUE(near(pixel(img, pic, x, 0), app::character_colour(0))) << x;
-    EXPECT_TRUE(near(pixel(img, pic, x, 5), app::character_colour(1))) << x;
+    EXPECT_TRUE(near(pixel(img, pic, x, 0), crowd::character_rgb(0))) << x;
+    EXPECT_TRUE(near(pixel(img, pic, x, 5), crowd::character_rgb(1))) << x;
   }
   // The obstacle filled grey; open ground white.
-  EXPECT_TRUE(near(pixel(img, pic, 5.0, 2.5), app::kCrowdObstacleFill, 3));
-  EXPECT_TRUE(near(pixel(img, pic, 8.3, 2.7), app::kCrowdBackground, 3));
+  EXPECT_TRUE(near(pixel(img, pic, 5.0, 2.5), crowd_viz::kCrowdObstacleFill, 3));
+  EXPECT_TRUE(near(pixel(img, pic, 8.3, 2.7), crowd_viz::kCrowdBackground, 3));
   // Everything fits inside the picture with a margin.
   for (double x : {0.0, 10.0})
     for (double y : {0.0, 5.0}) {
@@ -150,22 +151,22 @@ TEST(CrowdRender, PathsObstaclesAndFrame) {
 
 TEST(CrowdRender, CagesOnlyWhenAsked) {
   const Scene s = small_scene();
-  app::CrowdRenderOptions o = thick();
-  app::CrowdPicture without, with;
-  const Image a = decode(app::render_crowd_png(s, nullptr, o, &without));
+  crowd_viz::CrowdRenderOptions o = thick();
+  crowd_viz::CrowdPicture without, with;
+  const Image a = decode(crowd_viz::render_crowd_png(s, nullptr, o, &without));
   o.cages = true;
-  const Image b = decode(app::render_crowd_png(s, nullptr, o, &with));
+  const Image b = decode(crowd_viz::render_crowd_png(s, nullptr, o, &with));
   EXPECT_EQ(with.cages, 1u);  // the space cage; the time cage belongs to the time view
   // The outline along the cage's left and top edges, away from the paths.
   for (const Vec2 p : {Vec2{1, 2.5}, Vec2{2, 4}, Vec2{3, 3}}) {
-    EXPECT_TRUE(colour_near(b, with, p.x, p.y, app::kCrowdCage)) << p.x << "," << p.y;
-    EXPECT_FALSE(colour_near(a, without, p.x, p.y, app::kCrowdCage)) << p.x << "," << p.y;
+    EXPECT_TRUE(colour_near(b, with, p.x, p.y, crowd_viz::kCrowdCage)) << p.x << "," << p.y;
+    EXPECT_FALSE(colour_near(a, without, p.x, p.y, crowd_viz::kCrowdCage)) << p.x << "," << p.y;
   }
   // The translucent fill inside, white without cages.
-  EXPECT_TRUE(near(pixel(b, with, 2.3, 2.7), blend_over_white(app::kCrowdCage, 0.12), 3)) << "fill";
-  EXPECT_TRUE(near(pixel(a, without, 2.3, 2.7), app::kCrowdBackground, 3));
+  EXPECT_TRUE(near(pixel(b, with, 2.3, 2.7), blend_over_white(crowd_viz::kCrowdCage, 0.12), 3)) << "fill";
+  EXPECT_TRUE(near(pixel(a, without, 2.3, 2.7), crowd_viz::kCrowdBackground, 3));
   // Paths stay visible through the cage.
-  EXPECT_TRUE(near(pixel(b, with, 2.0, 0.0), app::character_colour(0)));
+  EXPECT_TRUE(near(pixel(b, with, 2.0, 0.0), crowd::character_rgb(0)));
 }
 
 TEST(CrowdRender, BeforePathsInGreyUnderneath) {
@@ -174,19 +175,19 @@ TEST(CrowdRender, BeforePathsInGreyUnderneath) {
   after.obstacles.push_back({{{4, -4.5}, {6, -4.5}, {6, -3.5}, {4, -3.5}}});
   Scene before = after;
   before.characters[0] = walker(1, {0, -2.3}, {10, -2.3}, 31);  // the path before it was moved to y = 0
-  app::CrowdPicture pic, alone;
-  const Image img = decode(app::render_crowd_png(after, &before, thick(), &pic));
-  const Image plain = decode(app::render_crowd_png(after, nullptr, thick(), &alone));
+  crowd_viz::CrowdPicture pic, alone;
+  const Image img = decode(crowd_viz::render_crowd_png(after, &before, thick(), &pic));
+  const Image plain = decode(crowd_viz::render_crowd_png(after, nullptr, thick(), &alone));
   EXPECT_EQ(pic.before_characters, 2u);
   for (double x : {2.3, 5.3, 8.3}) {
-    EXPECT_TRUE(near(pixel(img, pic, x, -2.3), app::kCrowdBefore, 3)) << x;
+    EXPECT_TRUE(near(pixel(img, pic, x, -2.3), crowd_viz::kCrowdBefore, 3)) << x;
     // Where both scenes have the path, the after scene's colour is on top.
-    EXPECT_TRUE(near(pixel(img, pic, x, 5), app::character_colour(1))) << x;
+    EXPECT_TRUE(near(pixel(img, pic, x, 5), crowd::character_rgb(1))) << x;
   }
   // Without it the same view, and nothing where the old path was.
   EXPECT_DOUBLE_EQ(alone.bx, pic.bx);
   EXPECT_DOUBLE_EQ(alone.ay, pic.ay);
-  for (double x : {2.3, 5.3, 8.3}) EXPECT_TRUE(near(pixel(plain, alone, x, -2.3), app::kCrowdBackground, 3)) << x;
+  for (double x : {2.3, 5.3, 8.3}) EXPECT_TRUE(near(pixel(plain, alone, x, -2.3), crowd_viz::kCrowdBackground, 3)) << x;
 }
 
 TEST(CrowdRender, CollisionsMarkedInRed) {
@@ -195,21 +196,21 @@ TEST(CrowdRender, CollisionsMarkedInRed) {
   s.characters.push_back(walker(1, {0, 5}, {10, 5}, 31));
   s.characters.push_back(walker(2, {5, 0}, {5, 10}, 31));
   s.characters.push_back(walker(3, {0, 12}, {10, 12}, 31));
-  app::CrowdRenderOptions o = thick();
-  app::CrowdPicture plain, marked;
-  const Image a = decode(app::render_crowd_png(s, nullptr, o, &plain));
+  crowd_viz::CrowdRenderOptions o = thick();
+  crowd_viz::CrowdPicture plain, marked;
+  const Image a = decode(crowd_viz::render_crowd_png(s, nullptr, o, &plain));
   o.collisions = true;
-  const Image b = decode(app::render_crowd_png(s, nullptr, o, &marked));
+  const Image b = decode(crowd_viz::render_crowd_png(s, nullptr, o, &marked));
   EXPECT_EQ(plain.contacts, 0u);
   EXPECT_EQ(marked.contacts, 1u);
   EXPECT_EQ(marked.colliding_pairs, 1u);
-  EXPECT_EQ(count_near(a, app::kCrowdCollision), 0u);
-  EXPECT_GT(count_near(b, app::kCrowdCollision), 20u);
+  EXPECT_EQ(count_near(a, crowd_viz::kCrowdCollision), 0u);
+  EXPECT_GT(count_near(b, crowd_viz::kCrowdCollision), 20u);
   // The circle (radius 0.25 m, the two within it) is around (5, 5), not near the third character.
   const double r = 0.25;
-  EXPECT_TRUE(colour_near(b, marked, 5 - r, 5.0, app::kCrowdCollision) ||
-              colour_near(b, marked, 5.0, 5 + r, app::kCrowdCollision));
-  EXPECT_FALSE(colour_near(b, marked, 5, 12, app::kCrowdCollision, 10));
+  EXPECT_TRUE(colour_near(b, marked, 5 - r, 5.0, crowd_viz::kCrowdCollision) ||
+              colour_near(b, marked, 5.0, 5 + r, crowd_viz::kCrowdCollision));
+  EXPECT_FALSE(colour_near(b, marked, 5, 12, crowd_viz::kCrowdCollision, 10));
 }
 
 // ---------------------------------------------------------------- the time view
@@ -217,20 +218,20 @@ TEST(CrowdRender, CollisionsMarkedInRed) {
 TEST(CrowdRender, TimeViewDrawsTracksAndTimeCages) {
   Scene s = small_scene();
   s.track_order = {1, 0};  // character 1's track on row 0
-  app::CrowdRenderOptions o = thick();
+  crowd_viz::CrowdRenderOptions o = thick();
   o.time_view = true;
   o.cages = true;
-  app::CrowdPicture pic;
-  const Image img = decode(app::render_crowd_png(s, nullptr, o, &pic));
+  crowd_viz::CrowdPicture pic;
+  const Image img = decode(crowd_viz::render_crowd_png(s, nullptr, o, &pic));
   EXPECT_EQ(pic.cages, 1u);  // the time cage only
   EXPECT_GT(pic.bx, 0);
   EXPECT_GT(pic.by, 0);  // row 0 at the top
   // Time runs along x (0 .. 1 s), rows down y.
-  EXPECT_TRUE(near(pixel(img, pic, 0.8, 0), app::character_colour(1))) << "row 0 is character 1";
-  EXPECT_TRUE(near(pixel(img, pic, 0.8, 1), app::character_colour(0))) << "row 1 is character 0";
-  EXPECT_TRUE(colour_near(img, pic, 0.2, 0.5, app::kCrowdCage));
-  EXPECT_TRUE(colour_near(img, pic, 0.6, 0.5, app::kCrowdCage));
-  EXPECT_FALSE(colour_near(img, pic, 0.9, 0.5, app::kCrowdCage));
+  EXPECT_TRUE(near(pixel(img, pic, 0.8, 0), crowd::character_rgb(1))) << "row 0 is character 1";
+  EXPECT_TRUE(near(pixel(img, pic, 0.8, 1), crowd::character_rgb(0))) << "row 1 is character 0";
+  EXPECT_TRUE(colour_near(img, pic, 0.2, 0.5, crowd_viz::kCrowdCage));
+  EXPECT_TRUE(colour_near(img, pic, 0.6, 0.5, crowd_viz::kCrowdCage));
+  EXPECT_FALSE(colour_near(img, pic, 0.9, 0.5, crowd_viz::kCrowdCage));
 }
 
 // ---------------------------------------------------------------- contacts
@@ -379,15 +380,15 @@ TEST(CrowdContacts, BadInput) {
 
 TEST(CrowdRender, BadOptionsAndScenes) {
   const Scene s = small_scene();
-  const auto message = [&](app::CrowdRenderOptions o, const Scene& sc) {
+  const auto message = [&](crowd_viz::CrowdRenderOptions o, const Scene& sc) {
     try {
-      app::render_crowd_png(sc, nullptr, o);
+      crowd_viz::render_crowd_png(sc, nullptr, o);
     } catch (const troupe::base::Error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
   };
-  app::CrowdRenderOptions o;
+  crowd_viz::CrowdRenderOptions o;
   o.width = 50;
   EXPECT_EQ(message(o, s), "crowd render: image size 50x900 is outside 100..8000 pixels");
   o = {};
@@ -400,22 +401,22 @@ TEST(CrowdRender, BadOptionsAndScenes) {
   bad.characters[1].path[2].y = std::numeric_limits<double>::infinity();
   EXPECT_NE(message({}, bad).find("character 1"), std::string::npos) << message({}, bad);
   // An empty scene still gives a picture.
-  const Image empty = decode(app::render_crowd_png(Scene{}, nullptr, {}));
+  const Image empty = decode(crowd_viz::render_crowd_png(Scene{}, nullptr, {}));
   EXPECT_EQ(empty.width, 1200);
 }
 
 TEST(CrowdRender, WritesAtomically) {
   troupe::test::ScratchDir dir("crowd-render");
   const std::string out = dir.file("view.png");
-  app::write_crowd_png(small_scene(), nullptr, {}, out);
+  crowd_viz::write_crowd_png(small_scene(), nullptr, {}, out);
   const std::string first = troupe::base::read_file(out);
   EXPECT_EQ(decode(first).width, 1200);
   // A failed render leaves the previous picture as it was.
   Scene bad = small_scene();
   bad.characters[0].time[4] = bad.characters[0].time[3];
-  EXPECT_THROW(app::write_crowd_png(bad, nullptr, {}, out), troupe::base::Error);
+  EXPECT_THROW(crowd_viz::write_crowd_png(bad, nullptr, {}, out), troupe::base::Error);
   EXPECT_EQ(troupe::base::read_file(out), first);
-  EXPECT_THROW(app::write_crowd_png(small_scene(), nullptr, {}, dir.file("no-such-folder/view.png")),
+  EXPECT_THROW(crowd_viz::write_crowd_png(small_scene(), nullptr, {}, dir.file("no-such-folder/view.png")),
                troupe::base::Error);
 }
 

@@ -3,7 +3,6 @@ add_library(troupe_app_lib STATIC
   perf_cli.cpp
   perf_experiment_sensors.cpp
   perf_report.cpp
-  crowd_render.cpp
 )
 target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # perf_cli.cpp (progress_line, the shared perf options) is in the library so
@@ -32,5 +31,5 @@ add_executable(troupe
   perf_experiments.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(troupe PRIVATE troupe_app_lib troupe_gui troupe_perf troupe_motion fmt::fmt nlohmann_json::nlohmann_json
-                      CLI11::CLI11 troupe_warnings)
+target_link_libraries(troupe PRIVATE troupe_app_lib troupe_crowd_viz troupe_gui troupe_perf troupe_motion fmt::fmt
+                      nlohmann_json::nlohmann_json CLI11::CLI11 troupe_warnings)

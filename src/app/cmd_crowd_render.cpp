@@ -1,4 +1,4 @@
-// troupe crowd render: a top view (or the time-track plane) of a scene as PNG (app/crowd_render.h).
+// troupe crowd render: a top view (or the time-track plane) of a scene as PNG (crowd_viz/render.h).
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -10,10 +10,11 @@
 #include <string>
 
 #include "app/commands.h"
-#include "app/crowd_render.h"
-#include "crowd/scene_json.h"
 #include "base/error.h"
 #include "base/text.h"
+#include "crowd/scene_json.h"
+#include "crowd_viz/render.h"
+#include "viz/canvas.h"
 
 namespace troupe::app {
 
@@ -22,7 +23,7 @@ namespace {
 struct RenderCliOptions {
   std::string scene, out, before, size = "1200x900";
   bool json = false;
-  CrowdRenderOptions render;
+  crowd_viz::CrowdRenderOptions render;
 };
 
 // "WxH" in pixels, e.g. "1200x900".
@@ -42,7 +43,7 @@ struct DrawingCachesGuard {
   DrawingCachesGuard() = default;
   DrawingCachesGuard(const DrawingCachesGuard&) = delete;
   DrawingCachesGuard& operator=(const DrawingCachesGuard&) = delete;
-  ~DrawingCachesGuard() { free_drawing_caches(); }
+  ~DrawingCachesGuard() { viz::free_caches(); }
 };
 
 void run_render(RenderCliOptions o) {
@@ -55,8 +56,8 @@ void run_render(RenderCliOptions o) {
     o.render.title = std::filesystem::path(o.scene).filename().string();
     if (!scene.source.empty()) o.render.title += " — " + scene.source;
   }
-  CrowdPicture pic;
-  write_crowd_png(scene, before ? &*before : nullptr, o.render, o.out, &pic);
+  crowd_viz::CrowdPicture pic;
+  crowd_viz::write_crowd_png(scene, before ? &*before : nullptr, o.render, o.out, &pic);
   if (o.json) {
     nlohmann::json j{{"out", o.out},
                      {"view", o.render.time_view ? "time" : "top"},

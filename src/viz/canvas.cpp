@@ -45,7 +45,8 @@ std::string Canvas::png() const {
   cairo_surface_flush(surface_.get());
   std::string out;
   const cairo_status_t st = cairo_surface_write_to_png_stream(surface_.get(), append_png, &out);
-  if (st != CAIRO_STATUS_SUCCESS) throw base::Error(std::string("cannot encode the PNG: ") + cairo_status_to_string(st));
+  if (st != CAIRO_STATUS_SUCCESS)
+    throw base::Error(std::string("cannot encode the PNG: ") + cairo_status_to_string(st));
   return out;
 }
 

@@ -9,7 +9,8 @@
 namespace troupe::viz {
 
 void set_font(cairo_t* cr, Font f) {
-  cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL, f.bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL,
+                         f.bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, f.size);
 }
 

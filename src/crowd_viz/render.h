@@ -1,15 +1,15 @@
 // Pictures of crowd scenes (`troupe crowd render`): the top view of the
-// ground plane, or the time-track plane, as PNG, drawn with cairo.
+// ground plane, or the time-track plane, as PNG, drawn on src/viz's canvas.
 //
 // Top view (metres, equal aspect, north up): a light grid with the metres
 // on the left and bottom edges, the "before" scene's paths in light grey
 // underneath (when given), obstacles filled grey, space cages (`cages`) as
 // a purple outline over a translucent fill, every character's motion path
-// as a thin line in its own colour with a dot at its start, contacts
-// (`collisions`: pairs closer than `radius` in the same scene frame,
-// crowd/proximity.h) as red circles at the midpoint of their closest
-// approach, a scale bar, and a title line with the counts. The view fits the
-// bounding box of everything drawn, with margins.
+// as a thin line in its own colour (crowd::character_rgb) with a dot at its
+// start, contacts (`collisions`: pairs closer than `radius` in the same
+// scene frame, crowd/proximity.h) as red circles at the midpoint of their
+// closest approach, a scale bar, and a title line with the counts. The view
+// fits the bounding box of everything drawn, with margins.
 //
 // Time view (`time_view`): the time-track plane of the time cages: x = the
 // reference time (seconds), y = Scene::track_row (row 0 at the top); each
@@ -29,7 +29,7 @@
 #include "base/colour.h"
 #include "crowd/scene.h"
 
-namespace troupe::app {
+namespace troupe::crowd_viz {
 
 struct CrowdRenderOptions {
   int width = 1200, height = 900;  // pixels, each 100..8000
@@ -53,16 +53,12 @@ struct CrowdPicture {
   double pixel_y(double y) const { return ay + by * y; }
 };
 
-// The colour of character c's path (hues spread by the golden angle, so
-// neighbours in the character list differ).
-base::Rgb character_colour(std::size_t c);
-
 // The fixed colours of the picture.
 inline constexpr base::Rgb kCrowdBackground{0xFF, 0xFF, 0xFF};
 inline constexpr base::Rgb kCrowdBefore{0xC4, 0xC4, 0xC4};         // the before scene's paths
 inline constexpr base::Rgb kCrowdObstacleFill{0x9E, 0x9E, 0x9E};
 inline constexpr base::Rgb kCrowdObstacleEdge{0x6B, 0x6B, 0x6B};
-inline constexpr base::Rgb kCrowdCage{0x6A, 0x3D, 0x9A};           // cage outline; its fill is this at 12 % over the picture
+inline constexpr base::Rgb kCrowdCage{0x6A, 0x3D, 0x9A};           // cage outline; its fill: this at 12 % over it
 inline constexpr base::Rgb kCrowdCollision{0xD6, 0x27, 0x28};
 
 // PNG bytes of the picture of `scene`, with `before` (may be null) underneath.
@@ -73,10 +69,4 @@ std::string render_crowd_png(const crowd::Scene& scene, const crowd::Scene* befo
 void write_crowd_png(const crowd::Scene& scene, const crowd::Scene* before, const CrowdRenderOptions& options,
                      const std::string& path, CrowdPicture* picture = nullptr);
 
-// Frees cairo's and fontconfig's process-wide caches (fonts, the parsed font
-// configuration), which they otherwise keep until the process ends, so that
-// a leak checker reports only real leaks. Call it only when nothing more
-// will be drawn in this process (the end of a command).
-void free_drawing_caches();
-
-}  // namespace troupe::app
+}  // namespace troupe::crowd_viz
