@@ -26,8 +26,8 @@ foreach(src IN LISTS TROUPE_TEST_SOURCES)
     TROUPE_TEST_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     TROUPE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
     TROUPE_BINARY="$<TARGET_FILE:troupe>")
-  if(NOT name STREQUAL "test_plot")
-    add_dependencies(${name} troupe)  # runs the troupe command (test_support.h: run_troupe)
+  if(NOT name STREQUAL "test_plot")  # the charts' test never runs the troupe command (test_support.h: run_troupe)
+    add_dependencies(${name} troupe)
   endif()
   if(name MATCHES "assimp")
     target_link_libraries(${name} PRIVATE assimp::assimp)
