@@ -1,6 +1,6 @@
 // The one colour type: 8-bit sRGB with alpha. Pictures (cairo) take it as
-// doubles in [0, 1] (rgb_unit), the studio's vertex buffers as one packed
-// RGBA word (packed_rgba).
+// doubles in [0, 1] (viz::set_colour), the studio's vertex buffers as one
+// packed RGBA word (packed_rgba).
 #pragma once
 
 #include <cstdint>
