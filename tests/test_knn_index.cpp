@@ -53,7 +53,7 @@ using troupe::perf::Neighbor;
 bool is_exact(const std::string& name) { return name != "hnsw"; }
 constexpr std::int64_t kHnswExactBelow = 256;
 
-// Back-ends whose query allocates (documented in knn_backends.cpp): ANN's
+// Back-ends whose query allocates (documented in knn_ann.cpp): ANN's
 // annkSearch news its k-best list on every call.
 bool allocates_per_query(const std::string& name) { return name == "ann"; }
 

@@ -2,6 +2,7 @@
 # the strict JSON reader, text helpers, statistics, the clock, colour, Vec2).
 # Depends on nothing of troupe's; see docs/architecture.md.
 add_library(troupe_base STATIC
+  binary_io.cpp
   checksum.cpp
   file_io.cpp
   json_read.cpp

@@ -7,8 +7,12 @@ add_library(troupe_perf STATIC
   features.cpp
   global_linear.cpp
   kcca_model.cpp
-  knn_backends.cpp
+  knn_ann.cpp
+  knn_hnsw.cpp
   knn_index.cpp
+  knn_nanoflann.cpp
+  knn_pca_kdtree.cpp
+  knn_scan.cpp
   knn_blend_model.cpp
   local_linear_model.cpp
   local_model.cpp
@@ -25,5 +29,5 @@ add_library(troupe_perf STATIC
 )
 target_include_directories(troupe_perf PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(troupe_perf PUBLIC troupe_motion PRIVATE troupe_warnings Eigen3::Eigen nlohmann_json::nlohmann_json)
-# k-NN back-ends (knn_backends.cpp): ANN is a library; nanoflann and hnswlib are header-only.
+# k-NN back-ends (knn_*.cpp): ANN is a library; nanoflann and hnswlib are header-only.
 target_link_libraries(troupe_perf PRIVATE ann)

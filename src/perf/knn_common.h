@@ -1,8 +1,9 @@
-// Private to the k-NN sources (knn_index.cpp: the factory and the exact
-// scan; knn_backends.cpp: the other back-ends): the distance kernel, the
-// running sorted top k and the subnormal guard they all share, so that every
-// exact back-end reports bit-identical distances to the scan's
-// (tests/test_knn_index.cpp checks). Nothing else includes it.
+// Private to the k-NN sources (knn_index.cpp: the registry and the sealed
+// form; knn_scan.cpp, knn_nanoflann.cpp, knn_pca_kdtree.cpp, knn_hnsw.cpp,
+// knn_ann.cpp: one back-end each): the distance kernel, the running sorted
+// top k and the subnormal guard they all share, so that every exact back-end
+// reports bit-identical distances to the scan's (tests/test_knn_index.cpp
+// checks), and the serialised framing they all use. Nothing else includes it.
 //
 // Shapes and units: points and queries are rows of #dim floats in the
 // feature space of knn_index.h (already weighted and normalised);
@@ -11,25 +12,48 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
-#include <span>
+#include <string>
 #include <string_view>
 #if defined(__SSE__)
 #include <xmmintrin.h>
 #endif
 
+#include "base/binary_io.h"
+#include "base/error.h"
 #include "perf/knn_index.h"
 
 namespace troupe::perf::detail {
 
-// A back-end of knn_backends.cpp, listed by knn_index.cpp's factory after
-// "scan" (extra_knn_backends() is defined in knn_backends.cpp, in listing
-// order).
-struct KnnBackend {
-  std::string_view name;
-  std::unique_ptr<KnnIndex> (*make)();
-};
-std::span<const KnnBackend> extra_knn_backends();
+// The back-ends' factories (one per file), listed by knn_index.cpp's registry.
+std::unique_ptr<KnnIndex> make_scan_index();
+std::unique_ptr<KnnIndex> make_nanoflann_index();
+std::unique_ptr<KnnIndex> make_pca_kdtree_index();
+std::unique_ptr<KnnIndex> make_hnsw_index();
+std::unique_ptr<KnnIndex> make_ann_index();
+
+inline constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Throws base::Error unless #n ≥ 0 points of #dim ≥ 1 floats are given and
+// every index fits a 32-bit Neighbor::index.
+inline void check_points(std::string_view who, const float* points, std::int64_t n, int dim) {
+  if (n < 0 || dim <= 0 || (n > 0 && points == nullptr))
+    throw base::Error("knn " + std::string(who) + ": need n >= 0 points of dimension >= 1");
+  if (n >= std::numeric_limits<std::int32_t>::max())
+    throw base::Error("knn " + std::string(who) + ": more points than a 32-bit index can name");
+}
+
+// Serialised form of every back-end but the scan: an 8-byte magic, n and
+// dim (int64), then the payload sealed (base/binary_io.h: its size and
+// FNV-1a hash, then the bytes). unseal() returns the payload and throws
+// base::Error when the magic, sizes or hash do not match.
+std::string seal(const char (&magic)[9], std::int64_t n, int dim, std::string_view payload);
+std::string_view unseal(std::string_view bytes, const char (&magic)[9], std::int64_t n, int dim, std::string_view who);
+// Reads a payload; errors are prefixed "knn <who>".
+inline base::BinaryReader payload_reader(std::string_view payload, std::string_view who) {
+  return base::BinaryReader(payload, "knn " + std::string(who));
+}
 
 // The sum of eight lane accumulators, always in this pairing (so the
 // result does not depend on how the caller's loop is vectorised).
@@ -83,6 +107,24 @@ inline int offer_sorted(Item* items, int& count, int capacity, const Item& item)
   if (count == capacity && !(item.distance2 < items[capacity - 1].distance2)) return capacity;
   return insert_sorted(items, count, capacity, item);
 }
+
+// The running k best, sorted nearest first, in the caller's array. Also the
+// result set nanoflann's searchLevel() fills (worstDist/addPoint).
+class TopK {
+ public:
+  TopK(Neighbor* out, int k) : out_(out), k_(k) {}
+  float worstDist() const { return count_ == k_ ? out_[k_ - 1].distance2 : kInf; }
+  bool addPoint(float d2, std::uint32_t index) {
+    offer_sorted(out_, count_, k_, Neighbor{static_cast<std::int32_t>(index), d2});
+    return true;  // keep searching
+  }
+  int size() const { return count_; }
+
+ private:
+  Neighbor* out_;
+  int k_;
+  int count_ = 0;
+};
 
 // Flushes subnormal floats to zero (FTZ, DAZ) for one query, restoring the
 // caller's mode after. Feature rows can hold values like 1e-20 where a

@@ -1,109 +1,40 @@
-// The k-NN factory and the exact linear scan ("scan").
-//
-// The scan is the reference of every other back-end: bench_knn measures their
-// recall against it and their speed-up over it, so it is written to be as fast
-// as a plain scan honestly gets on one core: one pass over the contiguous
-// #n by #dim float rows, a distance kernel the compiler vectorises (eight
-// independent partial sums, so no -ffast-math reassociation is needed), and the
-// running top k kept sorted in the caller's output array (insertion, k is 8 in
-// the per-frame path) — no heap, no allocation, no second pass. The kernel and
-// the insertion are shared with the other back-ends (knn_common.h).
+// The k-NN registry (one table of back-ends: names, factories, listing
+// order) and the serialised framing the back-ends share (knn_common.h).
 #include "perf/knn_index.h"
-#include "base/error.h"
 
 #include <cstring>
-#include <limits>
-#include <stdexcept>
 
+#include "base/error.h"
 #include "perf/knn_common.h"
 
 namespace troupe::perf {
 
 namespace {
 
-using detail::FlushSubnormals;
-using detail::squared_distance;
+struct Backend {
+  std::string_view name;
+  std::unique_ptr<KnnIndex> (*make)();
+};
 
-class ScanIndex final : public KnnIndex {
- public:
-  std::string_view name() const override { return "scan"; }
-
-  void build(const float* points, std::int64_t n, int dim, const KnnBuildOptions&) override {
-    set(points, n, dim);
-  }
-
-  // A header only (the scan has no data of its own), so restore() can check
-  // that it is given the points it was built over.
-  std::string serialize() const override {
-    std::string s(kHeaderSize, '\0');
-    std::memcpy(s.data(), kMagic, 8);
-    std::memcpy(s.data() + 8, &n_, 8);
-    const std::int64_t dim = dim_;
-    std::memcpy(s.data() + 16, &dim, 8);
-    return s;
-  }
-
-  void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) override {
-    if (bytes.size() != kHeaderSize || std::memcmp(bytes.data(), kMagic, 8) != 0)
-      throw std::runtime_error("knn scan: serialized data is not a scan index");
-    std::int64_t sn = 0, sdim = 0;
-    std::memcpy(&sn, bytes.data() + 8, 8);
-    std::memcpy(&sdim, bytes.data() + 16, 8);
-    if (sn != n || sdim != dim)
-      throw std::runtime_error("knn scan: index was built over " + std::to_string(sn) + " points of dimension " +
-                               std::to_string(sdim) + ", restored over " + std::to_string(n) + " of " +
-                               std::to_string(dim));
-    set(points, n, dim);
-  }
-
-  int query(const float* q, int k, Neighbor* out) const override {
-    if (k <= 0 || n_ == 0) return 0;
-    const FlushSubnormals flush;
-    const std::int64_t kk = k < n_ ? k : n_;
-    const int want = static_cast<int>(kk);
-    const float* row = points_;
-    int count = 0;
-    float worst = std::numeric_limits<float>::infinity();  // out[want-1] once full
-    for (std::int64_t i = 0; i < n_; ++i, row += dim_) {
-      const float d2 = squared_distance(q, row, dim_);
-      if (count == want && !(d2 < worst)) continue;
-      // Into the sorted out[0..count), dropping the last when full.
-      detail::insert_sorted(out, count, want, Neighbor{static_cast<std::int32_t>(i), d2});
-      if (count == want) worst = out[want - 1].distance2;
-    }
-    return count;
-  }
-
- private:
-  static constexpr std::size_t kHeaderSize = 24;
-  static constexpr char kMagic[9] = "tknnscn1";
-
-  void set(const float* points, std::int64_t n, int dim) {
-    if (n < 0 || dim <= 0 || (n > 0 && points == nullptr))
-      throw base::Error("knn scan: need n >= 0 points of dimension >= 1");
-    if (n > std::numeric_limits<std::int32_t>::max())
-      throw base::Error("knn scan: more points than a 32-bit Neighbor::index can name");
-    points_ = points;
-    n_ = n;
-    dim_ = dim;
-  }
-
-  const float* points_ = nullptr;
-  std::int64_t n_ = 0;
-  int dim_ = 0;
+// In listing order (names in errors and --help).
+constexpr Backend kBackends[] = {
+    {"scan", &detail::make_scan_index},
+    {"nanoflann", &detail::make_nanoflann_index},
+    {"pca-kdtree", &detail::make_pca_kdtree_index},
+    {"hnsw", &detail::make_hnsw_index},
+    {"ann", &detail::make_ann_index},
 };
 
 }  // namespace
 
 std::vector<std::string> knn_index_names() {
-  std::vector<std::string> names{"scan"};
-  for (const auto& b : detail::extra_knn_backends()) names.emplace_back(b.name);
+  std::vector<std::string> names;
+  for (const auto& b : kBackends) names.emplace_back(b.name);
   return names;
 }
 
 std::unique_ptr<KnnIndex> make_knn_index(std::string_view name) {
-  if (name == "scan") return std::make_unique<ScanIndex>();
-  for (const auto& b : detail::extra_knn_backends())
+  for (const auto& b : kBackends)
     if (b.name == name) return b.make();
   std::string valid;
   for (const auto& n : knn_index_names()) valid += (valid.empty() ? "" : ", ") + n;
@@ -116,5 +47,35 @@ std::unique_ptr<KnnIndex> make_knn_index(std::string_view name) {
 // 12-30 us, 50-75x the scan). "pca-kdtree" is the fastest exact one (17-20x
 // at D = 50 but 9x at D = 95); the plain k-d trees gain 1-11x.
 std::string_view default_knn_index() { return "hnsw"; }
+
+namespace detail {
+
+// magic(8) n(8) dim(8), then the sealed payload: size(8) hash(8) payload.
+std::string seal(const char (&magic)[9], std::int64_t n, int dim, std::string_view payload) {
+  base::BinaryWriter w;
+  w.put_array(magic, 8);
+  w.put(n);
+  w.put(static_cast<std::int64_t>(dim));
+  w.put_sealed(payload);
+  return w.take();
+}
+
+std::string_view unseal(std::string_view bytes, const char (&magic)[9], std::int64_t n, int dim,
+                        std::string_view who) {
+  auto r = payload_reader(bytes, who);
+  char m[8];
+  r.get_array(m, 8);
+  if (std::memcmp(m, magic, 8) != 0)
+    throw base::Error("knn " + std::string(who) + ": serialized data is not a " + std::string(who) + " index");
+  const auto sn = r.get<std::int64_t>();
+  const auto sdim = r.get<std::int64_t>();
+  if (sn != n || sdim != dim)
+    throw base::Error("knn " + std::string(who) + ": index was built over " + std::to_string(sn) +
+                      " points of dimension " + std::to_string(sdim) + ", restored over " + std::to_string(n) +
+                      " of " + std::to_string(dim));
+  return r.get_sealed();
+}
+
+}  // namespace detail
 
 }  // namespace troupe::perf

@@ -56,8 +56,9 @@ class KnnIndex {
   }
 };
 
-// Back-ends by name: "scan" (exact linear scan), and those added by
-// knn_backends.cpp. Throws base::Error listing the valid names.
+// Back-ends by name, one file each (knn_index.cpp lists them): "scan" (exact
+// linear scan), "nanoflann", "pca-kdtree", "hnsw", "ann". Throws base::Error
+// listing the valid names.
 std::unique_ptr<KnnIndex> make_knn_index(std::string_view name);
 std::vector<std::string> knn_index_names();
 // The back-end used when none is asked for (chosen by bench/bench_knn).

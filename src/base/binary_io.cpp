@@ -1,0 +1,50 @@
+#include "base/binary_io.h"
+
+#include "base/error.h"
+
+namespace troupe::base {
+
+namespace {
+
+// 64-bit FNV-1a: the hash of sealed blobs (see binary_io.h for why not checksum64).
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+void BinaryWriter::put_sealed(std::string_view payload) {
+  put(static_cast<std::uint64_t>(payload.size()));
+  put(fnv1a64(payload));
+  put_bytes(payload);
+}
+
+std::string_view BinaryReader::get_bytes(std::size_t size) {
+  if (size > bytes_.size() - pos_) truncated();
+  const std::string_view b = bytes_.substr(pos_, size);
+  pos_ += size;
+  return b;
+}
+
+std::string_view BinaryReader::get_sealed() {
+  const auto size = get<std::uint64_t>();
+  const auto hash = get<std::uint64_t>();
+  const std::string_view payload = rest();
+  pos_ = bytes_.size();
+  if (payload.size() != size || fnv1a64(payload) != hash)
+    throw Error(context_ + ": serialized data is corrupt (size or checksum)");
+  return payload;
+}
+
+void BinaryReader::expect_end() const {
+  if (pos_ != bytes_.size()) throw Error(context_ + ": serialized data has trailing bytes");
+}
+
+void BinaryReader::truncated() const { throw Error(context_ + ": serialized data is truncated"); }
+
+}  // namespace troupe::base
