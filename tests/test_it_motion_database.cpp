@@ -33,7 +33,7 @@ void expect_refused(const std::string& path, const std::string& reason) {
 TEST(MotionDatabase, BuildSaveLoadRoundTrip) {
   TROUPE_REQUIRE_DATA();
   perf::DatabaseBuildOptions o;
-  o.knn_backend = "scan";
+  o.knn_backend = perf::KnnBackend::scan;
   const perf::MotionDatabase db = perf::build_database(three_clips(), perf::default_layout(), o);
   ASSERT_EQ(db.clips.size(), 3u);
   EXPECT_EQ(db.space.query_dim(), 5 * (3 + 4));  // default weights: position and orientation
@@ -78,7 +78,7 @@ TEST(MotionDatabase, BuildSaveLoadRoundTrip) {
 TEST(MotionDatabase, DamagedFilesAreRefused) {
   TROUPE_REQUIRE_DATA();
   perf::DatabaseBuildOptions o;
-  o.knn_backend = "scan";
+  o.knn_backend = perf::KnnBackend::scan;
   const perf::MotionDatabase db =
       perf::build_database(std::vector<std::string>{three_clips()[0]}, perf::default_layout(), o);
   test::ScratchDir dir("dbbad");

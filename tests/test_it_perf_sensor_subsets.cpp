@@ -48,7 +48,7 @@ const perf::MotionDatabase& db_for(const std::vector<std::string>& sensors) {
   auto it = cache.find(sensors);
   if (it == cache.end()) {
     perf::DatabaseBuildOptions o;
-    o.knn_backend = "scan";
+    o.knn_backend = perf::KnnBackend::scan;
     it = cache.emplace(sensors, perf::build_database(db_clips(), perf::default_layout().subset(sensors), o)).first;
   }
   return it->second;
@@ -75,7 +75,7 @@ Outcome reconstruct_held_out(const perf::MotionDatabase& db, const perf::Perform
   Outcome out;
   out.truth = motion::slice(synth.truth, po.calibration_frames, synth.truth.frame_count());
   perf::PipelineOptions o;
-  o.method = method;
+  o.method = perf::parse_method(method);
   o.smoothing.enabled = smoothing;
   out.r = perf::reconstruct(db, synth.stream, po.calibration_frames, o);
   out.m = perf::evaluate(out.truth, out.r.clip, db.site_joints, out.r.frame_ms);

@@ -39,7 +39,7 @@ const perf::MotionDatabase& small_db() {
   static const perf::MotionDatabase db = [] {
     const std::string d = test::data_dir() + "/mocap/bandai1/";
     perf::DatabaseBuildOptions o;
-    o.knn_backend = "scan";
+    o.knn_backend = perf::KnnBackend::scan;
     return perf::build_database(std::vector<std::string>{d + "dataset-1_walk_normal_001.bvh", d + "dataset-1_walk_normal_002.bvh",
                                                          d + "dataset-1_run_normal_001.bvh", d + "dataset-1_bow_normal_001.bvh"},
                                 perf::default_layout(), o);
@@ -85,7 +85,7 @@ void expect_no_allocation_per_frame(const perf::MotionDatabase& db, const motion
   const perf::Calibration cal = perf::calibrate_stream(db, synth.stream, po.calibration_frames);
   for (const std::string method : {"kcca", "knn_blend", "local_pca", "local_linear", "global_linear", "ik"}) {
     perf::PipelineOptions o;
-    o.method = method;
+    o.method = perf::parse_method(method);
     perf::PerformancePipeline pipeline(db, cal, o);
     const double dt = synth.stream.times[1] - synth.stream.times[0];
     for (int f = po.calibration_frames; f < po.calibration_frames + 10; ++f) pipeline.run(synth.stream.frame(f), dt);
@@ -112,7 +112,7 @@ TEST(Pipeline, ReconstructsAHeldOutWalkBetterThanIkAlone) {
   const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, po);
   const motion::Clip truth = motion::slice(synth.truth, po.calibration_frames, synth.truth.frame_count());
   perf::PipelineOptions kcca, ik;
-  ik.method = "ik";
+  ik.method = perf::Method::ik;
   const auto rk = perf::reconstruct(db, synth.stream, po.calibration_frames, kcca);
   const auto ri = perf::reconstruct(db, synth.stream, po.calibration_frames, ik);
   const auto mk = perf::evaluate(truth, rk.clip, db.site_joints, rk.frame_ms);
@@ -170,13 +170,9 @@ TEST(Pipeline, RefusesMismatchedInput) {
   three.mount_rotation.resize(3);
   three.mount_offset.resize(3);
   EXPECT_THROW(perf::PerformancePipeline(db, three, {}), troupe::base::Error);
-  perf::PipelineOptions bad;
-  bad.method = "magic";
-  perf::Calibration five;
-  five.mount_rotation.resize(5);
-  five.mount_offset.resize(5);
+  // Methods are resolved by name before a pipeline exists.
   try {
-    perf::PerformancePipeline p(db, five, bad);
+    (void)perf::parse_method("magic");
     FAIL();
   } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("kcca"), std::string::npos) << e.what();
@@ -200,7 +196,7 @@ TEST(Pipeline, WithoutAPelvisSensorInvariantToPlacementAndNoAllocationPerFrame) 
   TROUPE_REQUIRE_DATA();
   const std::string d = test::data_dir() + "/mocap/bandai1/";
   perf::DatabaseBuildOptions bo;
-  bo.knn_backend = "scan";
+  bo.knn_backend = perf::KnnBackend::scan;
   const perf::MotionDatabase db = perf::build_database(
       std::vector<std::string>{d + "dataset-1_walk_normal_001.bvh", d + "dataset-1_walk_normal_002.bvh",
                                d + "dataset-1_run_normal_001.bvh", d + "dataset-1_bow_normal_001.bvh"},

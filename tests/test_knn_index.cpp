@@ -173,7 +173,13 @@ TEST(KnnFactory, NamesDefaultAndUnknown) {
   for (const char* expected : {"scan", "nanoflann", "pca-kdtree", "hnsw", "ann"})
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   EXPECT_NE(std::find(names.begin(), names.end(), std::string(default_knn_index())), names.end());
-  for (const auto& n : names) EXPECT_EQ(make_knn_index(n)->name(), n);
+  for (const auto& n : names) {
+    EXPECT_EQ(make_knn_index(n)->name(), n);
+    const auto backend = troupe::perf::parse_knn_backend(n);
+    EXPECT_EQ(troupe::perf::to_string(backend), n);
+    EXPECT_EQ(make_knn_index(backend)->name(), n);
+  }
+  EXPECT_EQ(troupe::perf::to_string(troupe::perf::default_knn_backend()), default_knn_index());
   try {
     make_knn_index("kd-forest");
     FAIL() << "no exception for an unknown name";

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "perf/local_model.h"
+#include "perf/names.h"
 
 // ---------------------------------------------------------------------------
 // Counting allocator. Eigen allocates with std::malloc (not operator new), so
@@ -222,6 +223,21 @@ TEST(LocalModels, FactoryMakesEveryNamedModel) {
     ASSERT_NE(model, nullptr);
     EXPECT_EQ(model->name(), name);
   }
+}
+
+// The pipeline's methods by name: each local model is one, under its own name.
+TEST(LocalModels, MethodNamesRoundTripAndNameEveryLocalModel) {
+  for (const troupe::perf::Method m : troupe::perf::all_methods()) {
+    const std::string name(troupe::perf::to_string(m));
+    EXPECT_EQ(troupe::perf::parse_method(name), m) << name;
+    const bool local = std::find(kAllModels.begin(), kAllModels.end(), name) != kAllModels.end();
+    EXPECT_EQ(troupe::perf::is_local_model(m), local) << name;
+    if (local) {
+      EXPECT_EQ(make_local_model(name)->name(), name);
+    }
+  }
+  EXPECT_EQ(troupe::perf::method_names().size(), 6u);
+  EXPECT_THROW((void)troupe::perf::parse_method("KCCA"), troupe::base::Error);
 }
 
 TEST(LocalModels, FactoryRejectsUnknownNamesListingTheValidOnes) {

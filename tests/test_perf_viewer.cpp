@@ -227,7 +227,7 @@ motion::Clip walk(double seconds, double speed, double hz, double phase) {
 std::shared_ptr<const perf::MotionDatabase> tiny_db() {
   static const auto db = [] {
     perf::DatabaseBuildOptions o;
-    o.knn_backend = "scan";
+    o.knn_backend = perf::KnnBackend::scan;
     return std::make_shared<const perf::MotionDatabase>(perf::build_database(
         std::vector<motion::Clip>{walk(3, 110, 0.9, 0), walk(3, 80, 0.7, 1.0), walk(2, 140, 1.2, 2.0)},
         {"walk_a", "walk_b", "walk_c"}, perf::default_layout(), o));
@@ -251,7 +251,7 @@ gui::ViewerInput held_out() { return gui::input_from_clip(*tiny_db(), walk(2.5, 
 
 std::unique_ptr<PerfViewer> viewer(const std::string& method = "kcca") {
   perf::PipelineOptions o;
-  o.method = method;
+  o.method = perf::parse_method(method);
   return std::make_unique<PerfViewer>(tiny_db(), held_out(), o);
 }
 
@@ -480,9 +480,7 @@ TEST(PerfViewer, SensorFileHasNoTruth) {
 }
 
 TEST(PerfViewer, BadInputs) {
-  perf::PipelineOptions o;
-  o.method = "nope";
-  std::string e = error_of([&] { PerfViewer v(tiny_db(), held_out(), o); });
+  std::string e = error_of([&] { (void)perf::parse_method("nope"); });
   EXPECT_TRUE(contains(e, "unknown method 'nope'")) << e;
   EXPECT_TRUE(contains(e, "kcca")) << e;
 
@@ -530,11 +528,7 @@ TEST(PerfViewer, BadInputs) {
   e = error_of([&] { gui::open_perf_viewer(files); });
   EXPECT_TRUE(contains(e, "give exactly one")) << e;
   files.sensors = dir.file("take.csv");
-  files.pipeline.method = "nope";
-  e = error_of([&] { gui::open_perf_viewer(files); });
-  EXPECT_TRUE(contains(e, "unknown method 'nope'")) << e;
   { std::ofstream(dir.file("junk.db")) << "not a database"; }
-  files.pipeline.method = "kcca";
   files.db = dir.file("junk.db");
   e = error_of([&] { gui::open_perf_viewer(files); });
   EXPECT_TRUE(contains(e, "junk.db: not a troupe motion database")) << e;

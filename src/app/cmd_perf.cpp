@@ -32,7 +32,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // ---------------------------------------------------------------------------
 struct BuildDbOptions {
-  std::string data, split, layout, weights = "p=1,q=1", knn, out;
+  std::string data, split, layout, weights = "p=1,q=1", out;
+  std::optional<perf::KnnBackend> knn;
   std::vector<std::string> files;
   bool mirror = false;
   bool all = false;
@@ -65,13 +66,13 @@ void run_build_db(const BuildDbOptions& o) {
   const auto size = fs::file_size(o.out);
   if (o.json) {
     nlohmann::json j{{"db", o.out},           {"clips", db.clips.size()},      {"db_frames", db.frames},
-                     {"query_dim", db.space.query_dim()}, {"knn", db.knn_backend}, {"build_s", build_s},
+                     {"query_dim", db.space.query_dim()}, {"knn", std::string(perf::to_string(db.knn_backend))}, {"build_s", build_s},
                      {"bytes", size},         {"weights", perf::feature_weights_text(db.space.weights)}};
     fmt::print("{}\n", j.dump(2));
   } else {
     fmt::print("wrote {}: {} frames from {} clips{}, {} sensors, query dimension {}, k-NN index '{}', {:.1f} MB, built in {:.1f} s\n",
                o.out, db.frames, db.clips.size(), o.mirror ? " (with mirrored copies)" : "", db.layout.size(),
-               db.space.query_dim(), db.knn_backend, static_cast<double>(size) / 1e6, build_s);
+               db.space.query_dim(), perf::to_string(db.knn_backend), static_cast<double>(size) / 1e6, build_s);
   }
 }
 
@@ -108,7 +109,7 @@ void run_reconstruct(const ReconstructOptions& o) {
   }
   const perf::Reconstruction r = perf::reconstruct(db, stream, calibration_frames, o.pipeline);
   motion::write_bvh_file(r.clip, o.out);
-  nlohmann::json j{{"out", o.out}, {"frames", r.clip.frame_count()}, {"method", o.pipeline.method},
+  nlohmann::json j{{"out", o.out}, {"frames", r.clip.frame_count()}, {"method", std::string(perf::to_string(o.pipeline.method))},
                    {"held_frames", r.held_frames}};
   if (truth.frame_count() == r.clip.frame_count()) {
     const perf::Metrics m = perf::evaluate(truth, r.clip, db.site_joints, r.frame_ms);
@@ -121,14 +122,15 @@ void run_reconstruct(const ReconstructOptions& o) {
                  m.mjae_deg, m.mpjpe_cm, m.ee_cm, m.jitter, m.jitter_truth, m.ms_median, m.ms_p99);
   }
   if (o.json) fmt::print("{}\n", j.dump(2));
-  else fmt::print("wrote {}: {} frames ({}{})\n", o.out, r.clip.frame_count(), o.pipeline.method,
+  else fmt::print("wrote {}: {} frames ({}{})\n", o.out, r.clip.frame_count(), perf::to_string(o.pipeline.method),
                   r.held_frames ? fmt::format(", {} frames held for missing sensors", r.held_frames) : "");
 }
 
 // ---------------------------------------------------------------------------
 struct EvalOptions {
-  std::string data, split, db, weights = "p=1,q=1", knn;
-  std::vector<std::string> methods;
+  std::string data, split, db, weights = "p=1,q=1";
+  std::optional<perf::KnnBackend> knn;
+  std::vector<perf::Method> methods;
   std::string report;
   int max_frames = 0;
   bool json = false;
@@ -149,7 +151,7 @@ void run_eval(const EvalOptions& o) {
     bo.knn = o.knn;
     db = build_db(bo, perf::database_files(data, setup.test_clips));
   }
-  setup.variants = perf::method_variants(o.methods.empty() ? perf::method_names() : o.methods, o.pipeline);
+  setup.variants = perf::method_variants(o.methods.empty() ? perf::all_methods() : o.methods, o.pipeline);
   setup.performer = o.performer;
   setup.max_frames = o.max_frames;
   setup.keep_clips = !o.report.empty();
@@ -207,7 +209,7 @@ void register_perf(CLI::App& app) {
     cmd->add_option("--layout", o->layout, "Sensor layout JSON (default: pelvis, hands, ankles)");
     cmd->add_option("--weights", o->weights, "Query metric weights c_p…c_e as p=…,q=…,v=…,w=…,a=…,e=…")->capture_default_str();
     cmd->add_flag("--mirror", o->mirror, "Also add every clip mirrored left/right");
-    cmd->add_option("--knn", o->knn, "k-NN back-end (default: the benchmark's choice)");
+    add_knn_option(*cmd, o->knn);
     cmd->add_option("--out", o->out, "Database file to write")->required();
     cmd->add_flag("--json", o->json, "Print a JSON summary");
     cmd->footer("Example:\n  troupe perf build-db --out perf.db");
@@ -235,7 +237,7 @@ void register_perf(CLI::App& app) {
     cmd->add_option("--data", o->data, "Data folder (default: $TROUPE_DATA, else ../shared/data)");
     cmd->add_option("--split", o->split, "Split file (default: splits/perf-default.txt)");
     cmd->add_option("--db", o->db, "Use this database (built without the split's clips) instead of building one");
-    cmd->add_option("--methods", o->methods, "Methods to compare (default: all)");
+    add_methods_option(*cmd, o->methods);
     cmd->add_option("--weights", o->weights, "Query metric weights when building the database")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print one JSON object: db_frames, test_frames, methods.{name}.{mjae_deg,...}");
     cmd->add_option("--report", o->report, "Write a report folder: report.md, CSVs, PNG plots and pose pictures");

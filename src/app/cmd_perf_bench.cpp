@@ -36,7 +36,8 @@ using base::ms_since;
 using base::percentile;
 
 struct BenchOptions {
-  std::string data, knn, db_out;
+  std::string data, db_out;
+  std::optional<perf::KnnBackend> knn;
   int queries = 2000;
   int clips = 12;
   bool held_out = false;
@@ -92,7 +93,7 @@ void run_bench(const BenchOptions& o) {
     const float* r = db.query(row(rng));
     for (int d = 0; d < D; ++d) queries[static_cast<std::size_t>(q * D + d)] = r[d] + noise(rng);
   }
-  auto scan = perf::make_knn_index("scan");
+  auto scan = perf::make_knn_index(perf::KnnBackend::scan);
   scan->build(db.queries.data(), db.frames, D, {});
   // Each back-end in its own loop, so neither runs with the other's data
   // evicted from the caches; then recall@8 from the stored answers.
@@ -184,7 +185,7 @@ void run_bench(const BenchOptions& o) {
   if (o.json) {
     nlohmann::json j{{"db_frames", db.frames},        {"db_clips", db.clips.size()},
                      {"db_bytes", bytes},             {"build_s", build_ms / 1000},
-                     {"load_s", load_ms / 1000},      {"knn", db.knn_backend},
+                     {"load_s", load_ms / 1000},      {"knn", std::string(perf::to_string(db.knn_backend))},
                      {"knn_ms", index_mean},          {"scan_ms", scan_mean},
                      {"knn_speedup", scan_mean / index_mean}, {"recall_at_8", recall},
                      {"live_recall_at_8", live_recall}, {"live_queries_checked", sample},
@@ -202,7 +203,7 @@ void run_bench(const BenchOptions& o) {
              static_cast<double>(bytes) / 1e6);
   fmt::print("  build                      {:>10.2f} s\n", build_ms / 1000);
   fmt::print("  load                       {:>10.3f} s\n", load_ms / 1000);
-  fmt::print("  k-NN query, k=8 ({})     {:>10.4f} ms   recall@8 {:.4f} on noisy database rows\n", db.knn_backend,
+  fmt::print("  k-NN query, k=8 ({})     {:>10.4f} ms   recall@8 {:.4f} on noisy database rows\n", perf::to_string(db.knn_backend),
              index_mean, recall);
   fmt::print("  exact scan query           {:>10.4f} ms   ratio {:.1f}x\n", scan_mean, scan_mean / index_mean);
   fmt::print("  k-NN recall@8, live        {:>10.4f}      the pipeline's own queries ({} checked), previous neighbours as hints\n",
@@ -219,7 +220,7 @@ void register_perf_bench(CLI::App& perf) {
   auto o = std::make_shared<BenchOptions>();
   auto* cmd = perf.add_subcommand("bench", "Time the pipeline on one core with a database of all the shared mocap.");
   cmd->add_option("--data", o->data, "Data folder (default: $TROUPE_DATA, else ../shared/data)");
-  cmd->add_option("--knn", o->knn, "k-NN back-end (default: the benchmark's choice)");
+  add_knn_option(*cmd, o->knn);
   cmd->add_option("--queries", o->queries, "k-NN queries to time")->capture_default_str();
   cmd->add_option("--clips", o->clips, "Clips whose synthesised performance is timed")->capture_default_str();
   cmd->add_option("--keep-db", o->db_out, "Keep the database built for the benchmark in this file");

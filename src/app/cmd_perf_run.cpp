@@ -94,7 +94,7 @@ void run_perf_run(const RunOptions& o) {
   if (!o.json)
     fmt::print("{}: {} frames at {:.1f} fps, calibrated on the first {} ({}), method {}{}\n", o.sensors, F,
                1.0 / dt_mean, calibration_frames, fmt::format("{:.2f} s", calibration_frames * dt_mean),
-               o.pipeline.method, o.realtime ? fmt::format(", paced at {}× the capture rate", o.speed) : ", as fast as possible");
+               perf::to_string(o.pipeline.method), o.realtime ? fmt::format(", paced at {}× the capture rate", o.speed) : ", as fast as possible");
   const Clock::time_point start = Clock::now();
   LiveStatus live{start, 0, 0, 0, 0};
   const double t0 = stream.times[static_cast<std::size_t>(calibration_frames)];
@@ -132,7 +132,7 @@ void run_perf_run(const RunOptions& o) {
     nlohmann::json j{{"frames", frames},         {"capture_fps", 1.0 / dt_mean}, {"realtime", o.realtime},
                      {"fps", fps},               {"wall_s", wall_s},             {"latency_ms_median", med},
                      {"latency_ms_p99", p99},    {"latency_ms_max", worst},      {"late_frames", late_frames},
-                     {"held_frames", held},      {"method", o.pipeline.method},
+                     {"held_frames", held},      {"method", std::string(perf::to_string(o.pipeline.method))},
                      {"pipeline_ms_median", pipe_med}, {"pipeline_ms_p99", pipe_p99}};
     if (!o.out.empty()) j["out"] = o.out;
     fmt::print("{}\n", j.dump(2));

@@ -55,8 +55,10 @@ void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o) {
 }
 
 void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
-  cmd.add_option("--method", o.method, "kcca (default), knn_blend, local_pca, local_linear, global_linear or ik")
-      ->capture_default_str();
+  cmd.add_option_function<std::string>(
+         "--method", [&o](const std::string& name) { o.method = perf::parse_method(name); },
+         "kcca (default), knn_blend, local_pca, local_linear, global_linear or ik")
+      ->default_str(std::string(perf::to_string(o.method)));
   cmd.add_option("-k,--neighbors", o.k, "Nearest database frames per query (1-8)")->capture_default_str();
   cmd.add_option("--bases", o.model.bases, "Kernel CCA bases / PCA components")->capture_default_str();
   cmd.add_option("--sigma-scale", o.model.sigma_scale, "Gaussian kernel width ÷ the spread of the training inputs")
@@ -91,6 +93,24 @@ void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
       ->capture_default_str();
   cmd.add_option("--pose-beta", o.pose_smoothing.beta, "Pose smoothing: cutoff growth, Hz per rad/s")->capture_default_str();
   cmd.add_option("--smooth-stages", o.smoothing.stages, "Cascaded smoothing stages (1 or 2)")->capture_default_str();
+}
+
+void add_knn_option(CLI::App& cmd, std::optional<perf::KnnBackend>& knn) {
+  std::string names;
+  for (const auto& n : perf::knn_index_names()) names += (names.empty() ? "" : ", ") + n;
+  cmd.add_option_function<std::string>(
+      "--knn", [&knn](const std::string& name) { knn = perf::parse_knn_backend(name); },
+      "k-NN back-end: " + names + " (default: " + std::string(perf::default_knn_index()) + ", the benchmark's choice)");
+}
+
+void add_methods_option(CLI::App& cmd, std::vector<perf::Method>& methods) {
+  cmd.add_option_function<std::vector<std::string>>(
+      "--methods",
+      [&methods](const std::vector<std::string>& names) {
+        methods.clear();
+        for (const auto& n : names) methods.push_back(perf::parse_method(n));
+      },
+      "Methods to compare (default: all)");
 }
 
 bool is_terminal_stderr() {

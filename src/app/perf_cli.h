@@ -2,6 +2,7 @@
 // and the pipeline method, each registered on a CLI11 subcommand.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,11 @@ std::vector<std::string> held_out_clips(const std::string& split, const std::str
 
 void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o);
 void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o);
+// --knn NAME, resolved to the back-end when parsed (an unknown name throws
+// base::Error listing the valid ones); left empty when not given.
+void add_knn_option(CLI::App& cmd, std::optional<perf::KnnBackend>& knn);
+// --methods NAME..., resolved when parsed; left empty when not given.
+void add_methods_option(CLI::App& cmd, std::vector<perf::Method>& methods);
 
 // Whether stderr is a terminal.
 bool is_terminal_stderr();

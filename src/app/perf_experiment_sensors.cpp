@@ -278,7 +278,7 @@ ExperimentResult run_sensors_experiment(const ExperimentContext& ctx) {
   perf::EvalSetup setup;
   setup.test_clips = ctx.quick ? spread(ctx.test_clips, kQuickTestClips) : ctx.test_clips;
   perf::PipelineOptions kcca = ctx.pipeline;
-  kcca.method = "kcca";
+  kcca.method = perf::Method::kcca;
   setup.variants = {{"kcca", kcca}};
   setup.performer = ctx.performer;
   setup.max_frames = ctx.max_frames > 0 ? ctx.max_frames : (ctx.quick ? kQuickFrames : 0);

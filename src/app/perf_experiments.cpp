@@ -97,7 +97,7 @@ ClipSet read_clips(const std::vector<std::string>& files, const std::string& wha
 }
 
 perf::MotionDatabase build_db(const ClipSet& set, const perf::FeatureWeights& weights, const std::string& what,
-                              const std::string& knn = "") {
+                              std::optional<perf::KnnBackend> knn = std::nullopt) {
   perf::DatabaseBuildOptions bo;
   bo.weights = weights;
   bo.knn_backend = knn;
@@ -314,7 +314,7 @@ ExperimentResult run_features_experiment(const ExperimentContext& ctx) {
   }
   write_table(ctx, "features.csv", t, res);
   angle_bar_chart(ctx, "features.png",
-                  fmt::format("Query-metric features: joint angle error ({}, {} test frames)", ctx.pipeline.method, test_frames),
+                  fmt::format("Query-metric features: joint angle error ({}, {} test frames)", perf::to_string(ctx.pipeline.method), test_frames),
                   t.rows, res);
 
   const auto& rows = t.rows;
@@ -324,7 +324,7 @@ ExperimentResult run_features_experiment(const ExperimentContext& ctx) {
       "Query-metric feature combinations{} ({}, a database of {} frames from {} clips built per combination, evaluated on "
       "{} held-out clips, {} test frames): the best is {} at {} mean joint angle error ({}), the worst {} at {}; "
       "ranking: {}.",
-      quick_note(ctx), ctx.pipeline.method, rows[0].extra[1], rows[0].extra[2], test_clips, test_frames, best.label,
+      quick_note(ctx), perf::to_string(ctx.pipeline.method), rows[0].extra[1], rows[0].extra[2], test_clips, test_frames, best.label,
       deg(best.m.mjae_deg), cm(best.m.mpjpe_cm), worst.label, deg(worst.m.mjae_deg), ranking(rows));
   const Row* pos = find_row(rows, "POS");
   const Row* ang = find_row(rows, "ANG");
@@ -365,7 +365,7 @@ ExperimentResult run_baselines_experiment(const ExperimentContext& ctx) {
   const auto clips = eval_clips(ctx);
   const ClipSet set = read_clips(database_clip_files(ctx), "baselines");
   const perf::MotionDatabase db = build_db(set, perf::FeatureWeights{}, "baselines");
-  const auto variants = perf::method_variants(perf::method_names(), ctx.pipeline);
+  const auto variants = perf::method_variants(perf::all_methods(), ctx.pipeline);
   const perf::EvalResult r = evaluate(ctx, db, clips, variants, "baselines");
   Table t;
   t.extra_columns = {"db_frames"};
@@ -509,10 +509,10 @@ ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx) {
       }
     if (!any) throw base::Error("sparse-db: the split has no held-out clip of content type '" + type + "' to test on");
   }
-  const perf::MotionDatabase db = build_db(set, perf::FeatureWeights{}, "sparse-db", "scan");
+  const perf::MotionDatabase db = build_db(set, perf::FeatureWeights{}, "sparse-db", perf::KnnBackend::scan);
   perf::PipelineOptions base = ctx.pipeline;
   base.ik = false;  // thesis: "reconstructed without application of the inverse kinematics method"
-  const auto variants = perf::method_variants(perf::method_names(), base);
+  const auto variants = perf::method_variants(perf::all_methods(), base);
   const perf::EvalResult r = evaluate(ctx, db, tests, variants, "sparse-db", true);
 
   // The joints below the pelvis: each method's error there, and that of the
@@ -620,7 +620,7 @@ ExperimentResult run_kernels_experiment(const ExperimentContext& ctx) {
   const ClipSet set = read_clips(database_clip_files(ctx), "kernels");
   const perf::MotionDatabase db = build_db(set, perf::FeatureWeights{}, "kernels");
   perf::PipelineOptions base = ctx.pipeline;
-  base.method = "kcca";
+  base.method = perf::Method::kcca;
   std::vector<perf::EvalVariant> variants;
   const std::vector<double> sigmas = ctx.quick ? std::vector<double>{1.0} : std::vector<double>{0.5, 1.0, 2.0};
   const std::vector<int> degrees = ctx.quick ? std::vector<int>{1, 5} : std::vector<int>{1, 2, 3, 4, 5, 6, 7};
@@ -692,7 +692,7 @@ ExperimentResult run_bases_experiment(const ExperimentContext& ctx) {
   const ClipSet set = read_clips(database_clip_files(ctx), "bases");
   const perf::MotionDatabase db = build_db(set, perf::FeatureWeights{}, "bases");
   perf::PipelineOptions base = ctx.pipeline;
-  base.method = "kcca";
+  base.method = perf::Method::kcca;
   std::vector<perf::EvalVariant> variants;
   const std::vector<int> ls = ctx.quick ? std::vector<int>{1, 5, 10} : std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   for (int l : ls) {
@@ -891,7 +891,7 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
     std::vector<perf::Neighbor> by_index, by_scan;
     const Timing k8 = time_queries(*db.index, queries, D, 8, &by_index);
     const Timing k16 = time_queries(*db.index, queries, D, 16, nullptr);
-    auto scan = perf::make_knn_index("scan");
+    auto scan = perf::make_knn_index(perf::KnnBackend::scan);
     scan->build(db.queries.data(), db.frames, D, {});
     const Timing sc = time_queries(*scan, queries, D, 8, &by_scan);
     double hits = 0;
@@ -907,7 +907,7 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
     const std::string w = "db-size " + row.label + ": ";
     row.extra = {std::to_string(db.frames),          number(db_seconds, 1, w + "seconds"),
                  std::to_string(db.clips.size()),    number(build_s, 2, w + "build_s"),
-                 db.knn_backend,                     std::to_string(Q),
+                 std::string(perf::to_string(db.knn_backend)), std::to_string(Q),
                  number(k8.median, 5, w + "k8"),     number(k8.mean, 5, w + "k8 mean"),
                  number(k16.median, 5, w + "k16"),   number(k16.mean, 5, w + "k16 mean"),
                  number(sc.median, 5, w + "scan"),   number(sc.mean, 5, w + "scan mean"),
@@ -925,7 +925,7 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
   lc.log_y = true;
   lc.points = true;
   plot::Series s8{"k-NN, k = 8", {}, {}}, s16{"k-NN, k = 16", {}, {}}, ss{"exact scan, k = 8", {}, {}},
-      sf{"whole pipeline per frame (" + ctx.pipeline.method + ")", {}, {}};
+      sf{"whole pipeline per frame (" + std::string(perf::to_string(ctx.pipeline.method)) + ")", {}, {}};
   for (const auto& m : measured) {
     for (auto* sr : {&s8, &s16, &ss, &sf}) sr->x.push_back(static_cast<double>(m.frames));
     s8.y.push_back(m.k8.median);
@@ -937,7 +937,7 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
   plot::write_line_chart_png(lc, out_path(ctx, "db-size.png"));
   res.files.push_back("db-size.png");
   plot::LineChart acc;
-  acc.title = fmt::format("Database length vs accuracy ({}, {} test frames)", ctx.pipeline.method, test_frames);
+  acc.title = fmt::format("Database length vs accuracy ({}, {} test frames)", perf::to_string(ctx.pipeline.method), test_frames);
   acc.x_label = "database frames";
   acc.y_label = "mean joint angle error (°)";
   acc.log_x = true;
@@ -971,7 +971,7 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
   f += fmt::format(
       " The whole pipeline ({}) takes a median {:.3f} ms per frame with the largest database ({:.0f} frames per second; "
       "the thesis ran at about 80). Joint angle error: {} with {} frames, {} with {} ({}).",
-      ctx.pipeline.method, hi.ms_frame, hi.ms_frame > 0 ? 1000.0 / hi.ms_frame : 0.0, deg(t.rows.front().m.mjae_deg),
+      perf::to_string(ctx.pipeline.method), hi.ms_frame, hi.ms_frame > 0 ? 1000.0 / hi.ms_frame : 0.0, deg(t.rows.front().m.mjae_deg),
       lo.frames, deg(t.rows.back().m.mjae_deg), hi.frames,
       t.rows.back().m.mjae_deg < t.rows.front().m.mjae_deg ? "the larger database is more accurate"
                                                            : "the larger database is not more accurate");

@@ -131,7 +131,6 @@ std::string number_or_dash(double value, const char* format) {
 PerfViewer::PerfViewer(std::shared_ptr<const perf::MotionDatabase> db, ViewerInput input, const perf::PipelineOptions& options)
     : db_(std::move(db)), input_(std::move(input)), options_(options) {
   if (!db_) throw base::Error("view: no motion database");
-  require_method(options_.method);
   const perf::SensorStream& s = input_.stream;
   hold_ = input_.calibration_frames;
   frames_ = s.frame_count() - hold_;
@@ -293,7 +292,7 @@ void PerfViewer::set_method(const std::string& method) {
   require_method(method);
   const auto t0 = std::chrono::steady_clock::now();
   perf::PipelineOptions o = options_;
-  o.method = method;
+  o.method = perf::parse_method(method);
   auto p = std::make_unique<perf::PerformancePipeline>(*db_, calibration_, o);  // may throw: nothing changed yet
   pipeline_ = std::move(p);
   options_ = o;
@@ -396,7 +395,6 @@ void PerfViewer::update_camera() {
 std::unique_ptr<PerfViewer> open_perf_viewer(const PerfViewerFiles& files) {
   if (files.from_bvh.empty() == files.sensors.empty())
     throw base::Error("view: give exactly one of --from-bvh CLIP.bvh or --sensors FILE.csv");
-  require_method(files.pipeline.method);
   if (files.db.empty()) throw base::Error("view: no motion database given (--db, made by 'troupe perf build-db')");
   auto db = std::make_shared<perf::MotionDatabase>(perf::load_database(files.db));
   ViewerInput input;

@@ -128,7 +128,7 @@ class PerfViewer {
   void advance(double seconds);
 
   // ---- method ----
-  const std::string& method() const { return options_.method; }
+  std::string method() const { return std::string(perf::to_string(options_.method)); }
   const perf::PipelineOptions& options() const { return options_; }
   // Rebuilds the pipeline with `method`, forgets every computed frame and
   // replays up to the current frame. Throws base::Error for an unknown

@@ -13,6 +13,7 @@ add_library(troupe_perf STATIC
   knn_nanoflann.cpp
   knn_pca_kdtree.cpp
   knn_scan.cpp
+  names.cpp
   knn_blend_model.cpp
   local_linear_model.cpp
   local_model.cpp

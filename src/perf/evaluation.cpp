@@ -184,10 +184,10 @@ Metrics MetricsAccumulator::result() const {
   return m;
 }
 
-std::vector<EvalVariant> method_variants(const std::vector<std::string>& methods, const PipelineOptions& base) {
+std::vector<EvalVariant> method_variants(const std::vector<Method>& methods, const PipelineOptions& base) {
   std::vector<EvalVariant> out;
-  for (const auto& m : methods) {
-    EvalVariant v{m, base};
+  for (const Method m : methods) {
+    EvalVariant v{std::string(to_string(m)), base};
     v.pipeline.method = m;
     out.push_back(std::move(v));
   }

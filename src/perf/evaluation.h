@@ -76,7 +76,7 @@ struct EvalVariant {
 };
 
 // The methods given (each with `base` options and its name as label).
-std::vector<EvalVariant> method_variants(const std::vector<std::string>& methods, const PipelineOptions& base);
+std::vector<EvalVariant> method_variants(const std::vector<Method>& methods, const PipelineOptions& base);
 
 // The evaluation protocol (DESIGN §4) over a set of held-out clips: for each
 // clip a synthetic performer (seed = performer.seed + clip index) acts it

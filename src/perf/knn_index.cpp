@@ -1,5 +1,6 @@
-// The k-NN registry (one table of back-ends: names, factories, listing
-// order) and the serialised framing the back-ends share (knn_common.h).
+// The k-NN registry (one table of back-ends: enum, name, factory, listing
+// order; to_string and parse_knn_backend of names.h read it) and the
+// serialised framing the back-ends share (knn_common.h).
 #include "perf/knn_index.h"
 
 #include <cstring>
@@ -12,20 +13,37 @@ namespace troupe::perf {
 namespace {
 
 struct Backend {
-  std::string_view name;
+  KnnBackend backend;
+  std::string_view name;  // in the CLI, JSON outputs and database metadata
   std::unique_ptr<KnnIndex> (*make)();
 };
 
 // In listing order (names in errors and --help).
 constexpr Backend kBackends[] = {
-    {"scan", &detail::make_scan_index},
-    {"nanoflann", &detail::make_nanoflann_index},
-    {"pca-kdtree", &detail::make_pca_kdtree_index},
-    {"hnsw", &detail::make_hnsw_index},
-    {"ann", &detail::make_ann_index},
+    {KnnBackend::scan, "scan", &detail::make_scan_index},
+    {KnnBackend::nanoflann, "nanoflann", &detail::make_nanoflann_index},
+    {KnnBackend::pca_kdtree, "pca-kdtree", &detail::make_pca_kdtree_index},
+    {KnnBackend::hnsw, "hnsw", &detail::make_hnsw_index},
+    {KnnBackend::ann, "ann", &detail::make_ann_index},
 };
 
+const Backend& entry(KnnBackend backend) {
+  for (const auto& b : kBackends)
+    if (b.backend == backend) return b;
+  throw base::Error("k-NN index: no such back-end (" + std::to_string(static_cast<int>(backend)) + ")");
+}
+
 }  // namespace
+
+std::string_view to_string(KnnBackend backend) { return entry(backend).name; }
+
+KnnBackend parse_knn_backend(std::string_view name) {
+  for (const auto& b : kBackends)
+    if (b.name == name) return b.backend;
+  std::string valid;
+  for (const auto& b : kBackends) valid += (valid.empty() ? "" : ", ") + std::string(b.name);
+  throw base::Error("unknown k-NN index '" + std::string(name) + "' (valid: " + valid + ")");
+}
 
 std::vector<std::string> knn_index_names() {
   std::vector<std::string> names;
@@ -33,20 +51,17 @@ std::vector<std::string> knn_index_names() {
   return names;
 }
 
-std::unique_ptr<KnnIndex> make_knn_index(std::string_view name) {
-  for (const auto& b : kBackends)
-    if (b.name == name) return b.make();
-  std::string valid;
-  for (const auto& n : knn_index_names()) valid += (valid.empty() ? "" : ", ") + n;
-  throw base::Error("unknown k-NN index '" + std::string(name) + "' (valid: " + valid + ")");
-}
+std::unique_ptr<KnnIndex> make_knn_index(KnnBackend backend) { return entry(backend).make(); }
+
+std::unique_ptr<KnnIndex> make_knn_index(std::string_view name) { return make_knn_index(parse_knn_backend(name)); }
 
 // Chosen with bench/bench_knn on the query features of all shared mocap
 // (136k frames, D = 50 and D = 95) and its synthetic stand-in: "hnsw" is the
 // fastest with recall@8 >= 0.99 on noisy and held-out queries (0.995-1.0,
 // 12-30 us, 50-75x the scan). "pca-kdtree" is the fastest exact one (17-20x
 // at D = 50 but 9x at D = 95); the plain k-d trees gain 1-11x.
-std::string_view default_knn_index() { return "hnsw"; }
+KnnBackend default_knn_backend() { return KnnBackend::hnsw; }
+std::string_view default_knn_index() { return to_string(default_knn_backend()); }
 
 namespace detail {
 

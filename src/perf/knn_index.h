@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "perf/names.h"
+
 namespace troupe::perf {
 
 struct Neighbor {
@@ -59,9 +61,11 @@ class KnnIndex {
 // Back-ends by name, one file each (knn_index.cpp lists them): "scan" (exact
 // linear scan), "nanoflann", "pca-kdtree", "hnsw", "ann". Throws base::Error
 // listing the valid names.
-std::unique_ptr<KnnIndex> make_knn_index(std::string_view name);
-std::vector<std::string> knn_index_names();
+std::unique_ptr<KnnIndex> make_knn_index(KnnBackend backend);
+std::unique_ptr<KnnIndex> make_knn_index(std::string_view name);  // make_knn_index(parse_knn_backend(name))
+std::vector<std::string> knn_index_names();                        // in listing order
 // The back-end used when none is asked for (chosen by bench/bench_knn).
-std::string_view default_knn_index();
+KnnBackend default_knn_backend();
+std::string_view default_knn_index();  // its name
 
 }  // namespace troupe::perf

@@ -233,7 +233,7 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
   }
   db.outputs = std::move(outputs);
 
-  db.knn_backend = options.knn_backend.empty() ? std::string(default_knn_index()) : options.knn_backend;
+  db.knn_backend = options.knn_backend.value_or(default_knn_backend());
   db.index = make_knn_index(db.knn_backend);
   db.index->build(db.queries.data(), db.frames, D, {});
   return db;
@@ -279,7 +279,7 @@ nlohmann::json meta_json(const MotionDatabase& db) {
   j["frame_time"] = db.frame_time;
   j["frames"] = db.frames;
   j["query_dim"] = db.space.query_dim();
-  j["knn_backend"] = db.knn_backend;
+  j["knn_backend"] = std::string(to_string(db.knn_backend));
   j["pelvis_joint"] = db.skeleton.joint(db.pelvis).name;
   j["output_dim"] = db.output_dim();
   nlohmann::json clips = nlohmann::json::array();
@@ -364,7 +364,7 @@ MotionDatabase load_database(const std::string& path) {
 
   MotionDatabase db;
   nlohmann::json j;
-  std::string pelvis_name;
+  std::string pelvis_name, knn_backend;
   int output_dim = 0;
   try {
     j = base::parse_json_strict(meta, path + " (metadata)");
@@ -377,7 +377,7 @@ MotionDatabase load_database(const std::string& path) {
     db.space.input_position_scale = j.at("input_position_scale").get<double>();
     db.frame_time = j.at("frame_time").get<double>();
     db.frames = j.at("frames").get<std::int64_t>();
-    db.knn_backend = j.at("knn_backend").get<std::string>();
+    knn_backend = j.at("knn_backend").get<std::string>();
     pelvis_name = j.at("pelvis_joint").get<std::string>();
     output_dim = j.at("output_dim").get<int>();
     for (const auto& c : j.at("clips"))
@@ -419,6 +419,7 @@ MotionDatabase load_database(const std::string& path) {
   load_floats(inputs, db.space.input_dim(), db.inputs, "input");
   load_floats(outputs, db.output_dim(), db.outputs, "output");
   try {
+    db.knn_backend = parse_knn_backend(knn_backend);
     db.index = make_knn_index(db.knn_backend);
     db.index->restore(index, db.queries.data(), db.frames, db.space.query_dim());
   } catch (const base::Error& e) {

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,7 +52,7 @@ struct MotionDatabase {
   std::vector<float> queries;     // #N × space.query_dim()
   std::vector<float> inputs;      // #N × 7n
   std::vector<float> outputs;     // #N × output_dim(): see pose_to_output()
-  std::string knn_backend;
+  KnnBackend knn_backend = KnnBackend::scan;  // the metadata's "knn_backend": to_string()
   std::unique_ptr<KnnIndex> index;
 
   bool has_pelvis_sensor() const { return pelvis_site >= 0; }
@@ -65,7 +66,7 @@ struct MotionDatabase {
 struct DatabaseBuildOptions {
   FeatureWeights weights;
   bool mirror = false;                // also add every clip mirrored left/right
-  std::string knn_backend;            // "" = default_knn_index()
+  std::optional<KnnBackend> knn_backend;  // none: default_knn_backend()
   // The calibration pose: frame 0 of this clip with the arms of the sensor
   // sites stretched out sideways (a T-pose, see t_pose.h).
   int calibration_clip = 0;

@@ -23,10 +23,6 @@ namespace {
 constexpr double kMaxOffUnit = 0.25;  // mean |‖q‖ − 1| of a local model's joint quaternions beyond which it extrapolated
 }  // namespace
 
-std::vector<std::string> method_names() {
-  return {"ik", "knn_blend", "local_pca", "local_linear", "global_linear", "kcca"};
-}
-
 PerformancePipeline::PerformancePipeline(const MotionDatabase& db, const Calibration& calibration,
                                          const PipelineOptions& options)
     : db_(db), calibration_(calibration), options_(options) {
@@ -43,17 +39,11 @@ PerformancePipeline::PerformancePipeline(const MotionDatabase& db, const Calibra
     throw base::Error("pipeline: the calibration is for " + std::to_string(calibration.mount_rotation.size()) +
                         " sensors, the database layout has " + std::to_string(n_));
   if (options.k < 1 || options.k > 8) throw base::Error("pipeline: k must be 1 to 8, got " + std::to_string(options.k));
-  const auto names = method_names();
-  if (std::find(names.begin(), names.end(), options.method) == names.end()) {
-    std::string all;
-    for (const auto& m : names) all += (all.empty() ? "" : ", ") + m;
-    throw base::Error("pipeline: unknown method '" + options.method + "' (expected one of " + all + ")");
-  }
-  if (options.method == "global_linear") {
+  if (options.method == Method::global_linear) {
     global_model_ = std::make_unique<GlobalLinearModel>();
     global_model_->fit(db, options.model.ridge);
-  } else if (options.method != "ik") {
-    model_ = make_local_model(options.method, options.model);
+  } else if (is_local_model(options.method)) {
+    model_ = make_local_model(to_string(options.method), options.model);
   }
   calibrated_.resize(static_cast<std::size_t>(n_));
   targets_.resize(static_cast<std::size_t>(n_));
@@ -132,7 +122,7 @@ bool PerformancePipeline::bridge_sensors(const SensorSample* cal, FrameReport& r
 
 void PerformancePipeline::predict_pose(FrameReport& report) {
   const BodyFrame body = body_frame(targets_[0].translation, targets_[0].rotation);
-  if (options_.method == "ik") {
+  if (options_.method == Method::ik) {
     // IK only: the calibration pose, re-placed and re-aimed below.
     std::copy(db_.calibration_pose.rotations.begin(), db_.calibration_pose.rotations.end(), pose_.rotations.begin());
   } else {
@@ -206,7 +196,7 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
   // rotation, turned back).
   if (pelvis_site_ >= 0) {
     const motion::Transform& s = targets_[static_cast<std::size_t>(pelvis_site_)];
-    const Quat pelvis_rotation = options_.ik || options_.method == "ik"
+    const Quat pelvis_rotation = options_.ik || options_.method == Method::ik
                                      ? s.rotation
                                      : body.to_world(pose_.rotations[static_cast<std::size_t>(pelvis_)]);
     place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, s.translation,
@@ -220,7 +210,7 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
   // Their errors are largely independent; the mean is steadier than either.
   // The ik method takes the calibration pose's pelvis relative to the first
   // sensor as its model.
-  const bool ik_method = options_.method == "ik";
+  const bool ik_method = options_.method == Method::ik;
   Vec3 modelled = rest_pelvis_position_;  // cm, body frame
   if (!ik_method) {
     const double* p = y_.data() + 4 * J_;
@@ -287,12 +277,12 @@ FrameReport PerformancePipeline::run(const SensorSample* raw, double dt) {
   }
   {  // When pinned to its sensor the pelvis keeps its rotation (the sensor's,
      // smoothed already); else it is the model's and smoothed like the rest.
-    const bool pinned = pelvis_site_ >= 0 && (options_.ik || options_.method == "ik");
+    const bool pinned = pelvis_site_ >= 0 && (options_.ik || options_.method == Method::ik);
     const Quat pelvis = pose_.rotations[static_cast<std::size_t>(pelvis_)];
     pose_smoother_.apply(pose_.rotations.data(), J_, dt, options_.pose_smoothing);
     if (pinned) pose_.rotations[static_cast<std::size_t>(pelvis_)] = pelvis;
   }
-  if (options_.ik || options_.method == "ik") apply_ik();
+  if (options_.ik || options_.method == Method::ik) apply_ik();
   have_pose_ = true;
   report.posed = true;
   return report;

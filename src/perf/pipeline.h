@@ -26,6 +26,7 @@
 #include "perf/knn_index.h"
 #include "perf/local_model.h"
 #include "perf/motion_database.h"
+#include "perf/names.h"
 #include "perf/pose_smoother.h"
 #include "perf/sensor_smoother.h"
 #include "perf/sensor_stream.h"
@@ -35,11 +36,8 @@ namespace troupe::perf {
 
 class GlobalLinearModel;
 
-// "kcca", "knn_blend", "local_pca", "local_linear", "global_linear", "ik".
-std::vector<std::string> method_names();
-
 struct PipelineOptions {
-  std::string method = "kcca";
+  Method method = Method::kcca;     // names.h: parse_method(), to_string()
   int k = 8;                        // nearest database frames per query
   bool previous_neighbors = true;   // also train on the previous frame's k (thesis §3.4.3)
   bool filter = true;               // temporal filter eq. 3.6
@@ -62,8 +60,8 @@ struct FrameReport {
 
 class PerformancePipeline {
  public:
-  // Throws base::Error for an unknown method, a calibration for another
-  // sensor count, or k outside 1..8.
+  // Throws base::Error for a calibration for another sensor count, or k
+  // outside 1..8.
   PerformancePipeline(const MotionDatabase& db, const Calibration& calibration, const PipelineOptions& options);
   ~PerformancePipeline();
   PerformancePipeline(const PerformancePipeline&) = delete;
