@@ -12,19 +12,9 @@
 #include <memory>
 #include <vector>
 
-#include "base/binary_io.h"
-#include "base/error.h"
 #include "perf/knn_common.h"
-#include "perf/knn_index.h"
 
-namespace troupe::perf {
-
-namespace {
-
-using detail::check_points;
-using detail::FlushSubnormals;
-using detail::squared_distance;
-using detail::TopK;
+namespace troupe::perf::detail {
 
 // ---------------------------------------------------------------------------
 // "ann": the ANN library's k-d tree (exact, eps = 0).
@@ -57,10 +47,10 @@ class AnnIndex final : public KnnIndex {
 
   // ANN's own Dump() is a text file with the points in it; the build is
   // cheap and deterministic, so store nothing and rebuild.
-  std::string serialize() const override { return detail::seal(kMagic, n_, dim_, ""); }
+  std::string serialize() const override { return seal(kMagic, n_, dim_, ""); }
 
   void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) override {
-    detail::payload_reader(detail::unseal(bytes, kMagic, n, dim, name()), name()).expect_end();
+    payload_reader(unseal(bytes, kMagic, n, dim, name()), name()).expect_end();
     build(points, n, dim, {});
   }
 
@@ -108,8 +98,6 @@ class AnnIndex final : public KnnIndex {
   mutable std::vector<ANNdist> dist_;
 };
 
-}  // namespace
+std::unique_ptr<KnnIndex> make_ann_index() { return std::make_unique<AnnIndex>(); }
 
-std::unique_ptr<KnnIndex> detail::make_ann_index() { return std::make_unique<AnnIndex>(); }
-
-}  // namespace troupe::perf
+}  // namespace troupe::perf::detail

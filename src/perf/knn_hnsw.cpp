@@ -24,25 +24,11 @@
 #include <thread>
 #include <vector>
 
-#include "base/binary_io.h"
-#include "base/error.h"
 #include "perf/knn_common.h"
-#include "perf/knn_index.h"
 #include "perf/knn_pca_frame.h"
 #include "perf/knn_tree.h"
 
-namespace troupe::perf {
-
-namespace {
-
-using detail::check_points;
-using detail::FlushSubnormals;
-using detail::squared_distance;
-using detail::sum_lanes;
-using detail::PcaFrame;
-using detail::TreeOf;
-using detail::save_tree;
-using detail::load_tree;
+namespace troupe::perf::detail {
 
 // ---------------------------------------------------------------------------
 // "hnsw": hnswlib's graph, our own search, seeded by a PCA k-d tree.
@@ -157,11 +143,11 @@ class HnswIndex final : public KnnIndex {
       seed_pca_.write(w);
       save_tree(*seed_tree_, w);
     }
-    return detail::seal(kMagic, n_, dim_, w.bytes());
+    return seal(kMagic, n_, dim_, w.bytes());
   }
 
   void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) override {
-    auto r = detail::payload_reader(detail::unseal(bytes, kMagic, n, dim, name()), name());
+    auto r = payload_reader(unseal(bytes, kMagic, n, dim, name()), name());
     set(points, n, dim);
     entry_ = r.get<std::uint32_t>();
     max_level_ = r.get<std::int32_t>();
@@ -229,7 +215,7 @@ class HnswIndex final : public KnnIndex {
     Candidate* pool = pool_.data();
     int size = 0;
     auto offer = [&](std::uint32_t id, float d) {  // into the sorted pool; returns its slot or ef
-      return detail::offer_sorted(pool, size, ef, Candidate{d, id, false});
+      return offer_sorted(pool, size, ef, Candidate{d, id, false});
     };
     // Seeds: the kSeeds points around the query's leaf of the seed tree (one
     // root-to-leaf descent, no backtracking). A subtree's points are
@@ -363,7 +349,7 @@ class HnswIndex final : public KnnIndex {
     max_level_ = 0;
     seed_tree_.reset();
     seed_coords_.clear();
-    exact_ = detail::make_scan_index();
+    exact_ = make_scan_index();
     exact_->build(points, n, dim, {});
     visited_.assign(static_cast<std::size_t>(n), 0);
     epoch_ = 0;
@@ -401,11 +387,8 @@ class HnswIndex final : public KnnIndex {
   mutable std::vector<Candidate> pool_;
   mutable std::vector<float> seed_query_;
   mutable std::vector<float> seed_centred_;
-
 };
 
-}  // namespace
+std::unique_ptr<KnnIndex> make_hnsw_index() { return std::make_unique<HnswIndex>(); }
 
-std::unique_ptr<KnnIndex> detail::make_hnsw_index() { return std::make_unique<HnswIndex>(); }
-
-}  // namespace troupe::perf
+}  // namespace troupe::perf::detail

@@ -8,24 +8,10 @@
 #include <algorithm>
 #include <memory>
 
-#include "base/binary_io.h"
-#include "base/error.h"
 #include "perf/knn_common.h"
-#include "perf/knn_index.h"
 #include "perf/knn_tree.h"
 
-namespace troupe::perf {
-
-namespace {
-
-using detail::check_points;
-using detail::FlushSubnormals;
-using detail::squared_distance;
-using detail::TopK;
-using detail::TreeOf;
-using detail::tree_search;
-using detail::save_tree;
-using detail::load_tree;
+namespace troupe::perf::detail {
 
 // ---------------------------------------------------------------------------
 // "nanoflann": exact k-d tree in the full space.
@@ -59,11 +45,11 @@ class NanoflannIndex final : public KnnIndex {
   std::string serialize() const override {
     base::BinaryWriter w;
     if (tree_) save_tree(*tree_, w);
-    return detail::seal(kMagic, static_cast<std::int64_t>(rows_.n), rows_.dim, w.bytes());
+    return seal(kMagic, static_cast<std::int64_t>(rows_.n), rows_.dim, w.bytes());
   }
 
   void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) override {
-    auto r = detail::payload_reader(detail::unseal(bytes, kMagic, n, dim, name()), name());
+    auto r = payload_reader(unseal(bytes, kMagic, n, dim, name()), name());
     set(points, n, dim);
     if (n > 0) tree_ = load_tree(rows_, dim, r, kLeafSize, name());
     r.expect_end();
@@ -95,8 +81,6 @@ class NanoflannIndex final : public KnnIndex {
   mutable std::vector<float> cell_dists_;
 };
 
-}  // namespace
+std::unique_ptr<KnnIndex> make_nanoflann_index() { return std::make_unique<NanoflannIndex>(); }
 
-std::unique_ptr<KnnIndex> detail::make_nanoflann_index() { return std::make_unique<NanoflannIndex>(); }
-
-}  // namespace troupe::perf
+}  // namespace troupe::perf::detail

@@ -10,27 +10,11 @@
 #include <memory>
 #include <utility>
 
-#include "base/binary_io.h"
-#include "base/error.h"
 #include "perf/knn_common.h"
-#include "perf/knn_index.h"
 #include "perf/knn_pca_frame.h"
 #include "perf/knn_tree.h"
 
-namespace troupe::perf {
-
-namespace {
-
-using detail::check_points;
-using detail::FlushSubnormals;
-using detail::squared_distance;
-using detail::sum_lanes;
-using detail::TopK;
-using detail::PcaFrame;
-using detail::TreeOf;
-using detail::tree_search;
-using detail::save_tree;
-using detail::load_tree;
+namespace troupe::perf::detail {
 
 // ---------------------------------------------------------------------------
 // "pca-kdtree": exact k-d tree over the PCA-reduced coordinates (PcaFrame).
@@ -101,11 +85,11 @@ class PcaKdTreeIndex final : public KnnIndex {
     base::BinaryWriter w;
     pca_.write(w);
     if (tree_) save_tree(*tree_, w);
-    return detail::seal(kMagic, static_cast<std::int64_t>(rows_.n), pca_.dim, w.bytes());
+    return seal(kMagic, static_cast<std::int64_t>(rows_.n), pca_.dim, w.bytes());
   }
 
   void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) override {
-    auto r = detail::payload_reader(detail::unseal(bytes, kMagic, n, dim, name()), name());
+    auto r = payload_reader(unseal(bytes, kMagic, n, dim, name()), name());
     check_points(name(), points, n, dim);
     tree_.reset();
     pca_.read(r, dim);
@@ -173,8 +157,6 @@ class PcaKdTreeIndex final : public KnnIndex {
   mutable std::vector<float> centred_;
 };
 
-}  // namespace
+std::unique_ptr<KnnIndex> make_pca_kdtree_index() { return std::make_unique<PcaKdTreeIndex>(); }
 
-std::unique_ptr<KnnIndex> detail::make_pca_kdtree_index() { return std::make_unique<PcaKdTreeIndex>(); }
-
-}  // namespace troupe::perf
+}  // namespace troupe::perf::detail

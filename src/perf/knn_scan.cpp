@@ -15,17 +15,9 @@
 #include <cstring>
 #include <limits>
 
-#include "base/binary_io.h"
-#include "base/error.h"
 #include "perf/knn_common.h"
-#include "perf/knn_index.h"
 
-namespace troupe::perf {
-
-namespace {
-
-using detail::FlushSubnormals;
-using detail::squared_distance;
+namespace troupe::perf::detail {
 
 class ScanIndex final : public KnnIndex {
  public:
@@ -46,7 +38,7 @@ class ScanIndex final : public KnnIndex {
   void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) override {
     if (bytes.size() != kHeaderSize || std::memcmp(bytes.data(), kMagic, 8) != 0)
       throw base::Error("knn scan: serialized data is not a scan index");
-    auto r = detail::payload_reader(bytes.substr(8), name());
+    auto r = payload_reader(bytes.substr(8), name());
     const auto sn = r.get<std::int64_t>();
     const auto sdim = r.get<std::int64_t>();
     if (sn != n || sdim != dim)
@@ -67,7 +59,7 @@ class ScanIndex final : public KnnIndex {
       const float d2 = squared_distance(q, row, dim_);
       if (count == want && !(d2 < worst)) continue;
       // Into the sorted out[0..count), dropping the last when full.
-      detail::insert_sorted(out, count, want, Neighbor{static_cast<std::int32_t>(i), d2});
+      insert_sorted(out, count, want, Neighbor{static_cast<std::int32_t>(i), d2});
       if (count == want) worst = out[want - 1].distance2;
     }
     return count;
@@ -92,8 +84,6 @@ class ScanIndex final : public KnnIndex {
   int dim_ = 0;
 };
 
-}  // namespace
+std::unique_ptr<KnnIndex> make_scan_index() { return std::make_unique<ScanIndex>(); }
 
-std::unique_ptr<KnnIndex> detail::make_scan_index() { return std::make_unique<ScanIndex>(); }
-
-}  // namespace troupe::perf
+}  // namespace troupe::perf::detail
