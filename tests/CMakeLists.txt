@@ -11,7 +11,7 @@ find_package(assimp QUIET)
 foreach(src IN LISTS TROUPE_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE troupe_app_lib troupe_perf troupe_crowd troupe_motion GTest::gtest_main
+  target_link_libraries(${name} PRIVATE troupe_app_lib troupe_perf_offline troupe_crowd troupe_motion GTest::gtest_main
                         troupe_warnings nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE

@@ -17,6 +17,7 @@
 #include "motion/quat.h"
 #include "perf/body_frame.h"
 #include "perf/calibration.h"
+#include "perf/database_build.h"
 #include "perf/motion_database.h"
 #include "perf/synthesis.h"
 #include "perf/t_pose.h"

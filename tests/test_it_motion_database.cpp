@@ -6,6 +6,7 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
+#include "perf/database_build.h"
 #include "perf/motion_database.h"
 #include "test_support.h"
 

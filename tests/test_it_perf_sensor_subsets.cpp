@@ -22,6 +22,7 @@
 #include "motion/quat.h"
 #include "perf/body_frame.h"
 #include "perf/calibration.h"
+#include "perf/database_build.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 #include "perf/pipeline.h"

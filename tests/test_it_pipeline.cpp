@@ -11,6 +11,7 @@
 #include "base/error.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
+#include "perf/database_build.h"
 #include "perf/evaluation.h"
 #include "perf/features.h"
 #include "perf/motion_database.h"

@@ -15,6 +15,7 @@
 #include "gui/perf_viewer.h"
 #include "base/error.h"
 #include "motion/quat.h"
+#include "perf/database_build.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 #include "perf/sensor_layout.h"

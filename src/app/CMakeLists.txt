@@ -15,7 +15,7 @@ add_library(troupe_app_lib STATIC
 target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # perf_cli.cpp (progress_line, the shared perf options) is in the library so
 # that experiments in it, and their tests, can use it; it registers CLI11 options.
-target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf troupe_crowd
+target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf_offline troupe_crowd
                       PRIVATE troupe_warnings PkgConfig::CAIRO CLI11::CLI11 fmt::fmt)
 target_compile_definitions(troupe_app_lib PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the default split
 
@@ -39,5 +39,5 @@ add_executable(troupe
   perf_experiments.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(troupe PRIVATE troupe_app_lib troupe_gui troupe_perf troupe_motion fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(troupe PRIVATE troupe_app_lib troupe_gui troupe_perf_offline troupe_motion fmt::fmt nlohmann_json::nlohmann_json
                       CLI11::CLI11 troupe_warnings)

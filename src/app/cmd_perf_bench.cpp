@@ -19,6 +19,7 @@
 #include "motion/bvh.h"
 #include "motion/data_folder.h"
 #include "base/error.h"
+#include "perf/database_build.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 #include "perf/synthesis.h"

@@ -37,6 +37,7 @@
 #include "base/error.h"
 #include "base/file_io.h"
 #include "motion/fk.h"
+#include "perf/database_build.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 #include "perf/sensor_layout.h"

@@ -35,6 +35,7 @@
 #include "base/file_io.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
+#include "perf/database_build.h"
 #include "perf/evaluation.h"
 #include "perf/features.h"
 #include "perf/knn_index.h"

@@ -28,7 +28,7 @@ add_library(troupe_gui_core STATIC
   perf_viewer.cpp
   ui_script.cpp)
 target_include_directories(troupe_gui_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(troupe_gui_core PUBLIC troupe_crowd troupe_perf troupe_motion PRIVATE nlohmann_json::nlohmann_json troupe_warnings)
+target_link_libraries(troupe_gui_core PUBLIC troupe_crowd troupe_perf_offline troupe_motion PRIVATE nlohmann_json::nlohmann_json troupe_warnings)
 
 add_library(troupe_gui STATIC
   gl_canvas.cpp

@@ -14,6 +14,7 @@
 #include "base/file_io.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
+#include "perf/database_build.h"
 
 namespace troupe::perf {
 

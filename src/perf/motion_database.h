@@ -1,7 +1,8 @@
 // The motion database (thesis §3.4.1): for every frame of the recorded
 // clips, the k-NN query features of the sensor sites, the local model's input
 // x and output y, and a k-NN index over the queries. Built offline by
-// build_database(), saved in one binary file, loaded fast and checked.
+// build_database() and saved in one binary file (database_build.h, in
+// troupe_perf_offline); loaded fast and checked here, at run time.
 //
 // File: "TROUPEDB", format version, a byte-order mark, payload size and a
 // 64-bit checksum of the payload; the payload is tagged sections (metadata
@@ -16,9 +17,7 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,45 +62,7 @@ struct MotionDatabase {
   const float* output(std::int64_t i) const { return outputs.data() + i * output_dim(); }
 };
 
-struct DatabaseBuildOptions {
-  FeatureWeights weights;
-  bool mirror = false;                // also add every clip mirrored left/right
-  std::optional<KnnBackend> knn_backend;  // none: default_knn_backend()
-  // The calibration pose: frame 0 of this clip with the arms of the sensor
-  // sites stretched out sideways (a T-pose, see t_pose.h).
-  int calibration_clip = 0;
-  // Called after each clip with (clips done, clips total).
-  std::function<void(int, int)> progress;
-};
-
-// Builds from BVH files that share one skeleton. Throws base::Error (a
-// file that does not parse, another skeleton, a layout joint missing).
-MotionDatabase build_database(const std::vector<std::string>& bvh_files, const SensorLayout& layout,
-                              const DatabaseBuildOptions& options);
-// The same from clips already in memory (names for the clip table).
-MotionDatabase build_database(const std::vector<motion::Clip>& clips, const std::vector<std::string>& names,
-                              const SensorLayout& layout, const DatabaseBuildOptions& options);
-
-void save_database(const MotionDatabase& db, const std::string& path);  // atomic
 // Throws base::ParseError(path, 0, what is wrong) for a damaged file.
 MotionDatabase load_database(const std::string& path);
-
-// The model output y of a pose, 4J (+ 3) floats:
-//   y[4j .. 4j+3]  per joint j a unit quaternion (w ≥ 0): its local rotation,
-//                  except for the pelvis joint, whose entry is its global
-//                  rotation in the body frame of `anchor_joint` (the joint of
-//                  the layout's first site), so y does not depend on where
-//                  the performer stands or faces;
-//   y[4J .. 4J+2]  only with `pelvis_position`: the pelvis joint's position
-//                  in that body frame, cm × position_scale (metres with the
-//                  database's 0.01) — for layouts without a pelvis sensor.
-// `globals` are the pose's #J global transforms.
-void pose_to_output(const motion::Skeleton& skeleton, int pelvis_joint, int anchor_joint, bool pelvis_position,
-                    double position_scale, const motion::PoseRef& pose, const std::vector<motion::Transform>& globals,
-                    float* y);
-
-// The global transforms of the sensor sites of one pose (#n).
-void site_transforms(const std::vector<int>& site_joints, const std::vector<motion::Transform>& globals,
-                     motion::Transform* out);
 
 }  // namespace troupe::perf
