@@ -36,7 +36,9 @@ add_executable(troupe
   cmd_perf_run.cpp
   cmd_perf_experiment.cpp
   cmd_view.cpp
+  perf_experiment_util.cpp
   perf_experiments.cpp
+  perf_experiments_sweeps.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(troupe PRIVATE troupe_app_lib troupe_gui troupe_perf_offline troupe_motion fmt::fmt nlohmann_json::nlohmann_json
