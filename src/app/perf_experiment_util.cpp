@@ -85,6 +85,16 @@ perf::MotionDatabase build_db(const ClipSet& set, const perf::FeatureWeights& we
   return db;
 }
 
+perf::MotionDatabase default_database(const ExperimentContext& ctx, const std::string& what) {
+  return build_db(read_clips(database_clip_files(ctx), what), perf::FeatureWeights{}, what);
+}
+
+perf::PipelineOptions kcca_pipeline(const ExperimentContext& ctx) {
+  perf::PipelineOptions o = ctx.pipeline;
+  o.method = perf::Method::kcca;
+  return o;
+}
+
 perf::EvalResult evaluate(const ExperimentContext& ctx, const perf::MotionDatabase& db, const std::vector<std::string>& clips,
                           const std::vector<perf::EvalVariant>& variants, const std::string& what, bool keep_clips) {
   perf::EvalSetup setup;

@@ -41,6 +41,10 @@ struct ClipSet {
 ClipSet read_clips(const std::vector<std::string>& files, const std::string& what);
 perf::MotionDatabase build_db(const ClipSet& set, const perf::FeatureWeights& weights, const std::string& what,
                               std::optional<perf::KnnBackend> knn = std::nullopt);
+// A database of every database clip with the default feature weights.
+perf::MotionDatabase default_database(const ExperimentContext& ctx, const std::string& what);
+// The context's pipeline options with the kcca method (the kernel sweeps').
+perf::PipelineOptions kcca_pipeline(const ExperimentContext& ctx);
 perf::EvalResult evaluate(const ExperimentContext& ctx, const perf::MotionDatabase& db, const std::vector<std::string>& clips,
                           const std::vector<perf::EvalVariant>& variants, const std::string& what, bool keep_clips = false);
 struct Row {

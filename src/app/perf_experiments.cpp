@@ -152,8 +152,7 @@ ExperimentResult run_features_experiment(const ExperimentContext& ctx) {
 ExperimentResult run_baselines_experiment(const ExperimentContext& ctx) {
   ExperimentResult res;
   const auto clips = eval_clips(ctx);
-  const ClipSet set = read_clips(database_clip_files(ctx), "baselines");
-  const perf::MotionDatabase db = build_db(set, perf::FeatureWeights{}, "baselines");
+  const perf::MotionDatabase db = default_database(ctx, "baselines");
   const auto variants = perf::method_variants(perf::all_methods(), ctx.pipeline);
   const perf::EvalResult r = evaluate(ctx, db, clips, variants, "baselines");
   Table t;

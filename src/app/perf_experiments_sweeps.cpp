@@ -48,10 +48,8 @@ using namespace experiment;
 ExperimentResult run_kernels_experiment(const ExperimentContext& ctx) {
   ExperimentResult res;
   const auto clips = eval_clips(ctx);
-  const ClipSet set = read_clips(database_clip_files(ctx), "kernels");
-  const perf::MotionDatabase db = build_db(set, perf::FeatureWeights{}, "kernels");
-  perf::PipelineOptions base = ctx.pipeline;
-  base.method = perf::Method::kcca;
+  const perf::MotionDatabase db = default_database(ctx, "kernels");
+  const perf::PipelineOptions base = kcca_pipeline(ctx);
   std::vector<perf::EvalVariant> variants;
   const std::vector<double> sigmas = ctx.quick ? std::vector<double>{1.0} : std::vector<double>{0.5, 1.0, 2.0};
   const std::vector<int> degrees = ctx.quick ? std::vector<int>{1, 5} : std::vector<int>{1, 2, 3, 4, 5, 6, 7};
@@ -120,10 +118,8 @@ ExperimentResult run_kernels_experiment(const ExperimentContext& ctx) {
 ExperimentResult run_bases_experiment(const ExperimentContext& ctx) {
   ExperimentResult res;
   const auto clips = eval_clips(ctx);
-  const ClipSet set = read_clips(database_clip_files(ctx), "bases");
-  const perf::MotionDatabase db = build_db(set, perf::FeatureWeights{}, "bases");
-  perf::PipelineOptions base = ctx.pipeline;
-  base.method = perf::Method::kcca;
+  const perf::MotionDatabase db = default_database(ctx, "bases");
+  const perf::PipelineOptions base = kcca_pipeline(ctx);
   std::vector<perf::EvalVariant> variants;
   const std::vector<int> ls = ctx.quick ? std::vector<int>{1, 5, 10} : std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   for (int l : ls) {
