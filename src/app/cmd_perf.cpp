@@ -66,9 +66,14 @@ void run_build_db(const BuildDbOptions& o) {
   perf::save_database(db, o.out);
   const auto size = fs::file_size(o.out);
   if (o.json) {
-    nlohmann::json j{{"db", o.out},           {"clips", db.clips.size()},      {"db_frames", db.frames},
-                     {"query_dim", db.space.query_dim()}, {"knn", std::string(perf::to_string(db.knn_backend))}, {"build_s", build_s},
-                     {"bytes", size},         {"weights", perf::feature_weights_text(db.space.weights)}};
+    nlohmann::json j{{"db", o.out},
+                     {"clips", db.clips.size()},
+                     {"db_frames", db.frames},
+                     {"query_dim", db.space.query_dim()},
+                     {"knn", std::string(perf::to_string(db.knn_backend))},
+                     {"build_s", build_s},
+                     {"bytes", size},
+                     {"weights", perf::feature_weights_text(db.space.weights)}};
     fmt::print("{}\n", j.dump(2));
   } else {
     fmt::print("wrote {}: {} frames from {} clips{}, {} sensors, query dimension {}, k-NN index '{}', {:.1f} MB, built in {:.1f} s\n",
@@ -110,7 +115,9 @@ void run_reconstruct(const ReconstructOptions& o) {
   }
   const perf::Reconstruction r = perf::reconstruct(db, stream, calibration_frames, o.pipeline);
   motion::write_bvh_file(r.clip, o.out);
-  nlohmann::json j{{"out", o.out}, {"frames", r.clip.frame_count()}, {"method", std::string(perf::to_string(o.pipeline.method))},
+  nlohmann::json j{{"out", o.out},
+                   {"frames", r.clip.frame_count()},
+                   {"method", std::string(perf::to_string(o.pipeline.method))},
                    {"held_frames", r.held_frames}};
   if (truth.frame_count() == r.clip.frame_count()) {
     const perf::Metrics m = perf::evaluate(truth, r.clip, db.site_joints, r.frame_ms);

@@ -204,8 +204,8 @@ void run_bench(const BenchOptions& o) {
              static_cast<double>(bytes) / 1e6);
   fmt::print("  build                      {:>10.2f} s\n", build_ms / 1000);
   fmt::print("  load                       {:>10.3f} s\n", load_ms / 1000);
-  fmt::print("  k-NN query, k=8 ({})     {:>10.4f} ms   recall@8 {:.4f} on noisy database rows\n", perf::to_string(db.knn_backend),
-             index_mean, recall);
+  fmt::print("  k-NN query, k=8 ({})     {:>10.4f} ms   recall@8 {:.4f} on noisy database rows\n",
+             perf::to_string(db.knn_backend), index_mean, recall);
   fmt::print("  exact scan query           {:>10.4f} ms   ratio {:.1f}x\n", scan_mean, scan_mean / index_mean);
   fmt::print("  k-NN recall@8, live        {:>10.4f}      the pipeline's own queries ({} checked), previous neighbours as hints\n",
              live_recall, sample);

@@ -94,7 +94,8 @@ void run_perf_run(const RunOptions& o) {
   if (!o.json)
     fmt::print("{}: {} frames at {:.1f} fps, calibrated on the first {} ({}), method {}{}\n", o.sensors, F,
                1.0 / dt_mean, calibration_frames, fmt::format("{:.2f} s", calibration_frames * dt_mean),
-               perf::to_string(o.pipeline.method), o.realtime ? fmt::format(", paced at {}× the capture rate", o.speed) : ", as fast as possible");
+               perf::to_string(o.pipeline.method),
+               o.realtime ? fmt::format(", paced at {}× the capture rate", o.speed) : ", as fast as possible");
   const Clock::time_point start = Clock::now();
   LiveStatus live{start, 0, 0, 0, 0};
   const double t0 = stream.times[static_cast<std::size_t>(calibration_frames)];

@@ -103,7 +103,8 @@ ExperimentResult run_features_experiment(const ExperimentContext& ctx) {
   }
   write_table(ctx, "features.csv", t, res);
   angle_bar_chart(ctx, "features.png",
-                  fmt::format("Query-metric features: joint angle error ({}, {} test frames)", perf::to_string(ctx.pipeline.method), test_frames),
+                  fmt::format("Query-metric features: joint angle error ({}, {} test frames)",
+                              perf::to_string(ctx.pipeline.method), test_frames),
                   t.rows, res);
 
   const auto& rows = t.rows;
@@ -113,8 +114,9 @@ ExperimentResult run_features_experiment(const ExperimentContext& ctx) {
       "Query-metric feature combinations{} ({}, a database of {} frames from {} clips built per combination, evaluated on "
       "{} held-out clips, {} test frames): the best is {} at {} mean joint angle error ({}), the worst {} at {}; "
       "ranking: {}.",
-      quick_note(ctx), perf::to_string(ctx.pipeline.method), rows[0].extra[1], rows[0].extra[2], test_clips, test_frames, best.label,
-      deg(best.m.mjae_deg), cm(best.m.mpjpe_cm), worst.label, deg(worst.m.mjae_deg), ranking(rows));
+      quick_note(ctx), perf::to_string(ctx.pipeline.method), rows[0].extra[1], rows[0].extra[2], test_clips,
+      test_frames, best.label, deg(best.m.mjae_deg), cm(best.m.mpjpe_cm), worst.label, deg(worst.m.mjae_deg),
+      ranking(rows));
   const Row* pos = find_row(rows, "POS");
   const Row* ang = find_row(rows, "ANG");
   const Row* pa = find_row(rows, "POS+ANG");

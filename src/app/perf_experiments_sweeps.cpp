@@ -364,7 +364,8 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
   plot::write_line_chart_png(lc, out_path(ctx, "db-size.png"));
   res.files.push_back("db-size.png");
   plot::LineChart acc;
-  acc.title = fmt::format("Database length vs accuracy ({}, {} test frames)", perf::to_string(ctx.pipeline.method), test_frames);
+  acc.title = fmt::format("Database length vs accuracy ({}, {} test frames)", perf::to_string(ctx.pipeline.method),
+                          test_frames);
   acc.x_label = "database frames";
   acc.y_label = "mean joint angle error (°)";
   acc.log_x = true;
@@ -398,8 +399,8 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
   f += fmt::format(
       " The whole pipeline ({}) takes a median {:.3f} ms per frame with the largest database ({:.0f} frames per second; "
       "the thesis ran at about 80). Joint angle error: {} with {} frames, {} with {} ({}).",
-      perf::to_string(ctx.pipeline.method), hi.ms_frame, hi.ms_frame > 0 ? 1000.0 / hi.ms_frame : 0.0, deg(t.rows.front().m.mjae_deg),
-      lo.frames, deg(t.rows.back().m.mjae_deg), hi.frames,
+      perf::to_string(ctx.pipeline.method), hi.ms_frame, hi.ms_frame > 0 ? 1000.0 / hi.ms_frame : 0.0,
+      deg(t.rows.front().m.mjae_deg), lo.frames, deg(t.rows.back().m.mjae_deg), hi.frames,
       t.rows.back().m.mjae_deg < t.rows.front().m.mjae_deg ? "the larger database is more accurate"
                                                            : "the larger database is not more accurate");
   res.finding = f;
