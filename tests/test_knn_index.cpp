@@ -53,7 +53,7 @@ using troupe::perf::Neighbor;
 bool is_exact(const std::string& name) { return name != "hnsw"; }
 constexpr std::int64_t kHnswExactBelow = 256;
 
-// Back-ends whose query allocates (documented in knn_backends.cpp): ANN's
+// Back-ends whose query allocates (documented in knn_ann.cpp): ANN's
 // annkSearch news its k-best list on every call.
 bool allocates_per_query(const std::string& name) { return name == "ann"; }
 
@@ -173,7 +173,13 @@ TEST(KnnFactory, NamesDefaultAndUnknown) {
   for (const char* expected : {"scan", "nanoflann", "pca-kdtree", "hnsw", "ann"})
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   EXPECT_NE(std::find(names.begin(), names.end(), std::string(default_knn_index())), names.end());
-  for (const auto& n : names) EXPECT_EQ(make_knn_index(n)->name(), n);
+  for (const auto& n : names) {
+    EXPECT_EQ(make_knn_index(n)->name(), n);
+    const auto backend = troupe::perf::parse_knn_backend(n);
+    EXPECT_EQ(troupe::perf::to_string(backend), n);
+    EXPECT_EQ(make_knn_index(backend)->name(), n);
+  }
+  EXPECT_EQ(troupe::perf::to_string(troupe::perf::default_knn_backend()), default_knn_index());
   try {
     make_knn_index("kd-forest");
     FAIL() << "no exception for an unknown name";

@@ -36,6 +36,7 @@
 #include "base/error.h"
 #include "base/file_io.h"
 #include "motion/fk.h"
+#include "perf/database_build.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 #include "perf/sensor_layout.h"
@@ -278,7 +279,7 @@ ExperimentResult run_sensors_experiment(const ExperimentContext& ctx) {
   perf::EvalSetup setup;
   setup.test_clips = ctx.quick ? spread(ctx.test_clips, kQuickTestClips) : ctx.test_clips;
   perf::PipelineOptions kcca = ctx.pipeline;
-  kcca.method = "kcca";
+  kcca.method = perf::Method::kcca;
   setup.variants = {{"kcca", kcca}};
   setup.performer = ctx.performer;
   setup.max_frames = ctx.max_frames > 0 ? ctx.max_frames : (ctx.quick ? kQuickFrames : 0);
