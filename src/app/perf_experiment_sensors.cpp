@@ -30,7 +30,7 @@
 
 #include "app/perf_cli.h"
 #include "app/perf_experiment.h"
-#include "app/spread.h"
+#include "base/spread.h"
 #include "app/perf_report.h"
 #include "app/plot.h"
 #include "motion/bvh.h"
@@ -261,7 +261,7 @@ ExperimentResult run_sensors_experiment(const ExperimentContext& ctx) {
   // Database clips, read once.
   std::vector<std::string> files;
   if (ctx.quick) {
-    files = spread(ctx.db_files, kQuickDbClips);
+    files = base::spread(ctx.db_files, kQuickDbClips);
   } else {
     for (std::size_t i = 0; i < ctx.db_files.size(); i += kDatabaseStride) files.push_back(ctx.db_files[i]);
   }
@@ -276,7 +276,7 @@ ExperimentResult run_sensors_experiment(const ExperimentContext& ctx) {
   }
 
   perf::EvalSetup setup;
-  setup.test_clips = ctx.quick ? spread(ctx.test_clips, kQuickTestClips) : ctx.test_clips;
+  setup.test_clips = ctx.quick ? base::spread(ctx.test_clips, kQuickTestClips) : ctx.test_clips;
   perf::PipelineOptions kcca = ctx.pipeline;
   kcca.method = "kcca";
   setup.variants = {{"kcca", kcca}};

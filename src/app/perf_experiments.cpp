@@ -9,9 +9,8 @@
 // and jitter_truth cm/s³, jitter_ratio, ee_cm cm, ms_median and ms_p99 ms
 // per frame, held_frames, frames), then the experiment's own columns.
 #include "app/perf_experiment.h"
-#include "base/math.h"
 #include "base/clock.h"
-#include "app/spread.h"
+#include "base/spread.h"
 
 #include <fmt/core.h>
 
@@ -34,11 +33,12 @@
 #include "base/error.h"
 #include "base/file_io.h"
 #include "motion/fk.h"
-#include "motion/quat.h"
+#include "perf/clip_sampling.h"
 #include "perf/evaluation.h"
 #include "perf/features.h"
 #include "perf/knn_index.h"
 #include "perf/motion_database.h"
+#include "perf/query_timing.h"
 #include "perf/sensor_layout.h"
 
 namespace troupe::app {
@@ -49,7 +49,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-using base::kPi;
 constexpr std::size_t kQuickTestClips = 3;   // --quick: test clips spread over the split
 constexpr std::size_t kQuickDbClips = 16;    // --quick: database clips spread over the others
 
@@ -68,12 +67,12 @@ std::string content_type(const std::string& path) {
 
 // The test clips an experiment evaluates on: the split, or 3 spread over it with --quick.
 std::vector<std::string> eval_clips(const ExperimentContext& ctx) {
-  return ctx.quick ? spread(ctx.test_clips, kQuickTestClips) : ctx.test_clips;
+  return ctx.quick ? base::spread(ctx.test_clips, kQuickTestClips) : ctx.test_clips;
 }
 
 // The clips databases are built from: every non-test clip, or 16 spread over them with --quick.
 std::vector<std::string> database_clip_files(const ExperimentContext& ctx) {
-  return ctx.quick ? spread(ctx.db_files, kQuickDbClips) : ctx.db_files;
+  return ctx.quick ? base::spread(ctx.db_files, kQuickDbClips) : ctx.db_files;
 }
 
 // Clips in memory, so several databases can be built without reading the files again.
@@ -443,45 +442,6 @@ ExperimentResult run_baselines_experiment(const ExperimentContext& ctx) {
 // ---------------------------------------------------------------------------
 // sparse-db (fig. 3.9/3.10): extrapolation from an 85-frame database.
 
-namespace {
-
-// `count` frames of a clip, evenly spaced by a whole stride s, as a clip of
-// frame time s × the original (so velocities keep their units, cm/s).
-motion::Clip subsample(const motion::Clip& c, int count, int& stride) {
-  const int F = c.frame_count();
-  stride = std::max(1, F / count);
-  const int used = std::min(count, (F + stride - 1) / stride);
-  const int first = (F - ((used - 1) * stride + 1)) / 2;  // centred in the clip
-  motion::Clip out;
-  out.skeleton = c.skeleton;
-  out.frame_time = c.frame_time * stride;
-  for (int i = 0; i < used; ++i) out.append(c.pose(first + i * stride));
-  return out;
-}
-
-// Joints strictly below the pelvis joint (their local rotations do not hold
-// the heading, so they compare across clips).
-std::vector<int> joints_below(const motion::Skeleton& sk, int pelvis) {
-  std::vector<int> out;
-  for (int j = 0; j < sk.joint_count(); ++j) {
-    if (j == pelvis) continue;
-    for (int p = sk.joint(j).parent; p >= 0; p = sk.joint(p).parent)
-      if (p == pelvis) {
-        out.push_back(j);
-        break;
-      }
-  }
-  return out;
-}
-
-double mean_angle_deg(const motion::Quat* a, const motion::Quat* b, const std::vector<int>& joints) {
-  double s = 0;
-  for (int j : joints) s += motion::geodesic_angle(a[j], b[j]);
-  return joints.empty() ? 0 : s / static_cast<double>(joints.size()) * 180.0 / kPi;
-}
-
-}  // namespace
-
 ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx) {
   ExperimentResult res;
   // The thesis: 45 table-tennis + 40 boxing frames. Here the nearest content
@@ -496,7 +456,7 @@ ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx) {
       throw base::Error("sparse-db: no database clip of content type '" + type +
                           "' (a file named *_" + type + "_*.bvh outside the split) in " + ctx.data + "/mocap");
     int stride = 1;
-    set.clips.push_back(subsample(motion::read_bvh_file(*src), count, stride));
+    set.clips.push_back(perf::subsample_clip(motion::read_bvh_file(*src), count, stride));
     set.names.push_back(file_name(*src));
     set.frames += set.clips.back().frame_count();
     sources.push_back(file_name(*src));
@@ -518,7 +478,7 @@ ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx) {
   // The joints below the pelvis: each method's error there, and that of the
   // nearest database pose per frame (an oracle that knows the truth: the
   // best any method choosing a stored pose could do).
-  const std::vector<int> below = joints_below(db.skeleton, db.site_joints[0]);
+  const std::vector<int> below = perf::joints_below(db.skeleton, db.site_joints[0]);
   double oracle = 0;
   long long oracle_frames = 0;
   for (const auto& ce : r.clips)
@@ -526,7 +486,7 @@ ExperimentResult run_sparse_db_experiment(const ExperimentContext& ctx) {
       double best = 1e300;
       for (const auto& c : set.clips)
         for (int g = 0; g < c.frame_count(); ++g)
-          best = std::min(best, mean_angle_deg(ce.truth.pose(f).rotations, c.pose(g).rotations, below));
+          best = std::min(best, perf::mean_angle_deg(ce.truth.pose(f).rotations, c.pose(g).rotations, below));
       oracle += best;
       ++oracle_frames;
     }
@@ -762,62 +722,6 @@ ExperimentResult run_bases_experiment(const ExperimentContext& ctx) {
 // ---------------------------------------------------------------------------
 // db-size (table 3.1): database length vs k-NN query time.
 
-namespace {
-
-struct Timing {
-  double median = 0, mean = 0;  // ms per query
-};
-
-Timing timing_of(std::vector<double> ms) {
-  Timing t;
-  if (ms.empty()) return t;
-  t.mean = std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
-  std::sort(ms.begin(), ms.end());
-  const std::size_t n = ms.size();
-  t.median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
-  return t;
-}
-
-// Times `index` on every query (#Q × D floats), k neighbours each, after a
-// short warm-up; the found neighbours (#Q × k) into `found` when given.
-Timing time_queries(const perf::KnnIndex& index, const std::vector<float>& queries, int D, int k,
-                    std::vector<perf::Neighbor>* found) {
-  const std::size_t Q = queries.size() / static_cast<std::size_t>(D);
-  const auto uk = static_cast<std::size_t>(k);
-  std::vector<perf::Neighbor> out(uk);
-  if (found) found->assign(Q * uk, {});
-  for (std::size_t q = 0; q < std::min<std::size_t>(Q, 20); ++q) index.query(queries.data() + q * static_cast<std::size_t>(D), k, out.data());
-  std::vector<double> ms;
-  ms.reserve(Q);
-  for (std::size_t q = 0; q < Q; ++q) {
-    const auto t0 = Clock::now();
-    index.query(queries.data() + q * static_cast<std::size_t>(D), k, out.data());
-    ms.push_back(base::ms_since(t0));
-    if (found) std::copy(out.begin(), out.end(), found->begin() + static_cast<long>(q * uk));
-  }
-  return timing_of(std::move(ms));
-}
-
-// The body-frame kinematics (#n per frame) of every frame of the clips from
-// the third on (complete backward differences), like the database's.
-std::vector<perf::SiteKinematics> clip_kinematics(const std::vector<motion::Clip>& clips, const std::vector<int>& site_joints) {
-  const auto n = site_joints.size();
-  std::vector<perf::SiteKinematics> out, k(n);
-  std::vector<motion::Transform> sites(n);
-  perf::KinematicsTracker tracker;
-  for (const auto& c : clips) {
-    tracker.reset(static_cast<int>(n));
-    for (int f = 0; f < c.frame_count(); ++f) {
-      const auto g = motion::forward_kinematics(c.skeleton, c.pose(f));
-      perf::site_transforms(site_joints, g, sites.data());
-      if (tracker.update(sites.data(), c.frame_time, k.data()) >= 3) out.insert(out.end(), k.begin(), k.end());
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
 ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
   ExperimentResult res;
   const auto clips = eval_clips(ctx);
@@ -849,7 +753,7 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
                      "recall_k8"};
   struct Measured {
     long long frames;
-    Timing k8, k16, scan;
+    perf::QueryTiming k8, k16, scan;
     double ms_frame;
   };
   std::vector<Measured> measured;
@@ -875,7 +779,7 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
     const perf::MotionDatabase db = build_db(sub, perf::FeatureWeights{}, what);
     const double build_s = base::seconds_since(t0);
 
-    if (kin.empty()) kin = clip_kinematics(test, db.site_joints);
+    if (kin.empty()) kin = perf::clip_kinematics(test, db.site_joints);
     const int D = db.space.query_dim();
     const auto n = static_cast<std::size_t>(db.layout.size());
     const std::size_t available = kin.size() / n;
@@ -889,11 +793,11 @@ ExperimentResult run_db_size_experiment(const ExperimentContext& ctx) {
     }
     progress_line(what + ": timing k-NN queries");
     std::vector<perf::Neighbor> by_index, by_scan;
-    const Timing k8 = time_queries(*db.index, queries, D, 8, &by_index);
-    const Timing k16 = time_queries(*db.index, queries, D, 16, nullptr);
+    const perf::QueryTiming k8 = perf::time_queries(*db.index, queries, D, 8, &by_index);
+    const perf::QueryTiming k16 = perf::time_queries(*db.index, queries, D, 16, nullptr);
     auto scan = perf::make_knn_index("scan");
     scan->build(db.queries.data(), db.frames, D, {});
-    const Timing sc = time_queries(*scan, queries, D, 8, &by_scan);
+    const perf::QueryTiming sc = perf::time_queries(*scan, queries, D, 8, &by_scan);
     double hits = 0;
     for (std::size_t q = 0; q < Q; ++q)
       for (std::size_t a = 0; a < 8; ++a)

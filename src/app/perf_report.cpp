@@ -7,24 +7,17 @@
 #include <filesystem>
 
 #include "app/plot.h"
-#include "app/spread.h"
+#include "base/spread.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/text.h"
 #include "motion/fk.h"
 
 namespace troupe::app {
 
 namespace fs = std::filesystem;
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
+std::string csv_field(const std::string& s) { return base::csv_field(s); }
 
 namespace {
 
@@ -146,7 +139,7 @@ void write_pictures(Writer& w, const std::vector<perf::EvalVariant>& variants, c
     const int width = std::clamp(static_cast<int>(r.clips.size()) * static_cast<int>(V) * 6 + 300, 960, 4000);
     plot::write_bar_chart_png(c, w.path("clips.png"), width, 600);
   }
-  for (std::size_t ci : spread_indices(r.clips.size(), static_cast<std::size_t>(std::max(info.sampled_clips, 0)))) {
+  for (std::size_t ci : base::spread_indices(r.clips.size(), static_cast<std::size_t>(std::max(info.sampled_clips, 0)))) {
     const perf::ClipEvaluation& clip = r.clips[ci];
     const std::string stem = file_stem(clip.name);
     sampled.push_back(stem);
@@ -170,7 +163,7 @@ void write_pictures(Writer& w, const std::vector<perf::EvalVariant>& variants, c
     plot::FigureStrip strip;
     strip.title = fs::path(clip.name).stem().string() + ": ground truth and " + variants[pv].label;
     strip.legend = {"ground truth", variants[pv].label};
-    for (std::size_t fi : spread_indices(static_cast<std::size_t>(clip.frames), static_cast<std::size_t>(std::max(info.sampled_frames, 0)))) {
+    for (std::size_t fi : base::spread_indices(static_cast<std::size_t>(clip.frames), static_cast<std::size_t>(std::max(info.sampled_frames, 0)))) {
       const int f = static_cast<int>(fi);
       plot::FigurePanel p;
       p.label = fmt::format("frame {} ({:.1f}°)", f, clip.frame_error[pv][fi]);

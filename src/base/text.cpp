@@ -61,4 +61,14 @@ std::string quote_token(std::string_view token, std::size_t max_chars) {
   return "'" + escape_control(token.substr(0, max_chars)) + (cut ? "...'" : "'");
 }
 
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
 }  // namespace troupe::base

@@ -21,6 +21,10 @@ std::string escape_control(std::string_view s);
 // (then "..."), control bytes escaped; "end of file" for an empty token.
 std::string quote_token(std::string_view token, std::size_t max_chars = 32);
 
+// A CSV field: `s` as it is, or quoted ("" for a quote) when it holds a
+// comma, quote or newline.
+std::string csv_field(const std::string& s);
+
 // Calls fn(line_number, line) for every line of text: 1-based numbers, the
 // line without its "\n" or "\r\n". A last line without an end counts; an
 // empty text has no lines.

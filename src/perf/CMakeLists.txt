@@ -3,6 +3,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(troupe_perf STATIC
   body_frame.cpp
   calibration.cpp
+  clip_sampling.cpp
   evaluation.cpp
   features.cpp
   global_linear.cpp
@@ -15,6 +16,7 @@ add_library(troupe_perf STATIC
   local_pca_model.cpp
   motion_database.cpp
   pipeline.cpp
+  query_timing.cpp
   sensor_layout.cpp
   pose_smoother.cpp
   sensor_smoother.cpp

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace troupe::app {
+namespace troupe::base {
 
 // `count` indices spread evenly over [0, n): the first, the last and
 // between, ascending, without repeats (all of them when count >= n).
@@ -31,4 +31,4 @@ std::vector<T> spread(const std::vector<T>& v, std::size_t count) {
   return out;
 }
 
-}  // namespace troupe::app
+}  // namespace troupe::base
