@@ -45,6 +45,7 @@ add_subdirectory(src/base)
 add_subdirectory(src/motion)
 add_subdirectory(src/crowd)
 add_subdirectory(src/perf)
+add_subdirectory(src/perf/experiments)
 add_subdirectory(src/gui)
 add_subdirectory(src/app)
 

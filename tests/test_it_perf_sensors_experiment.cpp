@@ -1,5 +1,6 @@
-// run_sensors_experiment (thesis fig. 3.6) with quick = true on the real
-// data: one CSV row per subset with finite numbers, the chart, the finding.
+// The sensors experiment (thesis fig. 3.6) with quick = true on the real
+// data, run through the library: one CSV row per subset with finite numbers,
+// the chart, the finding.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,9 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "app/cmd_perf_experiment_charts.h"
 #include "app/perf_cli.h"
-#include "app/perf_experiment.h"
 #include "perf/evaluation.h"
+#include "perf/experiments/driver.h"
+#include "perf/experiments/experiments.h"
 #include "test_support.h"
 
 using namespace troupe;
@@ -40,7 +43,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 TEST(SensorsExperiment, QuickRunWritesOneRowPerSubsetAChartAndAFinding) {
   TROUPE_REQUIRE_DATA();
   test::ScratchDir dir("sensors-experiment");
-  app::ExperimentContext ctx;
+  perf::experiments::Context ctx;
   ctx.data = test::data_dir();
   const auto project = std::filesystem::path(test::corpus_dir()).parent_path().parent_path();
   ctx.test_clips = perf::read_split_file((project / "splits" / "perf-default.txt").string(), ctx.data);
@@ -48,7 +51,9 @@ TEST(SensorsExperiment, QuickRunWritesOneRowPerSubsetAChartAndAFinding) {
   ctx.out_dir = (dir.path() / "out").string();
   ctx.quick = true;
   ctx.performer = app::default_performer();
-  const app::ExperimentResult r = app::run_sensors_experiment(ctx);
+  const perf::experiments::Outcome r = perf::experiments::run_experiment(perf::experiments::sensors_spec(), ctx);
+  perf::experiments::write_tables_and_finding(r, ctx.out_dir);
+  app::write_experiment_charts(r, ctx.out_dir);
 
   for (const std::string f : {"sensors.csv", "sensors.png", "finding.md"}) {
     EXPECT_NE(std::find(r.files.begin(), r.files.end(), f), r.files.end()) << f;
@@ -95,6 +100,6 @@ TEST(SensorsExperiment, QuickRunWritesOneRowPerSubsetAChartAndAFinding) {
 }
 
 TEST(SensorsExperiment, RefusesAnEmptyContext) {
-  app::ExperimentContext ctx;
-  EXPECT_THROW(app::run_sensors_experiment(ctx), std::exception);
+  perf::experiments::Context ctx;
+  EXPECT_THROW(perf::experiments::run_experiment(perf::experiments::sensors_spec(), ctx), std::exception);
 }

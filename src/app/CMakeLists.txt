@@ -5,17 +5,18 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
 
 add_library(troupe_app_lib STATIC
+  cmd_perf_experiment_charts.cpp
   data_check.cpp
   perf_cli.cpp
-  perf_experiment_sensors.cpp
   perf_report.cpp
   crowd_render.cpp
   plot.cpp
 )
 target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
-# perf_cli.cpp (progress_line, the shared perf options) is in the library so
-# that experiments in it, and their tests, can use it; it registers CLI11 options.
-target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf troupe_crowd
+# perf_cli.cpp (progress_line, the shared perf options) and the experiments'
+# charts are in the library so that the tests can use them; perf_cli registers
+# CLI11 options.
+target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf troupe_perf_experiments troupe_crowd
                       PRIVATE troupe_warnings PkgConfig::CAIRO CLI11::CLI11 fmt::fmt)
 target_compile_definitions(troupe_app_lib PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the default split
 
@@ -36,8 +37,7 @@ add_executable(troupe
   cmd_perf_run.cpp
   cmd_perf_experiment.cpp
   cmd_view.cpp
-  perf_experiments.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(troupe PRIVATE troupe_app_lib troupe_gui troupe_perf troupe_motion fmt::fmt nlohmann_json::nlohmann_json
-                      CLI11::CLI11 troupe_warnings)
+target_link_libraries(troupe PRIVATE troupe_app_lib troupe_gui troupe_perf_experiments troupe_perf troupe_motion fmt::fmt
+                      nlohmann_json::nlohmann_json CLI11::CLI11 troupe_warnings)
