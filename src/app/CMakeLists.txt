@@ -1,14 +1,15 @@
 add_library(troupe_app_lib STATIC
+  cmd_perf_experiment_charts.cpp
   data_check.cpp
   perf_cli.cpp
-  perf_experiment_sensors.cpp
   perf_report.cpp
 )
 target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
-# perf_cli.cpp (progress_line, the shared perf options) is in the library so
-# that experiments in it, and their tests, can use it; it registers CLI11 options.
-target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf_offline troupe_crowd troupe_viz
-                      PRIVATE troupe_warnings CLI11::CLI11 fmt::fmt)
+# perf_cli.cpp (progress_line, the shared perf options) and the experiments'
+# charts are in the library so that the tests can use them; perf_cli registers
+# CLI11 options.
+target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf_offline troupe_perf_experiments troupe_crowd
+                      troupe_viz PRIVATE troupe_warnings CLI11::CLI11 fmt::fmt)
 target_compile_definitions(troupe_app_lib PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the default split
 
 add_executable(troupe
@@ -28,10 +29,8 @@ add_executable(troupe
   cmd_perf_run.cpp
   cmd_perf_experiment.cpp
   cmd_view.cpp
-  perf_experiment_util.cpp
-  perf_experiments.cpp
-  perf_experiments_sweeps.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(troupe PRIVATE troupe_app_lib troupe_crowd_viz troupe_gui troupe_perf_offline troupe_motion fmt::fmt
+target_link_libraries(troupe PRIVATE troupe_app_lib troupe_crowd_viz troupe_gui troupe_perf_experiments troupe_perf_offline
+                      troupe_motion fmt::fmt
                       nlohmann_json::nlohmann_json CLI11::CLI11 troupe_warnings)

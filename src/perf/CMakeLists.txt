@@ -36,11 +36,14 @@ target_link_libraries(troupe_perf PRIVATE ann)
 
 # troupe_perf_offline: what only builds, evaluates or tunes: building and
 # saving motion databases (with the calibration T-pose), synthetic
-# performances, the evaluation protocol. Depends on troupe_perf, never the
+# performances, the evaluation protocol, clip sampling and query timing for
+# the experiments. Depends on troupe_perf, never the
 # reverse.
 add_library(troupe_perf_offline STATIC
+  clip_sampling.cpp
   database_build.cpp
   evaluation.cpp
+  query_timing.cpp
   synthesis.cpp
   t_pose.cpp
 )
