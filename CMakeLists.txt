@@ -48,6 +48,7 @@ add_subdirectory(src/viz)
 add_subdirectory(src/crowd_viz)
 add_subdirectory(src/perf)
 add_subdirectory(src/perf/experiments)
+add_subdirectory(src/perf_viz)
 add_subdirectory(src/gui)
 add_subdirectory(src/app)
 

@@ -6,6 +6,7 @@
 #   crowd     → base, motion          (never perf)
 #   viz       → base, motion          (never a system: perf, crowd)
 #   crowd_viz → base, motion, crowd, viz
+#   perf_viz  → base, motion, perf, viz (never crowd)
 #   gui       → base, motion, perf, crowd
 #   app       → anything below it
 # Nothing but app includes app, and nothing but app includes gui.
@@ -22,6 +23,7 @@ perf:base motion
 crowd:base motion
 viz:base motion
 crowd_viz:base motion crowd viz
+perf_viz:base motion perf viz
 gui:base motion perf crowd
 app:*'
 

@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "app/cmd_perf_experiment_charts.h"
 #include "app/perf_cli.h"
 #include "perf/evaluation.h"
 #include "perf/experiments/driver.h"
 #include "perf/experiments/experiments.h"
+#include "perf_viz/experiment_charts.h"
 #include "test_support.h"
 
 using namespace troupe;
@@ -53,7 +53,7 @@ TEST(SensorsExperiment, QuickRunWritesOneRowPerSubsetAChartAndAFinding) {
   ctx.performer = app::default_performer();
   const perf::experiments::Outcome r = perf::experiments::run_experiment(perf::experiments::sensors_spec(), ctx);
   perf::experiments::write_tables_and_finding(r, ctx.out_dir);
-  app::write_experiment_charts(r, ctx.out_dir);
+  perf_viz::write_experiment_charts(r, ctx.out_dir);
 
   for (const std::string f : {"sensors.csv", "sensors.png", "finding.md"}) {
     EXPECT_NE(std::find(r.files.begin(), r.files.end(), f), r.files.end()) << f;

@@ -1,15 +1,12 @@
 add_library(troupe_app_lib STATIC
-  cmd_perf_experiment_charts.cpp
   data_check.cpp
   perf_cli.cpp
-  perf_report.cpp
 )
 target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
-# perf_cli.cpp (progress_line, the shared perf options) and the experiments'
-# charts are in the library so that the tests can use them; perf_cli registers
-# CLI11 options.
+# perf_cli.cpp (progress_line, the shared perf options) is in the library so
+# that the tests can use it; it registers CLI11 options.
 target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf_offline troupe_perf_experiments troupe_crowd
-                      troupe_viz PRIVATE troupe_warnings CLI11::CLI11 fmt::fmt)
+                      troupe_perf_viz PRIVATE troupe_warnings CLI11::CLI11 fmt::fmt)
 target_compile_definitions(troupe_app_lib PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the default split
 
 add_executable(troupe
@@ -31,6 +28,6 @@ add_executable(troupe
   cmd_view.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(troupe PRIVATE troupe_app_lib troupe_crowd_viz troupe_gui troupe_perf_experiments troupe_perf_offline
+target_link_libraries(troupe PRIVATE troupe_app_lib troupe_crowd_viz troupe_perf_viz troupe_gui troupe_perf_experiments troupe_perf_offline
                       troupe_motion fmt::fmt
                       nlohmann_json::nlohmann_json CLI11::CLI11 troupe_warnings)

@@ -10,7 +10,6 @@
 #include "app/commands.h"
 #include "base/clock.h"
 #include "app/perf_cli.h"
-#include "app/perf_report.h"
 #include "motion/bvh.h"
 #include "motion/data_folder.h"
 #include "base/error.h"
@@ -20,6 +19,7 @@
 #include "perf/sensor_layout.h"
 #include "perf/sensor_stream.h"
 #include "perf/synthesis.h"
+#include "perf_viz/eval_report.h"
 
 namespace troupe::app {
 
@@ -187,10 +187,10 @@ void run_eval(const EvalOptions& o) {
   out["methods"] = jm;
   out["jitter_truth"] = r.truth_jitter;
   if (!o.report.empty()) {
-    ReportInfo info;
+    perf_viz::ReportInfo info;
     info.command = "troupe perf eval --report " + o.report;
     info.db_frames = db.frames;
-    write_eval_report(o.report, db, setup.variants, r, info);
+    perf_viz::write_eval_report(o.report, db, setup.variants, r, info);
     out["report"] = (fs::path(o.report) / "report.md").string();
   }
   if (o.json) {

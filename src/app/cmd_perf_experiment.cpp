@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "app/cmd_perf_experiment_charts.h"
 #include "app/commands.h"
 #include "app/perf_cli.h"
 #include "base/clock.h"
@@ -21,6 +20,7 @@
 #include "perf/evaluation.h"
 #include "perf/experiments/driver.h"
 #include "perf/experiments/experiments.h"
+#include "perf_viz/experiment_charts.h"
 
 namespace troupe::app {
 
@@ -64,7 +64,7 @@ void run_experiment(const ExperimentOptions& o) {
 
   const ex::Outcome r = ex::run_experiment(*spec, ctx);
   ex::write_tables_and_finding(r, ctx.out_dir);
-  write_experiment_charts(r, ctx.out_dir);
+  perf_viz::write_experiment_charts(r, ctx.out_dir);
   const double seconds = base::seconds_since(t0);
 
   const ex::Table& table = r.tables.front();

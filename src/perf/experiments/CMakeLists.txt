@@ -1,6 +1,6 @@
 # The thesis's chapter-3 experiments as data (specs), their one driver and
 # the typed table with its CSV, JSON and terminal renderers. The charts are
-# described here and drawn by the app (no drawing library below it).
+# described here and drawn by src/perf_viz (no drawing library here).
 add_library(troupe_perf_experiments STATIC
   driver.cpp
   experiments.cpp

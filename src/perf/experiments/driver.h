@@ -2,7 +2,7 @@
 // each trial's database, evaluates its variants with perf::evaluate_variants
 // on the held-out clips and fills the typed table; then the spec's charts and
 // finding. Writing the tables and the finding is here too; the charts are
-// drawn by the app.
+// drawn by perf_viz (perf_viz/experiment_charts.h).
 #pragma once
 
 #include <memory>

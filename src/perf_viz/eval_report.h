@@ -23,7 +23,7 @@
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 
-namespace troupe::app {
+namespace troupe::perf_viz {
 
 struct ReportInfo {
   std::string title = "troupe perf eval";
@@ -39,7 +39,4 @@ std::vector<std::string> write_eval_report(const std::string& dir, const perf::M
                                            const std::vector<perf::EvalVariant>& variants,
                                            const perf::EvalResult& result, const ReportInfo& info);
 
-// A CSV field: quoted when it holds a comma, quote or newline.
-std::string csv_field(const std::string& s);
-
-}  // namespace troupe::app
+}  // namespace troupe::perf_viz

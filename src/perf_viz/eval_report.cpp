@@ -1,4 +1,4 @@
-#include "app/perf_report.h"
+#include "perf_viz/eval_report.h"
 
 #include <fmt/core.h>
 
@@ -15,11 +15,11 @@
 #include "viz/figure_strip.h"
 #include "viz/line_chart.h"
 
-namespace troupe::app {
+namespace troupe::perf_viz {
 
 namespace fs = std::filesystem;
 
-std::string csv_field(const std::string& s) { return base::csv_field(s); }
+using base::csv_field;
 
 namespace {
 
@@ -248,4 +248,4 @@ std::vector<std::string> write_eval_report(const std::string& dir, const perf::M
   return w.written;
 }
 
-}  // namespace troupe::app
+}  // namespace troupe::perf_viz

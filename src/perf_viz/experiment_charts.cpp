@@ -1,4 +1,4 @@
-#include "app/cmd_perf_experiment_charts.h"
+#include "perf_viz/experiment_charts.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -9,7 +9,7 @@
 #include "viz/line_chart.h"
 #include "base/error.h"
 
-namespace troupe::app {
+namespace troupe::perf_viz {
 
 namespace ex = perf::experiments;
 
@@ -78,4 +78,4 @@ void write_experiment_charts(const ex::Outcome& o, const std::string& dir) {
   }
 }
 
-}  // namespace troupe::app
+}  // namespace troupe::perf_viz
