@@ -1,5 +1,4 @@
 add_library(troupe_app_lib STATIC
-  data_check.cpp
   perf_cli.cpp
 )
 target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)

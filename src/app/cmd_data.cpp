@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
-#include "app/data_check.h"
 #include "motion/data_folder.h"
 #include "base/error.h"
+#include "crowd/data_check.h"
 
 namespace troupe::app {
 
@@ -27,7 +27,7 @@ struct DataCheckCliOptions {
 
 void run_check(const DataCheckCliOptions& o) {
   const motion::DataFolder folder = motion::locate_data_folder(o.data);
-  DataCheckOptions opts;
+  crowd::DataCheckOptions opts;
   opts.round_trip = o.round_trip;
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   if (tty)
@@ -36,7 +36,7 @@ void run_check(const DataCheckCliOptions& o) {
       if (done == total) fmt::print(stderr, "\r\033[K");
       std::fflush(stderr);
     };
-  const DataCheckReport r = check_data_folder(folder.path, opts);
+  const crowd::DataCheckReport r = crowd::check_data_folder(folder.path, opts);
 
   if (o.json) {
     nlohmann::json j;

@@ -2,6 +2,7 @@ add_library(troupe_crowd STATIC
   cage_binding.cpp
   cage_convert.cpp
   cage_ops.cpp
+  data_check.cpp
   dense_qp.cpp
   temporal_editor.cpp
   track_order.cpp

@@ -1,5 +1,4 @@
-#include "app/data_check.h"
-#include "base/clock.h"
+#include "crowd/data_check.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,12 +6,13 @@
 #include <map>
 #include <set>
 
+#include "base/clock.h"
+#include "base/error.h"
 #include "crowd/obsmat.h"
 #include "motion/bvh.h"
-#include "base/error.h"
 #include "motion/fk.h"
 
-namespace troupe::app {
+namespace troupe::crowd {
 
 namespace fs = std::filesystem;
 
@@ -28,7 +28,7 @@ double round_trip_error(const motion::Clip& clip, const std::string& name) {
 }
 
 // The first id of any group that is not among `known`, or −1.
-long first_unknown_id(const std::vector<crowd::Group>& groups, const std::set<long>& known) {
+long first_unknown_id(const std::vector<Group>& groups, const std::set<long>& known) {
   for (const auto& g : groups)
     for (long id : g)
       if (!known.count(id)) return id;
@@ -64,7 +64,7 @@ DataCheckReport check_data_folder(const std::string& folder, const DataCheckOpti
     ++r.trajectory_files;
     const std::string rel = fs::relative(path, folder).string();
     try {
-      const auto obs = crowd::read_obsmat_file(path);
+      const auto obs = read_obsmat_file(path);
       std::set<long>& ids = ids_by_dir[fs::path(path).parent_path().string()];
       for (const auto& o : obs) ids.insert(o.id);
       r.observations += static_cast<long long>(obs.size());
@@ -93,7 +93,7 @@ DataCheckReport check_data_folder(const std::string& folder, const DataCheckOpti
         }
       } else if (kind == Kind::Groups) {
         ++r.group_files;
-        const auto groups = crowd::read_groups_file(path);
+        const auto groups = read_groups_file(path);
         r.groups += static_cast<long long>(groups.size());
         const auto it = ids_by_dir.find(fs::path(path).parent_path().string());
         if (it == ids_by_dir.end()) {
@@ -114,4 +114,4 @@ DataCheckReport check_data_folder(const std::string& folder, const DataCheckOpti
   return r;
 }
 
-}  // namespace troupe::app
+}  // namespace troupe::crowd

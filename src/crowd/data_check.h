@@ -1,13 +1,17 @@
-// Scanning a data folder: every BVH file parsed (and optionally written and
-// read back), every trajectory file (obsmat.txt) and group file (groups.txt)
-// parsed, group ids checked against their trajectories.
+// Scanning a data folder (`troupe data check`): every BVH file parsed (and
+// optionally written and read back), every trajectory file (obsmat.txt) and
+// group file (groups.txt) parsed, group ids checked against their
+// trajectories. Here because it reads both motion capture (motion) and
+// trajectories (crowd/obsmat.h), and crowd is the lowest module
+// that may read both. A file its reader refuses is a failure in the report,
+// not an exception.
 #pragma once
 
 #include <functional>
 #include <string>
 #include <vector>
 
-namespace troupe::app {
+namespace troupe::crowd {
 
 struct DataFailure {
   std::string file;    // relative to the data folder
@@ -38,4 +42,4 @@ struct DataCheckOptions {
 
 DataCheckReport check_data_folder(const std::string& folder, const DataCheckOptions& options);
 
-}  // namespace troupe::app
+}  // namespace troupe::crowd
