@@ -1,4 +1,5 @@
 add_library(troupe_crowd STATIC
+  bench.cpp
   cage_binding.cpp
   cage_convert.cpp
   cage_ops.cpp

@@ -2,9 +2,9 @@
 // optionally written and read back), every trajectory file (obsmat.txt) and
 // group file (groups.txt) parsed, group ids checked against their
 // trajectories. Here because it reads both motion capture (motion) and
-// trajectories (crowd/obsmat.h), and crowd is the lowest module
-// that may read both. A file its reader refuses is a failure in the report,
-// not an exception.
+// trajectories (crowd/obsmat.h), and crowd is the lowest module that may read
+// both. A file its reader refuses is a failure in the report, not an
+// exception.
 #pragma once
 
 #include <functional>
