@@ -37,9 +37,10 @@ target_link_libraries(troupe_perf PRIVATE ann)
 # troupe_perf_offline: what only builds, evaluates or tunes: building and
 # saving motion databases (with the calibration T-pose), synthetic
 # performances, the evaluation protocol, clip sampling and query timing for
-# the experiments. Depends on troupe_perf, never the
-# reverse.
+# the experiments, the pipeline's speed table (bench). Depends on
+# troupe_perf, never the reverse.
 add_library(troupe_perf_offline STATIC
+  bench.cpp
   clip_sampling.cpp
   database_build.cpp
   evaluation.cpp
