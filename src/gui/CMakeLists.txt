@@ -24,6 +24,7 @@ endif()
 add_library(troupe_gui_core STATIC
   crowd_bodies.cpp
   crowd_editor.cpp
+  crowd_editor_gestures.cpp
   orbit_camera.cpp
   perf_viewer.cpp
   ui_script.cpp)
