@@ -11,13 +11,14 @@ find_package(assimp QUIET)
 foreach(src IN LISTS TROUPE_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  # The picture tests link the drawing libraries alone; every other test the app's library and what is under it.
+  # The picture tests link the drawing libraries alone; every other test the app's library and what is under it
+  # (with the performance system's pictures).
   if(name STREQUAL "test_plot")
     target_link_libraries(${name} PRIVATE troupe_viz)
   elseif(name STREQUAL "test_crowd_render")
     target_link_libraries(${name} PRIVATE troupe_crowd_viz troupe_crowd)
   else()
-    target_link_libraries(${name} PRIVATE troupe_app_lib troupe_perf_offline troupe_crowd troupe_motion)
+    target_link_libraries(${name} PRIVATE troupe_app_lib troupe_perf_viz troupe_perf_offline troupe_crowd troupe_motion)
   endif()
   target_link_libraries(${name} PRIVATE GTest::gtest_main troupe_warnings nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

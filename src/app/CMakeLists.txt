@@ -5,7 +5,7 @@ target_include_directories(troupe_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # perf_cli.cpp (progress_line, the shared perf options) is in the library so
 # that the tests can use it; it registers CLI11 options.
 target_link_libraries(troupe_app_lib PUBLIC troupe_motion troupe_perf_offline troupe_perf_experiments troupe_crowd
-                      troupe_perf_viz PRIVATE troupe_warnings CLI11::CLI11 fmt::fmt)
+                      PRIVATE troupe_warnings CLI11::CLI11 fmt::fmt)
 target_compile_definitions(troupe_app_lib PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # the default split
 
 add_executable(troupe
