@@ -26,16 +26,16 @@ struct CageBenchOptions {
 struct CageBenchRow {
   int characters = 0;
   long long path_points = 0;
-  int cage_vertices = 0;             // boundary vertices of the triangulated cage
-  double solve_ms = 0;               // the local/global iterations of one mouse move
-  double multiply_ms = 0;            // the path update p̂ = Λ·v̂ on `threads` threads
-  double multiply_1t_ms = 0;         // the same on one thread
-  double snapback_ms = 0;            // the release after a drag stretching edges beyond 2×
-  double laplacian_ms = 0;           // the baseline's update, its factorization reused
-  double laplacian_setup_ms = 0;     // the baseline's assembly and factorization at a drag start
-  double precompute_ms = 0;          // the cage editor's factorization at a drag start
-  int snapback_violations = 0;       // edges still beyond the ratio after snapback
-  double snapback_max_ratio = 0;     // the largest edge ratio after snapback
+  int cage_vertices = 0;          // boundary vertices of the triangulated cage
+  double solve_ms = 0;            // the local/global iterations of one mouse move
+  double multiply_ms = 0;         // the path update p̂ = Λ·v̂ on `threads` threads
+  double multiply_1t_ms = 0;      // the same on one thread
+  double snapback_ms = 0;         // the release after a drag stretching edges beyond 2×
+  double laplacian_ms = 0;        // the baseline's update, its factorization reused
+  double laplacian_setup_ms = 0;  // the baseline's assembly and factorization at a drag start
+  double precompute_ms = 0;       // the cage editor's factorization at a drag start
+  int snapback_violations = 0;    // edges still beyond the ratio after snapback
+  double snapback_max_ratio = 0;  // the largest edge ratio after snapback
 
   // Our update per mouse move (solve + multiply), ms.
   double update_ms() const { return solve_ms + multiply_ms; }

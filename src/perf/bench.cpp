@@ -126,7 +126,8 @@ PipelineBenchResult bench_pipeline(const PipelineBenchOptions& o) {
     const Calibration cal = calibrate_stream(db, synth.stream, po.calibration_frames);
     PerformancePipeline pipeline(db, cal, PipelineOptions{});
     for (int f = po.calibration_frames; f < synth.stream.frame_count(); ++f) {
-      const double dt = synth.stream.times[static_cast<std::size_t>(f)] - synth.stream.times[static_cast<std::size_t>(f - 1)];
+      const double dt =
+          synth.stream.times[static_cast<std::size_t>(f)] - synth.stream.times[static_cast<std::size_t>(f - 1)];
       const auto t = Clock::now();
       pipeline.run(synth.stream.frame(f), dt);
       frame_ms.push_back(ms_since(t));
@@ -169,7 +170,8 @@ PipelineBenchResult bench_pipeline(const PipelineBenchOptions& o) {
   res.live_recall_at_8 = sample ? live_hits / (8.0 * static_cast<double>(sample)) : 0;
   res.live_queries_checked = sample;
   progress("", true);
-  const double frame_mean = std::accumulate(frame_ms.begin(), frame_ms.end(), 0.0) / static_cast<double>(frame_ms.size());
+  const double frame_mean =
+      std::accumulate(frame_ms.begin(), frame_ms.end(), 0.0) / static_cast<double>(frame_ms.size());
   res.fps = 1000.0 / frame_mean;
   res.ms_median = base::percentile(frame_ms, 0.5);
   res.ms_p99 = base::percentile(frame_ms, 0.99);

@@ -32,18 +32,18 @@ struct PipelineBenchOptions {
 struct PipelineBenchResult {
   std::int64_t db_frames = 0;
   std::size_t db_clips = 0;
-  std::uintmax_t db_bytes = 0;         // the saved database file
-  double build_ms = 0, load_ms = 0;    // building it, loading it back
-  KnnBackend knn{};                    // the loaded database's back-end
-  double knn_ms = 0;                   // mean k=8 query of the index on noisy database rows
-  double scan_ms = 0;                  // the same queries by the exact scan
-  double recall_at_8 = 0;              // of the index against the scan on those queries, 0..1
-  double live_recall_at_8 = 0;         // of the pipeline's own queries (previous neighbours as hints), 0..1
+  std::uintmax_t db_bytes = 0;       // the saved database file
+  double build_ms = 0, load_ms = 0;  // building it, loading it back
+  KnnBackend knn{};                  // the loaded database's back-end
+  double knn_ms = 0;                 // mean k=8 query of the index on noisy database rows
+  double scan_ms = 0;                // the same queries by the exact scan
+  double recall_at_8 = 0;            // of the index against the scan on those queries, 0..1
+  double live_recall_at_8 = 0;       // of the pipeline's own queries (previous neighbours as hints), 0..1
   std::size_t live_queries_checked = 0;
-  double fit_predict_ms = 0;           // kcca fit on 16 neighbour pairs + one predict, mean
-  std::vector<double> frame_ms;        // #F: one pipeline frame each (calibration frames left out)
-  double ms_median = 0, ms_p99 = 0;    // of frame_ms
-  double fps = 0;                      // 1000 / mean of frame_ms
+  double fit_predict_ms = 0;         // kcca fit on 16 neighbour pairs + one predict, mean
+  std::vector<double> frame_ms;      // #F: one pipeline frame each (calibration frames left out)
+  double ms_median = 0, ms_p99 = 0;  // of frame_ms
+  double fps = 0;                    // 1000 / mean of frame_ms
 };
 
 // Throws base::Error when a clip cannot be read or the database cannot be
