@@ -1,7 +1,9 @@
 add_library(troupe_crowd STATIC
+  bench.cpp
   cage_binding.cpp
   cage_convert.cpp
   cage_ops.cpp
+  data_check.cpp
   dense_qp.cpp
   temporal_editor.cpp
   track_order.cpp
