@@ -14,6 +14,7 @@ PACKAGES=(
   libsdp-dev                                   # crowd: SDP lower bound for the snapback test (CSDP)
   libglfw3-dev libimgui-dev libepoxy-dev       # studio: window, Dear ImGui, OpenGL loading
   xvfb xauth libgl1-mesa-dri                   # studio tests: a virtual display with Mesa's software OpenGL
+  clang libfuzzer-14-dev libomp-dev            # fuzzing the readers (preset "fuzz", scripts/fuzz.sh): libFuzzer, OpenMP for clang
 )
 
 missing=()

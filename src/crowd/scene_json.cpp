@@ -235,7 +235,8 @@ class Reader {
   }
 
   void known(const json& o, const std::string& w, std::initializer_list<const char*> keys) const {
-    for (const auto& [k, v] : o.items()) {
+    for (const auto& item : o.items()) {
+      const std::string& k = item.key();
       if (std::none_of(keys.begin(), keys.end(), [&](const char* key) { return k == key; })) {
         std::string list;
         for (const char* key : keys) list += (list.empty() ? "" : ", ") + std::string(key);

@@ -4,6 +4,7 @@ pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # Debian's libimgui-dev: imgui + stb
 
+if(NOT TROUPE_FUZZ)  # the fuzz targets need the readers in troupe_gui_core only
 # Dear ImGui's GLFW and OpenGL 3 backends ship as sources with libimgui-dev;
 # they are compiled here, from there, without troupe's warning flags.
 set(TROUPE_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH
@@ -19,6 +20,7 @@ target_compile_options(troupe_imgui_backends PRIVATE -w)
 if(TROUPE_SANITIZE)
   target_compile_options(troupe_imgui_backends PRIVATE -fno-sanitize=all)
 endif()
+endif()
 
 # The editor's logic without a window: tests drive it directly.
 add_library(troupe_gui_core STATIC
@@ -30,6 +32,9 @@ add_library(troupe_gui_core STATIC
 target_include_directories(troupe_gui_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(troupe_gui_core PUBLIC troupe_crowd troupe_perf troupe_motion PRIVATE nlohmann_json::nlohmann_json troupe_warnings)
 
+if(TROUPE_FUZZ)
+  return()
+endif()
 add_library(troupe_gui STATIC
   gl_canvas.cpp
   app_window.cpp
