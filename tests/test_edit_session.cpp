@@ -72,7 +72,7 @@ TEST(EditOps, RejectBadScriptsNamingLineAndOp) {
   EXPECT_NE(message("[{\"op\": \"teleport\"}]").find("unknown op \"teleport\""), std::string::npos);
   const std::string steps = message("[\n{\"op\": \"release\"},\n{\"op\": \"drag\", \"cage\": 0, \"steps\": 0,\n \"handles\": [{\"vertex\": 1, \"to\": [0, 0]}]}]");
   EXPECT_NE(steps.find("bad.json:3"), std::string::npos) << steps;
-  EXPECT_NE(steps.find("[1].steps: must be at least 1"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("[1].steps: must be from 1 to 10000, got 0"), std::string::npos) << steps;
   EXPECT_NE(message("[{\"op\": \"drag\", \"cage\": 0, \"handles\": [{\"vertex\": 1}]}]").find("\"to\" or \"by\""),
             std::string::npos);
   EXPECT_NE(message("[{\"op\": \"make_cage\", \"lasso\": [[0, 0], [1, 0], [1, 1]], \"colour\": 2}]").find("unknown key \"colour\""),

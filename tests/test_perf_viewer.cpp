@@ -666,3 +666,23 @@ TEST(ViewScript, CheckedAgainstTheClipAndPlayed) {
 }
 
 }  // namespace
+
+TEST(ViewScript, DeepNestingIsRefusedWithTheFileName) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  try {
+    troupe::gui::parse_view_script(deep, "deep.json");
+    FAIL() << "accepted JSON nested 100000 deep";
+  } catch (const troupe::base::ParseError& e) {
+    EXPECT_EQ(e.file(), "deep.json");
+  }
+}
+
+TEST(ViewScript, VersionOfAnotherTypeIsAParseError) {
+  try {
+    troupe::gui::parse_view_script(R"({"format": "troupe-view-script", "version": {}, "events": []})", "typed.json");
+    FAIL() << "accepted an object as the version";
+  } catch (const troupe::base::ParseError& e) {
+    EXPECT_EQ(e.file(), "typed.json");
+    EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
+  }
+}

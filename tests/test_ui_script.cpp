@@ -188,7 +188,7 @@ TEST(UiScriptParse, ErrorsNameFileLineAndWhatWasExpected) {
   has(error_for(R"({"down": [1, 2], "button": "thumb"})"), "ui.json:3: events[1].button: expected \"left\"");
   has(error_for(R"({"down": [1, 2], "mods": ["super"]})"), "ui.json:3: events[1].mods: expected \"shift\"");
   has(error_for(R"({"key": ""})"), "ui.json:3: events[1].key: expected a non-empty string");
-  has(error_for(R"({"frames": 0})"), "ui.json:3: events[1].frames: expected at least 1 frame");
+  has(error_for(R"({"frames": 0})"), "ui.json:3: events[1].frames: expected 1 … 10000000 frames");
   has(error_for("{}"), "ui.json:3: events[1]: expected an event object");
   has(error_for(R"({"key": "l",})"), "ui.json:3:");  // invalid JSON: still the line
   has(test::error_of([] { gui::parse_ui_script(R"({"format": "troupe-ops", "events": []})", "f.json"); }),
@@ -429,4 +429,30 @@ TEST(UiScriptPlayer, PlayedScriptEqualsCallingTheHandlersDirectly) {
   EXPECT_EQ(played.session().history().size(), static_cast<std::size_t>(drag_steps) + 2u);  // make_cage, drag, moves, release
   EXPECT_TRUE(played.session().history() == direct.session().history());
   EXPECT_EQ(crowd::scene_to_json(played.scene()), crowd::scene_to_json(direct.scene()));
+}
+
+TEST(UiScriptParse, DeepNestingIsRefusedWithTheFileName) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  try {
+    gui::parse_ui_script(deep, "deep.json");
+    FAIL() << "accepted JSON nested 100000 deep";
+  } catch (const base::ParseError& e) {
+    EXPECT_EQ(e.file(), "deep.json");
+    EXPECT_NE(std::string(e.what()).find("deep"), std::string::npos) << e.what();
+  }
+}
+
+TEST(UiScriptParse, FormatOrVersionOfAnotherTypeIsAParseError) {
+  // Found by fuzzing: json::value() threw json's own type_error out of the reader.
+  for (const char* text : {R"({"format": "troupe-ui-script", "version": [1], "events": []})",
+                           R"({"format": 7, "version": 1, "events": []})",
+                           R"({"format": "troupe-ui-script", "version": "1", "events": []})"}) {
+    try {
+      gui::parse_ui_script(text, "typed.json");
+      FAIL() << "accepted " << text;
+    } catch (const base::ParseError& e) {
+      EXPECT_EQ(e.file(), "typed.json");
+      EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
+    }
+  }
 }

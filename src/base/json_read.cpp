@@ -260,4 +260,13 @@ json parse_json_strict(std::string_view text, const std::string& name) {
   return doc;
 }
 
+std::string json_exception_text(const nlohmann::json::exception& e) {
+  std::string_view s = e.what();
+  if (s.substr(0, 16) == "[json.exception.") {
+    const auto end = s.find("] ");
+    if (end != std::string_view::npos) s.remove_prefix(end + 2);
+  }
+  return std::string(s);
+}
+
 }  // namespace troupe::base

@@ -19,6 +19,10 @@ inline constexpr std::size_t kMaxJsonDepth = 256;
 // JSON location of the problem.
 nlohmann::json parse_json_strict(std::string_view text, const std::string& name);
 
+// What a nlohmann::json exception says, without its "[json.exception.type_error.302] " prefix, for readers
+// that turn one escaping from a library call into a ParseError of their file.
+std::string json_exception_text(const nlohmann::json::exception& e);
+
 // Line (1-based) of the value at a JSON location such as
 // "characters[3].path[12]" in text that parsed; 0 when the location is
 // empty or not found.

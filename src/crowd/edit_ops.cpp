@@ -80,11 +80,13 @@ class Reader {
   int whole(const json& j, const std::string& w) const {
     if (!j.is_number_integer()) fail(w, "expected a whole number");
     const auto v = j.get<long long>();
-    if (v < -2147483647LL || v > 2147483647LL) fail(w, "out of range");
+    if (v < -2147483647LL || v > 2147483647LL || (j.is_number_unsigned() && j.get<unsigned long long>() > 2147483647ULL))
+      fail(w, "expected a whole number from -2147483647 to 2147483647");
     return static_cast<int>(v);
   }
   long id(const json& j, const std::string& w) const {
-    if (!j.is_number_integer()) fail(w, "expected a character id (a whole number)");
+    if (!j.is_number_integer() || (j.is_number_unsigned() && j.get<unsigned long long>() > 9'000'000'000'000'000'000ULL))
+      fail(w, "expected a character id (a whole number)");
     return j.get<long>();
   }
   Vec2 point(const json& j, const std::string& w) const {
@@ -97,24 +99,48 @@ class Reader {
     for (std::size_t k = 0; k < j.size(); ++k) p.push_back(point(j[k], w + "[" + std::to_string(k) + "]"));
     return p;
   }
+  // A lasso: a polygon, so at least 3 points (fewer enclose nothing).
+  std::vector<Vec2> lasso(const json& j, const std::string& w) const {
+    std::vector<Vec2> p = points(j, w);
+    if (p.size() < 3)
+      fail(w, "expected a lasso of at least 3 [x, y] points, got " + std::to_string(p.size()));
+    return p;
+  }
+  int frame(const json& j, const std::string& w) const {
+    if (!j.is_number_integer()) fail(w, "expected a scene frame (a whole number)");
+    const long long v = j.get<long long>();
+    if (v < -kMaxScriptFrame || v > kMaxScriptFrame)
+      fail(w, "expected a scene frame within ±" + std::to_string(kMaxScriptFrame) + ", got " + j.dump());
+    return static_cast<int>(v);
+  }
   CageDomain domain(const json& j, const std::string& w) const {
     if (j == "space") return CageDomain::space;
     if (j == "time") return CageDomain::time;
     fail(w, "expected \"space\" or \"time\"");
   }
-  int at_least(const json& o, const char* key, const std::string& w, int def, int lo) const {
+  int between(const json& o, const char* key, const std::string& w, int def, int lo, int hi) const {
     const auto it = o.find(key);
     if (it == o.end()) return def;
-    const int v = whole(*it, dot(w, key));
-    if (v < lo) fail(dot(w, key), std::string("must be at least ") + std::to_string(lo) + ", got " + std::to_string(v));
-    return v;
+    if (!it->is_number_integer()) fail(dot(w, key), "expected a whole number from " + std::to_string(lo) + " to " +
+                                                       std::to_string(hi));
+    const long long v = it->get<long long>();
+    if (v < lo || v > hi)
+      fail(dot(w, key), "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + it->dump());
+    return static_cast<int>(v);
   }
-  double positive(const json& o, const char* key, const std::string& w, double def) const {
+  // A number in (0, hi]; `unit` names what it measures in the messages.
+  double positive(const json& o, const char* key, const std::string& w, double def, double hi, const char* unit) const {
     const auto it = o.find(key);
     if (it == o.end()) return def;
     const double v = number(*it, dot(w, key));
-    if (!(v > 0)) fail(dot(w, key), "must be positive");
+    if (!(v > 0) || v > hi)
+      fail(dot(w, key), std::string("must be positive and at most ") + text(hi) + " " + unit + ", got " + text(v));
     return v;
+  }
+  static std::string text(double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
   }
   bool flag(const json& o, const char* key, const std::string& w, bool def) const {
     const auto it = o.find(key);
@@ -148,6 +174,8 @@ class Reader {
       h.relative = by;
       const json& val = to ? j["to"] : j["by"];
       const std::string vw = dot(w, to ? "to" : "by");
+      if (time && !(val.is_number() && std::isfinite(val.get<double>())))
+        fail(vw, "expected a number of seconds (a time cage moves in time only)");
       h.value = time ? Vec2{number(val, vw), 0} : point(val, vw);
     }
     return h;
@@ -177,7 +205,7 @@ class Reader {
       known(j, w, {"op", "domain", "lasso", "characters", "frames", "margin", "max_vertices"});
       MakeCageOp o;
       if (j.contains("domain")) o.domain = domain(j["domain"], dot(w, "domain"));
-      if (j.contains("lasso")) o.lasso = points(j["lasso"], dot(w, "lasso"));
+      if (j.contains("lasso")) o.lasso = lasso(j["lasso"], dot(w, "lasso"));
       if (j.contains("characters")) {
         const json& c = j["characters"];
         if (!c.is_array()) fail(dot(w, "characters"), "expected an array of character ids");
@@ -187,11 +215,11 @@ class Reader {
       if (j.contains("frames")) {
         const json& f = j["frames"];
         if (!f.is_array() || f.size() != 2) fail(dot(w, "frames"), "expected [first, last] scene frames");
-        o.frame_from = whole(f[0], dot(w, "frames") + "[0]");
-        o.frame_to = whole(f[1], dot(w, "frames") + "[1]");
+        o.frame_from = frame(f[0], dot(w, "frames") + "[0]");
+        o.frame_to = frame(f[1], dot(w, "frames") + "[1]");
       }
-      o.margin = positive(j, "margin", w, o.margin);
-      o.max_vertices = at_least(j, "max_vertices", w, o.max_vertices, 4);
+      o.margin = positive(j, "margin", w, o.margin, kMaxMargin, "(metres or seconds)");
+      o.max_vertices = between(j, "max_vertices", w, o.max_vertices, 4, kMaxCageVertices);
       return o;
     }
     if (n == "delete_cage") {
@@ -203,7 +231,7 @@ class Reader {
       const bool time = n == "time_drag";
       const int c = cage(j, w);
       auto h = handles(j, w, time);
-      const int steps = at_least(j, "steps", w, 10, 1);
+      const int steps = between(j, "steps", w, 10, 1, kMaxDragSteps);
       const bool rel = flag(j, "release", w, true);
       if (time) return TimeDragOp{c, std::move(h), steps, rel};
       return DragOp{c, std::move(h), steps, rel};
@@ -238,24 +266,24 @@ class Reader {
       const json& c = req(j, "cages", w);
       if (!c.is_array() || c.size() != 2) fail(dot(w, "cages"), "expected [a, b]");
       MergeOp o{whole(c[0], dot(w, "cages") + "[0]"), whole(c[1], dot(w, "cages") + "[1]")};
-      o.margin = positive(j, "margin", w, o.margin);
-      o.max_vertices = at_least(j, "max_vertices", w, o.max_vertices, 4);
+      o.margin = positive(j, "margin", w, o.margin, kMaxMargin, "(metres or seconds)");
+      o.max_vertices = between(j, "max_vertices", w, o.max_vertices, 4, kMaxCageVertices);
       return o;
     }
     if (n == "append" || n == "crop") {
       known(j, w, {"op", "cage", "lasso", "margin", "max_vertices"});
       const int c = cage(j, w);
-      auto l = points(req(j, "lasso", w), dot(w, "lasso"));
-      const double m = positive(j, "margin", w, 1.0);
-      const int mv = at_least(j, "max_vertices", w, 40, 4);
+      auto l = lasso(req(j, "lasso", w), dot(w, "lasso"));
+      const double m = positive(j, "margin", w, 1.0, kMaxMargin, "(metres or seconds)");
+      const int mv = between(j, "max_vertices", w, 40, 4, kMaxCageVertices);
       if (n == "append") return AppendOp{c, std::move(l), m, mv};
       return CropOp{c, std::move(l), m, mv};
     }
     if (n == "convert") {
       known(j, w, {"op", "cage", "to", "margin", "max_vertices"});
       ConvertOp o{cage(j, w), domain(req(j, "to", w), dot(w, "to"))};
-      o.margin = positive(j, "margin", w, o.margin);
-      o.max_vertices = at_least(j, "max_vertices", w, o.max_vertices, 4);
+      o.margin = positive(j, "margin", w, o.margin, kMaxMargin, "(metres or seconds)");
+      o.max_vertices = between(j, "max_vertices", w, o.max_vertices, 4, kMaxCageVertices);
       return o;
     }
     if (n == "move_track") {
@@ -283,7 +311,7 @@ class Reader {
     }
     if (n == "resolve_collisions") {
       known(j, w, {"op", "radius"});
-      return ResolveCollisionsOp{positive(j, "radius", w, 0.5)};
+      return ResolveCollisionsOp{positive(j, "radius", w, 0.5, kMaxCollisionRadius, "m")};
     }
     if (n == "undo") {
       known(j, w, {"op"});
@@ -377,7 +405,13 @@ std::string op_name(const EditOp& op) {
                     op);
 }
 
-std::vector<ScriptOp> parse_ops(std::string_view text, const std::string& name) { return Reader(text, name).read(); }
+std::vector<ScriptOp> parse_ops(std::string_view text, const std::string& name) {
+  try {
+    return Reader(text, name).read();
+  } catch (const nlohmann::json::exception& e) {  // a bug of the reader's checks, still the file's error
+    throw base::ParseError(name, 0, "malformed JSON value: " + base::json_exception_text(e));
+  }
+}
 
 std::vector<ScriptOp> load_ops(const std::string& path) { return parse_ops(base::read_file(path), path); }
 

@@ -80,6 +80,7 @@ Vec2 path_tangent(const Character& c, int k) {
 
 void validate(const Scene& s) {
   if (!(std::isfinite(s.fps) && s.fps > 0)) throw SceneError("fps must be positive and finite, got " + num(s.fps), "fps");
+  if (s.fps > kMaxSceneFps) throw SceneError("fps must be at most " + num(kMaxSceneFps) + ", got " + num(s.fps), "fps");
 
   std::unordered_map<long, std::size_t> first_with_id;
   first_with_id.reserve(s.characters.size());
@@ -89,6 +90,10 @@ void validate(const Scene& s) {
     const std::string where = idx("characters", n);
     if (const auto [it, inserted] = first_with_id.emplace(c.id, n); !inserted)
       throw SceneError(name + ": id already used by character " + std::to_string(it->second), where + ".id");
+    if (c.start_frame < -kMaxStartFrame || c.start_frame > kMaxStartFrame)
+      throw SceneError(name + ": start_frame " + std::to_string(c.start_frame) + " is beyond ±" +
+                           std::to_string(kMaxStartFrame) + " frames",
+                       where + ".start_frame");
     if (c.path.size() < 2)
       throw SceneError(name + ": " + plural(c.path.size(), "path point", "path points") + ", expected at least 2",
                        where + ".path");

@@ -74,6 +74,12 @@ struct CageShape {
 
 inline constexpr int kSceneVersion = 1;
 
+// Bounds of a valid scene (validate). Far beyond any real crowd, near enough
+// that frame arithmetic stays in int and work proportional to a frame span
+// (collision resolution, exports) ends in seconds.
+inline constexpr int kMaxStartFrame = 10'000'000;      // |start_frame|, frames
+inline constexpr double kMaxSceneFps = 1000;           // fps
+
 struct Scene {
   double fps = 30;             // scene frames per second
   std::string source;          // where it came from (e.g. "ucy/students03/obsmat.txt"), informational
@@ -132,7 +138,8 @@ class SceneError : public base::Error {
 };
 
 // Throws SceneError naming the first problem: fps not positive and
-// finite, a character with fewer than 2 path points, a time track of
+// finite or above kMaxSceneFps, a start_frame beyond ±kMaxStartFrame, a
+// character with fewer than 2 path points, a time track of
 // another length or not strictly increasing, a non-finite coordinate,
 // time or heading offset, a duplicate id, an interaction naming a
 // character or path point that does not exist (or a character with

@@ -18,9 +18,12 @@ template <class Fail>
 const nlohmann::json& script_event_list(const nlohmann::json& doc, const std::string& format, Fail&& fail) {
   const nlohmann::json* events = &doc;
   if (doc.is_object()) {
-    if (doc.value("format", std::string()) != format)
+    // (json::value() would throw json's own type_error for a format or version of another type.)
+    const auto f = doc.find("format");
+    if (f == doc.end() || !f->is_string() || f->get_ref<const std::string&>() != format)
       fail("", "expected a list of events or {\"format\": \"" + format + "\", \"version\": 1, \"events\": […]}");
-    if (doc.value("version", 0) != 1) fail("version", "expected version 1");
+    const auto v = doc.find("version");
+    if (v == doc.end() || !v->is_number_integer() || v->get<long long>() != 1) fail("version", "expected version 1");
     for (const auto& [key, value] : doc.items())
       if (key != "format" && key != "version" && key != "events") fail(key, "unknown key \"" + key + "\"");
     if (!doc.contains("events")) fail("", "expected \"events\": […]");

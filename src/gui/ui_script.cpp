@@ -138,10 +138,15 @@ class Reader {
       only(e, w, {"drag", "steps", "button", "mods"});
       const json& d = e["drag"];
       if (!d.is_array() || d.size() < 2) fail(w + ".drag", "expected at least 2 points");
+      if (d.size() > 10001) fail(w + ".drag", "expected at most 10001 points (10000 segments)");
       for (std::size_t k = 0; k < d.size(); ++k) ev.points.push_back(point(d[k], w + ".drag[" + std::to_string(k) + "]"));
       if (e.contains("steps")) {
         const long s = whole(e["steps"], w + ".steps");
         if (s < 1 || s > 100000) fail(w + ".steps", "expected 1 … 100000 moves per segment");
+        // The player counts a drag's actions in an int: press, every move, release.
+        if (s * static_cast<long>(d.size() - 1) > 1'000'000)
+          fail(w + ".steps", "expected at most 1000000 moves in all (" + std::to_string(d.size() - 1) + " segments × " +
+                                 std::to_string(s) + " steps)");
         ev.steps = static_cast<int>(s);
       }
       ev.button = button(e, w);
@@ -179,7 +184,7 @@ class Reader {
     if (e.contains("time")) return ev.number = number(single("time", K::time), w + ".time"), ev;
     if (e.contains("frames")) {
       const long n = whole(single("frames", K::frames), w + ".frames");
-      if (n < 1) fail(w + ".frames", "expected at least 1 frame");
+      if (n < 1 || n > 10'000'000) fail(w + ".frames", "expected 1 … 10000000 frames");
       ev.number = static_cast<double>(n);
       return ev;
     }
@@ -205,7 +210,13 @@ class Reader {
 
 }  // namespace
 
-std::vector<UiEvent> parse_ui_script(std::string_view text, const std::string& name) { return Reader(text, name).read(); }
+std::vector<UiEvent> parse_ui_script(std::string_view text, const std::string& name) {
+  try {
+    return Reader(text, name).read();
+  } catch (const nlohmann::json::exception& e) {  // a bug of the reader's checks, still the file's error
+    throw base::ParseError(name, 0, "malformed JSON value: " + base::json_exception_text(e));
+  }
+}
 
 std::vector<UiEvent> load_ui_script(const std::string& path) { return parse_ui_script(base::read_file(path), path); }
 

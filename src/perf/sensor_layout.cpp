@@ -86,7 +86,8 @@ SensorLayout default_layout() {
   return l;
 }
 
-SensorLayout parse_layout_json(std::string_view text, const std::string& name) {
+namespace {
+SensorLayout parse_layout(std::string_view text, const std::string& name) {
   const nlohmann::json j = base::parse_json_strict(text, name);
   if (!j.is_object() || !j.contains("sensors") || !j["sensors"].is_array())
     throw base::ParseError(name, 0, "expected an object with a \"sensors\" array");
@@ -111,6 +112,9 @@ SensorLayout parse_layout_json(std::string_view text, const std::string& name) {
       if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() || !o[2].is_number())
         throw base::ParseError(name, 0, where + ": expected \"offset\" as [x, y, z]");
       site.offset = {o[0].get<double>(), o[1].get<double>(), o[2].get<double>()};
+      for (int k = 0; k < 3; ++k)
+        if (!(std::fabs(site.offset[k]) <= 1e4))
+          throw base::ParseError(name, 0, where + ": \"offset\" must be within ±10000 (cm) on each axis");
     }
     if (s.contains("rotation")) {
       const auto& r = s["rotation"];
@@ -125,6 +129,16 @@ SensorLayout parse_layout_json(std::string_view text, const std::string& name) {
     l.sites.push_back(std::move(site));
   }
   return l;
+}
+
+}  // namespace
+
+SensorLayout parse_layout_json(std::string_view text, const std::string& name) {
+  try {
+    return parse_layout(text, name);
+  } catch (const nlohmann::json::exception& e) {  // a bug of the reader's checks, still the file's error
+    throw base::ParseError(name, 0, "malformed JSON value: " + base::json_exception_text(e));
+  }
 }
 
 SensorLayout read_layout_file(const std::string& path) { return parse_layout_json(base::read_file(path), path); }
