@@ -365,9 +365,22 @@ TEST(MalformedBvhMessages, ControlBytesInJointNamesAreEscaped) {
                            " OFFSET 0 0 0\n";
   const Outcome o = parse_text(text, "escape.bvh");
   ASSERT_TRUE(o.parse_error) << describe(o);
-  EXPECT_EQ(o.line, 7);
+  EXPECT_EQ(o.line, 6);  // the name itself is refused: names reach JSON, glTF and database metadata
+  EXPECT_NE(o.what.find("printable UTF-8"), std::string::npos) << o.what;
   EXPECT_NE(o.what.find("Evil"), std::string::npos) << o.what;
   EXPECT_FALSE(has_control_bytes(o.what)) << o.what;
+}
+
+TEST(MalformedBvhMessages, JointNamesThatAreNotUtf8AreRefused) {
+  for (const char* name : {"bad\xff", "trunc\xc3", "overlong\xc0\xaf", "surrogate\xed\xa0\x80"}) {
+    const std::string text = std::string("HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 0\n JOINT ") + name + "\n";
+    const Outcome o = parse_text(text, "utf8.bvh");
+    ASSERT_TRUE(o.parse_error) << describe(o);
+    EXPECT_EQ(o.line, 6) << o.what;
+    EXPECT_NE(o.what.find("printable UTF-8"), std::string::npos) << o.what;
+  }
+  EXPECT_FALSE(parse_text("HIERARCHY\nROOT H\xc3\xbc" "fte\n{\n OFFSET 0 0 0\n CHANNELS 0\n End Site\n {\n OFFSET 0 1 0\n }\n}\n"
+                          "MOTION\nFrames: 0\nFrame Time: 0.04\n", "ok.bvh").parse_error);
 }
 
 TEST(MalformedBvhJunk, RandomBytesAreParseErrors) {

@@ -1,6 +1,7 @@
 #include "crowd/import.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -19,6 +20,18 @@ namespace {
 using base::for_each_line;
 
 constexpr double kAnnotationInterval = 0.4;  // seconds: ETH and UCY annotate every 0.4 s
+// Resampled path points of a whole import at most: the largest real set
+// (ETH/UCY, 30 fps) has under 10^5; a wrong rate or frame number must not
+// take minutes and gigabytes.
+constexpr long long kMaxImportPoints = 5'000'000;
+constexpr double kMaxSourceFps = 10'000;     // frames per second of a file's frame numbers
+
+// The shortest text of a number ("30", "0.4", "1e+05").
+std::string num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
+  return std::string(buf, r.ptr);
+}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
@@ -218,8 +231,13 @@ std::vector<TrackPoint> parse_trajectory_csv(std::string_view text, const std::s
 
 Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const std::vector<Group>& groups,
                         const ImportOptions& o, ImportReport* report) {
-  if (!(o.fps > 0) || !std::isfinite(o.fps)) throw base::Error("import: the scene fps must be a positive number");
-  if (!(source_fps > 0) || !std::isfinite(source_fps)) throw base::Error("import: the source fps must be a positive number");
+  if (!(o.fps > 0) || !std::isfinite(o.fps) || o.fps > kMaxSceneFps)
+    throw base::Error("import: the scene fps must be a positive number at most " + num(kMaxSceneFps) +
+                      " (--fps), got " + num(o.fps));
+  if (!(source_fps > 0) || !std::isfinite(source_fps) || source_fps > kMaxSourceFps)
+    throw base::Error("import: the rate of the file's frame numbers (--source-fps, or the obsmat frame step) must be "
+                      "above 0 and at most " + num(kMaxSourceFps) + " per second, got " +
+                      num(source_fps));
   if (!(o.interaction_interval_s > 0) || !std::isfinite(o.interaction_interval_s))
     throw base::Error("import: the interaction interval must be a positive number of seconds");
   if (!(o.together_within_m > 0) || !std::isfinite(o.together_within_m))
@@ -234,6 +252,8 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
                    [](const TrackPoint& a, const TrackPoint& b) { return a.id != b.id ? a.id < b.id : a.frame < b.frame; });
   Scene scene;
   scene.fps = o.fps;
+  long long total = 0;
+  double longest_s = 0;
   for (std::size_t k = 0; k < points.size();) {
     Track tr;
     tr.id = points[k].id;
@@ -244,13 +264,32 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
       tr.p.push_back({points[k].x, points[k].y});
     }
     ++rep.pedestrians;
+    if (!tr.t.empty()) {
+      const double span_s = tr.t.back() - tr.t.front();
+      longest_s = std::max(longest_s, span_s);
+      total += static_cast<long long>(std::min(span_s * o.fps, 1e18)) + 1;
+      if (total > kMaxImportPoints)
+        throw base::Error("import: resampled at " + num(o.fps) + " fps the trajectories give more than " +
+                          std::to_string(kMaxImportPoints) + " path points (pedestrian " + std::to_string(tr.id) +
+                          " alone spans " + num(span_s) + " s with the frame numbers at " +
+                          num(source_fps) + " per second); check --fps, --source-fps and the frame numbers");
+      const double last_frame = std::max(std::abs(tr.t.front()), std::abs(tr.t.back())) * o.fps;
+      if (last_frame > kMaxStartFrame)
+        throw base::Error("import: pedestrian " + std::to_string(tr.id) + " is seen at scene frame " +
+                          num(last_frame) + ", beyond ±" +
+                          std::to_string(kMaxStartFrame) + " (frame numbers at " + num(source_fps) +
+                          " per second; check --source-fps and the frame numbers)");
+    }
     Character c;
     c.clip = o.clip;
     if (tr.t.size() >= 2 && resample(tr, o.fps, c)) scene.characters.push_back(std::move(c));
     else ++rep.dropped;
   }
   if (scene.characters.empty())
-    throw base::Error("import: no pedestrian spans two frames at " + std::to_string(o.fps) + " fps");
+    throw base::Error("import: no pedestrian spans two scene frames at " + num(o.fps) +
+                      " fps: with the file's frame numbers at " + num(source_fps) +
+                      " per second the longest track lasts " + num(longest_s) +
+                      " s (check --source-fps and --fps)");
   add_group_interactions(scene, groups, o, rep);
   validate(scene);
   if (report) *report = rep;

@@ -7,6 +7,11 @@
 // Rotation channels multiply in file order (see motion/euler.h), in degrees.
 // Malformed input throws ParseError naming the file, the line and what was
 // expected; the Frames: count must match the frame lines exactly.
+// Bounds (far beyond real capture, near enough that positions computed from
+// them stay finite): joints nest at most kMaxBvhDepth deep, OFFSET and frame
+// values are within ±kMaxBvhValue (translations in the file's units,
+// rotations in degrees), the frame time is within [kMinBvhFrameTime,
+// kMaxBvhFrameTime] seconds.
 //
 // Writer: the skeleton's own channel layout, rotations decomposed back into
 // Euler angles of each joint's channel order (kept continuous from frame to
@@ -20,6 +25,11 @@
 #include "motion/clip.h"
 
 namespace troupe::motion {
+
+inline constexpr int kMaxBvhDepth = 256;
+inline constexpr double kMaxBvhValue = 1e7;
+inline constexpr double kMinBvhFrameTime = 1e-6;
+inline constexpr double kMaxBvhFrameTime = 60;
 
 // Parses BVH text. `source_name` names the input in error messages.
 Clip parse_bvh(std::string_view text, const std::string& source_name);

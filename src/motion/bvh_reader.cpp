@@ -96,7 +96,33 @@ class Parser {
     last_token_line_ = line_;
     if (name.empty()) fail("expected a " + std::string(what) + " name");
     if (name == "{") fail("expected a " + std::string(what) + " name before '{'");
+    // Names reach JSON summaries, glTF and database metadata: printable UTF-8 only.
+    if (!printable_utf8(name))
+      fail("expected a " + std::string(what) + " name of printable UTF-8 characters, got " + base::quote_token(name));
     return name;
+  }
+
+  static bool printable_utf8(std::string_view s) {
+    for (std::size_t i = 0; i < s.size();) {
+      const auto c = static_cast<unsigned char>(s[i]);
+      if (c < 0x80) {
+        if (c < 0x20 || c == 0x7f) return false;
+        ++i;
+        continue;
+      }
+      const int n = c >= 0xf0 ? (c <= 0xf4 ? 3 : -1) : c >= 0xe0 ? 2 : c >= 0xc2 ? 1 : -1;
+      if (n < 0 || s.size() - i <= static_cast<std::size_t>(n)) return false;
+      std::uint32_t cp = c & (n == 1 ? 0x1f : n == 2 ? 0x0f : 0x07);
+      for (int k = 1; k <= n; ++k) {
+        const auto d = static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]);
+        if ((d & 0xc0) != 0x80) return false;
+        cp = (cp << 6) | (d & 0x3f);
+      }
+      if ((n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10ffff)) || (cp >= 0xd800 && cp <= 0xdfff))
+        return false;
+      i += static_cast<std::size_t>(n) + 1;
+    }
+    return true;
   }
 
   void open_brace(const std::string& context) {
@@ -108,6 +134,8 @@ class Parser {
     double v;
     if (!base::parse_finite_double(t, v))
       fail("expected a number for " + std::string(what) + ", got " + base::quote_token(t));
+    if (std::abs(v) > kMaxBvhValue)
+      fail(std::string(what) + " " + std::string(t) + " is beyond ±1e7 (the file's length unit)");
     return v;
   }
 
@@ -159,6 +187,8 @@ class Parser {
       const auto t = next_token();
       if (t == "JOINT") {
         if (sk.joint_count() >= kMaxJoints) fail("more than 100000 joints");
+        if (stack.size() >= static_cast<std::size_t>(kMaxBvhDepth))
+          fail("joints nested more than " + std::to_string(kMaxBvhDepth) + " deep (a real skeleton has fewer than 20 levels)");
         Joint j;
         j.name = rest_of_line_name("JOINT");
         j.parent = stack.back();
@@ -224,6 +254,8 @@ class Parser {
       double dt;
       if (!base::parse_finite_double(num, dt) || dt <= 0)
         fail("expected a positive frame time in seconds after 'Frame Time:', got " + base::quote_token(num));
+      if (dt < kMinBvhFrameTime || dt > kMaxBvhFrameTime)
+        fail("expected a frame time from 1e-06 to 60 seconds after 'Frame Time:', got " + base::quote_token(num));
       clip_.frame_time = dt;
     }
 
@@ -257,6 +289,7 @@ class Parser {
     clip_.translations.reserve(reserve * static_cast<std::size_t>(J));
 
     std::vector<double> values(C);
+    slots_ = &slots;
     std::vector<Quat> rot(static_cast<std::size_t>(J));
     std::vector<Vec3> trans(static_cast<std::size_t>(J));
     long long read = 0;
@@ -317,9 +350,17 @@ class Parser {
              std::to_string(i));
       const char* start = p_;
       while (p_ < end_ && !is_space(*p_)) ++p_;
-      if (!base::parse_finite_double({start, static_cast<std::size_t>(p_ - start)}, values[i]))
+      const std::string_view token{start, static_cast<std::size_t>(p_ - start)};
+      if (!base::parse_finite_double(token, values[i]))
         fail("expected a number for value " + std::to_string(i + 1) + " of frame " + std::to_string(frame + 1) +
-             ", got " + base::quote_token({start, static_cast<std::size_t>(p_ - start)}));
+             ", got " + base::quote_token(token));
+      if (std::abs(values[i]) > kMaxBvhValue) {
+        const Slot& slot = (*slots_)[i];
+        const bool position = is_position(slot.channel);
+        fail("value " + std::to_string(i + 1) + " of frame " + std::to_string(frame + 1) + " (" +
+             (position ? "a translation of joint '" : "a rotation of joint '") + clip_.skeleton.joint(slot.joint).name +
+             "') is " + std::string(token) + ", beyond ±1e7 " + (position ? "(the file's length unit)" : "degrees"));
+      }
     }
     while (p_ < end_ && (is_blank(*p_) || *p_ == '\r')) ++p_;
     if (p_ < end_ && *p_ != '\n')
@@ -359,6 +400,7 @@ class Parser {
   long line_ = 1;
   long last_token_line_ = 1;
   bool brace_on_name_line_ = false;
+  const std::vector<Slot>* slots_ = nullptr;  // of the frame lines, for messages
   Clip clip_;
 };
 

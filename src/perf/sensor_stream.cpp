@@ -94,6 +94,11 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
         throw base::ParseError(name, line, std::string("expected a number for ") + kColumns[i] + ", got " + base::quote_token(f[i]));
     }
     if (!std::isfinite(v[0])) throw base::ParseError(name, line, "expected a finite time");
+    // Bounds far beyond any capture, near enough that velocities and accelerations stay finite.
+    if (std::fabs(v[0]) > 1e7) throw base::ParseError(name, line, "expected a time within ±1e7 s, got " + base::quote_token(f[0]));
+    for (int i = 2; i < 5; ++i)
+      if (std::isfinite(v[i]) && std::fabs(v[i]) > 1e7)
+        throw base::ParseError(name, line, std::string("expected ") + kColumns[i] + " within ±1e7 cm, got " + base::quote_token(f[i]));
     if (f[1].empty()) throw base::ParseError(name, line, "expected a sensor name");
     if (!(v[9] == 0 || v[9] == 1)) throw base::ParseError(name, line, "expected valid to be 0 or 1, got " + base::quote_token(f[9]));
     const std::string sensor(f[1]);
@@ -103,6 +108,8 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
       if (!s.times.empty() && !(v[0] > frame_time))
         throw base::ParseError(name, line, "time " + std::string(f[0]) + " does not increase (previous frame at " +
                                          std::to_string(frame_time) + ")");
+      if (!s.times.empty() && v[0] - frame_time < 1e-6)
+        throw base::ParseError(name, line, "time " + std::string(f[0]) + " is less than a microsecond after the previous frame");
       if (!s.times.empty()) {
         close_frame(frame_line);
         first_frame_done = true;
