@@ -2,6 +2,7 @@
 // check, their JSON output and their error messages.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -152,4 +153,74 @@ TEST(Cli, EverySubcommandHasHelp) {
   const auto r = run_troupe("--help");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.output.find("convert"), std::string::npos);
+}
+
+namespace {
+
+// An out-of-range number option: status 1, the prefix, the option, the
+// range and the value, and none of CLI11's 309-digit limits.
+void expect_range_error(const std::string& args, const std::string& option, const std::string& value) {
+  const auto r = run_troupe(args);
+  EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find("troupe: error: " + option + ": expected "), std::string::npos) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find("got " + value), std::string::npos) << args << "\n" << r.output;
+  EXPECT_EQ(r.output.find("179769"), std::string::npos) << args << "\n" << r.output;
+  EXPECT_LT(r.output.size(), 400u) << r.output;
+}
+
+}  // namespace
+
+TEST(Cli, NumberOptionsOutOfRangeAreErrorsWithTheRange) {
+  expect_range_error("convert in.bvh out.bvh --fps nan", "--fps", "nan");
+  expect_range_error("convert in.bvh out.bvh --fps 0", "--fps", "0");
+  expect_range_error("convert in.bvh out.bvh --fps 1e300", "--fps", "1e300");
+  expect_range_error("perf reconstruct --db x.db --out y.bvh --calibration-seconds -1", "--calibration-seconds", "-1");
+  expect_range_error("perf reconstruct --db x.db --out y.bvh --bases 1000000000", "--bases", "1000000000");
+  expect_range_error("perf reconstruct --db x.db --out y.bvh --latency-frames 1000000000", "--latency-frames",
+                     "1000000000");
+  expect_range_error("crowd import t.csv --out s.json --fps 1e5", "--fps", "1e5");
+  expect_range_error("crowd import t.csv --out s.json --source-fps 1e9", "--source-fps", "1e9");
+  const auto r = run_troupe("convert in.bvh");  // a missing argument is an error like the others
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("troupe: error: "), std::string::npos) << r.output;
+}
+
+TEST(Cli, BvhValuesThatOverflowPositionsAreRefused) {
+  troupe::test::ScratchDir dir("cli-bvh-huge");
+  std::ofstream(dir.file("huge.bvh")) << "HIERARCHY\nROOT hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition "
+                                         "Zposition\n  End Site\n  {\n    OFFSET 0 1 0\n  }\n}\nMOTION\nFrames: 2\n"
+                                         "Frame Time: 0.0333333\n0 0 0\n1e308 0 0\n";
+  const auto r = run_troupe("info " + dir.file("huge.bvh"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("troupe: error: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("huge.bvh:15: value 1 of frame 2 (a translation of joint 'hips')"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("inf"), std::string::npos) << r.output;
+}
+
+TEST(Cli, SceneStartFramesFarOutAreRefusedInsteadOfRunningForMinutes) {
+  troupe::test::ScratchDir dir("cli-scene-far");
+  std::ofstream(dir.file("ops.json")) << R"([{"op": "resolve_collisions", "radius": 0.5}])";
+  for (const char* f : {"-2147483648", "1000000000"}) {
+    std::ofstream(dir.file("far.json"))
+        << R"({"format": "troupe-scene", "version": 1, "fps": 30, "characters": [
+  {"id": 1, "start_frame": 0, "path": [[0, 0], [1, 0]], "time": [0, 0.1]},
+  {"id": 2, "start_frame": )" << f << R"(, "path": [[0, 0], [1, 0]], "time": [0, 0.1]}]})";
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = run_troupe("crowd edit " + dir.file("far.json") + " --ops " + dir.file("ops.json") + " --out " +
+                              dir.file("out.json"));
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("far.json:3: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("start_frame"), std::string::npos) << r.output;
+  }
+  std::ofstream(dir.file("near.json"))
+      << R"({"format": "troupe-scene", "version": 1, "fps": 30, "characters": [
+  {"id": 1, "start_frame": 0, "path": [[0, 0], [1, 0]], "time": [0, 0.1]}]})";
+  std::ofstream(dir.file("steps.json"))
+      << R"([{"op": "make_cage", "characters": [1]}, {"op": "drag", "cage": 0, "steps": 1000000000, "handles": [{"vertex": 0, "by": [1, 0]}]}])";
+  const auto r = run_troupe("crowd edit " + dir.file("near.json") + " --ops " + dir.file("steps.json") + " --out " +
+                            dir.file("out.json"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("steps: must be from 1 to 10000"), std::string::npos) << r.output;
 }

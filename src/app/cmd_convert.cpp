@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "motion/bvh.h"
 #include "base/error.h"
@@ -54,10 +55,10 @@ void register_convert(CLI::App& app) {
   auto* cmd = app.add_subcommand("convert", "Read a BVH file, optionally slice, mirror and resample it, write BVH.");
   cmd->add_option("in", o->in, "Input BVH file")->required();
   cmd->add_option("out", o->out, "Output BVH file (written atomically)")->required();
-  cmd->add_option("--from", o->from, "First frame to keep (0-based, inclusive)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--to", o->to, "Frame to stop before (0-based, exclusive)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--from", o->from, "First frame to keep (0-based, inclusive)")->check(between(0, 1e9, "a frame index"));
+  cmd->add_option("--to", o->to, "Frame to stop before (0-based, exclusive)")->check(between(0, 1e9, "a frame index"));
   cmd->add_flag("--mirror", o->mirror, "Swap left and right (joints paired by name, e.g. Hand_L/Hand_R)");
-  cmd->add_option("--fps", o->fps, "Resample to this frame rate (slerp between frames)")->check(CLI::PositiveNumber);
+  cmd->add_option("--fps", o->fps, "Resample to this frame rate (slerp between frames)")->check(above(0, 1000, "a frame rate (frames per second)"));
   cmd->add_flag("--verify", o->verify, "Read the written file back and check joint positions match to 1e-4");
   cmd->footer("Operations apply in the order slice, mirror, resample.\n"
               "Example:\n  troupe convert walk.bvh walk_mirrored_60.bvh --from 10 --to 70 --mirror --fps 60 --verify");

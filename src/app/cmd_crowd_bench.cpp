@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/clock.h"
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "crowd/cage.h"
 #include "crowd/cage_binding.h"
@@ -182,7 +183,7 @@ void run_table(const BenchCliOptions& o) {
                    {"speedup_vs_laplacian_full", (r.laplacian_setup_ms + r.laplacian_ms) / (r.solve_ms + r.multiply_ms)},
                    {"snapback_violated_edges", r.snapback_violations},
                    {"snapback_max_ratio", r.snapback_max_ratio}});
-    fmt::print("{}\n", nlohmann::json{{"repeats", o.repeats}, {"rows", j}}.dump(2));
+    fmt::print("{}\n", nlohmann::json{{"repeats", o.repeats}, {"rows", j}}.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("thesis table 4.2 (each figure the mean of {}; ms per mouse move unless said)\n", o.repeats);
@@ -217,7 +218,7 @@ void run_collisions(const BenchCliOptions& o) {
                                       {"max_deviation_m", st.max_deviation_m},
                                       {"iterations", st.iterations},
                                       {"converged", st.converged}}
-                                .dump(2));
+                                .dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("fig. 4.8 scene: {} characters crossing from four directions, r = {} m\n", scene.characters.size(),
@@ -234,7 +235,7 @@ void register_crowd_bench(CLI::App& crowd) {
   auto o = std::make_shared<BenchCliOptions>();
   auto* cmd = crowd.add_subcommand("bench", "Time the cage editor against the thesis's table 4.2, or collision avoidance.");
   cmd->add_flag("--collisions", o->collisions, "Run the fig. 4.8 scene (100 characters crossing) instead");
-  cmd->add_option("--repeats", o->repeats, "Measurements averaged per figure")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--repeats", o->repeats, "Measurements averaged per figure")->capture_default_str()->check(between(1, 1000, "a number of repeats"));
   cmd->add_option("--threads", o->threads, "Threads for the path update (0 = all cores)")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print JSON: {\"rows\": [...]} (or the collision figures)");
   cmd->footer("Examples:\n  troupe crowd bench\n  troupe crowd bench --collisions --json");

@@ -98,7 +98,7 @@ void run_edit(const EditCliOptions& o) {
   crowd::save_scene(session.scene(), o.out);
   if (!o.history.empty()) base::write_file_atomic(o.history, crowd::ops_to_json(session.history()));
   if (o.json) {
-    fmt::print("{}\n", nlohmann::json{{"out", o.out}, {"ops", reports}}.dump(2));
+    fmt::print("{}\n", nlohmann::json{{"out", o.out}, {"ops", reports}}.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("wrote {}: {} characters, {} cages{}\n", o.out, session.scene().characters.size(),

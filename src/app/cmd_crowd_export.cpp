@@ -127,7 +127,7 @@ void run_export(const ExportCliOptions& o) {
                      {"foot_sliding_before_cm_s", before},
                      {"foot_sliding_after_cm_s", after},
                      {"per_character", per}};
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   if (!results.empty()) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "crowd/generate.h"
 #include "crowd/proximity.h"
@@ -60,7 +61,7 @@ void run_generate(const GenerateCliOptions& o) {
                      {"colliding_pairs", pairs},
                      {"collision_radius_m", kCollisionRadius},
                      {"bounds_m", {x0, y0, x1, y1}}};
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("{} (seed {}): {} characters, {} path points at {:g} fps, {:.1f} s, {:.1f} x {:.1f} m\n", o.kind,
@@ -81,7 +82,7 @@ void register_crowd_generate(CLI::App& crowd) {
   cmd->add_option("--out", o->out, "Scene file to write (JSON)")->required();
   cmd->add_option("--fps", o->generate.fps, "Scene frame rate (the table-4.2 kinds keep their path point counts)")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 1000.0));
+      ->check(between(1, 1000, "a scene frame rate"));
   cmd->add_option("--seed", o->generate.seed, "Seed of the random layout, speeds and wander")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print a JSON summary");
   cmd->footer("Example:\n  troupe crowd generate crossing --out crossing.json");

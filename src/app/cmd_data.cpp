@@ -58,7 +58,7 @@ void run_check(const DataCheckCliOptions& o) {
     for (const auto& x : r.failures) f.push_back({{"file", x.file}, {"reason", x.reason}});
     j["failures"] = std::move(f);
     j["seconds"] = r.seconds;
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     fmt::print("data folder       {} (found by {})\n", r.folder, folder.source);
     fmt::print("BVH files         {}, {} frames ({:.1f} min of motion)\n", r.bvh_files, r.frames,

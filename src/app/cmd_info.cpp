@@ -39,7 +39,7 @@ void run_info(const InfoOptions& o) {
       names.push_back({{"name", jt.name},
                        {"parent", jt.parent < 0 ? std::string() : clip.skeleton.joint(jt.parent).name}});
     j["joint_names"] = std::move(names);
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("file      {}\n", o.file);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "base/clock.h"
 #include "app/perf_cli.h"
@@ -67,7 +68,7 @@ void run_build_db(const BuildDbOptions& o) {
     nlohmann::json j{{"db", o.out},           {"clips", db.clips.size()},      {"db_frames", db.frames},
                      {"query_dim", db.space.query_dim()}, {"knn", db.knn_backend}, {"build_s", build_s},
                      {"bytes", size},         {"weights", perf::feature_weights_text(db.space.weights)}};
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     fmt::print("wrote {}: {} frames from {} clips{}, {} sensors, query dimension {}, k-NN index '{}', {:.1f} MB, built in {:.1f} s\n",
                o.out, db.frames, db.clips.size(), o.mirror ? " (with mirrored copies)" : "", db.layout.size(),
@@ -120,7 +121,7 @@ void run_reconstruct(const ReconstructOptions& o) {
                  "jitter {:.0f} (truth {:.0f}) cm/s³; {:.3f} ms/frame median, {:.3f} p99\n",
                  m.mjae_deg, m.mpjpe_cm, m.ee_cm, m.jitter, m.jitter_truth, m.ms_median, m.ms_p99);
   }
-  if (o.json) fmt::print("{}\n", j.dump(2));
+  if (o.json) fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   else fmt::print("wrote {}: {} frames ({}{})\n", o.out, r.clip.frame_count(), o.pipeline.method,
                   r.held_frames ? fmt::format(", {} frames held for missing sensors", r.held_frames) : "");
 }
@@ -184,7 +185,7 @@ void run_eval(const EvalOptions& o) {
     out["report"] = (fs::path(o.report) / "report.md").string();
   }
   if (o.json) {
-    fmt::print("{}\n", out.dump(2));
+    fmt::print("{}\n", out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("{:<14} {:>9} {:>9} {:>11} {:>10.0f}\n", "ground truth", "", "", "", r.truth_jitter);
@@ -219,7 +220,8 @@ void register_perf(CLI::App& app) {
     cmd->add_option("--db", o->db, "Motion database (troupe perf build-db)")->required();
     cmd->add_option("--sensors", o->sensors, "Sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid); starts with the calibration hold");
     cmd->add_option("--calibration-seconds", o->calibration_s, "Length of the calibration hold at the start of --sensors")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(above(0, 600, "a calibration hold in seconds"));
     cmd->add_option("--from-bvh", o->from_bvh, "Synthesise the sensors of a performer acting out this clip");
     cmd->add_option("--sensors-out", o->sensors_out, "Where to write the synthesised sensors (default: OUT.sensors.csv)");
     cmd->add_option("--out", o->out, "Reconstructed BVH to write")->required();
@@ -241,7 +243,7 @@ void register_perf(CLI::App& app) {
     cmd->add_option("--report", o->report, "Write a report folder: report.md, CSVs, PNG plots and pose pictures");
     cmd->add_option("--max-frames", o->max_frames, "Use at most this many frames of each clip (0: all)")
         ->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(between(0, 1e9, "a number of frames (0: all)"));
     add_pipeline_options(*cmd, o->pipeline);
     add_performer_options(*cmd, o->performer);
     cmd->footer("Examples:\n  troupe perf eval --json\n  troupe perf eval --db perf.db --report eval-report");

@@ -192,7 +192,7 @@ void run_bench(const BenchOptions& o) {
                      {"model_fit_predict_ms", fit_ms}, {"frames_timed", frame_ms.size()},
                      {"ms_median", median},           {"ms_p99", p99},
                      {"fps", fps}};
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("troupe perf bench: one core, database of {}\n\n",

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "base/clock.h"
 #include "app/perf_cli.h"
@@ -182,7 +183,7 @@ void run_experiment(const ExperimentOptions& o) {
     const nlohmann::json j{{"experiment", o.name},   {"out_dir", ctx.out_dir}, {"quick", o.quick},
                            {"files", r.files},       {"rows", csv_rows_json(csv)},
                            {"finding", r.finding},   {"seconds", seconds}};
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   // The table: the label, the main metrics and any median time column.
@@ -233,7 +234,7 @@ void register_perf_experiment(CLI::App& perf) {
   cmd->add_flag("--quick", o->quick, "A few clips and frames, fewer variants and a small database (for tests)");
   cmd->add_flag("--json", o->json, "Print one JSON object: experiment, rows [{label, metrics...}], finding, files");
   o->max_frames_option = cmd->add_option("--max-frames", o->max_frames, "Use at most this many frames of each test clip (0: all; --quick: 150)")
-                             ->check(CLI::NonNegativeNumber);
+                             ->check(between(0, 1e9, "a number of frames (0: all)"));
   add_pipeline_options(*cmd, o->pipeline);
   std::string footer = "Experiments:\n";
   for (const auto& e : experiments()) footer += fmt::format("  {:<10} {}\n", e.name, e.summary);

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "base/clock.h"
 #include "base/stats.h"
@@ -135,7 +136,7 @@ void run_perf_run(const RunOptions& o) {
                      {"held_frames", held},      {"method", o.pipeline.method},
                      {"pipeline_ms_median", pipe_med}, {"pipeline_ms_p99", pipe_p99}};
     if (!o.out.empty()) j["out"] = o.out;
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("{} frames in {:.2f} s: {:.1f} fps{}; pipeline median {:.3f} ms, p99 {:.3f} ms; latency median {:.3f} ms, "
@@ -156,7 +157,9 @@ void register_perf_run(CLI::App& perf) {
   cmd->add_option("--db", o->db, "Motion database (troupe perf build-db)")->required();
   cmd->add_option("--sensors", o->sensors, "Sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid); starts with the calibration hold")
       ->required();
-  cmd->add_option("--calibration-seconds", o->calibration_s, "Length of the calibration hold at the start")->capture_default_str();
+  cmd->add_option("--calibration-seconds", o->calibration_s, "Length of the calibration hold at the start")
+      ->capture_default_str()
+      ->check(above(0, 600, "a calibration hold in seconds"));
   cmd->add_flag("--realtime", o->realtime, "Deliver frames at their capture times (else as fast as possible)");
   cmd->add_option("--speed", o->speed, "With --realtime: play the stream this many times faster")->capture_default_str();
   cmd->add_option("--out", o->out, "Also write the poses as BVH");

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <memory>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/perf_cli.h"
 #include "gui/perf_viewer_app.h"
@@ -24,21 +25,22 @@ void register_view(CLI::App& app) {
                   "hold; no ground truth");
   cmd->add_option("--data", o->files.data, "Data folder for a relative --from-bvh (default: $TROUPE_DATA, else ../shared/data)");
   cmd->add_option("--calibration-seconds", o->files.calibration_s, "Length of the calibration hold at the start of --sensors")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(above(0, 600, "a calibration hold in seconds"));
   cmd->add_option("--frame", o->frame, "Frame to start at, 0-based, counted after the calibration hold")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(between(0, 1e9, "a frame index"));
   cmd->add_option("--script", o->script,
                   "View script to play, one event a frame: a JSON list of {\"frame\": F}, {\"method\": M}, "
                   "{\"orbit\": [yaw_deg, pitch_deg]}, {\"zoom\": factor (> 1: closer)}, {\"frames\": N}, {\"screenshot\": \"f.png\"}, "
                   "{\"play\": true}; closes after it");
   cmd->add_option("--screenshot", o->screenshot, "PNG of the window when the run ends (the run then ends by itself)");
   cmd->add_option("--frames", o->frames, "Close after this many drawn frames (after the script, if any)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(between(0, 1e7, "a number of frames"));
   cmd->add_flag("--bench", o->bench,
                 "Print a table at the end: frames drawn, frame time and pipeline latency (median, 95th percentile), renderer");
-  cmd->add_option("--width", o->width, "Window width, pixels")->capture_default_str()->check(CLI::Range(320, 8192));
-  cmd->add_option("--height", o->height, "Window height, pixels")->capture_default_str()->check(CLI::Range(240, 8192));
+  cmd->add_option("--width", o->width, "Window width, pixels")->capture_default_str()->check(between(320, 8192, "a width in pixels"));
+  cmd->add_option("--height", o->height, "Window height, pixels")->capture_default_str()->check(between(240, 8192, "a height in pixels"));
   add_pipeline_options(*cmd, o->files.pipeline);
   add_performer_options(*cmd, o->files.performer);
   cmd->footer(

@@ -23,7 +23,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version end here too (status 0); every mistake on the
+    // command line is an error like any other: the prefix, the message, status 1.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    fmt::print(stderr, "troupe: error: {}\nRun with --help for more information.\n", e.what());
+    return 1;
   } catch (const troupe::base::Error& e) {
     fmt::print(stderr, "troupe: error: {}\n", e.what());
     return 1;

@@ -1,3 +1,4 @@
+#include "app/cli_checks.h"
 #include "app/perf_cli.h"
 
 #include <CLI/CLI.hpp>
@@ -50,15 +51,17 @@ void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o) {
   cmd.add_option("--drift-cm-s", o.drift_cm_per_s, "Sensor position drift, cm/s")->capture_default_str();
   cmd.add_option("--drift-deg-s", o.drift_deg_per_s, "Sensor yaw drift, degrees/s")->capture_default_str();
   cmd.add_option("--dropouts-per-s", o.dropouts_per_s, "Tracking losses per second per sensor")->capture_default_str();
-  cmd.add_option("--latency-frames", o.latency_frames, "Sensor latency, frames")->capture_default_str();
+  cmd.add_option("--latency-frames", o.latency_frames, "Sensor latency, frames")->capture_default_str()->check(between(0, 1000, "a latency in frames"));
   cmd.add_option("--seed", o.seed, "Random seed of the synthetic performer")->capture_default_str();
 }
 
 void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
   cmd.add_option("--method", o.method, "kcca (default), knn_blend, local_pca, local_linear, global_linear or ik")
       ->capture_default_str();
-  cmd.add_option("-k,--neighbors", o.k, "Nearest database frames per query (1-8)")->capture_default_str();
-  cmd.add_option("--bases", o.model.bases, "Kernel CCA bases / PCA components")->capture_default_str();
+  cmd.add_option("-k,--neighbors", o.k, "Nearest database frames per query (1-8)")->capture_default_str()->check(between(1, 8, "a number of neighbours"));
+  cmd.add_option("--bases", o.model.bases, "Kernel CCA bases / PCA components")
+      ->capture_default_str()
+      ->check(between(1, 100, "a number of bases"));
   cmd.add_option("--sigma-scale", o.model.sigma_scale, "Gaussian kernel width ÷ the spread of the training inputs")
       ->capture_default_str();
   cmd.add_option("--kcca-reg", o.model.kcca_regularization, "Kernel CCA regularisation κ (relative)")->capture_default_str();
