@@ -2,9 +2,13 @@
 // refused with a clear reason.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
+#include <limits>
+#include <stdexcept>
 
 #include "base/error.h"
+#include "base/checksum.h"
 #include "base/file_io.h"
 #include "perf/motion_database.h"
 #include "test_support.h"
@@ -129,4 +133,95 @@ TEST(MotionDatabase, MissingJointErrorNamesTheJointTheSensorAndTheClip) {
     EXPECT_NE(what.find("no joint Wing_L (sensor hand_l)"), std::string::npos) << what;
     EXPECT_NE(what.find("dataset-1_walk_normal_001.bvh"), std::string::npos) << what;
   }
+}
+
+namespace {
+
+// The sections of a database file by tag ("META", "QURY", …), and the file
+// put back together with a valid header, so a test can damage one section
+// and reach the checks behind the checksum.
+struct Sections {
+  std::string head;  // magic, version, byte-order mark
+  std::vector<std::pair<std::string, std::string>> list;
+
+  explicit Sections(const std::string& file) : head(file.substr(0, 16)) {
+    for (std::size_t o = 32; o + 12 <= file.size();) {
+      std::uint64_t len;
+      std::memcpy(&len, file.data() + o + 4, 8);
+      list.emplace_back(file.substr(o, 4), file.substr(o + 12, len));
+      o += 12 + len;
+    }
+  }
+  std::string& operator[](const std::string& tag) {
+    for (auto& [t, body] : list)
+      if (t == tag) return body;
+    throw std::runtime_error("no section " + tag);
+  }
+  std::string file() const {
+    std::string payload;
+    for (const auto& [t, body] : list) {
+      const std::uint64_t len = body.size();
+      payload += t + std::string(reinterpret_cast<const char*>(&len), 8) + body;
+    }
+    const std::uint64_t size = payload.size(), sum = troupe::base::checksum64(payload.data(), payload.size());
+    return head + std::string(reinterpret_cast<const char*>(&size), 8) + std::string(reinterpret_cast<const char*>(&sum), 8) +
+           payload;
+  }
+};
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+}  // namespace
+
+TEST(MotionDatabase, DamageBehindTheChecksumIsRefusedNamingTheFieldOrSection) {
+  TROUPE_REQUIRE_DATA();
+  perf::DatabaseBuildOptions o;
+  o.knn_backend = "hnsw";
+  const perf::MotionDatabase db =
+      perf::build_database(std::vector<std::string>{three_clips()[1]}, perf::default_layout(), o);
+  test::ScratchDir dir("dbsections");
+  const std::string good = dir.file("good.db");
+  perf::save_database(db, good);
+  const Sections sections(troupe::base::read_file(good));
+  const std::string meta = Sections(sections)["META"];
+  const std::string frames = "\"frames\":" + std::to_string(db.frames);
+  auto with_meta = [&](const std::string& name, const std::string& m) {
+    Sections s = sections;
+    s["META"] = m;
+    const std::string p = dir.file(name);
+    std::ofstream(p, std::ios::binary) << s.file();
+    return p;
+  };
+  expect_refused(with_meta("frames.db", replaced(meta, frames, "\"frames\":4611686018427387904")),
+                 "damaged metadata: frames: expected a whole number from 0 to 100000000");
+  expect_refused(with_meta("frame_time.db", replaced(meta, "\"frame_time\":", "\"frame_time\":-1,\"x\":")),
+                 "frame_time: expected a number");
+  expect_refused(with_meta("reference.db", replaced(meta, "\"reference\":[[", "\"reference\":[[7,")),
+                 "damaged metadata: reference: expected an array of 4 numbers");
+  expect_refused(with_meta("clips.db", replaced(meta, "\"first\":0", "\"first\":-5")), "damaged metadata: first");
+  expect_refused(with_meta("layout.db", replaced(meta, "\"layout\":", "\"layout\":[],\"y\":")), "(layout)");
+  for (const std::string& m : {replaced(meta, "\"layout\":", "\"layout\":[],\"y\":"), std::string("[1, 2]")}) {
+    try {
+      perf::load_database(with_meta("typed.db", m));
+    } catch (const troupe::base::Error& e) {
+      EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
+    }
+  }
+
+  Sections nan_floats = sections;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(nan_floats["OUTP"].data() + 4 * 10, &nan, 4);
+  std::ofstream(dir.file("nan.db"), std::ios::binary) << nan_floats.file();
+  expect_refused(dir.file("nan.db"), "output section: value 10 of frame 0 is not finite");
+
+  Sections bad_index = sections;
+  std::string& knn = bad_index["KNNI"];
+  for (std::size_t k = knn.size() / 2; k < knn.size(); k += 7) knn[k] = static_cast<char>(knn[k] ^ 0x5a);
+  std::ofstream(dir.file("knn.db"), std::ios::binary) << bad_index.file();
+  expect_refused(dir.file("knn.db"), "k-NN index: knn hnsw");
 }

@@ -131,12 +131,12 @@ class Reader {
   std::string_view rest() const { return bytes_.substr(pos_); }
   void expect_end() const {
     if (pos_ != bytes_.size())
-      throw std::runtime_error("knn " + std::string(who_) + ": serialized data has trailing bytes");
+      throw base::Error("knn " + std::string(who_) + ": serialized data has trailing bytes");
   }
 
  private:
   [[noreturn]] void truncated() const {
-    throw std::runtime_error("knn " + std::string(who_) + ": serialized data is truncated");
+    throw base::Error("knn " + std::string(who_) + ": serialized data is truncated");
   }
   std::string_view bytes_;
   std::string_view who_;
@@ -161,19 +161,19 @@ std::string_view unseal(std::string_view bytes, const char (&magic)[9], std::int
   char m[8];
   r.get_array(m, 8);
   if (std::memcmp(m, magic, 8) != 0)
-    throw std::runtime_error("knn " + std::string(who) + ": serialized data is not a " + std::string(who) +
+    throw base::Error("knn " + std::string(who) + ": serialized data is not a " + std::string(who) +
                              " index");
   const auto sn = r.get<std::int64_t>();
   const auto sdim = r.get<std::int64_t>();
   if (sn != n || sdim != dim)
-    throw std::runtime_error("knn " + std::string(who) + ": index was built over " + std::to_string(sn) +
+    throw base::Error("knn " + std::string(who) + ": index was built over " + std::to_string(sn) +
                              " points of dimension " + std::to_string(sdim) + ", restored over " +
                              std::to_string(n) + " of " + std::to_string(dim));
   const auto size = r.get<std::uint64_t>();
   const auto hash = r.get<std::uint64_t>();
   const std::string_view payload = r.rest();
   if (payload.size() != size || fnv1a(payload) != hash)
-    throw std::runtime_error("knn " + std::string(who) + ": serialized data is corrupt (size or checksum)");
+    throw base::Error("knn " + std::string(who) + ": serialized data is corrupt (size or checksum)");
   return payload;
 }
 
@@ -253,7 +253,7 @@ std::unique_ptr<TreeOf<Rows>> load_tree(const Rows& rows, int tree_dim, Reader& 
                                         std::string_view who) {
   using Tree = TreeOf<Rows>;
   using Node = typename Tree::Node;
-  auto bad = [&] { throw std::runtime_error("knn " + std::string(who) + ": serialized tree is corrupt"); };
+  auto bad = [&] { throw base::Error("knn " + std::string(who) + ": serialized tree is corrupt"); };
   auto tree = std::make_unique<Tree>(
       tree_dim, rows,
       nanoflann::KDTreeSingleIndexAdaptorParams(leaf_size, nanoflann::KDTreeSingleIndexAdaptorFlags::SkipInitialBuildIndex));
@@ -428,7 +428,7 @@ struct PcaFrame {
   }
   void read(Reader& r, int d) {
     const auto red = r.get<std::int32_t>();
-    if (red < 1 || red > d) throw std::runtime_error("knn: serialized principal axes are corrupt");
+    if (red < 1 || red > d) throw base::Error("knn: serialized principal axes are corrupt");
     dim = d;
     reduced = red;
     mean.resize(static_cast<std::size_t>(d));
@@ -747,7 +747,7 @@ class HnswIndex final : public KnnIndex {
       return;
     }
     const auto count = static_cast<std::size_t>(n);
-    auto bad = [] { throw std::runtime_error("knn hnsw: serialized graph is corrupt"); };
+    auto bad = [] { throw base::Error("knn hnsw: serialized graph is corrupt"); };
     if (entry_ >= count || max_level_ < 0 || max_level_ > 64) bad();
     links0_.assign(count * kStride0, 0);
     levels_.assign(count, 0);

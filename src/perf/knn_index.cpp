@@ -45,12 +45,12 @@ class ScanIndex final : public KnnIndex {
 
   void restore(std::string_view bytes, const float* points, std::int64_t n, int dim) override {
     if (bytes.size() != kHeaderSize || std::memcmp(bytes.data(), kMagic, 8) != 0)
-      throw std::runtime_error("knn scan: serialized data is not a scan index");
+      throw base::Error("knn scan: serialized data is not a scan index");
     std::int64_t sn = 0, sdim = 0;
     std::memcpy(&sn, bytes.data() + 8, 8);
     std::memcpy(&sdim, bytes.data() + 16, 8);
     if (sn != n || sdim != dim)
-      throw std::runtime_error("knn scan: index was built over " + std::to_string(sn) + " points of dimension " +
+      throw base::Error("knn scan: index was built over " + std::to_string(sn) + " points of dimension " +
                                std::to_string(sdim) + ", restored over " + std::to_string(n) + " of " +
                                std::to_string(dim));
     set(points, n, dim);

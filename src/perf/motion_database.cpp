@@ -1,6 +1,8 @@
 #include "perf/motion_database.h"
 #include "base/json_read.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -9,6 +11,7 @@
 #include "base/checksum.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/text.h"
 #include "motion/fk.h"
 #include "motion/mirror.h"
 #include "motion/quat.h"
@@ -246,6 +249,7 @@ namespace {
 
 constexpr char kMagic[8] = {'T', 'R', 'O', 'U', 'P', 'E', 'D', 'B'};
 constexpr std::uint32_t kByteOrderMark = 0x01020304;
+constexpr std::int64_t kMaxDatabaseFrames = 100'000'000;  // over 900 hours at 30 fps
 
 enum Section : std::uint32_t {
   kMeta = 0x4154454d,      // "META"
@@ -366,26 +370,80 @@ MotionDatabase load_database(const std::string& path) {
   nlohmann::json j;
   std::string pelvis_name;
   int output_dim = 0;
-  try {
+  // Every field is read by name, so a damaged one is named: "damaged
+  // metadata: frames: expected a whole number from 0 to 100000000".
+  std::string field;
+  auto bad = [&](const std::string& what) { return fail("damaged metadata: " + field + ": " + what); };
+  auto member = [&](const nlohmann::json& o, const char* key) -> const nlohmann::json& {
+    field = key;
+    if (!o.is_object()) throw fail("damaged metadata: expected a JSON object");
+    const auto it = o.find(key);
+    if (it == o.end()) throw bad("missing");
+    return *it;
+  };
+  auto shortest = [](double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+  };
+  auto number = [&](const nlohmann::json& v, double lo, double hi) {
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < lo || v.get<double>() > hi)
+      throw bad("expected a number from " + shortest(lo) + " to " + shortest(hi) + ", got " +
+                base::escape_control(v.dump(-1, ' ', true).substr(0, 40)));
+    return v.get<double>();
+  };
+  auto whole = [&](const nlohmann::json& v, std::int64_t lo, std::int64_t hi) {
+    if (!v.is_number_integer() || v.get<std::int64_t>() < lo || v.get<std::int64_t>() > hi ||
+        (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi)))
+      throw bad("expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
+                base::escape_control(v.dump(-1, ' ', true).substr(0, 40)));
+    return v.get<std::int64_t>();
+  };
+  auto text = [&](const nlohmann::json& v) {
+    if (!v.is_string()) throw bad("expected a string");
+    return v.get<std::string>();
+  };
+  auto numbers = [&](const nlohmann::json& v, std::size_t n, double lo, double hi) {
+    if (!v.is_array() || v.size() != n) throw bad("expected an array of " + std::to_string(n) + " numbers");
+    std::vector<double> out;
+    for (const auto& x : v) out.push_back(number(x, lo, hi));
+    return out;
+  };
+  {
     j = base::parse_json_strict(meta, path + " (metadata)");
-    db.layout = parse_layout_json(j.at("layout").dump(), path + " (layout)");
+    db.layout = parse_layout_json(member(j, "layout").dump(-1, ' ', true), path + " (layout)");
     db.space.sites = db.layout.size();
-    db.space.weights.c = j.at("weights").get<std::array<double, kFeatureTypes>>();
-    db.space.sigma = j.at("sigma").get<std::array<double, kFeatureTypes>>();
-    for (const auto& r : j.at("reference"))
-      db.space.reference.push_back({r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>(), r.at(3).get<double>()});
-    db.space.input_position_scale = j.at("input_position_scale").get<double>();
-    db.frame_time = j.at("frame_time").get<double>();
-    db.frames = j.at("frames").get<std::int64_t>();
-    db.knn_backend = j.at("knn_backend").get<std::string>();
-    pelvis_name = j.at("pelvis_joint").get<std::string>();
-    output_dim = j.at("output_dim").get<int>();
-    for (const auto& c : j.at("clips"))
-      db.clips.push_back({c.at("name").get<std::string>(), c.at("first").get<std::int64_t>(),
-                          c.at("count").get<std::int64_t>(), c.at("mirrored").get<bool>()});
-    if (j.at("query_dim").get<int>() != db.space.query_dim()) throw fail("query dimension does not match the weights");
-  } catch (const nlohmann::json::exception& e) {
-    throw fail(std::string("damaged metadata: ") + e.what());
+    const auto w = numbers(member(j, "weights"), kFeatureTypes, 0, 1e6);
+    const auto sg = numbers(member(j, "sigma"), kFeatureTypes, 0, 1e12);
+    for (int t = 0; t < kFeatureTypes; ++t) db.space.weights.c[t] = w[t], db.space.sigma[t] = sg[t];
+    const auto& refs = member(j, "reference");
+    if (!refs.is_array()) throw bad("expected an array of quaternions");
+    for (const auto& r : refs) {
+      const auto q = numbers(r, 4, -1, 1);
+      db.space.reference.push_back({q[0], q[1], q[2], q[3]});
+    }
+    db.space.input_position_scale = number(member(j, "input_position_scale"), 1e-9, 1e9);
+    db.frame_time = number(member(j, "frame_time"), motion::kMinBvhFrameTime, motion::kMaxBvhFrameTime);
+    db.frames = whole(member(j, "frames"), 0, kMaxDatabaseFrames);
+    db.knn_backend = text(member(j, "knn_backend"));
+    pelvis_name = text(member(j, "pelvis_joint"));
+    output_dim = static_cast<int>(whole(member(j, "output_dim"), 0, 1'000'000));
+    const auto& clips = member(j, "clips");
+    if (!clips.is_array()) throw bad("expected an array of clips");
+    for (std::size_t k = 0; k < clips.size(); ++k) {
+      const auto& c = clips[k];
+      DatabaseClip clip;
+      clip.name = text(member(c, "name"));
+      clip.first = whole(member(c, "first"), 0, db.frames);
+      clip.count = whole(member(c, "count"), 0, db.frames - clip.first);
+      const auto& m = member(c, "mirrored");
+      if (!m.is_boolean()) throw bad("expected true or false");
+      clip.mirrored = m.get<bool>();
+      db.clips.push_back(std::move(clip));
+    }
+    field = "query_dim";
+    if (whole(member(j, "query_dim"), 0, 1'000'000) != db.space.query_dim())
+      throw fail("query dimension does not match the weights");
   }
   if (static_cast<int>(db.space.reference.size()) != db.space.sites) throw fail("damaged metadata: reference count");
   const motion::Clip cal = motion::parse_bvh(skel, path + " (skeleton)");
@@ -414,6 +472,10 @@ MotionDatabase load_database(const std::string& path) {
                  std::to_string(expected));
     out.resize(bytes.size() / sizeof(float));
     std::memcpy(out.data(), bytes.data(), bytes.size());
+    for (std::size_t k = 0; k < out.size(); ++k)
+      if (!std::isfinite(out[k]))
+        throw fail(std::string(what) + " section: value " + std::to_string(k) + " of frame " +
+                   std::to_string(k / static_cast<std::size_t>(std::max<std::int64_t>(width, 1))) + " is not finite");
   };
   load_floats(queries, db.space.query_dim(), db.queries, "query");
   load_floats(inputs, db.space.input_dim(), db.inputs, "input");
@@ -422,6 +484,8 @@ MotionDatabase load_database(const std::string& path) {
     db.index = make_knn_index(db.knn_backend);
     db.index->restore(index, db.queries.data(), db.frames, db.space.query_dim());
   } catch (const base::Error& e) {
+    throw fail(std::string("k-NN index: ") + e.what());
+  } catch (const std::runtime_error& e) {  // from a k-NN library
     throw fail(std::string("k-NN index: ") + e.what());
   }
   return db;
