@@ -225,3 +225,18 @@ TEST(MotionDatabase, DamageBehindTheChecksumIsRefusedNamingTheFieldOrSection) {
   std::ofstream(dir.file("knn.db"), std::ios::binary) << bad_index.file();
   expect_refused(dir.file("knn.db"), "k-NN index: knn hnsw");
 }
+
+TEST(MotionDatabase, HugeFloatsBehindTheChecksumAreRefused) {
+  TROUPE_REQUIRE_DATA();
+  perf::DatabaseBuildOptions o;
+  o.knn_backend = "scan";
+  const perf::MotionDatabase db =
+      perf::build_database(std::vector<std::string>{three_clips()[1]}, perf::default_layout(), o);
+  test::ScratchDir dir("dbhuge");
+  perf::save_database(db, dir.file("good.db"));
+  Sections s(troupe::base::read_file(dir.file("good.db")));
+  const float huge = 3e38f;
+  std::memcpy(s["INPT"].data() + 4 * 36, &huge, 4);
+  std::ofstream(dir.file("huge.db"), std::ios::binary) << s.file();
+  expect_refused(dir.file("huge.db"), "input section: value 36 of frame 1 is beyond ±1e9");
+}

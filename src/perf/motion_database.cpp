@@ -472,10 +472,13 @@ MotionDatabase load_database(const std::string& path) {
                  std::to_string(expected));
     out.resize(bytes.size() / sizeof(float));
     std::memcpy(out.data(), bytes.data(), bytes.size());
+    // Far beyond any feature, model input or quaternion; near enough that distances between them stay finite.
+    constexpr float kMaxValue = 1e9f;
     for (std::size_t k = 0; k < out.size(); ++k)
-      if (!std::isfinite(out[k]))
+      if (!(std::fabs(out[k]) <= kMaxValue))
         throw fail(std::string(what) + " section: value " + std::to_string(k) + " of frame " +
-                   std::to_string(k / static_cast<std::size_t>(std::max<std::int64_t>(width, 1))) + " is not finite");
+                   std::to_string(k / static_cast<std::size_t>(std::max<std::int64_t>(width, 1))) +
+                   (std::isfinite(out[k]) ? " is beyond ±1e9" : " is not finite"));
   };
   load_floats(queries, db.space.query_dim(), db.queries, "query");
   load_floats(inputs, db.space.input_dim(), db.inputs, "input");
