@@ -240,3 +240,17 @@ TEST(MotionDatabase, HugeFloatsBehindTheChecksumAreRefused) {
   std::ofstream(dir.file("huge.db"), std::ios::binary) << s.file();
   expect_refused(dir.file("huge.db"), "input section: value 36 of frame 1 is beyond ±1e9");
 }
+
+TEST(MotionDatabase, MetadataNestedDeepIsRefused) {
+  TROUPE_REQUIRE_DATA();
+  perf::DatabaseBuildOptions o;
+  o.knn_backend = "scan";
+  const perf::MotionDatabase db =
+      perf::build_database(std::vector<std::string>{three_clips()[1]}, perf::default_layout(), o);
+  test::ScratchDir dir("dbdeep");
+  perf::save_database(db, dir.file("good.db"));
+  Sections s(troupe::base::read_file(dir.file("good.db")));
+  s["META"] = std::string(100000, '[') + std::string(100000, ']');
+  std::ofstream(dir.file("deep.db"), std::ios::binary) << s.file();
+  expect_refused(dir.file("deep.db"), "nested deeper than 256");
+}
