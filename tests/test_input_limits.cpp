@@ -9,6 +9,7 @@
 #include "base/error.h"
 #include "crowd/edit_ops.h"
 #include "crowd/edit_session.h"
+#include "crowd/import.h"
 #include "crowd/scene.h"
 #include "crowd/scene_json.h"
 #include "motion/bvh.h"
@@ -166,4 +167,25 @@ TEST(SensorCsvLimits, HugePositionsTimesAndTimeStepsAreRefused) {
   EXPECT_HAS(csv_error("1e300,pelvis,0,0,0,1,0,0,0,1\n"), "expected a time within ±1e7 s");
   EXPECT_HAS(csv_error("0,pelvis,0,0,0,1,0,0,0,1\n1e-300,pelvis,0,0,0,1,0,0,0,1\n"), "less than a microsecond");
   EXPECT_EQ(csv_error("0,pelvis,nan,0,0,1,0,0,0,1\n0.04,pelvis,0,0,0,1,0,0,0,1\n"), "no error");  // NaN: an invalid sample
+}
+
+TEST(ImportLimits, ResampledPointsFramesAndRatesAreBounded) {
+  using crowd::TrackPoint;
+  crowd::ImportOptions o;
+  o.fps = 1000;
+  // Two observations 10^4 s apart at 1000 fps: 10^7 points.
+  const std::vector<TrackPoint> long_track = {{1, 0, 0, 0}, {1, 250000, 1, 0}};
+  EXPECT_HAS(error_of([&] { crowd::scene_from_tracks(long_track, 25, {}, o); }), "more than 5000000 path points");
+  // Seen at frame 10^9 of a 25 fps video: scene frame 1.2e9.
+  const std::vector<TrackPoint> late = {{1, 1000000000, 0, 0}, {1, 1000000010, 1, 0}};
+  EXPECT_HAS(error_of([&] { crowd::scene_from_tracks(late, 25, {}, crowd::ImportOptions{}); }), "beyond ±10000000");
+  // A source rate far too high leaves every track shorter than a frame; the message names both rates.
+  const std::vector<TrackPoint> brief = {{1, 0, 0, 0}, {1, 10, 1, 0}};
+  const std::string e = error_of([&] { crowd::scene_from_tracks(brief, 10000, {}, crowd::ImportOptions{}); });
+  EXPECT_HAS(e, "10000 per second");
+  EXPECT_HAS(e, "--source-fps");
+  EXPECT_HAS(error_of([&] { crowd::scene_from_tracks(brief, 1e6, {}, crowd::ImportOptions{}); }), "--source-fps");
+  crowd::ImportOptions fast;
+  fast.fps = 1e5;
+  EXPECT_HAS(error_of([&] { crowd::scene_from_tracks(brief, 25, {}, fast); }), "at most 1000");
 }
