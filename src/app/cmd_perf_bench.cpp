@@ -56,7 +56,7 @@ void run_bench(const BenchOptions& o) {
                      {"model_fit_predict_ms", r.fit_predict_ms}, {"frames_timed", r.frame_ms.size()},
                      {"ms_median", r.ms_median},        {"ms_p99", r.ms_p99},
                      {"fps", r.fps}};
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("troupe perf bench: one core, database of {}\n\n",

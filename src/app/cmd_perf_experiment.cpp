@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "app/perf_cli.h"
 #include "base/clock.h"
@@ -72,7 +73,7 @@ void run_experiment(const ExperimentOptions& o) {
     const nlohmann::json j{{"experiment", o.name}, {"out_dir", ctx.out_dir},          {"quick", o.quick},
                            {"files", r.files},     {"rows", ex::to_json_rows(table)}, {"finding", r.finding},
                            {"seconds", seconds}};
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("{}\n", ex::to_terminal(table));
@@ -98,7 +99,7 @@ void register_perf_experiment(CLI::App& perf) {
       cmd->add_option(
              "--max-frames", o->max_frames,
              fmt::format("Use at most this many frames of each test clip (0: all; --quick: {})", ex::kQuickFrames))
-          ->check(CLI::NonNegativeNumber);
+          ->check(between(0, 1e9, "a number of frames (0: all)"));
   add_pipeline_options(*cmd, o->pipeline);
   std::string footer = "Experiments:\n";
   for (const auto& e : ex::all_specs()) footer += fmt::format("  {:<10} {}: {}\n", e.name, e.figure, e.summary);
