@@ -28,7 +28,6 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 
 build() {
-  if [ -f /root/.bashrc_ccache ]; then . /root/.bashrc_ccache; fi
   cmake --preset fuzz >/dev/null
   cmake --build "$BUILD" -j"${JOBS:-2}" --target "$@"
 }

@@ -92,3 +92,20 @@ set_tests_properties(layering.CheckNamesTheFileLineAndEdge PROPERTIES
   PASS_REGULAR_EXPRESSION "perf/bad.cpp:2: perf may not include crowd.*viz/bad.h:3: viz may not include crowd")
 set_tests_properties(layering.SourceTreeKeepsTheLayering layering.CheckFailsOnAnIncludeAcrossAForbiddenEdge
                      layering.CheckNamesTheFileLineAndEdge PROPERTIES LABELS unit)
+
+# Every fuzz target (fuzz/) built with a plain main that replays its committed
+# corpus and regression inputs once: the fuzzers' findings stay fixed in CI,
+# under the sanitizers in the sanitizer build (label unit). Fuzzing itself is
+# scripts/fuzz.sh, with clang's libFuzzer.
+set(TROUPE_FUZZ_DIR ${PROJECT_SOURCE_DIR}/fuzz)
+foreach(t bvh scene edit_ops ui_script view_script sensor_csv sensor_layout database trajectory)
+  add_executable(fuzz_replay_${t} ${TROUPE_FUZZ_DIR}/fuzz_${t}.cpp ${TROUPE_FUZZ_DIR}/replay_main.cpp)
+  target_link_libraries(fuzz_replay_${t} PRIVATE troupe_gui_core troupe_crowd troupe_perf_offline troupe_motion
+                        troupe_base troupe_warnings)
+  set(inputs ${TROUPE_FUZZ_DIR}/corpus/${t})
+  if(EXISTS ${TROUPE_FUZZ_DIR}/regressions/${t})
+    list(APPEND inputs ${TROUPE_FUZZ_DIR}/regressions/${t})
+  endif()
+  add_test(NAME fuzz_replay.${t} COMMAND fuzz_replay_${t} ${inputs})
+  set_tests_properties(fuzz_replay.${t} PROPERTIES LABELS unit TIMEOUT 300)
+endforeach()
