@@ -67,12 +67,11 @@ const Fixture& fixture() {
       for (int k = 0; k < 3; ++k) f.chain[l][k] = s.find(names[l][k]);
     std::mt19937_64 rng(7);
     std::normal_distribution<double> n(0.0, 1.0);
-    const int J = f.clip.joint_count();
     for (int i = 0; i < f.clip.frame_count(); ++i) {
       Frame fr;
       const PoseRef p = f.clip.pose(i);
-      fr.perturbed.rotations.assign(p.rotations, p.rotations + J);
-      fr.perturbed.translations.assign(p.translations, p.translations + J);
+      fr.perturbed.rotations.assign(p.rotations.begin(), p.rotations.end());
+      fr.perturbed.translations.assign(p.translations.begin(), p.translations.end());
       const auto g = forward_kinematics(s, fr.perturbed.ref());
       fr.hips = g[static_cast<std::size_t>(f.hips)];
       for (int l = 0; l < 4; ++l) {
@@ -93,9 +92,8 @@ const Fixture& fixture() {
 troupe::motion::LimbIkJob limb_job(const Fixture& f, Pose& pose, const Frame& fr, int limb) {
   troupe::motion::LimbIkJob job;
   job.skeleton = &f.clip.skeleton;
-  job.rotations = pose.rotations.data();
-  job.translations = pose.translations.data();
-  job.joint_count = f.clip.joint_count();
+  job.rotations = pose.rotations;
+  job.translations = pose.translations;
   job.upper = f.chain[limb][0];
   job.mid = f.chain[limb][1];
   job.end = f.chain[limb][2];
@@ -151,7 +149,7 @@ void BM_FilterStep(benchmark::State& state) {
     // The filter works in place, so each step copies the frame's 22
     // rotations in first (a few ns, included).
     const PoseRef p = f.clip.pose(static_cast<int>(i++ % f.frames.size()));
-    std::copy(p.rotations, p.rotations + J, y.begin());
+    std::copy(p.rotations.begin(), p.rotations.end(), y.begin());
     t = p.translations[0];
     benchmark::DoNotOptimize(filter.apply(y.data(), J, &t));
     benchmark::ClobberMemory();

@@ -88,9 +88,8 @@ motion::Clip synthetic_walk(double seconds = 3.0, bool backwards = false) {
     for (const auto& leg : legs) {
       motion::LimbIkJob job;
       job.skeleton = &clip.skeleton;
-      job.translations = clip.translations.data() + static_cast<std::size_t>(f) * J;
-      job.rotations = clip.rotations.data() + static_cast<std::size_t>(f) * J;
-      job.joint_count = J;
+      job.translations = std::span<const Vec3>(clip.translations).subspan(static_cast<std::size_t>(f) * J, J);
+      job.rotations = std::span<motion::Quat>(clip.rotations).subspan(static_cast<std::size_t>(f) * J, J);
       job.upper = leg.up;
       job.mid = leg.low;
       job.end = leg.foot;

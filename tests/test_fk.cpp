@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
 
 #include "motion/clip.h"
 #include "base/error.h"
@@ -24,6 +25,13 @@ Skeleton arm() {
   s.add_joint({"elbow", 1, {5, 0, 0}, {}});
   s.add_joint({"hand", 2, {4, 0, 0}, {}});
   s.add_end_site({3, {1, 0, 0}});
+  return s;
+}
+
+// The arm with a fourth joint under the hand.
+Skeleton arm_with_extra_joint() {
+  Skeleton s = arm();
+  s.add_joint({"finger", 3, {1, 0, 0}, {}});
   return s;
 }
 
@@ -87,15 +95,72 @@ TEST(ForwardKinematics, JobValidatesItsInputs) {
   EXPECT_FALSE(job.Validate());
   job.skeleton = &s;
   job.pose = p.ref();
-  job.output = out;
-  job.output_size = 3;  // too small
+  job.output = std::span<Transform>(out).first(3);  // too small
   EXPECT_FALSE(job.Validate());
   EXPECT_FALSE(job.Run());
-  job.output_size = 4;
+  job.output = out;
   EXPECT_TRUE(job.Run());
   expect_near(out[3].translation, {9, 10, 0});
-  job.pose.joint_count = 5;  // pose of another skeleton
+  job.pose.rotations = p.ref().rotations.first(3);  // rotations of another skeleton
   EXPECT_FALSE(job.Validate());
+  job.pose = p.ref();
+  job.pose.translations = p.ref().translations.first(3);
+  EXPECT_FALSE(job.Validate());
+}
+
+// Fills the outputs with a marker, so "nothing written" can be checked.
+void fill_marker(std::span<Transform> out) {
+  for (auto& t : out) t = Transform{Quat{2, 0, 0, 0}, Vec3{-7, -7, -7}};
+}
+
+void expect_marker(std::span<const Transform> out) {
+  for (const auto& t : out) {
+    EXPECT_EQ(t.rotation.w, 2);
+    EXPECT_EQ(t.translation.x, -7);
+  }
+}
+
+TEST(ForwardKinematics, SizeMismatchRunsNothing) {
+  const Skeleton s = arm();
+  const Pose p = rest_pose(s);
+  const Pose longer = rest_pose(arm_with_extra_joint());
+  Transform out[5];
+  for (int c = 0; c < 3; ++c) {
+    fill_marker(out);
+    ForwardKinematicsJob job{.skeleton = &s, .pose = p.ref(), .output = out};
+    if (c == 0) job.output = std::span<Transform>(out).first(3);
+    if (c == 1) job.pose = longer.ref();
+    if (c == 2) job.pose.translations = longer.ref().translations;
+    EXPECT_FALSE(job.Validate()) << "case " << c;
+    EXPECT_FALSE(job.Run()) << "case " << c;
+    expect_marker(out);
+  }
+  // More room than #J is fine; only the first #J are written.
+  fill_marker(out);
+  const ForwardKinematicsJob job{.skeleton = &s, .pose = p.ref(), .output = out};
+  EXPECT_TRUE(job.Run());
+  expect_near(out[3].translation, {9, 10, 0});
+  expect_marker(std::span<const Transform>(out).subspan(4));
+}
+
+TEST(ForwardKinematics, NonFiniteInputRunsNothing) {
+  const Skeleton s = arm();
+  for (int joint = 0; joint < 4; ++joint) {
+    for (int which = 0; which < 2; ++which) {
+      Pose p = rest_pose(s);
+      if (which == 0)
+        p.rotations[static_cast<std::size_t>(joint)] = Quat{NAN, 0, 0, 0};
+      else
+        p.translations[static_cast<std::size_t>(joint)] = {0, 0, INFINITY};
+      Transform out[4];
+      fill_marker(out);
+      const ForwardKinematicsJob job{.skeleton = &s, .pose = p.ref(), .output = out};
+      EXPECT_FALSE(job.Validate()) << "joint " << joint;
+      EXPECT_FALSE(job.Run()) << "joint " << joint;
+      expect_marker(out);
+      EXPECT_THROW(forward_kinematics(s, p.ref()), troupe::base::Error);
+    }
+  }
 }
 
 TEST(ForwardKinematics, ClipPositionsAreFrameMajor) {

@@ -39,8 +39,8 @@ CalibrationErrors calibrate_and_measure(const perf::PerformerOptions& po) {
   const motion::Clip cal_clip =
       motion::read_bvh_file(test::data_dir() + "/mocap/bandai1/dataset-1_bow_normal_001.bvh");
   motion::Pose standing;
-  standing.rotations.assign(cal_clip.pose(0).rotations, cal_clip.pose(0).rotations + cal_clip.joint_count());
-  standing.translations.assign(cal_clip.pose(0).translations, cal_clip.pose(0).translations + cal_clip.joint_count());
+  standing.rotations.assign(cal_clip.pose(0).rotations.begin(), cal_clip.pose(0).rotations.end());
+  standing.translations.assign(cal_clip.pose(0).translations.begin(), cal_clip.pose(0).translations.end());
   const perf::SensorLayout layout = perf::default_layout();
   const auto joints = layout.joint_indices(clip.skeleton);
   const motion::Pose cal_pose = perf::make_t_pose(clip.skeleton, standing, {joints[1], joints[2]});

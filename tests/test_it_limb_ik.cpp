@@ -80,8 +80,8 @@ Stats run_clip(const std::string& path, std::uint64_t seed) {
   original.translations.resize(static_cast<std::size_t>(J));
   for (int f = 0; f < clip.frame_count(); ++f) {
     const PoseRef ref = clip.pose(f);
-    std::copy(ref.rotations, ref.rotations + J, original.rotations.begin());
-    std::copy(ref.translations, ref.translations + J, original.translations.begin());
+    std::copy(ref.rotations.begin(), ref.rotations.end(), original.rotations.begin());
+    std::copy(ref.translations.begin(), ref.translations.end(), original.translations.begin());
     const auto g0 = forward_kinematics(s, original.ref());
 
     work = original;
@@ -112,9 +112,8 @@ Stats run_clip(const std::string& path, std::uint64_t seed) {
         LimbIkResult r;
         LimbIkJob job;
         job.skeleton = &s;
-        job.rotations = pose->rotations.data();
-        job.translations = pose->translations.data();
-        job.joint_count = J;
+        job.rotations = pose->rotations;
+        job.translations = pose->translations;
         job.upper = chain[l][0];
         job.mid = chain[l][1];
         job.end = chain[l][2];

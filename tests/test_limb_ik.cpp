@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "motion/clip.h"
@@ -63,9 +64,8 @@ Pose random_pose(const Skeleton& s, std::mt19937_64& rng, double bend) {
 LimbIkJob make_job(const Skeleton& s, Pose& p, const Vec3& target, LimbIkResult* result = nullptr) {
   LimbIkJob job;
   job.skeleton = &s;
-  job.rotations = p.rotations.data();
-  job.translations = p.translations.data();
-  job.joint_count = static_cast<int>(p.rotations.size());
+  job.rotations = p.rotations;
+  job.translations = p.translations;
   job.upper = kUpper;
   job.mid = kMid;
   job.end = kEnd;
@@ -366,10 +366,13 @@ TEST(LimbIk, ValidateRejectsBadInput) {
   j.skeleton = nullptr;
   expect_rejected(j);
   j = good;
-  j.rotations = nullptr;
+  j.rotations = {};
   expect_rejected(j);
   j = good;
-  j.joint_count = 5;
+  j.rotations = std::span<Quat>(p.rotations).first(5);  // the pose of another skeleton
+  expect_rejected(j);
+  j = good;
+  j.translations = std::span<const Vec3>(p.translations).first(6);
   expect_rejected(j);
   j = good;
   j.mid = kOther;  // not a child of upper
@@ -397,8 +400,39 @@ TEST(LimbIk, ValidateRejectsBadInput) {
   Pose z = p;
   z.translations[kEnd] = {0, 0, 0};
   j = good;
-  j.translations = z.translations.data();
+  j.translations = z.translations;
   expect_rejected(j);
+}
+
+TEST(LimbIk, NonFiniteChainIsRejectedAndNothingWritten) {
+  const Skeleton s = limb_skeleton();
+  Pose p = rest_pose(s);
+  p.rotations[kMid] = quat_from_axis_angle({0, 0, 1}, 1.0);
+  const std::initializer_list<int> all = {kRoot, kPelvis, kUpper, kMid, kEnd, kFinger, kOther};
+  // An infinite rotation or translation on the chain or above it (Run would
+  // read it); infinities compare equal, so "untouched" can be checked.
+  for (int joint : {kRoot, kPelvis, kUpper, kMid, kEnd}) {
+    for (int which = 0; which < 2; ++which) {
+      Pose bad = p;
+      if (which == 0)
+        bad.rotations[static_cast<std::size_t>(joint)] = Quat{INFINITY, 0, 0, 0};
+      else
+        bad.translations[static_cast<std::size_t>(joint)] = {0, INFINITY, 0};
+      const Pose before = bad;
+      LimbIkResult r;
+      r.reach = -1;
+      const LimbIkJob job = make_job(s, bad, {30, 100, 10}, &r);
+      EXPECT_FALSE(job.Validate()) << "joint " << joint << (which == 0 ? " rotation" : " translation");
+      EXPECT_FALSE(job.Run());
+      expect_untouched(before, bad, all);
+      EXPECT_EQ(r.reach, -1);  // the result is not written either
+    }
+  }
+  // Joints the solve does not read may hold anything.
+  Pose other = p;
+  other.rotations[kOther] = Quat{NAN, 0, 0, 0};
+  other.translations[kFinger] = {NAN, 0, 0};
+  EXPECT_TRUE(make_job(s, other, {30, 100, 10}).Run());
 }
 
 TEST(PlaceRoot, SetsTheGlobalTransformThroughTheParents) {

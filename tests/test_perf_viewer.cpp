@@ -307,7 +307,7 @@ TEST(PerfViewer, ScrubbingGivesThePosesOfAStraightRun) {
   for (int f : {0, 10, 37, 60}) {
     EXPECT_EQ(scrubbed->stats(f).angle_deg, straight->stats(f).angle_deg) << f;
     const motion::PoseRef a = scrubbed->result_pose(f), b = straight->result_pose(f);
-    for (int j = 0; j < a.joint_count; ++j) {
+    for (int j = 0; j < a.joint_count(); ++j) {
       EXPECT_EQ(a.rotations[j].w, b.rotations[j].w);
       EXPECT_EQ(a.rotations[j].x, b.rotations[j].x);
       EXPECT_EQ(a.rotations[j].y, b.rotations[j].y);

@@ -4,8 +4,12 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <span>
+#include <string>
 #include <string_view>
 
+#include "base/error.h"
+#include "base/text.h"
 #include "motion/fk.h"
 #include "motion/limb_ik.h"
 
@@ -152,8 +156,8 @@ FootCleanupReport clean_foot_sliding(motion::Clip& clip, const FootContactOption
   std::vector<motion::Transform> globals(static_cast<std::size_t>(J));
   for (int k = 0; k < F; ++k) {
     if (weight[0][k] <= 0 && weight[1][k] <= 0) continue;
-    motion::ForwardKinematicsJob fk{&clip.skeleton, clip.pose(k), globals.data(), J};
-    fk.Run();
+    const motion::ForwardKinematicsJob fk{.skeleton = &clip.skeleton, .pose = clip.pose(k), .output = globals};
+    if (!fk.Run()) throw base::Error("foot contacts: frame " + std::to_string(k) + " is not finite");
     for (int side = 0; side < 2; ++side) {
       const double w = weight[side][k];
       if (w <= 0) continue;
@@ -164,9 +168,8 @@ FootCleanupReport clean_foot_sliding(motion::Clip& clip, const FootContactOption
       if (!(motion::norm(pole) > 1e-6)) pole = Vec3{0, 0, 1};
       motion::LimbIkJob job;
       job.skeleton = &clip.skeleton;
-      job.translations = clip.translations.data() + static_cast<std::size_t>(k) * J;
-      job.rotations = clip.rotations.data() + static_cast<std::size_t>(k) * J;
-      job.joint_count = J;
+      job.translations = std::span<const motion::Vec3>(clip.translations).subspan(static_cast<std::size_t>(k) * J, J);
+      job.rotations = std::span<motion::Quat>(clip.rotations).subspan(static_cast<std::size_t>(k) * J, J);
       job.upper = leg.upper;
       job.mid = leg.mid;
       job.end = leg.foot;
@@ -174,7 +177,9 @@ FootCleanupReport clean_foot_sliding(motion::Clip& clip, const FootContactOption
       job.use_target_orientation = true;
       job.target_orientation = globals[leg.foot].rotation;
       job.pole = pole;
-      job.Run();
+      if (!job.Run())
+        throw base::Error("foot contacts: the leg ending at joint " + base::quote_token(clip.skeleton.joint(leg.foot).name) +
+                          " cannot be solved at frame " + std::to_string(k));
     }
   }
 

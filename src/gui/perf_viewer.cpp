@@ -55,8 +55,7 @@ void pose_points(const motion::Skeleton& s, const motion::PoseRef& pose, std::ve
   motion::ForwardKinematicsJob job;
   job.skeleton = &s;
   job.pose = pose;
-  job.output = globals.data();
-  job.output_size = static_cast<int>(globals.size());
+  job.output = globals;
   if (!job.Run()) throw base::Error("view: a pose does not fit the skeleton");
   for (std::size_t j = 0; j < joints.size(); ++j) joints[j] = globals[j].translation;
   const auto& ends = s.end_sites();
@@ -225,16 +224,17 @@ void PerfViewer::compute_through(int f) {
 
 FrameStats PerfViewer::compare(const motion::PoseRef& truth, const motion::PoseRef& result) const {
   const int J = db_->skeleton.joint_count();
-  if (truth.joint_count != J || result.joint_count != J)
-    throw base::Error("view: compare: poses of " + std::to_string(truth.joint_count) + " and " +
-                        std::to_string(result.joint_count) + " joints, the skeleton has " + std::to_string(J));
+  if (truth.joint_count() != J || result.joint_count() != J || truth.translations.size() != truth.rotations.size() ||
+      result.translations.size() != result.rotations.size())
+    throw base::Error("view: compare: poses of " + std::to_string(truth.joint_count()) + " and " +
+                        std::to_string(result.joint_count()) + " joints, the skeleton has " + std::to_string(J));
   // perf::evaluate compares clips: copy the poses into one-frame clips.
   motion::Clip& t = one_truth_;
   motion::Clip& r = one_result_;
-  std::copy(truth.rotations, truth.rotations + J, t.rotations.begin());
-  std::copy(truth.translations, truth.translations + J, t.translations.begin());
-  std::copy(result.rotations, result.rotations + J, r.rotations.begin());
-  std::copy(result.translations, result.translations + J, r.translations.begin());
+  std::copy(truth.rotations.begin(), truth.rotations.end(), t.rotations.begin());
+  std::copy(truth.translations.begin(), truth.translations.end(), t.translations.begin());
+  std::copy(result.rotations.begin(), result.rotations.end(), r.rotations.begin());
+  std::copy(result.translations.begin(), result.translations.end(), r.translations.begin());
   static const std::vector<double> kNoTimes;
   const perf::Metrics m = perf::evaluate(t, r, db_->site_joints, kNoTimes);
   FrameStats st;

@@ -274,7 +274,7 @@ class Parser {
       }
       read_frame_line(values, read);
       to_pose(slots, values, rot, trans);
-      clip_.append({rot.data(), trans.data(), J});
+      clip_.append({rot, trans});
       ++read;
     }
     skip_blank_lines();
@@ -289,7 +289,7 @@ class Parser {
       rot[static_cast<std::size_t>(j)] = Quat::identity();
       trans[static_cast<std::size_t>(j)] = sk.joint(j).offset;
     }
-    return {rot.data(), trans.data(), sk.joint_count()};
+    return {rot, trans};
   }
 
   // Skips whitespace-only lines.

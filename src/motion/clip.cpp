@@ -24,11 +24,14 @@ void Clip::resize(int frames) {
 }
 
 void Clip::append(const PoseRef& pose) {
-  if (pose.joint_count != joint_count())
-    throw base::Error("clip: appended pose has " + std::to_string(pose.joint_count) + " joints, expected " +
-                std::to_string(joint_count()));
-  rotations.insert(rotations.end(), pose.rotations, pose.rotations + pose.joint_count);
-  translations.insert(translations.end(), pose.translations, pose.translations + pose.joint_count);
+  if (pose.translations.size() != pose.rotations.size())
+    throw base::Error("clip: appended pose has " + std::to_string(pose.rotations.size()) + " rotations and " +
+                      std::to_string(pose.translations.size()) + " translations");
+  if (pose.joint_count() != joint_count())
+    throw base::Error("clip: appended pose has " + std::to_string(pose.joint_count()) + " joints, expected " +
+                      std::to_string(joint_count()));
+  rotations.insert(rotations.end(), pose.rotations.begin(), pose.rotations.end());
+  translations.insert(translations.end(), pose.translations.begin(), pose.translations.end());
 }
 
 Clip slice(const Clip& clip, int first, int last) {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "motion/skeleton.h"
@@ -17,9 +18,10 @@ namespace troupe::motion {
 
 // Read-only view of one pose: J rotations and J translations.
 struct PoseRef {
-  const Quat* rotations = nullptr;
-  const Vec3* translations = nullptr;
-  int joint_count = 0;
+  std::span<const Quat> rotations;     // #J local rotations (unit)
+  std::span<const Vec3> translations;  // #J local translations, data units
+
+  int joint_count() const { return static_cast<int>(rotations.size()); }
 };
 
 // An owning pose.
@@ -27,9 +29,7 @@ struct Pose {
   std::vector<Quat> rotations;     // #J local rotations
   std::vector<Vec3> translations;  // #J local translations, data units
 
-  PoseRef ref() const {
-    return {rotations.data(), translations.data(), static_cast<int>(rotations.size())};
-  }
+  PoseRef ref() const { return {rotations, translations}; }
 };
 
 // The rest pose of a skeleton: identity rotations, translations = offsets.
@@ -51,7 +51,8 @@ struct Clip {
 
   PoseRef pose(int frame) const {
     const std::size_t o = static_cast<std::size_t>(frame) * static_cast<std::size_t>(joint_count());
-    return {rotations.data() + o, translations.data() + o, joint_count()};
+    const auto n = static_cast<std::size_t>(joint_count());
+    return {std::span<const Quat>(rotations).subspan(o, n), std::span<const Vec3>(translations).subspan(o, n)};
   }
   Quat& rotation(int frame, int joint) { return rotations[index(frame, joint)]; }
   Vec3& translation(int frame, int joint) { return translations[index(frame, joint)]; }

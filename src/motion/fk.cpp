@@ -2,22 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "base/error.h"
 
 namespace troupe::motion {
 
 bool ForwardKinematicsJob::Validate() const {
-  return skeleton != nullptr && output != nullptr && pose.rotations != nullptr &&
-         pose.translations != nullptr && pose.joint_count == skeleton->joint_count() &&
-         output_size >= skeleton->joint_count();
+  if (skeleton == nullptr) return false;
+  const auto n = static_cast<std::size_t>(skeleton->joint_count());
+  if (pose.rotations.size() != n || pose.translations.size() != n || output.size() < n) return false;
+  for (std::size_t j = 0; j < n; ++j)
+    if (!is_finite(pose.rotations[j]) || !is_finite(pose.translations[j])) return false;
+  return true;
 }
 
 bool ForwardKinematicsJob::Run() const {
   if (!Validate()) return false;
   const int n = skeleton->joint_count();
   for (int j = 0; j < n; ++j) {
-    const Transform local{pose.rotations[j], pose.translations[j]};
+    const auto u = static_cast<std::size_t>(j);
+    const Transform local{pose.rotations[u], pose.translations[u]};
     const int p = skeleton->joint(j).parent;
-    output[j] = p < 0 ? local : output[p] * local;
+    output[u] = p < 0 ? local : output[static_cast<std::size_t>(p)] * local;
   }
   return true;
 }
@@ -27,9 +34,11 @@ std::vector<Transform> forward_kinematics(const Skeleton& skeleton, const PoseRe
   ForwardKinematicsJob job;
   job.skeleton = &skeleton;
   job.pose = pose;
-  job.output = out.data();
-  job.output_size = static_cast<int>(out.size());
-  if (!job.Run()) out.clear();
+  job.output = out;
+  if (!job.Run())
+    throw base::Error("forward kinematics: a pose of " + std::to_string(pose.rotations.size()) + " rotations and " +
+                      std::to_string(pose.translations.size()) + " translations for a skeleton of " +
+                      std::to_string(skeleton.joint_count()) + " joints, or not finite");
   return out;
 }
 
@@ -39,11 +48,10 @@ std::vector<Vec3> joint_positions(const Clip& clip) {
   std::vector<Transform> globals(static_cast<std::size_t>(J));
   ForwardKinematicsJob job;
   job.skeleton = &clip.skeleton;
-  job.output = globals.data();
-  job.output_size = J;
+  job.output = globals;
   for (int f = 0; f < clip.frame_count(); ++f) {
     job.pose = clip.pose(f);
-    job.Run();
+    if (!job.Run()) throw base::Error("joint positions: frame " + std::to_string(f) + " is not finite");
     for (int j = 0; j < J; ++j)
       out[static_cast<std::size_t>(f) * static_cast<std::size_t>(J) + static_cast<std::size_t>(j)] =
           globals[static_cast<std::size_t>(j)].translation;

@@ -8,6 +8,7 @@
 // allocate and are meant for offline work over whole clips.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "motion/clip.h"
@@ -18,18 +19,20 @@ namespace troupe::motion {
 
 struct ForwardKinematicsJob {
   const Skeleton* skeleton = nullptr;  // input: topologically ordered joints
-  PoseRef pose;                        // input: #J local rotations and translations
-  Transform* output = nullptr;         // output: #J global transforms
-  int output_size = 0;                 // capacity of output, ≥ #J
+  PoseRef pose;                        // input: #J local rotations (unit) and #J translations (data units)
+  std::span<Transform> output;         // output: ≥ #J global transforms (rotation, data units); the first #J written
 
+  // A skeleton, #J finite rotations and translations, at least #J outputs.
   bool Validate() const;
   // Returns false (and writes nothing) when Validate() fails.
   bool Run() const;
 };
 
+// Throws base::Error when the job would not validate.
 std::vector<Transform> forward_kinematics(const Skeleton& skeleton, const PoseRef& pose);
 
 // Global joint positions of every frame: #F·#J, frame-major, data units.
+// Throws base::Error for a frame that is not finite.
 std::vector<Vec3> joint_positions(const Clip& clip);
 
 // Largest distance between corresponding joint positions of two clips over

@@ -59,14 +59,19 @@ Transform global_transform(const Skeleton& skeleton, const Quat* rotations, cons
 }
 
 bool LimbIkJob::Validate() const {
-  if (skeleton == nullptr || rotations == nullptr || translations == nullptr) return false;
+  if (skeleton == nullptr) return false;
   const int n = skeleton->joint_count();
-  if (joint_count != n || !valid_index(upper, n) || !valid_index(mid, n) || !valid_index(end, n)) return false;
-  if (skeleton->joint(mid).parent != upper || skeleton->joint(end).parent != mid) return false;
-  const Vec3 tm = translations[mid], te = translations[end];
-  if (!is_finite(tm) || !is_finite(te) || !(norm(tm) > 1e-9) ||
-      !(norm(te) > 1e-9))
+  if (rotations.size() != static_cast<std::size_t>(n) || translations.size() != static_cast<std::size_t>(n) ||
+      !valid_index(upper, n) || !valid_index(mid, n) || !valid_index(end, n))
     return false;
+  if (skeleton->joint(mid).parent != upper || skeleton->joint(end).parent != mid) return false;
+  // Run reads the chain and the joints above it.
+  for (int j = end; j >= 0; j = skeleton->joint(j).parent) {
+    const auto u = static_cast<std::size_t>(j);
+    if (!is_finite(rotations[u]) || !is_finite(translations[u])) return false;
+  }
+  const Vec3 tm = translations[mid], te = translations[end];
+  if (!(norm(tm) > 1e-9) || !(norm(te) > 1e-9)) return false;
   if (!is_finite(target_position) || !is_finite(pole) || !(norm(pole) > 0)) return false;
   if (use_target_orientation &&
       (!is_finite(target_orientation) || !(norm(target_orientation) > 1e-12)))
@@ -78,7 +83,7 @@ bool LimbIkJob::Run() const {
   if (!Validate()) return false;
   const int parent_index = skeleton->joint(upper).parent;
   const Transform parent =
-      parent_index >= 0 ? global_transform(*skeleton, rotations, translations, parent_index) : Transform{};
+      parent_index >= 0 ? global_transform(*skeleton, rotations.data(), translations.data(), parent_index) : Transform{};
   const Vec3 tm = translations[mid], te = translations[end];
 
   // Global rotations and positions of the chain in the input pose.

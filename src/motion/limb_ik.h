@@ -40,6 +40,8 @@
 // each Run, so solve the limbs after placing the root.
 #pragma once
 
+#include <span>
+
 #include "motion/skeleton.h"
 #include "motion/vec.h"
 
@@ -55,25 +57,25 @@ struct LimbIkResult {
 
 struct LimbIkJob {
   // Inputs.
-  const Skeleton* skeleton = nullptr;
-  const Vec3* translations = nullptr;  // #J local translations, cm (read only)
-  int joint_count = 0;                         // #J; must equal skeleton->joint_count()
-  int upper = -1, mid = -1, end = -1;          // the chain; parent(mid) = upper, parent(end) = mid
-  Vec3 target_position;                // global target of the end joint, cm
+  const Skeleton* skeleton = nullptr;      // topologically ordered joints
+  std::span<const Vec3> translations;      // #J local translations, cm
+  int upper = -1, mid = -1, end = -1;      // the chain; parent(mid) = upper, parent(end) = mid
+  Vec3 target_position;                    // global target of the end joint, cm
   bool use_target_orientation = false;
-  Quat target_orientation;             // global rotation of the end joint (unit), if used
-  Vec3 pole{0, 0, 1};                  // global bend direction for straight limbs (≠ 0)
-  double softness = 1e-3;                      // soft-zone width, fraction of a + b, [0, 0.5]
+  Quat target_orientation;                 // global rotation of the end joint (unit), if used
+  Vec3 pole{0, 0, 1};                      // global bend direction for straight limbs (≠ 0)
+  double softness = 1e-3;                  // soft-zone width, fraction of a + b, [0, 0.5]
 
-  // In/out: #J local rotations; upper's, mid's (and end's) are rewritten.
-  Quat* rotations = nullptr;
+  // In/out: #J local rotations (unit); upper's, mid's (and end's) are rewritten.
+  std::span<Quat> rotations;
 
   // Optional output.
   LimbIkResult* result = nullptr;
 
-  // Pointers set, sizes and chain consistent, both bones longer than 1e-9 cm,
-  // target (and orientation, pole) finite, pole and orientation non-zero,
-  // softness in [0, 0.5].
+  // A skeleton, #J rotations and translations, the chain consistent, the
+  // rotations and translations of the chain and its parents finite, both
+  // bones longer than 1e-9 cm, target (and orientation, pole) finite, pole
+  // and orientation non-zero, softness in [0, 0.5]. Never throws.
   bool Validate() const;
   // Returns false (and writes nothing) when Validate() fails.
   bool Run() const;

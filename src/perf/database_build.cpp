@@ -120,7 +120,6 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
     throw base::Error("build database: " + std::string(e.what()) + " (skeleton of " + names.front() + ")");
   }
   const int n = layout.size();
-  const int J = db.skeleton.joint_count();
   db.pelvis = pelvis_joint(db.skeleton);
   db.pelvis_site = site_on_joint(db.site_joints, db.pelvis);
   const int pelvis = db.pelvis;
@@ -132,8 +131,9 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
     throw base::Error("build database: calibration clip " + std::to_string(options.calibration_clip) + " does not exist");
   {
     motion::Pose standing;
-    standing.rotations.assign(input_clips[cal].pose(0).rotations, input_clips[cal].pose(0).rotations + J);
-    standing.translations.assign(input_clips[cal].pose(0).translations, input_clips[cal].pose(0).translations + J);
+    const motion::PoseRef first = input_clips[cal].pose(0);
+    standing.rotations.assign(first.rotations.begin(), first.rotations.end());
+    standing.translations.assign(first.translations.begin(), first.translations.end());
     // Arms: sensor sites (not the pelvis) whose limb chain starts above the pelvis.
     const auto g = motion::forward_kinematics(db.skeleton, standing.ref());
     std::vector<int> hands;

@@ -88,8 +88,8 @@ MotionDatabase load_database(const std::string& path) {
   const motion::Clip cal = motion::parse_bvh(skel, path + " (skeleton)");
   if (cal.frame_count() != 1) throw fail("the skeleton section must hold one calibration frame");
   db.skeleton = cal.skeleton;
-  db.calibration_pose.rotations.assign(cal.pose(0).rotations, cal.pose(0).rotations + cal.joint_count());
-  db.calibration_pose.translations.assign(cal.pose(0).translations, cal.pose(0).translations + cal.joint_count());
+  db.calibration_pose.rotations.assign(cal.pose(0).rotations.begin(), cal.pose(0).rotations.end());
+  db.calibration_pose.translations.assign(cal.pose(0).translations.begin(), cal.pose(0).translations.end());
   try {
     db.site_joints = db.layout.joint_indices(db.skeleton);
   } catch (const base::Error& e) {

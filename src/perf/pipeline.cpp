@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "base/text.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "perf/body_frame.h"
@@ -241,16 +242,17 @@ void PerformancePipeline::apply_ik() {
     if (upper < 0 || upper == pelvis_ || mid == pelvis_) continue;
     LimbIkJob job;
     job.skeleton = &db_.skeleton;
-    job.translations = pose_.translations.data();
-    job.joint_count = J_;
+    job.translations = pose_.translations;
     job.upper = upper;
     job.mid = mid;
     job.end = end;
     job.target_position = targets_[static_cast<std::size_t>(i)].translation;
     job.use_target_orientation = true;
     job.target_orientation = targets_[static_cast<std::size_t>(i)].rotation;
-    job.rotations = pose_.rotations.data();
-    job.Run();
+    job.rotations = pose_.rotations;
+    if (!job.Run())
+      throw base::Error("pipeline: the limb ending at joint " + base::quote_token(db_.skeleton.joint(end).name) +
+                        " cannot be solved (a bone shorter than 1e-9 cm or a pose that is not finite)");
   }
   if (pelvis_site_ >= 0)
     place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_,

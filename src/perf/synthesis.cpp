@@ -72,13 +72,12 @@ SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const Se
   std::vector<motion::Transform> globals(static_cast<std::size_t>(J));
   motion::ForwardKinematicsJob fk;
   fk.skeleton = &out.truth.skeleton;
-  fk.output = globals.data();
-  fk.output_size = J;
+  fk.output = globals;
   for (int f = 0; f < F; ++f) {
     const double t = f * dt;
     out.stream.times[static_cast<std::size_t>(f)] = t;
     fk.pose = out.truth.pose(std::max(0, f - o.latency_frames));
-    fk.Run();
+    if (!fk.Run()) throw base::Error("synthesis: frame " + std::to_string(f) + " of the clip is not finite");
     SensorSample* row = out.stream.frame(f);
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);

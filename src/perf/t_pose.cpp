@@ -1,7 +1,10 @@
 #include "perf/t_pose.h"
 
 #include <cmath>
+#include <string>
 
+#include "base/error.h"
+#include "base/text.h"
 #include "motion/fk.h"
 #include "motion/limb_ik.h"
 
@@ -13,7 +16,6 @@ using motion::Vec3;
 
 motion::Pose make_t_pose(const motion::Skeleton& sk, const motion::Pose& standing, const std::vector<int>& hands) {
   motion::Pose pose = standing;
-  const int J = sk.joint_count();
   for (int end : hands) {
     if (end < 0) continue;
     const int mid = sk.joint(end).parent;
@@ -38,15 +40,16 @@ motion::Pose make_t_pose(const motion::Skeleton& sk, const motion::Pose& standin
                                           g[static_cast<std::size_t>(mid)].translation);
     LimbIkJob job;
     job.skeleton = &sk;
-    job.translations = pose.translations.data();
-    job.joint_count = J;
+    job.translations = pose.translations;
     job.upper = upper;
     job.mid = mid;
     job.end = end;
     job.target_position = p_upper + out * (reach * 0.995);  // nearly straight, never locked
     job.pole = {0, -1, 0};
-    job.rotations = pose.rotations.data();
-    job.Run();
+    job.rotations = pose.rotations;
+    if (!job.Run())
+      throw base::Error("T-pose: the arm ending at joint " + base::quote_token(sk.joint(end).name) +
+                        " cannot be solved (a bone shorter than 1e-9 cm or a pose that is not finite)");
   }
   return pose;
 }
