@@ -81,21 +81,21 @@ void predict_only(benchmark::State& state, const std::string& name, KernelType k
 
 }  // namespace
 
-BENCHMARK_CAPTURE(fit_predict, kcca, std::string("kcca"), KernelType::Gaussian)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(fit_predict, kcca_polynomial, std::string("kcca"), KernelType::Polynomial)
+BENCHMARK_CAPTURE(fit_predict, kcca, std::string("kcca"), KernelType::gaussian)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fit_predict, kcca_polynomial, std::string("kcca"), KernelType::polynomial)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(fit_predict, local_pca, std::string("local_pca"), KernelType::Gaussian)
+BENCHMARK_CAPTURE(fit_predict, local_pca, std::string("local_pca"), KernelType::gaussian)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(fit_predict, local_linear, std::string("local_linear"), KernelType::Gaussian)
+BENCHMARK_CAPTURE(fit_predict, local_linear, std::string("local_linear"), KernelType::gaussian)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(fit_predict, knn_blend, std::string("knn_blend"), KernelType::Gaussian)
+BENCHMARK_CAPTURE(fit_predict, knn_blend, std::string("knn_blend"), KernelType::gaussian)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(predict_only, kcca, std::string("kcca"), KernelType::Gaussian)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(predict_only, local_pca, std::string("local_pca"), KernelType::Gaussian)
+BENCHMARK_CAPTURE(predict_only, kcca, std::string("kcca"), KernelType::gaussian)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(predict_only, local_pca, std::string("local_pca"), KernelType::gaussian)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(predict_only, local_linear, std::string("local_linear"), KernelType::Gaussian)
+BENCHMARK_CAPTURE(predict_only, local_linear, std::string("local_linear"), KernelType::gaussian)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(predict_only, knn_blend, std::string("knn_blend"), KernelType::Gaussian)
+BENCHMARK_CAPTURE(predict_only, knn_blend, std::string("knn_blend"), KernelType::gaussian)
     ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -36,16 +36,16 @@ TEST(Euler, SixOrdersNamedAndParsed) {
     EXPECT_EQ(*parsed, o);
   }
   EXPECT_FALSE(parse_rotation_order("XXY").has_value());
-  EXPECT_EQ(rotation_order_name({Axis::Z, Axis::X, Axis::Y}), "ZXY");
+  EXPECT_EQ(rotation_order_name({Axis::z, Axis::x, Axis::y}), "ZXY");
 }
 
 TEST(Euler, AxisMatricesRotateTheRightWay) {
   // Right-handed: +90° about Z takes x to y, about X takes y to z, about Y takes z to x.
-  const Vec3 a = axis_rotation_matrix(Axis::Z, kPi / 2) * Vec3{1, 0, 0};
+  const Vec3 a = axis_rotation_matrix(Axis::z, kPi / 2) * Vec3{1, 0, 0};
   EXPECT_NEAR(a.y, 1, 1e-15);
-  const Vec3 b = axis_rotation_matrix(Axis::X, kPi / 2) * Vec3{0, 1, 0};
+  const Vec3 b = axis_rotation_matrix(Axis::x, kPi / 2) * Vec3{0, 1, 0};
   EXPECT_NEAR(b.z, 1, 1e-15);
-  const Vec3 c = axis_rotation_matrix(Axis::Y, kPi / 2) * Vec3{0, 0, 1};
+  const Vec3 c = axis_rotation_matrix(Axis::y, kPi / 2) * Vec3{0, 0, 1};
   EXPECT_NEAR(c.x, 1, 1e-15);
 }
 
@@ -93,8 +93,8 @@ TEST(Euler, GimbalLockStillReproducesTheRotation) {
 TEST(Euler, ChannelSubsetsCompose) {
   // One or two axes: the product of just those rotations.
   const double a[2] = {0.3, -1.2};
-  const Axis axes[2] = {Axis::Y, Axis::X};
-  const Mat3 expected = axis_rotation_matrix(Axis::Y, 0.3) * axis_rotation_matrix(Axis::X, -1.2);
+  const Axis axes[2] = {Axis::y, Axis::x};
+  const Mat3 expected = axis_rotation_matrix(Axis::y, 0.3) * axis_rotation_matrix(Axis::x, -1.2);
   EXPECT_LT(max_abs_diff(quat_to_matrix(euler_to_quat(a, axes, 2)), expected), 1e-12);
   const Quat none = euler_to_quat(a, axes, 0);
   EXPECT_DOUBLE_EQ(none.w, 1);

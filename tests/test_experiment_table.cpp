@@ -18,10 +18,10 @@ namespace {
 Table sample() {
   Table t;
   t.file = "sample.csv";
-  t.columns = {{"mjae_deg", "°", Format::Fixed, 4, true},
-               {"frames", "frames", Format::Integer, 0, true},
-               {"sigma_scale", "", Format::General},
-               {"weights", "", Format::Text}};
+  t.columns = {{"mjae_deg", "°", Format::fixed, 4, true},
+               {"frames", "frames", Format::integer, 0, true},
+               {"sigma_scale", "", Format::general},
+               {"weights", "", Format::text}};
   t.add({"a, quoted", {6.66666, 12LL, 1.0, std::string("p=1,q=1")}});
   t.add({"b", {2.0, 3LL, Cell{}, std::string("q=1")}});
   return t;

@@ -265,11 +265,11 @@ TEST(LocalModels, FactoryRejectsInvalidOptions) {
       with([](LocalModelOptions& o) { o.kcca_regularization = -1.0; }),
       with([](LocalModelOptions& o) { o.ridge = -1e-3; }),
       with([](LocalModelOptions& o) {
-        o.kernel = KernelType::Polynomial;
+        o.kernel = KernelType::polynomial;
         o.poly_degree = 0;
       }),
       with([](LocalModelOptions& o) {
-        o.kernel = KernelType::Polynomial;
+        o.kernel = KernelType::polynomial;
         o.poly_c = -1.0;
       }),
   };
@@ -366,7 +366,7 @@ TEST(LocalModels, KccaIsCloseOnALinearMap) {
   // Polynomial kernel of degree 1 = regularised linear CCA regression: with
   // as many bases as the rank, exact up to the regularisation.
   LocalModelOptions o;
-  o.kernel = KernelType::Polynomial;
+  o.kernel = KernelType::polynomial;
   o.poly_degree = 1;
   o.bases = 5;
   o.ridge = 1e-10;
@@ -426,7 +426,7 @@ TEST(LocalModels, PolynomialKcca) {
   std::mt19937 rng(77);
   const Data train = p.sample(16, rng), test = p.sample(200, rng);
   LocalModelOptions o;
-  o.kernel = KernelType::Polynomial;  // (ãᵀb̃ + 1)^5 on standardised points
+  o.kernel = KernelType::polynomial;  // (ãᵀb̃ + 1)^5 on standardised points
   const auto model = make_local_model("kcca", o);
   model->fit(train.set());
   const double e = relative_error(*model, test);
@@ -515,7 +515,7 @@ TEST(LocalModels, DuplicatedPairsGiveFiniteOutputs) {
   d.x[9 * 35 + 4] -= 1e-9;
   const Data q = random_data(10, 35, 88, 72);
   for (const std::string& name : kAllModels) {
-    for (KernelType kernel : {KernelType::Gaussian, KernelType::Polynomial}) {
+    for (KernelType kernel : {KernelType::gaussian, KernelType::polynomial}) {
       LocalModelOptions o;
       o.kernel = kernel;
       const auto model = make_local_model(name, o);
@@ -544,7 +544,7 @@ TEST(LocalModels, EverySizeFromOneToSixteenAndBeyondIsFinite) {
   // m up to 16 (the pipeline), and 40 (past the fixed-capacity workspaces).
   const Data q = random_data(5, 35, 88, 81);
   for (const std::string& name : kAllModels) {
-    for (KernelType kernel : {KernelType::Gaussian, KernelType::Polynomial}) {
+    for (KernelType kernel : {KernelType::gaussian, KernelType::polynomial}) {
       LocalModelOptions o;
       o.kernel = kernel;
       const auto model = make_local_model(name, o);
@@ -590,7 +590,7 @@ TEST(LocalModels, PredictionsDoNotDependOnTheInputUnits) {
   for (double& v : scaled.x) v *= 1000.0;
   for (double& v : q_scaled.x) v *= 1000.0;
   for (const std::string& name : kAllModels) {
-    for (KernelType kernel : {KernelType::Gaussian, KernelType::Polynomial}) {
+    for (KernelType kernel : {KernelType::gaussian, KernelType::polynomial}) {
       LocalModelOptions o;
       o.kernel = kernel;
       const auto a = make_local_model(name, o), b = make_local_model(name, o);
@@ -627,7 +627,7 @@ TEST(LocalModels, RefitAndPredictDoNotAllocate) {
   const Data q = random_data(kRounds, kDx, kDy, 202);
   std::vector<double> y(kDy);
   for (const std::string& name : kAllModels) {
-    for (KernelType kernel : {KernelType::Gaussian, KernelType::Polynomial}) {
+    for (KernelType kernel : {KernelType::gaussian, KernelType::polynomial}) {
       LocalModelOptions o;
       o.kernel = kernel;
       const auto model = make_local_model(name, o);
@@ -642,7 +642,7 @@ TEST(LocalModels, RefitAndPredictDoNotAllocate) {
         model->predict(q.xi(r), y.data());
       }
       const long after = g_allocations.load();
-      EXPECT_EQ(after - before, 0) << name << (kernel == KernelType::Gaussian ? " gaussian" : " polynomial")
+      EXPECT_EQ(after - before, 0) << name << (kernel == KernelType::gaussian ? " gaussian" : " polynomial")
                                    << ": allocations in " << kRounds << " refits (first fit made " << first_fit
                                    << ")";
     }

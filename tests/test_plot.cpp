@@ -670,7 +670,7 @@ TEST(FigureStrip, AllPanelsShareOneScale) {
 TEST(FigureStrip, SideViewShowsZ) {
   viz::FigureStrip s = strip_of({{"", {person_in_z()}}});
   const Found front = scan(decode(viz::render_figure_strip_png(s)), is_truth);
-  s.view = viz::FigureStrip::View::Side;
+  s.view = viz::FigureStrip::View::side;
   const Found side = scan(decode(viz::render_figure_strip_png(s)), is_truth);
   ASSERT_GT(front.count, 10);
   ASSERT_GT(side.count, 10);

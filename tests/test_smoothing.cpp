@@ -80,7 +80,7 @@ TEST_P(SensorSmoothing, ReducesTheJerkOfNoisyPositionsAndFollowsTheMotion) {
   }
   // One Euro (defaults tuned for the evaluation's jitter) removes most of the
   // jerk and pays with lag; Kalman follows closely and removes less.
-  const bool one_euro = GetParam() == SmoothingMethod::OneEuro;
+  const bool one_euro = GetParam() == SmoothingMethod::one_euro;
   EXPECT_LT(mean_jerk(out), (one_euro ? 0.25 : 0.8) * mean_jerk(raw));
   EXPECT_LT(rms(out, truth, 30), one_euro ? 9.0 : 1.0);  // follows the 14 cm rms sway (lag included), cm
   EXPECT_GT(rms(out, truth, 30), 0.0);
@@ -98,15 +98,15 @@ TEST_P(SensorSmoothing, DisabledPassesThrough) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, SensorSmoothing, ::testing::Values(SmoothingMethod::OneEuro, SmoothingMethod::Kalman),
-                         [](const auto& param_info) { return param_info.param == SmoothingMethod::OneEuro ? "one_euro" : "kalman"; });
+INSTANTIATE_TEST_SUITE_P(Methods, SensorSmoothing, ::testing::Values(SmoothingMethod::one_euro, SmoothingMethod::kalman),
+                         [](const auto& param_info) { return param_info.param == SmoothingMethod::one_euro ? "one_euro" : "kalman"; });
 
 TEST(SensorSmoothing, ParsesMethodNames) {
   SmoothingMethod m{};
   EXPECT_TRUE(troupe::perf::parse_smoothing_method("kalman", m));
-  EXPECT_EQ(m, SmoothingMethod::Kalman);
+  EXPECT_EQ(m, SmoothingMethod::kalman);
   EXPECT_TRUE(troupe::perf::parse_smoothing_method("one_euro", m));
-  EXPECT_EQ(m, SmoothingMethod::OneEuro);
+  EXPECT_EQ(m, SmoothingMethod::one_euro);
   EXPECT_FALSE(troupe::perf::parse_smoothing_method("median", m));
 }
 

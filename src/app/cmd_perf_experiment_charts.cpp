@@ -65,13 +65,13 @@ viz::FigureStrip figure_strip(const ex::Chart& c) {
 void write_experiment_charts(const ex::Outcome& o, const std::string& dir) {
   for (const ex::Chart& c : o.charts) {
     const std::string path = (std::filesystem::path(dir) / c.file).string();
-    if (c.kind == ex::Chart::Kind::Poses) {
+    if (c.kind == ex::Chart::Kind::poses) {
       viz::write_figure_strip_png(figure_strip(c), path);
       continue;
     }
     if (c.table >= o.tables.size()) throw base::Error(c.file + ": no table " + std::to_string(c.table));
     const ex::Table& t = o.tables[c.table];
-    if (c.kind == ex::Chart::Kind::Bar)
+    if (c.kind == ex::Chart::Kind::bar)
       viz::write_bar_chart_png(bar_chart(t, c), path, c.width, c.height);
     else
       viz::write_line_chart_png(line_chart(t, c), path, c.width, c.height);

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-enum class Kind { Bvh, Obsmat, Groups };
+enum class Kind { bvh, obsmat, groups };
 
 double round_trip_error(const motion::Clip& clip, const std::string& name) {
   const motion::Clip back = motion::parse_bvh(motion::write_bvh(clip), name + " (written back)");
@@ -50,9 +50,9 @@ DataCheckReport check_data_folder(const std::string& folder, const DataCheckOpti
     const std::string name = it->path().filename().string();
     std::string ext = it->path().extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".bvh") files.emplace_back(it->path().string(), Kind::Bvh);
-    else if (name == "obsmat.txt") files.emplace_back(it->path().string(), Kind::Obsmat);
-    else if (name == "groups.txt") files.emplace_back(it->path().string(), Kind::Groups);
+    if (ext == ".bvh") files.emplace_back(it->path().string(), Kind::bvh);
+    else if (name == "obsmat.txt") files.emplace_back(it->path().string(), Kind::obsmat);
+    else if (name == "groups.txt") files.emplace_back(it->path().string(), Kind::groups);
   }
   if (ec) r.failures.push_back({folder, "cannot list folder: " + ec.message()});
   std::sort(files.begin(), files.end());
@@ -60,7 +60,7 @@ DataCheckReport check_data_folder(const std::string& folder, const DataCheckOpti
   // Pedestrian ids per folder, to check group files against.
   std::map<std::string, std::set<long>> ids_by_dir;
   for (const auto& [path, kind] : files) {
-    if (kind != Kind::Obsmat) continue;
+    if (kind != Kind::obsmat) continue;
     ++r.trajectory_files;
     const std::string rel = fs::relative(path, folder).string();
     try {
@@ -79,7 +79,7 @@ DataCheckReport check_data_folder(const std::string& folder, const DataCheckOpti
   for (const auto& [path, kind] : files) {
     const std::string rel = fs::relative(path, folder).string();
     try {
-      if (kind == Kind::Bvh) {
+      if (kind == Kind::bvh) {
         ++r.bvh_files;
         const motion::Clip clip = motion::read_bvh_file(path);
         r.frames += clip.frame_count();
@@ -91,7 +91,7 @@ DataCheckReport check_data_folder(const std::string& folder, const DataCheckOpti
           if (!(err <= 1e-4))
             r.failures.push_back({rel, "round trip moved a joint by " + std::to_string(err) + " (limit 1e-4)"});
         }
-      } else if (kind == Kind::Groups) {
+      } else if (kind == Kind::groups) {
         ++r.group_files;
         const auto groups = crowd::read_groups_file(path);
         r.groups += static_cast<long long>(groups.size());

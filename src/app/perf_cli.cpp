@@ -73,7 +73,7 @@ void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
   cmd.add_flag("!--no-smoothing", o.smoothing.enabled, "Do not smooth the sensors before use");
   cmd.add_option("--smoothing", o.smoothing.method, "Sensor smoothing filter: kalman or one_euro")
       ->transform(CLI::CheckedTransformer(std::map<std::string, perf::SmoothingMethod>{
-          {"kalman", perf::SmoothingMethod::Kalman}, {"one_euro", perf::SmoothingMethod::OneEuro}}))
+          {"kalman", perf::SmoothingMethod::kalman}, {"one_euro", perf::SmoothingMethod::one_euro}}))
       ->default_str("one_euro");
   cmd.add_option("--smooth-noise-cm", o.smoothing.noise_cm, "Kalman: sensor position noise σ assumed, cm")
       ->capture_default_str();

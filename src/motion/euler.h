@@ -15,7 +15,7 @@
 
 namespace troupe::motion {
 
-enum class Axis : unsigned char { X = 0, Y = 1, Z = 2 };
+enum class Axis : unsigned char { x = 0, y = 1, z = 2 };
 
 // Three distinct axes in the order they are multiplied.
 using RotationOrder = std::array<Axis, 3>;

@@ -192,7 +192,7 @@ class KccaCore : private CoreBase {
     const ConstRowMap Xs(xs_.data(), m, dx_);
     MVec<MaxM> k(m);
     double k_sum = 0.0;
-    if (opt_.kernel == KernelType::Gaussian) {
+    if (opt_.kernel == KernelType::gaussian) {
       for (Eigen::Index i = 0; i < m; ++i) {
         k(i) = std::exp(-(xr - Xs.row(i)).squaredNorm() * inv_two_sigma2_);
         k_sum += k(i);
@@ -240,7 +240,7 @@ class KccaCore : private CoreBase {
   double input_kernel(const ConstRowMap& X) {
     const Eigen::Index m = X.rows();
     RowMap Xs(xs_.take(static_cast<std::size_t>(m) * dx_), m, dx_);
-    if (opt_.kernel == KernelType::Gaussian) {
+    if (opt_.kernel == KernelType::gaussian) {
       Xs = X;
       inv_two_sigma2_ = gaussian_kernel(X, Kx_);
       return 1.0;
@@ -251,7 +251,7 @@ class KccaCore : private CoreBase {
   }
 
   double output_kernel(const ConstRowMap& Y, const RowMap& Yc) {
-    if (opt_.kernel == KernelType::Gaussian) {
+    if (opt_.kernel == KernelType::gaussian) {
       gaussian_kernel(Y, Ky_);
       return 1.0;
     }

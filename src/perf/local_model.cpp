@@ -25,11 +25,11 @@ void check_options(const LocalModelOptions& o) {
   if (o.bases < 1) fail("bases must be at least 1, got " + std::to_string(o.bases));
   if (!(o.sigma_scale > 0.0) || !std::isfinite(o.sigma_scale))
     fail("sigma_scale must be a positive finite number, got " + number(o.sigma_scale));
-  if (o.kernel == KernelType::Polynomial) {
+  if (o.kernel == KernelType::polynomial) {
     if (o.poly_degree < 1) fail("poly_degree must be at least 1, got " + std::to_string(o.poly_degree));
     if (!(o.poly_c >= 0.0) || !std::isfinite(o.poly_c))
       fail("poly_c must be a finite number >= 0 (else (a'b + c)^p is not a kernel), got " + number(o.poly_c));
-  } else if (o.kernel != KernelType::Gaussian) {
+  } else if (o.kernel != KernelType::gaussian) {
     fail("unknown kernel type");
   }
   if (!(o.kcca_regularization >= 0.0) || !std::isfinite(o.kcca_regularization))

@@ -29,13 +29,13 @@ struct TrainingSet {
   const double* y = nullptr;
 };
 
-enum class KernelType { Gaussian, Polynomial };
+enum class KernelType { gaussian, polynomial };
 
 struct LocalModelOptions {
   // kcca: kernel k(a,b) = exp(−‖a−b‖²/2σ²) with σ = σ_scale × the standard
   // deviation of the training inputs (likewise for outputs), or the
   // polynomial (aᵀb + c)^p.
-  KernelType kernel = KernelType::Gaussian;
+  KernelType kernel = KernelType::gaussian;
   double sigma_scale = 1.0;
   double poly_c = 1.0;
   int poly_degree = 5;

@@ -50,8 +50,8 @@ std::array<double, 9> initial_covariance(double r2) {
 }  // namespace
 
 bool parse_smoothing_method(const std::string& text, SmoothingMethod& out) {
-  if (text == "kalman") out = SmoothingMethod::Kalman;
-  else if (text == "one_euro") out = SmoothingMethod::OneEuro;
+  if (text == "kalman") out = SmoothingMethod::kalman;
+  else if (text == "one_euro") out = SmoothingMethod::one_euro;
   else return false;
   return true;
 }
@@ -65,7 +65,7 @@ void SensorSmoother::apply(motion::Transform* sensors, double dt, const Smoothin
   if (!o.enabled || !(dt > 0)) return;
   for (int i = 0; i < n_; ++i) {
     Sensor& s = sensors_[static_cast<std::size_t>(i)];
-    if (o.method == SmoothingMethod::Kalman) apply_kalman(s, sensors[i], dt, o);
+    if (o.method == SmoothingMethod::kalman) apply_kalman(s, sensors[i], dt, o);
     else apply_one_euro(s, sensors[i], dt, o);
   }
 }

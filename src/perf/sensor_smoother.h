@@ -25,11 +25,11 @@
 
 namespace troupe::perf {
 
-enum class SmoothingMethod { Kalman, OneEuro };
+enum class SmoothingMethod { kalman, one_euro };
 
 struct SmoothingOptions {
   bool enabled = true;
-  SmoothingMethod method = SmoothingMethod::OneEuro;
+  SmoothingMethod method = SmoothingMethod::one_euro;
   // kalman
   double noise_cm = 0.5;             // measurement noise σ of a position, cm
   double jerk_cm = 2000;             // process noise: √q of the white jerk, cm/s^2.5

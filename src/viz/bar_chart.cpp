@@ -54,7 +54,7 @@ Extent bar_extent(const BarChart& c) {
 
 Legend bar_legend(const BarChart& c) {
   Legend l;
-  l.swatch = Swatch::Box;
+  l.swatch = Swatch::box;
   for (std::size_t i = 0; i < c.series.size(); ++i)
     if (!c.series[i].name.empty()) l.entries.push_back({c.series[i].name, series_colour(i)});
   return l;

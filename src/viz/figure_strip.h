@@ -31,7 +31,7 @@ struct FigureStrip {
   std::string title;
   std::vector<std::string> legend;  // names of figure 0, 1, ... (e.g. "ground truth", "kcca")
   std::vector<FigurePanel> panels;
-  View view = View::Front;          // Front: x right, y up; Side: z right, y up
+  View view = View::front;          // front: x right, y up; side: z right, y up
 };
 
 // PNG bytes of the strip: panel_width × panels wide (at most 32000 pixels),

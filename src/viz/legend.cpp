@@ -20,7 +20,7 @@ double legend_width(cairo_t* cr, const Legend& l, double max_w, const Style& st)
 
 void draw_swatch(cairo_t* cr, Swatch kind, base::Rgb c, double x, double y_mid, double w, const Style& st) {
   set_colour(cr, c);
-  if (kind == Swatch::Box) {
+  if (kind == Swatch::box) {
     cairo_rectangle(cr, x, y_mid - w / 2, w, w);
     cairo_fill(cr);
     return;
@@ -29,7 +29,7 @@ void draw_swatch(cairo_t* cr, Swatch kind, base::Rgb c, double x, double y_mid, 
   cairo_move_to(cr, x, y_mid);
   cairo_line_to(cr, x + w, y_mid);
   cairo_stroke(cr);
-  if (kind == Swatch::LineAndMarker) {
+  if (kind == Swatch::line_and_marker) {
     cairo_arc(cr, x + w / 2, y_mid, st.marker_r, 0, 2 * kPi);
     cairo_fill(cr);
   }

@@ -14,7 +14,7 @@
 
 namespace troupe::viz {
 
-enum class Swatch { Line, LineAndMarker, Box };
+enum class Swatch { line, line_and_marker, box };
 
 struct LegendEntry {
   std::string name;
@@ -23,8 +23,8 @@ struct LegendEntry {
 
 struct Legend {
   std::vector<LegendEntry> entries;  // no legend when empty
-  Swatch swatch = Swatch::Line;
-  double swatch_w(const Style& st) const { return (swatch == Swatch::Box ? 12 : 24) * st.s; }
+  Swatch swatch = Swatch::line;
+  double swatch_w(const Style& st) const { return (swatch == Swatch::box ? 12 : 24) * st.s; }
 };
 
 // Width of the legend box, at most max_w; 0 when there is no legend.

@@ -71,7 +71,7 @@ Extent runs_extent(const std::vector<std::vector<Run>>& all) {
 
 Legend line_legend(const LineChart& c) {
   Legend l;
-  l.swatch = c.points ? Swatch::LineAndMarker : Swatch::Line;
+  l.swatch = c.points ? Swatch::line_and_marker : Swatch::line;
   for (std::size_t i = 0; i < c.series.size(); ++i)
     if (!c.series[i].name.empty()) l.entries.push_back({c.series[i].name, series_colour(i)});
   return l;

@@ -28,7 +28,7 @@ bool has_finite_joint(const StickFigure& f) {
   return std::any_of(f.joints.begin(), f.joints.end(), [](const auto& v) { return motion::is_finite(v); });
 }
 
-Flat project(const motion::Vec3& p, View view) { return {view == View::Front ? p.x : p.z, p.y}; }
+Flat project(const motion::Vec3& p, View view) { return {view == View::front ? p.x : p.z, p.y}; }
 
 double figure_centre(const StickFigure& f, View view) {
   const auto root = std::find(f.parents.begin(), f.parents.end(), -1) - f.parents.begin();

@@ -17,8 +17,8 @@
 
 namespace troupe::viz {
 
-// The view plane: Front: x right, y up; Side: z right, y up.
-enum class View { Front, Side };
+// The view plane: front: x right, y up; side: z right, y up.
+enum class View { front, side };
 
 // A stick figure: joint positions (cm, y up) and, per joint, the index of its
 // parent joint (-1 for the root). Bones join each joint to its parent.

@@ -32,11 +32,11 @@ struct PoseStrip {
 
 struct Chart {
   enum class Kind {
-    Bar,    // one category per row (its label), one bar series per `series` (their y)
-    Line,   // one line per `series` over the rows
-    Poses,  // `poses` (no table)
+    bar,    // one category per row (its label), one bar series per `series` (their y)
+    line,   // one line per `series` over the rows
+    poses,  // `poses` (no table)
   };
-  Kind kind = Kind::Bar;
+  Kind kind = Kind::bar;
   std::string file;       // PNG file name in the output folder
   std::size_t table = 0;  // index into Outcome::tables
   std::string title, x_label, y_label;

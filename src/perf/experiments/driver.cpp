@@ -160,12 +160,12 @@ void write_tables_and_finding(const Outcome& o, const std::string& dir) {
 }
 
 std::vector<Column> metric_columns() {
-  return {{"mjae_deg", "°", Format::Fixed, 4, true},   {"mpjpe_cm", "cm", Format::Fixed, 4, true},
-          {"mpjve_cm_s", "cm/s", Format::Fixed, 3},    {"jitter", "cm/s³", Format::Fixed, 1, true},
-          {"jitter_truth", "cm/s³", Format::Fixed, 1}, {"jitter_ratio", "", Format::Fixed, 3},
-          {"ee_cm", "cm", Format::Fixed, 4, true},     {"ms_median", "ms", Format::Fixed, 4, true},
-          {"ms_p99", "ms", Format::Fixed, 4},          {"held_frames", "frames", Format::Integer},
-          {"frames", "frames", Format::Integer}};
+  return {{"mjae_deg", "°", Format::fixed, 4, true},   {"mpjpe_cm", "cm", Format::fixed, 4, true},
+          {"mpjve_cm_s", "cm/s", Format::fixed, 3},    {"jitter", "cm/s³", Format::fixed, 1, true},
+          {"jitter_truth", "cm/s³", Format::fixed, 1}, {"jitter_ratio", "", Format::fixed, 3},
+          {"ee_cm", "cm", Format::fixed, 4, true},     {"ms_median", "ms", Format::fixed, 4, true},
+          {"ms_p99", "ms", Format::fixed, 4},          {"held_frames", "frames", Format::integer},
+          {"frames", "frames", Format::integer}};
 }
 
 std::vector<Cell> metric_cells(const perf::Metrics& m) {

@@ -39,7 +39,7 @@ void after_trial(const Context&, const TrialRun& run, Outcome& o) {
   frames.label_column = "frame";
   std::size_t kcca = variants.size();
   for (std::size_t v = 0; v < variants.size(); ++v) {
-    frames.columns.push_back({variants[v].label, "°", Format::Fixed, 4});
+    frames.columns.push_back({variants[v].label, "°", Format::fixed, 4});
     if (variants[v].label == "kcca") kcca = v;
   }
   int kcca_lowest = 0;
@@ -54,7 +54,7 @@ void after_trial(const Context&, const TrialRun& run, Outcome& o) {
     frames.add(std::move(row));
   }
   Chart lines;
-  lines.kind = Chart::Kind::Line;
+  lines.kind = Chart::Kind::line;
   lines.file = "baselines_frames.png";
   lines.table = o.tables.size();
   lines.title = "Per-frame joint angle error: " + ce.name;
@@ -104,7 +104,7 @@ Spec baselines_spec() {
   // clang-format off
   return {.name = "baselines", .figure = "fig. 3.8",
           .summary = "every method side by side, and the per-frame error of one clip",
-          .columns = {{"db_frames", "frames", Format::Integer, 0, true}},
+          .columns = {{"db_frames", "frames", Format::integer, 0, true}},
           .trials = trials, .row = row, .after_trial = after_trial, .finding = finding};
   // clang-format on
 }

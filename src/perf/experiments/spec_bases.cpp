@@ -26,7 +26,7 @@ std::vector<Trial> trials(const Context& ctx) {
 
 void charts(const Context&, Outcome& o) {
   Chart c;
-  c.kind = Chart::Kind::Line;
+  c.kind = Chart::Kind::line;
   c.file = "bases.png";
   c.title = fmt::format("kcca bases: joint angle error ({} test frames)", o.test_frames);
   c.x_label = "canonical bases l";
@@ -90,7 +90,7 @@ Spec bases_spec() {
   // clang-format off
   return {.name = "bases", .figure = "fig. 3.12",
           .summary = "kcca with l = 1..10 canonical bases",
-          .columns = {{"bases", "", Format::Integer}},
+          .columns = {{"bases", "", Format::integer}},
           .trials = trials, .row = row, .charts = charts, .finding = finding};
   // clang-format on
 }

@@ -126,7 +126,7 @@ void row(const Context& ctx, const TrialRun& run, std::size_t, Row& row) {
 void charts(const Context& ctx, Outcome& o) {
   const Table& t = o.tables[0];
   Chart times;
-  times.kind = Chart::Kind::Line;
+  times.kind = Chart::Kind::line;
   times.file = "db-size.png";
   times.title = "Database length vs query time (median of " + t.field(t.rows.size() - 1, "queries") + " queries)";
   times.x_label = "database frames";
@@ -138,7 +138,7 @@ void charts(const Context& ctx, Outcome& o) {
                   {"whole pipeline per frame (" + std::string(perf::to_string(ctx.pipeline.method)) + ")", "db_frames", "ms_median"}};
   add_chart(o, std::move(times));
   Chart acc;
-  acc.kind = Chart::Kind::Line;
+  acc.kind = Chart::Kind::line;
   acc.file = "db-size_accuracy.png";
   acc.title = fmt::format("Database length vs accuracy ({}, {} test frames)", perf::to_string(ctx.pipeline.method), o.test_frames);
   acc.x_label = "database frames";
@@ -190,22 +190,22 @@ std::string finding(const Context& ctx, const Outcome& o) {
 Spec db_size_spec() {
   // A spec reads as a table:
   // clang-format off
-  auto ms = [](const char* name, bool summary) { return Column{name, "ms", Format::Fixed, 5, summary}; };
+  auto ms = [](const char* name, bool summary) { return Column{name, "ms", Format::fixed, 5, summary}; };
   return {.name = "db-size", .figure = "table 3.1",
           .summary = "database length vs k-NN query time (k = 8, 16), exact scan, per-frame time",
-          .columns = {{"db_frames", "frames", Format::Integer, 0, true},
-                      {"db_seconds", "s", Format::Fixed, 1},
-                      {"db_clips", "", Format::Integer},
-                      {"build_s", "s", Format::Fixed, 2},
-                      {"knn", "", Format::Text},
-                      {"queries", "", Format::Integer},
+          .columns = {{"db_frames", "frames", Format::integer, 0, true},
+                      {"db_seconds", "s", Format::fixed, 1},
+                      {"db_clips", "", Format::integer},
+                      {"build_s", "s", Format::fixed, 2},
+                      {"knn", "", Format::text},
+                      {"queries", "", Format::integer},
                       ms("knn_k8_ms_median", true),
                       ms("knn_k8_ms_mean", false),
                       ms("knn_k16_ms_median", true),
                       ms("knn_k16_ms_mean", false),
                       ms("scan_k8_ms_median", true),
                       ms("scan_k8_ms_mean", false),
-                      {"recall_k8", "", Format::Fixed, 4}},
+                      {"recall_k8", "", Format::fixed, 4}},
           .trials = trials, .row = row, .charts = charts, .finding = finding};
   // clang-format on
 }

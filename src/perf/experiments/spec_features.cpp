@@ -129,8 +129,8 @@ Spec features_spec() {
   // clang-format off
   return {.name = "features", .figure = "fig. 3.7",
           .summary = "query-metric feature combinations (POS, ANG, VEL, ...), one database each",
-          .columns = {{"weights", "", Format::Text}, {"db_frames", "frames", Format::Integer, 0, true},
-                      {"db_clips", "", Format::Integer}, {"build_s", "s", Format::Fixed, 2}},
+          .columns = {{"weights", "", Format::text}, {"db_frames", "frames", Format::integer, 0, true},
+                      {"db_clips", "", Format::integer}, {"build_s", "s", Format::fixed, 2}},
           .trials = trials, .more_trials = more_trials, .row = row, .charts = charts, .finding = finding};
   // clang-format on
 }

@@ -28,13 +28,13 @@ std::vector<Trial> trials(const Context& ctx) {
   base.method = perf::Method::kcca;
   for (double s : sigmas(ctx)) {
     perf::EvalVariant v{fmt::format("gaussian {:g}σ", s), base};
-    v.pipeline.model.kernel = perf::KernelType::Gaussian;
+    v.pipeline.model.kernel = perf::KernelType::gaussian;
     v.pipeline.model.sigma_scale = s * ctx.pipeline.model.sigma_scale;
     t.variants.push_back(std::move(v));
   }
   for (int p : degrees(ctx)) {
     perf::EvalVariant v{fmt::format("poly p={}", p), base};
-    v.pipeline.model.kernel = perf::KernelType::Polynomial;
+    v.pipeline.model.kernel = perf::KernelType::polynomial;
     v.pipeline.model.poly_degree = p;
     t.variants.push_back(std::move(v));
   }
@@ -43,7 +43,7 @@ std::vector<Trial> trials(const Context& ctx) {
 
 void row(const Context&, const TrialRun& run, std::size_t v, Row& row) {
   const auto& mo = run.trial.variants[v].pipeline.model;
-  const bool g = mo.kernel == perf::KernelType::Gaussian;
+  const bool g = mo.kernel == perf::KernelType::gaussian;
   row.cells.resize(row.cells.size() + 4);  // empty: the other kernel's parameters
   Cell* c = &row.cells[row.cells.size() - 4];
   c[0] = std::string(g ? "gaussian" : "polynomial");
@@ -109,8 +109,8 @@ Spec kernels_spec() {
   // clang-format off
   return {.name = "kernels", .figure = "fig. 3.11",
           .summary = "kcca with Gaussian kernels (width x0.5, 1, 2) vs polynomial degrees 1-7",
-          .columns = {{"kernel", "", Format::Text}, {"sigma_scale", "", Format::General},
-                      {"poly_degree", "", Format::Integer}, {"poly_c", "", Format::General}},
+          .columns = {{"kernel", "", Format::text}, {"sigma_scale", "", Format::general},
+                      {"poly_degree", "", Format::integer}, {"poly_c", "", Format::general}},
           .trials = trials, .row = row, .charts = charts, .finding = finding};
   // clang-format on
 }

@@ -115,9 +115,9 @@ void after_trial(const Context&, const TrialRun& run, Outcome& o) {
     Table t;
     t.file = "sensors_motions.csv";
     t.label_column = "sensors";
-    t.columns = {{"count", "", Format::Integer},      {"motion", "", Format::Text},
-                 {"clips", "", Format::Integer},      {"frames", "frames", Format::Integer},
-                 {"mjae_deg", "°", Format::Fixed, 4}, {"mpjpe_cm", "cm", Format::Fixed, 4}};
+    t.columns = {{"count", "", Format::integer},      {"motion", "", Format::text},
+                 {"clips", "", Format::integer},      {"frames", "frames", Format::integer},
+                 {"mjae_deg", "°", Format::fixed, 4}, {"mpjpe_cm", "cm", Format::fixed, 4}};
     add_table(o, std::move(t));
   }
   std::array<double, kMotions> mjae{}, mpjpe{};
@@ -169,11 +169,11 @@ Spec sensors_spec() {
   // clang-format off
   return {.name = "sensors", .figure = "fig. 3.6",
           .summary = "the 31 non-empty subsets of the five sensors", .label_column = "sensors", .metrics = false,
-          .columns = {{"count", "", Format::Integer},
-                      {"mjae_deg", "°", Format::Fixed, 4, true},
-                      {"mpjpe_cm", "cm", Format::Fixed, 4, true},
-                      {"ee_cm", "cm", Format::Fixed, 4, true},
-                      {"jitter", "cm/s³", Format::Fixed, 1, true}},
+          .columns = {{"count", "", Format::integer},
+                      {"mjae_deg", "°", Format::fixed, 4, true},
+                      {"mpjpe_cm", "cm", Format::fixed, 4, true},
+                      {"ee_cm", "cm", Format::fixed, 4, true},
+                      {"jitter", "cm/s³", Format::fixed, 1, true}},
           .trials = trials, .row = row, .after_trial = after_trial, .charts = charts, .finding = finding};
   // clang-format on
 }

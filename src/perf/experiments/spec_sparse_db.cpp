@@ -80,7 +80,7 @@ Chart poses(const TrialRun& run) {
   const perf::ClipEvaluation& ce = run.eval.clips.front();
   const auto& variants = run.trial.variants;
   Chart c;
-  c.kind = Chart::Kind::Poses;
+  c.kind = Chart::Kind::poses;
   c.file = "sparse-db_poses.png";
   c.title = "85-frame database, no IK: " + ce.name;
   c.poses.legend = {"ground truth"};
@@ -172,9 +172,9 @@ Spec sparse_db_spec() {
   // clang-format off
   return {.name = "sparse-db", .figure = "fig. 3.9/3.10",
           .summary = "an 85-frame database (45 slash + 40 punch frames), no IK, every method",
-          .columns = {{"angle_below_pelvis_deg", "°", Format::Fixed, 4},
-                      {"db_frames", "frames", Format::Integer, 0, true},
-                      {"ik_applied", "", Format::Integer}},
+          .columns = {{"angle_below_pelvis_deg", "°", Format::fixed, 4},
+                      {"db_frames", "frames", Format::integer, 0, true},
+                      {"ik_applied", "", Format::integer}},
           .trials = trials, .row = row, .after_trial = after_trial, .finding = finding};
   // clang-format on
 }

@@ -73,8 +73,8 @@ std::string format_cell(const Column& c, const Cell& v) {
   if (const std::string* s = std::get_if<std::string>(&v)) return *s;
   if (const long long* i = std::get_if<long long>(&v)) return std::to_string(*i);
   const double d = std::get<double>(v);
-  if (c.format == Format::General) return fmt::format("{:g}", d);
-  if (c.format == Format::Integer) return std::to_string(std::llround(d));
+  if (c.format == Format::general) return fmt::format("{:g}", d);
+  if (c.format == Format::integer) return std::to_string(std::llround(d));
   return fmt::format("{:.{}f}", d, c.decimals);
 }
 

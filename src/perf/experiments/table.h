@@ -17,17 +17,17 @@
 namespace troupe::perf::experiments {
 
 enum class Format {
-  Fixed,    // a real with `decimals` digits after the point ("%.4f")
-  General,  // a real, shortest ("%g": 1, 0.5)
-  Integer,  // a whole number
-  Text,     // a string
+  fixed,    // a real with `decimals` digits after the point ("%.4f")
+  general,  // a real, shortest ("%g": 1, 0.5)
+  integer,  // a whole number
+  text,     // a string
 };
 
 struct Column {
   std::string name;  // CSV header field and JSON key, e.g. "mjae_deg"
   std::string unit;  // "°", "cm", "cm/s", "cm/s³", "ms", "s", "frames" or "" (a ratio, a count, a name)
-  Format format = Format::Fixed;
-  int decimals = 4;      // Format::Fixed
+  Format format = Format::fixed;
+  int decimals = 4;      // Format::fixed
   bool summary = false;  // shown in the terminal table
 };
 
