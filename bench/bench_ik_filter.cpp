@@ -105,7 +105,6 @@ troupe::motion::LimbIkJob limb_job(const Fixture& f, Pose& pose, const Frame& fr
 
 void BM_PlaceRootAndFourLimbs(benchmark::State& state) {
   const Fixture& f = fixture();
-  const int J = f.clip.joint_count();
   // One working pose per frame. After the first pass the poses are solved;
   // re-solving costs the same (no early exit), so nothing is reset between
   // iterations and no copy is timed.
@@ -116,8 +115,8 @@ void BM_PlaceRootAndFourLimbs(benchmark::State& state) {
     const std::size_t k = i++ % f.frames.size();
     const Frame& fr = f.frames[k];
     Pose& pose = poses[k];
-    benchmark::DoNotOptimize(troupe::motion::place_root(f.clip.skeleton, pose.rotations.data(),
-                                                      pose.translations.data(), J, f.hips, fr.hips.translation,
+    benchmark::DoNotOptimize(troupe::motion::place_root(f.clip.skeleton, pose.rotations,
+                                                      pose.translations, f.hips, fr.hips.translation,
                                                       fr.hips.rotation));
     for (int l = 0; l < 4; ++l) benchmark::DoNotOptimize(limb_job(f, pose, fr, l).Run());
     benchmark::ClobberMemory();

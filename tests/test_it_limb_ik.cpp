@@ -94,7 +94,7 @@ Stats run_clip(const std::string& path, std::uint64_t seed) {
         q = q * quat_from_axis_angle(random_unit_vec(rng), deg20);
       }
     const auto& hips0 = g0[static_cast<std::size_t>(hips)];
-    EXPECT_TRUE(troupe::motion::place_root(s, work.rotations.data(), work.translations.data(), J, hips,
+    EXPECT_TRUE(troupe::motion::place_root(s, work.rotations, work.translations, hips,
                                          hips0.translation, hips0.rotation));
     {
       // Mid-joint error of the perturbed limbs with the pelvis back in place, for scale.

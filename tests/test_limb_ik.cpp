@@ -444,8 +444,8 @@ TEST(PlaceRoot, SetsTheGlobalTransformThroughTheParents) {
     const auto before = forward_kinematics(s, p.ref());
     const Vec3 position{-20, 95, 130};
     const Quat rotation = random_unit_quat(rng);
-    ASSERT_TRUE(troupe::motion::place_root(s, p.rotations.data(), p.translations.data(),
-                                         static_cast<int>(p.rotations.size()), kPelvis, position, rotation));
+    ASSERT_TRUE(troupe::motion::place_root(s, p.rotations, p.translations,
+                                         kPelvis, position, rotation));
     const auto g = forward_kinematics(s, p.ref());
     EXPECT_LT(distance(g[kPelvis].translation, position), 1e-9);
     EXPECT_LT(geodesic_angle(g[kPelvis].rotation, rotation), 1e-9);
@@ -458,13 +458,14 @@ TEST(PlaceRoot, SetsTheGlobalTransformThroughTheParents) {
   }
   // The root joint itself (no parent), and rejected input.
   Pose p = rest_pose(s);
-  ASSERT_TRUE(troupe::motion::place_root(s, p.rotations.data(), p.translations.data(), 7, kRoot, {1, 2, 3},
+  ASSERT_TRUE(troupe::motion::place_root(s, p.rotations, p.translations, kRoot, {1, 2, 3},
                                        quat_from_axis_angle({0, 1, 0}, 0.3)));
   EXPECT_LT(distance(p.translations[kRoot], {1, 2, 3}), 1e-15);
   const Pose kept = p;
-  EXPECT_FALSE(troupe::motion::place_root(s, p.rotations.data(), p.translations.data(), 7, 7, {0, 0, 0}, {}));
-  EXPECT_FALSE(troupe::motion::place_root(s, p.rotations.data(), p.translations.data(), 6, kPelvis, {0, 0, 0}, {}));
+  EXPECT_FALSE(troupe::motion::place_root(s, p.rotations, p.translations, 7, {0, 0, 0}, {}));
+  EXPECT_FALSE(troupe::motion::place_root(s, std::span<Quat>(p.rotations).first(6), p.translations, kPelvis, {0, 0, 0}, {}));
+  EXPECT_FALSE(troupe::motion::place_root(s, p.rotations, std::span<Vec3>(p.translations).first(6), kPelvis, {0, 0, 0}, {}));
   EXPECT_FALSE(
-      troupe::motion::place_root(s, p.rotations.data(), p.translations.data(), 7, kPelvis, {NAN, 0, 0}, {}));
+      troupe::motion::place_root(s, p.rotations, p.translations, kPelvis, {NAN, 0, 0}, {}));
   expect_untouched(kept, p, {kRoot, kPelvis});
 }

@@ -105,14 +105,14 @@ motion::Clip synthesize_full_body(const Character& character, double fps, const 
   for (int k = 0; k < F; ++k) {
     sample_loop(clip, tau[k], pose);
     const motion::Transform pelvis =
-        motion::global_transform(sk, pose.rotations.data(), pose.translations.data(), clip.pelvis);
+        motion::global_transform(sk, pose.rotations, pose.translations, clip.pelvis);
     const Quat yaw = motion::quat_from_axis_angle({0, 1, 0}, -(facing[k] - clip.facing_deg()) * kRad);
     const Vec3 ground{character.path[k].x * kCmPerM, 0, character.path[k].y * kCmPerM};
     if (clip.pelvis != 0) {
       pose.rotations[0] = yaw;
       pose.translations[0] = {ground.x, pose.translations[0].y, ground.z};
     }
-    motion::place_root(sk, pose.rotations.data(), pose.translations.data(), J, clip.pelvis,
+    motion::place_root(sk, pose.rotations, pose.translations, clip.pelvis,
                        {ground.x, pelvis.translation.y, ground.z}, yaw * pelvis.rotation);
     std::copy(pose.rotations.begin(), pose.rotations.end(), out.rotations.begin() + static_cast<long>(k) * J);
     std::copy(pose.translations.begin(), pose.translations.end(), out.translations.begin() + static_cast<long>(k) * J);

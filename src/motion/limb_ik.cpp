@@ -50,8 +50,8 @@ Quat rotation_between(const Vec3& from, const Vec3& to) {
 
 }  // namespace
 
-Transform global_transform(const Skeleton& skeleton, const Quat* rotations, const Vec3* translations,
-                           int joint) {
+Transform global_transform(const Skeleton& skeleton, std::span<const Quat> rotations,
+                           std::span<const Vec3> translations, int joint) {
   Transform g{rotations[joint], translations[joint]};
   for (int p = skeleton.joint(joint).parent; p >= 0; p = skeleton.joint(p).parent)
     g = Transform{rotations[p], translations[p]} * g;
@@ -83,7 +83,7 @@ bool LimbIkJob::Run() const {
   if (!Validate()) return false;
   const int parent_index = skeleton->joint(upper).parent;
   const Transform parent =
-      parent_index >= 0 ? global_transform(*skeleton, rotations.data(), translations.data(), parent_index) : Transform{};
+      parent_index >= 0 ? global_transform(*skeleton, rotations, translations, parent_index) : Transform{};
   const Vec3 tm = translations[mid], te = translations[end];
 
   // Global rotations and positions of the chain in the input pose.
@@ -175,10 +175,12 @@ bool LimbIkJob::Run() const {
   return true;
 }
 
-bool place_root(const Skeleton& skeleton, Quat* rotations, Vec3* translations, int joint_count, int joint,
+bool place_root(const Skeleton& skeleton, std::span<Quat> rotations, std::span<Vec3> translations, int joint,
                 const Vec3& global_position, const Quat& global_rotation) {
-  if (rotations == nullptr || translations == nullptr || joint_count != skeleton.joint_count() ||
-      !valid_index(joint, joint_count) || !is_finite(global_position) ||
+  const int joint_count = skeleton.joint_count();
+  if (rotations.size() != static_cast<std::size_t>(joint_count) ||
+      translations.size() != static_cast<std::size_t>(joint_count) || !valid_index(joint, joint_count) ||
+      !is_finite(global_position) ||
       !is_finite(global_rotation) || !(norm(global_rotation) > 1e-12))
     return false;
   const int p = skeleton.joint(joint).parent;

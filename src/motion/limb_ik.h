@@ -82,17 +82,18 @@ struct LimbIkJob {
 };
 
 // Global transform of `joint` from local rotations and translations (#J
-// each), walking up its parents. No allocation.
-Transform global_transform(const Skeleton& skeleton, const Quat* rotations,
-                                   const Vec3* translations, int joint);
+// each, cm), walking up its parents. The caller keeps the sizes and the joint
+// index in range. No allocation.
+Transform global_transform(const Skeleton& skeleton, std::span<const Quat> rotations,
+                           std::span<const Vec3> translations, int joint);
 
 // Sets the local rotation and translation of `joint` (e.g. Hips, under
 // joint_Root) so that its GLOBAL position (cm) and rotation equal the given
-// ones, whatever its parents' transforms; its descendants follow. Returns
-// false (writing nothing) when the joint index or the sizes are wrong or the
-// values are not finite; the rotation is normalised.
-bool place_root(const Skeleton& skeleton, Quat* rotations, Vec3* translations,
-                int joint_count, int joint, const Vec3& global_position,
-                const Quat& global_rotation);
+// ones, whatever its parents' transforms; its descendants follow.
+// `rotations` and `translations` are #J each (cm). Returns false (writing
+// nothing) when the joint index or the sizes are wrong or the values are not
+// finite; the rotation is normalised. No allocation.
+bool place_root(const Skeleton& skeleton, std::span<Quat> rotations, std::span<Vec3> translations, int joint,
+                const Vec3& global_position, const Quat& global_rotation);
 
 }  // namespace troupe::motion

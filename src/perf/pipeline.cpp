@@ -200,7 +200,7 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
     const Quat pelvis_rotation = options_.ik || options_.method == Method::ik
                                      ? s.rotation
                                      : body.to_world(pose_.rotations[static_cast<std::size_t>(pelvis_)]);
-    place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, s.translation,
+    place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_, s.translation,
                pelvis_rotation);
     return;
   }
@@ -220,15 +220,15 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
   }
   const Quat pelvis_rotation =
       body.to_world(ik_method ? rest_pelvis_rotation_ : pose_.rotations[static_cast<std::size_t>(pelvis_)]);
-  place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, Vec3{}, pelvis_rotation);
+  place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_, Vec3{}, pelvis_rotation);
   Vec3 fit;  // cm
   for (int i = 0; i < n_; ++i)
     fit += targets_[static_cast<std::size_t>(i)].translation -
-           global_transform(db_.skeleton, pose_.rotations.data(), pose_.translations.data(),
+           global_transform(db_.skeleton, pose_.rotations, pose_.translations,
                             db_.site_joints[static_cast<std::size_t>(i)])
                .translation;
   const Vec3 pelvis_position = (body.to_world(modelled) + fit / n_) * 0.5;
-  place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, pelvis_position,
+  place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_, pelvis_position,
              pelvis_rotation);
 }
 
@@ -255,7 +255,7 @@ void PerformancePipeline::apply_ik() {
                         " cannot be solved (a bone shorter than 1e-9 cm or a pose that is not finite)");
   }
   if (pelvis_site_ >= 0)
-    place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_,
+    place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_,
                targets_[static_cast<std::size_t>(pelvis_site_)].translation,
                targets_[static_cast<std::size_t>(pelvis_site_)].rotation);
 }
