@@ -150,7 +150,7 @@ void BM_FilterStep(benchmark::State& state) {
     const PoseRef p = f.clip.pose(static_cast<int>(i++ % f.frames.size()));
     std::copy(p.rotations.begin(), p.rotations.end(), y.begin());
     t = p.translations[0];
-    benchmark::DoNotOptimize(filter.apply(y.data(), J, &t));
+    benchmark::DoNotOptimize(filter.apply(y, &t));
     benchmark::ClobberMemory();
   }
 }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "motion/quat.h"
@@ -81,7 +82,7 @@ TEST(TemporalFilter, ConstantInputStaysConstantExactly) {
   for (int frame = 0; frame < 50; ++frame) {
     std::vector<Quat> y = pose;
     Vec3 t = root;
-    ASSERT_TRUE(f.apply(y.data(), kJoints, &t));
+    ASSERT_TRUE(f.apply(y, &t));
     for (int j = 0; j < kJoints; ++j) expect_bitwise_equal(y[static_cast<std::size_t>(j)], pose[static_cast<std::size_t>(j)]);
     EXPECT_EQ(t.x, root.x);
     EXPECT_EQ(t.y, root.y);
@@ -99,7 +100,7 @@ TEST(TemporalFilter, AlphaZeroPassesTheInputThrough) {
     std::vector<Quat> y = frame;
     const Vec3 in = random_vec(rng, 50.0);
     Vec3 t = in;
-    ASSERT_TRUE(f.apply(y.data(), kJoints, &t));
+    ASSERT_TRUE(f.apply(y, &t));
     for (int j = 0; j < kJoints; ++j) expect_bitwise_equal(y[static_cast<std::size_t>(j)], frame[static_cast<std::size_t>(j)]);
     EXPECT_EQ(t.x, in.x);
     EXPECT_EQ(t.y, in.y);
@@ -118,7 +119,7 @@ TEST(TemporalFilter, AlphaOneBetaZeroGivesThePreviousOutput) {
     std::vector<Quat> y = seq[frame];
     Vec3 t = random_vec(rng, 50.0);
     const Vec3 in = t;
-    ASSERT_TRUE(f.apply(y.data(), kJoints, &t));
+    ASSERT_TRUE(f.apply(y, &t));
     if (frame < 2) {  // pass-through until two outputs exist
       for (int j = 0; j < kJoints; ++j) expect_bitwise_equal(y[static_cast<std::size_t>(j)], seq[frame][static_cast<std::size_t>(j)]);
       EXPECT_EQ(t.x, in.x);
@@ -160,7 +161,7 @@ TEST(TemporalFilter, ConstantAngularVelocityLagsByTheClosedForm) {
     for (int frame = 0; frame < frames; ++frame) {
       out = base * quat_exp(axis * (0.5 * theta * frame));
       t = velocity * frame;
-      ASSERT_TRUE(f.apply(&out, 1, &t));
+      ASSERT_TRUE(f.apply({&out, 1}, &t));
       if (frame >= 100) {
         const Quat input = base * quat_exp(axis * (0.5 * theta * frame));
         const Quat expected = base * quat_exp(axis * (0.5 * theta * (frame - lag)));
@@ -189,9 +190,9 @@ TEST(TemporalFilter, HemisphereFlippedInputGivesTheSameOutput) {
     for (auto& q : b)
       if (frame > 0 && coin(rng)) q = -q;
     for (auto& q : c) q = -q;
-    ASSERT_TRUE(plain.apply(a.data(), kJoints));
-    ASSERT_TRUE(flipped.apply(b.data(), kJoints));
-    ASSERT_TRUE(all_flipped.apply(c.data(), kJoints));
+    ASSERT_TRUE(plain.apply(a));
+    ASSERT_TRUE(flipped.apply(b));
+    ASSERT_TRUE(all_flipped.apply(c));
     for (int j = 0; j < kJoints; ++j) {
       const auto jj = static_cast<std::size_t>(j);
       expect_bitwise_equal(b[jj], a[jj]);
@@ -220,10 +221,10 @@ TEST(TemporalFilter, RandomInputStaysUnitAndFinite) {
     Vec3 t = random_vec(rng, 100.0);
     bool ok;
     if (frame > 0 && dropout(rng)) {
-      ok = f.predict_only(y.data(), kJoints, &t);
+      ok = f.predict_only(y, &t);
     } else {
       for (auto& q : y) q = random_unit_quat(rng);
-      ok = f.apply(y.data(), kJoints, &t);
+      ok = f.apply(y, &t);
     }
     ASSERT_TRUE(ok);
     for (const Quat& q : y) {
@@ -239,13 +240,13 @@ TEST(TemporalFilter, PredictOnlyBridgesDropouts) {
   ASSERT_TRUE(f.reset(1, true));
   Quat q;
   Vec3 t;
-  EXPECT_FALSE(f.predict_only(&q, 1, &t)) << "nothing to predict from";
+  EXPECT_FALSE(f.predict_only({&q, 1}, &t)) << "nothing to predict from";
   const Vec3 axis{0, 1, 0};
   const double theta = 0.1;
   for (int frame = 0; frame < 60; ++frame) {
     q = quat_exp(axis * (0.5 * theta * frame));
     t = Vec3{2.0, 0, 0} * frame;
-    ASSERT_TRUE(f.apply(&q, 1, &t));
+    ASSERT_TRUE(f.apply({&q, 1}, &t));
   }
   // Steady state: outputs advance by θ per frame. Each bridged frame then
   // advances by β times the previous step: θβ, θβ², ... (sum θβ/(1 − β)).
@@ -256,7 +257,7 @@ TEST(TemporalFilter, PredictOnlyBridgesDropouts) {
   Vec3 expected_t = last_t;
   Vec3 step_t{2.0, 0, 0};
   for (int k = 0; k < 40; ++k) {
-    ASSERT_TRUE(f.predict_only(&q, 1, &t));
+    ASSERT_TRUE(f.predict_only({&q, 1}, &t));
     step *= beta;
     expected_angle += step;
     step_t = step_t * beta;
@@ -269,7 +270,7 @@ TEST(TemporalFilter, PredictOnlyBridgesDropouts) {
   // The measurement resumes: apply() filters against the bridged outputs.
   Quat resumed = quat_exp(axis * (0.5 * theta * 100));
   Vec3 resumed_t{200, 0, 0};
-  ASSERT_TRUE(f.apply(&resumed, 1, &resumed_t));
+  ASSERT_TRUE(f.apply({&resumed, 1}, &resumed_t));
   EXPECT_TRUE(is_finite(resumed));
 
   // With a single previous output the prediction holds it.
@@ -277,9 +278,9 @@ TEST(TemporalFilter, PredictOnlyBridgesDropouts) {
   ASSERT_TRUE(g.reset(1));
   Quat first = normalized(Quat{0.2, 0.4, -0.1, 0.9});
   const Quat first_copy = first;
-  ASSERT_TRUE(g.apply(&first, 1));
+  ASSERT_TRUE(g.apply({&first, 1}));
   Quat held;
-  ASSERT_TRUE(g.predict_only(&held, 1));
+  ASSERT_TRUE(g.predict_only({&held, 1}));
   expect_bitwise_equal(held, first_copy);
   EXPECT_EQ(g.history(), 2);
 }
@@ -292,13 +293,13 @@ TEST(TemporalFilter, NonFiniteJointIsTreatedAsMissing) {
   const auto seq = random_walk(rng, 10, 2);
   for (const auto& frame : seq) {
     std::vector<Quat> a = frame, b = frame;
-    ASSERT_TRUE(f.apply(a.data(), 2));
-    ASSERT_TRUE(reference.apply(b.data(), 2));
+    ASSERT_TRUE(f.apply(a));
+    ASSERT_TRUE(reference.apply(b));
   }
   std::vector<Quat> in = {Quat{NAN, 0, 0, 0}, seq.back()[1]};
   std::vector<Quat> predicted(2);
-  ASSERT_TRUE(reference.predict_only(predicted.data(), 2));
-  ASSERT_TRUE(f.apply(in.data(), 2));
+  ASSERT_TRUE(reference.predict_only(predicted));
+  ASSERT_TRUE(f.apply(in));
   EXPECT_TRUE(is_finite(in[0]));
   EXPECT_LT(geodesic_angle(in[0], predicted[0]), 1e-15);
   EXPECT_TRUE(is_finite(in[1]));
@@ -307,7 +308,7 @@ TEST(TemporalFilter, NonFiniteJointIsTreatedAsMissing) {
   TemporalFilter g;
   ASSERT_TRUE(g.reset(1));
   Quat bad{0, 0, 0, 0};
-  ASSERT_TRUE(g.apply(&bad, 1));
+  ASSERT_TRUE(g.apply({&bad, 1}));
   expect_bitwise_equal(bad, Quat::identity());
 }
 
@@ -316,14 +317,14 @@ TEST(TemporalFilter, SizeMismatchFailsAndWritesNothing) {
   ASSERT_TRUE(f.reset(3));
   std::vector<Quat> y(3, Quat{0, 1, 0, 0});
   Vec3 t{1, 2, 3};
-  EXPECT_FALSE(f.apply(y.data(), 2));
-  EXPECT_FALSE(f.apply(y.data(), 3, &t)) << "no translation channel configured";
-  EXPECT_FALSE(f.apply(nullptr, 3));
+  EXPECT_FALSE(f.apply(std::span<Quat>(y).first(2)));
+  EXPECT_FALSE(f.apply(y, &t)) << "no translation channel configured";
+  EXPECT_FALSE(f.apply({}));
   EXPECT_EQ(f.history(), 0);
   expect_bitwise_equal(y[0], Quat{0, 1, 0, 0});
   ASSERT_TRUE(f.reset(3, true));
-  EXPECT_FALSE(f.apply(y.data(), 3)) << "translation channel configured but not given";
-  EXPECT_TRUE(f.apply(y.data(), 3, &t));
+  EXPECT_FALSE(f.apply(y)) << "translation channel configured but not given";
+  EXPECT_TRUE(f.apply(y, &t));
   EXPECT_EQ(f.history(), 1);
   EXPECT_FALSE(f.reset(-1));
   EXPECT_EQ(f.joint_count(), 0);

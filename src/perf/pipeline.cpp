@@ -275,7 +275,7 @@ FrameReport PerformancePipeline::run(const SensorSample* raw, double dt) {
   predict_pose(report);
   if (options_.filter) {
     Vec3& root = pose_.translations[static_cast<std::size_t>(pelvis_)];
-    filter_.apply(pose_.rotations.data(), J_, &root);
+    filter_.apply(pose_.rotations, &root);
   }
   {  // When pinned to its sensor the pelvis keeps its rotation (the sensor's,
      // smoothed already); else it is the model's and smoothed like the rest.

@@ -68,12 +68,12 @@ bool TemporalFilter::set_options(const TemporalFilterOptions& options) {
   return true;
 }
 
-bool TemporalFilter::sizes_ok(const Quat* rotations, int joint_count, const Vec3* translation) const {
-  return joint_count == joint_count_ && static_cast<int>(previous1_.size()) == joint_count_ &&
-         (rotations != nullptr || joint_count == 0) && (translation != nullptr) == with_translation_;
+bool TemporalFilter::sizes_ok(std::span<const Quat> rotations, const Vec3* translation) const {
+  return rotations.size() == static_cast<std::size_t>(joint_count_) && previous1_.size() == rotations.size() &&
+         (translation != nullptr) == with_translation_;
 }
 
-void TemporalFilter::push(const Quat* rotations, const Vec3* translation) {
+void TemporalFilter::push(std::span<const Quat> rotations, const Vec3* translation) {
   std::swap(previous1_, previous2_);  // O(1), no allocation
   for (int j = 0; j < joint_count_; ++j) previous1_[static_cast<std::size_t>(j)] = rotations[j];
   if (translation != nullptr) {
@@ -83,8 +83,8 @@ void TemporalFilter::push(const Quat* rotations, const Vec3* translation) {
   if (history_ < 2) ++history_;
 }
 
-bool TemporalFilter::apply(Quat* rotations, int joint_count, Vec3* translation) {
-  if (!sizes_ok(rotations, joint_count, translation)) return false;
+bool TemporalFilter::apply(std::span<Quat> rotations, Vec3* translation) {
+  if (!sizes_ok(rotations, translation)) return false;
   for (int j = 0; j < joint_count_; ++j) {
     const Quat& y1 = previous1_[static_cast<std::size_t>(j)];
     const Quat& y2 = previous2_[static_cast<std::size_t>(j)];
@@ -112,8 +112,8 @@ bool TemporalFilter::apply(Quat* rotations, int joint_count, Vec3* translation) 
   return true;
 }
 
-bool TemporalFilter::predict_only(Quat* rotations, int joint_count, Vec3* translation) {
-  if (history_ == 0 || !sizes_ok(rotations, joint_count, translation)) return false;
+bool TemporalFilter::predict_only(std::span<Quat> rotations, Vec3* translation) {
+  if (history_ == 0 || !sizes_ok(rotations, translation)) return false;
   for (int j = 0; j < joint_count_; ++j) {
     const Quat& y1 = previous1_[static_cast<std::size_t>(j)];
     // Coasting compounds rounding frame after frame, so renormalise here

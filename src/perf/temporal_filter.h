@@ -31,6 +31,7 @@
 // size mismatch.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "motion/quat.h"
@@ -80,15 +81,14 @@ class TemporalFilter {
 
   // Filters one frame in place.
   //   rotations:   #J local joint rotations (unit quaternions), in: y_t, out:
-  //                the filtered pose.
-  //   joint_count: must equal joint_count().
+  //                the filtered pose; #J must equal joint_count().
   //   translation: one Vec3 (cm), in/out; must be non-null exactly when the
   //                filter was reset with_translation.
   // A non-finite input quaternion (or translation) counts as a missing
   // measurement for that joint: its prediction is output instead (the held
   // previous output while history() < 2, identity/zero before any output).
   // No allocation. Returns false, writing nothing, on a size mismatch.
-  bool apply(motion::Quat* rotations, int joint_count, motion::Vec3* translation = nullptr);
+  bool apply(std::span<motion::Quat> rotations, motion::Vec3* translation = nullptr);
 
   // Bridges a frame without a measurement (sensor dropout): writes the
   // prediction y_{t−1} ⊕ β·(y_{t−1} ⊖ y_{t−2}) — what apply() would output
@@ -98,11 +98,11 @@ class TemporalFilter {
   //   rotations:   out, #J; translation: out, one Vec3 (same rule as apply()).
   // No allocation. Returns false, writing nothing, when history() == 0 or on
   // a size mismatch.
-  bool predict_only(motion::Quat* rotations, int joint_count, motion::Vec3* translation = nullptr);
+  bool predict_only(std::span<motion::Quat> rotations, motion::Vec3* translation = nullptr);
 
  private:
-  bool sizes_ok(const motion::Quat* rotations, int joint_count, const motion::Vec3* translation) const;
-  void push(const motion::Quat* rotations, const motion::Vec3* translation);
+  bool sizes_ok(std::span<const motion::Quat> rotations, const motion::Vec3* translation) const;
+  void push(std::span<const motion::Quat> rotations, const motion::Vec3* translation);
 
   TemporalFilterOptions options_;
   int joint_count_ = 0;
