@@ -50,8 +50,8 @@ Quat rotation_between(const Vec3& from, const Vec3& to) {
 
 }  // namespace
 
-Transform global_transform(const Skeleton& skeleton, const Quat* rotations, const Vec3* translations,
-                           int joint) {
+Transform global_transform(const Skeleton& skeleton, std::span<const Quat> rotations,
+                           std::span<const Vec3> translations, int joint) {
   Transform g{rotations[joint], translations[joint]};
   for (int p = skeleton.joint(joint).parent; p >= 0; p = skeleton.joint(p).parent)
     g = Transform{rotations[p], translations[p]} * g;
@@ -59,14 +59,19 @@ Transform global_transform(const Skeleton& skeleton, const Quat* rotations, cons
 }
 
 bool LimbIkJob::Validate() const {
-  if (skeleton == nullptr || rotations == nullptr || translations == nullptr) return false;
+  if (skeleton == nullptr) return false;
   const int n = skeleton->joint_count();
-  if (joint_count != n || !valid_index(upper, n) || !valid_index(mid, n) || !valid_index(end, n)) return false;
-  if (skeleton->joint(mid).parent != upper || skeleton->joint(end).parent != mid) return false;
-  const Vec3 tm = translations[mid], te = translations[end];
-  if (!is_finite(tm) || !is_finite(te) || !(norm(tm) > 1e-9) ||
-      !(norm(te) > 1e-9))
+  if (rotations.size() != static_cast<std::size_t>(n) || translations.size() != static_cast<std::size_t>(n) ||
+      !valid_index(upper, n) || !valid_index(mid, n) || !valid_index(end, n))
     return false;
+  if (skeleton->joint(mid).parent != upper || skeleton->joint(end).parent != mid) return false;
+  // Run reads the chain and the joints above it.
+  for (int j = end; j >= 0; j = skeleton->joint(j).parent) {
+    const auto u = static_cast<std::size_t>(j);
+    if (!is_finite(rotations[u]) || !is_finite(translations[u])) return false;
+  }
+  const Vec3 tm = translations[mid], te = translations[end];
+  if (!(norm(tm) > 1e-9) || !(norm(te) > 1e-9)) return false;
   if (!is_finite(target_position) || !is_finite(pole) || !(norm(pole) > 0)) return false;
   if (use_target_orientation &&
       (!is_finite(target_orientation) || !(norm(target_orientation) > 1e-12)))
@@ -170,10 +175,12 @@ bool LimbIkJob::Run() const {
   return true;
 }
 
-bool place_root(const Skeleton& skeleton, Quat* rotations, Vec3* translations, int joint_count, int joint,
+bool place_root(const Skeleton& skeleton, std::span<Quat> rotations, std::span<Vec3> translations, int joint,
                 const Vec3& global_position, const Quat& global_rotation) {
-  if (rotations == nullptr || translations == nullptr || joint_count != skeleton.joint_count() ||
-      !valid_index(joint, joint_count) || !is_finite(global_position) ||
+  const int joint_count = skeleton.joint_count();
+  if (rotations.size() != static_cast<std::size_t>(joint_count) ||
+      translations.size() != static_cast<std::size_t>(joint_count) || !valid_index(joint, joint_count) ||
+      !is_finite(global_position) ||
       !is_finite(global_rotation) || !(norm(global_rotation) > 1e-12))
     return false;
   const int p = skeleton.joint(joint).parent;

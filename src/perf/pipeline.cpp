@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "base/text.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "perf/body_frame.h"
@@ -199,7 +200,7 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
     const Quat pelvis_rotation = options_.ik || options_.method == Method::ik
                                      ? s.rotation
                                      : body.to_world(pose_.rotations[static_cast<std::size_t>(pelvis_)]);
-    place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, s.translation,
+    place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_, s.translation,
                pelvis_rotation);
     return;
   }
@@ -219,15 +220,15 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
   }
   const Quat pelvis_rotation =
       body.to_world(ik_method ? rest_pelvis_rotation_ : pose_.rotations[static_cast<std::size_t>(pelvis_)]);
-  place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, Vec3{}, pelvis_rotation);
+  place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_, Vec3{}, pelvis_rotation);
   Vec3 fit;  // cm
   for (int i = 0; i < n_; ++i)
     fit += targets_[static_cast<std::size_t>(i)].translation -
-           global_transform(db_.skeleton, pose_.rotations.data(), pose_.translations.data(),
+           global_transform(db_.skeleton, pose_.rotations, pose_.translations,
                             db_.site_joints[static_cast<std::size_t>(i)])
                .translation;
   const Vec3 pelvis_position = (body.to_world(modelled) + fit / n_) * 0.5;
-  place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_, pelvis_position,
+  place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_, pelvis_position,
              pelvis_rotation);
 }
 
@@ -241,19 +242,20 @@ void PerformancePipeline::apply_ik() {
     if (upper < 0 || upper == pelvis_ || mid == pelvis_) continue;
     LimbIkJob job;
     job.skeleton = &db_.skeleton;
-    job.translations = pose_.translations.data();
-    job.joint_count = J_;
+    job.translations = pose_.translations;
     job.upper = upper;
     job.mid = mid;
     job.end = end;
     job.target_position = targets_[static_cast<std::size_t>(i)].translation;
     job.use_target_orientation = true;
     job.target_orientation = targets_[static_cast<std::size_t>(i)].rotation;
-    job.rotations = pose_.rotations.data();
-    job.Run();
+    job.rotations = pose_.rotations;
+    if (!job.Run())
+      throw base::Error("pipeline: the limb ending at joint " + base::quote_token(db_.skeleton.joint(end).name) +
+                        " cannot be solved (a bone shorter than 1e-9 cm or a pose that is not finite)");
   }
   if (pelvis_site_ >= 0)
-    place_root(db_.skeleton, pose_.rotations.data(), pose_.translations.data(), J_, pelvis_,
+    place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_,
                targets_[static_cast<std::size_t>(pelvis_site_)].translation,
                targets_[static_cast<std::size_t>(pelvis_site_)].rotation);
 }
@@ -273,7 +275,7 @@ FrameReport PerformancePipeline::run(const SensorSample* raw, double dt) {
   predict_pose(report);
   if (options_.filter) {
     Vec3& root = pose_.translations[static_cast<std::size_t>(pelvis_)];
-    filter_.apply(pose_.rotations.data(), J_, &root);
+    filter_.apply(pose_.rotations, &root);
   }
   {  // When pinned to its sensor the pelvis keeps its rotation (the sensor's,
      // smoothed already); else it is the model's and smoothed like the rest.

@@ -80,7 +80,7 @@ Chart poses(const TrialRun& run) {
   const perf::ClipEvaluation& ce = run.eval.clips.front();
   const auto& variants = run.trial.variants;
   Chart c;
-  c.kind = Chart::Kind::Poses;
+  c.kind = Chart::Kind::poses;
   c.file = "sparse-db_poses.png";
   c.title = "85-frame database, no IK: " + ce.name;
   c.poses.legend = {"ground truth"};
@@ -120,7 +120,7 @@ void after_trial(const Context&, const TrialRun& run, Outcome& o) {
       double best = 1e300;
       for (const auto& c : set.clips)
         for (int g = 0; g < c.frame_count(); ++g)
-          best = std::min(best, perf::mean_angle_deg(ce.truth.pose(f).rotations, c.pose(g).rotations, below));
+          best = std::min(best, perf::mean_angle_deg(ce.truth.pose(f).rotations.data(), c.pose(g).rotations.data(), below));
       oracle += best;
       ++oracle_frames;
     }
@@ -172,9 +172,9 @@ Spec sparse_db_spec() {
   // clang-format off
   return {.name = "sparse-db", .figure = "fig. 3.9/3.10",
           .summary = "an 85-frame database (45 slash + 40 punch frames), no IK, every method",
-          .columns = {{"angle_below_pelvis_deg", "°", Format::Fixed, 4},
-                      {"db_frames", "frames", Format::Integer, 0, true},
-                      {"ik_applied", "", Format::Integer}},
+          .columns = {{"angle_below_pelvis_deg", "°", Format::fixed, 4},
+                      {"db_frames", "frames", Format::integer, 0, true},
+                      {"ik_applied", "", Format::integer}},
           .trials = trials, .row = row, .after_trial = after_trial, .finding = finding};
   // clang-format on
 }
