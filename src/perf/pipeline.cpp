@@ -250,9 +250,9 @@ void PerformancePipeline::apply_ik() {
     job.use_target_orientation = true;
     job.target_orientation = targets_[static_cast<std::size_t>(i)].rotation;
     job.rotations = pose_.rotations;
-    if (!job.Run())
-      throw base::Error("pipeline: the limb ending at joint " + base::quote_token(db_.skeleton.joint(end).name) +
-                        " cannot be solved (a bone shorter than 1e-9 cm or a pose that is not finite)");
+    // A limb the job refuses (a bone shorter than 1e-9 cm, a pose that is not
+    // finite) keeps the model's pose: a live session never dies on its input.
+    if (!job.Run()) ++unsolved_limbs_;
   }
   if (pelvis_site_ >= 0)
     place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_,

@@ -85,6 +85,9 @@ class PerformancePipeline {
   const std::vector<float>& query() const { return query_; }
   const Neighbor* neighbors() const { return neighbors_.data(); }
   int neighbor_count() const { return found_; }
+  // Limbs the IK step left to the model since construction, because the IK
+  // job refused them (a bone shorter than 1e-9 cm, a pose that is not finite).
+  long long unsolved_limbs() const { return unsolved_limbs_; }
 
  private:
   bool bridge_sensors(const SensorSample* calibrated, FrameReport& report);
@@ -95,6 +98,7 @@ class PerformancePipeline {
   Calibration calibration_;
   PipelineOptions options_;
   int n_ = 0, J_ = 0, dx_ = 0, dy_ = 0, D_ = 0;
+  long long unsolved_limbs_ = 0;
   int pelvis_ = 0;                    // the skeleton's pelvis joint
   int pelvis_site_ = -1;              // the sensor on it, −1: none (the model places the pelvis)
   // The calibration pose's pelvis in the body frame of the first sensor's
