@@ -1,5 +1,5 @@
 // Per-frame cost of the post-processing of the performance-animation loop
-// (DESIGN.md §4 steps 5–6) on the real 22-joint Bandai skeleton:
+// (thesis §3.4.3) on the real 22-joint Bandai skeleton:
 //
 //   ik/place_root+4_limbs   place the pelvis, then solve both arms and both
 //                           legs to positions and orientations (one frame)

@@ -11,7 +11,7 @@
 // (--features 6 adds angular velocity, acceleration, angular acceleration:
 // 95 dims) driven by a 10-dimensional latent motion (periodic primitives,
 // cross-fades, holds) at 30 fps, each feature type normalised to unit RMS
-// and weighted (0.6, 0.2, 0.2, ...) like DESIGN.md §4.
+// and weighted (0.6, 0.2, 0.2, ...) like the thesis's first try (§3.4.1).
 //
 // Two query sets, Q each (default 1000):
 //   noisy     database rows plus Gaussian noise of S (default 0.02) times each

@@ -1,5 +1,5 @@
 // T-pose calibration recovers a mis-mounted, displaced, differently-sized
-// synthetic performer (DESIGN §4 step 1: within 2° and 3 cm).
+// synthetic performer (within 2° and 3 cm, the thesis's measured accuracy).
 //
 // Positions are compared in the body frame (relative to the pelvis, heading
 // removed), which is what the reconstruction uses. Absolute positions carry

@@ -1,4 +1,4 @@
-// The crowd editor's window under Xvfb with Mesa (issue 5): a scripted
+// The crowd editor's window under Xvfb with Mesa: a scripted
 // session on the real students03 crowd — a lasso, a pin, a vertex dragged
 // with real mouse events, release with snapback, undo and redo — gives the
 // scene that `troupe crowd edit` gives from the session's edit script, and

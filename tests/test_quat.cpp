@@ -1,4 +1,4 @@
-// Quaternion identities of the thesis notation (DESIGN.md §3).
+// Quaternion identities of the thesis notation (docs/architecture.md, "Conventions").
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // The spatial cage editor (eq. 4.5–4.7) and snapback (eq. 4.8): the
-// invariants issue 4 asks for, on small hand-built scenes.
+// invariants of the crowd engine, on small hand-built scenes.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -243,7 +243,7 @@ void register_perf(CLI::App& app) {
   }
   {
     auto o = std::make_shared<EvalOptions>();
-    auto* cmd = perf->add_subcommand("eval", "Evaluate every method on the held-out clips of a split (DESIGN §4 protocol).");
+    auto* cmd = perf->add_subcommand("eval", "Evaluate every method on the held-out clips of a split (the protocol of docs/perf.md).");
     cmd->add_option("--data", o->data, "Data folder (default: $TROUPE_DATA, else ../shared/data)");
     cmd->add_option("--split", o->split, "Split file (default: splits/perf-default.txt)");
     cmd->add_option("--db", o->db, "Use this database (built without the split's clips) instead of building one");

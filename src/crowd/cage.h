@@ -1,4 +1,4 @@
-// A cage (thesis §4.3, DESIGN.md §5): a simple polygon around part of the
+// A cage (thesis §4.3, docs/crowd.md): a simple polygon around part of the
 // crowd — on the ground plane (space cage, metres) or in the time-track
 // plane (time cage: x = reference time in seconds, y = track row) — and its
 // constrained Delaunay triangulation, on which the deformation energy

@@ -1,4 +1,4 @@
-// Collision detection between characters (thesis §4.5, DESIGN.md §5
+// Collision detection between characters (thesis §4.5, docs/crowd.md,
 // "Collision avoidance").
 //
 // Two characters collide when their simultaneous positions come closer than

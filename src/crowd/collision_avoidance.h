@@ -1,4 +1,4 @@
-// Cage-based collision avoidance (thesis §4.5, fig. 4.7; DESIGN.md §5).
+// Cage-based collision avoidance (thesis §4.5, fig. 4.7; docs/crowd.md).
 //
 // Iterative local cage translation. Each iteration detects the collisions
 // on the paths subsampled every `sample_interval_s` (collision.h) and, for

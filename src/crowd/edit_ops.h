@@ -1,4 +1,4 @@
-// Edit operations (issue 4 item 9, docs/crowd.md "Edit scripts"): every
+// Edit operations (docs/crowd.md "Edit scripts"): every
 // editing action on a scene as a plain value, read from and written to
 // JSON. A script is
 //   {"format": "troupe-ops", "version": 1, "ops": [{"op": "make_cage", …}, …]}

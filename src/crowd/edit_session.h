@@ -1,4 +1,4 @@
-// An editing session on a scene (issue 4 item 9): applies edit ops
+// An editing session on a scene: applies edit ops
 // (edit_ops.h) — the same calls an interactive editor makes — keeps the
 // history of ops and an undo/redo stack of whole scenes. Deterministic:
 // replaying the same ops on the same scene gives the same scene bit for

@@ -1,5 +1,5 @@
 // glTF 2.0 export of a crowd: every character as an animated skeleton in
-// one file (DESIGN.md §5 "export … the scene as glTF").
+// one file (docs/crowd.md, "Outputs").
 //
 // Layout:
 //   - one scene whose root nodes are the characters, "character_<id>"

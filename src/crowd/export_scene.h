@@ -1,4 +1,4 @@
-// Exporting a scene (issue 4 item 8, shared by `troupe crowd export` and the
+// Exporting a scene (shared by `troupe crowd export` and the
 // editor's Export): the selected characters' full-body motion re-synthesised
 // along their paths (full_body.h) as one BVH each and/or one glTF of all,
 // and their paths as CSV.

@@ -1,5 +1,5 @@
 // Foot contacts and foot-sliding cleanup of a re-placed crowd character
-// (DESIGN.md §5 "Full body"; thesis §4.4.1: "the character's motion along
+// (docs/crowd.md, "Full body and export"; thesis §4.4.1: "the character's motion along
 // the deformed path requires a final touch-up to avoid foot-sliding
 // artifacts. We use inverse kinematics to enforce the foot constraints").
 //

@@ -1,4 +1,4 @@
-// Full-body re-synthesis of a crowd character (DESIGN.md §5 "Full body"):
+// Full-body re-synthesis of a crowd character (docs/crowd.md, "Full body and export"):
 // its locomotion clip re-placed along its motion path and re-timed by its
 // time track, then cleaned of foot sliding.
 //

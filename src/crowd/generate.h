@@ -1,4 +1,4 @@
-// Generated scenes for benchmarks and tests (DESIGN.md §5, "Sources";
+// Generated scenes for benchmarks and tests (docs/crowd.md, "troupe crowd generate";
 // thesis table 4.2 and fig. 4.8).
 //
 // Every kind is deterministic: the same kind, seed and fps give the same

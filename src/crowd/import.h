@@ -1,4 +1,4 @@
-// Scenes from real pedestrian trajectories (DESIGN.md §5, "Sources").
+// Scenes from real pedestrian trajectories (docs/crowd.md, "troupe crowd import").
 //
 // Two formats, told apart by the content (never by the file name):
 //   - ETH/UCY obsmat.txt: "frame id x z y vx vz vy" per line (obsmat.h);

@@ -1,4 +1,4 @@
-// Locomotion clips for the crowd's characters (DESIGN.md §5: "Each
+// Locomotion clips for the crowd's characters (docs/crowd.md, "Locomotion clips": "Each
 // character carries a mocap clip (e.g. a walk cycle matched to its speed)
 // so full-body output exists").
 //

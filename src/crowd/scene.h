@@ -1,4 +1,4 @@
-// The crowd scene (thesis ch. 4, DESIGN.md §5): characters, each a motion
+// The crowd scene (thesis ch. 4, docs/crowd.md): characters, each a motion
 // clip placed in the world by its motion path and time track, the
 // interactions that tie characters together in space and time, and the
 // obstacles they must avoid.

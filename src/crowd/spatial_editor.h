@@ -1,4 +1,4 @@
-// The spatial cage editor (thesis §4.4.1, eq. 4.5–4.8; DESIGN.md §5).
+// The spatial cage editor (thesis §4.4.1, eq. 4.5–4.8; docs/crowd.md).
 //
 // Minimises E_D + w_c²E_C + w_m²E_M + w_b²E_B over the cage mesh's vertex
 // positions v̂ (#N by 2, metres; the #m boundary vertices first):

@@ -1,4 +1,4 @@
-// The temporal cage editor (thesis §4.4.2, eq. 4.10–4.11; DESIGN.md §5).
+// The temporal cage editor (thesis §4.4.2, eq. 4.10–4.11; docs/crowd.md).
 //
 // A time cage lives in the time-track plane (x = reference time, seconds;
 // y = track row) and its vertices move only in time. The unknowns are the

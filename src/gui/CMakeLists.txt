@@ -1,4 +1,4 @@
-# The interactive studio (DESIGN.md §6): GLFW + Dear ImGui + OpenGL 3.3.
+# The interactive studio (docs/gui.md): GLFW + Dear ImGui + OpenGL 3.3.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)

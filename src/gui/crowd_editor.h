@@ -1,5 +1,5 @@
 // The crowd editor's state and behaviour without any window or OpenGL
-// (issue 5, DESIGN.md §6): the scene under an EditSession, the top view's
+// (docs/gui.md): the scene under an EditSession, the top view's
 // camera, the tools, and what each mouse and key event does. Every edit
 // goes through the session as the same JSON op `troupe crowd edit`
 // replays (a drag: "drag" with one step and "release": false at the first

@@ -1,5 +1,5 @@
 // The performance viewer's state and logic without OpenGL (`troupe view`,
-// issue 5 item 2, DESIGN.md §6): a motion database, a sensor stream (and,
+// docs/gui.md): a motion database, a sensor stream (and,
 // when the stream was synthesised from a clip, the clip as ground truth),
 // the per-frame pipeline run frame by frame with every computed pose kept,
 // so scrubbing back is instant and scrubbing forward only runs the frames

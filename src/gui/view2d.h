@@ -1,5 +1,5 @@
 // The top view's camera: world metres ↔ window pixels, with pan and zoom
-// about a point (DESIGN.md §6). Plain math, no OpenGL.
+// about a point (docs/gui.md). Plain math, no OpenGL.
 #pragma once
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // Analytic two-bone limb IK and root placement, shared by the performance
-// animation pipeline (DESIGN.md §4 step 6: the pelvis is put where its sensor
+// animation pipeline (docs/perf.md; the pelvis is put where its sensor
 // says, then each arm and leg is solved so the hand / ankle reaches its
 // sensor's position and takes its orientation) and the crowd's foot-contact
 // cleanup (§5: a planted foot is pinned and its leg re-solved).

@@ -1,4 +1,4 @@
-// Quaternion operations in the thesis's notation (DESIGN.md §3):
+// Quaternion operations in the thesis's notation (docs/architecture.md, "Conventions"):
 //   exp: R³ → S³,  exp(v) = (cos‖v‖, sin‖v‖·v/‖v‖)   (v is half the rotation vector)
 //   log: S³ → R³,  the inverse of exp on the hemisphere w ≥ 0
 //   q ⊕ v = q·exp(v)           (oplus)

@@ -1,4 +1,4 @@
-// The body frame (DESIGN §4 step 2): origin on the ground under the anchor
+// The body frame (thesis §3.4.1): origin on the ground under the anchor
 // sensor's joint (the layout's first sensor: the pelvis in the default
 // layout), rotated by that joint's heading (its twist about the vertical Y
 // axis), so that a pose matches wherever the performer stands and whichever

@@ -1,4 +1,4 @@
-// Evaluation of reconstructions against ground truth (DESIGN §4 protocol).
+// Evaluation of reconstructions against ground truth (docs/perf.md, "The evaluation protocol").
 #pragma once
 
 #include <functional>
@@ -78,7 +78,7 @@ struct EvalVariant {
 // The methods given (each with `base` options and its name as label).
 std::vector<EvalVariant> method_variants(const std::vector<Method>& methods, const PipelineOptions& base);
 
-// The evaluation protocol (DESIGN §4) over a set of held-out clips: for each
+// The evaluation protocol (docs/perf.md) over a set of held-out clips: for each
 // clip a synthetic performer (seed = performer.seed + clip index) acts it
 // out, and every variant reconstructs it from the same sensor stream.
 struct EvalSetup {

@@ -1,5 +1,5 @@
 // knn_blend: inverse-squared-distance blend of the training outputs (the
-// k-NN weighted blending baseline of DESIGN §4):
+// k-NN weighted blending baseline of docs/perf.md):
 //
 //   y(x) = Σ w_i y_i / Σ w_i,   w_i = 1/(‖x − x_i‖² + ε),   ε = 1e-9·s²
 //

@@ -1,5 +1,5 @@
 // local_linear: ridge regression y = W·x + b on the m training pairs (the
-// online local linear models of Chai & Hodgins 2005 / Liu et al.; a DESIGN §4
+// online local linear models of Chai & Hodgins 2005 / Liu et al.; a docs/perf.md
 // baseline).
 //
 //   W = argmin Σ‖W(x_i − x̄) − (y_i − ȳ)‖² + λ‖W‖²_F,  b = ȳ − W·x̄

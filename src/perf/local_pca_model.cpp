@@ -1,4 +1,4 @@
-// local_pca: the kcca model's two-step regression made linear (DESIGN §4
+// local_pca: the kcca model's two-step regression made linear (docs/perf.md,
 // baselines): PCA of the centred training inputs and of the centred training
 // outputs, A: x̄ → ȳ and B: ȳ → y by least squares.
 //

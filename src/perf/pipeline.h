@@ -1,4 +1,4 @@
-// The per-frame performance-animation pipeline (DESIGN §4, thesis fig. 3.1):
+// The per-frame performance-animation pipeline (docs/perf.md, thesis fig. 3.1):
 //
 //   raw room-frame sensor readings (#n)
 //     → calibration (eq. 3.1): character-space joint transforms

@@ -1,5 +1,5 @@
 // Synthetic performers: sensor streams made from a clip, as a tracker would
-// report them for a performer acting out that clip (DESIGN §4 evaluation
+// report them for a performer acting out that clip (docs/perf.md, evaluation
 // protocol). The performer first holds the calibration pose, then performs.
 #pragma once
 

@@ -1,5 +1,5 @@
 // Temporal filter of the reconstructed pose (thesis §3.4.3, eq. 3.6;
-// DESIGN.md §4 step 5). Per joint, with y_{t−1} and y_{t−2} the filter's own
+// docs/perf.md). Per joint, with y_{t−1} and y_{t−2} the filter's own
 // two previous OUTPUTS and y_t the new measurement (the regression's pose):
 //
 //   predicted = y_{t−1} ⊕ β·(y_{t−1} ⊖ y_{t−2})   (damped constant-velocity guess)
