@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include "base/error.h"
+
 namespace troupe::base {
 
 // How deeply arrays and objects may nest in any JSON troupe reads. Every
@@ -22,6 +24,19 @@ nlohmann::json parse_json_strict(std::string_view text, const std::string& name)
 // What a nlohmann::json exception says, without its "[json.exception.type_error.302] " prefix, for readers
 // that turn one escaping from a library call into a ParseError of their file.
 std::string json_exception_text(const nlohmann::json::exception& e);
+
+// Runs `read` (a reader's walk over a document it parsed) and returns what it
+// returns. A nlohmann::json exception that gets past the reader's own checks
+// is still the file's error: a ParseError naming `name`, never the library's
+// message as it is.
+template <class Read>
+auto read_json_checked(const std::string& name, Read&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const nlohmann::json::exception& e) {
+    throw ParseError(name, 0, "malformed JSON value: " + json_exception_text(e));
+  }
+}
 
 // Line (1-based) of the value at a JSON location such as
 // "characters[3].path[12]" in text that parsed; 0 when the location is

@@ -406,11 +406,7 @@ std::string op_name(const EditOp& op) {
 }
 
 std::vector<ScriptOp> parse_ops(std::string_view text, const std::string& name) {
-  try {
-    return Reader(text, name).read();
-  } catch (const nlohmann::json::exception& e) {  // a bug of the reader's checks, still the file's error
-    throw base::ParseError(name, 0, "malformed JSON value: " + base::json_exception_text(e));
-  }
+  return base::read_json_checked(name, [&] { return Reader(text, name).read(); });
 }
 
 std::vector<ScriptOp> load_ops(const std::string& path) { return parse_ops(base::read_file(path), path); }

@@ -398,11 +398,7 @@ std::string scene_to_json(const Scene& s) {
 }
 
 Scene scene_from_json(std::string_view text, const std::string& source_name) {
-  try {
-    return Reader(text, source_name).read();
-  } catch (const nlohmann::json::exception& e) {  // a bug of the reader's checks, still the file's error
-    throw base::ParseError(source_name, 0, "malformed JSON value: " + base::json_exception_text(e));
-  }
+  return base::read_json_checked(source_name, [&] { return Reader(text, source_name).read(); });
 }
 
 void save_scene(const Scene& scene, const std::string& path) { base::write_file_atomic(path, scene_to_json(scene)); }

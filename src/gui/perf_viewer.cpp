@@ -502,11 +502,7 @@ class ScriptReader {
 }  // namespace
 
 std::vector<ViewEvent> parse_view_script(std::string_view text, const std::string& name) {
-  try {
-    return ScriptReader(text, name).read();
-  } catch (const nlohmann::json::exception& e) {  // a bug of the reader's checks, still the file's error
-    throw base::ParseError(name, 0, "malformed JSON value: " + base::json_exception_text(e));
-  }
+  return base::read_json_checked(name, [&] { return ScriptReader(text, name).read(); });
 }
 
 std::vector<ViewEvent> load_view_script(const std::string& path) { return parse_view_script(base::read_file(path), path); }

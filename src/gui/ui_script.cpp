@@ -211,11 +211,7 @@ class Reader {
 }  // namespace
 
 std::vector<UiEvent> parse_ui_script(std::string_view text, const std::string& name) {
-  try {
-    return Reader(text, name).read();
-  } catch (const nlohmann::json::exception& e) {  // a bug of the reader's checks, still the file's error
-    throw base::ParseError(name, 0, "malformed JSON value: " + base::json_exception_text(e));
-  }
+  return base::read_json_checked(name, [&] { return Reader(text, name).read(); });
 }
 
 std::vector<UiEvent> load_ui_script(const std::string& path) { return parse_ui_script(base::read_file(path), path); }

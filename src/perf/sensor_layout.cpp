@@ -134,11 +134,7 @@ SensorLayout parse_layout(std::string_view text, const std::string& name) {
 }  // namespace
 
 SensorLayout parse_layout_json(std::string_view text, const std::string& name) {
-  try {
-    return parse_layout(text, name);
-  } catch (const nlohmann::json::exception& e) {  // a bug of the reader's checks, still the file's error
-    throw base::ParseError(name, 0, "malformed JSON value: " + base::json_exception_text(e));
-  }
+  return base::read_json_checked(name, [&] { return parse_layout(text, name); });
 }
 
 SensorLayout read_layout_file(const std::string& path) { return parse_layout_json(base::read_file(path), path); }
