@@ -21,6 +21,8 @@ using namespace troupe;
 namespace {
 
 // The message of the base::Error `f` throws ("no error" when it does not).
+// Unlike test_support.h's error_of, only troupe's own error is caught: a
+// limit refused with any other exception is a failure of the test.
 template <class F>
 std::string error_of(F&& f) {
   try {

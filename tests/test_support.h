@@ -91,8 +91,6 @@ inline CommandResult run_troupe(const std::string& args) { return run_command(tr
                    << " (set TROUPE_DATA)";                                       \
   } while (0)
 
-// The JSON object a command printed (from its first '{', so a line of
-// progress before it does not matter).
 // What f() throws (its what()), or "(no error)" when it returns.
 template <class F>
 std::string error_of(F&& f) {
