@@ -19,11 +19,11 @@
 // wall time; the summary uses the median over the repetitions.
 #include <unistd.h>
 
-#include <assimp/DefaultLogger.hpp>
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/scene.h>
 #include <benchmark/benchmark.h>
+#include <assimp/DefaultLogger.hpp>
+#include <assimp/Importer.hpp>
 
 #include <algorithm>
 #include <cstdint>
@@ -35,8 +35,8 @@
 #include <string>
 #include <vector>
 
-#include "motion/bvh.h"
 #include "base/file_io.h"
+#include "motion/bvh.h"
 
 #ifndef TROUPE_BENCH_BVH_DIR
 #define TROUPE_BENCH_BVH_DIR "../shared/data/mocap/bandai2"
@@ -101,9 +101,7 @@ void troupe_read_file(benchmark::State& state) {
 // end of file while trying to read a float". Each file therefore gets a fresh
 // Importer; constructing one costs ~5 µs, noise next to the import itself.
 
-void configure(Assimp::Importer& importer) {
-  importer.SetPropertyInteger(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
-}
+void configure(Assimp::Importer& importer) { importer.SetPropertyInteger(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1); }
 
 // Frames of the scene's animation, or −1 when the import failed.
 std::int64_t assimp_frames(const aiScene* scene) {
@@ -260,8 +258,7 @@ void print_summary(const CollectingReporter& reporter) {
     }
     const double q = a->median() / b->median();
     std::printf("  %-28s %9.2fx  (target >= %.0fx: %s)%s\n", label, q, kTargetRatio,
-                q >= kTargetRatio ? "met" : "NOT met",
-                a->frames == b->frames ? "" : "  [frame totals differ!]");
+                q >= kTargetRatio ? "met" : "NOT met", a->frames == b->frames ? "" : "  [frame totals differ!]");
   };
   std::printf("  ratio troupe / Assimp\n");
   ratio("from memory", "troupe/parse_bvh", "assimp/ReadFileFromMemory");

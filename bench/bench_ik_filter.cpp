@@ -30,8 +30,8 @@
 #include "motion/bvh.h"
 #include "motion/clip.h"
 #include "motion/fk.h"
-#include "motion/quat.h"
 #include "motion/limb_ik.h"
+#include "motion/quat.h"
 #include "perf/temporal_filter.h"
 
 using namespace troupe::motion;
@@ -41,9 +41,9 @@ namespace {
 std::string g_bvh_path;
 
 struct Frame {
-  Pose perturbed;                   // limbs turned away, pelvis displaced
-  Transform hips;                   // original global pelvis
-  Transform ends[4];                // original global hands and feet
+  Pose perturbed;     // limbs turned away, pelvis displaced
+  Transform hips;     // original global pelvis
+  Transform ends[4];  // original global hands and feet
 };
 
 struct Fixture {
@@ -115,9 +115,8 @@ void BM_PlaceRootAndFourLimbs(benchmark::State& state) {
     const std::size_t k = i++ % f.frames.size();
     const Frame& fr = f.frames[k];
     Pose& pose = poses[k];
-    benchmark::DoNotOptimize(troupe::motion::place_root(f.clip.skeleton, pose.rotations,
-                                                      pose.translations, f.hips, fr.hips.translation,
-                                                      fr.hips.rotation));
+    benchmark::DoNotOptimize(troupe::motion::place_root(f.clip.skeleton, pose.rotations, pose.translations, f.hips,
+                                                        fr.hips.translation, fr.hips.rotation));
     for (int l = 0; l < 4; ++l) benchmark::DoNotOptimize(limb_job(f, pose, fr, l).Run());
     benchmark::ClobberMemory();
   }

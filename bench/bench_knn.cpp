@@ -53,7 +53,9 @@ struct Matrix {
   std::int64_t n = 0;
   int dim = 0;
   std::vector<float> v;  // #n by #dim
-  const float* row(std::int64_t i) const { return v.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim); }
+  const float* row(std::int64_t i) const {
+    return v.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim);
+  }
   float* row(std::int64_t i) { return v.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim); }
 };
 
@@ -131,7 +133,8 @@ Matrix synthesize(std::int64_t frames, int feature_types, std::uint32_t seed) {
           drift_v[l] = 0.995 * drift_v[l] + 0.0005 * gauss(rng);
           drift[l] = 0.999 * drift[l] + drift_v[l];
           double v = p.base[l] + drift[l];
-          for (int h = 0; h < kHarmonics; ++h) v += p.amp[h][l] * std::sin(6.283 * p.freq[h] * time + p.phase[h] + phase0);
+          for (int h = 0; h < kHarmonics; ++h)
+            v += p.amp[h][l] * std::sin(6.283 * p.freq[h] * time + p.phase[h] + phase0);
           if (have_prev && s < 60) {
             const double w = double(s) / 60.0;
             v = (1 - w) * prev[l] + w * v;
@@ -139,18 +142,22 @@ Matrix synthesize(std::int64_t frames, int feature_types, std::uint32_t seed) {
           zt[l] = v;
         }
       }
-      for (int l = 0; l < kLatent; ++l) prev[l] = z[static_cast<std::size_t>(t - 1) * kLatent + static_cast<std::size_t>(l)];
+      for (int l = 0; l < kLatent; ++l)
+        prev[l] = z[static_cast<std::size_t>(t - 1) * kLatent + static_cast<std::size_t>(l)];
       have_prev = true;
     }
   }
 
   // Raw per-frame sensor values: position (3) and quaternion (4) per sensor.
-  std::vector<double> pos(static_cast<std::size_t>(frames) * kSensors * 3), quat(static_cast<std::size_t>(frames) * kSensors * 4);
+  std::vector<double> pos(static_cast<std::size_t>(frames) * kSensors * 3),
+      quat(static_cast<std::size_t>(frames) * kSensors * 4);
   for (std::int64_t f = 0; f < frames; ++f) {
     double h[kHidden];
     for (int j = 0; j < kHidden; ++j) {
       double a = c[static_cast<std::size_t>(j)];
-      for (int l = 0; l < kLatent; ++l) a += U[static_cast<std::size_t>(j * kLatent + l)] * z[static_cast<std::size_t>(f) * kLatent + static_cast<std::size_t>(l)];
+      for (int l = 0; l < kLatent; ++l)
+        a += U[static_cast<std::size_t>(j * kLatent + l)] *
+             z[static_cast<std::size_t>(f) * kLatent + static_cast<std::size_t>(l)];
       h[j] = std::tanh(a);
     }
     for (int s = 0; s < kSensors; ++s) {
@@ -179,8 +186,12 @@ Matrix synthesize(std::int64_t frames, int feature_types, std::uint32_t seed) {
   m.n = frames;
   m.dim = dim;
   m.v.assign(static_cast<std::size_t>(frames) * static_cast<std::size_t>(dim), 0);
-  auto P = [&](std::int64_t f, int s, int d) { return pos[static_cast<std::size_t>((std::max<std::int64_t>(f, 0) * kSensors + s) * 3 + d)]; };
-  auto Q = [&](std::int64_t f, int s, int d) { return quat[static_cast<std::size_t>((std::max<std::int64_t>(f, 0) * kSensors + s) * 4 + d)]; };
+  auto P = [&](std::int64_t f, int s, int d) {
+    return pos[static_cast<std::size_t>((std::max<std::int64_t>(f, 0) * kSensors + s) * 3 + d)];
+  };
+  auto Q = [&](std::int64_t f, int s, int d) {
+    return quat[static_cast<std::size_t>((std::max<std::int64_t>(f, 0) * kSensors + s) * 4 + d)];
+  };
   int col = 0;
   for (int ty = 0; ty < types; ++ty) {
     const int w = widths[ty];
@@ -191,12 +202,24 @@ Matrix synthesize(std::int64_t frames, int feature_types, std::uint32_t seed) {
         for (int d = 0; d < w; ++d) {
           double x = 0;
           switch (ty) {
-            case 0: x = P(f, s, d); break;
-            case 1: x = Q(f, s, d); break;
-            case 2: x = (P(f, s, d) - P(f - 1, s, d)) * kFps; break;
-            case 3: x = (Q(f, s, d + 1) - Q(f - 1, s, d + 1)) * 2 * kFps; break;
-            case 4: x = (P(f, s, d) - 2 * P(f - 1, s, d) + P(f - 2, s, d)) * kFps * kFps; break;
-            default: x = (Q(f, s, d + 1) - 2 * Q(f - 1, s, d + 1) + Q(f - 2, s, d + 1)) * 2 * kFps * kFps; break;
+            case 0:
+              x = P(f, s, d);
+              break;
+            case 1:
+              x = Q(f, s, d);
+              break;
+            case 2:
+              x = (P(f, s, d) - P(f - 1, s, d)) * kFps;
+              break;
+            case 3:
+              x = (Q(f, s, d + 1) - Q(f - 1, s, d + 1)) * 2 * kFps;
+              break;
+            case 4:
+              x = (P(f, s, d) - 2 * P(f - 1, s, d) + P(f - 2, s, d)) * kFps * kFps;
+              break;
+            default:
+              x = (Q(f, s, d + 1) - 2 * Q(f - 1, s, d + 1) + Q(f - 2, s, d + 1)) * 2 * kFps * kFps;
+              break;
           }
           val[static_cast<std::size_t>((f * kSensors + s) * w + d)] = x;
           ss += x * x;
@@ -235,23 +258,34 @@ Options parse(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--queries") o.queries = std::stoi(value());
-    else if (a == "--noise") o.noise = std::stod(value());
-    else if (a == "--k") o.k = std::stoi(value());
-    else if (a == "--n") o.n = std::stoll(value());
-    else if (a == "--features") o.feature_types = std::stoi(value());
-    else if (a == "--threads") o.threads = std::stoi(value());
-    else if (a == "--passes") o.passes = std::stoi(value());
-    else if (a == "--seed") o.seed = static_cast<std::uint32_t>(std::stoul(value()));
+    if (a == "--queries")
+      o.queries = std::stoi(value());
+    else if (a == "--noise")
+      o.noise = std::stod(value());
+    else if (a == "--k")
+      o.k = std::stoi(value());
+    else if (a == "--n")
+      o.n = std::stoll(value());
+    else if (a == "--features")
+      o.feature_types = std::stoi(value());
+    else if (a == "--threads")
+      o.threads = std::stoi(value());
+    else if (a == "--passes")
+      o.passes = std::stoi(value());
+    else if (a == "--seed")
+      o.seed = static_cast<std::uint32_t>(std::stoul(value()));
     else if (a == "--backends") {
       std::stringstream ss(value());
       for (std::string b; std::getline(ss, b, ',');) o.backends.push_back(b);
     } else if (a == "-h" || a == "--help") {
-      std::puts("usage: bench_knn [FEATURES] [--queries Q] [--noise S] [--k K] [--backends a,b] [--n N] "
-                "[--features 3|6] [--threads T] [--passes P] [--seed S]");
+      std::puts(
+          "usage: bench_knn [FEATURES] [--queries Q] [--noise S] [--k K] [--backends a,b] [--n N] "
+          "[--features 3|6] [--threads T] [--passes P] [--seed S]");
       std::exit(0);
-    } else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option " + a);
-    else o.features = a;
+    } else if (!a.empty() && a[0] == '-')
+      throw std::invalid_argument("unknown option " + a);
+    else
+      o.features = a;
   }
   if (o.queries < 1 || o.k < 1 || o.passes < 1) throw std::invalid_argument("--queries, --k and --passes must be >= 1");
   return o;
@@ -281,7 +315,8 @@ SetResult run_queries(const KnnIndex& index, const Matrix& q, int k, int passes,
       const int got = index.query(q.row(i), k, results.data() + i * k);
       times[static_cast<std::size_t>(i)] = std::min(times[static_cast<std::size_t>(i)], seconds_since(t0) * 1e6);
       if (got != k)
-        throw std::runtime_error(std::string(index.name()) + ": returned " + std::to_string(got) + " of " + std::to_string(k));
+        throw std::runtime_error(std::string(index.name()) + ": returned " + std::to_string(got) + " of " +
+                                 std::to_string(k));
     }
   SetResult r;
   for (const double t : times) r.mean_us += t;
@@ -319,7 +354,8 @@ int main(int argc, char** argv) try {
   const std::int64_t held = block * kBlocks;
 
   const auto t_data = Clock::now();
-  Matrix all = opt.features.empty() ? synthesize(opt.n + held, opt.feature_types, opt.seed) : read_features(opt.features);
+  Matrix all =
+      opt.features.empty() ? synthesize(opt.n + held, opt.feature_types, opt.seed) : read_features(opt.features);
   if (all.n < 4 * held) throw std::runtime_error("too few rows for " + std::to_string(held) + " held-out queries");
   std::printf("data: %s, %lld rows x %d dims (%.1f s)\n",
               opt.features.empty() ? "synthetic motion features" : opt.features.c_str(), static_cast<long long>(all.n),
@@ -364,10 +400,11 @@ int main(int argc, char** argv) try {
   std::vector<QuerySet> sets;
   sets.push_back({"noisy", std::move(noisy)});
   sets.push_back({"held-out", std::move(held_out)});
-  std::printf("database %lld rows; queries: %lld noisy rows (noise %.3g sd), %lld held-out rows; k = %d; "
-              "build threads %d; query time = least of %d passes\n\n",
-              static_cast<long long>(db.n), static_cast<long long>(sets[0].q.n), opt.noise,
-              static_cast<long long>(sets[1].q.n), opt.k, opt.threads, opt.passes);
+  std::printf(
+      "database %lld rows; queries: %lld noisy rows (noise %.3g sd), %lld held-out rows; k = %d; "
+      "build threads %d; query time = least of %d passes\n\n",
+      static_cast<long long>(db.n), static_cast<long long>(sets[0].q.n), opt.noise, static_cast<long long>(sets[1].q.n),
+      opt.k, opt.threads, opt.passes);
 
   std::vector<std::string> names = opt.backends.empty() ? troupe::perf::knn_index_names() : opt.backends;
   names.erase(std::remove(names.begin(), names.end(), "scan"), names.end());

@@ -4,6 +4,7 @@
 // or a timeout is a finding.
 #pragma once
 
+#include <unistd.h>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -11,7 +12,6 @@
 #include <fstream>
 #include <string>
 #include <string_view>
-#include <unistd.h>
 
 #include "base/error.h"
 
@@ -26,8 +26,7 @@ template <class F>
 int run(F&& parse) {
   try {
     parse();
-  } catch (const troupe::base::Error&) {
-  }
+  } catch (const troupe::base::Error&) {}
   return 0;
 }
 

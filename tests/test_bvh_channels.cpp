@@ -6,8 +6,8 @@
 #include <random>
 #include <string>
 
-#include "motion/bvh.h"
 #include "base/error.h"
+#include "motion/bvh.h"
 #include "motion/euler.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
@@ -123,7 +123,8 @@ TEST(BvhChannels, RandomPosesRoundTripExactly) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> ang(-180, 180), pos(-500, 500);
   std::string text =
-      "HIERARCHY\nROOT hips\n{\n OFFSET 0 90 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "HIERARCHY\nROOT hips\n{\n OFFSET 0 90 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+      "Yrotation\n"
       " JOINT spine\n {\n  OFFSET 0 10 0\n  CHANNELS 6 Xposition Yposition Zposition Yrotation Zrotation Xrotation\n"
       "  JOINT head\n  {\n   OFFSET 0 30 0\n   CHANNELS 3 Xrotation Zrotation Yrotation\n"
       "   End Site\n   {\n    OFFSET 0 15 0\n   }\n  }\n }\n}\nMOTION\nFrames: 50\nFrame Time: 0.0333333\n";

@@ -24,10 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "motion/bvh.h"
 #include "base/error.h"
-#include "motion/euler.h"
 #include "base/file_io.h"
+#include "motion/bvh.h"
+#include "motion/euler.h"
 #include "motion/quat.h"
 #include "test_support.h"
 
@@ -50,8 +50,7 @@ std::atomic<std::size_t> g_alloc_peak{0};
     throw std::bad_alloc();
   }
   std::size_t peak = g_alloc_peak.load(std::memory_order_relaxed);
-  while (size > peak && !g_alloc_peak.compare_exchange_weak(peak, size, std::memory_order_relaxed)) {
-  }
+  while (size > peak && !g_alloc_peak.compare_exchange_weak(peak, size, std::memory_order_relaxed)) {}
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
@@ -124,16 +123,15 @@ Outcome parse_path(const std::string& path) {
 }
 
 std::string describe(const Outcome& o) {
-  if (o.ok) return "parsed OK: " + std::to_string(o.clip.joint_count()) + " joints, " +
-                   std::to_string(o.clip.frame_count()) + " frames";
+  if (o.ok)
+    return "parsed OK: " + std::to_string(o.clip.joint_count()) + " joints, " + std::to_string(o.clip.frame_count()) +
+           " frames";
   if (o.parse_error) return "ParseError: " + o.what;
   return o.other;
 }
 
 // 1 + the number of line ends: the number of the text's last line.
-long last_line(const std::string& text) {
-  return 1 + static_cast<long>(std::count(text.begin(), text.end(), '\n'));
-}
+long last_line(const std::string& text) { return 1 + static_cast<long>(std::count(text.begin(), text.end(), '\n')); }
 
 bool has_control_bytes(const std::string& s) {
   return std::any_of(s.begin(), s.end(), [](char ch) {
@@ -270,8 +268,8 @@ TEST_P(MalformedBvh, IsAParseErrorNamingFileLineAndExpectation) {
   EXPECT_EQ(o.line, c.line) << o.what;
   const std::string prefix = path + ":" + std::to_string(c.line) + ": ";
   EXPECT_EQ(o.what.substr(0, prefix.size()), prefix) << o.what;
-  EXPECT_NE(o.what.find(c.substring), std::string::npos) << "message: " << o.what << "\nexpected to contain: "
-                                                         << c.substring;
+  EXPECT_NE(o.what.find(c.substring), std::string::npos)
+      << "message: " << o.what << "\nexpected to contain: " << c.substring;
   EXPECT_EQ(o.what, prefix + o.detail);
   EXPECT_FALSE(has_control_bytes(o.what)) << o.what;
 }
@@ -348,7 +346,8 @@ TEST(MalformedBvhAllocation, HugeFrameCountsFailAfterTheLastFrameLine) {
   for (const char* count : {"2000000000", "9999999999", "9223372036854775807"}) {
     const std::string text =
         "HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\n"
-        "Frames: " + std::string(count) + "\nFrame Time: 0.04\n1 2 3\n4 5 6\n";
+        "Frames: " +
+        std::string(count) + "\nFrame Time: 0.04\n1 2 3\n4 5 6\n";
     const Outcome o = parse_text(text, "huge.bvh");
     ASSERT_TRUE(o.parse_error) << count << ": " << describe(o);
     EXPECT_EQ(o.line, 11) << o.what;
@@ -361,8 +360,10 @@ TEST(MalformedBvhAllocation, HugeFrameCountsFailAfterTheLastFrameLine) {
 TEST(MalformedBvhMessages, ControlBytesInJointNamesAreEscaped) {
   // A name is copied into messages; a terminal escape sequence in it must
   // not reach the terminal raw.
-  const std::string text = "HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 1 Yposition\n JOINT \x1b[2J\x07" "Evil\n"
-                           " OFFSET 0 0 0\n";
+  const std::string text =
+      "HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 1 Yposition\n JOINT \x1b[2J\x07"
+      "Evil\n"
+      " OFFSET 0 0 0\n";
   const Outcome o = parse_text(text, "escape.bvh");
   ASSERT_TRUE(o.parse_error) << describe(o);
   EXPECT_EQ(o.line, 6);  // the name itself is refused: names reach JSON, glTF and database metadata
@@ -379,8 +380,11 @@ TEST(MalformedBvhMessages, JointNamesThatAreNotUtf8AreRefused) {
     EXPECT_EQ(o.line, 6) << o.what;
     EXPECT_NE(o.what.find("printable UTF-8"), std::string::npos) << o.what;
   }
-  EXPECT_FALSE(parse_text("HIERARCHY\nROOT H\xc3\xbc" "fte\n{\n OFFSET 0 0 0\n CHANNELS 0\n End Site\n {\n OFFSET 0 1 0\n }\n}\n"
-                          "MOTION\nFrames: 0\nFrame Time: 0.04\n", "ok.bvh").parse_error);
+  EXPECT_FALSE(parse_text("HIERARCHY\nROOT H\xc3\xbc"
+                          "fte\n{\n OFFSET 0 0 0\n CHANNELS 0\n End Site\n {\n OFFSET 0 1 0\n }\n}\n"
+                          "MOTION\nFrames: 0\nFrame Time: 0.04\n",
+                          "ok.bvh")
+                   .parse_error);
 }
 
 TEST(MalformedBvhJunk, RandomBytesAreParseErrors) {
@@ -455,10 +459,18 @@ TEST(MalformedBvhMutation, RandomByteFlipsFailCleanlyOrParseConsistently) {
     for (int k = 0; k < flips; ++k) {
       const std::size_t at = rng() % text.size();
       switch (rng() % 4) {
-        case 0: text[at] = static_cast<char>(rng() % 256); break;
-        case 1: text[at] = interesting[rng() % interesting.size()]; break;
-        case 2: text.erase(at, 1); break;
-        default: text.insert(at, 1, interesting[rng() % interesting.size()]); break;
+        case 0:
+          text[at] = static_cast<char>(rng() % 256);
+          break;
+        case 1:
+          text[at] = interesting[rng() % interesting.size()];
+          break;
+        case 2:
+          text.erase(at, 1);
+          break;
+        default:
+          text.insert(at, 1, interesting[rng() % interesting.size()]);
+          break;
       }
     }
     const std::string context = "mutation #" + std::to_string(i);
@@ -498,9 +510,7 @@ void expect_vec(const Vec3& v, double x, double y, double z, const std::string& 
 }
 
 // The Euler angles (degrees) of q in `order`, through quat_to_euler.
-Vec3 euler_deg(const Quat& q, const char* order) {
-  return quat_to_euler(q, *parse_rotation_order(order)) * (1 / kDeg);
-}
+Vec3 euler_deg(const Quat& q, const char* order) { return quat_to_euler(q, *parse_rotation_order(order)) * (1 / kDeg); }
 
 Clip read_valid(const std::string& name) {
   const Outcome o = parse_path(valid(name));
@@ -546,7 +556,7 @@ TEST(ValidBvh, ChannelSubsetsAllSixOrdersAndAJointWithoutChannels) {
   expect_vec(c.translation(1, 0), -10, 100, 1000, "root, frame 2");
   EXPECT_NEAR(geodesic_angle(c.rotation(0, 0), Quat::identity()), 0, 1e-15);
   const char* orders[6] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
-  const double angles[6][3] = {{10, -20, 30}, {-40, 50, 60},  {70, 80, -170},
+  const double angles[6][3] = {{10, -20, 30}, {-40, 50, 60},   {70, 80, -170},
                                {5, -85, 95},  {-120, 15, 179}, {33, 44, -55}};
   for (int i = 0; i < 6; ++i) {
     const int j = i + 1;

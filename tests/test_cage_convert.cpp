@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/cage.h"
 #include "crowd/cage_binding.h"
 #include "crowd/cage_convert.h"
 #include "crowd/polygon.h"
 #include "crowd/scene.h"
 #include "crowd/track_order.h"
-#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -134,7 +134,8 @@ TEST(CageConvert, RefusesSameDomainEmptyCagesAndBadMargins) {
   };
   const CageShape space = space_rect(3, 6, -0.5, 1.5);
   EXPECT_NE(message(space, CageDomain::space, 0.3).find("already a space cage"), std::string::npos);
-  EXPECT_NE(message(space_rect(50, 60, 50, 60), CageDomain::time, 0.3).find("encloses no path point"), std::string::npos);
+  EXPECT_NE(message(space_rect(50, 60, 50, 60), CageDomain::time, 0.3).find("encloses no path point"),
+            std::string::npos);
   EXPECT_NE(message(space, CageDomain::time, std::nan("")).find("margin"), std::string::npos);
   EXPECT_NE(message(space, CageDomain::time, -1).find("margin"), std::string::npos);
 }

@@ -13,8 +13,8 @@
 #include "crowd/cage_binding.h"
 #include "crowd/polygon.h"
 #include "crowd/selection.h"
-#include "test_support_crowd.h"
 #include "test_support.h"
+#include "test_support_crowd.h"
 
 namespace troupe::crowd {
 namespace {
@@ -22,7 +22,6 @@ namespace {
 using troupe::test::box;
 using troupe::test::error_of;
 using troupe::test::walker;
-
 
 // Walkers along y = 0..4 at x = 0, 0.5, …, 10 (group A), and along y = 0..4
 // at x = 30 … 40 (group B, far to the right).
@@ -86,29 +85,43 @@ TEST(SplitPolygon, PolylineWithBendsAndDanglingEnds) {
   EXPECT_NEAR(signed_area2(side[1]), 2 * 6.0, 1e-12);
   EXPECT_NEAR(signed_area2(side[0]), 2 * 10.0, 1e-12);
   // Starting inside and leaving once is a cut that ends inside: no seam.
-  EXPECT_EQ(error_of([&] { split_polygon(box(0, 0, 4, 4), {{2, 2}, {2, 6}}); }),
+  EXPECT_EQ(error_of([&] {
+              split_polygon(box(0, 0, 4, 4), {{2, 2}, {2, 6}});
+            }),
             "cut: the polyline does not cross the cage (it meets its boundary 1 time)");
 }
 
 TEST(SplitPolygon, Errors) {
   const std::vector<Vec2> sq = box(0, 0, 4, 4);
-  EXPECT_EQ(error_of([&] { split_polygon(sq, {{5, -1}, {5, 5}}); }),
+  EXPECT_EQ(error_of([&] {
+              split_polygon(sq, {{5, -1}, {5, 5}});
+            }),
             "cut: the polyline does not cross the cage (it meets its boundary 0 times)");
   EXPECT_EQ(error_of([&] { split_polygon(sq, {{5, 5}}); }), "cut: the polyline needs at least 2 vertices, got 1");
-  EXPECT_EQ(error_of([&] { split_polygon(sq, {{1, -1}, {1, std::numeric_limits<double>::quiet_NaN()}}); }),
+  EXPECT_EQ(error_of([&] {
+              split_polygon(sq, {{1, -1}, {1, std::numeric_limits<double>::quiet_NaN()}});
+            }),
             "cut: polyline vertex 1 is not finite");
   // Running along an edge is no cut either.
-  EXPECT_EQ(error_of([&] { split_polygon(sq, {{-1, 0}, {5, 0}}); }),
+  EXPECT_EQ(error_of([&] {
+              split_polygon(sq, {{-1, 0}, {5, 0}});
+            }),
             "cut: the polyline does not cross the cage (it meets its boundary 2 times)");
   // Touching a corner from outside is no cut.
-  EXPECT_EQ(error_of([&] { split_polygon(sq, {{-1, 1}, {1, -1}}); }),
+  EXPECT_EQ(error_of([&] {
+              split_polygon(sq, {{-1, 1}, {1, -1}});
+            }),
             "cut: the polyline does not cross the cage (it meets its boundary 1 time)");
   // Through a U: in and out twice.
   const std::vector<Vec2> u{{0, 0}, {6, 0}, {6, 4}, {4, 4}, {4, 1}, {2, 1}, {2, 4}, {0, 4}};
-  EXPECT_EQ(error_of([&] { split_polygon(u, {{-1, 3}, {7, 3}}); }),
+  EXPECT_EQ(error_of([&] {
+              split_polygon(u, {{-1, 3}, {7, 3}});
+            }),
             "cut: the polyline crosses the cage 2 times; it must enter and leave it once");
   // Crossing itself inside: a side is not simple.
-  EXPECT_TRUE(contains(error_of([&] { split_polygon(sq, {{1, -1}, {3, 3}, {3, 1}, {1, 3}, {1, 5}}); }),
+  EXPECT_TRUE(contains(error_of([&] {
+                         split_polygon(sq, {{1, -1}, {3, 3}, {3, 1}, {1, 3}, {1, 5}});
+                       }),
                        "is not a simple polygon"));
 }
 
@@ -144,9 +157,8 @@ TEST(CutCage, SidesPartitionTheEnclosedPointsIncludingTheSeam) {
   }
   // Points at x = 5, y ≤ 2 are on the seam: 3 of them; right of the bend
   // (x ≥ 5.5 below y = 2) goes right.
-  EXPECT_EQ(std::count_if(right.begin(), right.end(), [&](const PointRef& p) {
-              return s.characters[p.character].path[p.index].x < 5.25;
-            }),
+  EXPECT_EQ(std::count_if(right.begin(), right.end(),
+                          [&](const PointRef& p) { return s.characters[p.character].path[p.index].x < 5.25; }),
             0);
 }
 
@@ -164,13 +176,17 @@ TEST(CutCage, ErrorsLeaveTheSceneUnchanged) {
   Scene s = two_groups();
   s.cages.push_back(make_cage(s, box(-1, -1, 11, 5), CageDomain::space, {0.5, 40}));
   const Scene kept = s;
-  EXPECT_TRUE(contains(error_of([&] { cut_cage(s, 0, {{20, -5}, {20, 10}}); }),
+  EXPECT_TRUE(contains(error_of([&] {
+                         cut_cage(s, 0, {{20, -5}, {20, 10}});
+                       }),
                        "cut: cage 0: the polyline does not cross the cage"));
   EXPECT_EQ(error_of([&] { cut_cage(s, 1, {{5, -5}, {5, 10}}); }), "cut: no cage 1 (the scene has 1 cage)");
   EXPECT_EQ(error_of([&] { cut_cage(s, -1, {{5, -5}, {5, 10}}); }), "cut: no cage -1 (the scene has 1 cage)");
   // A cut through the margin only: one side has no path point.
   // The lowest path is y = 0, the cage at least 0.2 m below it.
-  EXPECT_EQ(error_of([&] { cut_cage(s, 0, {{-5, -0.1}, {15, -0.1}}); }),
+  EXPECT_EQ(error_of([&] {
+              cut_cage(s, 0, {{-5, -0.1}, {15, -0.1}});
+            }),
             "cut: cage 0: the side on the polyline's right encloses no path point");
   EXPECT_EQ(s, kept);
 }
@@ -222,11 +238,17 @@ TEST(AppendToCage, AddsTheLassoedPoints) {
   for (const auto* part : {&had, &extra})
     for (const PointRef& p : *part) EXPECT_NE(std::find(now.begin(), now.end(), p), now.end());
   const Scene kept = s;
-  EXPECT_EQ(error_of([&] { append_to_cage(s, 0, box(6, 2.5, 9, 4.5), {0.3, 40}); }),
+  EXPECT_EQ(error_of([&] {
+              append_to_cage(s, 0, box(6, 2.5, 9, 4.5), {0.3, 40});
+            }),
             "append to cage 0: the lasso selects no path point outside the cage");
-  EXPECT_EQ(error_of([&] { append_to_cage(s, 0, box(50, 50, 60, 60), {0.3, 40}); }),
+  EXPECT_EQ(error_of([&] {
+              append_to_cage(s, 0, box(50, 50, 60, 60), {0.3, 40});
+            }),
             "append to cage 0: the lasso encloses no path point");
-  EXPECT_EQ(error_of([&] { append_to_cage(s, 3, box(6, 2.5, 9, 4.5), {0.3, 40}); }),
+  EXPECT_EQ(error_of([&] {
+              append_to_cage(s, 3, box(6, 2.5, 9, 4.5), {0.3, 40});
+            }),
             "append: no cage 3 (the scene has 1 cage)");
   EXPECT_EQ(s, kept);
 }
@@ -257,13 +279,21 @@ TEST(CropCage, Errors) {
   Scene s = two_groups();
   s.cages.push_back(make_cage(s, box(-1, -1, 11, 5), CageDomain::space, {0.4, 40}));
   const Scene kept = s;
-  EXPECT_EQ(error_of([&] { crop_cage(s, 0, box(29, -1, 41, 5), {0.4, 40}); }),
+  EXPECT_EQ(error_of([&] {
+              crop_cage(s, 0, box(29, -1, 41, 5), {0.4, 40});
+            }),
             "crop cage 0: the lasso selects none of the cage's path points");
-  EXPECT_EQ(error_of([&] { crop_cage(s, 0, box(-5, -5, 45, 10), {0.4, 40}); }),
+  EXPECT_EQ(error_of([&] {
+              crop_cage(s, 0, box(-5, -5, 45, 10), {0.4, 40});
+            }),
             "crop cage 0: the lasso selects every path point of the cage (delete it instead)");
-  EXPECT_EQ(error_of([&] { crop_cage(s, 0, {{0, 0}, {1, 1}}, {0.4, 40}); }),
+  EXPECT_EQ(error_of([&] {
+              crop_cage(s, 0, {{0, 0}, {1, 1}}, {0.4, 40});
+            }),
             "crop cage 0: lasso: needs at least 3 distinct vertices, got 2");
-  EXPECT_EQ(error_of([&] { crop_cage(s, 0, box(-2, 2.5, 12, 6), {0, 40}); }),
+  EXPECT_EQ(error_of([&] {
+              crop_cage(s, 0, box(-2, 2.5, 12, 6), {0, 40});
+            }),
             "crop cage 0: concave hull: margin must be positive and finite, got 0.000000");
   EXPECT_EQ(s, kept);
 }

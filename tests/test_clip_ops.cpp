@@ -3,9 +3,9 @@
 
 #include <cmath>
 
+#include "base/error.h"
 #include "motion/clip.h"
 #include "motion/clip_stats.h"
-#include "base/error.h"
 #include "motion/fk.h"
 #include "motion/mirror.h"
 #include "motion/quat.h"

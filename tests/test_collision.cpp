@@ -15,9 +15,9 @@
 #include <tuple>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/polygon.h"
 #include "crowd/proximity.h"
-#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -120,7 +120,8 @@ BruteSegments brute_force_segments(const Scene& s, double r, int step) {
         // Dense sampling of t: within move/(2·64) of the exact minimum.
         constexpr int kSamples = 64;
         double best = std::numeric_limits<double>::infinity();
-        for (int k = 0; k <= kSamples; ++k) best = std::min(best, norm(w0 + (static_cast<double>(k) / kSamples) * (w1 - w0)));
+        for (int k = 0; k <= kSamples; ++k)
+          best = std::min(best, norm(w0 + (static_cast<double>(k) / kSamples) * (w1 - w0)));
         if (best < r)
           out.sure.emplace_back(a, b, f0, f1);
         else if (best < r + move / (2.0 * kSamples) + 1e-9)

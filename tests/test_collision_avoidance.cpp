@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/collision.h"
 #include "crowd/generate.h"
 #include "crowd/obstacle_push.h"
 #include "crowd/polygon.h"
-#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -188,7 +188,7 @@ TEST(CollisionAvoidance, InteractingPairsAreNotCollisionsAndMoveTogether) {
   EXPECT_LT(st.collisions_before, forced.collisions_before);
   EXPECT_EQ(st.collisions_after, 0);
   EXPECT_TRUE(st.converged);
-  EXPECT_LT(largest_spacing_change(before, s, {0, 1}), 0.05);  // the pair kept its spacing
+  EXPECT_LT(largest_spacing_change(before, s, {0, 1}), 0.05);     // the pair kept its spacing
   EXPECT_GT(largest_spacing_change(before, apart, {0, 1}), 0.5);  // pushed apart when not exempt
 }
 

@@ -63,7 +63,8 @@ const std::vector<Vec2> kNorth = {{-0.4, 3.6}, {1.5, 3.6}, {3.4, 3.6}, {3.4, 4.4
 // A lasso gesture through the points (of the top view, or of the time
 // panel): press at the first, a move to each further one, release where
 // the last move was (a repeat, dropped).
-void lasso(CrowdEditor& ed, const std::vector<Vec2>& pts, int mods = 0, crowd::CageDomain panel = crowd::CageDomain::space) {
+void lasso(CrowdEditor& ed, const std::vector<Vec2>& pts, int mods = 0,
+           crowd::CageDomain panel = crowd::CageDomain::space) {
   ed.set_tool(Tool::lasso);
   const View2D& v = ed.view_of(panel);
   ed.mouse_down(v.to_screen(pts.front()), gui::kLeft, mods);
@@ -400,7 +401,8 @@ TEST(CrowdEditorKeys, UndoAndRedoChords) {
 // Single letters switch tools; unbound chords return false and change nothing.
 TEST(CrowdEditorKeys, LettersSwitchToolsAndUnknownChordsAreRefused) {
   CrowdEditor ed = laid_out(walkers());
-  for (const auto& [chord, tool] : {std::pair{"l", Tool::lasso}, {"c", Tool::cut}, {"p", Tool::pin}, {"s", Tool::select}}) {
+  for (const auto& [chord, tool] :
+       {std::pair{"l", Tool::lasso}, {"c", Tool::cut}, {"p", Tool::pin}, {"s", Tool::select}}) {
     EXPECT_TRUE(ed.key(chord)) << chord;
     EXPECT_EQ(ed.tool(), tool) << chord;
   }
@@ -483,7 +485,9 @@ TEST(CrowdEditorAutosave, WritesTheSideFileAfterTheIntervalWhenChanged) {
 }
 
 // The side file is named after the scene file.
-TEST(CrowdEditorAutosave, SideFileNameBesideTheScene) { EXPECT_EQ(gui::autosave_path_for("a/b.json"), "a/b.autosave.json"); }
+TEST(CrowdEditorAutosave, SideFileNameBesideTheScene) {
+  EXPECT_EQ(gui::autosave_path_for("a/b.json"), "a/b.autosave.json");
+}
 
 // ---- selection and cage commands ----
 
@@ -551,7 +555,7 @@ TEST(CrowdEditorPlayback, CharactersNowInterpolatesTheLivingCharacters) {
   CrowdEditor ed = laid_out(walkers());
   EXPECT_DOUBLE_EQ(ed.start_time(), 0);
   EXPECT_DOUBLE_EQ(ed.duration(), 89.0 / 30);  // frames 0 … 89
-  ed.set_time(0.5);  // frame 15: the late character starts at 30
+  ed.set_time(0.5);                            // frame 15: the late character starts at 30
   auto now = ed.characters_now();
   ASSERT_EQ(now.size(), 2u);
   EXPECT_EQ(now[0].first, 0);
@@ -622,4 +626,3 @@ TEST(CrowdEditorTracks, DraggingATrackMovesItToTheRowUnderTheMouse) {
   EXPECT_TRUE(ed.scene().track_order.empty());
   EXPECT_EQ(ed.track_rows(), (std::vector<int>{0, 1, 2}));
 }
-

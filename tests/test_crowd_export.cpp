@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
+#include "base/file_io.h"
 #include "crowd/export_bvh.h"
 #include "crowd/export_csv.h"
 #include "crowd/export_gltf.h"
 #include "crowd/scene.h"
 #include "motion/bvh.h"
-#include "base/error.h"
-#include "base/file_io.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "test_support.h"
@@ -77,12 +77,18 @@ std::string base64_decode(const std::string& in) {
   std::uint32_t acc = 0;
   for (const char ch : in) {
     int v;
-    if (ch >= 'A' && ch <= 'Z') v = ch - 'A';
-    else if (ch >= 'a' && ch <= 'z') v = ch - 'a' + 26;
-    else if (ch >= '0' && ch <= '9') v = ch - '0' + 52;
-    else if (ch == '+') v = 62;
-    else if (ch == '/') v = 63;
-    else break;  // '='
+    if (ch >= 'A' && ch <= 'Z')
+      v = ch - 'A';
+    else if (ch >= 'a' && ch <= 'z')
+      v = ch - 'a' + 26;
+    else if (ch >= '0' && ch <= '9')
+      v = ch - '0' + 52;
+    else if (ch == '+')
+      v = 62;
+    else if (ch == '/')
+      v = 63;
+    else
+      break;  // '='
     acc = acc << 6 | static_cast<std::uint32_t>(v);
     bits += 6;
     if (bits >= 8) {
@@ -196,7 +202,7 @@ TEST(CrowdGltf, DocumentHoldsNodesSkinsAndAnimationInMetres) {
   EXPECT_FLOAT_EQ(doc["accessors"][input].at("max")[0].get<float>(), 6 / 30.f);
   const std::vector<float> t = accessor_floats(doc, buffer, sampler.at("output"));
   ASSERT_EQ(t.size(), 15u);
-  EXPECT_FLOAT_EQ(t[3 * 4 + 0], 1.4f);   // (100 + 40) cm
+  EXPECT_FLOAT_EQ(t[3 * 4 + 0], 1.4f);  // (100 + 40) cm
   EXPECT_FLOAT_EQ(t[3 * 4 + 1], 0.9f);
   EXPECT_FLOAT_EQ(t[3 * 4 + 2], -0.16f);
   // The spine's rotation at frame 2, as x, y, z, w.

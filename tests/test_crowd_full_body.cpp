@@ -9,11 +9,11 @@
 #include <numbers>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/foot_contacts.h"
 #include "crowd/full_body.h"
 #include "crowd/locomotion.h"
 #include "motion/clip.h"
-#include "base/error.h"
 #include "motion/fk.h"
 #include "motion/limb_ik.h"
 #include "motion/quat.h"
@@ -171,7 +171,8 @@ TEST(Locomotion, RejectsClipsThatCannotLoop) {
       },
       troupe::base::Error);
   EXPECT_THROW(crowd::analyze_locomotion(synthetic_walk(0.3), "short.bvh", "walk"), troupe::base::Error);
-  EXPECT_THROW(crowd::analyze_locomotion(motion::slice(synthetic_walk(), 0, 2), "two.bvh", "walk"), troupe::base::Error);
+  EXPECT_THROW(crowd::analyze_locomotion(motion::slice(synthetic_walk(), 0, 2), "two.bvh", "walk"),
+               troupe::base::Error);
   EXPECT_THROW(crowd::load_locomotion_library("/nonexistent-folder"), troupe::base::Error);
 }
 
@@ -294,8 +295,7 @@ TEST(FullBody, HalfSpeedTimeTrackPlaysTheClipAtHalfSpeed) {
     for (std::size_t k = 0; k < half.time.size(); ++k) half.time[k] = full.time[k] / 2;
     const motion::Clip a = crowd::synthesize_full_body(full, kFps, w, o);
     const motion::Clip b = crowd::synthesize_full_body(half, kFps, w, o);
-    for (int k = 0; 2 * k < b.frame_count(); k += 5)
-      EXPECT_LT(max_rotation_difference(b, 2 * k, a, k), 1e-9) << k;
+    for (int k = 0; 2 * k < b.frame_count(); k += 5) EXPECT_LT(max_rotation_difference(b, 2 * k, a, k), 1e-9) << k;
     // and it is not the same motion played at full speed
     EXPECT_GT(max_rotation_difference(b, 20, a, 20), 0.05);
   }

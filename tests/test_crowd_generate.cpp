@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/generate.h"
 #include "crowd/proximity.h"
 #include "crowd/scene.h"
 #include "crowd/scene_json.h"
-#include "base/error.h"
 #include "test_support.h"
 
 namespace crowd = troupe::crowd;
@@ -156,7 +156,8 @@ TEST(CrowdGenerate, WalkingSpeedAndSmoothPaths) {
         if (i + 2 < c.path.size()) {
           const Vec2 d1{c.path[i + 1].x - c.path[i].x, c.path[i + 1].y - c.path[i].y};
           const Vec2 d2{c.path[i + 2].x - c.path[i + 1].x, c.path[i + 2].y - c.path[i + 1].y};
-          worst_turn = std::max(worst_turn, std::fabs(std::atan2(d1.x * d2.y - d1.y * d2.x, d1.x * d2.x + d1.y * d2.y)));
+          worst_turn =
+              std::max(worst_turn, std::fabs(std::atan2(d1.x * d2.y - d1.y * d2.x, d1.x * d2.x + d1.y * d2.y)));
           worst_accel = std::max(worst_accel, std::hypot(d2.x - d1.x, d2.y - d1.y) * s.fps * s.fps);
         }
       }
@@ -255,7 +256,8 @@ TEST(CrowdGenerate, CrossingFromFourDirectionsCollides) {
     const double start_out = std::max(std::fabs(a.x), std::fabs(a.y));
     EXPECT_GT(start_out, 5.0) << c.id;
     for (const auto& o : s.obstacles)
-      for (const Vec2& p : c.path) ASSERT_FALSE(inside(o.polygon, p)) << "character " << c.id << " walks into an obstacle";
+      for (const Vec2& p : c.path)
+        ASSERT_FALSE(inside(o.polygon, p)) << "character " << c.id << " walks into an obstacle";
   }
   EXPECT_EQ(directions, (std::map<std::string, int>{{"east", 25}, {"north", 25}, {"south", 25}, {"west", 25}}));
   EXPECT_EQ(s.obstacles.size(), 4u);
@@ -311,10 +313,12 @@ TEST(CrowdGenerateCli, WritesALoadableScene) {
   const Scene loaded = crowd::load_scene(out);
   EXPECT_TRUE(loaded == generated(GeneratedKind::dense_group));
 
-  const auto t = troupe::test::run_troupe("crowd generate table-4.2a --seed 7 --fps 25 --out '" + dir.file("a.json") + "'");
+  const auto t =
+      troupe::test::run_troupe("crowd generate table-4.2a --seed 7 --fps 25 --out '" + dir.file("a.json") + "'");
   ASSERT_EQ(t.exit_code, 0) << t.output;
   EXPECT_NE(t.output.find("78 characters, 14040 path points at 25 fps"), std::string::npos) << t.output;
-  EXPECT_TRUE(crowd::load_scene(dir.file("a.json")) == crowd::generate_scene(GeneratedKind::table_4_2_a, {.fps = 25, .seed = 7}));
+  EXPECT_TRUE(crowd::load_scene(dir.file("a.json")) ==
+              crowd::generate_scene(GeneratedKind::table_4_2_a, {.fps = 25, .seed = 7}));
 
   const auto c = troupe::test::run_troupe("crowd generate crossing --out '" + dir.file("c.json") + "'");
   ASSERT_EQ(c.exit_code, 0) << c.output;

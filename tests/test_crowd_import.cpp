@@ -6,9 +6,9 @@
 #include <cmath>
 #include <string>
 
+#include "base/error.h"
 #include "crowd/import.h"
 #include "crowd/polygon.h"
-#include "base/error.h"
 #include "test_support.h"
 
 namespace {
@@ -28,7 +28,8 @@ TEST(CrowdImport, TellsTheFormatFromTheContent) {
   const std::string e = error_of([] { troupe::crowd::detect_trajectory_format("\n1 2 3\n", "bad.txt"); });
   EXPECT_NE(e.find("bad.txt:2:"), std::string::npos) << e;
   EXPECT_NE(e.find("obsmat line (8 numbers) or CSV id,frame,x,y"), std::string::npos) << e;
-  EXPECT_NE(error_of([] { troupe::crowd::detect_trajectory_format("", "empty.txt"); }).find("empty"), std::string::npos);
+  EXPECT_NE(error_of([] { troupe::crowd::detect_trajectory_format("", "empty.txt"); }).find("empty"),
+            std::string::npos);
 }
 
 TEST(CrowdImport, CsvErrorsNameTheLine) {
@@ -79,7 +80,9 @@ TEST(CrowdImport, DropsPedestriansSeenTooBriefly) {
   const Scene s = troupe::crowd::scene_from_tracks(pts, 25, {}, ImportOptions{}, &rep);
   EXPECT_EQ(s.characters.size(), 1u);
   EXPECT_EQ(rep.dropped, 1);
-  EXPECT_NE(error_of([&] { troupe::crowd::scene_from_tracks({{2, 3, 5, 5}}, 25, {}, ImportOptions{}); }).find("no pedestrian"),
+  EXPECT_NE(error_of([&] {
+              troupe::crowd::scene_from_tracks({{2, 3, 5, 5}}, 25, {}, ImportOptions{});
+            }).find("no pedestrian"),
             std::string::npos);
   ImportOptions bad;
   bad.fps = 0;
@@ -106,7 +109,8 @@ TEST(CrowdImport, GroupsBecomeInteractionsThatHoldExactly) {
   ASSERT_EQ(s.spatial.size(), 8u);
   ASSERT_EQ(s.temporal.size(), 8u);
   for (const auto& it : s.spatial) {
-    const Character &a = s.characters[static_cast<std::size_t>(it.a)], &b = s.characters[static_cast<std::size_t>(it.b)];
+    const Character &a = s.characters[static_cast<std::size_t>(it.a)],
+                    &b = s.characters[static_cast<std::size_t>(it.b)];
     EXPECT_EQ(a.id, 1);
     EXPECT_EQ(b.id, 2);
     const Vec2 pa = a.path[static_cast<std::size_t>(it.i)], pb = b.path[static_cast<std::size_t>(it.j)];
@@ -150,7 +154,8 @@ TEST(CrowdImport, GroupMembersApartOrStandingGetNoInteraction) {
   EXPECT_EQ(static_cast<long>(s.spatial.size()) + rep.apart + rep.standing, 13);
   EXPECT_EQ(s.spatial.size(), s.temporal.size());
   for (const auto& it : s.spatial) {
-    const Character &a = s.characters[static_cast<std::size_t>(it.a)], &b = s.characters[static_cast<std::size_t>(it.b)];
+    const Character &a = s.characters[static_cast<std::size_t>(it.a)],
+                    &b = s.characters[static_cast<std::size_t>(it.b)];
     EXPECT_LE(norm(a.path[static_cast<std::size_t>(it.i)] - b.path[static_cast<std::size_t>(it.j)]), 3.0);
     EXPECT_GT(norm(troupe::crowd::path_tangent(a, it.i)), 0.2 / 30);
   }
@@ -162,7 +167,9 @@ TEST(CrowdImport, GroupMembersApartOrStandingGetNoInteraction) {
   EXPECT_EQ(all.apart + all.standing, 0);
   EXPECT_GT(t.spatial.size(), s.spatial.size());
   o.together_within_m = 0;
-  EXPECT_NE(error_of([&] { troupe::crowd::scene_from_tracks(pts, 25, {{1, 2}}, o); }).find("walking-together distance"),
+  EXPECT_NE(error_of([&] {
+              troupe::crowd::scene_from_tracks(pts, 25, {{1, 2}}, o);
+            }).find("walking-together distance"),
             std::string::npos);
 }
 

@@ -14,14 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
+#include "base/file_io.h"
 #include "crowd/generate.h"
 #include "crowd/palette.h"
 #include "crowd/proximity.h"
 #include "crowd/scene.h"
 #include "crowd/scene_json.h"
 #include "crowd_viz/render.h"
-#include "base/error.h"
-#include "base/file_io.h"
 #include "test_support.h"
 #include "test_support_png.h"
 
@@ -40,7 +40,6 @@ namespace {
     testing::AddGlobalTestEnvironment(new troupe::test::FreeCairoCaches);
 
 // ---------------------------------------------------------------- decoding
-
 
 bool near(Rgb a, Rgb b, int tol = 6) {
   return std::abs(a.r - b.r) <= tol && std::abs(a.g - b.g) <= tol && std::abs(a.b - b.b) <= tol;
@@ -334,15 +333,19 @@ TEST(CrowdContacts, AgreeWithBruteForce) {
       const auto& A = s.characters[static_cast<std::size_t>(a)];
       const auto& B = s.characters[static_cast<std::size_t>(b)];
       const int f0 = std::max(A.start_frame, B.start_frame);
-      const int f1 = std::min(A.start_frame + static_cast<int>(A.path.size()), B.start_frame + static_cast<int>(B.path.size()));
+      const int f1 =
+          std::min(A.start_frame + static_cast<int>(A.path.size()), B.start_frame + static_cast<int>(B.path.size()));
       bool open = false;
       for (int f = f0; f < f1; ++f) {
-        const Vec2 p = A.path[static_cast<std::size_t>(f - A.start_frame)], q = B.path[static_cast<std::size_t>(f - B.start_frame)];
+        const Vec2 p = A.path[static_cast<std::size_t>(f - A.start_frame)],
+                   q = B.path[static_cast<std::size_t>(f - B.start_frame)];
         const double d = std::sqrt((p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y));
         if (d < radius) {
-          if (!open) brute.push_back({a, b, f, f, f, d, {0.5 * (p.x + q.x), 0.5 * (p.y + q.y)}});
+          if (!open)
+            brute.push_back({a, b, f, f, f, d, {0.5 * (p.x + q.x), 0.5 * (p.y + q.y)}});
           else if (d < brute.back().distance)
-            brute.back().distance = d, brute.back().closest_frame = f, brute.back().midpoint = {0.5 * (p.x + q.x), 0.5 * (p.y + q.y)};
+            brute.back().distance = d, brute.back().closest_frame = f,
+            brute.back().midpoint = {0.5 * (p.x + q.x), 0.5 * (p.y + q.y)};
           brute.back().last_frame = f;
           open = true;
         } else {
@@ -368,7 +371,8 @@ TEST(CrowdContacts, BadInput) {
       crowd::find_contacts(s, r);
       ADD_FAILURE() << "radius " << r << " accepted";
     } catch (const troupe::base::Error& e) {
-      EXPECT_NE(std::string(e.what()).find("radius must be a positive number of metres"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("radius must be a positive number of metres"), std::string::npos)
+          << e.what();
     }
   }
   s.characters[0].path[1].x = std::nan("");
@@ -441,7 +445,8 @@ TEST(CrowdRenderCli, RendersAndReports) {
   const Image img = decode(troupe::base::read_file(out));
   EXPECT_EQ(img.width, 640);
   EXPECT_EQ(img.height, 480);
-  const auto t = troupe::test::run_troupe("crowd render '" + scene + "' --time --cages --out '" + dir.file("t.png") + "'");
+  const auto t =
+      troupe::test::run_troupe("crowd render '" + scene + "' --time --cages --out '" + dir.file("t.png") + "'");
   ASSERT_EQ(t.exit_code, 0) << t.output;
   EXPECT_NE(t.output.find("wrote " + dir.file("t.png") + " (1200x900, time-track view): 2 characters, 1 cages"),
             std::string::npos)
@@ -452,7 +457,8 @@ TEST(CrowdRenderCli, ClearErrors) {
   troupe::test::ScratchDir dir("crowd-render-errors");
   const std::string scene = dir.file("s.json");
   crowd::save_scene(small_scene(), scene);
-  const auto missing = troupe::test::run_troupe("crowd render '" + dir.file("nope.json") + "' --out '" + dir.file("x.png") + "'");
+  const auto missing =
+      troupe::test::run_troupe("crowd render '" + dir.file("nope.json") + "' --out '" + dir.file("x.png") + "'");
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_NE(missing.output.find(dir.file("nope.json")), std::string::npos) << missing.output;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
@@ -460,7 +466,8 @@ TEST(CrowdRenderCli, ClearErrors) {
       troupe::test::run_troupe("crowd render '" + scene + "' --out '" + dir.file("no-such-folder/x.png") + "'");
   EXPECT_NE(unwritable.exit_code, 0);
   EXPECT_NE(unwritable.output.find("no-such-folder/x.png"), std::string::npos) << unwritable.output;
-  const auto size = troupe::test::run_troupe("crowd render '" + scene + "' --size 640 --out '" + dir.file("x.png") + "'");
+  const auto size =
+      troupe::test::run_troupe("crowd render '" + scene + "' --size 640 --out '" + dir.file("x.png") + "'");
   EXPECT_NE(size.exit_code, 0);
   EXPECT_NE(size.output.find("--size: expected WxH in pixels (e.g. 1200x900), got '640'"), std::string::npos)
       << size.output;

@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "motion/data_folder.h"
 #include "base/error.h"
+#include "motion/data_folder.h"
 #include "test_support.h"
 
 using namespace troupe::motion;
@@ -16,12 +16,16 @@ class EnvGuard {
  public:
   explicit EnvGuard(const char* value) {
     if (const char* old = std::getenv("TROUPE_DATA")) saved_ = old, had_ = true;
-    if (value) ::setenv("TROUPE_DATA", value, 1);
-    else ::unsetenv("TROUPE_DATA");
+    if (value)
+      ::setenv("TROUPE_DATA", value, 1);
+    else
+      ::unsetenv("TROUPE_DATA");
   }
   ~EnvGuard() {
-    if (had_) ::setenv("TROUPE_DATA", saved_.c_str(), 1);
-    else ::unsetenv("TROUPE_DATA");
+    if (had_)
+      ::setenv("TROUPE_DATA", saved_.c_str(), 1);
+    else
+      ::unsetenv("TROUPE_DATA");
   }
 
  private:

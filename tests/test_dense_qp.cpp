@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "crowd/dense_qp.h"
 #include "base/error.h"
+#include "crowd/dense_qp.h"
 
 namespace troupe::crowd {
 namespace {
@@ -201,8 +201,8 @@ TEST(DenseQP, RefusesContradictionsInfeasibilityAndBadInput) {
   }
   QPConstraints ge;
   ge.n = 1;
-  ge.add_ge(1)[0] = 1;    // x ≥ 1
-  ge.add_ge(0)[0] = -1;   // x ≤ 0
+  ge.add_ge(1)[0] = 1;   // x ≥ 1
+  ge.add_ge(0)[0] = -1;  // x ≤ 0
   try {
     qp.solve({0}, ge);
     FAIL() << "infeasible constraints accepted";

@@ -70,16 +70,20 @@ TEST(EditOps, RejectBadScriptsNamingLineAndOp) {
     return std::string("no error");
   };
   EXPECT_NE(message("[{\"op\": \"teleport\"}]").find("unknown op \"teleport\""), std::string::npos);
-  const std::string steps = message("[\n{\"op\": \"release\"},\n{\"op\": \"drag\", \"cage\": 0, \"steps\": 0,\n \"handles\": [{\"vertex\": 1, \"to\": [0, 0]}]}]");
+  const std::string steps = message(
+      "[\n{\"op\": \"release\"},\n{\"op\": \"drag\", \"cage\": 0, \"steps\": 0,\n \"handles\": [{\"vertex\": 1, "
+      "\"to\": [0, 0]}]}]");
   EXPECT_NE(steps.find("bad.json:3"), std::string::npos) << steps;
   EXPECT_NE(steps.find("[1].steps: must be from 1 to 10000, got 0"), std::string::npos) << steps;
   EXPECT_NE(message("[{\"op\": \"drag\", \"cage\": 0, \"handles\": [{\"vertex\": 1}]}]").find("\"to\" or \"by\""),
             std::string::npos);
-  EXPECT_NE(message("[{\"op\": \"make_cage\", \"lasso\": [[0, 0], [1, 0], [1, 1]], \"colour\": 2}]").find("unknown key \"colour\""),
+  EXPECT_NE(message("[{\"op\": \"make_cage\", \"lasso\": [[0, 0], [1, 0], [1, 1]], \"colour\": 2}]")
+                .find("unknown key \"colour\""),
             std::string::npos);
   EXPECT_NE(message("{\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [{\"op\": \"undo\",}]}").find("bad.json:1"),
             std::string::npos);
-  EXPECT_NE(message("[{\"op\": \"drag\", \"cage\": 0, \"handles\": [{\"vertex\": 1, \"to\": [1e999, 0]}]}]"), "no error");
+  EXPECT_NE(message("[{\"op\": \"drag\", \"cage\": 0, \"handles\": [{\"vertex\": 1, \"to\": [1e999, 0]}]}]"),
+            "no error");
 }
 
 TEST(EditSession, ReplayingAScriptIsDeterministicBitForBit) {
@@ -112,7 +116,7 @@ TEST(EditSession, DragMovesTheCagedPairKeepsInteractionsAndPins) {
   const Scene& s = session.scene();
   EXPECT_GT(norm(s.characters[1].path[60] - start.characters[1].path[60]), 0.3);
   EXPECT_LT(norm(s.cages[0].boundary[0] - pinned), 0.02);  // the pin held
-  for (int c : {2, 3})                                       // characters outside the cage did not move
+  for (int c : {2, 3})                                     // characters outside the cage did not move
     EXPECT_EQ(s.characters[c].path, start.characters[c].path);
 }
 
@@ -252,8 +256,8 @@ TEST(EditSession, MoveTrackPutsOneTrackAtARowAndKeepsTheOthersInOrder) {
   session.apply(MoveTrackOp{10, 3});
   EXPECT_EQ(session.scene().track_order, (std::vector<int>{3, 1, 2, 0}));
   validate(session.scene());
-  EXPECT_THROW(session.apply(MoveTrackOp{10, 4}), troupe::base::Error);   // past the last row
-  EXPECT_THROW(session.apply(MoveTrackOp{99, 0}), troupe::base::Error);   // no such character
+  EXPECT_THROW(session.apply(MoveTrackOp{10, 4}), troupe::base::Error);  // past the last row
+  EXPECT_THROW(session.apply(MoveTrackOp{99, 0}), troupe::base::Error);  // no such character
   EXPECT_EQ(session.scene().track_order, (std::vector<int>{3, 1, 2, 0}));
   // Through the script format and back.
   const auto again = parse_ops(ops_to_json(session.history()), "h.json");

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <span>
 
-#include "motion/clip.h"
 #include "base/error.h"
+#include "motion/clip.h"
 #include "motion/euler.h"
 #include "motion/fk.h"
 #include "motion/quat.h"

@@ -40,7 +40,8 @@ const std::string kDeep = std::string(100000, '[') + std::string(100000, ']');
 std::string scene_text(const std::string& start_frame, const std::string& path = "[[0, 0], [1, 0]]",
                        const std::string& time = "[0, 0.1]") {
   return R"({"format": "troupe-scene", "version": 1, "fps": 30, "characters": [
-  {"id": 1, "start_frame": )" + start_frame + R"(, "path": )" + path + R"(, "time": )" + time + "}]}";
+  {"id": 1, "start_frame": )" +
+         start_frame + R"(, "path": )" + path + R"(, "time": )" + time + "}]}";
 }
 
 std::string ops_error(const std::string& op) {
@@ -81,7 +82,8 @@ TEST(SceneLimits, DeepNestingIsRefused) {
 }
 
 TEST(EditOpLimits, DragStepsAreBoundedNamingTheLimit) {
-  const std::string e = ops_error(R"({"op": "drag", "cage": 0, "steps": 1000000000, "handles": [{"vertex": 0, "to": [0, 0]}]})");
+  const std::string e =
+      ops_error(R"({"op": "drag", "cage": 0, "steps": 1000000000, "handles": [{"vertex": 0, "to": [0, 0]}]})");
   EXPECT_HAS(e, "[0].steps: must be from 1 to 10000, got 1000000000");
   EXPECT_HAS(ops_error(R"({"op": "time_drag", "cage": 0, "steps": 20000, "handles": [{"vertex": 0, "by": 1}]})"),
              "steps: must be from 1 to 10000");
@@ -168,7 +170,8 @@ TEST(SensorCsvLimits, HugePositionsTimesAndTimeStepsAreRefused) {
   EXPECT_HAS(csv_error("0,pelvis,1e308,0,0,1,0,0,0,1\n"), "s.csv:2: expected px within ±1e7 cm");
   EXPECT_HAS(csv_error("1e300,pelvis,0,0,0,1,0,0,0,1\n"), "expected a time within ±1e7 s");
   EXPECT_HAS(csv_error("0,pelvis,0,0,0,1,0,0,0,1\n1e-300,pelvis,0,0,0,1,0,0,0,1\n"), "less than a microsecond");
-  EXPECT_EQ(csv_error("0,pelvis,nan,0,0,1,0,0,0,1\n0.04,pelvis,0,0,0,1,0,0,0,1\n"), "no error");  // NaN: an invalid sample
+  EXPECT_EQ(csv_error("0,pelvis,nan,0,0,1,0,0,0,1\n0.04,pelvis,0,0,0,1,0,0,0,1\n"),
+            "no error");  // NaN: an invalid sample
 }
 
 TEST(ImportLimits, ResampledPointsFramesAndRatesAreBounded) {

@@ -25,12 +25,12 @@
 // The loader also keeps its node list between reads on the same Importer (a
 // second BVH read through one Importer fails with "Unexpected end of file
 // while trying to read a float"), so every file gets a fresh Importer.
-#include <assimp/DefaultLogger.hpp>
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/matrix4x4.h>
 #include <assimp/quaternion.h>
 #include <assimp/scene.h>
+#include <assimp/DefaultLogger.hpp>
+#include <assimp/Importer.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -55,7 +55,7 @@ using troupe::motion::Clip;
 using troupe::motion::Vec3;
 
 constexpr double kToleranceCm = 1e-3;
-constexpr std::size_t kStride = 50;      // every 50th file of the sorted list
+constexpr std::size_t kStride = 50;  // every 50th file of the sorted list
 constexpr std::size_t kMinFiles = 20;
 constexpr const char* kEndSitePrefix = "EndSite_";
 
@@ -97,17 +97,14 @@ void flatten(const aiNode* node, int parent, std::vector<FlatNode>& out) {
   for (unsigned i = 0; i < node->mNumChildren; ++i) flatten(node->mChildren[i], self, out);
 }
 
-bool is_end_site(const aiNode* node) {
-  return std::string_view(node->mName.C_Str()).substr(0, 8) == kEndSitePrefix;
-}
+bool is_end_site(const aiNode* node) { return std::string_view(node->mName.C_Str()).substr(0, 8) == kEndSitePrefix; }
 
 // Local transform of a node at frame f: T(pos)·R(rot)·S(scale) from its keys
 // (a single key is constant), or the node's own matrix when it has no channel.
 M4 local_at(const FlatNode& n, unsigned f) {
   if (n.anim == nullptr) {
     const aiMatrix4x4& m = n.node->mTransformation;
-    return M4(m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3,
-              m.d4);
+    return M4(m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3, m.d4);
   }
   const aiNodeAnim& a = *n.anim;
   const aiVector3D& p = a.mPositionKeys[a.mNumPositionKeys == 1 ? 0 : f].mValue;
@@ -122,7 +119,7 @@ struct FileResult {
   double max_diff = 0;
   int frames = 0;
   int joints = 0;
-  std::string worst;  // where the max difference occurs
+  std::string worst;      // where the max difference occurs
   bool compared = false;  // false when the structures differ (failures already added)
 };
 
@@ -173,8 +170,7 @@ FileResult compare_file(const std::string& path) {
     // Keys per frame (or a single constant key), at time = frame index.
     for (const unsigned n : {ch->mNumPositionKeys, ch->mNumRotationKeys, ch->mNumScalingKeys}) {
       if (n != 1 && n != static_cast<unsigned>(F)) {
-        ADD_FAILURE() << path << ": node " << ch->mNodeName.C_Str() << " has " << n << " keys for " << F
-                      << " frames";
+        ADD_FAILURE() << path << ": node " << ch->mNodeName.C_Str() << " has " << n << " keys for " << F << " frames";
         return r;
       }
     }
@@ -230,8 +226,8 @@ FileResult compare_file(const std::string& path) {
       if (d > r.max_diff || !std::isfinite(d)) {
         r.max_diff = std::isfinite(d) ? d : INFINITY;
         std::ostringstream where;
-        where << "frame " << f << " joint " << clip.skeleton.joint(j).name << ": troupe (" << p.x << ", " << p.y
-              << ", " << p.z << ") Assimp (" << g.a4 << ", " << g.b4 << ", " << g.c4 << ")";
+        where << "frame " << f << " joint " << clip.skeleton.joint(j).name << ": troupe (" << p.x << ", " << p.y << ", "
+              << p.z << ") Assimp (" << g.a4 << ", " << g.b4 << ", " << g.c4 << ")";
         r.worst = where.str();
       }
     }

@@ -29,15 +29,13 @@ namespace {
 
 struct CalibrationErrors {
   double mean_deg = 0, max_deg = 0, mean_cm = 0, max_cm = 0;  // orientation; body-frame position
-  double hold_cm = 0;                                          // absolute position, during the hold
-  double absolute_mean_cm = 0;                                 // absolute position, whole clip
+  double hold_cm = 0;                                         // absolute position, during the hold
+  double absolute_mean_cm = 0;                                // absolute position, whole clip
 };
 
 CalibrationErrors calibrate_and_measure(const perf::PerformerOptions& po) {
-  const motion::Clip clip =
-      motion::read_bvh_file(test::data_dir() + "/mocap/bandai1/dataset-1_walk_normal_001.bvh");
-  const motion::Clip cal_clip =
-      motion::read_bvh_file(test::data_dir() + "/mocap/bandai1/dataset-1_bow_normal_001.bvh");
+  const motion::Clip clip = motion::read_bvh_file(test::data_dir() + "/mocap/bandai1/dataset-1_walk_normal_001.bvh");
+  const motion::Clip cal_clip = motion::read_bvh_file(test::data_dir() + "/mocap/bandai1/dataset-1_bow_normal_001.bvh");
   motion::Pose standing;
   standing.rotations.assign(cal_clip.pose(0).rotations.begin(), cal_clip.pose(0).rotations.end());
   standing.translations.assign(cal_clip.pose(0).translations.begin(), cal_clip.pose(0).translations.end());
@@ -59,7 +57,8 @@ CalibrationErrors calibrate_and_measure(const perf::PerformerOptions& po) {
     perf::apply_calibration(cal, synth.stream.frame(f), static_cast<int>(joints.size()), out.data());
     const auto g = motion::forward_kinematics(synth.truth.skeleton, synth.truth.pose(f));
     for (std::size_t i = 0; i < joints.size(); ++i)
-      e.hold_cm = std::max(e.hold_cm, motion::distance(out[i].position, g[static_cast<std::size_t>(joints[i])].translation));
+      e.hold_cm =
+          std::max(e.hold_cm, motion::distance(out[i].position, g[static_cast<std::size_t>(joints[i])].translation));
   }
   for (int f = po.calibration_frames; f < synth.stream.frame_count(); ++f) {
     perf::apply_calibration(cal, synth.stream.frame(f), static_cast<int>(joints.size()), out.data());

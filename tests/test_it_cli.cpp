@@ -50,9 +50,9 @@ TEST(Cli, ConvertRoundTripAndMirrorResample) {
   auto r = run_troupe("convert '" + walk() + "' '" + out + "' --verify");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("verify: read back 195 frames"), std::string::npos) << r.output;
-  EXPECT_LE(troupe::motion::max_joint_distance(troupe::motion::read_bvh_file(walk()),
-                                               troupe::motion::read_bvh_file(out)),
-            1e-4);
+  EXPECT_LE(
+      troupe::motion::max_joint_distance(troupe::motion::read_bvh_file(walk()), troupe::motion::read_bvh_file(out)),
+      1e-4);
 
   const std::string mirrored = dir.file("walk_m60.bvh");
   r = run_troupe("convert '" + walk() + "' '" + mirrored + "' --from 10 --to 40 --mirror --fps 60 --verify");
@@ -97,8 +97,9 @@ TEST(Cli, DataCheckReportsZeroFailuresOnSharedData) {
 TEST(Cli, DataCheckListsFailuresWithReasons) {
   troupe::test::ScratchDir dir("cli-datacheck");
   {
-    std::ofstream(dir.file("good.bvh")) << "HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 1 Yrotation\n"
-                                           " End Site\n {\n  OFFSET 1 0 0\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n5\n";
+    std::ofstream(dir.file("good.bvh"))
+        << "HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 1 Yrotation\n"
+           " End Site\n {\n  OFFSET 1 0 0\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n5\n";
     std::ofstream(dir.file("bad.bvh")) << "HIERARCHY\nROOT r\n{\n OFFSET 0 0\n";
     std::filesystem::create_directories(dir.path() / "crowd");
     std::ofstream(dir.file("crowd/obsmat.txt")) << "1 2 3 0 4 5 0 6\n1 2 3 0 4\n";
@@ -128,7 +129,8 @@ TEST(Cli, DataCheckSaysWhatItLookedFor) {
   const auto r = run_troupe("data check --data /nonexistent/troupe");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("--data does not exist"), std::string::npos) << r.output;
-  const auto e = troupe::test::run_command("TROUPE_DATA=/nonexistent/env " + troupe::test::troupe_binary() + " data check");
+  const auto e =
+      troupe::test::run_command("TROUPE_DATA=/nonexistent/env " + troupe::test::troupe_binary() + " data check");
   EXPECT_EQ(e.exit_code, 1);
   EXPECT_NE(e.output.find("TROUPE_DATA"), std::string::npos) << e.output;
 }
@@ -202,8 +204,7 @@ TEST(Cli, SceneStartFramesFarOutAreRefusedInsteadOfRunningForMinutes) {
   troupe::test::ScratchDir dir("cli-scene-far");
   std::ofstream(dir.file("ops.json")) << R"([{"op": "resolve_collisions", "radius": 0.5}])";
   for (const char* f : {"-2147483648", "1000000000"}) {
-    std::ofstream(dir.file("far.json"))
-        << R"({"format": "troupe-scene", "version": 1, "fps": 30, "characters": [
+    std::ofstream(dir.file("far.json")) << R"({"format": "troupe-scene", "version": 1, "fps": 30, "characters": [
   {"id": 1, "start_frame": 0, "path": [[0, 0], [1, 0]], "time": [0, 0.1]},
   {"id": 2, "start_frame": )" << f << R"(, "path": [[0, 0], [1, 0]], "time": [0, 0.1]}]})";
     const auto start = std::chrono::steady_clock::now();
@@ -214,8 +215,7 @@ TEST(Cli, SceneStartFramesFarOutAreRefusedInsteadOfRunningForMinutes) {
     EXPECT_NE(r.output.find("far.json:3: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("start_frame"), std::string::npos) << r.output;
   }
-  std::ofstream(dir.file("near.json"))
-      << R"({"format": "troupe-scene", "version": 1, "fps": 30, "characters": [
+  std::ofstream(dir.file("near.json")) << R"({"format": "troupe-scene", "version": 1, "fps": 30, "characters": [
   {"id": 1, "start_frame": 0, "path": [[0, 0], [1, 0]], "time": [0, 0.1]}]})";
   std::ofstream(dir.file("steps.json"))
       << R"([{"op": "make_cage", "characters": [1]}, {"op": "drag", "cage": 0, "steps": 1000000000, "handles": [{"vertex": 0, "by": [1, 0]}]}])";

@@ -25,10 +25,11 @@ TEST(CollisionCrossing, Fig48SceneHasNoCollisionLeft) {
   const Scene before = s;
   ASSERT_EQ(s.characters.size(), 100u);
   const CollisionStats st = resolve_collisions(s);
-  std::printf("crossing (100 characters, %lld path points): %lld contacts before, %lld after, %d iterations, "
-              "%lld cages, mean deviation %.3f m, max %.3f m, %.3f s wall (%.3f s processor)\n",
-              s.path_points(), st.collisions_before, st.collisions_after, st.iterations, st.cages,
-              st.mean_deviation_m, st.max_deviation_m, st.seconds, st.cpu_seconds);
+  std::printf(
+      "crossing (100 characters, %lld path points): %lld contacts before, %lld after, %d iterations, "
+      "%lld cages, mean deviation %.3f m, max %.3f m, %.3f s wall (%.3f s processor)\n",
+      s.path_points(), st.collisions_before, st.collisions_after, st.iterations, st.cages, st.mean_deviation_m,
+      st.max_deviation_m, st.seconds, st.cpu_seconds);
   EXPECT_GT(st.collisions_before, 500);
   EXPECT_TRUE(st.converged);
   EXPECT_LT(st.iterations, CollisionOptions{}.max_iterations);
@@ -62,10 +63,11 @@ TEST(CollisionCrossing, RecordedCrowdsHaveNoCollisionLeft) {
   for (const char* name : {"ucy/students03", "ucy/zara01", "eth/seq_eth"}) {
     Scene s = import_trajectories(test::data_dir() + "/crowd/" + name + "/obsmat.txt", {});
     const CollisionStats st = resolve_collisions(s);
-    std::printf("%s (%zu characters, %lld path points): %lld contacts before, %lld after, %d iterations, "
-                "mean deviation %.3f m, max %.3f m, %.3f s wall (%.3f s processor)\n",
-                name, s.characters.size(), s.path_points(), st.collisions_before, st.collisions_after, st.iterations,
-                st.mean_deviation_m, st.max_deviation_m, st.seconds, st.cpu_seconds);
+    std::printf(
+        "%s (%zu characters, %lld path points): %lld contacts before, %lld after, %d iterations, "
+        "mean deviation %.3f m, max %.3f m, %.3f s wall (%.3f s processor)\n",
+        name, s.characters.size(), s.path_points(), st.collisions_before, st.collisions_after, st.iterations,
+        st.mean_deviation_m, st.max_deviation_m, st.seconds, st.cpu_seconds);
     EXPECT_GT(st.collisions_before, 10) << name;
     EXPECT_TRUE(st.converged) << name;
     EXPECT_EQ(count_collisions(s, 0.5, true), 0) << name;

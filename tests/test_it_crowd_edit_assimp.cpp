@@ -2,16 +2,16 @@
 // line: import (with groups and clips) → scripted cage edit and collision
 // resolution → replay of the history → export BVH and glTF → render. The
 // outputs load back (BVH with our reader, glTF with assimp).
-#include <assimp/Importer.hpp>
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
+#include <assimp/Importer.hpp>
 
 #include <filesystem>
 #include <fstream>
 
+#include "base/file_io.h"
 #include "crowd/scene_json.h"
 #include "motion/bvh.h"
-#include "base/file_io.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -39,11 +39,12 @@ void run_case(const Case& c) {
   ASSERT_NE(r.output.find("walking-together interactions"), std::string::npos) << r.output;
 
   troupe::base::write_file_atomic(
-      ops, std::string("{\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [\n") +
-               "{\"op\": \"make_cage\", \"lasso\": " + c.lasso + ", \"margin\": 0.5, \"max_vertices\": 30},\n" +
-               "{\"op\": \"pin\", \"cage\": 0, \"vertex\": 10},\n" +
-               "{\"op\": \"drag\", \"cage\": 0, \"handles\": [{\"vertex\": 0, \"by\": [-0.6, -0.3]}], \"steps\": 10},\n" +
-               "{\"op\": \"resolve_collisions\", \"radius\": 0.3}\n]}\n");
+      ops,
+      std::string("{\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [\n") +
+          "{\"op\": \"make_cage\", \"lasso\": " + c.lasso + ", \"margin\": 0.5, \"max_vertices\": 30},\n" +
+          "{\"op\": \"pin\", \"cage\": 0, \"vertex\": 10},\n" +
+          "{\"op\": \"drag\", \"cage\": 0, \"handles\": [{\"vertex\": 0, \"by\": [-0.6, -0.3]}], \"steps\": 10},\n" +
+          "{\"op\": \"resolve_collisions\", \"radius\": 0.3}\n]}\n");
   r = run_troupe("crowd edit " + scene + " --ops " + ops + " --out " + edited + " --history " + history + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto rep = parse_json(r.output);
@@ -101,7 +102,8 @@ void run_case(const Case& c) {
 }  // namespace
 
 TEST(CrowdEditRealData, Students03ImportEditResolveExportRender) {
-  run_case({"students03", "crowd/ucy/students03/obsmat.txt", "[[-8.5, -8.5], [0.5, -8.5], [0.5, 0.5], [-8.5, 0.5]]", "1,2,3"});
+  run_case({"students03", "crowd/ucy/students03/obsmat.txt", "[[-8.5, -8.5], [0.5, -8.5], [0.5, 0.5], [-8.5, 0.5]]",
+            "1,2,3"});
 }
 
 TEST(CrowdEditRealData, SeqEthImportEditResolveExportRender) {

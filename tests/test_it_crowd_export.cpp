@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "base/file_io.h"
 #include "crowd/full_body.h"
 #include "crowd/locomotion.h"
 #include "crowd/scene_json.h"
 #include "motion/bvh.h"
-#include "base/file_io.h"
 #include "motion/fk.h"
 #include "test_support.h"
 
@@ -157,8 +157,8 @@ TEST(CrowdExportCli, ZaraCharactersToBvhGltfAndCsv) {
   r = run_troupe("crowd export " + q(dir.file("bad.json")) + " --csv " + q(dir.file("x.csv")));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("bad.json"), std::string::npos) << r.output;
-  r = run_troupe("crowd export " + q(scene_path) + " --characters 1 --bvh " + q(dir.file("b2")) +
-                 " --data " + q(dir.file("no-such-data")));
+  r = run_troupe("crowd export " + q(scene_path) + " --characters 1 --bvh " + q(dir.file("b2")) + " --data " +
+                 q(dir.file("no-such-data")));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("no-such-data"), std::string::npos) << r.output;
 }

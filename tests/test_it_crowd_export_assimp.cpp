@@ -10,8 +10,8 @@
 // rotation keys at the sampler's times in milliseconds
 // (mTicksPerSecond = 1000); a node without a translation channel keeps its
 // node translation.
-#include <assimp/Importer.hpp>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -71,8 +71,7 @@ TEST(CrowdGltfAssimp, ZaraCharactersLoadWithTheirJointsWhereOurFkPutsThem) {
   const crowd::LocomotionLibrary lib = crowd::load_locomotion_library(troupe::test::data_dir());
   crowd::assign_clips(scene, lib);
   std::vector<motion::Clip> bodies;
-  for (const auto& c : scene.characters)
-    bodies.push_back(crowd::synthesize_full_body(c, scene.fps, *lib.find(c.clip)));
+  for (const auto& c : scene.characters) bodies.push_back(crowd::synthesize_full_body(c, scene.fps, *lib.find(c.clip)));
   std::vector<crowd::GltfCharacter> chars;
   int first = 1 << 30, last = -(1 << 30);
   for (std::size_t i = 0; i < bodies.size(); ++i) {

@@ -19,7 +19,8 @@ namespace {
 double worst_spatial_residual(const troupe::crowd::Scene& s) {
   double worst = 0;
   for (const auto& it : s.spatial) {
-    const auto &a = s.characters.at(static_cast<std::size_t>(it.a)), &b = s.characters.at(static_cast<std::size_t>(it.b));
+    const auto &a = s.characters.at(static_cast<std::size_t>(it.a)),
+               &b = s.characters.at(static_cast<std::size_t>(it.b));
     const auto pa = a.path.at(static_cast<std::size_t>(it.i)), pb = b.path.at(static_cast<std::size_t>(it.j));
     const auto tb = troupe::crowd::path_tangent(b, it.j);
     worst = std::max({worst, std::abs(pb.x + it.cx * tb.x - it.cy * tb.y - pa.x),
@@ -60,8 +61,8 @@ TEST(CrowdImportCli, StudentsAndEthWithGroups) {
   EXPECT_GT(j.at("spatial_interactions").get<int>(), 500);
   EXPECT_LT(worst_spatial_residual(troupe::crowd::load_scene(eth)), 1e-6);
 
-  r = run_troupe("crowd import --no-groups --json '" + troupe::test::data_dir() + "/crowd/eth/seq_eth/obsmat.txt' --out '" +
-                 eth + "'");
+  r = run_troupe("crowd import --no-groups --json '" + troupe::test::data_dir() +
+                 "/crowd/eth/seq_eth/obsmat.txt' --out '" + eth + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(parse_json(r.output).at("spatial_interactions").get<int>(), 0);
 }

@@ -14,9 +14,9 @@
 #include <string>
 #include <thread>
 
+#include "base/file_io.h"
 #include "crowd/edit_ops.h"
 #include "crowd/scene_json.h"
-#include "base/file_io.h"
 #include "test_support.h"
 #include "test_support_png.h"
 
@@ -29,11 +29,11 @@ using troupe::test::ScratchDir;
 namespace {
 
 // Every test here needs a virtual display; CI installs xvfb.
-#define TROUPE_REQUIRE_XVFB()                                                                        \
-  do {                                                                                               \
-    if (run_command("command -v xvfb-run").exit_code != 0)                                           \
-      GTEST_FAIL() << "xvfb-run not found: install the Debian packages xvfb xauth libgl1-mesa-dri "   \
-                      "(scripts/install-deps.sh does)";                                              \
+#define TROUPE_REQUIRE_XVFB()                                                                       \
+  do {                                                                                              \
+    if (run_command("command -v xvfb-run").exit_code != 0)                                          \
+      GTEST_FAIL() << "xvfb-run not found: install the Debian packages xvfb xauth libgl1-mesa-dri " \
+                      "(scripts/install-deps.sh does)";                                             \
   } while (0)
 
 std::string in_xvfb(const std::string& args) {
@@ -43,8 +43,8 @@ std::string in_xvfb(const std::string& args) {
 // students03 imported once per test into `dir`.
 std::string import_students(const ScratchDir& dir) {
   const std::string scene = dir.file("students03.json");
-  const auto r = run_troupe("crowd import '" + data_dir() + "/crowd/ucy/students03/obsmat.txt' --no-clips --out '" +
-                            scene + "'");
+  const auto r =
+      run_troupe("crowd import '" + data_dir() + "/crowd/ucy/students03/obsmat.txt' --no-clips --out '" + scene + "'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return scene;
 }
@@ -137,10 +137,10 @@ TEST(EditGui, AutosaveSurvivesAKillAndIsRecovered) {
     {"drag": [{"world": [-8.5, -8.5]}, {"world": [0.5, -8.5]}, {"world": [0.5, 0.5]}, {"world": [-8.5, 0.5]}], "steps": 3},
     {"frames": 1000000}]})");
   // The editor in the background, its own pid written down.
-  const std::string editor = troupe::test::troupe_binary() + " edit '" + scene + "' --script '" + script +
-                             "' --autosave 1 --no-recover";
-  const std::string launch = "xvfb-run -a -s '-screen 0 1280x800x24' sh -c \"" + editor + " & echo \\$! > '" + pid_file +
-                             "'; wait\" > '" + dir.file("log") + "' 2>&1 &";
+  const std::string editor =
+      troupe::test::troupe_binary() + " edit '" + scene + "' --script '" + script + "' --autosave 1 --no-recover";
+  const std::string launch = "xvfb-run -a -s '-screen 0 1280x800x24' sh -c \"" + editor + " & echo \\$! > '" +
+                             pid_file + "'; wait\" > '" + dir.file("log") + "' 2>&1 &";
   ASSERT_EQ(std::system(launch.c_str()), 0);
   // Wait for the autosave of the lassoed scene.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
@@ -174,8 +174,9 @@ TEST(EditGui, BadScriptsAndScenesAreRefusedWithTheirLine) {
   auto r = run_troupe("crowd generate dense-group --out '" + scene + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string script = dir.file("bad.json");
-  troupe::base::write_file_atomic(script, "{\"format\": \"troupe-ui-script\", \"version\": 1, \"events\": [\n"
-                                            "  {\"key\": \"l\"},\n  {\"drag\": [[1, 2]]}\n]}\n");
+  troupe::base::write_file_atomic(script,
+                                  "{\"format\": \"troupe-ui-script\", \"version\": 1, \"events\": [\n"
+                                  "  {\"key\": \"l\"},\n  {\"drag\": [[1, 2]]}\n]}\n");
   r = run_command(in_xvfb("edit '" + scene + "' --script '" + script + "'"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("bad.json:3"), std::string::npos) << r.output;

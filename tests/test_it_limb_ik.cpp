@@ -18,8 +18,8 @@
 #include "motion/bvh.h"
 #include "motion/clip.h"
 #include "motion/fk.h"
-#include "motion/quat.h"
 #include "motion/limb_ik.h"
+#include "motion/quat.h"
 #include "test_support.h"
 
 using namespace troupe::motion;
@@ -94,15 +94,14 @@ Stats run_clip(const std::string& path, std::uint64_t seed) {
         q = q * quat_from_axis_angle(random_unit_vec(rng), deg20);
       }
     const auto& hips0 = g0[static_cast<std::size_t>(hips)];
-    EXPECT_TRUE(troupe::motion::place_root(s, work.rotations, work.translations, hips,
-                                         hips0.translation, hips0.rotation));
+    EXPECT_TRUE(
+        troupe::motion::place_root(s, work.rotations, work.translations, hips, hips0.translation, hips0.rotation));
     {
       // Mid-joint error of the perturbed limbs with the pelvis back in place, for scale.
       const auto gp = forward_kinematics(s, work.ref());
       for (int l = 0; l < 4; ++l) {
         const auto m = static_cast<std::size_t>(chain[l][1]);
-        (l < 2 ? st.perturbed_arm_mid_sum : st.perturbed_leg_mid_sum) +=
-            distance(gp[m].translation, g0[m].translation);
+        (l < 2 ? st.perturbed_arm_mid_sum : st.perturbed_leg_mid_sum) += distance(gp[m].translation, g0[m].translation);
       }
     }
     soft = work;

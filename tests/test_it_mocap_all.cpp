@@ -60,20 +60,35 @@ TEST(AllMocap, EveryFileParsesAndRoundTrips) {
   EXPECT_EQ(bandai1, 174);
   EXPECT_EQ(frames, 138763) << "31,914 (bandai1) + 106,849 (bandai2) frames";
   EXPECT_LE(worst, 1e-4) << "in " << worst_file;
-  std::cout << "files " << files.size() << ", frames " << frames << ", largest round-trip joint difference "
-            << worst << " cm\n";
+  std::cout << "files " << files.size() << ", frames " << frames << ", largest round-trip joint difference " << worst
+            << " cm\n";
 }
 
 TEST(AllMocap, SkeletonMatchesTheDocumentedHierarchy) {
   TROUPE_REQUIRE_DATA();
   const Clip c = read_bvh_file(troupe::test::data_dir() + "/mocap/bandai1/dataset-1_walk_normal_001.bvh");
-  const std::vector<std::pair<std::string, std::string>> expected = {
-      {"joint_Root", ""},       {"Hips", "joint_Root"},     {"Spine", "Hips"},          {"Chest", "Spine"},
-      {"Neck", "Chest"},        {"Head", "Neck"},           {"Shoulder_L", "Chest"},    {"UpperArm_L", "Shoulder_L"},
-      {"LowerArm_L", "UpperArm_L"}, {"Hand_L", "LowerArm_L"}, {"Shoulder_R", "Chest"},  {"UpperArm_R", "Shoulder_R"},
-      {"LowerArm_R", "UpperArm_R"}, {"Hand_R", "LowerArm_R"}, {"UpperLeg_L", "Hips"},   {"LowerLeg_L", "UpperLeg_L"},
-      {"Foot_L", "LowerLeg_L"}, {"Toes_L", "Foot_L"},       {"UpperLeg_R", "Hips"},     {"LowerLeg_R", "UpperLeg_R"},
-      {"Foot_R", "LowerLeg_R"}, {"Toes_R", "Foot_R"}};
+  const std::vector<std::pair<std::string, std::string>> expected = {{"joint_Root", ""},
+                                                                     {"Hips", "joint_Root"},
+                                                                     {"Spine", "Hips"},
+                                                                     {"Chest", "Spine"},
+                                                                     {"Neck", "Chest"},
+                                                                     {"Head", "Neck"},
+                                                                     {"Shoulder_L", "Chest"},
+                                                                     {"UpperArm_L", "Shoulder_L"},
+                                                                     {"LowerArm_L", "UpperArm_L"},
+                                                                     {"Hand_L", "LowerArm_L"},
+                                                                     {"Shoulder_R", "Chest"},
+                                                                     {"UpperArm_R", "Shoulder_R"},
+                                                                     {"LowerArm_R", "UpperArm_R"},
+                                                                     {"Hand_R", "LowerArm_R"},
+                                                                     {"UpperLeg_L", "Hips"},
+                                                                     {"LowerLeg_L", "UpperLeg_L"},
+                                                                     {"Foot_L", "LowerLeg_L"},
+                                                                     {"Toes_L", "Foot_L"},
+                                                                     {"UpperLeg_R", "Hips"},
+                                                                     {"LowerLeg_R", "UpperLeg_R"},
+                                                                     {"Foot_R", "LowerLeg_R"},
+                                                                     {"Toes_R", "Foot_R"}};
   ASSERT_EQ(c.joint_count(), static_cast<int>(expected.size()));
   for (int j = 0; j < c.joint_count(); ++j) {
     EXPECT_EQ(c.skeleton.joint(j).name, expected[static_cast<std::size_t>(j)].first);

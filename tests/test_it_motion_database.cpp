@@ -7,8 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "base/error.h"
 #include "base/checksum.h"
+#include "base/error.h"
 #include "base/file_io.h"
 #include "perf/database_build.h"
 #include "perf/motion_database.h"
@@ -165,8 +165,8 @@ struct Sections {
       payload += t + std::string(reinterpret_cast<const char*>(&len), 8) + body;
     }
     const std::uint64_t size = payload.size(), sum = troupe::base::checksum64(payload.data(), payload.size());
-    return head + std::string(reinterpret_cast<const char*>(&size), 8) + std::string(reinterpret_cast<const char*>(&sum), 8) +
-           payload;
+    return head + std::string(reinterpret_cast<const char*>(&size), 8) +
+           std::string(reinterpret_cast<const char*>(&sum), 8) + payload;
   }
 };
 

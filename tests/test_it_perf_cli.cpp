@@ -22,8 +22,9 @@ TEST(PerfCli, BuildReconstructEvaluate) {
   TROUPE_REQUIRE_DATA();
   troupe::test::ScratchDir dir("perf-cli");
   const std::string db = dir.file("small.db");
-  auto r = run_troupe("perf build-db --json --knn scan --out '" + db + "' --files '" + clip("dataset-1_walk_normal_001.bvh") +
-                      "' '" + clip("dataset-1_run_normal_001.bvh") + "' '" + clip("dataset-1_bye_normal_001.bvh") + "'");
+  auto r = run_troupe("perf build-db --json --knn scan --out '" + db + "' --files '" +
+                      clip("dataset-1_walk_normal_001.bvh") + "' '" + clip("dataset-1_run_normal_001.bvh") + "' '" +
+                      clip("dataset-1_bye_normal_001.bvh") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto j = parse_json(r.output);
   EXPECT_EQ(j.at("clips").get<int>(), 3);

@@ -82,7 +82,7 @@ struct Expected {
   std::string name;
   std::vector<std::string> extra_columns;  // after the metric columns
   int min_rows;
-  std::vector<std::string> labels;         // some rows that must be there
+  std::vector<std::string> labels;  // some rows that must be there
   std::vector<std::string> pngs;
 };
 
@@ -105,7 +105,8 @@ void check_experiment(const Expected& e) {
   for (const auto& c : e.extra_columns) header += "," + c;
   EXPECT_EQ(rows[0], header) << e.name;
   EXPECT_GE(static_cast<int>(rows.size()) - 1, e.min_rows) << csv;
-  for (const std::string bad : {"nan", "NaN", "inf"}) EXPECT_EQ(csv.find(bad), std::string::npos) << bad << " in\n" << csv;
+  for (const std::string bad : {"nan", "NaN", "inf"})
+    EXPECT_EQ(csv.find(bad), std::string::npos) << bad << " in\n" << csv;
   std::vector<std::string> labels;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const auto f = fields(rows[i]);
@@ -118,11 +119,12 @@ void check_experiment(const Expected& e) {
       EXPECT_TRUE(std::isfinite(v)) << rows[i];
       EXPECT_GE(v, 0) << rows[i];
     }
-    EXPECT_GT(std::stod(f[1]), 0) << rows[i];   // joint angle error
+    EXPECT_GT(std::stod(f[1]), 0) << rows[i];  // joint angle error
     EXPECT_LT(std::stod(f[1]), 60) << rows[i];
     EXPECT_GT(std::stoi(f[11]), 0) << rows[i];  // frames
   }
-  for (const auto& l : e.labels) EXPECT_NE(std::find(labels.begin(), labels.end(), l), labels.end()) << l << " in\n" << csv;
+  for (const auto& l : e.labels)
+    EXPECT_NE(std::find(labels.begin(), labels.end(), l), labels.end()) << l << " in\n" << csv;
 
   // Charts and the finding.
   for (const auto& p : e.pngs) expect_png(out + "/" + p);
@@ -153,7 +155,8 @@ void check_experiment(const Expected& e) {
 
 TEST(PerfExperiment, Features) {
   TROUPE_REQUIRE_DATA();
-  check_experiment({"features", {"weights", "db_frames", "db_clips", "build_s"}, 4, {"POS", "ANG", "POS+ANG"}, {"features.png"}});
+  check_experiment(
+      {"features", {"weights", "db_frames", "db_clips", "build_s"}, 4, {"POS", "ANG", "POS+ANG"}, {"features.png"}});
 }
 
 TEST(PerfExperiment, Baselines) {
@@ -176,7 +179,8 @@ TEST(PerfExperiment, SparseDb) {
 
 TEST(PerfExperiment, Kernels) {
   TROUPE_REQUIRE_DATA();
-  check_experiment({"kernels", {"kernel", "sigma_scale", "poly_degree", "poly_c"}, 3, {"gaussian 1σ", "poly p=1"}, {"kernels.png"}});
+  check_experiment(
+      {"kernels", {"kernel", "sigma_scale", "poly_degree", "poly_c"}, 3, {"gaussian 1σ", "poly p=1"}, {"kernels.png"}});
 }
 
 TEST(PerfExperiment, Bases) {
@@ -186,13 +190,13 @@ TEST(PerfExperiment, Bases) {
 
 TEST(PerfExperiment, DbSize) {
   TROUPE_REQUIRE_DATA();
-  check_experiment({"db-size",
-                    {"db_frames", "db_seconds", "db_clips", "build_s", "knn", "queries", "knn_k8_ms_median",
-                     "knn_k8_ms_mean", "knn_k16_ms_median", "knn_k16_ms_mean", "scan_k8_ms_median", "scan_k8_ms_mean",
-                     "recall_k8"},
-                    2,
-                    {},
-                    {"db-size.png", "db-size_accuracy.png"}});
+  check_experiment(
+      {"db-size",
+       {"db_frames", "db_seconds", "db_clips", "build_s", "knn", "queries", "knn_k8_ms_median", "knn_k8_ms_mean",
+        "knn_k16_ms_median", "knn_k16_ms_mean", "scan_k8_ms_median", "scan_k8_ms_mean", "recall_k8"},
+       2,
+       {},
+       {"db-size.png", "db-size_accuracy.png"}});
 }
 
 // Without --json: the table, the finding and the files written, on stdout.
@@ -216,7 +220,8 @@ TEST(PerfExperiment, UnknownNameAndHelp) {
   auto r = run_troupe("perf experiment nonsense --out '" + dir.file("x") + "'");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("unknown experiment 'nonsense'"), std::string::npos) << r.output;
-  const std::vector<std::string> names = {"sensors", "features", "baselines", "sparse-db", "kernels", "bases", "db-size"};
+  const std::vector<std::string> names = {"sensors", "features", "baselines", "sparse-db",
+                                          "kernels", "bases",    "db-size"};
   for (const auto& n : names) EXPECT_NE(r.output.find(n), std::string::npos) << n << " in " << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x"))) << "an unknown experiment must not create its output folder";
 

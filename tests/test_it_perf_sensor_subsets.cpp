@@ -15,9 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/perf_cli.h"
-#include "motion/bvh.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "motion/bvh.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "perf/body_frame.h"
@@ -69,8 +69,8 @@ struct Outcome {
   perf::Metrics m;
 };
 
-Outcome reconstruct_held_out(const perf::MotionDatabase& db, const perf::PerformerOptions& po, const std::string& method = "kcca",
-                             bool smoothing = true) {
+Outcome reconstruct_held_out(const perf::MotionDatabase& db, const perf::PerformerOptions& po,
+                             const std::string& method = "kcca", bool smoothing = true) {
   const motion::Clip clip = motion::read_bvh_file(clip_path("dataset-1_walk_happy_001.bvh"));  // held out
   const auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, po);
   Outcome out;
@@ -147,7 +147,8 @@ TEST(SensorSubsets, WithoutAPelvisSensorTheModelPlacesThePelvis) {
     const auto g = motion::forward_kinematics(c.skeleton, c.pose(f));
     const auto& hand = g[static_cast<std::size_t>(db.site_joints[0])];
     const motion::Vec3 p =
-        perf::body_frame(hand.translation, hand.rotation).to_body(g[static_cast<std::size_t>(db.pelvis)].translation) * 0.01;
+        perf::body_frame(hand.translation, hand.rotation).to_body(g[static_cast<std::size_t>(db.pelvis)].translation) *
+        0.01;
     const float* y = db.output(f) + 4 * J;
     EXPECT_NEAR(y[0], p.x, 1e-5);
     EXPECT_NEAR(y[1], p.y, 1e-5);
@@ -164,7 +165,8 @@ TEST(SensorSubsets, WithoutAPelvisSensorTheModelPlacesThePelvis) {
   for (int f = 0; f < x.truth.frame_count(); ++f) {
     const auto gt = motion::forward_kinematics(x.truth.skeleton, x.truth.pose(f));
     const auto gr = motion::forward_kinematics(x.r.clip.skeleton, x.r.clip.pose(f));
-    mean += motion::distance(gt[static_cast<std::size_t>(db.pelvis)].translation, gr[static_cast<std::size_t>(db.pelvis)].translation);
+    mean += motion::distance(gt[static_cast<std::size_t>(db.pelvis)].translation,
+                             gr[static_cast<std::size_t>(db.pelvis)].translation);
   }
   mean /= x.truth.frame_count();
   std::cout << "pelvis placed from the hands: mean error " << mean << " cm; hands " << x.m.ee_cm << " cm\n";
@@ -197,7 +199,8 @@ TEST(SensorSubsets, DatabaseWithoutThePelvisSavesAndLoadsAndOldVersionsAreRefuse
     FAIL() << "a version-1 database must be refused";
   } catch (const troupe::base::ParseError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("format version 1, expected " + std::to_string(perf::kDatabaseVersion)), std::string::npos) << what;
+    EXPECT_NE(what.find("format version 1, expected " + std::to_string(perf::kDatabaseVersion)), std::string::npos)
+        << what;
     EXPECT_NE(what.find("rebuild"), std::string::npos) << what;
   }
 }
@@ -236,7 +239,8 @@ TEST(SensorSubsets, CalibrationWithoutThePelvis) {
       const auto g = motion::forward_kinematics(synth.truth.skeleton, synth.truth.pose(f));
       for (int i = 0; i < n; ++i) {
         const auto& t = g[static_cast<std::size_t>(db.site_joints[static_cast<std::size_t>(i)])];
-        worst_deg = std::max(worst_deg, motion::geodesic_angle(out[static_cast<std::size_t>(i)].orientation, t.rotation) * kDeg);
+        worst_deg = std::max(worst_deg,
+                             motion::geodesic_angle(out[static_cast<std::size_t>(i)].orientation, t.rotation) * kDeg);
         const auto& t0 = g[static_cast<std::size_t>(db.site_joints[0])];
         const motion::Vec3 rel_true = t.translation - t0.translation;
         const motion::Vec3 rel_cal = out[static_cast<std::size_t>(i)].position - out[0].position;
@@ -261,24 +265,27 @@ TEST(SensorSubsets, ALayoutNamingAJointTheSkeletonLacksIsRefusedByName) {
     EXPECT_NE(what.find("dataset-1_walk_normal_001.bvh"), std::string::npos) << what;
   }
   const motion::Clip clip = motion::read_bvh_file(db_clips()[0]);
-  EXPECT_THROW(perf::synthesize_performance(clip, layout, db_for(kRightHand).calibration_pose, {}), troupe::base::Error);
+  EXPECT_THROW(perf::synthesize_performance(clip, layout, db_for(kRightHand).calibration_pose, {}),
+               troupe::base::Error);
 }
 
 TEST(SensorSubsets, CommandLineWithALayoutFile) {
   TROUPE_REQUIRE_DATA();
   test::ScratchDir dir("subsets-cli");
   const std::string layout = dir.file("hands.json");
-  std::ofstream(layout) << R"({"sensors": [{"name": "hand_l", "joint": "Hand_L"}, {"name": "hand_r", "joint": "Hand_R"}]})";
+  std::ofstream(layout)
+      << R"({"sensors": [{"name": "hand_l", "joint": "Hand_L"}, {"name": "hand_r", "joint": "Hand_R"}]})";
   std::string files;
   for (const auto& f : db_clips()) files += " '" + f + "'";
   const std::string db = dir.file("hands.db");
-  auto r = test::run_troupe("perf build-db --json --knn scan --layout '" + layout + "' --out '" + db + "' --files" + files);
+  auto r =
+      test::run_troupe("perf build-db --json --knn scan --layout '" + layout + "' --out '" + db + "' --files" + files);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
   EXPECT_EQ(j.at("query_dim").get<int>(), 2 * (3 + 4));  // position and orientation per sensor
 
-  r = test::run_troupe("perf reconstruct --json --db '" + db + "' --from-bvh '" + clip_path("dataset-1_walk_happy_001.bvh") +
-                       "' --out '" + dir.file("walk.bvh") + "'");
+  r = test::run_troupe("perf reconstruct --json --db '" + db + "' --from-bvh '" +
+                       clip_path("dataset-1_walk_happy_001.bvh") + "' --out '" + dir.file("walk.bvh") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
   const double mjae = j.at("metrics").at("mjae_deg").get<double>();
@@ -299,7 +306,8 @@ TEST(SensorSubsets, CommandLineWithALayoutFile) {
   // A joint the skeleton lacks: exit 1, the joint named.
   const std::string bad = dir.file("bad.json");
   std::ofstream(bad) << R"({"sensors": [{"name": "tail", "joint": "Tail"}]})";
-  r = test::run_troupe("perf build-db --knn scan --layout '" + bad + "' --out '" + dir.file("bad.db") + "' --files" + files);
+  r = test::run_troupe("perf build-db --knn scan --layout '" + bad + "' --out '" + dir.file("bad.db") + "' --files" +
+                       files);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("no joint Tail (sensor tail)"), std::string::npos) << r.output;
 }

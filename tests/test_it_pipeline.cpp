@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <new>
 
-#include "motion/bvh.h"
 #include "base/error.h"
+#include "motion/bvh.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "perf/database_build.h"
@@ -41,9 +41,10 @@ const perf::MotionDatabase& small_db() {
     const std::string d = test::data_dir() + "/mocap/bandai1/";
     perf::DatabaseBuildOptions o;
     o.knn_backend = perf::KnnBackend::scan;
-    return perf::build_database(std::vector<std::string>{d + "dataset-1_walk_normal_001.bvh", d + "dataset-1_walk_normal_002.bvh",
-                                                         d + "dataset-1_run_normal_001.bvh", d + "dataset-1_bow_normal_001.bvh"},
-                                perf::default_layout(), o);
+    return perf::build_database(
+        std::vector<std::string>{d + "dataset-1_walk_normal_001.bvh", d + "dataset-1_walk_normal_002.bvh",
+                                 d + "dataset-1_run_normal_001.bvh", d + "dataset-1_bow_normal_001.bvh"},
+        perf::default_layout(), o);
   }();
   return db;
 }
@@ -91,7 +92,8 @@ void expect_no_allocation_per_frame(const perf::MotionDatabase& db, const motion
     const double dt = synth.stream.times[1] - synth.stream.times[0];
     for (int f = po.calibration_frames; f < po.calibration_frames + 10; ++f) pipeline.run(synth.stream.frame(f), dt);
     const long before = g_allocations.load();
-    for (int f = po.calibration_frames + 10; f < synth.stream.frame_count(); ++f) pipeline.run(synth.stream.frame(f), dt);
+    for (int f = po.calibration_frames + 10; f < synth.stream.frame_count(); ++f)
+      pipeline.run(synth.stream.frame(f), dt);
     EXPECT_EQ(g_allocations.load() - before, 0) << method;
   }
 }
@@ -151,7 +153,8 @@ TEST(Pipeline, ShortDropoutsAreBridgedLongOnesHeldAndNaNNeverReachesThePose) {
   perf::PerformancePipeline pipeline(db, cal, {});
   int bridged = 0, held = 0;
   for (int f = po.calibration_frames; f < s.frame_count(); ++f) {
-    const perf::FrameReport r = pipeline.run(s.frame(f), s.times[static_cast<std::size_t>(f)] - s.times[static_cast<std::size_t>(f - 1)]);
+    const perf::FrameReport r =
+        pipeline.run(s.frame(f), s.times[static_cast<std::size_t>(f)] - s.times[static_cast<std::size_t>(f - 1)]);
     bridged += r.bridged;
     held += r.holding ? 1 : 0;
     for (const auto& q : pipeline.pose().rotations) ASSERT_TRUE(motion::is_finite(q)) << "frame " << f;

@@ -40,9 +40,10 @@ std::string xvfb(const std::string& args) {
 // none of the held-out split.
 std::string small_db(const troupe::test::ScratchDir& dir) {
   const std::string path = dir.file("view.db");
-  const auto r = run_troupe("perf build-db --knn scan --out '" + path + "' --files '" + clip("dataset-1_walk_normal_001.bvh") +
-                            "' '" + clip("dataset-1_walk_normal_002.bvh") + "' '" + clip("dataset-1_run_normal_001.bvh") +
-                            "' '" + clip("dataset-1_bye_normal_001.bvh") + "'");
+  const auto r =
+      run_troupe("perf build-db --knn scan --out '" + path + "' --files '" + clip("dataset-1_walk_normal_001.bvh") +
+                 "' '" + clip("dataset-1_walk_normal_002.bvh") + "' '" + clip("dataset-1_run_normal_001.bvh") + "' '" +
+                 clip("dataset-1_bye_normal_001.bvh") + "'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return path;
 }
@@ -90,8 +91,8 @@ TEST(ViewGui, ScreenshotAndBench) {
   troupe::test::ScratchDir dir("view-gui");
   const std::string db = small_db(dir);
   const std::string shot = dir.file("view.png");
-  const auto r = run_command(xvfb("view --db '" + db + "' --from-bvh '" + clip(kHeldOut) + "' --frame 60 --frames 3 --screenshot '" +
-                                  shot + "' --bench"));
+  const auto r = run_command(xvfb("view --db '" + db + "' --from-bvh '" + clip(kHeldOut) +
+                                  "' --frame 60 --frames 3 --screenshot '" + shot + "' --bench"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // The --bench table.
   for (const char* part : {"troupe view bench: dataset-1_walk_proud_001.bvh, method kcca, window 1280x800", "renderer",
@@ -137,14 +138,15 @@ TEST(ViewGui, ScriptSwitchesMethodAndCamera) {
   const std::string db = small_db(dir);
   const std::string script = dir.file("view.json"), ik = dir.file("ik.png"), end = dir.file("end.png");
   {
-    std::ofstream(script) << "[\n  {\"frame\": 100},\n  {\"method\": \"ik\"},\n  {\"orbit\": [90, 15]},\n  {\"zoom\": 1.3},\n"
-                             "  {\"frames\": 2},\n  {\"screenshot\": \""
-                          << ik << "\"},\n  {\"play\": true},\n  {\"frames\": 5}\n]\n";
+    std::ofstream(script)
+        << "[\n  {\"frame\": 100},\n  {\"method\": \"ik\"},\n  {\"orbit\": [90, 15]},\n  {\"zoom\": 1.3},\n"
+           "  {\"frames\": 2},\n  {\"screenshot\": \""
+        << ik << "\"},\n  {\"play\": true},\n  {\"frames\": 5}\n]\n";
   }
   // The clip relative to the data folder (--data).
-  const auto r = run_command(xvfb("view --db '" + db + "' --data '" + troupe::test::data_dir() +
-                                  "' --from-bvh mocap/bandai1/" + kHeldOut + " --script '" + script + "' --screenshot '" +
-                                  end + "'"));
+  const auto r =
+      run_command(xvfb("view --db '" + db + "' --data '" + troupe::test::data_dir() + "' --from-bvh mocap/bandai1/" +
+                       kHeldOut + " --script '" + script + "' --screenshot '" + end + "'"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(std::filesystem::exists(ik)) << r.output;
   ASSERT_TRUE(std::filesystem::exists(end)) << r.output;
@@ -166,7 +168,8 @@ TEST(ViewGui, BadInputFailsBeforeTheWindow) {
   // No display needed: these fail while loading.
   auto r = run_troupe(base + " --frame 5000");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("troupe: error: view: frame 5000 is outside 0 \xE2\x80\xA6 330"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("troupe: error: view: frame 5000 is outside 0 \xE2\x80\xA6 330"), std::string::npos)
+      << r.output;
   r = run_troupe(base + " --method fastest");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("unknown method 'fastest'"), std::string::npos) << r.output;
@@ -182,17 +185,20 @@ TEST(ViewGui, BadInputFailsBeforeTheWindow) {
   r = run_troupe("view --db '" + dir.file("missing.db") + "' --from-bvh '" + clip(kHeldOut) + "'");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("missing.db"), std::string::npos) << r.output;
-  r = run_troupe("view --db '" + db + "' --from-bvh mocap/bandai1/no-such-clip.bvh --data '" + troupe::test::data_dir() + "'");
+  r = run_troupe("view --db '" + db + "' --from-bvh mocap/bandai1/no-such-clip.bvh --data '" +
+                 troupe::test::data_dir() + "'");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("cannot find the clip 'mocap/bandai1/no-such-clip.bvh'"), std::string::npos) << r.output;
   r = run_troupe("view --db '" + db + "'");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("give exactly one of --from-bvh CLIP.bvh or --sensors FILE.csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("give exactly one of --from-bvh CLIP.bvh or --sensors FILE.csv"), std::string::npos)
+      << r.output;
   // --help explains the options, with examples.
   r = run_troupe("view --help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* part : {"--db", "--from-bvh", "--sensors", "--method", "--script", "--screenshot", "--frames", "--bench",
-                           "--width", "--height", "--frame", "--data", "Examples:", "xvfb-run -a troupe view"})
+  for (const char* part :
+       {"--db", "--from-bvh", "--sensors", "--method", "--script", "--screenshot", "--frames", "--bench", "--width",
+        "--height", "--frame", "--data", "Examples:", "xvfb-run -a troupe view"})
     EXPECT_NE(r.output.find(part), std::string::npos) << part;
 }
 

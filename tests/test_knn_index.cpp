@@ -43,8 +43,8 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace {
 
 using troupe::perf::default_knn_index;
-using troupe::perf::KnnIndex;
 using troupe::perf::knn_index_names;
+using troupe::perf::KnnIndex;
 using troupe::perf::make_knn_index;
 using troupe::perf::Neighbor;
 
@@ -148,7 +148,8 @@ void expect_exact(const Points& p, const float* q, const Neighbor* out, int got,
   expect_well_formed(p, q, out, got, what);
   for (int i = 0; i < got; ++i)
     EXPECT_TRUE(close(out[i].distance2, ref[static_cast<std::size_t>(i)]))
-        << what << ": neighbour " << i << " at " << out[i].distance2 << ", the exact one at " << ref[static_cast<std::size_t>(i)];
+        << what << ": neighbour " << i << " at " << out[i].distance2 << ", the exact one at "
+        << ref[static_cast<std::size_t>(i)];
 }
 
 // Fraction of returned neighbours within the exact k-th distance.
@@ -278,7 +279,8 @@ TEST_P(KnnBackend, HintsNeverHurtAndExactAnswersStayExact) {
     std::copy(b, b + got_b, previous);
     previous_count = got_b;
   }
-  std::printf("  %s: recall@8 %.4f plain, %.4f with hints (tracked queries off the data)\n", name.c_str(), plain / queries, hinted / queries);
+  std::printf("  %s: recall@8 %.4f plain, %.4f with hints (tracked queries off the data)\n", name.c_str(),
+              plain / queries, hinted / queries);
   EXPECT_GE(hinted, plain - 1e-9) << name;
   EXPECT_EQ(index->query_near(p.row(0), 8, previous, nullptr, 0), 8);
 }
@@ -294,8 +296,10 @@ TEST_P(KnnBackend, BuildWithThreads) {
     const std::vector<float> q = near_row(p, (t * 31) % p.n, 0.02f, rng);
     Neighbor out[8];
     const int got = index->query(q.data(), 8, out);
-    if (is_exact(name)) expect_exact(p, q.data(), out, got, 8, name);
-    else expect_well_formed(p, q.data(), out, got, name);
+    if (is_exact(name))
+      expect_exact(p, q.data(), out, got, 8, name);
+    else
+      expect_well_formed(p, q.data(), out, got, name);
     sum += recall(p, q.data(), out, got, 8);
   }
   EXPECT_GE(sum / 100, is_exact(name) ? 1.0 : 0.97) << name;
@@ -339,12 +343,15 @@ TEST_P(KnnBackend, DuplicatePoints) {
     const int queries = 60;
     for (int t = 0; t < queries; ++t) {
       const std::int64_t src = (t * 13) % distinct;
-      const std::vector<float> q = t % 2 ? near_row(p, src, 0.01f, rng) : std::vector<float>(p.row(src), p.row(src) + p.dim);
+      const std::vector<float> q =
+          t % 2 ? near_row(p, src, 0.01f, rng) : std::vector<float>(p.row(src), p.row(src) + p.dim);
       Neighbor out[8];
       const int got = index->query(q.data(), 8, out);
       const std::string what = name + " duplicates, " + std::to_string(p.n) + " points";
-      if (exact) expect_exact(p, q.data(), out, got, 8, what);
-      else expect_well_formed(p, q.data(), out, got, what);
+      if (exact)
+        expect_exact(p, q.data(), out, got, 8, what);
+      else
+        expect_well_formed(p, q.data(), out, got, what);
       sum += recall(p, q.data(), out, got, 8);
       if (t % 2 == 0) {  // the query is a database row: its three copies come first, at distance 0
         ASSERT_GE(got, 3);
@@ -406,8 +413,8 @@ TEST_P(KnnBackend, QueryDoesNotAllocate) {
   g_counting = false;
   const long news = g_news;
   if (allocates_per_query(name)) {
-    std::printf("  %s: %ld allocations in %zu queries (documented: this back-end allocates per query)\n",
-                name.c_str(), news, queries.size());
+    std::printf("  %s: %ld allocations in %zu queries (documented: this back-end allocates per query)\n", name.c_str(),
+                news, queries.size());
     RecordProperty("allocations_per_100_queries", static_cast<int>(news));
   } else {
     EXPECT_EQ(news, 0) << name << " allocated during queries";

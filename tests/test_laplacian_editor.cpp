@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/laplacian_editor.h"
 #include "crowd/scene.h"
-#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -175,8 +175,8 @@ TEST(LaplacianEditor, InteractionsHoldWithinOneCentimetreAfterADrag) {
   editor.begin_drag(s, handles_at(s, {{0, 0}, {1, 0}, {0, 239}, {1, 239}}));
   const Vec2 v{-0.5, 1.5};
   Scene out = s;
-  const LaplacianDragResult r = editor.drag(
-      {point(s, {0, 0}), point(s, {1, 0}), add(point(s, {0, 239}), v), add(point(s, {1, 239}), v)}, out);
+  const LaplacianDragResult r =
+      editor.drag({point(s, {0, 0}), point(s, {1, 0}), add(point(s, {0, 239}), v), add(point(s, {1, 239}), v)}, out);
   EXPECT_LE(r.max_interaction_residual_m, 0.01);
   double worst = 0;
   for (const SpatialInteraction& it : s.spatial) worst = std::max(worst, residual(out, it));
@@ -285,15 +285,24 @@ TEST(LaplacianEditor, BadHandlesAndTargetsAreRefusedAndTheSceneIsLeftAlone) {
   EXPECT_FALSE(editor.dragging());
   expect_error([&] { editor.begin_drag(s, {{{2, 0}, {}}}); }, "handle 0 (character 2 point 0): names no character");
   expect_error([&] { editor.begin_drag(s, {{{-1, 0}, {}}}); }, "names no character");
-  expect_error([&] { editor.begin_drag(s, {{{0, 0}, {}}, {{1, 50}, {}}}); },
-               "handle 1 (character 1 point 50): is not a path point (the character has 50 points)");
+  expect_error(
+      [&] {
+        editor.begin_drag(s, {{{0, 0}, {}}, {{1, 50}, {}}});
+      },
+      "handle 1 (character 1 point 50): is not a path point (the character has 50 points)");
   expect_error([&] { editor.begin_drag(s, {{{1, -3}, {}}}); }, "is not a path point");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  expect_error([&] { editor.begin_drag(s, {{{0, 0}, {}}, {{1, 7}, {2, nan}}}); },
-               "handle 1 (character 1 point 7): the target is not finite");
-  expect_error([&] { editor.begin_drag(s, handles_at(s, {{0, 3}, {1, 4}, {1, 4}})); },
-               "handle 2 (character 1 point 4): the same point is already handle 1");
+  expect_error(
+      [&] {
+        editor.begin_drag(s, {{{0, 0}, {}}, {{1, 7}, {2, nan}}});
+      },
+      "handle 1 (character 1 point 7): the target is not finite");
+  expect_error(
+      [&] {
+        editor.begin_drag(s, handles_at(s, {{0, 3}, {1, 4}, {1, 4}}));
+      },
+      "handle 2 (character 1 point 4): the same point is already handle 1");
   Scene bad = s;
   bad.characters[1].path[7].x = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(editor.begin_drag(bad, {{{0, 0}, {}}}), SceneError);
@@ -307,8 +316,11 @@ TEST(LaplacianEditor, BadHandlesAndTargetsAreRefusedAndTheSceneIsLeftAlone) {
   Scene wrong = s;
   wrong.characters[1].path.pop_back();
   wrong.characters[1].time.pop_back();
-  expect_error([&] { editor.drag({{0, 0}, {1, 1}, {2, 2}}, wrong); },
-               "character 1 of the output scene has 49 path points");
+  expect_error(
+      [&] {
+        editor.drag({{0, 0}, {1, 1}, {2, 2}}, wrong);
+      },
+      "character 1 of the output scene has 49 path points");
   EXPECT_EQ(out, s);
 
   // A refused begin_drag keeps the drag that was going on.

@@ -12,9 +12,9 @@
 
 #include "motion/clip.h"
 #include "motion/fk.h"
+#include "motion/limb_ik.h"
 #include "motion/quat.h"
 #include "motion/skeleton.h"
-#include "motion/limb_ik.h"
 
 using namespace troupe::motion;
 using troupe::motion::LimbIkJob;
@@ -221,8 +221,7 @@ TEST(LimbIk, UnreachableFarTargetsStraightenOnTheRay) {
       const double soft = softness * 55.0;
       // At most a+b; short of it by the soft zone's exponential tail only.
       EXPECT_LE(got, 55.0 + 1e-9);
-      EXPECT_NEAR(got, 55.0 - soft * std::exp(-(55.0 * factor - 55.0 + soft) / std::max(soft, 1e-300)),
-                  1e-9);
+      EXPECT_NEAR(got, 55.0 - soft * std::exp(-(55.0 * factor - 55.0 + soft) / std::max(soft, 1e-300)), 1e-9);
       if (factor >= 1.5 && softness <= 1e-3) {
         EXPECT_NEAR(got, 55.0, 1e-9) << "far target: full reach";
       }
@@ -444,8 +443,7 @@ TEST(PlaceRoot, SetsTheGlobalTransformThroughTheParents) {
     const auto before = forward_kinematics(s, p.ref());
     const Vec3 position{-20, 95, 130};
     const Quat rotation = random_unit_quat(rng);
-    ASSERT_TRUE(troupe::motion::place_root(s, p.rotations, p.translations,
-                                         kPelvis, position, rotation));
+    ASSERT_TRUE(troupe::motion::place_root(s, p.rotations, p.translations, kPelvis, position, rotation));
     const auto g = forward_kinematics(s, p.ref());
     EXPECT_LT(distance(g[kPelvis].translation, position), 1e-9);
     EXPECT_LT(geodesic_angle(g[kPelvis].rotation, rotation), 1e-9);
@@ -459,13 +457,14 @@ TEST(PlaceRoot, SetsTheGlobalTransformThroughTheParents) {
   // The root joint itself (no parent), and rejected input.
   Pose p = rest_pose(s);
   ASSERT_TRUE(troupe::motion::place_root(s, p.rotations, p.translations, kRoot, {1, 2, 3},
-                                       quat_from_axis_angle({0, 1, 0}, 0.3)));
+                                         quat_from_axis_angle({0, 1, 0}, 0.3)));
   EXPECT_LT(distance(p.translations[kRoot], {1, 2, 3}), 1e-15);
   const Pose kept = p;
   EXPECT_FALSE(troupe::motion::place_root(s, p.rotations, p.translations, 7, {0, 0, 0}, {}));
-  EXPECT_FALSE(troupe::motion::place_root(s, std::span<Quat>(p.rotations).first(6), p.translations, kPelvis, {0, 0, 0}, {}));
-  EXPECT_FALSE(troupe::motion::place_root(s, p.rotations, std::span<Vec3>(p.translations).first(6), kPelvis, {0, 0, 0}, {}));
   EXPECT_FALSE(
-      troupe::motion::place_root(s, p.rotations, p.translations, kPelvis, {NAN, 0, 0}, {}));
+      troupe::motion::place_root(s, std::span<Quat>(p.rotations).first(6), p.translations, kPelvis, {0, 0, 0}, {}));
+  EXPECT_FALSE(
+      troupe::motion::place_root(s, p.rotations, std::span<Vec3>(p.translations).first(6), kPelvis, {0, 0, 0}, {}));
+  EXPECT_FALSE(troupe::motion::place_root(s, p.rotations, p.translations, kPelvis, {NAN, 0, 0}, {}));
   expect_untouched(kept, p, {kRoot, kPelvis});
 }

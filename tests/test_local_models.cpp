@@ -284,8 +284,8 @@ TEST(LocalModels, InvalidTrainingSetThrows) {
   x_nan[5] = nan;
   y_inf[3] = std::numeric_limits<double>::infinity();
   const TrainingSet bad[] = {
-      {0, 3, 2, d.x.data(), d.y.data()},   {-1, 3, 2, d.x.data(), d.y.data()}, {4, 0, 2, d.x.data(), d.y.data()},
-      {4, 3, 0, d.x.data(), d.y.data()},   {4, 3, 2, nullptr, d.y.data()},     {4, 3, 2, d.x.data(), nullptr},
+      {0, 3, 2, d.x.data(), d.y.data()},   {-1, 3, 2, d.x.data(), d.y.data()},  {4, 0, 2, d.x.data(), d.y.data()},
+      {4, 3, 0, d.x.data(), d.y.data()},   {4, 3, 2, nullptr, d.y.data()},      {4, 3, 2, d.x.data(), nullptr},
       {4, 3, 2, x_nan.data(), d.y.data()}, {4, 3, 2, d.x.data(), y_inf.data()},
   };
   for (const std::string& name : kAllModels) {
@@ -643,8 +643,7 @@ TEST(LocalModels, RefitAndPredictDoNotAllocate) {
       }
       const long after = g_allocations.load();
       EXPECT_EQ(after - before, 0) << name << (kernel == KernelType::gaussian ? " gaussian" : " polynomial")
-                                   << ": allocations in " << kRounds << " refits (first fit made " << first_fit
-                                   << ")";
+                                   << ": allocations in " << kRounds << " refits (first fit made " << first_fit << ")";
     }
   }
 #endif

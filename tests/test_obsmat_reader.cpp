@@ -16,14 +16,14 @@
 #include <string>
 #include <vector>
 
-#include "crowd/obsmat.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "crowd/obsmat.h"
 #include "test_support.h"
 
+using troupe::base::ParseError;
 using troupe::crowd::Group;
 using troupe::crowd::Observation;
-using troupe::base::ParseError;
 
 namespace {
 
@@ -45,7 +45,8 @@ const Case kCases[] = {
     {"obsmat_non_numeric.txt", Reader::Obsmat, 3, "expected a number for pos_x, got 'abc'"},
     {"obsmat_nan.txt", Reader::Obsmat, 1, "expected a number for v_x, got 'nan'"},
     {"obsmat_plus_minus.txt", Reader::Obsmat, 2, "expected a number for pos_x, got '+-9.1255301e+00'"},
-    {"obsmat_non_integer_frame.txt", Reader::Obsmat, 2, "expected a whole number for frame_number, got '7.8650000e+02'"},
+    {"obsmat_non_integer_frame.txt", Reader::Obsmat, 2,
+     "expected a whole number for frame_number, got '7.8650000e+02'"},
     {"obsmat_non_integer_id.txt", Reader::Obsmat, 4, "expected a whole number for pedestrian_id, got '2.5000000e+00'"},
     {"obsmat_huge_id.txt", Reader::Obsmat, 1, "expected a whole number for pedestrian_id, got '1.0e+300'"},
     {"obsmat_empty.txt", Reader::Obsmat, 0, "no observations: expected lines of 8 numbers"},
@@ -89,8 +90,8 @@ TEST_P(MalformedTrajectories, IsAParseErrorNamingFileLineAndExpectation) {
     const std::string prefix = c.line > 0 ? path + ":" + std::to_string(c.line) + ": " : path + ": ";
     EXPECT_EQ(what.substr(0, prefix.size()), prefix) << what;
     EXPECT_EQ(what, prefix + e.detail());
-    EXPECT_NE(what.find(c.substring), std::string::npos) << "message: " << what << "\nexpected to contain: "
-                                                         << c.substring;
+    EXPECT_NE(what.find(c.substring), std::string::npos)
+        << "message: " << what << "\nexpected to contain: " << c.substring;
     EXPECT_FALSE(has_control_bytes(what)) << what;
   }
 }

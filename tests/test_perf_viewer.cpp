@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "gui/perf_viewer.h"
 #include "base/error.h"
+#include "gui/perf_viewer.h"
 #include "motion/quat.h"
 #include "perf/database_build.h"
 #include "perf/evaluation.h"
@@ -82,7 +82,7 @@ TEST(OrbitCamera, YawAndPitchTurnAsExpected) {
   c.orbit(kPi / 2, 0);  // the eye moves from +Z to +X
   expect_near(c.eye(), {400, 100, 0}, 1e-9);
   EXPECT_NEAR(ndc_of(c, {50, 100, 0}).x, 0, 1e-9);  // +X now points at the eye
-  EXPECT_GT(ndc_of(c, {0, 100, -50}).x, 0.1);      // −Z is on the right
+  EXPECT_GT(ndc_of(c, {0, 100, -50}).x, 0.1);       // −Z is on the right
   c.orbit(kPi, 0);
   expect_near(c.eye(), {-400, 100, 0}, 1e-9);
   EXPECT_LE(std::fabs(c.yaw), kPi + 1e-12);  // kept within ±180°
@@ -162,11 +162,28 @@ TEST(PerfViewerNumbers, UnknownShowsADash) {
 // the default layout rides on) swinging arms and legs while it walks.
 
 enum : int {
-  kRoot, kHips, kSpine, kChest, kNeck, kHead,
-  kShoulderL, kUpperArmL, kLowerArmL, kHandL,
-  kShoulderR, kUpperArmR, kLowerArmR, kHandR,
-  kUpperLegL, kLowerLegL, kFootL, kToesL,
-  kUpperLegR, kLowerLegR, kFootR, kToesR,
+  kRoot,
+  kHips,
+  kSpine,
+  kChest,
+  kNeck,
+  kHead,
+  kShoulderL,
+  kUpperArmL,
+  kLowerArmL,
+  kHandL,
+  kShoulderR,
+  kUpperArmR,
+  kLowerArmR,
+  kHandR,
+  kUpperLegL,
+  kLowerLegL,
+  kFootL,
+  kToesL,
+  kUpperLegR,
+  kLowerLegR,
+  kFootR,
+  kToesR,
 };
 
 motion::Skeleton humanoid() {
@@ -207,7 +224,9 @@ motion::Clip walk(double seconds, double speed, double hz, double phase) {
   clip.frame_time = 1.0 / 30;
   const int F = static_cast<int>(std::lround(seconds * 30));
   clip.resize(F);
-  const auto axis = [](double ax, double ay, double az, double a) { return motion::quat_from_axis_angle({ax, ay, az}, a); };
+  const auto axis = [](double ax, double ay, double az, double a) {
+    return motion::quat_from_axis_angle({ax, ay, az}, a);
+  };
   for (int f = 0; f < F; ++f) {
     const double t = f * clip.frame_time, w = 2 * kPi * hz * t + phase, s = std::sin(w), c = std::cos(w);
     clip.translation(f, kRoot) = {3 * std::sin(0.5 * w), 0, speed * t};
@@ -248,7 +267,9 @@ perf::PerformerOptions performer() {
 }
 
 // The held-out performance: another speed and gait than the database's.
-gui::ViewerInput held_out() { return gui::input_from_clip(*tiny_db(), walk(2.5, 95, 0.8, 0.4), performer(), "held_out"); }
+gui::ViewerInput held_out() {
+  return gui::input_from_clip(*tiny_db(), walk(2.5, 95, 0.8, 0.4), performer(), "held_out");
+}
 
 std::unique_ptr<PerfViewer> viewer(const std::string& method = "kcca") {
   perf::PipelineOptions o;
@@ -337,7 +358,8 @@ TEST(PerfViewer, MethodSwitchRebuildsAndReplays) {
   EXPECT_GT(v->last_rebuild_ms(), 0);
   EXPECT_NE(v->current().angle_deg, kcca_error);
   bool moved = false;
-  for (std::size_t j = 0; j < kcca.size(); ++j) moved = moved || motion::distance(kcca[j], v->result_joints()[j]) > 1e-6;
+  for (std::size_t j = 0; j < kcca.size(); ++j)
+    moved = moved || motion::distance(kcca[j], v->result_joints()[j]) > 1e-6;
   EXPECT_TRUE(moved) << "knn_blend gave kcca's pose";
   // The same as a viewer that ran knn_blend from the start.
   auto direct = viewer("knn_blend");
@@ -386,7 +408,8 @@ TEST(PerfViewer, ErrorsAreEvaluatesAndZeroForTheTruth) {
   EXPECT_NEAR(seen.angle_deg, m.mjae_deg, 1e-9);
   EXPECT_NEAR(seen.position_cm, m.mpjpe_cm, 1e-9);
   EXPECT_NEAR(seen.effector_cm, m.ee_cm, 1e-9);
-  for (int f = 0; f < v->frame_count(); ++f) EXPECT_NEAR(v->stats(f).angle_deg, per_frame[static_cast<std::size_t>(f)], 1e-9);
+  for (int f = 0; f < v->frame_count(); ++f)
+    EXPECT_NEAR(v->stats(f).angle_deg, per_frame[static_cast<std::size_t>(f)], 1e-9);
   // A pose of another joint count.
   motion::Pose small;
   small.rotations.resize(3);
@@ -414,7 +437,8 @@ TEST(PerfViewer, SensorsSitOnTheReconstructedLimbs) {
   EXPECT_TRUE(v->follow);
   expect_near(v->camera.target, v->focus(), 1e-9);
   const Vec3 pelvis = v->result_joints()[static_cast<std::size_t>(db.pelvis)];
-  EXPECT_NEAR(v->focus().x, 0.5 * (pelvis.x + v->truth_joints()[static_cast<std::size_t>(db.pelvis)].x + v->truth_offset().x), 1e-9);
+  EXPECT_NEAR(v->focus().x,
+              0.5 * (pelvis.x + v->truth_joints()[static_cast<std::size_t>(db.pelvis)].x + v->truth_offset().x), 1e-9);
   v->pan_pixels(50, 0, 600);  // the offset stays while following
   const Vec3 panned = v->camera.target - v->focus();
   EXPECT_GT(motion::norm(panned), 1);
@@ -595,7 +619,8 @@ TEST(ViewScript, ParsesEveryEvent) {
 TEST(ViewScript, ErrorsNameFileLineAndExpectation) {
   const auto err = [](const std::string& text) { return error_of([&] { gui::parse_view_script(text, "view.json"); }); };
   EXPECT_EQ(err("[\n{\"frame\": 1},\n{\"spin\": 3}\n]"),
-            "view.json:3: events[1].spin: unknown event \"spin\" (expected frame, method, orbit, zoom, frames, screenshot or play)");
+            "view.json:3: events[1].spin: unknown event \"spin\" (expected frame, method, orbit, zoom, frames, "
+            "screenshot or play)");
   EXPECT_EQ(err("[\n{\"zoom\": 0}]"), "view.json:2: events[0].zoom: expected a factor > 0 (2: twice as close)");
   EXPECT_EQ(err("[{\"zoom\": \"near\"}]"), "view.json:1: events[0].zoom: expected a number");
   EXPECT_TRUE(contains(err("[\n\n{\"method\": \"best\"}]"), "view.json:3: events[0].method: expected one of "));
@@ -608,8 +633,10 @@ TEST(ViewScript, ErrorsNameFileLineAndExpectation) {
   EXPECT_EQ(err("[{\"screenshot\": \"\"}]"), "view.json:1: events[0].screenshot: expected a PNG file name");
   EXPECT_TRUE(contains(err("[{\"frame\": 1, \"zoom\": 2}]"), "view.json:1: events[0]: expected an event with one key"));
   EXPECT_TRUE(contains(err("[\n 7]"), "view.json:2: events[0]: expected an event with one key"));
-  EXPECT_TRUE(contains(err("{\"events\": []}"), "view.json:1: expected a list of events or {\"format\": \"troupe-view-script\""));
-  EXPECT_EQ(err("{\"format\": \"troupe-view-script\",\n\"version\": 2, \"events\": []}"), "view.json:2: version: expected version 1");
+  EXPECT_TRUE(contains(err("{\"events\": []}"),
+                       "view.json:1: expected a list of events or {\"format\": \"troupe-view-script\""));
+  EXPECT_EQ(err("{\"format\": \"troupe-view-script\",\n\"version\": 2, \"events\": []}"),
+            "view.json:2: version: expected version 1");
   EXPECT_EQ(err("{\"format\": \"troupe-view-script\", \"version\": 1,\n\"events\": {}}"),
             "view.json:2: events: expected an array of events");
   EXPECT_EQ(err("{\"format\": \"troupe-view-script\", \"version\": 1, \"events\": [],\n\"extra\": 1}"),

@@ -27,11 +27,11 @@
 #include "viz/style.h"
 
 namespace viz = troupe::viz;
+using troupe::base::Error;
 using troupe::base::Rgb;
+using troupe::motion::Vec3;
 using troupe::test::decode;
 using troupe::test::Image;
-using troupe::base::Error;
-using troupe::motion::Vec3;
 
 namespace {
 
@@ -46,7 +46,6 @@ const std::string kPngSignature("\x89PNG\r\n\x1a\n", 8);
     testing::AddGlobalTestEnvironment(new troupe::test::FreeCairoCaches);
 
 // ---------------------------------------------------------------- decoding
-
 
 // Colour within `tol` per channel: antialiased edges blend with the background,
 // so only pixels (nearly) fully covered by a stroke or fill count.
@@ -83,10 +82,13 @@ Found scan(const Image& img, const std::function<bool(Rgb)>& pred, int x0 = 0, i
 }
 
 Found find_colour(const Image& img, Rgb c, int x0 = 0, int x1 = -1) {
-  return scan(img, [c](Rgb p) { return near(p, c); }, x0, x1);
+  return scan(
+      img, [c](Rgb p) { return near(p, c); }, x0, x1);
 }
 
-long non_white(const Image& img) { return scan(img, [](Rgb p) { return !(p == kWhite); }).count; }
+long non_white(const Image& img) {
+  return scan(img, [](Rgb p) { return !(p == kWhite); }).count;
+}
 
 // Whether column x holds a pixel of colour c.
 bool column_has(const Image& img, int x, Rgb c) {
@@ -206,8 +208,8 @@ bool is_truth(Rgb p) { return near(p, viz::truth_colour()); }
 
 TEST(NiceTicks, CoverTheRangeWithSteadyNiceSteps) {
   const std::vector<std::pair<double, double>> ranges = {
-      {0, 1},       {0, 10},     {-3.7, 12.2}, {1e-6, 3.3e-6}, {1234, 98765}, {-1e9, 1e9}, {-5, -4.99},
-      {0.1, 0.35},  {-0.2, 0},   {0, 7},       {17, 23},       {1e12, 1e13},  {-1, 1},     {2.5e-3, 9.75}};
+      {0, 1},      {0, 10},   {-3.7, 12.2}, {1e-6, 3.3e-6}, {1234, 98765}, {-1e9, 1e9}, {-5, -4.99},
+      {0.1, 0.35}, {-0.2, 0}, {0, 7},       {17, 23},       {1e12, 1e13},  {-1, 1},     {2.5e-3, 9.75}};
   for (const auto& [lo, hi] : ranges)
     for (int target : {2, 4, 6, 10}) {
       SCOPED_TRACE(testing::Message() << "[" << lo << ", " << hi << "] target " << target);
@@ -274,7 +276,8 @@ TEST(NiceTicks, OutOfRangeTargetsStillCoverTheRange) {
 
 TEST(NiceTicks, RangesNearTheLargestDoubleThrowInsteadOfGivingInfiniteTicks) {
   constexpr double kMax = std::numeric_limits<double>::max();
-  for (const auto& [lo, hi] : std::vector<std::pair<double, double>>{{kMax, kMax}, {0, kMax}, {-kMax, 0}, {-kMax, kMax}})
+  for (const auto& [lo, hi] :
+       std::vector<std::pair<double, double>>{{kMax, kMax}, {0, kMax}, {-kMax, 0}, {-kMax, kMax}})
     expect_error([&] { viz::nice_ticks(lo, hi); }, {"cannot place ticks on the range"});
   const std::vector<double> t = viz::nice_ticks(1e308, 1.5e308);  // large but with room above
   for (double v : t) EXPECT_TRUE(std::isfinite(v)) << v;
@@ -335,11 +338,13 @@ TEST(LineChart, EachSeriesIsDrawnInItsColour) {
       if (near(img.at(x, y), c)) ys.push_back(y);
     return ys;
   };
-  const auto a_left = rows_at(viz::series_colour(0), a.min_x + 10), a_right = rows_at(viz::series_colour(0), a.max_x - 10);
+  const auto a_left = rows_at(viz::series_colour(0), a.min_x + 10),
+             a_right = rows_at(viz::series_colour(0), a.max_x - 10);
   ASSERT_FALSE(a_left.empty());
   ASSERT_FALSE(a_right.empty());
   EXPECT_GT(a_left.front(), a_right.front() + 100);
-  const auto b_left = rows_at(viz::series_colour(1), b.min_x + 10), b_right = rows_at(viz::series_colour(1), b.max_x - 10);
+  const auto b_left = rows_at(viz::series_colour(1), b.min_x + 10),
+             b_right = rows_at(viz::series_colour(1), b.max_x - 10);
   ASSERT_FALSE(b_left.empty());
   ASSERT_FALSE(b_right.empty());
   EXPECT_LT(b_left.front() + 100, b_right.front());
@@ -414,7 +419,9 @@ TEST(LineChart, LegendOnlyForNamedSeries) {
 TEST(LineChart, OddTextIsDrawnNotRejected) {
   viz::LineChart c = two_lines();
   c.title = std::string("bad \xff\xfe bytes \x1b[31m and a very long title ") + std::string(300, 'x');
-  c.x_label = "H\xc3\xbc" "fte \xe2\x80\xa6";
+  c.x_label =
+      "H\xc3\xbc"
+      "fte \xe2\x80\xa6";
   c.y_label = std::string(500, 'y');
   c.series[0].name = std::string(200, 'n');
   c.series[1].name = "\xc3";
@@ -464,7 +471,8 @@ TEST(LineChart, NothingToPlotNamesTheChart) {
   c.title = "Error over time";
   expect_error([&] { viz::render_line_chart_png(c); }, {"line chart 'Error over time'", "no series"});
   c.series = {{"a", {0, 1, 2}, {kNaN, kNaN, kNaN}}, {"b", {}, {}}, {"c", {kInf, kNaN}, {1, 2}}};
-  expect_error([&] { viz::render_line_chart_png(c); }, {"line chart 'Error over time'", "nothing to plot", "no finite point"});
+  expect_error([&] { viz::render_line_chart_png(c); },
+               {"line chart 'Error over time'", "nothing to plot", "no finite point"});
   c.log_y = true;
   c.series = {{"a", {0, 1, 2}, {0, -1, kNaN}}};
   expect_error([&] { viz::render_line_chart_png(c); }, {"line chart 'Error over time'", "log axes"});
@@ -698,9 +706,7 @@ TEST(FigureStrip, NonFiniteJointsAreSkipped) {
 }
 
 TEST(FigureStrip, BadParentListsThrowNamingTheFigure) {
-  auto strip_with = [](viz::StickFigure bad) {
-    return strip_of({{"", {person()}}, {"walk", {person(), bad}}});
-  };
+  auto strip_with = [](viz::StickFigure bad) { return strip_of({{"", {person()}}, {"walk", {person(), bad}}}); };
   viz::StickFigure f = person();
   f.parents.pop_back();
   expect_error([&] { viz::render_figure_strip_png(strip_with(f)); },
@@ -712,7 +718,8 @@ TEST(FigureStrip, BadParentListsThrowNamingTheFigure) {
   f.parents[3] = -2;
   expect_error([&] { viz::render_figure_strip_png(strip_with(f)); }, {"parent index -2 of joint 3 is out of range"});
   f.parents[3] = 3;
-  expect_error([&] { viz::render_figure_strip_png(strip_with(f)); }, {"parent index 3 of joint 3", "not the joint itself"});
+  expect_error([&] { viz::render_figure_strip_png(strip_with(f)); },
+               {"parent index 3 of joint 3", "not the joint itself"});
   f = person();
   f.parents[0] = 1;
   expect_error([&] { viz::render_figure_strip_png(strip_with(f)); },
@@ -737,15 +744,23 @@ TEST(FigureStrip, NothingToPlotThrows) {
 // ---------------------------------------------------------------- sizes
 
 TEST(ImageSize, OutsideTheRangeThrows) {
-  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{99, 540}, {960, 99}, {8001, 540}, {960, 8001}, {0, 0},
-                                                             {-100, 540}, {960, std::numeric_limits<int>::min()}}) {
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{99, 540},
+                                                             {960, 99},
+                                                             {8001, 540},
+                                                             {960, 8001},
+                                                             {0, 0},
+                                                             {-100, 540},
+                                                             {960, std::numeric_limits<int>::min()}}) {
     SCOPED_TRACE(testing::Message() << w << "x" << h);
     const std::string size = std::to_string(w) + "x" + std::to_string(h);
     expect_error([&] { viz::render_line_chart_png(two_lines(), w, h); },
                  {"line chart size " + size, "outside 100..8000 pixels"});
     expect_error([&] { viz::render_bar_chart_png(bars(), w, h); }, {"bar chart size " + size, "outside 100..8000"});
-    expect_error([&] { viz::render_figure_strip_png(strip_of({{"", {person()}}}), w, h); },
-                 {"figure strip panel size " + size, "outside 100..8000"});
+    expect_error(
+        [&] {
+          viz::render_figure_strip_png(strip_of({{"", {person()}}}), w, h);
+        },
+        {"figure strip panel size " + size, "outside 100..8000"});
   }
   // The limits themselves are allowed.
   expect_png(viz::render_line_chart_png(two_lines(), 8000, 100), 8000, 100);

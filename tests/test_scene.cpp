@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "crowd/scene.h"
-#include "crowd/scene_json.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "crowd/scene.h"
+#include "crowd/scene_json.h"
 #include "test_support.h"
 
 namespace troupe::crowd {
@@ -149,8 +149,8 @@ TEST(SceneValidate, RejectsEachBadCaseNamingIt) {
        "character 1 (id 2): path point 0 is not finite (0, -inf)", "characters[1].path[0]"},
       {"nan heading", [&](Scene& s) { s.characters[1].heading_offset_deg = nan; },
        "character 1 (id 2): heading_offset_deg is not finite (nan)", "characters[1].heading_offset_deg"},
-      {"duplicate id", [](Scene& s) { s.characters[1].id = 1; },
-       "character 1 (id 1): id already used by character 0", "characters[1].id"},
+      {"duplicate id", [](Scene& s) { s.characters[1].id = 1; }, "character 1 (id 1): id already used by character 0",
+       "characters[1].id"},
       {"spatial a missing character", [](Scene& s) { s.spatial[0].a = 5; },
        "spatial interaction 0: a = 5 names no character (the scene has 2)", "spatial[0].a"},
       {"spatial b negative", [](Scene& s) { s.spatial[0].b = -1; },
@@ -297,7 +297,8 @@ TEST(SceneJson, RandomBitPatternsReadBackBitIdentical) {
     for (int k = 0; k < 1000; ++k) {  // 10k points in all
       double v[2];
       for (double& x : v) {
-        do x = std::bit_cast<double>(rng()); while (!std::isfinite(x));
+        do x = std::bit_cast<double>(rng());
+        while (!std::isfinite(x));
       }
       c.path.push_back({v[0], v[1]});
       t += 1.0 / 30.0 + static_cast<double>(rng() % 1000) * 1e-9;
@@ -415,7 +416,8 @@ TEST(SceneJsonMalformed, TheGoodTextIsAccepted) {
 }
 
 TEST(SceneJsonMalformed, OptionalKeysMayBeLeftOut) {
-  const Scene s = scene_from_json(R"({"format": "troupe-scene", "version": 1, "fps": 24, "characters": []})", "min.json");
+  const Scene s =
+      scene_from_json(R"({"format": "troupe-scene", "version": 1, "fps": 24, "characters": []})", "min.json");
   EXPECT_EQ(s.fps, 24);
   EXPECT_TRUE(s.characters.empty() && s.spatial.empty() && s.temporal.empty() && s.obstacles.empty());
 }
@@ -436,22 +438,25 @@ TEST(SceneJsonMalformed, EachGivesFileLineAndLocation) {
       {"empty", "", 1, "bad.json:1: invalid JSON: "},
       {"wrong format", spoiled("troupe-scene", "troupe-cage"), 2,
        "bad.json:2: format: expected \"troupe-scene\", got \"troupe-cage\""},
-      {"format not a string", spoiled("\"troupe-scene\"", "1"), 2, "bad.json:2: format: expected \"troupe-scene\", got 1"},
-      {"no format", spoiled("\"format\": \"troupe-scene\",", ""), 0,
-       "bad.json: missing required key \"format\""},
+      {"format not a string", spoiled("\"troupe-scene\"", "1"), 2,
+       "bad.json:2: format: expected \"troupe-scene\", got 1"},
+      {"no format", spoiled("\"format\": \"troupe-scene\",", ""), 0, "bad.json: missing required key \"format\""},
       {"newer version", spoiled("\"version\": 1", "\"version\": 2"), 3,
        "bad.json:3: version: version 2 is newer than this troupe reads (1)"},
-      {"version zero", spoiled("\"version\": 1", "\"version\": 0"), 3, "bad.json:3: version: version 0 is not a scene version"},
+      {"version zero", spoiled("\"version\": 1", "\"version\": 0"), 3,
+       "bad.json:3: version: version 0 is not a scene version"},
       {"version as text", spoiled("\"version\": 1", "\"version\": \"1\""), 3,
        "bad.json:3: version: expected a whole number, got \"1\""},
       {"missing fps", spoiled("\"fps\": 30,", ""), 0, "bad.json: missing required key \"fps\""},
       {"missing start_frame", spoiled("\"id\": 2, \"start_frame\": 0, ", "\"id\": 2, "), 7,
        "bad.json:7: characters[1]: missing required key \"start_frame\""},
-      {"missing time", spoiled(", \"time\": [0,0.1,0.2]", ""), 6, "bad.json:6: characters[0]: missing required key \"time\""},
+      {"missing time", spoiled(", \"time\": [0,0.1,0.2]", ""), 6,
+       "bad.json:6: characters[0]: missing required key \"time\""},
       {"missing g", spoiled(", \"g\": 0", ""), 10, "bad.json:10: temporal[0]: missing required key \"g\""},
       {"string instead of number", spoiled("[1,0]", "[\"1\",0]"), 6,
        "bad.json:6: characters[0].path[1]: expected [x, y] of two finite numbers, got [\"1\",0]"},
-      {"string fps", spoiled("\"fps\": 30", "\"fps\": \"30\""), 4, "bad.json:4: fps: expected a finite number, got \"30\""},
+      {"string fps", spoiled("\"fps\": 30", "\"fps\": \"30\""), 4,
+       "bad.json:4: fps: expected a finite number, got \"30\""},
       {"three coordinates", spoiled("[2,1]", "[2,1,0]"), 7,
        "bad.json:7: characters[1].path[2]: expected [x, y] of two finite numbers, got [2,1,0]"},
       {"1e999 fps", spoiled("\"fps\": 30", "\"fps\": 1e999"), 4,
@@ -464,13 +469,16 @@ TEST(SceneJsonMalformed, EachGivesFileLineAndLocation) {
        "bad.json:11: obstacles[0].polygon[2]: expected [x, y] of two finite numbers, got [5.5,null]"},
       {"null c", spoiled("\"c\": [0, -0.5]", "\"c\": null"), 9,
        "bad.json:9: spatial[0].c: expected [cx, cy] of two finite numbers, got null"},
-      {"fractional id", spoiled("\"id\": 2", "\"id\": 2.5"), 7, "bad.json:7: characters[1].id: expected a whole number, got 2.5"},
+      {"fractional id", spoiled("\"id\": 2", "\"id\": 2.5"), 7,
+       "bad.json:7: characters[1].id: expected a whole number, got 2.5"},
       {"huge start_frame", spoiled("\"id\": 2, \"start_frame\": 0", "\"id\": 2, \"start_frame\": 9999999999"), 7,
        "bad.json:7: characters[1].start_frame: expected a whole number from -2147483648 to 2147483647, got 9999999999"},
       {"unknown key", spoiled("\"clip\": \"walk.bvh\"", "\"clip\": \"walk.bvh\", \"heading\": 3"), 7,
-       "bad.json:7: characters[1]: unknown key \"heading\" (expected id, start_frame, clip, heading_offset_deg, path, time)"},
+       "bad.json:7: characters[1]: unknown key \"heading\" (expected id, start_frame, clip, heading_offset_deg, path, "
+       "time)"},
       {"duplicate key", spoiled("\"fps\": 30,", "\"fps\": 30, \"fps\": 25,"), 0, "bad.json: duplicate key \"fps\""},
-      {"duplicate key inside", spoiled("\"g\": 0", "\"g\": 0, \"g\": 1"), 10, "bad.json:10: temporal[0]: duplicate key \"g\""},
+      {"duplicate key inside", spoiled("\"g\": 0", "\"g\": 0, \"g\": 1"), 10,
+       "bad.json:10: temporal[0]: duplicate key \"g\""},
       {"top level array", "[1, 2]", 0, "bad.json: expected a JSON object (a troupe scene), got [1,2]"},
       {"bad interaction index", spoiled("\"b\": 1, \"j\": 1, \"c\"", "\"b\": 7, \"j\": 1, \"c\""), 9,
        "bad.json:9: spatial interaction 0: b = 7 names no character (the scene has 2) (at spatial[0].b)"},
@@ -484,19 +492,22 @@ TEST(SceneJsonMalformed, EachGivesFileLineAndLocation) {
        "bad.json:7: character 1 (id 2): time track has 2 values for 3 path points (at characters[1].time)"},
       {"duplicate id", spoiled("\"id\": 2", "\"id\": 1"), 7,
        "bad.json:7: character 1 (id 1): id already used by character 0 (at characters[1].id)"},
-      {"zero fps", spoiled("\"fps\": 30", "\"fps\": 0"), 4, "bad.json:4: fps must be positive and finite, got 0 (at fps)"},
+      {"zero fps", spoiled("\"fps\": 30", "\"fps\": 0"), 4,
+       "bad.json:4: fps must be positive and finite, got 0 (at fps)"},
       {"obstacle of two vertices", spoiled("[[5,5],[6,5],[5.5,6]]", "[[5,5],[6,5]]"), 11,
        "bad.json:11: obstacle 0: 2 vertices, expected at least 3 (at obstacles[0].polygon)"},
   };
   for (const Case& c : cases) {
     long line = -1;
     const std::string m = parse_message(c.text, &line);
-    EXPECT_NE(m.find(c.message), std::string::npos) << c.name << ": got \"" << m << "\", expected \"" << c.message << "\"";
+    EXPECT_NE(m.find(c.message), std::string::npos)
+        << c.name << ": got \"" << m << "\", expected \"" << c.message << "\"";
     EXPECT_EQ(line, c.line) << c.name << ": " << m;
   }
   const std::string not_array = parse_message(R"({"format": "troupe-scene", "version": 1, "fps": 30,
     "characters": {"id": 1}})");
-  EXPECT_NE(not_array.find("bad.json:2: characters: expected an array, got {\"id\":1}"), std::string::npos) << not_array;
+  EXPECT_NE(not_array.find("bad.json:2: characters: expected an array, got {\"id\":1}"), std::string::npos)
+      << not_array;
 }
 
 TEST(SceneJsonMalformed, NaNIsNeverAccepted) {
@@ -588,7 +599,8 @@ TEST(SceneCages, CagesAndTrackOrderRoundTripAndValidate) {
 
   Scene bad = s;
   bad.track_order = {1, 1};
-  EXPECT_NE(validate_message(bad).find("track_order[1] = 1 is listed twice"), std::string::npos) << validate_message(bad);
+  EXPECT_NE(validate_message(bad).find("track_order[1] = 1 is listed twice"), std::string::npos)
+      << validate_message(bad);
   bad.track_order = {0};
   EXPECT_NE(validate_message(bad).find("track_order lists 1 tracks for 2 characters"), std::string::npos);
   bad = s;

@@ -32,7 +32,6 @@ Scene rows_scene() {
   return s;
 }
 
-
 TEST(Selection, BoxSelectsExactlyThePointsInside) {
   const Scene s = rows_scene();
   const auto sel = select_points(s, box(2.5, 0.5, 7.5, 2.5), CageDomain::space);
@@ -67,8 +66,8 @@ TEST(Selection, ClosingVertexAndRepeatsAreDropped) {
 
 TEST(Selection, SelfIntersectingLassoUsesTheEvenOddRule) {
   Scene s;
-  s.characters.push_back(walker(1, {1, 1}, {2, 0}, 2));    // (1,1) in the left lobe, (3,1) in the right
-  s.characters.push_back(walker(2, {2, 0.2}, {0, 1.6}, 2)); // (2,0.2), (2,1.8): between the lobes
+  s.characters.push_back(walker(1, {1, 1}, {2, 0}, 2));      // (1,1) in the left lobe, (3,1) in the right
+  s.characters.push_back(walker(2, {2, 0.2}, {0, 1.6}, 2));  // (2,0.2), (2,1.8): between the lobes
   validate(s);
   // A bow tie: its edges cross at (2, 1).
   const std::vector<Vec2> bowtie{{0, 0}, {4, 2}, {4, 0}, {0, 2}};
@@ -86,8 +85,8 @@ TEST(Selection, SelfIntersectingLassoUsesTheEvenOddRule) {
     star.push_back({10 * std::cos(a), 10 * std::sin(a)});
   }
   Scene t;
-  t.characters.push_back(walker(1, {0, 0}, {0, 0.5}, 2));  // centre region
-  t.characters.push_back(walker(2, {0, 8.5}, {0, 0.5}, 2)); // the top tip
+  t.characters.push_back(walker(1, {0, 0}, {0, 0.5}, 2));    // centre region
+  t.characters.push_back(walker(2, {0, 8.5}, {0, 0.5}, 2));  // the top tip
   validate(t);
   const auto in_star = select_points(t, star, CageDomain::space);
   ASSERT_EQ(in_star.size(), 2u);
@@ -105,11 +104,15 @@ TEST(Selection, BadLassosAreRefused) {
   std::vector<Vec2> inf_lasso = box(0, 0, 5, 5);
   inf_lasso[0].x = std::numeric_limits<double>::infinity();
   EXPECT_EQ(error_of([&] { select_points(s, inf_lasso, CageDomain::space); }), "lasso: vertex 0 is not finite");
-  EXPECT_EQ(error_of([&] { select_points(s, {{0, 0}, {1, 1}, {0, 0}}, CageDomain::space); }),
+  EXPECT_EQ(error_of([&] {
+              select_points(s, {{0, 0}, {1, 1}, {0, 0}}, CageDomain::space);
+            }),
             "lasso: needs at least 3 distinct vertices, got 2");
   EXPECT_EQ(error_of([&] { select_points(s, {}, CageDomain::space); }),
             "lasso: needs at least 3 distinct vertices, got 0");
-  EXPECT_EQ(error_of([&] { select_points(s, {{0, 0}, {1, 1}, {3, 3}, {2, 2}}, CageDomain::space); }),
+  EXPECT_EQ(error_of([&] {
+              select_points(s, {{0, 0}, {1, 1}, {3, 3}, {2, 2}}, CageDomain::space);
+            }),
             "lasso: its vertices are collinear, it encloses no area");
   EXPECT_EQ(error_of([&] { make_cage(s, box(20, 20, 30, 30), CageDomain::space, {}); }),
             "the lasso encloses no path point");
@@ -187,7 +190,9 @@ TEST(Selection, TimeCageAroundPartOfTwoTracks) {
   EXPECT_EQ(cage.domain, CageDomain::time);
   expect_good_cage(s, cage, sel, hull.margin);
   EXPECT_EQ(error_of([&] { cage_around(s, {}, CageDomain::time, hull); }), "cage: no path point to enclose");
-  EXPECT_EQ(error_of([&] { cage_around(s, sel, CageDomain::time, {-1, 40}); }),
+  EXPECT_EQ(error_of([&] {
+              cage_around(s, sel, CageDomain::time, {-1, 40});
+            }),
             "concave hull: margin must be positive and finite, got -1.000000");
 }
 

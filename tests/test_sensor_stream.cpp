@@ -58,12 +58,14 @@ TEST(SensorCsv, MalformedStreamsAreClearErrors) {
   expect_error(std::string(kHeader) + "0,pelvis,x,2,3,1,0,0,0,1\n", 2, "expected a number for px");
   expect_error(std::string(kHeader) + "0,pelvis,1,2,3,1,0,0,0,2\n", 2, "valid to be 0 or 1");
   // Time must increase.
-  expect_error(std::string(kHeader) + "0.1,pelvis,1,2,3,1,0,0,0,1\n0.05,pelvis,1,2,3,1,0,0,0,1\n", 3, "does not increase");
+  expect_error(std::string(kHeader) + "0.1,pelvis,1,2,3,1,0,0,0,1\n0.05,pelvis,1,2,3,1,0,0,0,1\n", 3,
+               "does not increase");
   // A frame lacking a sensor of the first frame.
-  expect_error(std::string(kHeader) +
-                   "0,pelvis,1,2,3,1,0,0,0,1\n0,hand,1,2,3,1,0,0,0,1\n0.1,pelvis,1,2,3,1,0,0,0,1\n0.2,pelvis,1,2,3,1,0,0,0,1\n"
-                   "0.2,hand,1,2,3,1,0,0,0,1\n",
-               4, "lacks sensor(s) hand");
+  expect_error(
+      std::string(kHeader) +
+          "0,pelvis,1,2,3,1,0,0,0,1\n0,hand,1,2,3,1,0,0,0,1\n0.1,pelvis,1,2,3,1,0,0,0,1\n0.2,pelvis,1,2,3,1,0,0,0,1\n"
+          "0.2,hand,1,2,3,1,0,0,0,1\n",
+      4, "lacks sensor(s) hand");
   // A sensor repeated within a frame, and an unknown one.
   expect_error(std::string(kHeader) + "0,pelvis,1,2,3,1,0,0,0,1\n0,pelvis,1,2,3,1,0,0,0,1\n", 3, "appears twice");
   expect_error(std::string(kHeader) + "0,pelvis,1,2,3,1,0,0,0,1\n0.1,ghost,1,2,3,1,0,0,0,1\n", 3, "not among");
@@ -78,7 +80,8 @@ TEST(SensorLayout, DefaultSubsetsAndJson) {
   const perf::SensorLayout s = l.subset({"hand_r"});
   ASSERT_EQ(s.size(), 1);
   EXPECT_EQ(s.sites[0].name, "hand_r");
-  EXPECT_EQ(l.subset({"ankle_r", "pelvis", "hand_l"}).names(), (std::vector<std::string>{"pelvis", "hand_l", "ankle_r"}));
+  EXPECT_EQ(l.subset({"ankle_r", "pelvis", "hand_l"}).names(),
+            (std::vector<std::string>{"pelvis", "hand_l", "ankle_r"}));
   EXPECT_THROW(l.subset({"tail"}), troupe::base::Error);
   EXPECT_THROW(l.subset({}), troupe::base::Error);
   EXPECT_THROW(l.subset({"hand_r", "hand_r"}), troupe::base::Error);

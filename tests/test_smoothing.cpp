@@ -98,8 +98,11 @@ TEST_P(SensorSmoothing, DisabledPassesThrough) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, SensorSmoothing, ::testing::Values(SmoothingMethod::one_euro, SmoothingMethod::kalman),
-                         [](const auto& param_info) { return param_info.param == SmoothingMethod::one_euro ? "one_euro" : "kalman"; });
+INSTANTIATE_TEST_SUITE_P(Methods, SensorSmoothing,
+                         ::testing::Values(SmoothingMethod::one_euro, SmoothingMethod::kalman),
+                         [](const auto& param_info) {
+                           return param_info.param == SmoothingMethod::one_euro ? "one_euro" : "kalman";
+                         });
 
 TEST(SensorSmoothing, ParsesMethodNames) {
   SmoothingMethod m{};

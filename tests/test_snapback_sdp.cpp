@@ -36,8 +36,8 @@ namespace {
 // Z = diag(Y (#n+1 square), slacks (#2E diagonal)). CSDP indexes from 1 and
 // frees everything with free(), so everything is malloc'd.
 struct CsdpProblem {
-  int dim = 0;         // Σ block sizes
-  int k = 0;           // constraints
+  int dim = 0;  // Σ block sizes
+  int k = 0;    // constraints
   blockmatrix C{};
   double* a = nullptr;
   constraintmatrix* constraints = nullptr;
@@ -101,7 +101,7 @@ CsdpProblem shor_relaxation(const SnapbackProblem& p) {
   // Per edge: Tr(E_e X) − s = lo and Tr(E_e X) + s' = hi.
   for (int e = 0; e < E; ++e) {
     const int xi = 2 * p.edges[e][0] + 1, xj = 2 * p.edges[e][1] + 1;
-    const std::vector<Entry> len2{{xi, xi, 1}, {xj, xj, 1}, {xi, xj, -1},
+    const std::vector<Entry> len2{{xi, xi, 1},         {xj, xj, 1},         {xi, xj, -1},
                                   {xi + 1, xi + 1, 1}, {xj + 1, xj + 1, 1}, {xi + 1, xj + 1, -1}};
     for (int side = 0; side < 2; ++side) {
       const int k = 2 + 2 * e + side;
@@ -115,9 +115,9 @@ CsdpProblem shor_relaxation(const SnapbackProblem& p) {
 }
 
 struct SdpBound {
-  int status = -1;      // CSDP's return code (0 = solved)
-  double lower = 0;     // c0 − dual objective: the lower bound
-  double primal = 0;    // c0 − primal objective
+  int status = -1;        // CSDP's return code (0 = solved)
+  double lower = 0;       // c0 − dual objective: the lower bound
+  double primal = 0;      // c0 − primal objective
   std::vector<double> x;  // the relaxation's x (#n)
 };
 
@@ -208,7 +208,8 @@ std::vector<Case> cases() {
 // A scene with two paths crossing the cage's bounding box.
 Scene scene_through(const std::vector<Vec2>& boundary) {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (const Vec2& v : boundary) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+  for (const Vec2& v : boundary)
+    x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
   Scene s;
   for (int c = 0; c < 2; ++c) {
     Character ch;
@@ -286,8 +287,8 @@ Outcome run_case(const Case& c) {
 constexpr double kMaxRelativeGap = 0.05;
 
 TEST(SnapbackSdp, ObjectiveWithinTheGapOfTheRelaxationBound) {
-  std::printf("%-26s %7s %7s %11s %11s %8s %9s %11s %11s\n", "case", "ratio<", "ratio>", "snapback", "SDP bound",
-              "gap", "SDP x viol", "f(SDP x)", "from SDP x");
+  std::printf("%-26s %7s %7s %11s %11s %8s %9s %11s %11s\n", "case", "ratio<", "ratio>", "snapback", "SDP bound", "gap",
+              "SDP x viol", "f(SDP x)", "from SDP x");
   for (const Case& c : cases()) {
     const Outcome o = run_case(c);
     std::printf("%-26s %7.3f %7.3f %11.6g %11.6g %7.3f%% %9.2g %11.6g %11.6g\n", c.name, o.min_before, o.max_before,

@@ -84,11 +84,10 @@ inline CommandResult run_command(const std::string& command) {
 inline CommandResult run_troupe(const std::string& args) { return run_command(troupe_binary() + " " + args); }
 
 // Skips the current test when the shared data folder is absent.
-#define TROUPE_REQUIRE_DATA()                                                     \
-  do {                                                                            \
-    if (!std::filesystem::is_directory(::troupe::test::data_dir() + "/mocap"))    \
-      GTEST_FAIL() << "shared data not found at " << ::troupe::test::data_dir()   \
-                   << " (set TROUPE_DATA)";                                       \
+#define TROUPE_REQUIRE_DATA()                                                                            \
+  do {                                                                                                   \
+    if (!std::filesystem::is_directory(::troupe::test::data_dir() + "/mocap"))                           \
+      GTEST_FAIL() << "shared data not found at " << ::troupe::test::data_dir() << " (set TROUPE_DATA)"; \
   } while (0)
 
 // What f() throws (its what()), or "(no error)" when it returns.

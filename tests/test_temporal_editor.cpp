@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/cage.h"
 #include "crowd/cage_binding.h"
 #include "crowd/scene.h"
 #include "crowd/temporal_editor.h"
-#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -57,7 +57,9 @@ struct Fixture {
   CageMesh mesh;
   CageBinding binding;
   Fixture(Scene s, CageShape c, double padding)
-      : scene(std::move(s)), shape(std::move(c)), mesh(triangulate_cage(shape.boundary)),
+      : scene(std::move(s)),
+        shape(std::move(c)),
+        mesh(triangulate_cage(shape.boundary)),
         binding(bind_cage(scene, shape, BindOptions{padding})) {}
   int m() const { return binding.boundary_count(); }
   // Applies the editor's result to a copy of the scene (throws if a track

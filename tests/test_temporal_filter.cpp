@@ -33,7 +33,8 @@ Vec3 random_vec(std::mt19937_64& rng, double sigma) {
 // #F frames of #J joints: a smooth random walk on S³ (each frame turns every
 // joint by up to a few degrees), so consecutive frames share a hemisphere.
 std::vector<std::vector<Quat>> random_walk(std::mt19937_64& rng, int frames, int joints) {
-  std::vector<std::vector<Quat>> seq(static_cast<std::size_t>(frames), std::vector<Quat>(static_cast<std::size_t>(joints)));
+  std::vector<std::vector<Quat>> seq(static_cast<std::size_t>(frames),
+                                     std::vector<Quat>(static_cast<std::size_t>(joints)));
   for (int j = 0; j < joints; ++j) seq[0][static_cast<std::size_t>(j)] = random_unit_quat(rng);
   for (int f = 1; f < frames; ++f)
     for (int j = 0; j < joints; ++j) {
@@ -83,7 +84,8 @@ TEST(TemporalFilter, ConstantInputStaysConstantExactly) {
     std::vector<Quat> y = pose;
     Vec3 t = root;
     ASSERT_TRUE(f.apply(y, &t));
-    for (int j = 0; j < kJoints; ++j) expect_bitwise_equal(y[static_cast<std::size_t>(j)], pose[static_cast<std::size_t>(j)]);
+    for (int j = 0; j < kJoints; ++j)
+      expect_bitwise_equal(y[static_cast<std::size_t>(j)], pose[static_cast<std::size_t>(j)]);
     EXPECT_EQ(t.x, root.x);
     EXPECT_EQ(t.y, root.y);
     EXPECT_EQ(t.z, root.z);
@@ -101,7 +103,8 @@ TEST(TemporalFilter, AlphaZeroPassesTheInputThrough) {
     const Vec3 in = random_vec(rng, 50.0);
     Vec3 t = in;
     ASSERT_TRUE(f.apply(y, &t));
-    for (int j = 0; j < kJoints; ++j) expect_bitwise_equal(y[static_cast<std::size_t>(j)], frame[static_cast<std::size_t>(j)]);
+    for (int j = 0; j < kJoints; ++j)
+      expect_bitwise_equal(y[static_cast<std::size_t>(j)], frame[static_cast<std::size_t>(j)]);
     EXPECT_EQ(t.x, in.x);
     EXPECT_EQ(t.y, in.y);
     EXPECT_EQ(t.z, in.z);
@@ -121,7 +124,8 @@ TEST(TemporalFilter, AlphaOneBetaZeroGivesThePreviousOutput) {
     const Vec3 in = t;
     ASSERT_TRUE(f.apply(y, &t));
     if (frame < 2) {  // pass-through until two outputs exist
-      for (int j = 0; j < kJoints; ++j) expect_bitwise_equal(y[static_cast<std::size_t>(j)], seq[frame][static_cast<std::size_t>(j)]);
+      for (int j = 0; j < kJoints; ++j)
+        expect_bitwise_equal(y[static_cast<std::size_t>(j)], seq[frame][static_cast<std::size_t>(j)]);
       EXPECT_EQ(t.x, in.x);
     } else {
       for (int j = 0; j < kJoints; ++j) {

@@ -28,11 +28,14 @@ TEST(EscapeControl, EscapesControlBytesKeepsUtf8) {
   EXPECT_EQ(troupe::base::escape_control(std::string("a\0b", 3)), "a\\x00b");
   EXPECT_EQ(troupe::base::escape_control("\x1b[31m"), "\\x1b[31m");
   EXPECT_EQ(troupe::base::escape_control("\x7f"), "\\x7f");
-  EXPECT_EQ(troupe::base::escape_control("H\xc3\xbc" "fte"), "H\xc3\xbc" "fte");     // "Hüfte"
-  EXPECT_EQ(troupe::base::escape_control("\xe8\x85\xb0"), "\xe8\x85\xb0");          // a CJK character
-  EXPECT_EQ(troupe::base::escape_control("\xff\xfe"), "\\xff\\xfe");                // not UTF-8
-  EXPECT_EQ(troupe::base::escape_control("\xc3"), "\\xc3");                        // cut sequence
-  EXPECT_EQ(troupe::base::escape_control("\xed\xa0\x80"), "\\xed\\xa0\\x80");       // a UTF-16 surrogate
+  EXPECT_EQ(troupe::base::escape_control("H\xc3\xbc"
+                                         "fte"),
+            "H\xc3\xbc"
+            "fte");                                                            // "Hüfte"
+  EXPECT_EQ(troupe::base::escape_control("\xe8\x85\xb0"), "\xe8\x85\xb0");     // a CJK character
+  EXPECT_EQ(troupe::base::escape_control("\xff\xfe"), "\\xff\\xfe");           // not UTF-8
+  EXPECT_EQ(troupe::base::escape_control("\xc3"), "\\xc3");                    // cut sequence
+  EXPECT_EQ(troupe::base::escape_control("\xed\xa0\x80"), "\\xed\\xa0\\x80");  // a UTF-16 surrogate
 }
 
 TEST(QuoteToken, QuotesCutsAndNamesTheEnd) {

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/cage_binding.h"
 #include "crowd/scene.h"
 #include "crowd/track_order.h"
-#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -25,11 +25,11 @@ Character character(long id, std::vector<Vec2> path, double t0) {
 // Five characters with distinct ids and deliberate ties in x, y and timing.
 Scene five() {
   Scene s;
-  s.characters.push_back(character(40, {{4, 0}, {6, 0}}, 2.0));    // mean (5, 0),  start 2.0, end 2.033
-  s.characters.push_back(character(10, {{1, 3}, {1, 5}}, 1.0));    // mean (1, 4),  start 1.0
+  s.characters.push_back(character(40, {{4, 0}, {6, 0}}, 2.0));               // mean (5, 0),  start 2.0, end 2.033
+  s.characters.push_back(character(10, {{1, 3}, {1, 5}}, 1.0));               // mean (1, 4),  start 1.0
   s.characters.push_back(character(30, {{5, -2}, {5, -2.5}, {5, -3}}, 1.0));  // mean (5, −2.5), start 1.0, end 1.067
-  s.characters.push_back(character(20, {{-2, 4}, {-2, 4}}, 0.5));  // mean (−2, 4), start 0.5
-  s.characters.push_back(character(50, {{0, 1}, {2, 1}}, 3.0));    // mean (1, 1),  start 3.0
+  s.characters.push_back(character(20, {{-2, 4}, {-2, 4}}, 0.5));             // mean (−2, 4), start 0.5
+  s.characters.push_back(character(50, {{0, 1}, {2, 1}}, 3.0));               // mean (1, 1),  start 3.0
   s.characters[1].start_frame = 30;
   s.characters[2].start_frame = 30;
   return s;

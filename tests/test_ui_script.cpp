@@ -8,12 +8,12 @@
 #include <variant>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/edit_ops.h"
 #include "crowd/polygon.h"
 #include "crowd/scene_json.h"
 #include "gui/crowd_editor.h"
 #include "gui/ui_script.h"
-#include "base/error.h"
 #include "test_support.h"
 #include "test_support_crowd.h"
 
@@ -63,8 +63,10 @@ CrowdEditor caged_editor() {
 
 // A script whose event 1 (line 3) is `bad`; returns the parse error.
 std::string error_for(const std::string& bad) {
-  const std::string text = "{\"format\": \"troupe-ui-script\", \"version\": 1, \"events\": [\n"
-                           "  {\"key\": \"l\"},\n  " + bad + "\n]}\n";
+  const std::string text =
+      "{\"format\": \"troupe-ui-script\", \"version\": 1, \"events\": [\n"
+      "  {\"key\": \"l\"},\n  " +
+      bad + "\n]}\n";
   return test::error_of([&] { gui::parse_ui_script(text, "ui.json"); });
 }
 
@@ -162,7 +164,8 @@ TEST(UiScriptParse, ReadsEveryEventKindWithItsFields) {
   EXPECT_EQ(ev[12].text, "ops.json");
 
   // A scroll without "clicks" is one click in.
-  const auto one = gui::parse_ui_script(R"({"format": "troupe-ui-script", "version": 1, "events": [{"scroll": [1, 2]}]})", "s.json");
+  const auto one =
+      gui::parse_ui_script(R"({"format": "troupe-ui-script", "version": 1, "events": [{"scroll": [1, 2]}]})", "s.json");
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(one[0].number, 1);
 }
@@ -181,7 +184,8 @@ TEST(UiScriptParse, ErrorsNameFileLineAndWhatWasExpected) {
   has(error_for(R"({"move": {"vertx": [0, 1]}})"), "ui.json:3: events[1].move.vertx: unknown key \"vertx\"");
   has(error_for(R"({"drag": [[0, 0]], "steps": 3})"), "ui.json:3: events[1].drag: expected at least 2 points");
   has(error_for(R"({"drag": [[0, 0], [1, 1]], "steps": 0})"), "ui.json:3: events[1].steps: expected 1");
-  has(error_for(R"({"tool": "hammer"})"), "ui.json:3: events[1].tool: expected \"select\", \"lasso\", \"cut\" or \"pin\"");
+  has(error_for(R"({"tool": "hammer"})"),
+      "ui.json:3: events[1].tool: expected \"select\", \"lasso\", \"cut\" or \"pin\"");
   has(error_for(R"({"command": "explode"})"), "ui.json:3: events[1].command: unknown command \"explode\"");
   has(error_for(R"({"key": "l", "colour": 2})"), "ui.json:3: events[1].colour: unknown key \"colour\" for this event");
   has(error_for(R"({"down": [1, 2], "steps": 2})"), "ui.json:3: events[1].steps: unknown key \"steps\"");
@@ -193,9 +197,12 @@ TEST(UiScriptParse, ErrorsNameFileLineAndWhatWasExpected) {
   has(error_for(R"({"key": "l",})"), "ui.json:3:");  // invalid JSON: still the line
   has(test::error_of([] { gui::parse_ui_script(R"({"format": "troupe-ops", "events": []})", "f.json"); }),
       "f.json:1: expected a list of events or {\"format\": \"troupe-ui-script\"");
-  has(test::error_of([] { gui::parse_ui_script("{\"format\": \"troupe-ui-script\",\n\"version\": 2, \"events\": []}", "v.json"); }),
+  has(test::error_of([] {
+        gui::parse_ui_script("{\"format\": \"troupe-ui-script\",\n\"version\": 2, \"events\": []}", "v.json");
+      }),
       "v.json:2: version: expected version 1");
-  EXPECT_THROW(gui::parse_ui_script(R"({"format": "troupe-ui-script", "version": 1, "events": [{"key": "l"}, {"tilt": 1}]})", "t.json"),
+  EXPECT_THROW(gui::parse_ui_script(
+                   R"({"format": "troupe-ui-script", "version": 1, "events": [{"key": "l"}, {"tilt": 1}]})", "t.json"),
                troupe::base::ParseError);
 }
 
@@ -204,7 +211,8 @@ TEST(UiScriptParse, BareArrayOfEventsIsAccepted) {
   const auto ev = gui::parse_ui_script("[\n{\"key\": \"l\"},\n{\"frames\": 2}\n]", "bare.json");
   ASSERT_EQ(ev.size(), 2u);
   EXPECT_EQ(ev[1].kind, UiEvent::Kind::frames);
-  const std::string e = test::error_of([] { gui::parse_ui_script("[\n{\"key\": \"l\"},\n{\"tool\": \"hammer\"}\n]", "bare.json"); });
+  const std::string e =
+      test::error_of([] { gui::parse_ui_script("[\n{\"key\": \"l\"},\n{\"tool\": \"hammer\"}\n]", "bare.json"); });
   EXPECT_NE(e.find("bare.json:"), std::string::npos) << e;
   EXPECT_NE(e.find("tool"), std::string::npos) << e;
   // Lines are found in the bare form too.
@@ -380,7 +388,8 @@ TEST(UiScriptPlayer, SaveEditScriptWritesTheHistory) {
 // A point that does not resolve stops the script with an error naming the script line.
 TEST(UiScriptPlayer, UnresolvablePointThrowsNamingTheScriptLine) {
   CrowdEditor ed = caged_editor();
-  gui::UiScriptPlayer player(gui::parse_ui_script("[\n{\"frames\": 1},\n{\"down\": {\"vertex\": [4, 0]}}\n]", "bad.json"));
+  gui::UiScriptPlayer player(
+      gui::parse_ui_script("[\n{\"frames\": 1},\n{\"down\": {\"vertex\": [4, 0]}}\n]", "bad.json"));
   std::string shot;
   ASSERT_TRUE(player.step(ed, shot));
   const std::string e = test::error_of([&] { player.step(ed, shot); });
@@ -426,7 +435,8 @@ TEST(UiScriptPlayer, PlayedScriptEqualsCallingTheHandlersDirectly) {
   ASSERT_EQ(played.scene().cages.size(), 1u) << played.message();
   EXPECT_FALSE(played.message_is_error()) << played.message();
   EXPECT_TRUE(std::holds_alternative<crowd::ReleaseOp>(played.session().history().back()));
-  EXPECT_EQ(played.session().history().size(), static_cast<std::size_t>(drag_steps) + 2u);  // make_cage, drag, moves, release
+  EXPECT_EQ(played.session().history().size(),
+            static_cast<std::size_t>(drag_steps) + 2u);  // make_cage, drag, moves, release
   EXPECT_TRUE(played.session().history() == direct.session().history());
   EXPECT_EQ(crowd::scene_to_json(played.scene()), crowd::scene_to_json(direct.scene()));
 }

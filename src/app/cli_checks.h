@@ -23,8 +23,9 @@ inline std::string limit_text(double v) {
 
 // `what` between lo and hi; `lo_open`: lo itself is refused ("above 0").
 inline CLI::Validator between(double lo, double hi, const std::string& what, bool lo_open = false) {
-  const std::string range = (lo_open ? "above " + detail::limit_text(lo) + " and at most " : "between " +
-                             detail::limit_text(lo) + " and ") + detail::limit_text(hi);
+  const std::string range =
+      (lo_open ? "above " + detail::limit_text(lo) + " and at most " : "between " + detail::limit_text(lo) + " and ") +
+      detail::limit_text(hi);
   return CLI::Validator(
       [lo, hi, what, range, lo_open](std::string& input) -> std::string {
         char* end = nullptr;

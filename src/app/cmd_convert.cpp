@@ -1,13 +1,13 @@
 // troupe convert IN.bvh OUT.bvh [--from F --to F] [--mirror] [--fps N] [--verify]
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <memory>
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
-#include "motion/bvh.h"
 #include "base/error.h"
+#include "motion/bvh.h"
 #include "motion/fk.h"
 #include "motion/mirror.h"
 #include "motion/resample.h"
@@ -37,14 +37,14 @@ void run_convert(const ConvertOptions& o) {
   if (o.fps > 0) clip = motion::resample(clip, o.fps);
   motion::write_bvh_file(clip, o.out);
   fmt::print("wrote {}: {} frames at {:.6g} fps (from {} frames at {:.6g} fps{}{})\n", o.out, clip.frame_count(),
-             clip.fps(), in_frames, in_fps, o.mirror ? ", mirrored" : "",
-             (o.from >= 0 || o.to >= 0) ? ", sliced" : "");
+             clip.fps(), in_frames, in_fps, o.mirror ? ", mirrored" : "", (o.from >= 0 || o.to >= 0) ? ", sliced" : "");
   if (o.verify) {
     const motion::Clip back = motion::read_bvh_file(o.out);
     const double dev = motion::max_joint_distance(clip, back);
     fmt::print("verify: read back {} frames, largest joint position difference {:.3g}\n", back.frame_count(), dev);
-    if (!(dev <= 1e-4)) throw base::Error("verify failed: written file differs from the converted clip by " +
-                                            std::to_string(dev) + " (limit 1e-4)");
+    if (!(dev <= 1e-4))
+      throw base::Error("verify failed: written file differs from the converted clip by " + std::to_string(dev) +
+                        " (limit 1e-4)");
   }
 }
 
@@ -55,13 +55,16 @@ void register_convert(CLI::App& app) {
   auto* cmd = app.add_subcommand("convert", "Read a BVH file, optionally slice, mirror and resample it, write BVH.");
   cmd->add_option("in", o->in, "Input BVH file")->required();
   cmd->add_option("out", o->out, "Output BVH file (written atomically)")->required();
-  cmd->add_option("--from", o->from, "First frame to keep (0-based, inclusive)")->check(between(0, 1e9, "a frame index"));
+  cmd->add_option("--from", o->from, "First frame to keep (0-based, inclusive)")
+      ->check(between(0, 1e9, "a frame index"));
   cmd->add_option("--to", o->to, "Frame to stop before (0-based, exclusive)")->check(between(0, 1e9, "a frame index"));
   cmd->add_flag("--mirror", o->mirror, "Swap left and right (joints paired by name, e.g. Hand_L/Hand_R)");
-  cmd->add_option("--fps", o->fps, "Resample to this frame rate (slerp between frames)")->check(above(0, 1000, "a frame rate (frames per second)"));
+  cmd->add_option("--fps", o->fps, "Resample to this frame rate (slerp between frames)")
+      ->check(above(0, 1000, "a frame rate (frames per second)"));
   cmd->add_flag("--verify", o->verify, "Read the written file back and check joint positions match to 1e-4");
-  cmd->footer("Operations apply in the order slice, mirror, resample.\n"
-              "Example:\n  troupe convert walk.bvh walk_mirrored_60.bvh --from 10 --to 70 --mirror --fps 60 --verify");
+  cmd->footer(
+      "Operations apply in the order slice, mirror, resample.\n"
+      "Example:\n  troupe convert walk.bvh walk_mirrored_60.bvh --from 10 --to 70 --mirror --fps 60 --verify");
   cmd->callback([o] { run_convert(*o); });
 }
 

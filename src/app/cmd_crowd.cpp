@@ -1,6 +1,6 @@
 // troupe crowd import: scenes from real pedestrian trajectories.
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -11,11 +11,11 @@
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
+#include "base/error.h"
 #include "crowd/import.h"
 #include "crowd/locomotion.h"
 #include "crowd/scene_json.h"
 #include "motion/data_folder.h"
-#include "base/error.h"
 
 namespace troupe::app {
 
@@ -62,7 +62,8 @@ void run_import(const ImportCliOptions& o) {
       for (const auto& c : scene.characters)
         if (const auto* l = library.find(c.clip)) ++gaits[l->gait];
       for (const auto& [gait, n] : gaits) clip_note += fmt::format("{}{} {}", clip_note.empty() ? "" : ", ", gait, n);
-      clip_note = fmt::format("clips: {} characters matched to their speed ({}) from {}", clips_assigned, clip_note, data.path);
+      clip_note =
+          fmt::format("clips: {} characters matched to their speed ({}) from {}", clips_assigned, clip_note, data.path);
     } catch (const base::Error& e) {
       fmt::print(stderr, "warning: no locomotion clips assigned (characters keep an empty clip): {}\n", e.what());
     }
@@ -103,17 +104,21 @@ void run_import(const ImportCliOptions& o) {
   fmt::print("{}: {} observations ({}, frame numbers at {:g} fps) of {} pedestrians\n", o.file, rep.observations,
              rep.format, rep.source_fps, rep.pedestrians);
   if (!io.groups_path.empty())
-    fmt::print("groups: {}{}: {} groups -> {} walking-together interactions in space and {} in time{}\n"
-               "  (every {:g} s of a pair; skipped: {} with the pair over {:g} m apart, {} with one slower than {:g} m/s)\n",
-               io.groups_path, groups_found_beside ? " (found beside it; --no-groups to skip)" : "", rep.groups,
-               scene.spatial.size(), scene.temporal.size(),
-               rep.group_members_missing ? fmt::format(" ({} group ids without a pedestrian)", rep.group_members_missing) : "",
-               o.import.interaction_interval_s, rep.apart, o.import.together_within_m, rep.standing,
-               o.import.min_walking_speed);
+    fmt::print(
+        "groups: {}{}: {} groups -> {} walking-together interactions in space and {} in time{}\n"
+        "  (every {:g} s of a pair; skipped: {} with the pair over {:g} m apart, {} with one slower than {:g} m/s)\n",
+        io.groups_path, groups_found_beside ? " (found beside it; --no-groups to skip)" : "", rep.groups,
+        scene.spatial.size(), scene.temporal.size(),
+        rep.group_members_missing ? fmt::format(" ({} group ids without a pedestrian)", rep.group_members_missing) : "",
+        o.import.interaction_interval_s, rep.apart, o.import.together_within_m, rep.standing,
+        o.import.min_walking_speed);
   if (!clip_note.empty()) fmt::print("{}\n", clip_note);
   fmt::print("wrote {}: {} characters, {} path points at {:g} fps, {:.1f} s, {:.1f} x {:.1f} m{}\n", o.out,
              scene.characters.size(), scene.path_points(), scene.fps, seconds, x1 - x0, y1 - y0,
-             rep.dropped ? fmt::format(" ({} seen too briefly dropped)", rep.dropped == 1 ? std::string("1 pedestrian") : fmt::format("{} pedestrians", rep.dropped)) : "");
+             rep.dropped ? fmt::format(" ({} seen too briefly dropped)",
+                                       rep.dropped == 1 ? std::string("1 pedestrian")
+                                                        : fmt::format("{} pedestrians", rep.dropped))
+                         : "");
 }
 
 }  // namespace
@@ -122,11 +127,15 @@ void register_crowd(CLI::App& app) {
   auto* crowd = app.add_subcommand("crowd", "Crowd animation editing (thesis chapter 4).");
   crowd->require_subcommand(1);
   auto o = std::make_shared<ImportCliOptions>();
-  auto* cmd = crowd->add_subcommand("import", "Make a scene from pedestrian trajectories (ETH/UCY obsmat.txt or CSV id,frame,x,y).");
+  auto* cmd = crowd->add_subcommand(
+      "import", "Make a scene from pedestrian trajectories (ETH/UCY obsmat.txt or CSV id,frame,x,y).");
   cmd->add_option("file", o->file, "Trajectory file; the format is told from its content")->required();
-  cmd->add_option("--groups", o->groups, "groups.txt of pedestrians walking together (default: groups.txt beside FILE, if any)");
+  cmd->add_option("--groups", o->groups,
+                  "groups.txt of pedestrians walking together (default: groups.txt beside FILE, if any)");
   cmd->add_flag("--no-groups", o->no_groups, "Make no walking-together interactions");
-  cmd->add_option("--fps", o->import.fps, "Scene frame rate")->capture_default_str()->check(above(0, 1000, "a scene frame rate"));
+  cmd->add_option("--fps", o->import.fps, "Scene frame rate")
+      ->capture_default_str()
+      ->check(above(0, 1000, "a scene frame rate"));
   cmd->add_option("--source-fps", o->import.source_fps,
                   "Frames per second of the file's frame numbers (default: obsmat: its step is 0.4 s; CSV: --fps)")
       ->check(between(0, 10000, "a frame rate of the file's frame numbers (0: automatic)"));
@@ -142,8 +151,10 @@ void register_crowd(CLI::App& app) {
       ->capture_default_str()
       ->check(between(0, 100, "a speed in m/s"));
   cmd->add_option("--clip", o->import.clip, "Locomotion clip every character plays (path relative to the data folder)");
-  cmd->add_flag("--no-clips", o->no_clips, "Leave the characters' clips empty (default: the locomotion clip nearest each one's speed)");
-  cmd->add_option("--data", o->data, "Data folder with mocap/ for the clips (default: $TROUPE_DATA, then ../shared/data)");
+  cmd->add_flag("--no-clips", o->no_clips,
+                "Leave the characters' clips empty (default: the locomotion clip nearest each one's speed)");
+  cmd->add_option("--data", o->data,
+                  "Data folder with mocap/ for the clips (default: $TROUPE_DATA, then ../shared/data)");
   cmd->add_option("--out", o->out, "Scene file to write (JSON)")->required();
   cmd->add_flag("--json", o->json, "Print a JSON summary");
   cmd->footer("Example:\n  troupe crowd import ../shared/data/crowd/ucy/students03/obsmat.txt --out students03.json");

@@ -2,8 +2,8 @@
 // Laplacian baseline on the four generated scene sizes) and, with
 // --collisions, the fig. 4.8 collision-avoidance scene. The measuring is
 // crowd/bench.h; this file has the options and the printing.
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -46,7 +46,8 @@ void run_table(const BenchCliOptions& o) {
                    {"speedup_vs_laplacian_full", r.laplacian_full_ms() / r.update_ms()},
                    {"snapback_violated_edges", r.snapback_violations},
                    {"snapback_max_ratio", r.snapback_max_ratio}});
-    fmt::print("{}\n", nlohmann::json{{"repeats", o.repeats}, {"rows", j}}.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+    fmt::print("{}\n", nlohmann::json{{"repeats", o.repeats}, {"rows", j}}.dump(
+                           2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("thesis table 4.2 (each figure the mean of {}; ms per mouse move unless said)\n", o.repeats);
@@ -54,12 +55,14 @@ void run_table(const BenchCliOptions& o) {
              "solve", "multiply", "(1 thr.)", "snapback", "Laplacian", "speedup", "Lap. + fact", "speedup", "precomp.");
   for (const crowd::CageBenchRow& r : rows) {
     const double update = r.update_ms(), full = r.laplacian_full_ms();
-    fmt::print("{:>6} {:>9} {:>5} {:>7.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>10.3f} {:>7.1f}x {:>11.1f} {:>7.0f}x {:>9.1f}\n",
-               r.characters, r.path_points, r.cage_vertices, r.solve_ms, r.multiply_ms, r.multiply_1t_ms, r.snapback_ms,
-               r.laplacian_ms, r.laplacian_ms / update, full, full / update, r.precompute_ms);
+    fmt::print(
+        "{:>6} {:>9} {:>5} {:>7.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>10.3f} {:>7.1f}x {:>11.1f} {:>7.0f}x {:>9.1f}\n",
+        r.characters, r.path_points, r.cage_vertices, r.solve_ms, r.multiply_ms, r.multiply_1t_ms, r.snapback_ms,
+        r.laplacian_ms, r.laplacian_ms / update, full, full / update, r.precompute_ms);
   }
   fmt::print(
-      "solve: the local/global iterations of one mouse move; multiply: the path update p̂ = Λ·v̂ (all threads, then one);\n"
+      "solve: the local/global iterations of one mouse move; multiply: the path update p̂ = Λ·v̂ (all threads, then "
+      "one);\n"
       "Laplacian: the baseline's update with its factorization reused; Lap. + fact: with the assembly and\n"
       "factorization of its system (what re-solving the whole system costs); speedup: over our update\n"
       "(solve + multiply); precomp.: the cage editor's factorization at a drag start.\n"
@@ -79,13 +82,13 @@ void run_collisions(const BenchCliOptions& o) {
                                       {"max_deviation_m", st.max_deviation_m},
                                       {"iterations", st.iterations},
                                       {"converged", st.converged}}
-                                .dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+                           .dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("fig. 4.8 scene: {} characters crossing from four directions, r = {} m\n", b.characters, b.radius_m);
-  fmt::print("resolved in {:.3f} s ({} iterations): collisions {} -> {} (per frame), mean deviation {:.3f} m, max {:.3f} m\n",
-             st.seconds, st.iterations, st.collisions_before, st.collisions_after, st.mean_deviation_m,
-             st.max_deviation_m);
+  fmt::print(
+      "resolved in {:.3f} s ({} iterations): collisions {} -> {} (per frame), mean deviation {:.3f} m, max {:.3f} m\n",
+      st.seconds, st.iterations, st.collisions_before, st.collisions_after, st.mean_deviation_m, st.max_deviation_m);
   fmt::print("thesis: 4 s (Kwon et al.: 240 s)\n");
 }
 
@@ -93,9 +96,12 @@ void run_collisions(const BenchCliOptions& o) {
 
 void register_crowd_bench(CLI::App& crowd) {
   auto o = std::make_shared<BenchCliOptions>();
-  auto* cmd = crowd.add_subcommand("bench", "Time the cage editor against the thesis's table 4.2, or collision avoidance.");
+  auto* cmd =
+      crowd.add_subcommand("bench", "Time the cage editor against the thesis's table 4.2, or collision avoidance.");
   cmd->add_flag("--collisions", o->collisions, "Run the fig. 4.8 scene (100 characters crossing) instead");
-  cmd->add_option("--repeats", o->repeats, "Measurements averaged per figure")->capture_default_str()->check(between(1, 1000, "a number of repeats"));
+  cmd->add_option("--repeats", o->repeats, "Measurements averaged per figure")
+      ->capture_default_str()
+      ->check(between(1, 1000, "a number of repeats"));
   cmd->add_option("--threads", o->threads, "Threads for the path update (0 = all cores)")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print JSON: {\"rows\": [...]} (or the collision figures)");
   cmd->footer("Examples:\n  troupe crowd bench\n  troupe crowd bench --collisions --json");

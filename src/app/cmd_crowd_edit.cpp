@@ -1,16 +1,16 @@
 // troupe crowd edit: applies an edit script (docs/crowd.md, "Edit
 // scripts") to a scene and reports, per op, what it did.
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
-#include "crowd/edit_session.h"
-#include "crowd/scene_json.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "crowd/edit_session.h"
+#include "crowd/scene_json.h"
 
 namespace troupe::app {
 namespace {
@@ -29,10 +29,11 @@ std::string ratio_note(const crowd::OpReport& r) {
 
 std::string describe(const crowd::OpReport& r) {
   if (r.op == "drag")
-    return fmt::format("{} points in a cage of {} vertices, {} interactions, eq. 4.1 residual {:.2f} cm, handle {:.2f} cm; "
-                       "per move: solve {:.3f} ms, multiply {:.3f} ms{}",
-                       r.enclosed_points, r.cage_vertices, r.interactions, 100 * r.interaction_residual_m,
-                       100 * r.handle_residual, r.solve_ms, r.multiply_ms, ratio_note(r));
+    return fmt::format(
+        "{} points in a cage of {} vertices, {} interactions, eq. 4.1 residual {:.2f} cm, handle {:.2f} cm; "
+        "per move: solve {:.3f} ms, multiply {:.3f} ms{}",
+        r.enclosed_points, r.cage_vertices, r.interactions, 100 * r.interaction_residual_m, 100 * r.handle_residual,
+        r.solve_ms, r.multiply_ms, ratio_note(r));
   if (r.op == "move" && r.time)
     return fmt::format("solve {:.3f} ms, handle {:.2f} ms, synchronisation residual {:.2f} ms", r.solve_ms,
                        1000 * r.handle_residual, 1000 * r.sync_residual_s);
@@ -40,15 +41,17 @@ std::string describe(const crowd::OpReport& r) {
     return fmt::format("solve {:.3f} ms, multiply {:.3f} ms, handle {:.2f} cm, eq. 4.1 residual {:.2f} cm", r.solve_ms,
                        r.multiply_ms, 100 * r.handle_residual, 100 * r.interaction_residual_m);
   if (r.op == "time_drag")
-    return fmt::format("{} track points in a cage of {} vertices, {} synchronisations, residual {:.2f} ms, handle {:.2f} ms; "
-                       "per move: solve {:.3f} ms; time ratios {:.2f}..{:.2f}{}",
-                       r.enclosed_points, r.cage_vertices, r.interactions, 1000 * r.sync_residual_s,
-                       1000 * r.handle_residual, r.solve_ms, r.min_ratio, r.max_ratio, r.snapback ? ", monotone snapback" : "");
+    return fmt::format(
+        "{} track points in a cage of {} vertices, {} synchronisations, residual {:.2f} ms, handle {:.2f} ms; "
+        "per move: solve {:.3f} ms; time ratios {:.2f}..{:.2f}{}",
+        r.enclosed_points, r.cage_vertices, r.interactions, 1000 * r.sync_residual_s, 1000 * r.handle_residual,
+        r.solve_ms, r.min_ratio, r.max_ratio, r.snapback ? ", monotone snapback" : "");
   if (r.op == "resolve_collisions")
-    return fmt::format("collisions {} -> {}, mean deviation {:.3f} m; interacting pairs' distances changed by "
-                       "{:.2f} cm at most, eq. 4.1 residual {:.2f} cm",
-                       r.collisions_before, r.collisions_after, r.mean_deviation_m, 100 * r.partner_distance_change_m,
-                       100 * r.interaction_residual_m);
+    return fmt::format(
+        "collisions {} -> {}, mean deviation {:.3f} m; interacting pairs' distances changed by "
+        "{:.2f} cm at most, eq. 4.1 residual {:.2f} cm",
+        r.collisions_before, r.collisions_after, r.mean_deviation_m, 100 * r.partner_distance_change_m,
+        100 * r.interaction_residual_m);
   return fmt::format("{} cage{} in the scene", r.cages, r.cages == 1 ? "" : "s");
 }
 
@@ -94,11 +97,13 @@ void run_edit(const EditCliOptions& o) {
                  describe(r), r.note.empty() ? "" : " (" + r.note + ")");
     }
   }
-  if (session.drag_open()) fmt::print(stderr, "warning: the script ends with a drag open; it is written as it stands\n");
+  if (session.drag_open())
+    fmt::print(stderr, "warning: the script ends with a drag open; it is written as it stands\n");
   crowd::save_scene(session.scene(), o.out);
   if (!o.history.empty()) base::write_file_atomic(o.history, crowd::ops_to_json(session.history()));
   if (o.json) {
-    fmt::print("{}\n", nlohmann::json{{"out", o.out}, {"ops", reports}}.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+    fmt::print("{}\n", nlohmann::json{{"out", o.out}, {"ops", reports}}.dump(2, ' ', false,
+                                                                             nlohmann::json::error_handler_t::replace));
     return;
   }
   fmt::print("wrote {}: {} characters, {} cages{}\n", o.out, session.scene().characters.size(),
@@ -109,16 +114,19 @@ void run_edit(const EditCliOptions& o) {
 
 void register_crowd_edit(CLI::App& crowd) {
   auto o = std::make_shared<EditCliOptions>();
-  auto* cmd = crowd.add_subcommand("edit", "Apply an edit script (cages, drags, cuts, time warps, collisions) to a scene.");
+  auto* cmd =
+      crowd.add_subcommand("edit", "Apply an edit script (cages, drags, cuts, time warps, collisions) to a scene.");
   cmd->add_option("scene", o->scene, "Scene file (JSON)")->required();
-  cmd->add_option("--ops", o->ops, "Edit script: {\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [...]} (docs/crowd.md)")
+  cmd->add_option("--ops", o->ops,
+                  "Edit script: {\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [...]} (docs/crowd.md)")
       ->required();
   cmd->add_option("--out", o->out, "Scene file to write")->required();
   cmd->add_option("--history", o->history, "Also write the ops applied (a script that replays the edit)");
   cmd->add_option("--padding", o->session.padding,
                   "Cage padding depth in metres (seconds for time cages); negative = half of each path's length")
       ->capture_default_str();
-  cmd->add_option("--threads", o->session.threads, "Threads for the path update (0 = all cores)")->capture_default_str();
+  cmd->add_option("--threads", o->session.threads, "Threads for the path update (0 = all cores)")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print a JSON report per op");
   cmd->footer(
       "Each op's report: what it changed, the interaction residuals and snapback of drags, the time of its\n"

@@ -1,7 +1,7 @@
 // troupe crowd export: a scene's characters as full-body motion (BVH per
 // character, one glTF of the whole crowd) and its paths as CSV.
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <charconv>
 #include <filesystem>
@@ -12,13 +12,13 @@
 
 #include "app/commands.h"
 #include "app/perf_cli.h"
+#include "base/error.h"
+#include "base/text.h"
 #include "crowd/export_gltf.h"
 #include "crowd/export_scene.h"
 #include "crowd/locomotion.h"
 #include "crowd/scene_json.h"
 #include "motion/data_folder.h"
-#include "base/error.h"
-#include "base/text.h"
 
 namespace troupe::app {
 
@@ -49,9 +49,10 @@ std::vector<int> select_characters(const crowd::Scene& scene, const std::string&
     const auto r = std::from_chars(item.data(), item.data() + item.size(), id);
     if (item.empty() || r.ec != std::errc() || r.ptr != item.data() + item.size())
       throw base::Error("crowd export: --characters: expected comma-separated character ids (e.g. 3,17,40), got " +
-                          base::quote_token(std::string(item)));
+                        base::quote_token(std::string(item)));
     const auto it = by_id.find(id);
-    if (it == by_id.end()) throw base::Error("crowd export: --characters: the scene has no character with id " + std::to_string(id));
+    if (it == by_id.end())
+      throw base::Error("crowd export: --characters: the scene has no character with id " + std::to_string(id));
     out.push_back(it->second);
     start = comma + 1;
   }
@@ -78,9 +79,12 @@ void run_export(const ExportCliOptions& o) {
   const crowd::Scene scene = crowd::load_scene(o.scene);
   crowd::ExportRequest rq;
   rq.characters = select_characters(scene, o.characters);
-  if (o.play_rate == "speed") rq.full_body.play_rate = crowd::PlayRate::speed;
-  else if (o.play_rate == "time-track") rq.full_body.play_rate = crowd::PlayRate::time_track;
-  else throw base::Error("crowd export: --play-rate: expected speed or time-track, got " + base::quote_token(o.play_rate));
+  if (o.play_rate == "speed")
+    rq.full_body.play_rate = crowd::PlayRate::speed;
+  else if (o.play_rate == "time-track")
+    rq.full_body.play_rate = crowd::PlayRate::time_track;
+  else
+    throw base::Error("crowd export: --play-rate: expected speed or time-track, got " + base::quote_token(o.play_rate));
   rq.full_body.clean_feet = !o.no_cleanup;
   const crowd::FullBodyOptions& fbo = rq.full_body;
   rq.bvh_dir = o.bvh_dir, rq.gltf = o.gltf, rq.csv = o.csv;
@@ -132,11 +136,12 @@ void run_export(const ExportCliOptions& o) {
   }
   if (!results.empty()) {
     std::string uses;
-    for (const auto& [clip, n] : clip_use) uses += fmt::format("{}{} x{}", uses.empty() ? "" : ", ", fs::path(clip).stem().string(), n);
-    fmt::print("{}: {} characters, {} frames at {:g} fps; clips: {}{}\n", o.scene, results.size(), frames, scene.fps, uses,
-               matched ? fmt::format(" ({} without a clip matched to their speed here)", matched) : "");
-    fmt::print("foot sliding during {} contacts: {:.1f} cm/s before cleanup, {:.1f} cm/s after{}\n", contacts, before, after,
-               fbo.clean_feet ? "" : " (cleanup off)");
+    for (const auto& [clip, n] : clip_use)
+      uses += fmt::format("{}{} x{}", uses.empty() ? "" : ", ", fs::path(clip).stem().string(), n);
+    fmt::print("{}: {} characters, {} frames at {:g} fps; clips: {}{}\n", o.scene, results.size(), frames, scene.fps,
+               uses, matched ? fmt::format(" ({} without a clip matched to their speed here)", matched) : "");
+    fmt::print("foot sliding during {} contacts: {:.1f} cm/s before cleanup, {:.1f} cm/s after{}\n", contacts, before,
+               after, fbo.clean_feet ? "" : " (cleanup off)");
   }
   if (!o.bvh_dir.empty()) fmt::print("wrote {} BVH files to {}\n", results.size(), o.bvh_dir);
   if (!o.gltf.empty()) fmt::print("wrote {} ({} characters)\n", o.gltf, results.size());
@@ -147,7 +152,8 @@ void run_export(const ExportCliOptions& o) {
 
 void register_crowd_export(CLI::App& crowd) {
   auto o = std::make_shared<ExportCliOptions>();
-  auto* cmd = crowd.add_subcommand("export", "Export a scene: full-body BVH per character, the crowd as glTF, paths as CSV.");
+  auto* cmd =
+      crowd.add_subcommand("export", "Export a scene: full-body BVH per character, the crowd as glTF, paths as CSV.");
   cmd->add_option("scene", o->scene, "Scene file (JSON)")->required();
   cmd->add_option("--bvh", o->bvh_dir, "Folder for one BVH per character (<id>.bvh)");
   cmd->add_option("--gltf", o->gltf, "glTF 2.0 file of all characters (.gltf with embedded buffer, or .glb)");

@@ -1,6 +1,6 @@
 // troupe crowd generate: deterministic benchmark scenes (src/crowd/generate.h).
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <limits>
@@ -10,11 +10,11 @@
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
+#include "base/error.h"
+#include "base/text.h"
 #include "crowd/generate.h"
 #include "crowd/proximity.h"
 #include "crowd/scene_json.h"
-#include "base/error.h"
-#include "base/text.h"
 
 namespace troupe::app {
 
@@ -33,7 +33,7 @@ void run_generate(const GenerateCliOptions& o) {
   const auto kind = crowd::parse_generated_kind(o.kind);
   if (!kind)
     throw base::Error("crowd generate: unknown scene kind " + base::quote_token(o.kind) +
-                        " (expected one of: " + crowd::generated_kind_names() + ")");
+                      " (expected one of: " + crowd::generated_kind_names() + ")");
   const crowd::Scene scene = crowd::generate_scene(*kind, o.generate);
   crowd::save_scene(scene, o.out);
 
@@ -75,7 +75,8 @@ void run_generate(const GenerateCliOptions& o) {
 
 void register_crowd_generate(CLI::App& crowd) {
   auto o = std::make_shared<GenerateCliOptions>();
-  auto* cmd = crowd.add_subcommand("generate", "Make a deterministic benchmark scene (thesis table 4.2, fig. 4.8, a dense group).");
+  auto* cmd = crowd.add_subcommand("generate",
+                                   "Make a deterministic benchmark scene (thesis table 4.2, fig. 4.8, a dense group).");
   std::string kinds = "Kind of scene:";
   for (const auto& k : crowd::generated_kinds()) kinds += fmt::format("\n  {:<12} {}", k.name, k.description);
   cmd->add_option("kind", o->kind, kinds)->required();

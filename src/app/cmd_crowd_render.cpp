@@ -1,6 +1,6 @@
 // troupe crowd render: a top view (or the time-track plane) of a scene as PNG (crowd_viz/render.h).
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <charconv>
 #include <filesystem>
@@ -80,7 +80,8 @@ void run_render(RenderCliOptions o) {
   if (before) extra += fmt::format(", {} characters before", pic.before_characters);
   if (o.render.cages) extra += fmt::format(", {} cages", pic.cages);
   if (o.render.collisions)
-    extra += fmt::format(", {} collisions (< {:g} m) between {} pairs", pic.contacts, o.render.radius, pic.colliding_pairs);
+    extra +=
+        fmt::format(", {} collisions (< {:g} m) between {} pairs", pic.contacts, o.render.radius, pic.colliding_pairs);
   fmt::print("wrote {} ({}x{}, {} view): {} characters{}\n", o.out, pic.width, pic.height,
              o.render.time_view ? "time-track" : "top", pic.characters, extra);
 }

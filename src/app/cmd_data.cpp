@@ -1,16 +1,16 @@
 // troupe data check [--data DIR] [--json] [--round-trip]
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
-#include "motion/data_folder.h"
 #include "base/error.h"
 #include "crowd/data_check.h"
+#include "motion/data_folder.h"
 
 namespace troupe::app {
 
@@ -64,17 +64,18 @@ void run_check(const DataCheckCliOptions& o) {
     fmt::print("BVH files         {}, {} frames ({:.1f} min of motion)\n", r.bvh_files, r.frames,
                r.seconds_of_motion / 60.0);
     if (o.round_trip)
-      fmt::print("round trip        {} files written and read back, largest joint difference {:.3g}\n",
-                 r.round_tripped, r.max_round_trip_error);
-    fmt::print("trajectory files  {} (obsmat), {} observations of {} pedestrians\n", r.trajectory_files,
-               r.observations, r.pedestrians);
+      fmt::print("round trip        {} files written and read back, largest joint difference {:.3g}\n", r.round_tripped,
+                 r.max_round_trip_error);
+    fmt::print("trajectory files  {} (obsmat), {} observations of {} pedestrians\n", r.trajectory_files, r.observations,
+               r.pedestrians);
     fmt::print("group files       {}, {} groups\n", r.group_files, r.groups);
     fmt::print("failures          {}\n", r.failures.size());
     for (const auto& x : r.failures) fmt::print("  {}: {}\n", x.file, x.reason);
     fmt::print("checked in {:.1f} s\n", r.seconds);
   }
   if (r.bvh_files + r.trajectory_files == 0)
-    throw base::Error("no BVH or trajectory files under " + r.folder + " (expected mocap/**/*.bvh, crowd/**/obsmat.txt)");
+    throw base::Error("no BVH or trajectory files under " + r.folder +
+                      " (expected mocap/**/*.bvh, crowd/**/obsmat.txt)");
   if (!r.failures.empty()) exit_with_failures();
 }
 
@@ -84,9 +85,9 @@ void register_data(CLI::App& app) {
   auto* data = app.add_subcommand("data", "Inspect the data folder (mocap BVH and crowd trajectories).");
   data->require_subcommand(1);
   auto o = std::make_shared<DataCheckCliOptions>();
-  auto* check = data->add_subcommand("check", "Find the data folder, count and validate every BVH and trajectory file.");
-  check->add_option("--data", o->data,
-                    "Data folder (default: $TROUPE_DATA, else ../shared/data beside the project)");
+  auto* check =
+      data->add_subcommand("check", "Find the data folder, count and validate every BVH and trajectory file.");
+  check->add_option("--data", o->data, "Data folder (default: $TROUPE_DATA, else ../shared/data beside the project)");
   check->add_flag("--json", o->json,
                   "Print one JSON object (keys bvh_files, trajectory_files, frames, failures: [{file, reason}], ...)");
   check->add_flag("--round-trip", o->round_trip,

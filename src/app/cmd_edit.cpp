@@ -23,19 +23,32 @@ void register_edit(CLI::App& app) {
       ->check(between(0, 1e7, "a number of frames"));
   cmd->add_flag("--bench", o->bench, "Print frame-time and edit-update statistics at the end");
   cmd->add_option("--out", o->out, "Save the scene here when the run ends");
-  cmd->add_option("--edit-script", o->edit_script, "Write the session's edit ops here when the run ends (troupe crowd edit replays them)");
-  cmd->add_option("--width", o->width, "Window width, pixels")->capture_default_str()->check(between(320, 8192, "a width in pixels"));
-  cmd->add_option("--height", o->height, "Window height, pixels")->capture_default_str()->check(between(240, 8192, "a height in pixels"));
+  cmd->add_option("--edit-script", o->edit_script,
+                  "Write the session's edit ops here when the run ends (troupe crowd edit replays them)");
+  cmd->add_option("--width", o->width, "Window width, pixels")
+      ->capture_default_str()
+      ->check(between(320, 8192, "a width in pixels"));
+  cmd->add_option("--height", o->height, "Window height, pixels")
+      ->capture_default_str()
+      ->check(between(240, 8192, "a height in pixels"));
   cmd->add_flag("--recover", *recover, "Load the autosave (SCENE.autosave.json) when it is newer than the scene");
   cmd->add_flag("--no-recover", *no_recover, "Ignore an autosave without asking");
   cmd->add_option("--autosave", o->autosave_s, "Seconds between autosaves to SCENE.autosave.json (0: off)")
       ->capture_default_str()
       ->check(between(0, 86400, "seconds between autosaves"));
-  cmd->add_option("--margin", o->margin, "Cage margin, metres")->capture_default_str()->check(above(0, crowd::kMaxMargin, "a margin in metres"));
-  cmd->add_option("--max-vertices", o->max_vertices, "Cage vertices at most")->capture_default_str()->check(between(4, crowd::kMaxCageVertices, "a number of vertices"));
-  cmd->add_option("--radius", o->collision_radius, "Collision radius, metres")->capture_default_str()->check(above(0, crowd::kMaxCollisionRadius, "a radius in metres"));
-  cmd->add_option("--data", o->data, "Data folder with mocap/ for the full-body export (default: $TROUPE_DATA, then ../shared/data)");
-  cmd->add_option("--threads", o->session.threads, "Threads for the path update (0: all cores)")->check(between(0, 1024, "a number of threads"));
+  cmd->add_option("--margin", o->margin, "Cage margin, metres")
+      ->capture_default_str()
+      ->check(above(0, crowd::kMaxMargin, "a margin in metres"));
+  cmd->add_option("--max-vertices", o->max_vertices, "Cage vertices at most")
+      ->capture_default_str()
+      ->check(between(4, crowd::kMaxCageVertices, "a number of vertices"));
+  cmd->add_option("--radius", o->collision_radius, "Collision radius, metres")
+      ->capture_default_str()
+      ->check(above(0, crowd::kMaxCollisionRadius, "a radius in metres"));
+  cmd->add_option("--data", o->data,
+                  "Data folder with mocap/ for the full-body export (default: $TROUPE_DATA, then ../shared/data)");
+  cmd->add_option("--threads", o->session.threads, "Threads for the path update (0: all cores)")
+      ->check(between(0, 1024, "a number of threads"));
   cmd->footer(
       "Examples:\n"
       "  troupe edit students03.json\n"

@@ -1,6 +1,6 @@
 // troupe info FILE.bvh [--json]
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -31,13 +31,13 @@ void run_info(const InfoOptions& o) {
     j["fps"] = s.fps;
     j["duration_s"] = s.duration_s;
     j["height"] = s.height;
-    j["ground"] = {{"min_x", s.ground_min_x}, {"max_x", s.ground_max_x},
-                   {"min_z", s.ground_min_z}, {"max_z", s.ground_max_z}};
+    j["ground"] = {
+        {"min_x", s.ground_min_x}, {"max_x", s.ground_max_x}, {"min_z", s.ground_min_z}, {"max_z", s.ground_max_z}};
     j["root_path_length"] = s.root_path_length;
     nlohmann::json names = nlohmann::json::array();
     for (const auto& jt : clip.skeleton.joints())
-      names.push_back({{"name", jt.name},
-                       {"parent", jt.parent < 0 ? std::string() : clip.skeleton.joint(jt.parent).name}});
+      names.push_back(
+          {{"name", jt.name}, {"parent", jt.parent < 0 ? std::string() : clip.skeleton.joint(jt.parent).name}});
     j["joint_names"] = std::move(names);
     fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;

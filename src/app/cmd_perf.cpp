@@ -1,6 +1,6 @@
 // troupe perf build-db | reconstruct | eval
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <filesystem>
@@ -9,11 +9,11 @@
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
-#include "base/clock.h"
 #include "app/perf_cli.h"
+#include "base/clock.h"
+#include "base/error.h"
 #include "motion/bvh.h"
 #include "motion/data_folder.h"
-#include "base/error.h"
 #include "perf/database_build.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
@@ -28,9 +28,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return base::seconds_since(t0);
-}
+double seconds_since(std::chrono::steady_clock::time_point t0) { return base::seconds_since(t0); }
 
 // ---------------------------------------------------------------------------
 struct BuildDbOptions {
@@ -77,9 +75,11 @@ void run_build_db(const BuildDbOptions& o) {
                      {"weights", perf::feature_weights_text(db.space.weights)}};
     fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
-    fmt::print("wrote {}: {} frames from {} clips{}, {} sensors, query dimension {}, k-NN index '{}', {:.1f} MB, built in {:.1f} s\n",
-               o.out, db.frames, db.clips.size(), o.mirror ? " (with mirrored copies)" : "", db.layout.size(),
-               db.space.query_dim(), perf::to_string(db.knn_backend), static_cast<double>(size) / 1e6, build_s);
+    fmt::print(
+        "wrote {}: {} frames from {} clips{}, {} sensors, query dimension {}, k-NN index '{}', {:.1f} MB, built in "
+        "{:.1f} s\n",
+        o.out, db.frames, db.clips.size(), o.mirror ? " (with mirrored copies)" : "", db.layout.size(),
+        db.space.query_dim(), perf::to_string(db.knn_backend), static_cast<double>(size) / 1e6, build_s);
   }
 }
 
@@ -93,7 +93,8 @@ struct ReconstructOptions {
 };
 
 void run_reconstruct(const ReconstructOptions& o) {
-  if (o.sensors.empty() == o.from_bvh.empty()) throw base::Error("give exactly one of --sensors FILE.csv or --from-bvh CLIP.bvh");
+  if (o.sensors.empty() == o.from_bvh.empty())
+    throw base::Error("give exactly one of --sensors FILE.csv or --from-bvh CLIP.bvh");
   const perf::MotionDatabase db = perf::load_database(o.db);
   perf::SensorStream stream;
   motion::Clip truth;
@@ -104,14 +105,16 @@ void run_reconstruct(const ReconstructOptions& o) {
     stream = std::move(synth.stream);
     truth = motion::slice(synth.truth, o.performer.calibration_frames, synth.truth.frame_count());
     calibration_frames = o.performer.calibration_frames;
-    const std::string sensors_out = o.sensors_out.empty() ? fs::path(o.out).replace_extension(".sensors.csv").string()
-                                                          : o.sensors_out;
+    const std::string sensors_out =
+        o.sensors_out.empty() ? fs::path(o.out).replace_extension(".sensors.csv").string() : o.sensors_out;
     perf::write_sensor_csv(stream, sensors_out);
-    if (!o.json) fmt::print("synthesised sensors: {} ({} frames, calibration hold {} frames)\n", sensors_out,
-                            stream.frame_count(), calibration_frames);
+    if (!o.json)
+      fmt::print("synthesised sensors: {} ({} frames, calibration hold {} frames)\n", sensors_out, stream.frame_count(),
+                 calibration_frames);
   } else {
     stream = perf::read_sensor_csv(o.sensors);
-    const double dt = stream.frame_count() > 1 ? (stream.times.back() - stream.times.front()) / (stream.frame_count() - 1) : 1;
+    const double dt =
+        stream.frame_count() > 1 ? (stream.times.back() - stream.times.front()) / (stream.frame_count() - 1) : 1;
     calibration_frames = std::max(1, static_cast<int>(std::lround(o.calibration_s / dt)));
   }
   const perf::Reconstruction r = perf::reconstruct(db, stream, calibration_frames, o.pipeline);
@@ -122,17 +125,20 @@ void run_reconstruct(const ReconstructOptions& o) {
                    {"held_frames", r.held_frames}};
   if (truth.frame_count() == r.clip.frame_count()) {
     const perf::Metrics m = perf::evaluate(truth, r.clip, db.site_joints, r.frame_ms);
-    j["metrics"] = {{"mjae_deg", m.mjae_deg}, {"mpjpe_cm", m.mpjpe_cm}, {"mpjve_cm_s", m.mpjve_cm_s},
-                    {"jitter", m.jitter},     {"jitter_truth", m.jitter_truth}, {"ee_cm", m.ee_cm},
-                    {"ms_median", m.ms_median}, {"ms_p99", m.ms_p99}};
+    j["metrics"] = {
+        {"mjae_deg", m.mjae_deg},         {"mpjpe_cm", m.mpjpe_cm}, {"mpjve_cm_s", m.mpjve_cm_s}, {"jitter", m.jitter},
+        {"jitter_truth", m.jitter_truth}, {"ee_cm", m.ee_cm},       {"ms_median", m.ms_median},   {"ms_p99", m.ms_p99}};
     if (!o.json)
-      fmt::print("errors against the clip: joint angle {:.2f}°, joint position {:.2f} cm, end effectors {:.2f} cm, "
-                 "jitter {:.0f} (truth {:.0f}) cm/s³; {:.3f} ms/frame median, {:.3f} p99\n",
-                 m.mjae_deg, m.mpjpe_cm, m.ee_cm, m.jitter, m.jitter_truth, m.ms_median, m.ms_p99);
+      fmt::print(
+          "errors against the clip: joint angle {:.2f}°, joint position {:.2f} cm, end effectors {:.2f} cm, "
+          "jitter {:.0f} (truth {:.0f}) cm/s³; {:.3f} ms/frame median, {:.3f} p99\n",
+          m.mjae_deg, m.mpjpe_cm, m.ee_cm, m.jitter, m.jitter_truth, m.ms_median, m.ms_p99);
   }
-  if (o.json) fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
-  else fmt::print("wrote {}: {} frames ({}{})\n", o.out, r.clip.frame_count(), perf::to_string(o.pipeline.method),
-                  r.held_frames ? fmt::format(", {} frames held for missing sensors", r.held_frames) : "");
+  if (o.json)
+    fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+  else
+    fmt::print("wrote {}: {} frames ({}{})\n", o.out, r.clip.frame_count(), perf::to_string(o.pipeline.method),
+               r.held_frames ? fmt::format(", {} frames held for missing sensors", r.held_frames) : "");
 }
 
 // ---------------------------------------------------------------------------
@@ -173,14 +179,17 @@ void run_eval(const EvalOptions& o) {
   nlohmann::json out{{"db_frames", db.frames}, {"test_frames", r.test_frames}, {"test_clips", r.clips.size()}};
   nlohmann::json jm = nlohmann::json::object();
   if (!o.json)
-    fmt::print("database {} frames, test {} frames from {} held-out clips\n\n{:<14} {:>9} {:>9} {:>11} {:>10} {:>8} {:>9} {:>8}\n",
-               db.frames, r.test_frames, r.clips.size(), "method", "angle °", "pos cm", "vel cm/s", "jitter", "ee cm",
-               "ms med", "ms p99");
+    fmt::print(
+        "database {} frames, test {} frames from {} held-out clips\n\n{:<14} {:>9} {:>9} {:>11} {:>10} {:>8} {:>9} "
+        "{:>8}\n",
+        db.frames, r.test_frames, r.clips.size(), "method", "angle °", "pos cm", "vel cm/s", "jitter", "ee cm",
+        "ms med", "ms p99");
   for (std::size_t v = 0; v < setup.variants.size(); ++v) {
     const perf::Metrics& m = r.overall[v];
-    jm[setup.variants[v].label] = {{"mjae_deg", m.mjae_deg}, {"mpjpe_cm", m.mpjpe_cm}, {"mpjve_cm_s", m.mpjve_cm_s},
-                                   {"jitter", m.jitter},     {"ee_cm", m.ee_cm},       {"ms_median", m.ms_median},
-                                   {"ms_p99", m.ms_p99},     {"held_frames", m.held_frames}};
+    jm[setup.variants[v].label] = {{"mjae_deg", m.mjae_deg},     {"mpjpe_cm", m.mpjpe_cm},
+                                   {"mpjve_cm_s", m.mpjve_cm_s}, {"jitter", m.jitter},
+                                   {"ee_cm", m.ee_cm},           {"ms_median", m.ms_median},
+                                   {"ms_p99", m.ms_p99},         {"held_frames", m.held_frames}};
     if (!o.json)
       fmt::print("{:<14} {:>9.2f} {:>9.2f} {:>11.1f} {:>10.0f} {:>8.2f} {:>9.3f} {:>8.3f}\n", setup.variants[v].label,
                  m.mjae_deg, m.mpjpe_cm, m.mpjve_cm_s, m.jitter, m.ee_cm, m.ms_median, m.ms_p99);
@@ -210,13 +219,16 @@ void register_perf(CLI::App& app) {
 
   {
     auto o = std::make_shared<BuildDbOptions>();
-    auto* cmd = perf->add_subcommand("build-db", "Build a motion database (features, poses, k-NN index) from BVH clips.");
+    auto* cmd =
+        perf->add_subcommand("build-db", "Build a motion database (features, poses, k-NN index) from BVH clips.");
     cmd->add_option("--data", o->data, "Data folder (default: $TROUPE_DATA, else ../shared/data)");
-    cmd->add_option("--split", o->split, "Split file of held-out clips to leave out (default: splits/perf-default.txt)");
+    cmd->add_option("--split", o->split,
+                    "Split file of held-out clips to leave out (default: splits/perf-default.txt)");
     cmd->add_flag("--all", o->all, "Use every clip under mocap/, ignoring the split");
     cmd->add_option("--files", o->files, "Build from these BVH files instead of the data folder");
     cmd->add_option("--layout", o->layout, "Sensor layout JSON (default: pelvis, hands, ankles)");
-    cmd->add_option("--weights", o->weights, "Query metric weights c_p…c_e as p=…,q=…,v=…,w=…,a=…,e=…")->capture_default_str();
+    cmd->add_option("--weights", o->weights, "Query metric weights c_p…c_e as p=…,q=…,v=…,w=…,a=…,e=…")
+        ->capture_default_str();
     cmd->add_flag("--mirror", o->mirror, "Also add every clip mirrored left/right");
     add_knn_option(*cmd, o->knn);
     cmd->add_option("--out", o->out, "Database file to write")->required();
@@ -228,12 +240,15 @@ void register_perf(CLI::App& app) {
     auto o = std::make_shared<ReconstructOptions>();
     auto* cmd = perf->add_subcommand("reconstruct", "Reconstruct full-body motion from sensors and write BVH.");
     cmd->add_option("--db", o->db, "Motion database (troupe perf build-db)")->required();
-    cmd->add_option("--sensors", o->sensors, "Sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid); starts with the calibration hold");
-    cmd->add_option("--calibration-seconds", o->calibration_s, "Length of the calibration hold at the start of --sensors")
+    cmd->add_option("--sensors", o->sensors,
+                    "Sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid); starts with the calibration hold");
+    cmd->add_option("--calibration-seconds", o->calibration_s,
+                    "Length of the calibration hold at the start of --sensors")
         ->capture_default_str()
         ->check(above(0, 600, "a calibration hold in seconds"));
     cmd->add_option("--from-bvh", o->from_bvh, "Synthesise the sensors of a performer acting out this clip");
-    cmd->add_option("--sensors-out", o->sensors_out, "Where to write the synthesised sensors (default: OUT.sensors.csv)");
+    cmd->add_option("--sensors-out", o->sensors_out,
+                    "Where to write the synthesised sensors (default: OUT.sensors.csv)");
     cmd->add_option("--out", o->out, "Reconstructed BVH to write")->required();
     cmd->add_flag("--json", o->json, "Print a JSON summary (with errors against the clip for --from-bvh)");
     add_pipeline_options(*cmd, o->pipeline);
@@ -243,7 +258,8 @@ void register_perf(CLI::App& app) {
   }
   {
     auto o = std::make_shared<EvalOptions>();
-    auto* cmd = perf->add_subcommand("eval", "Evaluate every method on the held-out clips of a split (the protocol of docs/perf.md).");
+    auto* cmd = perf->add_subcommand(
+        "eval", "Evaluate every method on the held-out clips of a split (the protocol of docs/perf.md).");
     cmd->add_option("--data", o->data, "Data folder (default: $TROUPE_DATA, else ../shared/data)");
     cmd->add_option("--split", o->split, "Split file (default: splits/perf-default.txt)");
     cmd->add_option("--db", o->db, "Use this database (built without the split's clips) instead of building one");

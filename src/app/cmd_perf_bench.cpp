@@ -1,8 +1,8 @@
 // troupe perf bench [--json]: the speed table of the performance pipeline
 // on a database of all the shared motion capture. The measuring is
 // perf/bench.h; this file has the options and the printing.
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -46,15 +46,23 @@ void run_bench(const BenchOptions& o) {
   const perf::PipelineBenchResult r = perf::bench_pipeline(bo);
 
   if (o.json) {
-    nlohmann::json j{{"db_frames", r.db_frames},        {"db_clips", r.db_clips},
-                     {"db_bytes", r.db_bytes},          {"build_s", r.build_ms / 1000},
-                     {"load_s", r.load_ms / 1000},      {"knn", std::string(perf::to_string(r.knn))},
-                     {"knn_ms", r.knn_ms},              {"scan_ms", r.scan_ms},
-                     {"knn_speedup", r.scan_ms / r.knn_ms}, {"recall_at_8", r.recall_at_8},
-                     {"live_recall_at_8", r.live_recall_at_8}, {"live_queries_checked", r.live_queries_checked},
+    nlohmann::json j{{"db_frames", r.db_frames},
+                     {"db_clips", r.db_clips},
+                     {"db_bytes", r.db_bytes},
+                     {"build_s", r.build_ms / 1000},
+                     {"load_s", r.load_ms / 1000},
+                     {"knn", std::string(perf::to_string(r.knn))},
+                     {"knn_ms", r.knn_ms},
+                     {"scan_ms", r.scan_ms},
+                     {"knn_speedup", r.scan_ms / r.knn_ms},
+                     {"recall_at_8", r.recall_at_8},
+                     {"live_recall_at_8", r.live_recall_at_8},
+                     {"live_queries_checked", r.live_queries_checked},
                      {"held_out", o.held_out},
-                     {"model_fit_predict_ms", r.fit_predict_ms}, {"frames_timed", r.frame_ms.size()},
-                     {"ms_median", r.ms_median},        {"ms_p99", r.ms_p99},
+                     {"model_fit_predict_ms", r.fit_predict_ms},
+                     {"frames_timed", r.frame_ms.size()},
+                     {"ms_median", r.ms_median},
+                     {"ms_p99", r.ms_p99},
                      {"fps", r.fps}};
     fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
@@ -69,8 +77,10 @@ void run_bench(const BenchOptions& o) {
   fmt::print("  k-NN query, k=8 ({})     {:>10.4f} ms   recall@8 {:.4f} on noisy database rows\n",
              perf::to_string(r.knn), r.knn_ms, r.recall_at_8);
   fmt::print("  exact scan query           {:>10.4f} ms   ratio {:.1f}x\n", r.scan_ms, r.scan_ms / r.knn_ms);
-  fmt::print("  k-NN recall@8, live        {:>10.4f}      the pipeline's own queries ({} checked), previous neighbours as hints\n",
-             r.live_recall_at_8, r.live_queries_checked);
+  fmt::print(
+      "  k-NN recall@8, live        {:>10.4f}      the pipeline's own queries ({} checked), previous neighbours as "
+      "hints\n",
+      r.live_recall_at_8, r.live_queries_checked);
   fmt::print("  kcca fit + predict (m=16)  {:>10.4f} ms\n", r.fit_predict_ms);
   fmt::print("  per frame, median          {:>10.4f} ms   ({} frames of {} clips)\n", r.ms_median, r.frame_ms.size(),
              o.clips);
@@ -88,8 +98,9 @@ void register_perf_bench(CLI::App& perf) {
   cmd->add_option("--queries", o->queries, "k-NN queries to time")->capture_default_str();
   cmd->add_option("--clips", o->clips, "Clips whose synthesised performance is timed")->capture_default_str();
   cmd->add_option("--keep-db", o->db_out, "Keep the database built for the benchmark in this file");
-  cmd->add_flag("--held-out", o->held_out,
-                "Leave the split's clips out of the database and time performances of them (live queries off the database)");
+  cmd->add_flag(
+      "--held-out", o->held_out,
+      "Leave the split's clips out of the database and time performances of them (live queries off the database)");
   cmd->add_option("--split", o->split, "With --held-out: the split file (default: splits/perf-default.txt)");
   cmd->add_flag("--json", o->json, "Print one JSON object (db_frames, fps, ms_median, ms_p99, knn_speedup, ...)");
   cmd->footer("Example:\n  troupe perf bench");

@@ -1,8 +1,8 @@
 // troupe perf run: drive the pipeline from a sensor stream as a live session
 // would, frame by frame, optionally paced at the capture rate, with live fps
 // and latency.
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -14,11 +14,11 @@
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
-#include "base/clock.h"
-#include "base/stats.h"
 #include "app/perf_cli.h"
-#include "motion/bvh.h"
+#include "base/clock.h"
 #include "base/error.h"
+#include "base/stats.h"
+#include "motion/bvh.h"
 #include "perf/evaluation.h"
 #include "perf/motion_database.h"
 #include "perf/pipeline.h"
@@ -61,13 +61,14 @@ struct LiveStatus {
   void maybe_print(Clock::time_point now, int frame, int frames, int held, bool json) {
     const double span = std::chrono::duration<double>(now - window_start).count();
     if (span < 1.0 || json) return;
-    const std::string line =
-        fmt::format("frame {}/{}  {:.1f} fps  pipeline {:.3f} ms  latency mean {:.3f} ms, max {:.3f} ms{}", frame,
-                    frames, window_frames / span, window_frames ? window_pipeline_ms / window_frames : 0.0,
-                    window_frames ? window_sum_ms / window_frames : 0.0, window_max_ms,
-                    held ? fmt::format("  held {}", held) : "");
-    if (is_terminal_stderr()) progress_line(line);
-    else fmt::print(stderr, "{}\n", line);
+    const std::string line = fmt::format(
+        "frame {}/{}  {:.1f} fps  pipeline {:.3f} ms  latency mean {:.3f} ms, max {:.3f} ms{}", frame, frames,
+        window_frames / span, window_frames ? window_pipeline_ms / window_frames : 0.0,
+        window_frames ? window_sum_ms / window_frames : 0.0, window_max_ms, held ? fmt::format("  held {}", held) : "");
+    if (is_terminal_stderr())
+      progress_line(line);
+    else
+      fmt::print(stderr, "{}\n", line);
     window_start = now;
     window_frames = 0;
     window_sum_ms = window_max_ms = window_pipeline_ms = 0;
@@ -105,7 +106,8 @@ void run_perf_run(const RunOptions& o) {
     Clock::time_point arrival = Clock::now();
     if (o.realtime) {
       const double at_s = (stream.times[static_cast<std::size_t>(f)] - t0) / o.speed;
-      const Clock::time_point due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(at_s));
+      const Clock::time_point due =
+          start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(at_s));
       std::this_thread::sleep_until(due);
       arrival = due;
     }
@@ -131,19 +133,28 @@ void run_perf_run(const RunOptions& o) {
                worst = latency_ms.empty() ? 0 : *std::max_element(latency_ms.begin(), latency_ms.end());
   const double pipe_med = percentile(pipeline_ms, 0.5), pipe_p99 = percentile(pipeline_ms, 0.99);
   if (o.json) {
-    nlohmann::json j{{"frames", frames},         {"capture_fps", 1.0 / dt_mean}, {"realtime", o.realtime},
-                     {"fps", fps},               {"wall_s", wall_s},             {"latency_ms_median", med},
-                     {"latency_ms_p99", p99},    {"latency_ms_max", worst},      {"late_frames", late_frames},
-                     {"held_frames", held},      {"method", std::string(perf::to_string(o.pipeline.method))},
-                     {"pipeline_ms_median", pipe_med}, {"pipeline_ms_p99", pipe_p99}};
+    nlohmann::json j{{"frames", frames},
+                     {"capture_fps", 1.0 / dt_mean},
+                     {"realtime", o.realtime},
+                     {"fps", fps},
+                     {"wall_s", wall_s},
+                     {"latency_ms_median", med},
+                     {"latency_ms_p99", p99},
+                     {"latency_ms_max", worst},
+                     {"late_frames", late_frames},
+                     {"held_frames", held},
+                     {"method", std::string(perf::to_string(o.pipeline.method))},
+                     {"pipeline_ms_median", pipe_med},
+                     {"pipeline_ms_p99", pipe_p99}};
     if (!o.out.empty()) j["out"] = o.out;
     fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
-  fmt::print("{} frames in {:.2f} s: {:.1f} fps{}; pipeline median {:.3f} ms, p99 {:.3f} ms; latency median {:.3f} ms, "
-             "p99 {:.3f} ms, max {:.3f} ms",
-             frames, wall_s, fps, o.realtime ? fmt::format(" (capture rate {:.1f})", o.speed / dt_mean) : "", pipe_med,
-             pipe_p99, med, p99, worst);
+  fmt::print(
+      "{} frames in {:.2f} s: {:.1f} fps{}; pipeline median {:.3f} ms, p99 {:.3f} ms; latency median {:.3f} ms, "
+      "p99 {:.3f} ms, max {:.3f} ms",
+      frames, wall_s, fps, o.realtime ? fmt::format(" (capture rate {:.1f})", o.speed / dt_mean) : "", pipe_med,
+      pipe_p99, med, p99, worst);
   if (o.realtime) fmt::print("; {} frames later than one frame period", late_frames);
   if (held) fmt::print("; {} frames held for missing sensors", held);
   fmt::print("\n");
@@ -154,21 +165,25 @@ void run_perf_run(const RunOptions& o) {
 
 void register_perf_run(CLI::App& perf) {
   auto o = std::make_shared<RunOptions>();
-  auto* cmd = perf.add_subcommand("run", "Drive the pipeline from a sensor stream like a live session, with fps and latency.");
+  auto* cmd =
+      perf.add_subcommand("run", "Drive the pipeline from a sensor stream like a live session, with fps and latency.");
   cmd->add_option("--db", o->db, "Motion database (troupe perf build-db)")->required();
-  cmd->add_option("--sensors", o->sensors, "Sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid); starts with the calibration hold")
+  cmd->add_option("--sensors", o->sensors,
+                  "Sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid); starts with the calibration hold")
       ->required();
   cmd->add_option("--calibration-seconds", o->calibration_s, "Length of the calibration hold at the start")
       ->capture_default_str()
       ->check(above(0, 600, "a calibration hold in seconds"));
   cmd->add_flag("--realtime", o->realtime, "Deliver frames at their capture times (else as fast as possible)");
-  cmd->add_option("--speed", o->speed, "With --realtime: play the stream this many times faster")->capture_default_str();
+  cmd->add_option("--speed", o->speed, "With --realtime: play the stream this many times faster")
+      ->capture_default_str();
   cmd->add_option("--out", o->out, "Also write the poses as BVH");
   cmd->add_flag("--json", o->json, "Print a JSON summary (no live line)");
   add_pipeline_options(*cmd, o->pipeline);
   cmd->footer(
       "Latency is the time from a frame's arrival (its capture time, when paced) to its pose.\n"
-      "Example:\n  troupe perf reconstruct --db perf.db --from-bvh walk.bvh --out walk.bvh   # writes walk.sensors.csv\n"
+      "Example:\n  troupe perf reconstruct --db perf.db --from-bvh walk.bvh --out walk.bvh   # writes "
+      "walk.sensors.csv\n"
       "  troupe perf run --db perf.db --sensors walk.sensors.csv --realtime");
   cmd->callback([o] { run_perf_run(*o); });
 }

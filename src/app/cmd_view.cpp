@@ -15,7 +15,8 @@ void register_view(CLI::App& app) {
   auto o = std::make_shared<gui::ViewerAppOptions>();
   o->files.performer = default_performer();
   auto* cmd = app.add_subcommand(
-      "view", "The performance viewer: the reconstruction beside the ground truth in 3D, sensors, timeline, live numbers.");
+      "view",
+      "The performance viewer: the reconstruction beside the ground truth in 3D, sensors, timeline, live numbers.");
   cmd->add_option("--db", o->files.db, "Motion database (troupe perf build-db)")->required();
   cmd->add_option("--from-bvh", o->files.from_bvh,
                   "Synthesise the sensors of a performer acting out this clip; the clip is the ground truth "
@@ -23,8 +24,10 @@ void register_view(CLI::App& app) {
   cmd->add_option("--sensors", o->files.sensors,
                   "Recorded sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid) starting with the calibration "
                   "hold; no ground truth");
-  cmd->add_option("--data", o->files.data, "Data folder for a relative --from-bvh (default: $TROUPE_DATA, else ../shared/data)");
-  cmd->add_option("--calibration-seconds", o->files.calibration_s, "Length of the calibration hold at the start of --sensors")
+  cmd->add_option("--data", o->files.data,
+                  "Data folder for a relative --from-bvh (default: $TROUPE_DATA, else ../shared/data)");
+  cmd->add_option("--calibration-seconds", o->files.calibration_s,
+                  "Length of the calibration hold at the start of --sensors")
       ->capture_default_str()
       ->check(above(0, 600, "a calibration hold in seconds"));
   cmd->add_option("--frame", o->frame, "Frame to start at, 0-based, counted after the calibration hold")
@@ -32,15 +35,21 @@ void register_view(CLI::App& app) {
       ->check(between(0, 1e9, "a frame index"));
   cmd->add_option("--script", o->script,
                   "View script to play, one event a frame: a JSON list of {\"frame\": F}, {\"method\": M}, "
-                  "{\"orbit\": [yaw_deg, pitch_deg]}, {\"zoom\": factor (> 1: closer)}, {\"frames\": N}, {\"screenshot\": \"f.png\"}, "
+                  "{\"orbit\": [yaw_deg, pitch_deg]}, {\"zoom\": factor (> 1: closer)}, {\"frames\": N}, "
+                  "{\"screenshot\": \"f.png\"}, "
                   "{\"play\": true}; closes after it");
   cmd->add_option("--screenshot", o->screenshot, "PNG of the window when the run ends (the run then ends by itself)");
   cmd->add_option("--frames", o->frames, "Close after this many drawn frames (after the script, if any)")
       ->check(between(0, 1e7, "a number of frames"));
-  cmd->add_flag("--bench", o->bench,
-                "Print a table at the end: frames drawn, frame time and pipeline latency (median, 95th percentile), renderer");
-  cmd->add_option("--width", o->width, "Window width, pixels")->capture_default_str()->check(between(320, 8192, "a width in pixels"));
-  cmd->add_option("--height", o->height, "Window height, pixels")->capture_default_str()->check(between(240, 8192, "a height in pixels"));
+  cmd->add_flag(
+      "--bench", o->bench,
+      "Print a table at the end: frames drawn, frame time and pipeline latency (median, 95th percentile), renderer");
+  cmd->add_option("--width", o->width, "Window width, pixels")
+      ->capture_default_str()
+      ->check(between(320, 8192, "a width in pixels"));
+  cmd->add_option("--height", o->height, "Window height, pixels")
+      ->capture_default_str()
+      ->check(between(240, 8192, "a height in pixels"));
   add_pipeline_options(*cmd, o->files.pipeline);
   add_performer_options(*cmd, o->files.performer);
   cmd->footer(
@@ -55,7 +64,8 @@ void register_view(CLI::App& app) {
       "  troupe view --db perf.db --sensors take.sensors.csv\n"
       "  xvfb-run -a troupe view --db perf.db --from-bvh walk.bvh --frame 60 --frames 3 --screenshot view.png --bench\n"
       "  xvfb-run -a troupe view --db perf.db --from-bvh walk.bvh --script view.json   # e.g. [{\"frame\": 40},\n"
-      "      {\"orbit\": [90, 10]}, {\"zoom\": 1.5}, {\"method\": \"ik\"}, {\"frames\": 2}, {\"screenshot\": \"ik.png\"}]");
+      "      {\"orbit\": [90, 10]}, {\"zoom\": 1.5}, {\"method\": \"ik\"}, {\"frames\": 2}, {\"screenshot\": "
+      "\"ik.png\"}]");
   cmd->callback([o] {
     const int code = gui::run_perf_viewer(*o);
     if (code != 0) std::exit(code);

@@ -1,6 +1,6 @@
 // troupe: full-body character animation from low-dimensional input.
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <exception>
 

@@ -24,7 +24,7 @@ class ParseError : public Error {
         detail_(std::move(what_expected)) {}
 
   const std::string& file() const { return file_; }
-  long line() const { return line_; }      // 1-based; 0 when not tied to a line
+  long line() const { return line_; }  // 1-based; 0 when not tied to a line
   const std::string& detail() const { return detail_; }
 
  private:

@@ -223,8 +223,10 @@ long too_deep_line(std::string_view t) {
       ++line;
     } else if (c == '"') {
       for (++p; p < t.size() && t[p] != '"'; ++p) {
-        if (t[p] == '\\') ++p;
-        else if (t[p] == '\n') ++line;
+        if (t[p] == '\\')
+          ++p;
+        else if (t[p] == '\n')
+          ++line;
       }
     } else if (c == '{' || c == '[') {
       if (++depth > kMaxJsonDepth) return line;
@@ -241,8 +243,9 @@ long json_line_of(std::string_view text, std::string_view where) { return line_o
 
 json parse_json_strict(std::string_view text, const std::string& name) {
   if (const long line = too_deep_line(text); line > 0)
-    throw base::ParseError(name, line, "arrays and objects nested deeper than " + std::to_string(kMaxJsonDepth) +
-                                           " levels (expected at most " + std::to_string(kMaxJsonDepth) + ")");
+    throw base::ParseError(name, line,
+                           "arrays and objects nested deeper than " + std::to_string(kMaxJsonDepth) +
+                               " levels (expected at most " + std::to_string(kMaxJsonDepth) + ")");
   json doc;
   DomBuilder sax(doc);
   if (!json::sax_parse(text, &sax)) {

@@ -22,9 +22,12 @@ using base::ms_since;
 int thesis_cage_vertices(GeneratedKind k) {
   switch (k) {
     case GeneratedKind::table_4_2_a:
-    case GeneratedKind::table_4_2_b: return 15;
-    case GeneratedKind::table_4_2_c: return 30;
-    default: return 40;
+    case GeneratedKind::table_4_2_b:
+      return 15;
+    case GeneratedKind::table_4_2_c:
+      return 30;
+    default:
+      return 40;
   }
 }
 

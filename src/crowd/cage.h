@@ -16,10 +16,10 @@
 namespace troupe::crowd {
 
 struct CageMesh {
-  std::vector<Vec2> vertices;                // #N rest positions: #m boundary (CCW) then interior
-  int boundary_count = 0;                    // #m
-  std::vector<std::array<int, 3>> triangles; // #T counter-clockwise triangles (vertex indices)
-  std::vector<std::array<int, 2>> edges;     // #E unique triangle edges (i < j), boundary and interior
+  std::vector<Vec2> vertices;                 // #N rest positions: #m boundary (CCW) then interior
+  int boundary_count = 0;                     // #m
+  std::vector<std::array<int, 3>> triangles;  // #T counter-clockwise triangles (vertex indices)
+  std::vector<std::array<int, 2>> edges;      // #E unique triangle edges (i < j), boundary and interior
 };
 
 struct TriangulateOptions {

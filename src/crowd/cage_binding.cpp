@@ -42,7 +42,8 @@ CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOpti
   b.rest = shape.boundary;
   const int m = b.boundary_count();
   double x0 = b.rest[0].x, x1 = x0, y0 = b.rest[0].y, y1 = y0;
-  for (const Vec2& v : b.rest) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+  for (const Vec2& v : b.rest)
+    x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
 
   const int nc = static_cast<int>(scene.characters.size());
   std::vector<int> rows_of_track;  // time cages: the row of each character
@@ -54,7 +55,8 @@ CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOpti
       for (int r = 0; r < nc; ++r) rows_of_track[scene.track_order[r]] = r;
   }
   b.char_offset.assign(static_cast<std::size_t>(nc) + 1, 0);
-  for (int c = 0; c < nc; ++c) b.char_offset[c + 1] = b.char_offset[c] + static_cast<long long>(scene.characters[c].path.size());
+  for (int c = 0; c < nc; ++c)
+    b.char_offset[c + 1] = b.char_offset[c] + static_cast<long long>(scene.characters[c].path.size());
   b.row_of.assign(static_cast<std::size_t>(b.char_offset[nc]), -1);
 
   for (int c = 0; c < nc; ++c) {
@@ -63,8 +65,8 @@ CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOpti
     std::vector<char> inside(static_cast<std::size_t>(n), 0);
     bool any = false;
     for (int k = 0; k < n; ++k) {
-      const Vec2 p = shape.domain == CageDomain::space ? ch.path[k]
-                                                       : Vec2{ch.time[k], static_cast<double>(rows_of_track[c])};
+      const Vec2 p =
+          shape.domain == CageDomain::space ? ch.path[k] : Vec2{ch.time[k], static_cast<double>(rows_of_track[c])};
       if (p.x < x0 || p.x > x1 || p.y < y0 || p.y > y1) continue;
       inside[k] = point_in_polygon(b.rest, p);
       any = any || inside[k];
@@ -164,7 +166,8 @@ std::vector<Vec2*> cage_point_slots(const CageBinding& b, Scene& scene) {
   if (b.domain != CageDomain::space) throw base::Error("cage: point slots are for space cages");
   std::vector<Vec2*> slots(b.points.size());
   for (std::size_t r = 0; r < b.points.size(); ++r)
-    slots[r] = &scene.characters[static_cast<std::size_t>(b.points[r].character)].path[static_cast<std::size_t>(b.points[r].index)];
+    slots[r] = &scene.characters[static_cast<std::size_t>(b.points[r].character)]
+                    .path[static_cast<std::size_t>(b.points[r].index)];
   return slots;
 }
 
@@ -182,10 +185,10 @@ void apply_cage_displacements(const CageBinding& b, const std::vector<Vec2>& d, 
       };
       if (!std::isfinite(t) || (p.index > 0 && !(t > at(p.index - 1))))
         throw base::Error("time cage: character " + std::to_string(p.character) + " (id " + std::to_string(c.id) +
-                            "): time would stop increasing at point " + std::to_string(p.index));
+                          "): time would stop increasing at point " + std::to_string(p.index));
       if (p.index + 1 < static_cast<int>(c.time.size()) && !(at(p.index + 1) > t))
         throw base::Error("time cage: character " + std::to_string(p.character) + " (id " + std::to_string(c.id) +
-                            "): time would stop increasing at point " + std::to_string(p.index + 1));
+                          "): time would stop increasing at point " + std::to_string(p.index + 1));
     }
     for (std::size_t r = 0; r < b.points.size(); ++r)
       scene.characters[b.points[r].character].time[b.points[r].index] = b.base[r].x + d[r].x;

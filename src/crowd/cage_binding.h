@@ -25,13 +25,13 @@ struct BindOptions {
 
 struct CageBinding {
   CageDomain domain = CageDomain::space;
-  std::vector<Vec2> rest;          // #m boundary vertices at bind time (space: metres; time: (s, row))
-  std::vector<PointRef> points;    // #E enclosed points, by character then index
-  std::vector<Vec2> base;          // #E their positions at bind time (time cages: (t, row))
-  std::vector<double> gamma;       // #E padding blend in [0, 1]
-  std::vector<float> weights;      // #E × #m row-major: γ_k λ_ki
+  std::vector<Vec2> rest;              // #m boundary vertices at bind time (space: metres; time: (s, row))
+  std::vector<PointRef> points;        // #E enclosed points, by character then index
+  std::vector<Vec2> base;              // #E their positions at bind time (time cages: (t, row))
+  std::vector<double> gamma;           // #E padding blend in [0, 1]
+  std::vector<float> weights;          // #E × #m row-major: γ_k λ_ki
   std::vector<long long> char_offset;  // #C + 1 offsets into row_of
-  std::vector<int> row_of;         // #P: row in `points` of each scene path point, −1 when not enclosed
+  std::vector<int> row_of;             // #P: row in `points` of each scene path point, −1 when not enclosed
 
   int boundary_count() const { return static_cast<int>(rest.size()); }
   int enclosed() const { return static_cast<int>(points.size()); }
@@ -54,8 +54,8 @@ CageBinding bind_cage(const Scene& scene, const CageShape& shape, const BindOpti
 // allocates nothing, for any cage size.
 struct CageDeformJob {
   const CageBinding* binding = nullptr;
-  std::span<const Vec2> deformed;   // input: #m new boundary positions (finite)
-  std::span<Vec2> out;              // output: #E displacements
+  std::span<const Vec2> deformed;  // input: #m new boundary positions (finite)
+  std::span<Vec2> out;             // output: #E displacements
   int threads = 0;
   // Optional (space cages): also write base + displacement straight into
   // these path points (#E, row order; cage_point_slots), in the same pass.

@@ -61,8 +61,10 @@ std::optional<std::vector<Vec2>> time_band(const Scene& scene, const CageBinding
   // Counter-clockwise (time to the right, rows up): up the right ends,
   // down the left ends.
   std::vector<Vec2> poly;
-  for (std::size_t k = 0; k < spans.size(); ++k) poly.push_back({spans[k].hi, lower(k)}), poly.push_back({spans[k].hi, upper(k)});
-  for (std::size_t k = spans.size(); k-- > 0;) poly.push_back({spans[k].lo, upper(k)}), poly.push_back({spans[k].lo, lower(k)});
+  for (std::size_t k = 0; k < spans.size(); ++k)
+    poly.push_back({spans[k].hi, lower(k)}), poly.push_back({spans[k].hi, upper(k)});
+  for (std::size_t k = spans.size(); k-- > 0;)
+    poly.push_back({spans[k].lo, upper(k)}), poly.push_back({spans[k].lo, lower(k)});
   poly = clean(poly);
   if (poly.size() < 3 || !first_self_intersection(poly).none() || !(signed_area2(poly) > 0)) return std::nullopt;
   return poly;

@@ -13,14 +13,15 @@ namespace {
 
 // Where the polyline meets the polygon boundary.
 struct Crossing {
-  double along = 0;   // polyline parameter: segment index + t
-  double at = 0;      // boundary parameter: edge index + u, in [0, #V)
+  double along = 0;  // polyline parameter: segment index + t
+  double at = 0;     // boundary parameter: edge index + u, in [0, #V)
   Vec2 pos;
 };
 
 double extent_of(const std::vector<Vec2>& poly) {
   double x0 = poly[0].x, x1 = x0, y0 = poly[0].y, y1 = y0;
-  for (const Vec2& v : poly) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+  for (const Vec2& v : poly)
+    x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
   return std::max({x1 - x0, y1 - y0, 1e-300});
 }
 
@@ -43,8 +44,10 @@ std::vector<Crossing> crossings(const std::vector<Vec2>& poly, const std::vector
       if (t < -slack || t > 1 + slack || u < -slack || u > 1 + slack) continue;
       Crossing c{s + std::clamp(t, 0.0, 1.0), e + std::clamp(u, 0.0, 1.0), a + std::clamp(u, 0.0, 1.0) * d};
       const double len = norm(d);
-      if (std::clamp(u, 0.0, 1.0) * len < tol) c.at = e, c.pos = poly[e];
-      else if ((1 - std::clamp(u, 0.0, 1.0)) * len < tol) c.at = (e + 1) % n, c.pos = poly[(e + 1) % n];
+      if (std::clamp(u, 0.0, 1.0) * len < tol)
+        c.at = e, c.pos = poly[e];
+      else if ((1 - std::clamp(u, 0.0, 1.0)) * len < tol)
+        c.at = (e + 1) % n, c.pos = poly[(e + 1) % n];
       if (c.at >= n) c.at -= n;
       out.push_back(c);
     }
@@ -101,7 +104,7 @@ std::string cage_name(int k) { return "cage " + std::to_string(k); }
 void check_index(const Scene& scene, int k, const char* op) {
   if (k < 0 || k >= static_cast<int>(scene.cages.size()))
     throw base::Error(std::string(op) + ": no " + cage_name(k) + " (the scene has " +
-                        std::to_string(scene.cages.size()) + (scene.cages.size() == 1 ? " cage)" : " cages)"));
+                      std::to_string(scene.cages.size()) + (scene.cages.size() == 1 ? " cage)" : " cages)"));
 }
 
 // The points a scene cage encloses (as bind_cage finds them).
@@ -134,7 +137,8 @@ std::vector<PointRef> lasso_selection(const Scene& scene, const std::vector<Vec2
 
 double distance_to_polyline(const std::vector<Vec2>& line, Vec2 p) {
   double best = norm(p - line[0]);
-  for (std::size_t k = 0; k + 1 < line.size(); ++k) best = std::min(best, norm(p - closest_on_segment(line[k], line[k + 1], p)));
+  for (std::size_t k = 0; k + 1 < line.size(); ++k)
+    best = std::min(best, norm(p - closest_on_segment(line[k], line[k + 1], p)));
   return best;
 }
 
@@ -165,11 +169,11 @@ std::array<std::vector<Vec2>, 2> split_polygon(const std::vector<Vec2>& polygon,
     }
   }
   if (chords == 0)
-    throw base::Error("cut: the polyline does not cross the cage (it meets its boundary " +
-                        std::to_string(cs.size()) + (cs.size() == 1 ? " time)" : " times)"));
+    throw base::Error("cut: the polyline does not cross the cage (it meets its boundary " + std::to_string(cs.size()) +
+                      (cs.size() == 1 ? " time)" : " times)"));
   if (chords > 1)
     throw base::Error("cut: the polyline crosses the cage " + std::to_string(chords) +
-                        " times; it must enter and leave it once");
+                      " times; it must enter and leave it once");
   const Crossing A = cs[first], B = cs[first + 1];
   if (norm(A.pos - B.pos) < tol) throw base::Error("cut: the seam starts and ends at the same point");
   std::vector<Vec2> seam{A.pos};
@@ -182,17 +186,17 @@ std::array<std::vector<Vec2>, 2> split_polygon(const std::vector<Vec2>& polygon,
   seam.push_back(B.pos);
 
   std::array<std::vector<Vec2>, 2> side;
-  side[0] = seam;                                   // A … B, then the boundary B → A
+  side[0] = seam;  // A … B, then the boundary B → A
   walk(poly, B.at, A.at, side[0]);
-  side[1].assign(seam.rbegin(), seam.rend());       // B … A, then the boundary A → B
+  side[1].assign(seam.rbegin(), seam.rend());  // B … A, then the boundary A → B
   walk(poly, A.at, B.at, side[1]);
   for (int s = 0; s < 2; ++s) {
     const char* name = s == 0 ? "left" : "right";
     if (side[s].size() < 3 || !first_self_intersection(side[s]).none() ||
         !(signed_area2(side[s]) > 1e-12 * size * size))
       throw base::Error(std::string("cut: the side on the polyline's ") + name +
-                          " is not a simple polygon (the polyline runs along the cage's boundary or crosses itself "
-                          "inside it)");
+                        " is not a simple polygon (the polyline runs along the cage's boundary or crosses itself "
+                        "inside it)");
   }
   return side;
 }
@@ -242,13 +246,14 @@ std::array<int, 2> cut_cage(Scene& scene, int k, const std::vector<Vec2>& polyli
     }
     ok = clean(side);
   }
-  if (!ok) throw base::Error("cut: " + cage_name(k) + ": the seam passes through path points and cannot be moved off them");
+  if (!ok)
+    throw base::Error("cut: " + cage_name(k) + ": the seam passes through path points and cannot be moved off them");
   for (int s = 0; s < 2; ++s) {
     bool any = false;
     for (const Vec2& p : pos) any = any || point_in_polygon(side[s], p);
     if (!any)
       throw base::Error("cut: " + cage_name(k) + ": the side on the polyline's " + (s == 0 ? "left" : "right") +
-                          " encloses no path point");
+                        " encloses no path point");
   }
   const CageDomain domain = cage.domain;
   scene.cages.reserve(scene.cages.size() + 1);  // the only step that can throw, before any change
@@ -264,8 +269,8 @@ int merge_cages(Scene& scene, int a, int b, const HullOptions& hull) {
   const CageDomain domain = scene.cages[a].domain;
   if (scene.cages[b].domain != domain)
     throw base::Error("merge: " + cage_name(a) + " is a " + (domain == CageDomain::space ? "space" : "time") +
-                        " cage and " + cage_name(b) + " a " + (domain == CageDomain::space ? "time" : "space") +
-                        " cage; only cages of the same domain merge");
+                      " cage and " + cage_name(b) + " a " + (domain == CageDomain::space ? "time" : "space") +
+                      " cage; only cages of the same domain merge");
   const std::vector<PointRef> all = sorted_union(enclosed(scene, a, "merge"), enclosed(scene, b, "merge"));
   CageShape merged;
   try {
@@ -306,8 +311,7 @@ int crop_cage(Scene& scene, int k, const std::vector<Vec2>& lasso, const HullOpt
   };
   std::sort(cut.begin(), cut.end(), less);
   std::vector<PointRef> keep, removed;
-  for (const PointRef& p : have)
-    (std::binary_search(cut.begin(), cut.end(), p, less) ? removed : keep).push_back(p);
+  for (const PointRef& p : have) (std::binary_search(cut.begin(), cut.end(), p, less) ? removed : keep).push_back(p);
   if (removed.empty()) throw base::Error(op + ": the lasso selects none of the cage's path points");
   if (keep.empty()) throw base::Error(op + ": the lasso selects every path point of the cage (delete it instead)");
   const std::vector<Vec2> gone = plane_positions(scene, removed, domain);

@@ -23,8 +23,7 @@ using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predi
 std::string pt(Vec2 p) { return "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ")"; }
 
 void check_polygon(const std::vector<Vec2>& b) {
-  if (b.size() < 3)
-    throw base::Error("cage: " + std::to_string(b.size()) + " boundary vertices, expected at least 3");
+  if (b.size() < 3) throw base::Error("cage: " + std::to_string(b.size()) + " boundary vertices, expected at least 3");
   for (std::size_t k = 0; k < b.size(); ++k)
     if (!std::isfinite(b[k].x) || !std::isfinite(b[k].y))
       throw base::Error("cage: boundary vertex " + std::to_string(k) + " is not finite " + pt(b[k]));
@@ -32,9 +31,9 @@ void check_polygon(const std::vector<Vec2>& b) {
   if (!x.none()) {
     if (x.first == x.second)
       throw base::Error("cage: boundary vertices " + std::to_string(x.first) + " and " +
-                          std::to_string((x.first + 1) % b.size()) + " coincide at " + pt(b[x.first]));
+                        std::to_string((x.first + 1) % b.size()) + " coincide at " + pt(b[x.first]));
     throw base::Error("cage: boundary edges " + std::to_string(x.first) + " and " + std::to_string(x.second) +
-                        " intersect (the polygon is not simple)");
+                      " intersect (the polygon is not simple)");
   }
   if (!(std::abs(signed_area2(b)) > 1e-12)) throw base::Error("cage: the boundary encloses no area");
 }
@@ -42,7 +41,8 @@ void check_polygon(const std::vector<Vec2>& b) {
 // Interior grid points at least spacing/2 from the boundary.
 std::vector<Vec2> interior_grid(const std::vector<Vec2>& b, double spacing) {
   double x0 = b[0].x, x1 = b[0].x, y0 = b[0].y, y1 = b[0].y;
-  for (const Vec2& p : b) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  for (const Vec2& p : b)
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
   std::vector<Vec2> out;
   const int nx = static_cast<int>(std::floor((x1 - x0) / spacing));
   const int ny = static_cast<int>(std::floor((y1 - y0) / spacing));
@@ -93,7 +93,7 @@ CageMesh triangulate_cage(const std::vector<Vec2>& boundary_in, const Triangulat
     handles[k] = cdt.insert(K::Point_2(mesh.vertices[k].x, mesh.vertices[k].y));
     if (cdt.number_of_vertices() == before)
       throw base::Error("cage: vertex " + std::to_string(k) + " coincides with vertex " +
-                          std::to_string(handles[k]->info()));
+                        std::to_string(handles[k]->info()));
     handles[k]->info() = static_cast<int>(k);
   }
   for (int k = 0; k < m; ++k) cdt.insert_constraint(handles[k], handles[(k + 1) % m]);

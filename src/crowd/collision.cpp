@@ -6,8 +6,8 @@
 #include <limits>
 #include <string>
 
-#include "crowd/polygon.h"
 #include "base/error.h"
+#include "crowd/polygon.h"
 
 namespace troupe::crowd {
 namespace {
@@ -15,7 +15,7 @@ namespace {
 void check_radius(double r, const char* what) {
   if (!(r > 0) || !std::isfinite(r))
     throw base::Error(std::string(what) + ": collision radius r must be a positive finite number of metres, got " +
-                        std::to_string(r));
+                      std::to_string(r));
 }
 
 long long floor_div(long long a, long long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
@@ -272,8 +272,9 @@ std::vector<Collision> detect_collisions(const Scene& scene, const DetectOptions
   std::vector<Collision> out;
   int f0 = 0, f1 = 0;
   if (scene.characters.size() < 2 || !frame_range(scene, f0, f1)) return out;
-  const int step = o.step_frames > 0 ? o.step_frames
-                                     : std::max(1, static_cast<int>(std::lround(std::isfinite(scene.fps) ? scene.fps : 1)));
+  const int step = o.step_frames > 0
+                       ? o.step_frames
+                       : std::max(1, static_cast<int>(std::lround(std::isfinite(scene.fps) ? scene.fps : 1)));
   std::vector<WindowPart> parts;
   std::vector<CellEntry> cells;
   std::vector<double> extents;
@@ -292,7 +293,7 @@ Collision closest_approach(const Scene& scene, int a, int b, int frame0, int fra
   const int nc = static_cast<int>(scene.characters.size());
   if (a < 0 || b < 0 || a >= nc || b >= nc)
     throw base::Error("closest approach: character " + std::to_string(a < 0 || a >= nc ? a : b) +
-                        " does not exist (the scene has " + std::to_string(nc) + ")");
+                      " does not exist (the scene has " + std::to_string(nc) + ")");
   const Character& ca = scene.characters[static_cast<std::size_t>(a)];
   const Character& cb = scene.characters[static_cast<std::size_t>(b)];
   const int s = std::max({frame0, first_frame(ca), first_frame(cb)});
@@ -314,7 +315,8 @@ long long count_collisions(const Scene& scene, double radius, bool per_frame) {
   const std::vector<Collision> cs = detect_collisions(scene, {radius, 0});
   long long runs = 0;
   for (std::size_t k = 0; k < cs.size(); ++k) {
-    const bool continues = k > 0 && cs[k].a == cs[k - 1].a && cs[k].b == cs[k - 1].b && cs[k].frame0 <= cs[k - 1].frame1;
+    const bool continues =
+        k > 0 && cs[k].a == cs[k - 1].a && cs[k].b == cs[k - 1].b && cs[k].frame0 <= cs[k - 1].frame1;
     if (!continues) ++runs;
   }
   return runs;

@@ -37,8 +37,8 @@ struct Collision {
 };
 
 struct DetectOptions {
-  double radius = 0.5;    // r, metres (> 0, finite)
-  int step_frames = 0;    // subsampling step in scene frames (≥ 1); 0 = 1 s (round(fps), at least 1)
+  double radius = 0.5;  // r, metres (> 0, finite)
+  int step_frames = 0;  // subsampling step in scene frames (≥ 1); 0 = 1 s (round(fps), at least 1)
 };
 
 // Every colliding segment pair, sorted by (a, b, frame0). Throws

@@ -1,21 +1,21 @@
 #include "crowd/collision_avoidance.h"
-#include "base/math.h"
 #include "base/clock.h"
+#include "base/math.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/cage_binding.h"
 #include "crowd/collision.h"
 #include "crowd/obstacle_push.h"
 #include "crowd/polygon.h"
-#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -36,8 +36,7 @@ void check(const CollisionOptions& o) {
   require(o.detection_margin >= 0 && o.detection_margin < 1, "detection margin must be in [0, 1)", o.detection_margin);
   require(o.push_fraction > 0 && finite(o.push_fraction), "push fraction must be positive", o.push_fraction);
   require(o.window_s > 0 && finite(o.window_s), "window must be positive seconds", o.window_s);
-  require(o.min_window_s > 0 && o.min_window_s <= o.window_s, "minimum window must be in (0, window]",
-          o.min_window_s);
+  require(o.min_window_s > 0 && o.min_window_s <= o.window_s, "minimum window must be in (0, window]", o.min_window_s);
   require(o.neighbour_extent_m >= 0 && finite(o.neighbour_extent_m), "neighbour extent must be ≥ 0 metres",
           o.neighbour_extent_m);
   require(o.min_neighbour_extent_m >= 0 && o.min_neighbour_extent_m <= o.neighbour_extent_m,
@@ -154,7 +153,7 @@ struct Workspace {
   std::vector<char> taken;
   std::vector<int> members;
   std::vector<std::vector<int>> partners;  // #C: characters tied to each by spatial interactions
-  std::vector<char> grouped;                // #members: moves as a walking-together group (mark_groups)
+  std::vector<char> grouped;               // #members: moves as a walking-together group (mark_groups)
 };
 
 // The padding blend of the enclosed points, in time along each path: a
@@ -255,7 +254,8 @@ void translate_cage(Scene& scene, const std::vector<int>& members, int f, Vec2 m
     if (w.grouped[static_cast<std::size_t>(p.character)]) continue;
     Character& ch = scene.characters[static_cast<std::size_t>(members[static_cast<std::size_t>(p.character)])];
     const Character& pc = part.characters[static_cast<std::size_t>(p.character)];
-    ch.path[static_cast<std::size_t>(pc.start_frame - ch.start_frame + p.index)] = pc.path[static_cast<std::size_t>(p.index)];
+    ch.path[static_cast<std::size_t>(pc.start_frame - ch.start_frame + p.index)] =
+        pc.path[static_cast<std::size_t>(p.index)];
   }
   for (std::size_t k = 0; k < members.size(); ++k) {
     if (!w.grouped[k]) continue;
@@ -272,7 +272,8 @@ void translate_cage(Scene& scene, const std::vector<int>& members, int f, Vec2 m
 std::vector<Collision> contacts_of(const std::vector<Collision>& cs) {
   std::vector<Collision> out;
   for (std::size_t k = 0; k < cs.size(); ++k) {
-    const bool continues = k > 0 && cs[k].a == cs[k - 1].a && cs[k].b == cs[k - 1].b && cs[k].frame0 <= cs[k - 1].frame1;
+    const bool continues =
+        k > 0 && cs[k].a == cs[k - 1].a && cs[k].b == cs[k - 1].b && cs[k].frame0 <= cs[k - 1].frame1;
     if (!continues)
       out.push_back(cs[k]);
     else if (cs[k].distance < out.back().distance)
@@ -361,14 +362,15 @@ void check_finite(const Scene& scene) {
     for (const Vec2& p : c.path)
       if (!std::isfinite(p.x) || !std::isfinite(p.y))
         throw base::Error("collision avoidance: character id " + std::to_string(c.id) +
-                            " got a non-finite path point (scene left unchanged)");
+                          " got a non-finite path point (scene left unchanged)");
 }
 
 // Pairs (a < b) tied by a spatial interaction, as a < b keys.
 std::vector<std::uint64_t> interacting_pairs(const Scene& scene) {
   std::vector<std::uint64_t> keys;
   for (const SpatialInteraction& it : scene.spatial) {
-    const auto a = static_cast<std::uint64_t>(std::min(it.a, it.b)), b = static_cast<std::uint64_t>(std::max(it.a, it.b));
+    const auto a = static_cast<std::uint64_t>(std::min(it.a, it.b)),
+               b = static_cast<std::uint64_t>(std::max(it.a, it.b));
     keys.push_back(a << 32 | b);
   }
   std::sort(keys.begin(), keys.end());
@@ -401,7 +403,8 @@ CollisionStats resolve_collisions(Scene& scene, const CollisionOptions& o) {
   CollisionStats st;
   Scene work = scene;
   const double r = o.radius;
-  const std::vector<std::uint64_t> exempt = o.exempt_interacting ? interacting_pairs(work) : std::vector<std::uint64_t>{};
+  const std::vector<std::uint64_t> exempt =
+      o.exempt_interacting ? interacting_pairs(work) : std::vector<std::uint64_t>{};
   st.collisions_before = count_left(work, r, exempt);
   st.obstacle_contacts_before = o.obstacles ? count_obstacle_contacts(work, 0.5 * r) : 0;
 

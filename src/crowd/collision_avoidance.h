@@ -35,17 +35,17 @@
 namespace troupe::crowd {
 
 struct CollisionOptions {
-  double radius = 0.5;                // r, metres (> 0)
-  double sample_interval_s = 1.0;     // detection subsampling, seconds (> 0)
-  double detection_margin = 0.05;     // the resolver parts characters to r·(1 + margin) (≥ 0, < 1)
-  double push_fraction = 1.0 / 3.0;   // each cage moves at most push_fraction·r per contact per iteration (> 0)
-  double window_s = 3.0;              // initial half time window of a local cage, seconds (> 0)
-  double min_window_s = 1.0;          // its minimum (> 0, ≤ window_s)
-  double neighbour_extent_m = 3.0;    // initial reach of the line beyond each collider, metres (≥ 0)
+  double radius = 0.5;                  // r, metres (> 0)
+  double sample_interval_s = 1.0;       // detection subsampling, seconds (> 0)
+  double detection_margin = 0.05;       // the resolver parts characters to r·(1 + margin) (≥ 0, < 1)
+  double push_fraction = 1.0 / 3.0;     // each cage moves at most push_fraction·r per contact per iteration (> 0)
+  double window_s = 3.0;                // initial half time window of a local cage, seconds (> 0)
+  double min_window_s = 1.0;            // its minimum (> 0, ≤ window_s)
+  double neighbour_extent_m = 3.0;      // initial reach of the line beyond each collider, metres (≥ 0)
   double min_neighbour_extent_m = 0.5;  // its minimum (≥ 0, ≤ neighbour_extent_m)
-  double shrink = 0.9;                // per-iteration factor on window and extent (0 < shrink ≤ 1)
-  double parallel_angle_deg = 15;     // semi-parallel threshold, degrees (0 … 90)
-  bool obstacles = true;              // also push paths out of obstacles (clearance r/2)
+  double shrink = 0.9;                  // per-iteration factor on window and extent (0 < shrink ≤ 1)
+  double parallel_angle_deg = 15;       // semi-parallel threshold, degrees (0 … 90)
+  bool obstacles = true;                // also push paths out of obstacles (clearance r/2)
   // Characters tied by a spatial interaction (eq. 4.1: walking together)
   // are close on purpose: their proximity is not a collision, and a
   // collider's whole group goes into its local cage and is translated as
@@ -54,21 +54,22 @@ struct CollisionOptions {
   // turn where the push eases in and out, which eq. 4.1 (offsets in
   // multiples of the tangent) reads as a residual.
   bool exempt_interacting = true;
-  int max_iterations = 500;           // iteration cap (≥ 1)
+  int max_iterations = 500;  // iteration cap (≥ 1)
 };
 
 struct CollisionStats {
-  int iterations = 0;                 // iterations run
-  bool converged = false;             // no per-frame collision and no obstacle contact left
-  long long collisions_before = 0;    // per-frame contacts between characters before (count_collisions; exempt pairs left out)
-  long long collisions_after = 0;     // and after
+  int iterations = 0;      // iterations run
+  bool converged = false;  // no per-frame collision and no obstacle contact left
+  long long collisions_before =
+      0;  // per-frame contacts between characters before (count_collisions; exempt pairs left out)
+  long long collisions_after = 0;          // and after
   long long obstacle_contacts_before = 0;  // path points in contact with an obstacle (clearance r/2)
   long long obstacle_contacts_after = 0;
-  long long cages = 0;                // local cages translated, over all iterations
-  double mean_deviation_m = 0;        // mean over all path points of ‖p̂ − p‖
-  double max_deviation_m = 0;         // and the largest
-  double seconds = 0;                 // wall-clock time of the resolution
-  double cpu_seconds = 0;             // processor time of this process over it (all threads)
+  long long cages = 0;          // local cages translated, over all iterations
+  double mean_deviation_m = 0;  // mean over all path points of ‖p̂ − p‖
+  double max_deviation_m = 0;   // and the largest
+  double seconds = 0;           // wall-clock time of the resolution
+  double cpu_seconds = 0;       // processor time of this process over it (all threads)
 };
 
 // Resolves the collisions of the scene's paths in place (time tracks,

@@ -174,10 +174,10 @@ std::vector<Vec2> trace(const Grid& g) {
   for (int y = 0; y < g.ny; ++y)
     for (int x = 0; x < g.nx; ++x) {
       if (!set(x, y)) continue;
-      if (!set(x, y - 1)) next[id(x, y)] = id(x + 1, y), start = start < 0 ? id(x, y) : start;          // bottom, →
-      if (!set(x + 1, y)) next[id(x + 1, y)] = id(x + 1, y + 1);  // right, ↑
-      if (!set(x, y + 1)) next[id(x + 1, y + 1)] = id(x, y + 1);  // top, ←
-      if (!set(x - 1, y)) next[id(x, y + 1)] = id(x, y);          // left, ↓
+      if (!set(x, y - 1)) next[id(x, y)] = id(x + 1, y), start = start < 0 ? id(x, y) : start;  // bottom, →
+      if (!set(x + 1, y)) next[id(x + 1, y)] = id(x + 1, y + 1);                                // right, ↑
+      if (!set(x, y + 1)) next[id(x + 1, y + 1)] = id(x, y + 1);                                // top, ←
+      if (!set(x - 1, y)) next[id(x, y + 1)] = id(x, y);                                        // left, ↓
     }
   std::vector<Vec2> poly;
   if (start < 0) return poly;
@@ -203,7 +203,7 @@ struct Simplifier {
   const std::vector<Vec2>& points;     // the points
   const std::vector<int>& cell_start;  // #cells + 1: the points of cell c are order[cell_start[c] … cell_start[c+1])
   const std::vector<int>& order;
-  double clearance;                    // required distance from every point to the boundary
+  double clearance;  // required distance from every point to the boundary
 
   bool removable(const std::vector<Vec2>& poly, std::size_t k) const {
     const std::size_t n = poly.size();
@@ -275,7 +275,8 @@ struct Simplifier {
 
 // The traced outline of the points' cells dilated by `reach`, closed into
 // one piece without holes.
-std::vector<Vec2> outline(const Grid& base, const std::vector<Vec2>& points, double reach, double margin, double extent) {
+std::vector<Vec2> outline(const Grid& base, const std::vector<Vec2>& points, double reach, double margin,
+                          double extent) {
   Grid shape = dilate(base, reach);
   for (double extra = margin; components(shape) > 1; extra *= 1.5) {
     if (extra > 0.5 * extent) {

@@ -12,8 +12,8 @@
 namespace troupe::crowd {
 
 struct HullOptions {
-  double margin = 1.0;      // clearance between the points and the hull, same unit as the points (> 0)
-  int max_vertices = 40;    // the hull is simplified to at most this many vertices (≥ 4)
+  double margin = 1.0;    // clearance between the points and the hull, same unit as the points (> 0)
+  int max_vertices = 40;  // the hull is simplified to at most this many vertices (≥ 4)
 };
 
 // A simple counter-clockwise polygon enclosing every point with at least

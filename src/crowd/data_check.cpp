@@ -49,10 +49,14 @@ DataCheckReport check_data_folder(const std::string& folder, const DataCheckOpti
     if (!it->is_regular_file(ec)) continue;
     const std::string name = it->path().filename().string();
     std::string ext = it->path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".bvh") files.emplace_back(it->path().string(), Kind::bvh);
-    else if (name == "obsmat.txt") files.emplace_back(it->path().string(), Kind::obsmat);
-    else if (name == "groups.txt") files.emplace_back(it->path().string(), Kind::groups);
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext == ".bvh")
+      files.emplace_back(it->path().string(), Kind::bvh);
+    else if (name == "obsmat.txt")
+      files.emplace_back(it->path().string(), Kind::obsmat);
+    else if (name == "groups.txt")
+      files.emplace_back(it->path().string(), Kind::groups);
   }
   if (ec) r.failures.push_back({folder, "cannot list folder: " + ec.message()});
   std::sort(files.begin(), files.end());

@@ -21,17 +21,17 @@ struct DataFailure {
 struct DataCheckReport {
   std::string folder;
   int bvh_files = 0;
-  long long frames = 0;         // BVH frames in all files that parsed
+  long long frames = 0;  // BVH frames in all files that parsed
   double seconds_of_motion = 0;
   int trajectory_files = 0;
   long long observations = 0;
-  long long pedestrians = 0;    // distinct ids summed over trajectory files
+  long long pedestrians = 0;  // distinct ids summed over trajectory files
   int group_files = 0;
   long long groups = 0;
   int round_tripped = 0;
   double max_round_trip_error = 0;  // data units
   std::vector<DataFailure> failures;
-  double seconds = 0;           // wall time of the check
+  double seconds = 0;  // wall time of the check
 };
 
 struct DataCheckOptions {

@@ -101,7 +101,7 @@ void DenseQP::factorize(int n, const std::vector<double>& G) {
   if (n < 1) throw base::Error("dense QP: no unknowns");
   if (G.size() != static_cast<std::size_t>(n) * n)
     throw base::Error("dense QP: G has " + std::to_string(G.size()) + " entries, expected " +
-                        std::to_string(static_cast<long long>(n) * n));
+                      std::to_string(static_cast<long long>(n) * n));
   if (!all_finite(G)) throw base::Error("dense QP: G has a non-finite entry");
   Impl fresh;
   fresh.n = n;
@@ -122,7 +122,7 @@ QPResult DenseQP::solve(const std::vector<double>& g, const QPConstraints& c, co
     throw base::Error("dense QP: g has " + std::to_string(g.size()) + " entries, expected " + std::to_string(n));
   if ((c.eq_count() > 0 || c.ge_count() > 0) && c.n != n)
     throw base::Error("dense QP: the constraints have " + std::to_string(c.n) + " columns, expected " +
-                        std::to_string(n));
+                      std::to_string(n));
   if (c.eq.size() != c.eq_rhs.size() * static_cast<std::size_t>(n) && c.eq_count() > 0)
     throw base::Error("dense QP: equality rows and right-hand sides disagree in size");
   if (c.ge.size() != c.ge_rhs.size() * static_cast<std::size_t>(n) && c.ge_count() > 0)
@@ -186,7 +186,7 @@ QPResult DenseQP::solve(const std::vector<double>& g, const QPConstraints& c, co
       const double t2 = dir.zero ? kInf : -s / dir.zn;
       if (t1 == kInf && t2 == kInf)
         throw base::Error("dense QP: the constraints are infeasible (inequality " + std::to_string(p) +
-                            " cannot be met together with the active ones)");
+                          " cannot be met together with the active ones)");
       const double t = std::min(t1, t2);
       if (t2 < kInf) x.noalias() += t * dir.z;
       if (ws.q > 0) ws.u.head(ws.q).noalias() -= t * dir.r;

@@ -41,10 +41,10 @@ struct QPOptions {
 };
 
 struct QPResult {
-  std::vector<double> x;          // #n
-  std::vector<int> active;        // the inequalities in the final active set (met with equality), ascending
-  int iterations = 0;             // active-set changes
-  double objective = 0;           // ½ xᵀGx + gᵀx
+  std::vector<double> x;    // #n
+  std::vector<int> active;  // the inequalities in the final active set (met with equality), ascending
+  int iterations = 0;       // active-set changes
+  double objective = 0;     // ½ xᵀGx + gᵀx
 };
 
 class DenseQP {

@@ -5,9 +5,9 @@
 #include <initializer_list>
 #include <string>
 
-#include "base/json_read.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/json_read.h"
 
 namespace troupe::crowd {
 
@@ -80,12 +80,14 @@ class Reader {
   int whole(const json& j, const std::string& w) const {
     if (!j.is_number_integer()) fail(w, "expected a whole number");
     const auto v = j.get<long long>();
-    if (v < -2147483647LL || v > 2147483647LL || (j.is_number_unsigned() && j.get<unsigned long long>() > 2147483647ULL))
+    if (v < -2147483647LL || v > 2147483647LL ||
+        (j.is_number_unsigned() && j.get<unsigned long long>() > 2147483647ULL))
       fail(w, "expected a whole number from -2147483647 to 2147483647");
     return static_cast<int>(v);
   }
   long id(const json& j, const std::string& w) const {
-    if (!j.is_number_integer() || (j.is_number_unsigned() && j.get<unsigned long long>() > 9'000'000'000'000'000'000ULL))
+    if (!j.is_number_integer() ||
+        (j.is_number_unsigned() && j.get<unsigned long long>() > 9'000'000'000'000'000'000ULL))
       fail(w, "expected a character id (a whole number)");
     return j.get<long>();
   }
@@ -102,8 +104,7 @@ class Reader {
   // A lasso: a polygon, so at least 3 points (fewer enclose nothing).
   std::vector<Vec2> lasso(const json& j, const std::string& w) const {
     std::vector<Vec2> p = points(j, w);
-    if (p.size() < 3)
-      fail(w, "expected a lasso of at least 3 [x, y] points, got " + std::to_string(p.size()));
+    if (p.size() < 3) fail(w, "expected a lasso of at least 3 [x, y] points, got " + std::to_string(p.size()));
     return p;
   }
   int frame(const json& j, const std::string& w) const {
@@ -121,8 +122,8 @@ class Reader {
   int between(const json& o, const char* key, const std::string& w, int def, int lo, int hi) const {
     const auto it = o.find(key);
     if (it == o.end()) return def;
-    if (!it->is_number_integer()) fail(dot(w, key), "expected a whole number from " + std::to_string(lo) + " to " +
-                                                       std::to_string(hi));
+    if (!it->is_number_integer())
+      fail(dot(w, key), "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
     const long long v = it->get<long long>();
     if (v < lo || v > hi)
       fail(dot(w, key), "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + it->dump());
@@ -209,7 +210,8 @@ class Reader {
       if (j.contains("characters")) {
         const json& c = j["characters"];
         if (!c.is_array()) fail(dot(w, "characters"), "expected an array of character ids");
-        for (std::size_t k = 0; k < c.size(); ++k) o.characters.push_back(id(c[k], dot(w, "characters") + "[" + std::to_string(k) + "]"));
+        for (std::size_t k = 0; k < c.size(); ++k)
+          o.characters.push_back(id(c[k], dot(w, "characters") + "[" + std::to_string(k) + "]"));
       }
       if (o.lasso.empty() == o.characters.empty()) fail(w, "expected exactly one of \"lasso\" or \"characters\"");
       if (j.contains("frames")) {
@@ -298,10 +300,9 @@ class Reader {
       known(j, w, {"op", "by", "axis"});
       SortTracksOp o;
       const json& b = req(j, "by", w);
-      static const std::pair<const char*, TrackSort> keys[] = {{"index", TrackSort::index}, {"id", TrackSort::id},
-                                                               {"x", TrackSort::x},         {"y", TrackSort::y},
-                                                               {"axis", TrackSort::axis},   {"timing", TrackSort::timing},
-                                                               {"end", TrackSort::end}};
+      static const std::pair<const char*, TrackSort> keys[] = {
+          {"index", TrackSort::index}, {"id", TrackSort::id},         {"x", TrackSort::x},    {"y", TrackSort::y},
+          {"axis", TrackSort::axis},   {"timing", TrackSort::timing}, {"end", TrackSort::end}};
       bool found = false;
       for (const auto& [k, v] : keys)
         if (b == k) o.by = v, found = true;
@@ -378,13 +379,20 @@ void put_handles(std::string& out, const std::vector<HandleSpec>& hs, bool time)
 }
 const char* sort_name(TrackSort s) {
   switch (s) {
-    case TrackSort::index: return "index";
-    case TrackSort::id: return "id";
-    case TrackSort::x: return "x";
-    case TrackSort::y: return "y";
-    case TrackSort::axis: return "axis";
-    case TrackSort::timing: return "timing";
-    case TrackSort::end: return "end";
+    case TrackSort::index:
+      return "index";
+    case TrackSort::id:
+      return "id";
+    case TrackSort::x:
+      return "x";
+    case TrackSort::y:
+      return "y";
+    case TrackSort::axis:
+      return "axis";
+    case TrackSort::timing:
+      return "timing";
+    case TrackSort::end:
+      return "end";
   }
   return "index";
 }
@@ -392,17 +400,18 @@ const char* sort_name(TrackSort s) {
 }  // namespace
 
 std::string op_name(const EditOp& op) {
-  return std::visit(Overload{[](const MakeCageOp&) { return "make_cage"; }, [](const DeleteCageOp&) { return "delete_cage"; },
-                             [](const DragOp&) { return "drag"; }, [](const TimeDragOp&) { return "time_drag"; },
-                             [](const PinOp&) { return "pin"; }, [](const UnpinOp&) { return "unpin"; },
-                             [](const MoveOp&) { return "move"; }, [](const ReleaseOp&) { return "release"; }, [](const CutOp&) { return "cut"; },
-                             [](const MergeOp&) { return "merge"; }, [](const AppendOp&) { return "append"; },
-                             [](const CropOp&) { return "crop"; }, [](const ConvertOp&) { return "convert"; },
-                             [](const SortTracksOp&) { return "sort_tracks"; },
-                             [](const MoveTrackOp&) { return "move_track"; },
-                             [](const ResolveCollisionsOp&) { return "resolve_collisions"; },
-                             [](const UndoOp&) { return "undo"; }, [](const RedoOp&) { return "redo"; }},
-                    op);
+  return std::visit(
+      Overload{[](const MakeCageOp&) { return "make_cage"; }, [](const DeleteCageOp&) { return "delete_cage"; },
+               [](const DragOp&) { return "drag"; }, [](const TimeDragOp&) { return "time_drag"; },
+               [](const PinOp&) { return "pin"; }, [](const UnpinOp&) { return "unpin"; },
+               [](const MoveOp&) { return "move"; }, [](const ReleaseOp&) { return "release"; },
+               [](const CutOp&) { return "cut"; }, [](const MergeOp&) { return "merge"; },
+               [](const AppendOp&) { return "append"; }, [](const CropOp&) { return "crop"; },
+               [](const ConvertOp&) { return "convert"; }, [](const SortTracksOp&) { return "sort_tracks"; },
+               [](const MoveTrackOp&) { return "move_track"; },
+               [](const ResolveCollisionsOp&) { return "resolve_collisions"; }, [](const UndoOp&) { return "undo"; },
+               [](const RedoOp&) { return "redo"; }},
+      op);
 }
 
 std::vector<ScriptOp> parse_ops(std::string_view text, const std::string& name) {
@@ -416,88 +425,89 @@ std::string ops_to_json(const std::vector<EditOp>& ops) {
   for (std::size_t n = 0; n < ops.size(); ++n) {
     out += n ? ",\n  " : "\n  ";
     out += "{\"op\": \"" + op_name(ops[n]) + "\"";
-    std::visit(Overload{
-                   [&](const MakeCageOp& o) {
-                     out += std::string(", \"domain\": \"") + domain_name(o.domain) + "\"";
-                     if (!o.lasso.empty()) {
-                       out += ", \"lasso\": ";
-                       put(out, o.lasso);
-                     } else {
-                       out += ", \"characters\": [";
-                       for (std::size_t k = 0; k < o.characters.size(); ++k)
-                         out += (k ? ", " : "") + std::to_string(o.characters[k]);
-                       out += "]";
-                     }
-                     if (o.frame_from != -1 || o.frame_to != -1)
-                       out += ", \"frames\": [" + std::to_string(o.frame_from) + ", " + std::to_string(o.frame_to) + "]";
-                     out += ", \"margin\": ";
-                     put(out, o.margin);
-                     out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
-                   },
-                   [&](const DeleteCageOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
-                   [&](const DragOp& o) {
-                     out += ", \"cage\": " + std::to_string(o.cage) + ", ";
-                     put_handles(out, o.handles, false);
-                     out += ", \"steps\": " + std::to_string(o.steps) + ", \"release\": " + (o.release ? "true" : "false");
-                   },
-                   [&](const TimeDragOp& o) {
-                     out += ", \"cage\": " + std::to_string(o.cage) + ", ";
-                     put_handles(out, o.handles, true);
-                     out += ", \"steps\": " + std::to_string(o.steps) + ", \"release\": " + (o.release ? "true" : "false");
-                   },
-                   [&](const PinOp& o) {
-                     out += ", \"cage\": " + std::to_string(o.cage) + ", ";
-                     std::string h;
-                     put_handle(h, o.at, false, false);
-                     out += h.substr(1, h.size() - 2);
-                   },
-                   [&](const UnpinOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
-                   [&](const MoveOp& o) {
-                     out += ", \"to\": ";
-                     put(out, o.to);
-                   },
-                   [&](const ReleaseOp&) {},
-                   [&](const CutOp& o) {
-                     out += ", \"cage\": " + std::to_string(o.cage) + ", \"polyline\": ";
-                     put(out, o.polyline);
-                   },
-                   [&](const MergeOp& o) {
-                     out += ", \"cages\": [" + std::to_string(o.a) + ", " + std::to_string(o.b) + "], \"margin\": ";
-                     put(out, o.margin);
-                     out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
-                   },
-                   [&](const AppendOp& o) {
-                     out += ", \"cage\": " + std::to_string(o.cage) + ", \"lasso\": ";
-                     put(out, o.lasso);
-                     out += ", \"margin\": ";
-                     put(out, o.margin);
-                     out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
-                   },
-                   [&](const CropOp& o) {
-                     out += ", \"cage\": " + std::to_string(o.cage) + ", \"lasso\": ";
-                     put(out, o.lasso);
-                     out += ", \"margin\": ";
-                     put(out, o.margin);
-                     out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
-                   },
-                   [&](const ConvertOp& o) {
-                     out += ", \"cage\": " + std::to_string(o.cage) + ", \"to\": \"" + domain_name(o.to) + "\", \"margin\": ";
-                     put(out, o.margin);
-                     out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
-                   },
-                   [&](const SortTracksOp& o) {
-                     out += std::string(", \"by\": \"") + sort_name(o.by) + "\", \"axis\": ";
-                     put(out, o.axis);
-                   },
-                   [&](const MoveTrackOp& o) {
-                     out += ", \"character\": " + std::to_string(o.character) + ", \"row\": " + std::to_string(o.row);
-                   },
-                   [&](const ResolveCollisionsOp& o) {
-                     out += ", \"radius\": ";
-                     put(out, o.radius);
-                   },
-                   [&](const UndoOp&) {}, [&](const RedoOp&) {}},
-               ops[n]);
+    std::visit(
+        Overload{
+            [&](const MakeCageOp& o) {
+              out += std::string(", \"domain\": \"") + domain_name(o.domain) + "\"";
+              if (!o.lasso.empty()) {
+                out += ", \"lasso\": ";
+                put(out, o.lasso);
+              } else {
+                out += ", \"characters\": [";
+                for (std::size_t k = 0; k < o.characters.size(); ++k)
+                  out += (k ? ", " : "") + std::to_string(o.characters[k]);
+                out += "]";
+              }
+              if (o.frame_from != -1 || o.frame_to != -1)
+                out += ", \"frames\": [" + std::to_string(o.frame_from) + ", " + std::to_string(o.frame_to) + "]";
+              out += ", \"margin\": ";
+              put(out, o.margin);
+              out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
+            },
+            [&](const DeleteCageOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
+            [&](const DragOp& o) {
+              out += ", \"cage\": " + std::to_string(o.cage) + ", ";
+              put_handles(out, o.handles, false);
+              out += ", \"steps\": " + std::to_string(o.steps) + ", \"release\": " + (o.release ? "true" : "false");
+            },
+            [&](const TimeDragOp& o) {
+              out += ", \"cage\": " + std::to_string(o.cage) + ", ";
+              put_handles(out, o.handles, true);
+              out += ", \"steps\": " + std::to_string(o.steps) + ", \"release\": " + (o.release ? "true" : "false");
+            },
+            [&](const PinOp& o) {
+              out += ", \"cage\": " + std::to_string(o.cage) + ", ";
+              std::string h;
+              put_handle(h, o.at, false, false);
+              out += h.substr(1, h.size() - 2);
+            },
+            [&](const UnpinOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
+            [&](const MoveOp& o) {
+              out += ", \"to\": ";
+              put(out, o.to);
+            },
+            [&](const ReleaseOp&) {},
+            [&](const CutOp& o) {
+              out += ", \"cage\": " + std::to_string(o.cage) + ", \"polyline\": ";
+              put(out, o.polyline);
+            },
+            [&](const MergeOp& o) {
+              out += ", \"cages\": [" + std::to_string(o.a) + ", " + std::to_string(o.b) + "], \"margin\": ";
+              put(out, o.margin);
+              out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
+            },
+            [&](const AppendOp& o) {
+              out += ", \"cage\": " + std::to_string(o.cage) + ", \"lasso\": ";
+              put(out, o.lasso);
+              out += ", \"margin\": ";
+              put(out, o.margin);
+              out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
+            },
+            [&](const CropOp& o) {
+              out += ", \"cage\": " + std::to_string(o.cage) + ", \"lasso\": ";
+              put(out, o.lasso);
+              out += ", \"margin\": ";
+              put(out, o.margin);
+              out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
+            },
+            [&](const ConvertOp& o) {
+              out += ", \"cage\": " + std::to_string(o.cage) + ", \"to\": \"" + domain_name(o.to) + "\", \"margin\": ";
+              put(out, o.margin);
+              out += ", \"max_vertices\": " + std::to_string(o.max_vertices);
+            },
+            [&](const SortTracksOp& o) {
+              out += std::string(", \"by\": \"") + sort_name(o.by) + "\", \"axis\": ";
+              put(out, o.axis);
+            },
+            [&](const MoveTrackOp& o) {
+              out += ", \"character\": " + std::to_string(o.character) + ", \"row\": " + std::to_string(o.row);
+            },
+            [&](const ResolveCollisionsOp& o) {
+              out += ", \"radius\": ";
+              put(out, o.radius);
+            },
+            [&](const UndoOp&) {}, [&](const RedoOp&) {}},
+        ops[n]);
     out += "}";
   }
   out += "\n]}\n";

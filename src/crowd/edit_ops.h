@@ -21,49 +21,68 @@ namespace troupe::crowd {
 // where it goes ("to", absolute) or how far ("by", relative to where it
 // is); time handles use value.x (seconds).
 struct HandleSpec {
-  int vertex = -1;            // ≥ 0: a boundary vertex of the cage
-  long character = 0;         // otherwise a path point: character id …
-  int index = -1;             // … and point index
+  int vertex = -1;     // ≥ 0: a boundary vertex of the cage
+  long character = 0;  // otherwise a path point: character id …
+  int index = -1;      // … and point index
   bool relative = false;
   Vec2 value;
   bool is_vertex() const { return vertex >= 0; }
   friend bool operator==(const HandleSpec&, const HandleSpec&) = default;
 };
 
-struct MakeCageOp {           // lasso → concave hull with a margin → cage
+struct MakeCageOp {  // lasso → concave hull with a margin → cage
   CageDomain domain = CageDomain::space;
-  std::vector<Vec2> lasso;    // a polygon in the cage's plane, or empty to select by characters:
-  std::vector<long> characters;  // all points of these characters (ids) …
+  std::vector<Vec2> lasso;             // a polygon in the cage's plane, or empty to select by characters:
+  std::vector<long> characters;        // all points of these characters (ids) …
   int frame_from = -1, frame_to = -1;  // … within these scene frames (inclusive; −1 = open)
-  double margin = 1.0;        // metres (space) or seconds (time)
+  double margin = 1.0;                 // metres (space) or seconds (time)
   int max_vertices = 40;
   friend bool operator==(const MakeCageOp&, const MakeCageOp&) = default;
 };
-struct DeleteCageOp { int cage = 0; friend bool operator==(const DeleteCageOp&, const DeleteCageOp&) = default; };
-struct DragOp {               // a whole drag gesture: press, `steps` mouse moves, release (+ snapback)
+struct DeleteCageOp {
+  int cage = 0;
+  friend bool operator==(const DeleteCageOp&, const DeleteCageOp&) = default;
+};
+struct DragOp {  // a whole drag gesture: press, `steps` mouse moves, release (+ snapback)
   int cage = 0;
   std::vector<HandleSpec> handles;
   int steps = 10;
-  bool release = true;        // false: keep the drag open for a later "release"
+  bool release = true;  // false: keep the drag open for a later "release"
   friend bool operator==(const DragOp&, const DragOp&) = default;
 };
-struct TimeDragOp {           // the same on a time cage; values in seconds (value.x)
+struct TimeDragOp {  // the same on a time cage; values in seconds (value.x)
   int cage = 0;
   std::vector<HandleSpec> handles;
   int steps = 10;
   bool release = true;
   friend bool operator==(const TimeDragOp&, const TimeDragOp&) = default;
 };
-struct PinOp { int cage = 0; HandleSpec at; friend bool operator==(const PinOp&, const PinOp&) = default; };
-struct UnpinOp { int cage = 0; friend bool operator==(const UnpinOp&, const UnpinOp&) = default; };
+struct PinOp {
+  int cage = 0;
+  HandleSpec at;
+  friend bool operator==(const PinOp&, const PinOp&) = default;
+};
+struct UnpinOp {
+  int cage = 0;
+  friend bool operator==(const UnpinOp&, const UnpinOp&) = default;
+};
 // One mouse move of an open drag (a drag or time_drag with "release":
 // false): the dragged handles' new targets, absolute, in the order the
 // drag listed them ([x, y] metres; a time drag uses x, seconds). An
 // interactive editor records a gesture as the opening drag, one move per
 // mouse move and a release, so replaying it repeats the same solves.
-struct MoveOp { std::vector<Vec2> to; friend bool operator==(const MoveOp&, const MoveOp&) = default; };
-struct ReleaseOp { friend bool operator==(const ReleaseOp&, const ReleaseOp&) = default; };
-struct CutOp { int cage = 0; std::vector<Vec2> polyline; friend bool operator==(const CutOp&, const CutOp&) = default; };
+struct MoveOp {
+  std::vector<Vec2> to;
+  friend bool operator==(const MoveOp&, const MoveOp&) = default;
+};
+struct ReleaseOp {
+  friend bool operator==(const ReleaseOp&, const ReleaseOp&) = default;
+};
+struct CutOp {
+  int cage = 0;
+  std::vector<Vec2> polyline;
+  friend bool operator==(const CutOp&, const CutOp&) = default;
+};
 struct MergeOp {
   int a = 0, b = 1;
   double margin = 1.0;
@@ -96,36 +115,41 @@ struct SortTracksOp {
   Vec2 axis{1, 0};
   friend bool operator==(const SortTracksOp&, const SortTracksOp&) = default;
 };
-struct MoveTrackOp {          // puts a character's time track at a row of the track order (the others keep theirs in order)
-  long character = 0;         // id
-  int row = 0;                // 0 … #characters − 1
+struct MoveTrackOp {   // puts a character's time track at a row of the track order (the others keep theirs in order)
+  long character = 0;  // id
+  int row = 0;         // 0 … #characters − 1
   friend bool operator==(const MoveTrackOp&, const MoveTrackOp&) = default;
 };
 struct ResolveCollisionsOp {
-  double radius = 0.5;        // metres
+  double radius = 0.5;  // metres
   friend bool operator==(const ResolveCollisionsOp&, const ResolveCollisionsOp&) = default;
 };
-struct UndoOp { friend bool operator==(const UndoOp&, const UndoOp&) = default; };
-struct RedoOp { friend bool operator==(const RedoOp&, const RedoOp&) = default; };
+struct UndoOp {
+  friend bool operator==(const UndoOp&, const UndoOp&) = default;
+};
+struct RedoOp {
+  friend bool operator==(const RedoOp&, const RedoOp&) = default;
+};
 
-using EditOp = std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp, MergeOp,
-                            AppendOp, CropOp, ConvertOp, SortTracksOp, MoveTrackOp, ResolveCollisionsOp, UndoOp, RedoOp>;
+using EditOp =
+    std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp, MergeOp,
+                 AppendOp, CropOp, ConvertOp, SortTracksOp, MoveTrackOp, ResolveCollisionsOp, UndoOp, RedoOp>;
 
 // The op's name in the format ("make_cage", "drag", …).
 std::string op_name(const EditOp& op);
 
 struct ScriptOp {
   EditOp op;
-  long line = 0;              // where it starts in the script (0 when built in code)
+  long line = 0;  // where it starts in the script (0 when built in code)
 };
 
 // Bounds of a script's values (docs/crowd.md, "Edit scripts"): far beyond
 // any edit made by hand, near enough that an op ends in seconds.
-inline constexpr int kMaxDragSteps = 10'000;          // drag, time_drag: steps
-inline constexpr int kMaxCageVertices = 1'000;        // max_vertices
-inline constexpr double kMaxMargin = 100;             // margin, metres or seconds
-inline constexpr double kMaxCollisionRadius = 10;     // resolve_collisions: radius, metres
-inline constexpr int kMaxScriptFrame = 20'000'000;    // make_cage: |frames| (scene frames)
+inline constexpr int kMaxDragSteps = 10'000;        // drag, time_drag: steps
+inline constexpr int kMaxCageVertices = 1'000;      // max_vertices
+inline constexpr double kMaxMargin = 100;           // margin, metres or seconds
+inline constexpr double kMaxCollisionRadius = 10;   // resolve_collisions: radius, metres
+inline constexpr int kMaxScriptFrame = 20'000'000;  // make_cage: |frames| (scene frames)
 
 // Parses a script; throws base::ParseError naming the file, the line and
 // the op ("ops[3]: drag: \"steps\" must be a whole number ≥ 1, got 0").

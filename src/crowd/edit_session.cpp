@@ -1,5 +1,5 @@
-#include "base/clock.h"
 #include "crowd/edit_session.h"
+#include "base/clock.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "base/error.h"
 #include "crowd/cage.h"
 #include "crowd/cage_binding.h"
 #include "crowd/cage_convert.h"
@@ -18,7 +19,6 @@
 #include "crowd/spatial_editor.h"
 #include "crowd/temporal_editor.h"
 #include "crowd/track_order.h"
-#include "base/error.h"
 
 namespace troupe::crowd {
 namespace {
@@ -54,7 +54,7 @@ PointRef point_of(const Scene& s, const HandleSpec& h) {
   const int c = character_index(s, h.character);
   if (h.index < 0 || h.index >= static_cast<int>(s.characters[c].path.size()))
     throw base::Error("character " + std::to_string(h.character) + " has no path point " + std::to_string(h.index) +
-                        " (it has " + std::to_string(s.characters[c].path.size()) + ")");
+                      " (it has " + std::to_string(s.characters[c].path.size()) + ")");
   return {c, h.index};
 }
 
@@ -63,8 +63,8 @@ void check_cage(const Scene& s, int cage, CageDomain want) {
     throw base::Error("no cage " + std::to_string(cage) + " (the scene has " + std::to_string(s.cages.size()) + ")");
   if (s.cages[cage].domain != want)
     throw base::Error("cage " + std::to_string(cage) + " is a " +
-                        (s.cages[cage].domain == CageDomain::space ? "space" : "time") + " cage, expected a " +
-                        (want == CageDomain::space ? "space" : "time") + " cage");
+                      (s.cages[cage].domain == CageDomain::space ? "space" : "time") + " cage, expected a " +
+                      (want == CageDomain::space ? "space" : "time") + " cage");
 }
 
 long long moved(const Scene& a, const Scene& b) {
@@ -99,8 +99,8 @@ struct EditSession::Impl {
     CageBinding binding;
     SpatialEditor spatial;
     TemporalEditor temporal;
-    Scene before;             // the scene before the drag
-    std::vector<Vec2> disp;   // #E
+    Scene before;               // the scene before the drag
+    std::vector<Vec2> disp;     // #E
     std::vector<Vec2> targets;  // the handles' current targets (the dragged ones first, then the pins)
     std::size_t dragged = 0;    // how many of them the user drags
     // Mouse moves write the enclosed points straight into the open drag's
@@ -146,7 +146,8 @@ struct EditSession::Impl {
   void deform(Open& o, const std::vector<Vec2>& boundary) {
     const CageDeformJob job{&o.binding, boundary, o.disp, opt.threads,
                             o.write_through ? std::span<Vec2* const>(o.slots) : std::span<Vec2* const>()};
-    if (!job.Run()) throw base::Error("cage deform: a boundary vertex is not finite, or the sizes do not match the cage");
+    if (!job.Run())
+      throw base::Error("cage deform: a boundary vertex is not finite, or the sizes do not match the cage");
   }
 
   // Starts a drag on `work`; fills report.
@@ -172,13 +173,13 @@ struct EditSession::Impl {
       if (s.is_vertex()) {
         if (s.vertex >= m)
           throw base::Error("cage " + std::to_string(cage) + " has " + std::to_string(m) + " vertices, no vertex " +
-                              std::to_string(s.vertex));
+                            std::to_string(s.vertex));
         at = o.mesh.vertices[s.vertex];
       } else {
         const PointRef p = point_of(work, s);
         if (o.binding.row(p) < 0)
           throw base::Error("path point (" + std::to_string(s.character) + ", " + std::to_string(s.index) +
-                              ") is not inside cage " + std::to_string(cage));
+                            ") is not inside cage " + std::to_string(cage));
         at = space ? work.characters[p.character].path[p.index] : Vec2{work.characters[p.character].time[p.index], 0};
       }
       Vec2 to = pin ? at : (s.relative ? at + s.value : s.value);
@@ -252,8 +253,8 @@ struct EditSession::Impl {
     Open& o = *open;
     if (m.to.size() != o.dragged)
       throw base::Error("move: the open drag has " + std::to_string(o.dragged) + " dragged handle" +
-                          (o.dragged == 1 ? "" : "s") + ", got " + std::to_string(m.to.size()) + " target" +
-                          (m.to.size() == 1 ? "" : "s"));
+                        (o.dragged == 1 ? "" : "s") + ", got " + std::to_string(m.to.size()) + " target" +
+                        (m.to.size() == 1 ? "" : "s"));
     for (const Vec2& p : m.to)
       if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw base::Error("move: a target is not finite");
     r.time = !o.space;
@@ -360,7 +361,8 @@ OpReport EditSession::apply(const EditOp& op) {
   }
   const bool is_release = std::holds_alternative<ReleaseOp>(op), is_undo = std::holds_alternative<UndoOp>(op);
   if (d.open && !is_release && !is_undo)
-    throw base::Error(r.op + ": a drag is open on cage " + std::to_string(d.open->cage) + " (release or undo it first)");
+    throw base::Error(r.op + ": a drag is open on cage " + std::to_string(d.open->cage) +
+                      " (release or undo it first)");
 
   State next = d.cur();  // the op works on a copy: the scene is unchanged if it throws
   Scene& work = next.scene;
@@ -385,124 +387,126 @@ OpReport EditSession::apply(const EditOp& op) {
     }
   };
 
-  std::visit(
-      Overload{
-          [&](const MakeCageOp& o) {
-            const HullOptions hull{o.margin, o.max_vertices};
-            CageShape c;
-            if (!o.lasso.empty()) {
-              c = make_cage(work, o.lasso, o.domain, hull);
-            } else {
-              std::vector<PointRef> pts;
-              for (long id : o.characters) {
-                const int ci = character_index(work, id);
-                const Character& ch = work.characters[ci];
-                for (int k = 0; k < static_cast<int>(ch.path.size()); ++k) {
-                  const int f = ch.start_frame + k;
-                  if ((o.frame_from < 0 || f >= o.frame_from) && (o.frame_to < 0 || f <= o.frame_to)) pts.push_back({ci, k});
-                }
-              }
-              if (pts.empty()) throw base::Error("make_cage: the characters have no path point in the frames");
-              c = cage_around(work, pts, o.domain, hull);
-            }
-            work.cages.push_back(std::move(c));
-          },
-          [&](const DeleteCageOp& o) {
-            delete_cage(work, o.cage);
-            next.pins = Impl::drop_pins(next.pins, o.cage, -1);
-          },
-          [&](const DragOp& o) { drag(o.cage, o.handles, o.steps, o.release, true); },
-          [&](const TimeDragOp& o) { drag(o.cage, o.handles, o.steps, o.release, false); },
-          [&](const PinOp& o) {
-            if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-              throw base::Error("pin: no cage " + std::to_string(o.cage));
-            if (o.at.is_vertex()) {
-              if (o.at.vertex >= static_cast<int>(work.cages[o.cage].boundary.size()))
-                throw base::Error("pin: cage " + std::to_string(o.cage) + " has no vertex " + std::to_string(o.at.vertex));
-            } else {
-              const PointRef p = point_of(work, o.at);
-              const CageBinding b = bind_cage(work, ccw(work.cages[o.cage]), {d.opt.padding});
-              if (b.row(p) < 0) throw base::Error("pin: the path point is not inside cage " + std::to_string(o.cage));
-            }
-            const Pin p{o.cage, o.at};
-            if (std::find(next.pins.begin(), next.pins.end(), p) == next.pins.end()) next.pins.push_back(p);
-          },
-          [&](const UnpinOp& o) {
-            if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-              throw base::Error("unpin: no cage " + std::to_string(o.cage));
-            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-          },
-          [&](const MoveOp&) {},  // handled before the copy above
-          [&](const ReleaseOp&) {
-            if (!d.open) throw base::Error("release: no drag is open");
-            d.release(*d.open, work, r);
-            replace_state = true;
-          },
-          [&](const CutOp& o) {
-            cut_cage(work, o.cage, o.polyline);
-            next.pins = Impl::drop_pins(next.pins, o.cage, +1);
-          },
-          [&](const MergeOp& o) {
-            const int keep = merge_cages(work, o.a, o.b, {o.margin, o.max_vertices});
-            const int gone = std::max(o.a, o.b);
-            next.pins = Impl::drop_pins(Impl::drop_pins(next.pins, keep, 0), gone, -1);
-          },
-          [&](const AppendOp& o) {
-            append_to_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
-            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-          },
-          [&](const CropOp& o) {
-            crop_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
-            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-          },
-          [&](const ConvertOp& o) {
-            if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-              throw base::Error("convert: no cage " + std::to_string(o.cage));
-            work.cages[o.cage] = convert_cage(work, work.cages[o.cage], o.to, {o.margin, o.max_vertices});
-            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-          },
-          [&](const SortTracksOp& o) { sort_tracks(work, o.by, o.axis); },
-          [&](const MoveTrackOp& o) {
-            const int c = character_index(work, o.character);
-            const int n = static_cast<int>(work.characters.size());
-            if (o.row >= n)
-              throw base::Error("move_track: row " + std::to_string(o.row) + " is past the last track (" +
-                                  std::to_string(n - 1) + ")");
-            std::vector<int> order = work.track_order;
-            if (order.empty())
-              for (int k = 0; k < n; ++k) order.push_back(k);
-            order.erase(std::find(order.begin(), order.end(), c));
-            order.insert(order.begin() + o.row, c);
-            work.track_order = std::move(order);
-          },
-          [&](const ResolveCollisionsOp& o) {
-            CollisionOptions co;
-            co.radius = o.radius;
-            const CollisionStats st = resolve_collisions(work, co);
-            r.collisions_before = st.collisions_before;
-            r.collisions_after = st.collisions_after;
-            r.mean_deviation_m = st.mean_deviation_m;
-            r.interaction_residual_m = max_spatial_residual(work);
-            r.partner_distance_change_m = max_partner_distance_change(d.cur().scene, work);
-            if (!st.converged) r.note = "stopped at the iteration cap with collisions left";
-          },
-          [&](const UndoOp&) {
-            new_state = false;
-            if (d.open) {  // cancel the open drag: drop the state that showed it
-              d.open.reset();
-              d.states.resize(d.cursor);
-              --d.cursor;
-              return;
-            }
-            if (d.cursor == 0) throw base::Error("undo: nothing to undo");
-            --d.cursor;
-          },
-          [&](const RedoOp&) {
-            new_state = false;
-            if (d.cursor + 1 >= d.states.size()) throw base::Error("redo: nothing to redo");
-            ++d.cursor;
-          }},
-      op);
+  std::visit(Overload{[&](const MakeCageOp& o) {
+                        const HullOptions hull{o.margin, o.max_vertices};
+                        CageShape c;
+                        if (!o.lasso.empty()) {
+                          c = make_cage(work, o.lasso, o.domain, hull);
+                        } else {
+                          std::vector<PointRef> pts;
+                          for (long id : o.characters) {
+                            const int ci = character_index(work, id);
+                            const Character& ch = work.characters[ci];
+                            for (int k = 0; k < static_cast<int>(ch.path.size()); ++k) {
+                              const int f = ch.start_frame + k;
+                              if ((o.frame_from < 0 || f >= o.frame_from) && (o.frame_to < 0 || f <= o.frame_to))
+                                pts.push_back({ci, k});
+                            }
+                          }
+                          if (pts.empty())
+                            throw base::Error("make_cage: the characters have no path point in the frames");
+                          c = cage_around(work, pts, o.domain, hull);
+                        }
+                        work.cages.push_back(std::move(c));
+                      },
+                      [&](const DeleteCageOp& o) {
+                        delete_cage(work, o.cage);
+                        next.pins = Impl::drop_pins(next.pins, o.cage, -1);
+                      },
+                      [&](const DragOp& o) { drag(o.cage, o.handles, o.steps, o.release, true); },
+                      [&](const TimeDragOp& o) { drag(o.cage, o.handles, o.steps, o.release, false); },
+                      [&](const PinOp& o) {
+                        if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+                          throw base::Error("pin: no cage " + std::to_string(o.cage));
+                        if (o.at.is_vertex()) {
+                          if (o.at.vertex >= static_cast<int>(work.cages[o.cage].boundary.size()))
+                            throw base::Error("pin: cage " + std::to_string(o.cage) + " has no vertex " +
+                                              std::to_string(o.at.vertex));
+                        } else {
+                          const PointRef p = point_of(work, o.at);
+                          const CageBinding b = bind_cage(work, ccw(work.cages[o.cage]), {d.opt.padding});
+                          if (b.row(p) < 0)
+                            throw base::Error("pin: the path point is not inside cage " + std::to_string(o.cage));
+                        }
+                        const Pin p{o.cage, o.at};
+                        if (std::find(next.pins.begin(), next.pins.end(), p) == next.pins.end()) next.pins.push_back(p);
+                      },
+                      [&](const UnpinOp& o) {
+                        if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+                          throw base::Error("unpin: no cage " + std::to_string(o.cage));
+                        next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+                      },
+                      [&](const MoveOp&) {},  // handled before the copy above
+                      [&](const ReleaseOp&) {
+                        if (!d.open) throw base::Error("release: no drag is open");
+                        d.release(*d.open, work, r);
+                        replace_state = true;
+                      },
+                      [&](const CutOp& o) {
+                        cut_cage(work, o.cage, o.polyline);
+                        next.pins = Impl::drop_pins(next.pins, o.cage, +1);
+                      },
+                      [&](const MergeOp& o) {
+                        const int keep = merge_cages(work, o.a, o.b, {o.margin, o.max_vertices});
+                        const int gone = std::max(o.a, o.b);
+                        next.pins = Impl::drop_pins(Impl::drop_pins(next.pins, keep, 0), gone, -1);
+                      },
+                      [&](const AppendOp& o) {
+                        append_to_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
+                        next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+                      },
+                      [&](const CropOp& o) {
+                        crop_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
+                        next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+                      },
+                      [&](const ConvertOp& o) {
+                        if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+                          throw base::Error("convert: no cage " + std::to_string(o.cage));
+                        work.cages[o.cage] = convert_cage(work, work.cages[o.cage], o.to, {o.margin, o.max_vertices});
+                        next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+                      },
+                      [&](const SortTracksOp& o) { sort_tracks(work, o.by, o.axis); },
+                      [&](const MoveTrackOp& o) {
+                        const int c = character_index(work, o.character);
+                        const int n = static_cast<int>(work.characters.size());
+                        if (o.row >= n)
+                          throw base::Error("move_track: row " + std::to_string(o.row) + " is past the last track (" +
+                                            std::to_string(n - 1) + ")");
+                        std::vector<int> order = work.track_order;
+                        if (order.empty())
+                          for (int k = 0; k < n; ++k) order.push_back(k);
+                        order.erase(std::find(order.begin(), order.end(), c));
+                        order.insert(order.begin() + o.row, c);
+                        work.track_order = std::move(order);
+                      },
+                      [&](const ResolveCollisionsOp& o) {
+                        CollisionOptions co;
+                        co.radius = o.radius;
+                        const CollisionStats st = resolve_collisions(work, co);
+                        r.collisions_before = st.collisions_before;
+                        r.collisions_after = st.collisions_after;
+                        r.mean_deviation_m = st.mean_deviation_m;
+                        r.interaction_residual_m = max_spatial_residual(work);
+                        r.partner_distance_change_m = max_partner_distance_change(d.cur().scene, work);
+                        if (!st.converged) r.note = "stopped at the iteration cap with collisions left";
+                      },
+                      [&](const UndoOp&) {
+                        new_state = false;
+                        if (d.open) {  // cancel the open drag: drop the state that showed it
+                          d.open.reset();
+                          d.states.resize(d.cursor);
+                          --d.cursor;
+                          return;
+                        }
+                        if (d.cursor == 0) throw base::Error("undo: nothing to undo");
+                        --d.cursor;
+                      },
+                      [&](const RedoOp&) {
+                        new_state = false;
+                        if (d.cursor + 1 >= d.states.size()) throw base::Error("redo: nothing to redo");
+                        ++d.cursor;
+                      }},
+             op);
 
   if (new_state) {
     validate(work);

@@ -25,29 +25,29 @@ struct SessionOptions {
 
 // What one op did, for the command line's report and for tests.
 struct OpReport {
-  std::string op;                     // op_name
-  double ms = 0;                      // wall-clock time of the op
-  int cages = 0;                      // cages in the scene after it
-  long long moved_points = 0;         // path points (or time-track points) the op changed
+  std::string op;              // op_name
+  double ms = 0;               // wall-clock time of the op
+  int cages = 0;               // cages in the scene after it
+  long long moved_points = 0;  // path points (or time-track points) the op changed
   // drags
-  bool time = false;                  // the drag (or move) is on a time cage
+  bool time = false;  // the drag (or move) is on a time cage
   int enclosed_points = 0;
   int cage_vertices = 0;
-  int interactions = 0;               // interactions inside the cage
-  double interaction_residual_m = 0;  // max eq. 4.1 residual after the op (drags in space, collision resolution)
+  int interactions = 0;                  // interactions inside the cage
+  double interaction_residual_m = 0;     // max eq. 4.1 residual after the op (drags in space, collision resolution)
   double partner_distance_change_m = 0;  // max change of an interacting pair's distance (collision resolution)
-  double handle_residual = 0;         // max handle residual (metres or seconds)
-  double sync_residual_s = 0;         // max eq. 4.2 residual (time drags)
-  double solve_ms = 0;                // mean per mouse move: local/global solve …
-  double multiply_ms = 0;             // … and path update p̂ = Λ·v̂
-  bool snapback = false;              // snapback ran at release
-  int violated_edges = 0;             // edges outside the ratio bounds before it
-  double min_ratio = 1, max_ratio = 1;  // edge (space) or time (time) ratios after the op
+  double handle_residual = 0;            // max handle residual (metres or seconds)
+  double sync_residual_s = 0;            // max eq. 4.2 residual (time drags)
+  double solve_ms = 0;                   // mean per mouse move: local/global solve …
+  double multiply_ms = 0;                // … and path update p̂ = Λ·v̂
+  bool snapback = false;                 // snapback ran at release
+  int violated_edges = 0;                // edges outside the ratio bounds before it
+  double min_ratio = 1, max_ratio = 1;   // edge (space) or time (time) ratios after the op
   double snapback_ms = 0;
   // collision resolution
   long long collisions_before = 0, collisions_after = 0;
   double mean_deviation_m = 0;
-  std::string note;                   // e.g. "drag open: release to finish"
+  std::string note;  // e.g. "drag open: release to finish"
 };
 
 class EditSession {

@@ -33,7 +33,7 @@ std::string paths_csv(const Scene& scene, const std::vector<int>& characters) {
   for (const int c : which) {
     if (c < 0 || c >= static_cast<int>(scene.characters.size()))
       throw base::Error("character index " + std::to_string(c) + " names no character (the scene has " +
-                          std::to_string(scene.characters.size()) + ")");
+                        std::to_string(scene.characters.size()) + ")");
     const Character& ch = scene.characters[c];
     for (std::size_t k = 0; k < ch.path.size(); ++k) {
       append_number(out, ch.id);

@@ -20,8 +20,9 @@ using nlohmann::json;
 namespace {
 
 constexpr double kMPerCm = 0.01;
-constexpr double kRestTolerance = 1e-3;  // cm: a translation this close to the rest offset is the rest offset (mocap keeps ~1e-5 cm noise there)
-constexpr int kFloat = 5126;             // glTF componentType FLOAT
+constexpr double kRestTolerance =
+    1e-3;  // cm: a translation this close to the rest offset is the rest offset (mocap keeps ~1e-5 cm noise there)
+constexpr int kFloat = 5126;  // glTF componentType FLOAT
 
 // The float32 buffer and the accessors into it.
 class BufferBuilder {
@@ -67,9 +68,9 @@ std::string base64(const std::string& in) {
   out.reserve((in.size() + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < in.size(); i += 3) {
-    const auto n = static_cast<std::uint32_t>(static_cast<unsigned char>(in[i]) << 16 |
-                                              static_cast<unsigned char>(in[i + 1]) << 8 |
-                                              static_cast<unsigned char>(in[i + 2]));
+    const auto n =
+        static_cast<std::uint32_t>(static_cast<unsigned char>(in[i]) << 16 |
+                                   static_cast<unsigned char>(in[i + 1]) << 8 | static_cast<unsigned char>(in[i + 2]));
     out += kAlphabet[n >> 18 & 63];
     out += kAlphabet[n >> 12 & 63];
     out += kAlphabet[n >> 6 & 63];
@@ -110,8 +111,8 @@ std::vector<motion::Vec3> rest_positions(const motion::Skeleton& s) {
 // The scale channel of a character's root node that hides it (scale 0,
 // STEP) before its first frame and after its last, when another exported
 // character is in the scene then; frames [first_frame, last_frame] span the export.
-void add_visibility(const GltfCharacter& c, double fps, int first_frame, int last_frame, int node, BufferBuilder& buffer,
-                    json& samplers, json& channels) {
+void add_visibility(const GltfCharacter& c, double fps, int first_frame, int last_frame, int node,
+                    BufferBuilder& buffer, json& samplers, json& channels) {
   const int begin = c.start_frame, end = c.start_frame + c.clip->frame_count() - 1;
   if (begin == first_frame && end == last_frame) return;
   std::vector<float> times, scales;
@@ -124,7 +125,8 @@ void add_visibility(const GltfCharacter& c, double fps, int first_frame, int las
   if (end < last_frame) key(end + 1, 0);
   const int input = buffer.add(times, 1, "SCALAR", true);
   samplers.push_back({{"input", input}, {"output", buffer.add(scales, 3, "VEC3", false)}, {"interpolation", "STEP"}});
-  channels.push_back({{"sampler", static_cast<int>(samplers.size()) - 1}, {"target", {{"node", node}, {"path", "scale"}}}});
+  channels.push_back(
+      {{"sampler", static_cast<int>(samplers.size()) - 1}, {"target", {{"node", node}, {"path", "scale"}}}});
 }
 
 void add_character(const GltfCharacter& c, double fps, int first_frame, int last_frame, BufferBuilder& buffer,
@@ -154,7 +156,8 @@ void add_character(const GltfCharacter& c, double fps, int first_frame, int last
   ibm.reserve(static_cast<std::size_t>(16 * J));
   json joints = json::array();
   for (int j = 0; j < J; ++j) {
-    const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -metres(rest[j].x), -metres(rest[j].y), -metres(rest[j].z), 1};
+    const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -metres(rest[j].x), -metres(rest[j].y), -metres(rest[j].z),
+                         1};
     ibm.insert(ibm.end(), m, m + 16);
     joints.push_back(first_joint + j);
   }
@@ -168,7 +171,8 @@ void add_character(const GltfCharacter& c, double fps, int first_frame, int last
   const int input = buffer.add(times, 1, "SCALAR", true);
   auto channel = [&](int node, const char* path, int output) {
     samplers.push_back({{"input", input}, {"output", output}, {"interpolation", "LINEAR"}});
-    channels.push_back({{"sampler", static_cast<int>(samplers.size()) - 1}, {"target", {{"node", node}, {"path", path}}}});
+    channels.push_back(
+        {{"sampler", static_cast<int>(samplers.size()) - 1}, {"target", {{"node", node}, {"path", path}}}});
   };
   std::vector<float> values;
   for (int j = 0; j < J; ++j) {
@@ -227,7 +231,8 @@ std::string make_gltf(const std::vector<GltfCharacter>& characters, double fps, 
            {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", length}}}},
            {"extras", {{"fps", fps}, {"first_frame", first_frame}}}};
   if (container == GltfContainer::gltf) {
-    doc["buffers"] = {{{"byteLength", length}, {"uri", "data:application/octet-stream;base64," + base64(buffer.bytes())}}};
+    doc["buffers"] = {
+        {{"byteLength", length}, {"uri", "data:application/octet-stream;base64," + base64(buffer.bytes())}}};
     return doc.dump() + "\n";
   }
   doc["buffers"] = {{{"byteLength", length}}};
@@ -251,7 +256,8 @@ std::string make_gltf(const std::vector<GltfCharacter>& characters, double fps, 
 
 GltfContainer gltf_container_for(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
   if (ext == ".gltf") return GltfContainer::gltf;
   if (ext == ".glb") return GltfContainer::glb;
   throw base::Error("glTF export: " + path + ": expected a .gltf or .glb file name");

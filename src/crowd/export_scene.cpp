@@ -1,9 +1,9 @@
 #include "crowd/export_scene.h"
 
+#include "base/error.h"
 #include "crowd/export_bvh.h"
 #include "crowd/export_csv.h"
 #include "crowd/export_gltf.h"
-#include "base/error.h"
 
 namespace troupe::crowd {
 
@@ -28,7 +28,7 @@ ExportResult export_scene(const Scene& scene, const ExportRequest& rq) {
   for (const int c : selected)
     if (c < 0 || c >= static_cast<int>(scene.characters.size()))
       throw base::Error("export: no character " + std::to_string(c) + " (the scene has " +
-                          std::to_string(scene.characters.size()) + ")");
+                        std::to_string(scene.characters.size()) + ")");
 
   ExportResult out;
   if (!rq.bvh_dir.empty() || !rq.gltf.empty()) {
@@ -64,7 +64,8 @@ ExportResult export_scene(const Scene& scene, const ExportRequest& rq) {
   }
   if (!rq.csv.empty()) {
     save_paths_csv(scene, rq.csv, selected);
-    for (const int c : selected) out.csv_rows += static_cast<long>(scene.characters[static_cast<std::size_t>(c)].path.size());
+    for (const int c : selected)
+      out.csv_rows += static_cast<long>(scene.characters[static_cast<std::size_t>(c)].path.size());
     out.files.push_back(rq.csv);
   }
   return out;

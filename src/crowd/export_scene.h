@@ -31,11 +31,11 @@ class ClipSource {
 };
 
 struct ExportRequest {
-  std::string bvh_dir;                 // one BVH per character, <id>.bvh ("" : none)
-  std::string gltf;                    // .gltf or .glb of all ("" : none)
-  std::string csv;                     // paths ("" : none)
-  std::vector<int> characters;         // character indices to export (empty: all)
-  std::string data_dir;                // with mocap/ (needed for BVH and glTF)
+  std::string bvh_dir;          // one BVH per character, <id>.bvh ("" : none)
+  std::string gltf;             // .gltf or .glb of all ("" : none)
+  std::string csv;              // paths ("" : none)
+  std::vector<int> characters;  // character indices to export (empty: all)
+  std::string data_dir;         // with mocap/ (needed for BVH and glTF)
   FullBodyOptions full_body;
   // Called before each character's synthesis: (done so far, total, its id).
   std::function<void(int, int, long)> progress;
@@ -44,14 +44,14 @@ struct ExportRequest {
 struct ExportedCharacter {
   long id = 0;
   std::string clip;
-  bool matched_here = false;           // had no clip in the scene: matched to its speed at export
+  bool matched_here = false;  // had no clip in the scene: matched to its speed at export
   FullBodyReport report;
 };
 
 struct ExportResult {
-  std::vector<std::string> files;      // written, in order
+  std::vector<std::string> files;  // written, in order
   std::vector<ExportedCharacter> characters;
-  long frames = 0;                     // full-body frames synthesised
+  long frames = 0;  // full-body frames synthesised
   long csv_rows = 0;
 };
 

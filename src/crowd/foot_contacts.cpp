@@ -173,13 +173,15 @@ FootCleanupReport clean_foot_sliding(motion::Clip& clip, const FootContactOption
       job.upper = leg.upper;
       job.mid = leg.mid;
       job.end = leg.foot;
-      job.target_position = {ankle.x + (pin[side][k].x - ankle.x) * w, ankle.y, ankle.z + (pin[side][k].z - ankle.z) * w};
+      job.target_position = {ankle.x + (pin[side][k].x - ankle.x) * w, ankle.y,
+                             ankle.z + (pin[side][k].z - ankle.z) * w};
       job.use_target_orientation = true;
       job.target_orientation = globals[leg.foot].rotation;
       job.pole = pole;
       if (!job.Run())
-        throw base::Error("foot contacts: the leg ending at joint " + base::quote_token(clip.skeleton.joint(leg.foot).name) +
-                          " cannot be solved at frame " + std::to_string(k));
+        throw base::Error("foot contacts: the leg ending at joint " +
+                          base::quote_token(clip.skeleton.joint(leg.foot).name) + " cannot be solved at frame " +
+                          std::to_string(k));
     }
   }
 

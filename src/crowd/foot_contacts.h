@@ -47,11 +47,11 @@ struct Legs {
 Legs find_legs(const motion::Skeleton& skeleton);
 
 struct FootContactOptions {
-  double height_tolerance_cm = 5;   // ankle height above its lowest, cm
-  double speed_tolerance_cm_s = 20; // horizontal ankle speed allowed at rest, cm/s
-  double body_speed_fraction = 0.25; // plus this fraction of the pelvis's horizontal speed
-  int min_frames = 3;               // shortest contact, frames
-  int blend_frames = 4;             // ease in / out of a pin, frames on each side
+  double height_tolerance_cm = 5;     // ankle height above its lowest, cm
+  double speed_tolerance_cm_s = 20;   // horizontal ankle speed allowed at rest, cm/s
+  double body_speed_fraction = 0.25;  // plus this fraction of the pelvis's horizontal speed
+  int min_frames = 3;                 // shortest contact, frames
+  int blend_frames = 4;               // ease in / out of a pin, frames on each side
 };
 
 // A contact of one foot: frames [first, last] of the clip, and the pin: the

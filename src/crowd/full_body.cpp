@@ -26,7 +26,7 @@ void check_tracks(const Character& c, double fps) {
   if (c.path.empty()) throw base::Error(who(c) + ": empty motion path");
   if (c.time.size() != c.path.size())
     throw base::Error(who(c) + ": time track has " + std::to_string(c.time.size()) + " points, the path " +
-                        std::to_string(c.path.size()));
+                      std::to_string(c.path.size()));
 }
 
 }  // namespace
@@ -82,8 +82,10 @@ std::vector<double> facing_track(const Character& character, const LocomotionCli
   const double fallback = first >= 0 ? facing[first] : clip.facing_deg();
   double last = fallback;
   for (int k = 0; k < F; ++k) {
-    if (defined[k]) last = facing[k];
-    else facing[k] = last;
+    if (defined[k])
+      last = facing[k];
+    else
+      facing[k] = last;
   }
   return facing;
 }
@@ -104,16 +106,15 @@ motion::Clip synthesize_full_body(const Character& character, double fps, const 
   motion::Pose pose;
   for (int k = 0; k < F; ++k) {
     sample_loop(clip, tau[k], pose);
-    const motion::Transform pelvis =
-        motion::global_transform(sk, pose.rotations, pose.translations, clip.pelvis);
+    const motion::Transform pelvis = motion::global_transform(sk, pose.rotations, pose.translations, clip.pelvis);
     const Quat yaw = motion::quat_from_axis_angle({0, 1, 0}, -(facing[k] - clip.facing_deg()) * kRad);
     const Vec3 ground{character.path[k].x * kCmPerM, 0, character.path[k].y * kCmPerM};
     if (clip.pelvis != 0) {
       pose.rotations[0] = yaw;
       pose.translations[0] = {ground.x, pose.translations[0].y, ground.z};
     }
-    motion::place_root(sk, pose.rotations, pose.translations, clip.pelvis,
-                       {ground.x, pelvis.translation.y, ground.z}, yaw * pelvis.rotation);
+    motion::place_root(sk, pose.rotations, pose.translations, clip.pelvis, {ground.x, pelvis.translation.y, ground.z},
+                       yaw * pelvis.rotation);
     std::copy(pose.rotations.begin(), pose.rotations.end(), out.rotations.begin() + static_cast<long>(k) * J);
     std::copy(pose.translations.begin(), pose.translations.end(), out.translations.begin() + static_cast<long>(k) * J);
   }

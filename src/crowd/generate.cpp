@@ -66,8 +66,8 @@ struct Member {
 struct GroupSpec {
   Spine spine;
   std::vector<Member> members;
-  int points = 0;          // path points of every member
-  double spacing = 1.0;    // metres between neighbours in the formation
+  int points = 0;        // path points of every member
+  double spacing = 1.0;  // metres between neighbours in the formation
 };
 
 // `n` members in `cols` columns (row 0 in front; a partial last row centred).
@@ -182,7 +182,8 @@ void add_group_interactions(Scene& scene, const GroupSpec& g, int first, double 
       for (const auto& p : pairs) add_temporal(scene, first + p[0], i, first + p[1], i);
   } else {
     const int mid = g.points / 2;
-    for (int m = 0; m + 1 < static_cast<int>(g.members.size()); ++m) add_temporal(scene, first + m, mid, first + m + 1, mid);
+    for (int m = 0; m + 1 < static_cast<int>(g.members.size()); ++m)
+      add_temporal(scene, first + m, mid, first + m + 1, mid);
   }
 }
 
@@ -258,8 +259,8 @@ Scene crossing_scene(Rng& rng, double fps) {
     s.wobble = 0.05;
     s.omega = 0.03 / s.wobble * rng.uniform(0.6, 1.0);
     s.phase = rng.uniform(0, 2 * kPi);
-    const double back = rng.uniform(7.5, 8.5);     // start this far before the middle
-    const double side = rng.uniform(-0.5, 0.5);    // off the street's axis
+    const double back = rng.uniform(7.5, 8.5);   // start this far before the middle
+    const double side = rng.uniform(-0.5, 0.5);  // off the street's axis
     const double cs = std::cos(heading), sn = std::sin(heading);
     s.start = {-back * cs - side * sn, -back * sn + side * cs};
     add_group(scene, g, next_id);
@@ -294,7 +295,8 @@ Scene dense_group_scene(Rng& rng, double fps) {
 }
 
 constexpr std::array<GeneratedKindInfo, 6> kKinds{{
-    {GeneratedKind::table_4_2_a, "table-4.2a", "thesis table 4.2 (a): 78 characters, 14,040 path points, groups of ~10"},
+    {GeneratedKind::table_4_2_a, "table-4.2a",
+     "thesis table 4.2 (a): 78 characters, 14,040 path points, groups of ~10"},
     {GeneratedKind::table_4_2_b, "table-4.2b", "thesis table 4.2 (b): 118 characters, 21,240 path points"},
     {GeneratedKind::table_4_2_c, "table-4.2c", "thesis table 4.2 (c): 398 characters, 71,640 path points"},
     {GeneratedKind::table_4_2_d, "table-4.2d", "thesis table 4.2 (d): 600 characters, 230,600 path points"},
@@ -330,8 +332,7 @@ std::string generated_kind_names() {
 }
 
 Scene generate_scene(GeneratedKind kind, const GenerateOptions& o) {
-  if (!(o.fps >= 1.0 && o.fps <= 1000.0))
-  {
+  if (!(o.fps >= 1.0 && o.fps <= 1000.0)) {
     char got[32];
     std::snprintf(got, sizeof got, "%g", o.fps);
     throw base::Error(std::string("generate: fps must be between 1 and 1000, got ") + got);
@@ -339,13 +340,26 @@ Scene generate_scene(GeneratedKind kind, const GenerateOptions& o) {
   Rng rng(o.seed);
   Scene scene;
   switch (kind) {
-    case GeneratedKind::table_4_2_a: scene = table_scene({{78, 180}}, rng, o.fps); break;
-    case GeneratedKind::table_4_2_b: scene = table_scene({{118, 180}}, rng, o.fps); break;
-    case GeneratedKind::table_4_2_c: scene = table_scene({{398, 180}}, rng, o.fps); break;
-    case GeneratedKind::table_4_2_d: scene = table_scene({{400, 384}, {200, 385}}, rng, o.fps); break;
-    case GeneratedKind::crossing: scene = crossing_scene(rng, o.fps); break;
-    case GeneratedKind::dense_group: scene = dense_group_scene(rng, o.fps); break;
-    default: throw base::Error("generate: unknown scene kind " + std::to_string(static_cast<int>(kind)));
+    case GeneratedKind::table_4_2_a:
+      scene = table_scene({{78, 180}}, rng, o.fps);
+      break;
+    case GeneratedKind::table_4_2_b:
+      scene = table_scene({{118, 180}}, rng, o.fps);
+      break;
+    case GeneratedKind::table_4_2_c:
+      scene = table_scene({{398, 180}}, rng, o.fps);
+      break;
+    case GeneratedKind::table_4_2_d:
+      scene = table_scene({{400, 384}, {200, 385}}, rng, o.fps);
+      break;
+    case GeneratedKind::crossing:
+      scene = crossing_scene(rng, o.fps);
+      break;
+    case GeneratedKind::dense_group:
+      scene = dense_group_scene(rng, o.fps);
+      break;
+    default:
+      throw base::Error("generate: unknown scene kind " + std::to_string(static_cast<int>(kind)));
   }
   scene.source = "generated " + std::string(generated_kind_name(kind)) + " (seed " + std::to_string(o.seed) + ")";
   validate(scene);

@@ -69,8 +69,8 @@ std::string_view generated_kind_name(GeneratedKind kind);
 std::string generated_kind_names();
 
 struct GenerateOptions {
-  double fps = 30;          // scene frames per second (1 ≤ fps ≤ 1000)
-  std::uint64_t seed = 1;   // the random layout, speeds and wander
+  double fps = 30;         // scene frames per second (1 ≤ fps ≤ 1000)
+  std::uint64_t seed = 1;  // the random layout, speeds and wander
 };
 
 // The scene of `kind`. Throws base::Error for an fps outside [1, 1000]

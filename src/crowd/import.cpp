@@ -8,10 +8,10 @@
 #include <set>
 #include <string_view>
 
-#include "crowd/polygon.h"
 #include "base/error.h"
 #include "base/file_io.h"
 #include "base/text.h"
+#include "crowd/polygon.h"
 
 namespace troupe::crowd {
 
@@ -24,7 +24,7 @@ constexpr double kAnnotationInterval = 0.4;  // seconds: ETH and UCY annotate ev
 // (ETH/UCY, 30 fps) has under 10^5; a wrong rate or frame number must not
 // take minutes and gigabytes.
 constexpr long long kMaxImportPoints = 5'000'000;
-constexpr double kMaxSourceFps = 10'000;     // frames per second of a file's frame numbers
+constexpr double kMaxSourceFps = 10'000;  // frames per second of a file's frame numbers
 
 // The shortest text of a number ("30", "0.4", "1e+05").
 std::string num(double v) {
@@ -84,7 +84,8 @@ Vec2 spline_at(const Track& tr, std::size_t k, double s) {
 // spans fewer than two scene frames.
 bool resample(const Track& tr, double fps, Character& out) {
   const double first = tr.t.front(), last = tr.t.back();
-  const auto f0 = static_cast<long>(std::ceil(first * fps - 1e-9)), f1 = static_cast<long>(std::floor(last * fps + 1e-9));
+  const auto f0 = static_cast<long>(std::ceil(first * fps - 1e-9)),
+             f1 = static_cast<long>(std::floor(last * fps + 1e-9));
   if (f1 - f0 + 1 < 2 || f0 < std::numeric_limits<int>::min() || f1 > std::numeric_limits<int>::max()) return false;
   out.id = tr.id;
   out.start_frame = static_cast<int>(f0);
@@ -117,17 +118,21 @@ void add_group_interactions(Scene& scene, const std::vector<Group>& groups, cons
     std::vector<int> members;
     for (long id : g) {
       const auto it = index.find(id);
-      if (it == index.end()) ++rep.group_members_missing;
-      else members.push_back(it->second);
+      if (it == index.end())
+        ++rep.group_members_missing;
+      else
+        members.push_back(it->second);
     }
     for (std::size_t u = 0; u < members.size(); ++u)
       for (std::size_t v = u + 1; v < members.size(); ++v) {
         const int a = std::min(members[u], members[v]), b = std::max(members[u], members[v]);
         if (a == b || !done.insert({a, b}).second) continue;
-        const Character &ca = scene.characters[static_cast<std::size_t>(a)], &cb = scene.characters[static_cast<std::size_t>(b)];
+        const Character &ca = scene.characters[static_cast<std::size_t>(a)],
+                        &cb = scene.characters[static_cast<std::size_t>(b)];
         const long from = std::max(ca.start_frame, cb.start_frame);
         const long to = std::min<long>(ca.start_frame + static_cast<long>(ca.path.size()),
-                                       cb.start_frame + static_cast<long>(cb.path.size())) - 1;
+                                       cb.start_frame + static_cast<long>(cb.path.size())) -
+                        1;
         for (long f = from; f <= to; f += step) {
           const int i = static_cast<int>(f - ca.start_frame), j = static_cast<int>(f - cb.start_frame);
           const Vec2 pa = ca.path[static_cast<std::size_t>(i)], pb = cb.path[static_cast<std::size_t>(j)];
@@ -143,7 +148,8 @@ void add_group_interactions(Scene& scene, const std::vector<Group>& groups, cons
           if (!exact_spatial_interaction(scene, a, i, b, j, s))
             continue;  // one of them stands still: no frame to express the offset in
           scene.spatial.push_back(s);
-          scene.temporal.push_back({a, i, b, j, ca.time[static_cast<std::size_t>(i)] - cb.time[static_cast<std::size_t>(j)]});
+          scene.temporal.push_back(
+              {a, i, b, j, ca.time[static_cast<std::size_t>(i)] - cb.time[static_cast<std::size_t>(j)]});
         }
       }
   }
@@ -153,7 +159,8 @@ void add_group_interactions(Scene& scene, const std::vector<Group>& groups, cons
 long modal_step(const std::vector<TrackPoint>& sorted) {
   std::map<long, long> count;
   for (std::size_t k = 1; k < sorted.size(); ++k)
-    if (sorted[k].id == sorted[k - 1].id && sorted[k].frame > sorted[k - 1].frame) ++count[sorted[k].frame - sorted[k - 1].frame];
+    if (sorted[k].id == sorted[k - 1].id && sorted[k].frame > sorted[k - 1].frame)
+      ++count[sorted[k].frame - sorted[k - 1].frame];
   long best = 0, best_count = 0;
   for (const auto& [step, n] : count)
     if (n > best_count) best = step, best_count = n;
@@ -182,17 +189,18 @@ std::string detect_trajectory_format(std::string_view text, const std::string& s
       ++tokens;
       while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
     }
-    if (tokens == 8) format = "obsmat";
+    if (tokens == 8)
+      format = "obsmat";
     else {
       bad_line = number;
       bad = std::string(line.substr(0, 60));
     }
   });
   if (!format.empty()) return format;
-  throw base::ParseError(source_name, bad_line,
-                           bad_line ? "expected an ETH/UCY obsmat line (8 numbers) or CSV id,frame,x,y, got " +
-                                          base::quote_token(bad, 60)
-                                    : "no trajectory data (the file is empty)");
+  throw base::ParseError(
+      source_name, bad_line,
+      bad_line ? "expected an ETH/UCY obsmat line (8 numbers) or CSV id,frame,x,y, got " + base::quote_token(bad, 60)
+               : "no trajectory data (the file is empty)");
 }
 
 std::vector<TrackPoint> parse_trajectory_csv(std::string_view text, const std::string& source_name) {
@@ -212,12 +220,13 @@ std::vector<TrackPoint> parse_trajectory_csv(std::string_view text, const std::s
     first = false;
     if (f.size() != 4)
       throw base::ParseError(source_name, number,
-                               "expected 4 comma-separated fields id,frame,x,y, got " + std::to_string(f.size()));
+                             "expected 4 comma-separated fields id,frame,x,y, got " + std::to_string(f.size()));
     static const char* names[4] = {"id", "frame", "x", "y"};
     for (std::size_t k = 0; k < 4; ++k)
       if (!base::parse_finite_double(f[k], v[k]))
-        throw base::ParseError(source_name, number,
-                                 std::string("expected a finite number for ") + names[k] + ", got " + base::quote_token(f[k]));
+        throw base::ParseError(
+            source_name, number,
+            std::string("expected a finite number for ") + names[k] + ", got " + base::quote_token(f[k]));
     TrackPoint p;
     if (!whole_number(v[0], p.id)) throw base::ParseError(source_name, number, "expected a whole number for id");
     if (!whole_number(v[1], p.frame)) throw base::ParseError(source_name, number, "expected a whole number for frame");
@@ -235,9 +244,10 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
     throw base::Error("import: the scene fps must be a positive number at most " + num(kMaxSceneFps) +
                       " (--fps), got " + num(o.fps));
   if (!(source_fps > 0) || !std::isfinite(source_fps) || source_fps > kMaxSourceFps)
-    throw base::Error("import: the rate of the file's frame numbers (--source-fps, or the obsmat frame step) must be "
-                      "above 0 and at most " + num(kMaxSourceFps) + " per second, got " +
-                      num(source_fps));
+    throw base::Error(
+        "import: the rate of the file's frame numbers (--source-fps, or the obsmat frame step) must be "
+        "above 0 and at most " +
+        num(kMaxSourceFps) + " per second, got " + num(source_fps));
   if (!(o.interaction_interval_s > 0) || !std::isfinite(o.interaction_interval_s))
     throw base::Error("import: the interaction interval must be a positive number of seconds");
   if (!(o.together_within_m > 0) || !std::isfinite(o.together_within_m))
@@ -248,8 +258,9 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
   rep.observations = static_cast<long>(points.size());
   rep.source_fps = source_fps;
   rep.groups = static_cast<long>(groups.size());
-  std::stable_sort(points.begin(), points.end(),
-                   [](const TrackPoint& a, const TrackPoint& b) { return a.id != b.id ? a.id < b.id : a.frame < b.frame; });
+  std::stable_sort(points.begin(), points.end(), [](const TrackPoint& a, const TrackPoint& b) {
+    return a.id != b.id ? a.id < b.id : a.frame < b.frame;
+  });
   Scene scene;
   scene.fps = o.fps;
   long long total = 0;
@@ -271,25 +282,25 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
       if (total > kMaxImportPoints)
         throw base::Error("import: resampled at " + num(o.fps) + " fps the trajectories give more than " +
                           std::to_string(kMaxImportPoints) + " path points (pedestrian " + std::to_string(tr.id) +
-                          " alone spans " + num(span_s) + " s with the frame numbers at " +
-                          num(source_fps) + " per second); check --fps, --source-fps and the frame numbers");
+                          " alone spans " + num(span_s) + " s with the frame numbers at " + num(source_fps) +
+                          " per second); check --fps, --source-fps and the frame numbers");
       const double last_frame = std::max(std::abs(tr.t.front()), std::abs(tr.t.back())) * o.fps;
       if (last_frame > kMaxStartFrame)
-        throw base::Error("import: pedestrian " + std::to_string(tr.id) + " is seen at scene frame " +
-                          num(last_frame) + ", beyond ±" +
-                          std::to_string(kMaxStartFrame) + " (frame numbers at " + num(source_fps) +
+        throw base::Error("import: pedestrian " + std::to_string(tr.id) + " is seen at scene frame " + num(last_frame) +
+                          ", beyond ±" + std::to_string(kMaxStartFrame) + " (frame numbers at " + num(source_fps) +
                           " per second; check --source-fps and the frame numbers)");
     }
     Character c;
     c.clip = o.clip;
-    if (tr.t.size() >= 2 && resample(tr, o.fps, c)) scene.characters.push_back(std::move(c));
-    else ++rep.dropped;
+    if (tr.t.size() >= 2 && resample(tr, o.fps, c))
+      scene.characters.push_back(std::move(c));
+    else
+      ++rep.dropped;
   }
   if (scene.characters.empty())
     throw base::Error("import: no pedestrian spans two scene frames at " + num(o.fps) +
                       " fps: with the file's frame numbers at " + num(source_fps) +
-                      " per second the longest track lasts " + num(longest_s) +
-                      " s (check --source-fps and --fps)");
+                      " per second the longest track lasts " + num(longest_s) + " s (check --source-fps and --fps)");
   add_group_interactions(scene, groups, o, rep);
   validate(scene);
   if (report) *report = rep;
@@ -305,10 +316,12 @@ Scene import_trajectories(const std::string& path, const ImportOptions& o, Impor
     for (const Observation& ob : parse_obsmat(text, path)) points.push_back({ob.id, ob.frame, ob.x, ob.y});
     if (source_fps <= 0) {
       auto sorted = points;
-      std::stable_sort(sorted.begin(), sorted.end(),
-                       [](const TrackPoint& a, const TrackPoint& b) { return a.id != b.id ? a.id < b.id : a.frame < b.frame; });
+      std::stable_sort(sorted.begin(), sorted.end(), [](const TrackPoint& a, const TrackPoint& b) {
+        return a.id != b.id ? a.id < b.id : a.frame < b.frame;
+      });
       const long step = modal_step(sorted);
-      if (step <= 0) throw base::ParseError(path, 0, "cannot tell the frame rate: no pedestrian is seen twice (give --source-fps)");
+      if (step <= 0)
+        throw base::ParseError(path, 0, "cannot tell the frame rate: no pedestrian is seen twice (give --source-fps)");
       source_fps = static_cast<double>(step) / kAnnotationInterval;
     }
   } else {

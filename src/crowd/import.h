@@ -37,25 +37,25 @@
 namespace troupe::crowd {
 
 struct ImportOptions {
-  double fps = 30;                     // scene frame rate
-  double source_fps = 0;               // frames per second of the file's frame numbers (0: automatic, above)
-  std::string groups_path;             // groups.txt to read ("" : none)
-  double interaction_interval_s = 1.0; // spacing of the walking-together interactions, seconds
-  double together_within_m = 3.0;      // partners further apart than this are not walking together (metres, > 0)
-  double min_walking_speed = 0.2;      // nor when either walks slower than this (m/s, ≥ 0)
-  std::string clip;                    // clip every character plays (relative to the data folder; may be empty)
+  double fps = 30;                      // scene frame rate
+  double source_fps = 0;                // frames per second of the file's frame numbers (0: automatic, above)
+  std::string groups_path;              // groups.txt to read ("" : none)
+  double interaction_interval_s = 1.0;  // spacing of the walking-together interactions, seconds
+  double together_within_m = 3.0;       // partners further apart than this are not walking together (metres, > 0)
+  double min_walking_speed = 0.2;       // nor when either walks slower than this (m/s, ≥ 0)
+  std::string clip;                     // clip every character plays (relative to the data folder; may be empty)
 };
 
 struct ImportReport {
-  std::string format;                  // "obsmat" or "csv"
+  std::string format;  // "obsmat" or "csv"
   long observations = 0;
   long pedestrians = 0;
-  long dropped = 0;                    // pedestrians with fewer than two scene frames
-  double source_fps = 0;               // as used
-  long groups = 0;                     // groups read
-  long group_members_missing = 0;      // group ids without a character
-  long apart = 0;                      // pair-instants of a group skipped: further apart than together_within_m
-  long standing = 0;                   // and those skipped with a partner slower than min_walking_speed
+  long dropped = 0;                // pedestrians with fewer than two scene frames
+  double source_fps = 0;           // as used
+  long groups = 0;                 // groups read
+  long group_members_missing = 0;  // group ids without a character
+  long apart = 0;                  // pair-instants of a group skipped: further apart than together_within_m
+  long standing = 0;               // and those skipped with a partner slower than min_walking_speed
 };
 
 // One observation of a trajectory: pedestrian id, frame number, position (m).

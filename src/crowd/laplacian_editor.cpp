@@ -1,5 +1,5 @@
-#include "base/clock.h"
 #include "crowd/laplacian_editor.h"
+#include "base/clock.h"
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
@@ -247,12 +247,12 @@ std::string point_name(PointRef p) {
 }  // namespace
 
 struct LaplacianSystem {
-  std::vector<int> base;                 // global index of each character's path[0]
-  std::vector<int> sizes;                // #F of each character
-  Eigen::VectorXd x0;                    // 2·#P: the paths at begin_drag, metres
+  std::vector<int> base;   // global index of each character's path[0]
+  std::vector<int> sizes;  // #F of each character
+  Eigen::VectorXd x0;      // 2·#P: the paths at begin_drag, metres
   std::vector<SpatialInteraction> spatial;
   std::vector<PointConstraint> constraints;  // handles, then gauge handles
-  int handles = 0;                       // the user's, constraints[0, handles)
+  int handles = 0;                           // the user's, constraints[0, handles)
   Ldlt step1, step2;
   Eigen::VectorXd rhs1_const, rhs2_const;  // 2·#P
   Eigen::VectorXd rhs, u1, u2;             // 2·#P scratch of the drag updates
@@ -271,8 +271,8 @@ void check_handles(const Scene& scene, const std::vector<LaplacianHandle>& handl
   for (std::size_t h = 0; h < handles.size(); ++h) {
     const PointRef p = handles[h].point;
     if (p.character < 0 || p.character >= static_cast<long long>(scene.characters.size()))
-      throw base::Error(name(h) + ": names no character (the scene has " +
-                          std::to_string(scene.characters.size()) + ")");
+      throw base::Error(name(h) + ": names no character (the scene has " + std::to_string(scene.characters.size()) +
+                        ")");
     const std::size_t n = scene.characters[static_cast<std::size_t>(p.character)].path.size();
     if (p.index < 0 || p.index >= static_cast<long long>(n))
       throw base::Error(name(h) + ": is not a path point (the character has " + std::to_string(n) + " points)");
@@ -286,7 +286,7 @@ void check_handles(const Scene& scene, const std::vector<LaplacianHandle>& handl
   for (std::size_t k = 1; k < order.size(); ++k)
     if (order[k].first == order[k - 1].first)
       throw base::Error(name(order[k].second) + ": the same point is already handle " +
-                          std::to_string(order[k - 1].second));
+                        std::to_string(order[k - 1].second));
 }
 
 void copy_paths(const Scene& scene, LaplacianSystem& s) {
@@ -409,8 +409,8 @@ void factorize(Ldlt& ldlt, const SpMat& a, const char* step) {
   }
   if (!ok)
     throw base::Error(std::string("begin_drag: the ") + step +
-                        " system is singular: the handles and interactions leave the shape of a group of "
-                        "characters undetermined (e.g. two handles at the same place)");
+                      " system is singular: the handles and interactions leave the shape of a group of "
+                      "characters undetermined (e.g. two handles at the same place)");
 }
 
 long long factor_nonzeros(const Ldlt& ldlt) { return ldlt.matrixL().nestedExpression().nonZeros(); }
@@ -446,19 +446,19 @@ void add_edge_rhs(const LaplacianSystem& s, Eigen::VectorXd& rhs) {
 void check_targets(const LaplacianSystem& s, const std::vector<Vec2>& targets, const Scene& out) {
   if (static_cast<int>(targets.size()) != s.handles)
     throw base::Error("drag: " + std::to_string(targets.size()) + " targets for " + std::to_string(s.handles) +
-                        " handles");
+                      " handles");
   for (std::size_t t = 0; t < targets.size(); ++t)
     if (!finite(targets[t]))
-      throw base::Error("drag: target " + std::to_string(t) + " is not finite (" + std::to_string(targets[t].x) +
-                          ", " + std::to_string(targets[t].y) + ")");
+      throw base::Error("drag: target " + std::to_string(t) + " is not finite (" + std::to_string(targets[t].x) + ", " +
+                        std::to_string(targets[t].y) + ")");
   if (out.characters.size() != s.base.size())
     throw base::Error("drag: the output scene has " + std::to_string(out.characters.size()) +
-                        " characters, the drag began on " + std::to_string(s.base.size()));
+                      " characters, the drag began on " + std::to_string(s.base.size()));
   for (std::size_t c = 0; c < s.base.size(); ++c)
     if (static_cast<int>(out.characters[c].path.size()) != s.sizes[c])
       throw base::Error("drag: character " + std::to_string(c) + " of the output scene has " +
-                          std::to_string(out.characters[c].path.size()) + " path points, the drag began with " +
-                          std::to_string(s.sizes[c]));
+                        std::to_string(out.characters[c].path.size()) + " path points, the drag began with " +
+                        std::to_string(s.sizes[c]));
 }
 
 // Eq. 4.1 residual, one way, on positions x (metres).
@@ -507,8 +507,9 @@ const LaplacianSetup& LaplacianEditor::setup() const {
 LaplacianSetup LaplacianEditor::begin_drag(const Scene& scene, const std::vector<LaplacianHandle>& handles) {
   if (!(std::isfinite(weights_.handle) && weights_.handle > 0 && std::isfinite(weights_.interaction) &&
         weights_.interaction >= 0))
-    throw base::Error("begin_drag: weights must be finite, the handle weight positive and the interaction weight "
-                        "not negative");
+    throw base::Error(
+        "begin_drag: weights must be finite, the handle weight positive and the interaction weight "
+        "not negative");
   const Clock::time_point t0 = Clock::now();
   validate(scene);
   check_handles(scene, handles);

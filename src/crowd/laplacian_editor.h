@@ -55,28 +55,28 @@ struct LaplacianHandle {
 };
 
 struct LaplacianWeights {
-  double handle = 100;        // w_c (squared in the energy)
-  double interaction = 20;    // w_m (squared in the energy)
+  double handle = 100;      // w_c (squared in the energy)
+  double interaction = 20;  // w_m (squared in the energy)
 };
 
 // What begin_drag did and how long it took (milliseconds, wall clock).
 struct LaplacianSetup {
-  double assemble_ms = 0;     // validation, Laplacian coordinates, both normal matrices and constant parts
-  double factorize_ms = 0;    // ordering (AMD) and numeric LDLᵀ of both matrices
-  long long unknowns = 0;     // 2·#P
+  double assemble_ms = 0;         // validation, Laplacian coordinates, both normal matrices and constant parts
+  double factorize_ms = 0;        // ordering (AMD) and numeric LDLᵀ of both matrices
+  long long unknowns = 0;         // 2·#P
   long long matrix_nonzeros = 0;  // stored lower-triangle entries of the step 1 matrix
   long long factor_nonzeros = 0;  // entries of both factors L
-  int groups = 0;             // characters tied together by interactions
-  int gauge_handles = 0;      // points held by groups with fewer than two handle points
+  int groups = 0;                 // characters tied together by interactions
+  int gauge_handles = 0;          // points held by groups with fewer than two handle points
 };
 
 // One drag update (milliseconds, metres).
 struct LaplacianDragResult {
-  double solve_ms = 0;        // right-hand sides, step 1 solve, rotations, step 2 solve
-  double total_ms = 0;        // solve_ms plus the residual measurements and writing the paths
-  double max_handle_error_m = 0;        // max ‖p̂_k − q_k‖ over the handles
+  double solve_ms = 0;                    // right-hand sides, step 1 solve, rotations, step 2 solve
+  double total_ms = 0;                    // solve_ms plus the residual measurements and writing the paths
+  double max_handle_error_m = 0;          // max ‖p̂_k − q_k‖ over the handles
   double max_interaction_residual_m = 0;  // max eq. 4.1 residual (both forms) over the interactions
-  double max_edge_length_change = 0;    // max |‖ê‖/‖e‖ − 1| over the edges of at least 1 mm
+  double max_edge_length_change = 0;      // max |‖ê‖/‖e‖ − 1| over the edges of at least 1 mm
 };
 
 struct LaplacianSystem;  // the assembled and factorized systems of one drag (laplacian_editor.cpp)

@@ -9,9 +9,9 @@
 #include <numbers>
 #include <utility>
 
+#include "base/error.h"
 #include "crowd/foot_contacts.h"
 #include "motion/bvh.h"
-#include "base/error.h"
 #include "motion/fk.h"
 
 namespace troupe::crowd {
@@ -22,11 +22,11 @@ using motion::Vec3;
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-constexpr double kSpeedHalfWindowS = 0.5; // seconds on each side for the pelvis speed (about a gait cycle in all)
-constexpr double kSteadyBand = 0.2;       // steady: within ±20 % of the reference speed
-constexpr double kSteadyPercentile = 0.8; // the reference speed
-constexpr double kVelocityWeight = 3.0;   // weight of per-frame displacement in the pose distance
-constexpr double kMinTravelCmS = 5.0;     // a clip slower than this does not travel
+constexpr double kSpeedHalfWindowS = 0.5;  // seconds on each side for the pelvis speed (about a gait cycle in all)
+constexpr double kSteadyBand = 0.2;        // steady: within ±20 % of the reference speed
+constexpr double kSteadyPercentile = 0.8;  // the reference speed
+constexpr double kVelocityWeight = 3.0;    // weight of per-frame displacement in the pose distance
+constexpr double kMinTravelCmS = 5.0;      // a clip slower than this does not travel
 
 double wrap_deg(double d) {
   d = std::fmod(d, 360.0);
@@ -127,10 +127,8 @@ struct GaitSpec {
   const char* content;
   const char* style;
 };
-constexpr std::array<GaitSpec, 4> kGaits{{{"slow-walk", "walk", "old"},
-                                          {"walk", "walk", "normal"},
-                                          {"run", "run", "normal"},
-                                          {"dash", "dash", "normal"}}};
+constexpr std::array<GaitSpec, 4> kGaits{
+    {{"slow-walk", "walk", "old"}, {"walk", "walk", "normal"}, {"run", "run", "normal"}, {"dash", "dash", "normal"}}};
 
 }  // namespace
 
@@ -158,11 +156,11 @@ LocomotionClip analyze_locomotion(motion::Clip clip, std::string path, std::stri
   const auto [s0, s1] = steady_part(pelvis, clip.frame_time, &reference);
   if (!(reference >= kMinTravelCmS))
     throw base::Error(lc.path + ": the pelvis does not travel (" + std::to_string(reference) +
-                        " cm/s); a locomotion clip must move over the ground");
+                      " cm/s); a locomotion clip must move over the ground");
   const int min_frames = std::max(2, static_cast<int>(std::ceil(options.min_loop_s / clip.frame_time - 1e-9)));
   if (s1 - s0 < min_frames)
     throw base::Error(lc.path + ": its steady part is " + std::to_string(s1 - s0 + 1) + " frames, too short for a " +
-                        std::to_string(min_frames) + "-frame loop");
+                      std::to_string(min_frames) + "-frame loop");
 
   const std::vector<int> body = body_joints(clip.skeleton, lc.pelvis);
   std::vector<std::vector<Vec3>> features(static_cast<std::size_t>(s1 - s0 + 1));
@@ -201,8 +199,8 @@ LocomotionClip load_locomotion_clip(const std::string& data_dir, const std::stri
                                     const LocomotionOptions& options) {
   const std::string full = (fs::path(data_dir) / relative_path).string();
   const DatasetName name = parse_dataset_name(fs::path(relative_path).filename().string());
-  return analyze_locomotion(motion::read_bvh_file(full), relative_path,
-                            name.content.empty() ? "clip" : name.content, options);
+  return analyze_locomotion(motion::read_bvh_file(full), relative_path, name.content.empty() ? "clip" : name.content,
+                            options);
 }
 
 const LocomotionClip* LocomotionLibrary::find(std::string_view path) const {
@@ -244,8 +242,8 @@ LocomotionLibrary load_locomotion_library(const std::string& data_dir, const Loc
       for (const auto& [id, file] : list) {
         const std::string rel = "mocap/" + folder + "/" + file;
         try {
-          lib.clips.push_back(analyze_locomotion(motion::read_bvh_file((mocap / folder / file).string()), rel,
-                                                 g.gait, options));
+          lib.clips.push_back(
+              analyze_locomotion(motion::read_bvh_file((mocap / folder / file).string()), rel, g.gait, options));
           break;
         } catch (const base::Error& e) {
           lib.skipped.push_back(e.what());

@@ -41,24 +41,25 @@ std::vector<Observation> parse_obsmat(std::string_view text, const std::string& 
     const std::size_t n = tokens(l, t, 8);
     if (n == 0) return;
     if (n != 8)
-      throw base::ParseError(name, line, "expected 8 values (frame_number pedestrian_id pos_x pos_z pos_y v_x v_z v_y), got " +
-                                       std::to_string(n));
+      throw base::ParseError(
+          name, line,
+          "expected 8 values (frame_number pedestrian_id pos_x pos_z pos_y v_x v_z v_y), got " + std::to_string(n));
     double v[8];
     for (int i = 0; i < 8; ++i)
       if (!base::parse_finite_double(t[i], v[i]))
-        throw base::ParseError(name, line, std::string("expected a number for ") + kColumns[i] + ", got " + base::quote_token(t[i]));
+        throw base::ParseError(
+            name, line, std::string("expected a number for ") + kColumns[i] + ", got " + base::quote_token(t[i]));
     for (int i = 0; i < 2; ++i)
       if (v[i] != std::floor(v[i]) || std::fabs(v[i]) > 1e15)
-        throw base::ParseError(name, line, std::string("expected a whole number for ") + kColumns[i] + ", got " + base::quote_token(t[i]));
+        throw base::ParseError(
+            name, line, std::string("expected a whole number for ") + kColumns[i] + ", got " + base::quote_token(t[i]));
     out.push_back({static_cast<long>(v[0]), static_cast<long>(v[1]), v[2], v[4], v[5], v[7]});
   });
   if (out.empty()) throw base::ParseError(name, 0, "no observations: expected lines of 8 numbers");
   return out;
 }
 
-std::vector<Observation> read_obsmat_file(const std::string& path) {
-  return parse_obsmat(base::read_file(path), path);
-}
+std::vector<Observation> read_obsmat_file(const std::string& path) { return parse_obsmat(base::read_file(path), path); }
 
 std::vector<Group> parse_groups(std::string_view text, const std::string& name) {
   std::vector<Group> out;
@@ -82,8 +83,6 @@ std::vector<Group> parse_groups(std::string_view text, const std::string& name) 
   return out;
 }
 
-std::vector<Group> read_groups_file(const std::string& path) {
-  return parse_groups(base::read_file(path), path);
-}
+std::vector<Group> read_groups_file(const std::string& path) { return parse_groups(base::read_file(path), path); }
 
 }  // namespace troupe::crowd

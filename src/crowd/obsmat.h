@@ -13,8 +13,8 @@
 namespace troupe::crowd {
 
 struct Observation {
-  long frame = 0;  // video frame number
-  long id = 0;     // pedestrian id
+  long frame = 0;         // video frame number
+  long id = 0;            // pedestrian id
   double x = 0, y = 0;    // ground position, metres (pos_x, pos_y)
   double vx = 0, vy = 0;  // ground velocity, metres per second
 };

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "crowd/polygon.h"
 #include "base/error.h"
+#include "crowd/polygon.h"
 
 namespace troupe::crowd {
 namespace {
@@ -14,14 +14,14 @@ namespace {
 void check_clearance(double clearance) {
   if (!(clearance >= 0) || !std::isfinite(clearance))
     throw base::Error("obstacle push: clearance must be a finite number of metres ≥ 0, got " +
-                        std::to_string(clearance));
+                      std::to_string(clearance));
 }
 
 void check(const ObstaclePushOptions& o) {
   check_clearance(o.clearance);
   if (!(o.blend_s > 0) || !std::isfinite(o.blend_s))
     throw base::Error("obstacle push: blend must be a positive finite number of seconds, got " +
-                        std::to_string(o.blend_s));
+                      std::to_string(o.blend_s));
   if (o.max_iterations < 1)
     throw base::Error("obstacle push: max_iterations must be ≥ 1, got " + std::to_string(o.max_iterations));
 }
@@ -113,7 +113,7 @@ long long push_out_of_obstacles_once(Scene& scene, const ObstaclePushOptions& o,
   check(o);
   if (only && only->size() != scene.characters.size())
     throw base::Error("obstacle push: " + std::to_string(only->size()) + " character flags for " +
-                        std::to_string(scene.characters.size()) + " characters");
+                      std::to_string(scene.characters.size()) + " characters");
   const std::vector<Prepared> obstacles = prepare(scene, o.clearance);
   if (obstacles.empty()) {
     if (only) std::fill(only->begin(), only->end(), 0);

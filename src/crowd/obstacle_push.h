@@ -15,16 +15,16 @@
 namespace troupe::crowd {
 
 struct ObstaclePushOptions {
-  double clearance = 0.25;   // metres between a path point and an obstacle (≥ 0, finite); r/2
-  double blend_s = 1.0;      // seconds over which a push eases in and out along the path (> 0)
-  int max_iterations = 50;   // rounds of pushes (≥ 1)
+  double clearance = 0.25;  // metres between a path point and an obstacle (≥ 0, finite); r/2
+  double blend_s = 1.0;     // seconds over which a push eases in and out along the path (> 0)
+  int max_iterations = 50;  // rounds of pushes (≥ 1)
 };
 
 struct ObstaclePushStats {
-  int iterations = 0;              // rounds run
-  long long contacts_before = 0;   // path points in contact before
-  long long contacts_after = 0;    // and after
-  long long pushes = 0;            // contact runs pushed, over all rounds
+  int iterations = 0;             // rounds run
+  long long contacts_before = 0;  // path points in contact before
+  long long contacts_after = 0;   // and after
+  long long pushes = 0;           // contact runs pushed, over all rounds
 };
 
 // Path points in contact with an obstacle (inside, or closer than

@@ -24,7 +24,8 @@ Vec2 closest_on_segment(Vec2 a, Vec2 b, Vec2 p, double* t) {
 double distance_to_boundary(const std::vector<Vec2>& poly, Vec2 p) {
   double best = std::numeric_limits<double>::infinity();
   const std::size_t n = poly.size();
-  for (std::size_t k = 0; k < n; ++k) best = std::min(best, norm(p - closest_on_segment(poly[k], poly[(k + 1) % n], p)));
+  for (std::size_t k = 0; k < n; ++k)
+    best = std::min(best, norm(p - closest_on_segment(poly[k], poly[(k + 1) % n], p)));
   return best;
 }
 

@@ -35,5 +35,4 @@ EdgePair first_self_intersection(const std::vector<Vec2>& polygon);
 // The closest point to p on segment ab and its parameter in [0, 1].
 Vec2 closest_on_segment(Vec2 a, Vec2 b, Vec2 p, double* t = nullptr);
 
-
 }  // namespace troupe::crowd

@@ -63,8 +63,8 @@ struct FrameGrid {
     constexpr std::int64_t kMax = std::int64_t{1} << 30;
     if (cx < -kMax || cx > kMax) return;
     const std::uint64_t lo = cell_key(cx, std::max(cy0, -kMax)), hi = cell_key(cx, std::min(cy1, kMax));
-    auto it = std::lower_bound(entries.begin(), entries.end(), lo,
-                               [](const Entry& e, std::uint64_t k) { return e.key < k; });
+    auto it =
+        std::lower_bound(entries.begin(), entries.end(), lo, [](const Entry& e, std::uint64_t k) { return e.key < k; });
     for (; it != entries.end() && it->key <= hi; ++it) fn(*it);
   }
 };
@@ -98,7 +98,8 @@ void close_pairs(const FrameGrid& grid, double radius, int frame, ContactLog& lo
         if (o.character <= e.character) return;  // each pair once, a < b
         const double ddx = o.p.x - e.p.x, ddy = o.p.y - e.p.y;
         const double d2 = ddx * ddx + ddy * ddy;
-        if (d2 < r2) log.add(e.character, o.character, frame, std::sqrt(d2), {0.5 * (e.p.x + o.p.x), 0.5 * (e.p.y + o.p.y)});
+        if (d2 < r2)
+          log.add(e.character, o.character, frame, std::sqrt(d2), {0.5 * (e.p.x + o.p.x), 0.5 * (e.p.y + o.p.y)});
       });
   }
 }
@@ -113,7 +114,9 @@ std::vector<Contact> find_contacts(const Scene& scene, double radius) {
   }
   validate(scene);
   if (scene.characters.empty()) return {};
-  const auto start = [&](int c) { return static_cast<long long>(scene.characters[static_cast<std::size_t>(c)].start_frame); };
+  const auto start = [&](int c) {
+    return static_cast<long long>(scene.characters[static_cast<std::size_t>(c)].start_frame);
+  };
   const auto end = [&](int c) {  // last frame
     return start(c) + static_cast<long long>(scene.characters[static_cast<std::size_t>(c)].path.size()) - 1;
   };

@@ -71,7 +71,7 @@ Vec2 path_tangent(const Character& c, int k) {
   const long long n = static_cast<long long>(c.path.size());
   if (k < 0 || k >= n)
     throw base::Error("path_tangent: point " + std::to_string(k) + " is not on the path of character id " +
-                        std::to_string(c.id) + " (" + std::to_string(n) + " points)");
+                      std::to_string(c.id) + " (" + std::to_string(n) + " points)");
   if (n == 1) return {};
   const std::size_t lo = k == 0 ? 0 : static_cast<std::size_t>(k) - 1;
   const std::size_t hi = k == n - 1 ? static_cast<std::size_t>(k) : static_cast<std::size_t>(k) + 1;
@@ -79,7 +79,8 @@ Vec2 path_tangent(const Character& c, int k) {
 }
 
 void validate(const Scene& s) {
-  if (!(std::isfinite(s.fps) && s.fps > 0)) throw SceneError("fps must be positive and finite, got " + num(s.fps), "fps");
+  if (!(std::isfinite(s.fps) && s.fps > 0))
+    throw SceneError("fps must be positive and finite, got " + num(s.fps), "fps");
   if (s.fps > kMaxSceneFps) throw SceneError("fps must be at most " + num(kMaxSceneFps) + ", got " + num(s.fps), "fps");
 
   std::unordered_map<long, std::size_t> first_with_id;

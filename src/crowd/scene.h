@@ -27,11 +27,11 @@ struct PointRef {
 };
 
 struct Character {
-  long id = 0;                 // the source's id (pedestrian id); unique in a scene
-  int start_frame = 0;         // scene frame of path[0]
-  std::vector<Vec2> path;      // motion path P: root position on the ground per frame, metres (#F ≥ 2)
-  std::vector<double> time;    // time track T: reference time of each path point, seconds (#F, increasing)
-  std::string clip;            // the locomotion clip it plays (mocap path relative to the data folder; may be empty)
+  long id = 0;                    // the source's id (pedestrian id); unique in a scene
+  int start_frame = 0;            // scene frame of path[0]
+  std::vector<Vec2> path;         // motion path P: root position on the ground per frame, metres (#F ≥ 2)
+  std::vector<double> time;       // time track T: reference time of each path point, seconds (#F, increasing)
+  std::string clip;               // the locomotion clip it plays (mocap path relative to the data folder; may be empty)
   double heading_offset_deg = 0;  // the clip's facing relative to the path tangent, degrees
   friend bool operator==(const Character&, const Character&) = default;
 };
@@ -40,7 +40,7 @@ struct Character {
 // p^b_j = p^a_i + d_x·t^a_i + d_y·R90·t^a_i, with t^α_k = p^α_{k+1} − p^α_{k−1}
 // (one-sided at the path ends) and R90 the rotation by +90°.
 struct SpatialInteraction {
-  int a = 0, i = 0;            // character index, path point index
+  int a = 0, i = 0;  // character index, path point index
   int b = 0, j = 0;
   double cx = 0, cy = 0, dx = 0, dy = 0;
   friend bool operator==(const SpatialInteraction&, const SpatialInteraction&) = default;
@@ -55,7 +55,7 @@ struct TemporalInteraction {
 };
 
 struct Obstacle {
-  std::vector<Vec2> polygon;   // ≥ 3 vertices, metres, either orientation, implicitly closed
+  std::vector<Vec2> polygon;  // ≥ 3 vertices, metres, either orientation, implicitly closed
   friend bool operator==(const Obstacle&, const Obstacle&) = default;
 };
 
@@ -77,12 +77,12 @@ inline constexpr int kSceneVersion = 1;
 // Bounds of a valid scene (validate). Far beyond any real crowd, near enough
 // that frame arithmetic stays in int and work proportional to a frame span
 // (collision resolution, exports) ends in seconds.
-inline constexpr int kMaxStartFrame = 10'000'000;      // |start_frame|, frames
-inline constexpr double kMaxSceneFps = 1000;           // fps
+inline constexpr int kMaxStartFrame = 10'000'000;  // |start_frame|, frames
+inline constexpr double kMaxSceneFps = 1000;       // fps
 
 struct Scene {
-  double fps = 30;             // scene frames per second
-  std::string source;          // where it came from (e.g. "ucy/students03/obsmat.txt"), informational
+  double fps = 30;     // scene frames per second
+  std::string source;  // where it came from (e.g. "ucy/students03/obsmat.txt"), informational
   std::vector<Character> characters;
   std::vector<SpatialInteraction> spatial;
   std::vector<TemporalInteraction> temporal;

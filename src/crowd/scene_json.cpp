@@ -14,8 +14,8 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
-#include "base/text.h"
 #include "base/json_read.h"
+#include "base/text.h"
 
 namespace troupe::crowd {
 
@@ -57,8 +57,8 @@ void put_string(std::string& out, const std::string& s, const char* what) {
   try {
     out += json(s).dump();
   } catch (const json::type_error&) {
-    throw base::Error("cannot write the scene: " + std::string(what) + " is not valid UTF-8: " +
-                        base::escape_control(s));
+    throw base::Error("cannot write the scene: " + std::string(what) +
+                      " is not valid UTF-8: " + base::escape_control(s));
   }
 }
 
@@ -70,8 +70,6 @@ void put_points(std::string& out, const std::vector<Vec2>& pts) {
   }
   out += ']';
 }
-
-
 
 std::string describe(const json& j) {
   std::string s = j.dump();
@@ -103,8 +101,8 @@ class Reader {
     if (!doc.is_object()) fail("", "expected a JSON object (a troupe scene), got " + describe(doc));
     const auto format = doc.find("format");
     if (format == doc.end())
-      fail("", std::string("missing required key \"format\" (expected a troupe scene, \"format\": \"") + kFormat +
-                   "\")");
+      fail("",
+           std::string("missing required key \"format\" (expected a troupe scene, \"format\": \"") + kFormat + "\")");
     if (!format->is_string() || format->get_ref<const std::string&>() != kFormat)
       fail("format", std::string("expected \"") + kFormat + "\", got " + describe(*format));
     const int version = whole<int>(required(doc, "version", ""), "version");
@@ -114,7 +112,9 @@ class Reader {
     if (version < 1)
       fail("version", "version " + std::to_string(version) + " is not a scene version (this troupe reads " +
                           std::to_string(kSceneVersion) + ")");
-    known(doc, "", {"format", "version", "fps", "source", "characters", "spatial", "temporal", "obstacles", "cages", "track_order"});
+    known(doc, "",
+          {"format", "version", "fps", "source", "characters", "spatial", "temporal", "obstacles", "cages",
+           "track_order"});
 
     Scene s;
     s.fps = number(required(doc, "fps", ""), "fps");
@@ -192,7 +192,8 @@ class Reader {
     try {
       validate(s);
     } catch (const SceneError& e) {
-      throw base::ParseError(name_, base::json_line_of(text_, e.where()), std::string(e.what()) + " (at " + e.where() + ")");
+      throw base::ParseError(name_, base::json_line_of(text_, e.where()),
+                             std::string(e.what()) + " (at " + e.where() + ")");
     }
     return s;
   }

@@ -29,8 +29,7 @@ std::vector<Vec2> clean_lasso(const std::vector<Vec2>& lasso) {
   for (const Vec2& v : lasso)
     if (out.empty() || !(out.back() == v)) out.push_back(v);
   while (out.size() > 1 && out.back() == out.front()) out.pop_back();
-  if (out.size() < 3)
-    throw base::Error("lasso: needs at least 3 distinct vertices, got " + std::to_string(out.size()));
+  if (out.size() < 3) throw base::Error("lasso: needs at least 3 distinct vertices, got " + std::to_string(out.size()));
   // Collinear: every vertex within a relative 1e-12 of the line through
   // the first vertex and the farthest one.
   std::size_t far = 0;
@@ -49,7 +48,8 @@ std::vector<PointRef> points_inside(const Scene& scene, const std::vector<Vec2>&
   std::vector<PointRef> out;
   if (polygon.size() < 3) return out;
   double x0 = polygon[0].x, x1 = x0, y0 = polygon[0].y, y1 = y0;
-  for (const Vec2& v : polygon) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+  for (const Vec2& v : polygon)
+    x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
   const std::vector<int> rows = domain == CageDomain::time ? track_rows(scene) : std::vector<int>{};
   for (int c = 0; c < static_cast<int>(scene.characters.size()); ++c) {
     const Character& ch = scene.characters[c];
@@ -67,7 +67,7 @@ std::vector<PointRef> select_points(const Scene& scene, const std::vector<Vec2>&
   std::vector<PointRef> out = points_inside(scene, clean_lasso(lasso), domain);
   if (out.empty())
     throw base::Error(domain == CageDomain::space ? "the lasso encloses no path point"
-                                                    : "the lasso encloses no path point (time-track plane)");
+                                                  : "the lasso encloses no path point (time-track plane)");
   return out;
 }
 
@@ -96,7 +96,7 @@ CageShape cage_around(const Scene& scene, const std::vector<PointRef>& points, C
   for (std::size_t k = 0; k < pos.size(); ++k)
     if (!point_in_polygon(shape.boundary, pos[k]))
       throw base::Error("cage: the concave hull misses selected point " + std::to_string(k) + " (character " +
-                          std::to_string(points[k].character) + ", point " + std::to_string(points[k].index) + ")");
+                        std::to_string(points[k].character) + ", point " + std::to_string(points[k].index) + ")");
   return shape;
 }
 

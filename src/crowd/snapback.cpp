@@ -67,7 +67,8 @@ SnapbackSolution solve_snapback(const SnapbackProblem& p, const std::vector<doub
     }
   std::vector<double> a(E), b(E);
   double scale = 0;
-  for (std::size_t e = 0; e < E; ++e) a[e] = std::sqrt(p.lo[e]), b[e] = std::sqrt(p.hi[e]), scale = std::max(scale, b[e]);
+  for (std::size_t e = 0; e < E; ++e)
+    a[e] = std::sqrt(p.lo[e]), b[e] = std::sqrt(p.hi[e]), scale = std::max(scale, b[e]);
   const auto clamp_len = [&](std::size_t e, double& zx, double& zy, double fx, double fy) {
     double len = std::hypot(zx, zy);
     if (len < 1e-300) {

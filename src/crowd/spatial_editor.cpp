@@ -38,7 +38,7 @@ PointExpr expr_of(const Scene& scene, const CageBinding& b, PointRef p) {
 // Linear rows over x = (x_0, y_0, x_1, y_1, …) accumulated densely.
 struct Rows {
   int cols = 0;
-  std::vector<double> a;    // row-major
+  std::vector<double> a;  // row-major
   std::vector<double> rhs;
   int count() const { return static_cast<int>(rhs.size()); }
   double* add(double r) {
@@ -61,7 +61,6 @@ void add_expr_rot(double* rx, double* ry, const PointExpr& e, double s) {
   for (std::size_t i = 0; i < e.w.size(); ++i) rx[2 * i + 1] += -s * e.w[i], ry[2 * i] += s * e.w[i];
 }
 
-
 int tangent_lo(int k) { return k > 0 ? k - 1 : 0; }
 int tangent_hi(int k, int n) { return k + 1 < n ? k + 1 : n - 1; }
 
@@ -70,33 +69,33 @@ int tangent_hi(int k, int n) { return k + 1 < n ? k + 1 : n - 1; }
 struct SpatialEditor::Impl {
   SpatialOptions opt;
   int m = 0, N = 0;
-  std::vector<Vec2> rest;                       // #N
+  std::vector<Vec2> rest;  // #N
   std::vector<std::array<int, 3>> tris;
-  std::vector<std::array<double, 3>> cot;       // per triangle, weight of edge (k, k+1)
+  std::vector<std::array<double, 3>> cot;  // per triangle, weight of edge (k, k+1)
   std::vector<std::array<int, 2>> edges;
-  VectorXd x;                                   // 2N current
-  MatrixXd lap;                                 // 2N × 2N ARAP Laplacian ⊗ I2
-  Rows handles, fixed, motion;                  // E_C (handles, then fixed points), E_M (4 rows per interaction)
-  std::vector<PointExpr> handle_expr;           // per handle (empty w = cage vertex)
+  VectorXd x;                          // 2N current
+  MatrixXd lap;                        // 2N × 2N ARAP Laplacian ⊗ I2
+  Rows handles, fixed, motion;         // E_C (handles, then fixed points), E_M (4 rows per interaction)
+  std::vector<PointExpr> handle_expr;  // per handle (empty w = cage vertex)
   std::vector<int> handle_vertex;
-  std::vector<char> handle_pinned;              // per handle
+  std::vector<char> handle_pinned;  // per handle
   // E_B (eq. 4.7), one row pair per interaction: p̂a − p̂b = W_k·v̂ + cd_k
   // (x and y alike), wanted at L0_k·(p̄a − p̄b)/‖p̄a − p̄b‖.
-  MatrixXd wb_mat;                              // #pairs × #m
-  MatrixXd wb_mat_t;                            // its transpose (#m × #pairs), rows contiguous
-  std::vector<Vec2> b_cd;                       // #pairs constants
-  std::vector<double> b_rest_len;               // #pairs, metres
+  MatrixXd wb_mat;                 // #pairs × #m
+  MatrixXd wb_mat_t;               // its transpose (#m × #pairs), rows contiguous
+  std::vector<Vec2> b_cd;          // #pairs constants
+  std::vector<double> b_rest_len;  // #pairs, metres
   int n_inter = 0;
-  VectorXd rhs_fixed;                           // wc²Fᵀf + wm²Mᵀm (constant over a drag)
-  Eigen::LLT<MatrixXd> first, later;            // without / with E_B
-  MatrixXd a_later;                             // the normal matrix with E_B, for the snapback problem
-  VectorXd rhs_const;                           // wc²Cᵀc + wm²Mᵀm for the current targets
-  std::vector<double> rot;                      // per triangle angle
+  VectorXd rhs_fixed;                 // wc²Fᵀf + wm²Mᵀm (constant over a drag)
+  Eigen::LLT<MatrixXd> first, later;  // without / with E_B
+  MatrixXd a_later;                   // the normal matrix with E_B, for the snapback problem
+  VectorXd rhs_const;                 // wc²Cᵀc + wm²Mᵀm for the current targets
+  std::vector<double> rot;            // per triangle angle
   double eps = 0;
   long iteration = 0;
   bool active = false;
   int fixed_points = 0;
-  std::vector<Vec2> verts;                      // #N, x as points
+  std::vector<Vec2> verts;  // #N, x as points
 
   void sync() {
     verts.resize(static_cast<std::size_t>(N));
@@ -222,7 +221,7 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
   if (hs.empty()) throw base::Error("spatial editor: no handle (drag or pin a cage vertex or an enclosed point)");
   if (!start.empty() && start.size() != mesh.vertices.size())
     throw base::Error("spatial editor: start has " + std::to_string(start.size()) + " vertices, the mesh " +
-                        std::to_string(mesh.vertices.size()));
+                      std::to_string(mesh.vertices.size()));
   for (std::size_t h = 0; h < hs.size(); ++h) {
     const SpatialHandle& s = hs[h];
     if (!std::isfinite(s.target.x) || !std::isfinite(s.target.y))
@@ -230,14 +229,14 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
     if (s.kind == SpatialHandle::Kind::cage_vertex) {
       if (s.vertex < 0 || s.vertex >= mesh.boundary_count)
         throw base::Error("spatial editor: handle " + std::to_string(h) + " names cage vertex " +
-                            std::to_string(s.vertex) + ", the cage has " + std::to_string(mesh.boundary_count));
+                          std::to_string(s.vertex) + ", the cage has " + std::to_string(mesh.boundary_count));
     } else {
-      if (s.point.character < 0 || s.point.character >= static_cast<int>(scene.characters.size()) || s.point.index < 0 ||
-          s.point.index >= static_cast<int>(scene.characters[s.point.character].path.size()) ||
+      if (s.point.character < 0 || s.point.character >= static_cast<int>(scene.characters.size()) ||
+          s.point.index < 0 || s.point.index >= static_cast<int>(scene.characters[s.point.character].path.size()) ||
           binding.row(s.point) < 0)
         throw base::Error("spatial editor: handle " + std::to_string(h) + " is on path point (" +
-                            std::to_string(s.point.character) + ", " + std::to_string(s.point.index) +
-                            "), which the cage does not enclose");
+                          std::to_string(s.point.character) + ", " + std::to_string(s.point.index) +
+                          "), which the cage does not enclose");
     }
   }
 
@@ -332,7 +331,10 @@ void SpatialEditor::begin(const Scene& scene, const CageMesh& mesh, const CageBi
          expr_of(scene, binding, {si.b, tangent_hi(si.j, nb)}),
          expr_of(scene, binding, {si.a, tangent_lo(si.i)}),
          expr_of(scene, binding, {si.a, tangent_hi(si.i, na)}),
-         si.cx, si.cy, si.dx, si.dy};
+         si.cx,
+         si.cy,
+         si.dx,
+         si.dy};
     // p̂a − p̂b − cx·tb − cy·R90·tb = 0, tb = p̂b_hi − p̂b_lo; and the d form.
     for (int form = 0; form < 2; ++form) {
       const PointExpr& p = form == 0 ? it.pa : it.pb;
@@ -399,7 +401,7 @@ SpatialSolveStats SpatialEditor::solve(const std::vector<Vec2>& targets) {
   if (!d.active) throw base::Error("spatial editor: solve() before begin()");
   if (targets.size() != d.handle_expr.size())
     throw base::Error("spatial editor: " + std::to_string(targets.size()) + " targets for " +
-                        std::to_string(d.handle_expr.size()) + " handles");
+                      std::to_string(d.handle_expr.size()) + " handles");
   for (std::size_t h = 0; h < targets.size(); ++h)
     if (!std::isfinite(targets[h].x) || !std::isfinite(targets[h].y))
       throw base::Error("spatial editor: target " + std::to_string(h) + " is not finite");

@@ -32,10 +32,10 @@ namespace troupe::crowd {
 struct SpatialHandle {
   enum class Kind { cage_vertex, path_point };
   Kind kind = Kind::cage_vertex;
-  int vertex = -1;     // cage_vertex: a boundary vertex index (0 ≤ vertex < #m)
-  PointRef point;      // path_point: an enclosed path point
-  Vec2 target;         // where it should be, metres
-  bool pinned = false; // a pin keeps its full weight in snapback; dragged handles are lowered
+  int vertex = -1;      // cage_vertex: a boundary vertex index (0 ≤ vertex < #m)
+  PointRef point;       // path_point: an enclosed path point
+  Vec2 target;          // where it should be, metres
+  bool pinned = false;  // a pin keeps its full weight in snapback; dragged handles are lowered
   friend bool operator==(const SpatialHandle&, const SpatialHandle&) = default;
 };
 
@@ -53,20 +53,20 @@ struct SpatialOptions {
 };
 
 struct SpatialSolveStats {
-  double energy_arap = 0;          // E_D after the solve (m²)
-  double handle_residual_m = 0;    // max ‖handle − target‖ (handles and fixed points)
+  double energy_arap = 0;             // E_D after the solve (m²)
+  double handle_residual_m = 0;       // max ‖handle − target‖ (handles and fixed points)
   double interaction_residual_m = 0;  // max eq. 4.1 residual over the cage's interactions
-  int interactions = 0;            // spatial interactions inside the cage
-  int fixed_points = 0;            // points fixed because their partner is outside
+  int interactions = 0;               // spatial interactions inside the cage
+  int fixed_points = 0;               // points fixed because their partner is outside
 };
 
 struct SnapbackStats {
-  bool needed = false;             // some edge ratio was outside [τ_min, τ_max]
-  int violated_edges = 0;          // before snapback
+  bool needed = false;     // some edge ratio was outside [τ_min, τ_max]
+  int violated_edges = 0;  // before snapback
   double min_ratio_before = 1, max_ratio_before = 1;
   double min_ratio_after = 1, max_ratio_after = 1;
   int iterations = 0;
-  double objective = 0;            // eq. 4.8a at the result (see SnapbackProblem)
+  double objective = 0;  // eq. 4.8a at the result (see SnapbackProblem)
 };
 
 class SpatialEditor {
@@ -100,8 +100,8 @@ class SpatialEditor {
   // weight, rotations of the last local step).
   SnapbackProblem snapback_problem() const;
 
-  const std::vector<Vec2>& deformed() const;   // #N mesh vertices, boundary first
-  std::vector<Vec2> deformed_boundary() const; // #m
+  const std::vector<Vec2>& deformed() const;    // #N mesh vertices, boundary first
+  std::vector<Vec2> deformed_boundary() const;  // #m
   bool active() const;
 
  private:

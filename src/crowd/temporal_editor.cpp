@@ -43,8 +43,8 @@ TimeExpr expr_of(const Scene& scene, const CageBinding& b, PointRef p) {
 // time constant).
 struct TrackStep {
   int lo_row = -1, hi_row = -1;
-  double lo_t = 0, hi_t = 0;   // rest times (bind time; the scene's for outside points)
-  double min_step = 0;         // seconds
+  double lo_t = 0, hi_t = 0;  // rest times (bind time; the scene's for outside points)
+  double min_step = 0;        // seconds
 };
 
 struct Sync {
@@ -63,7 +63,7 @@ void check_options(const TemporalOptions& o) {
     throw base::Error("temporal editor: weights must be positive and finite");
   if (!(positive(o.ratio_min) && o.ratio_min <= 1 && std::isfinite(o.ratio_max) && o.ratio_max >= 1))
     throw base::Error("temporal editor: ratio bounds must satisfy 0 < ratio_min ≤ 1 ≤ ratio_max, got " +
-                        std::to_string(o.ratio_min) + " and " + std::to_string(o.ratio_max));
+                      std::to_string(o.ratio_min) + " and " + std::to_string(o.ratio_max));
   if (!(positive(o.track_min_ratio) && o.track_min_ratio <= 1))
     throw base::Error("temporal editor: track_min_ratio must be in (0, 1], got " + std::to_string(o.track_min_ratio));
   if (!std::isfinite(o.flat_edge_s)) throw base::Error("temporal editor: flat_edge_s must be finite");
@@ -75,23 +75,23 @@ struct TemporalEditor::Impl {
   TemporalOptions opt;
   const CageBinding* binding = nullptr;  // for the track shifts (weights, base)
   int m = 0;
-  std::vector<double> u;                 // #m rest times
-  std::vector<double> row_y;             // #m rest rows
-  std::vector<double> interior_mvc;      // (#N − #m) × #m
-  std::vector<TimeExpr> handle_expr;     // per handle
-  std::vector<double> handle_target;     // per handle, seconds
+  std::vector<double> u;              // #m rest times
+  std::vector<double> row_y;          // #m rest rows
+  std::vector<double> interior_mvc;   // (#N − #m) × #m
+  std::vector<TimeExpr> handle_expr;  // per handle
+  std::vector<double> handle_target;  // per handle, seconds
   std::vector<Sync> syncs;
   std::vector<TrackStep> steps;
   std::vector<char> step_added;
   std::vector<std::pair<int, int>> bounded;  // boundary edges (i, i+1) with ratio rows
-  std::vector<double> Q;                 // #m × #m normal matrix of the drag (without ε)
+  std::vector<double> Q;                     // #m × #m normal matrix of the drag (without ε)
   double eps = 0;
   DenseQP qp;
-  QPConstraints cons;                    // ratio rows, then track rows
+  QPConstraints cons;  // ratio rows, then track rows
   int ratio_rows = 0;
-  std::vector<double> x;                 // #m current û
-  std::vector<double> shift;             // #E time shifts of the enclosed points at the last QP solution
-  std::vector<float> du;                 // #m û − u (scratch)
+  std::vector<double> x;      // #m current û
+  std::vector<double> shift;  // #E time shifts of the enclosed points at the last QP solution
+  std::vector<float> du;      // #m û − u (scratch)
   TemporalSolveStats last;
   bool active = false;
 
@@ -200,7 +200,8 @@ struct TemporalEditor::Impl {
     }
     for (std::size_t k = 0; k < handle_expr.size(); ++k)
       st.handle_residual_s = std::max(st.handle_residual_s, std::abs(handle_expr[k].eval(x) - handle_target[k]));
-    for (const Sync& s : syncs) st.sync_residual_s = std::max(st.sync_residual_s, std::abs(s.a.eval(x) - s.b.eval(x) - s.g));
+    for (const Sync& s : syncs)
+      st.sync_residual_s = std::max(st.sync_residual_s, std::abs(s.a.eval(x) - s.b.eval(x) - s.g));
     st.interactions = static_cast<int>(syncs.size());
     st.exact_sync = cons.eq_count() > 0;
     st.active_constraints = static_cast<int>(res.active.size());
@@ -213,7 +214,8 @@ struct TemporalEditor::Impl {
     }
     for (const TrackStep& s : steps) {
       const double rest = s.hi_t - s.lo_t;
-      if (rest > 0) st.min_track_ratio = std::min(st.min_track_ratio, (step_time(s, true) - step_time(s, false)) / rest);
+      if (rest > 0)
+        st.min_track_ratio = std::min(st.min_track_ratio, (step_time(s, true) - step_time(s, false)) / rest);
     }
     return st;
   }
@@ -282,9 +284,10 @@ void TemporalEditor::begin(const Scene& scene, const CageMesh& mesh, const CageB
   const int m = mesh.boundary_count;
   if (!start.empty() && start.size() != static_cast<std::size_t>(m))
     throw base::Error("temporal editor: start has " + std::to_string(start.size()) + " times, the cage " +
-                        std::to_string(m) + " vertices");
+                      std::to_string(m) + " vertices");
   for (std::size_t i = 0; i < start.size(); ++i)
-    if (!std::isfinite(start[i])) throw base::Error("temporal editor: start time " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(start[i]))
+      throw base::Error("temporal editor: start time " + std::to_string(i) + " is not finite");
   for (std::size_t h = 0; h < hs.size(); ++h) {
     const TemporalHandle& s = hs[h];
     if (!std::isfinite(s.target))
@@ -292,11 +295,11 @@ void TemporalEditor::begin(const Scene& scene, const CageMesh& mesh, const CageB
     if (s.kind == TemporalHandle::Kind::cage_vertex) {
       if (s.vertex < 0 || s.vertex >= m)
         throw base::Error("temporal editor: handle " + std::to_string(h) + " names cage vertex " +
-                            std::to_string(s.vertex) + ", the cage has " + std::to_string(m));
+                          std::to_string(s.vertex) + ", the cage has " + std::to_string(m));
     } else if (!valid_point(scene, s.point) || binding.row(s.point) < 0) {
       throw base::Error("temporal editor: handle " + std::to_string(h) + " is on track point (" +
-                          std::to_string(s.point.character) + ", " + std::to_string(s.point.index) +
-                          "), which the cage does not enclose");
+                        std::to_string(s.point.character) + ", " + std::to_string(s.point.index) +
+                        "), which the cage does not enclose");
     }
   }
   for (std::size_t k = 0; k < scene.temporal.size(); ++k) {
@@ -351,7 +354,8 @@ void TemporalEditor::begin(const Scene& scene, const CageMesh& mesh, const CageB
       for (int j = 0; j < m; ++j) at(i, j) += wm2 * w[i] * w[j];
     // Exact synchronisation: the same row as an equality of the QP (rows
     // the cage cannot change are left to E_M′).
-    if (o.exact_sync && *std::max_element(w.begin(), w.end(), [](double p, double q) { return std::abs(p) < std::abs(q); }) != 0) {
+    if (o.exact_sync &&
+        *std::max_element(w.begin(), w.end(), [](double p, double q) { return std::abs(p) < std::abs(q); }) != 0) {
       d.cons.n = m;
       double* row = d.cons.add_eq(s.g - (s.a.c - s.b.c));
       std::copy(w.begin(), w.end(), row);
@@ -403,9 +407,10 @@ TemporalSolveStats TemporalEditor::solve(const std::vector<double>& targets) {
   if (!d.active) throw base::Error("temporal editor: solve() before begin()");
   if (targets.size() != d.handle_expr.size())
     throw base::Error("temporal editor: " + std::to_string(targets.size()) + " targets for " +
-                        std::to_string(d.handle_expr.size()) + " handles");
+                      std::to_string(d.handle_expr.size()) + " handles");
   for (std::size_t h = 0; h < targets.size(); ++h)
-    if (!std::isfinite(targets[h])) throw base::Error("temporal editor: target " + std::to_string(h) + " is not finite");
+    if (!std::isfinite(targets[h]))
+      throw base::Error("temporal editor: target " + std::to_string(h) + " is not finite");
   const std::vector<double> old_targets = d.handle_target;
   d.handle_target = targets;
   QPResult res;

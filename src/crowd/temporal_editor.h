@@ -39,39 +39,39 @@ namespace troupe::crowd {
 struct TemporalHandle {
   enum class Kind { cage_vertex, track_point };
   Kind kind = Kind::cage_vertex;
-  int vertex = -1;     // cage_vertex: a boundary vertex index (0 ≤ vertex < #m)
-  PointRef point;      // track_point: an enclosed time-track point
-  double target = 0;   // the time it should be at, seconds
+  int vertex = -1;    // cage_vertex: a boundary vertex index (0 ≤ vertex < #m)
+  PointRef point;     // track_point: an enclosed time-track point
+  double target = 0;  // the time it should be at, seconds
   friend bool operator==(const TemporalHandle&, const TemporalHandle&) = default;
 };
 
 struct TemporalOptions {
-  double wc = 100, wm = 20;             // eq. 4.10 weights w_c′, w_m′ (as in space)
+  double wc = 100, wm = 20;               // eq. 4.10 weights w_c′, w_m′ (as in space)
   double ratio_min = 0.3, ratio_max = 3;  // eq. 4.11 bounds on boundary time ratios
-  double track_min_ratio = 0.1;         // an enclosed track step keeps ≥ this fraction of its rest duration
-  double flat_edge_s = -1;              // boundary edges spanning less time are not ratio-bounded; < 0 = one scene frame
-  double snapback_handle_weight = 10;   // the handles' w_c′ during snapback
-  bool exact_sync = true;               // synchronisations as QP equalities, not only E_M′
+  double track_min_ratio = 0.1;           // an enclosed track step keeps ≥ this fraction of its rest duration
+  double flat_edge_s = -1;             // boundary edges spanning less time are not ratio-bounded; < 0 = one scene frame
+  double snapback_handle_weight = 10;  // the handles' w_c′ during snapback
+  bool exact_sync = true;              // synchronisations as QP equalities, not only E_M′
 };
 
 struct TemporalSolveStats {
-  double energy = 0;                // E_D′ at the result (s²)
-  double handle_residual_s = 0;     // max |handle − target|
-  double sync_residual_s = 0;       // max |t̂^a_i − t̂^b_j − g| over the cage's synchronisations
-  int interactions = 0;             // synchronisations with an enclosed point
-  bool exact_sync = false;          // they were solved as equalities (TemporalOptions::exact_sync)
-  int active_constraints = 0;       // inequalities met with equality at the result
-  int ratio_rows = 0;               // boundary-ratio inequalities (2 per bounded edge)
-  int track_rows = 0;               // track-step inequalities added so far in this drag
+  double energy = 0;                    // E_D′ at the result (s²)
+  double handle_residual_s = 0;         // max |handle − target|
+  double sync_residual_s = 0;           // max |t̂^a_i − t̂^b_j − g| over the cage's synchronisations
+  int interactions = 0;                 // synchronisations with an enclosed point
+  bool exact_sync = false;              // they were solved as equalities (TemporalOptions::exact_sync)
+  int active_constraints = 0;           // inequalities met with equality at the result
+  int ratio_rows = 0;                   // boundary-ratio inequalities (2 per bounded edge)
+  int track_rows = 0;                   // track-step inequalities added so far in this drag
   double min_ratio = 1, max_ratio = 1;  // over the bounded boundary edges
-  double min_track_ratio = 1;       // smallest (t̂_{k+1} − t̂_k)/(t_{k+1} − t_k) over the enclosed tracks' steps
+  double min_track_ratio = 1;  // smallest (t̂_{k+1} − t̂_k)/(t_{k+1} − t_k) over the enclosed tracks' steps
 };
 
 struct TemporalSnapbackStats {
-  bool needed = false;              // the drag pressed against a monotonicity bound
+  bool needed = false;  // the drag pressed against a monotonicity bound
   int active_before = 0;
   double min_ratio_before = 1, max_ratio_before = 1;
-  TemporalSolveStats after;         // the state after release (== the drag's when not needed)
+  TemporalSolveStats after;  // the state after release (== the drag's when not needed)
 };
 
 class TemporalEditor {

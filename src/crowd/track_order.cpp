@@ -28,13 +28,13 @@ std::vector<int> track_order_of(const Scene& scene) {
   }
   if (scene.track_order.size() != static_cast<std::size_t>(n))
     throw base::Error("track order lists " + std::to_string(scene.track_order.size()) + " tracks for " +
-                        std::to_string(n) + " characters");
+                      std::to_string(n) + " characters");
   std::vector<char> seen(static_cast<std::size_t>(n), 0);
   for (std::size_t r = 0; r < scene.track_order.size(); ++r) {
     const int c = scene.track_order[r];
     if (c < 0 || c >= n || seen[c])
       throw base::Error("track order: row " + std::to_string(r) + " names character " + std::to_string(c) +
-                          (c >= 0 && c < n ? ", listed twice" : ", which does not exist"));
+                        (c >= 0 && c < n ? ", listed twice" : ", which does not exist"));
     seen[c] = 1;
   }
   return scene.track_order;
@@ -50,15 +50,29 @@ std::vector<int> sorted_track_order(const Scene& scene, TrackSort by, Vec2 axis)
     const Character& ch = scene.characters[c];
     if (ch.path.empty() || ch.time.empty())
       throw base::Error("track order: character " + std::to_string(c) + " (id " + std::to_string(ch.id) +
-                          ") has no path points");
+                        ") has no path points");
     switch (by) {
-      case TrackSort::index: key[c] = c; break;
-      case TrackSort::id: key[c] = static_cast<double>(ch.id); break;
-      case TrackSort::x: key[c] = mean_projection(ch, {1, 0}); break;
-      case TrackSort::y: key[c] = mean_projection(ch, {0, 1}); break;
-      case TrackSort::axis: key[c] = mean_projection(ch, axis); break;
-      case TrackSort::timing: key[c] = ch.time.front(), key2[c] = ch.start_frame; break;
-      case TrackSort::end: key[c] = ch.time.back(); break;
+      case TrackSort::index:
+        key[c] = c;
+        break;
+      case TrackSort::id:
+        key[c] = static_cast<double>(ch.id);
+        break;
+      case TrackSort::x:
+        key[c] = mean_projection(ch, {1, 0});
+        break;
+      case TrackSort::y:
+        key[c] = mean_projection(ch, {0, 1});
+        break;
+      case TrackSort::axis:
+        key[c] = mean_projection(ch, axis);
+        break;
+      case TrackSort::timing:
+        key[c] = ch.time.front(), key2[c] = ch.start_frame;
+        break;
+      case TrackSort::end:
+        key[c] = ch.time.back();
+        break;
     }
   }
   std::vector<int> order(static_cast<std::size_t>(n));
@@ -82,10 +96,10 @@ void move_track(Scene& scene, int character, int new_row) {
   const int n = static_cast<int>(scene.characters.size());
   if (character < 0 || character >= n)
     throw base::Error("move track: character " + std::to_string(character) + " does not exist (the scene has " +
-                        std::to_string(n) + ")");
+                      std::to_string(n) + ")");
   if (new_row < 0 || new_row >= n)
     throw base::Error("move track: row " + std::to_string(new_row) + " is out of range (0.." + std::to_string(n - 1) +
-                        ")");
+                      ")");
   std::vector<int> order = track_order_of(scene);
   order.erase(std::find(order.begin(), order.end(), character));
   order.insert(order.begin() + new_row, character);

@@ -14,8 +14,10 @@ namespace {
 void trace(cairo_t* cr, const CrowdPicture& pic, const std::vector<base::Vec2>& points) {
   for (std::size_t k = 0; k < points.size(); ++k) {
     const double x = pic.pixel_x(points[k].x), y = pic.pixel_y(points[k].y);
-    if (k == 0) cairo_move_to(cr, x, y);
-    else cairo_line_to(cr, x, y);
+    if (k == 0)
+      cairo_move_to(cr, x, y);
+    else
+      cairo_line_to(cr, x, y);
   }
 }
 

@@ -34,8 +34,8 @@ std::string render_crowd_png(const crowd::Scene& scene, const crowd::Scene* befo
   pic.characters = scene.characters.size();
   pic.path_points = static_cast<std::size_t>(scene.path_points());
   pic.before_characters = before ? before->characters.size() : 0;
-  std::string png = options.time_view ? render_time_view(scene, before, options, pic)
-                                      : render_top_view(scene, before, options, pic);
+  std::string png =
+      options.time_view ? render_time_view(scene, before, options, pic) : render_top_view(scene, before, options, pic);
   if (picture) *picture = pic;
   return png;
 }

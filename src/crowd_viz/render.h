@@ -55,10 +55,10 @@ struct CrowdPicture {
 
 // The fixed colours of the picture.
 inline constexpr base::Rgb kCrowdBackground{0xFF, 0xFF, 0xFF};
-inline constexpr base::Rgb kCrowdBefore{0xC4, 0xC4, 0xC4};         // the before scene's paths
+inline constexpr base::Rgb kCrowdBefore{0xC4, 0xC4, 0xC4};  // the before scene's paths
 inline constexpr base::Rgb kCrowdObstacleFill{0x9E, 0x9E, 0x9E};
 inline constexpr base::Rgb kCrowdObstacleEdge{0x6B, 0x6B, 0x6B};
-inline constexpr base::Rgb kCrowdCage{0x6A, 0x3D, 0x9A};           // cage outline; its fill: this at 12 % over it
+inline constexpr base::Rgb kCrowdCage{0x6A, 0x3D, 0x9A};  // cage outline; its fill: this at 12 % over it
 inline constexpr base::Rgb kCrowdCollision{0xD6, 0x27, 0x28};
 
 // PNG bytes of the picture of `scene`, with `before` (may be null) underneath.

@@ -28,7 +28,7 @@ std::vector<double> track_rows(const Scene& s) {
 }
 
 struct TimeRange {
-  Box box;       // x: reference time (s), y: track row
+  Box box;  // x: reference time (s), y: track row
   int rows = 0;
 };
 

@@ -55,7 +55,7 @@ class AppWindow {
   int width = 0, height = 0;        // window pixels
   int fb_width = 0, fb_height = 0;  // framebuffer pixels
   double pixel_ratio() const { return width > 0 ? static_cast<double>(fb_width) / width : 1.0; }
-  std::string renderer() const;     // GL_RENDERER
+  std::string renderer() const;  // GL_RENDERER
 
  private:
   GLFWwindow* window_ = nullptr;
@@ -63,6 +63,5 @@ class AppWindow {
 
 // Writes RGBA pixels (top row first) as a PNG, atomically.
 void write_png(const std::string& path, const std::vector<unsigned char>& rgba, int width, int height);
-
 
 }  // namespace troupe::gui

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "crowd/full_body.h"
 #include "base/error.h"
+#include "crowd/full_body.h"
 #include "motion/fk.h"
 
 namespace troupe::gui {

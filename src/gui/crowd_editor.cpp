@@ -9,11 +9,11 @@
 #include <cmath>
 #include <limits>
 
+#include "base/error.h"
+#include "base/file_io.h"
 #include "crowd/collision.h"
 #include "crowd/export_scene.h"
 #include "crowd/scene_json.h"
-#include "base/error.h"
-#include "base/file_io.h"
 
 namespace troupe::gui {
 
@@ -22,10 +22,14 @@ using crowd::EditOp;
 
 const char* tool_name(Tool t) {
   switch (t) {
-    case Tool::select: return "select";
-    case Tool::lasso: return "lasso";
-    case Tool::cut: return "cut";
-    case Tool::pin: return "pin";
+    case Tool::select:
+      return "select";
+    case Tool::lasso:
+      return "lasso";
+    case Tool::cut:
+      return "cut";
+    case Tool::pin:
+      return "pin";
   }
   return "?";
 }
@@ -105,7 +109,8 @@ void CrowdEditor::update_rows() {
   const crowd::Scene& s = scene();
   rows_.resize(s.characters.size());
   for (std::size_t c = 0; c < rows_.size(); ++c) rows_[c] = static_cast<int>(c);
-  for (std::size_t r = 0; r < s.track_order.size(); ++r) rows_[static_cast<std::size_t>(s.track_order[r])] = static_cast<int>(r);
+  for (std::size_t r = 0; r < s.track_order.size(); ++r)
+    rows_[static_cast<std::size_t>(s.track_order[r])] = static_cast<int>(r);
 }
 
 bool CrowdEditor::sort_tracks(crowd::TrackSort by) {
@@ -117,9 +122,11 @@ bool CrowdEditor::sort_tracks(crowd::TrackSort by) {
 void CrowdEditor::fit_view() {
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   for (const auto& c : scene().characters)
-    for (const Vec2& p : c.path) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    for (const Vec2& p : c.path)
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
   for (const auto& o : scene().obstacles)
-    for (const Vec2& p : o.polygon) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    for (const Vec2& p : o.polygon)
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
   if (!(x0 <= x1)) x0 = y0 = -5, x1 = y1 = 5;
   view_.fit({x0, y0}, {x1, y1}, 30);
   // The 3D view: the scene's middle at hip height, from the south, above.
@@ -158,9 +165,11 @@ bool CrowdEditor::report(const crowd::OpReport& r) {
   if (r.op == "move" || r.op == "drag" || r.op == "time_drag")
     message_ += " - solve " + std::to_string(r.solve_ms).substr(0, 5) + " ms, path update " +
                 std::to_string(r.multiply_ms).substr(0, 5) + " ms";
-  if (r.snapback) message_ += " - snapback: " + std::to_string(r.violated_edges) + " edges brought back within [0.5, 2]";
+  if (r.snapback)
+    message_ += " - snapback: " + std::to_string(r.violated_edges) + " edges brought back within [0.5, 2]";
   if (r.op == "resolve_collisions")
-    message_ += " - " + std::to_string(r.collisions_before) + " -> " + std::to_string(r.collisions_after) + " collisions";
+    message_ +=
+        " - " + std::to_string(r.collisions_before) + " -> " + std::to_string(r.collisions_after) + " collisions";
   if (!r.note.empty()) message_ += " (" + r.note + ")";
   return true;
 }
@@ -219,7 +228,8 @@ bool CrowdEditor::save_edit_script(const std::string& path) {
 bool CrowdEditor::start_export(const std::string& bvh_dir, const std::string& gltf) {
   if (export_) return fail("export: one is running already");
   if (bvh_dir.empty() && gltf.empty()) return fail("export: name a BVH folder or a glTF file (.gltf or .glb)");
-  if (opt_.data_dir.empty()) return fail("export: no data folder with mocap/ (start with --data DIR or set TROUPE_DATA)");
+  if (opt_.data_dir.empty())
+    return fail("export: no data folder with mocap/ (start with --data DIR or set TROUPE_DATA)");
   crowd::ExportRequest rq;
   rq.bvh_dir = bvh_dir, rq.gltf = gltf, rq.data_dir = opt_.data_dir;
   auto job = std::make_unique<ExportJob>();
@@ -300,7 +310,8 @@ bool CrowdEditor::convert_selected_cage() {
   if (selected_ < 0) return fail("convert: select a cage first");
   crowd::ConvertOp op;
   op.cage = selected_;
-  op.to = scene().cages[static_cast<std::size_t>(selected_)].domain == CageDomain::space ? CageDomain::time : CageDomain::space;
+  op.to = scene().cages[static_cast<std::size_t>(selected_)].domain == CageDomain::space ? CageDomain::time
+                                                                                         : CageDomain::space;
   op.max_vertices = opt_.max_vertices;
   return apply(op);
 }
@@ -317,7 +328,8 @@ std::vector<Vec2> CrowdEditor::pinned_points() const {
     const auto& shape = scene().cages[static_cast<std::size_t>(cage)];
     if (shape.domain != CageDomain::space) continue;
     if (at.is_vertex()) {
-      if (at.vertex < static_cast<int>(shape.boundary.size())) out.push_back(shape.boundary[static_cast<std::size_t>(at.vertex)]);
+      if (at.vertex < static_cast<int>(shape.boundary.size()))
+        out.push_back(shape.boundary[static_cast<std::size_t>(at.vertex)]);
     } else {
       for (const auto& c : scene().characters)
         if (c.id == at.character && at.index >= 0 && at.index < static_cast<int>(c.path.size()))

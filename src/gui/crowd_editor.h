@@ -29,13 +29,13 @@ enum class Tool { select, lasso, cut, pin };
 const char* tool_name(Tool t);
 
 struct EditorOptions {
-  double margin = 0.5;             // cage margin around the lassoed points, metres
-  int max_vertices = 30;           // cage vertices at most
-  double collision_radius = 0.5;   // r for "resolve collisions", metres
-  double pick_radius_px = 10;      // how near the mouse a vertex or point must be to be picked, pixels
-  double autosave_interval_s = 30; // ≤ 0: no autosave
-  std::string autosave_path;       // side file ("" : no autosave)
-  std::string data_dir;            // with mocap/, for the full-body export ("" : export paths only)
+  double margin = 0.5;              // cage margin around the lassoed points, metres
+  int max_vertices = 30;            // cage vertices at most
+  double collision_radius = 0.5;    // r for "resolve collisions", metres
+  double pick_radius_px = 10;       // how near the mouse a vertex or point must be to be picked, pixels
+  double autosave_interval_s = 30;  // ≤ 0: no autosave
+  std::string autosave_path;        // side file ("" : no autosave)
+  std::string data_dir;             // with mocap/, for the full-body export ("" : export paths only)
 };
 
 // One keyboard shortcut, for the help panel and the docs.
@@ -65,19 +65,22 @@ class CrowdEditor {
   bool key(const std::string& chord);
 
   // ---- commands (menus, buttons, keys) ----
-  void set_tool(Tool t) { tool_ = t; cancel_gesture(); }
+  void set_tool(Tool t) {
+    tool_ = t;
+    cancel_gesture();
+  }
   Tool tool() const { return tool_; }
   bool undo();
   bool redo();
-  bool save();                           // the scene to its path, atomically
+  bool save();  // the scene to its path, atomically
   bool save_as(const std::string& path);
   bool save_edit_script(const std::string& path);
   bool resolve_collisions();
   bool delete_selected_cage();
   bool merge_selected_cages();
-  bool convert_selected_cage();          // space → time (or back)
+  bool convert_selected_cage();  // space → time (or back)
   bool unpin_selected_cage();
-  void fit_view();                       // the whole scene in the top view, all tracks in the time panel
+  void fit_view();  // the whole scene in the top view, all tracks in the time panel
   bool sort_tracks(crowd::TrackSort by);
   // The time-track panel (x: reference time, s; y: the track's row): shown
   // or not; when shown, events inside time_view()'s canvas act on time cages.
@@ -100,8 +103,8 @@ class CrowdEditor {
   bool apply(const crowd::EditOp& op);
 
   // ---- playback ----
-  void advance(double seconds);          // moves the current time when playing
-  void set_time(double t);               // seconds of scene time (frame / fps)
+  void advance(double seconds);  // moves the current time when playing
+  void set_time(double t);       // seconds of scene time (frame / fps)
   double time() const { return time_; }
   double duration() const { return duration_; }
   double start_time() const { return start_time_; }
@@ -134,7 +137,7 @@ class CrowdEditor {
   const std::vector<Vec2>& stroke() const { return stroke_; }  // lasso or cut polyline in progress (world)
   int selected_cage() const { return selected_; }
   int second_cage() const { return second_; }
-  int hovered_vertex() const { return hover_vertex_; }    // of hovered_cage()
+  int hovered_vertex() const { return hover_vertex_; }  // of hovered_cage()
   int hovered_cage() const { return hover_cage_; }
   bool dragging() const { return session_.drag_open(); }
   // Pins of the current state, as world points (for drawing).

@@ -1,6 +1,6 @@
 #include "gui/crowd_editor_app.h"
-#include "base/stats.h"
 #include "base/clock.h"
+#include "base/stats.h"
 
 #include <epoxy/gl.h>
 #define GLFW_INCLUDE_NONE
@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
+#include "base/file_io.h"
 #include "crowd/scene_json.h"
 #include "gui/app_window.h"
 #include "gui/crowd_bodies.h"
@@ -23,8 +25,6 @@
 #include "gui/gl_canvas.h"
 #include "gui/ui_script.h"
 #include "motion/data_folder.h"
-#include "base/error.h"
-#include "base/file_io.h"
 
 namespace troupe::gui {
 
@@ -35,7 +35,6 @@ constexpr float kStatusHeight = 26;
 
 using Clock = std::chrono::steady_clock;
 
-
 // What the window's callbacks need.
 struct Window {
   CrowdEditor* editor = nullptr;
@@ -45,14 +44,26 @@ struct Window {
 std::string chord(int key, int mods) {
   std::string name;
   switch (key) {
-    case GLFW_KEY_DELETE: name = "delete"; break;
-    case GLFW_KEY_BACKSPACE: name = "delete"; break;
-    case GLFW_KEY_ESCAPE: name = "escape"; break;
-    case GLFW_KEY_SPACE: name = "space"; break;
-    case GLFW_KEY_F1: name = "f1"; break;
+    case GLFW_KEY_DELETE:
+      name = "delete";
+      break;
+    case GLFW_KEY_BACKSPACE:
+      name = "delete";
+      break;
+    case GLFW_KEY_ESCAPE:
+      name = "escape";
+      break;
+    case GLFW_KEY_SPACE:
+      name = "space";
+      break;
+    case GLFW_KEY_F1:
+      name = "f1";
+      break;
     default:
-      if (const char* n = glfwGetKeyName(key, 0)) name = n;
-      else if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z) name = std::string(1, static_cast<char>('a' + (key - GLFW_KEY_A)));
+      if (const char* n = glfwGetKeyName(key, 0))
+        name = n;
+      else if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z)
+        name = std::string(1, static_cast<char>('a' + (key - GLFW_KEY_A)));
   }
   if (name.empty()) return "";
   std::string c;
@@ -66,8 +77,10 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
   auto* win = static_cast<Window*>(glfwGetWindowUserPointer(w));
   if (action == GLFW_RELEASE || ImGui::GetIO().WantCaptureKeyboard) return;
   const std::string c = chord(key, mods);
-  if (c == "f1") win->show_help = !win->show_help;
-  else if (!c.empty()) win->editor->key(c);
+  if (c == "f1")
+    win->show_help = !win->show_help;
+  else if (!c.empty())
+    win->editor->key(c);
 }
 
 void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
@@ -106,7 +119,8 @@ void draw_scene(GlCanvas& canvas, const CrowdEditor& ed, double& upload_ms) {
     canvas.draw_layer(0, ed.revision(), [&s](GlCanvas& c) {
       for (const auto& it : s.spatial)
         c.segment(s.characters[static_cast<std::size_t>(it.a)].path[static_cast<std::size_t>(it.i)],
-                  s.characters[static_cast<std::size_t>(it.b)].path[static_cast<std::size_t>(it.j)], rgba(30, 30, 30, 110));
+                  s.characters[static_cast<std::size_t>(it.b)].path[static_cast<std::size_t>(it.j)],
+                  rgba(30, 30, 30, 110));
     });
   for (std::size_t c = 0; c < s.cages.size(); ++c) {
     const auto& cage = s.cages[c];
@@ -148,7 +162,8 @@ void draw_time_tracks(GlCanvas& canvas, const CrowdEditor& ed) {
     const auto& ch = s.characters[c];
     const double k = f - ch.start_frame;
     if (k < 0 || k > static_cast<double>(ch.time.size()) - 1) continue;
-    canvas.point({ch.time[static_cast<std::size_t>(k)], static_cast<double>(rows[c])}, character_colour(static_cast<int>(c), 255), 4.f);
+    canvas.point({ch.time[static_cast<std::size_t>(k)], static_cast<double>(rows[c])},
+                 character_colour(static_cast<int>(c), 255), 4.f);
   }
   for (std::size_t c = 0; c < s.cages.size(); ++c) {
     const auto& cage = s.cages[c];
@@ -244,8 +259,8 @@ void side_panel(CrowdEditor& ed, PanelState& ps, Window& win, float height) {
   ImGui::SameLine();
   ImGui::Checkbox("time tracks", &ed.show_time_tracks);
   static const char* sorts[] = {"index", "id", "x", "y", "timing", "end"};
-  static const crowd::TrackSort sort_by[] = {crowd::TrackSort::index, crowd::TrackSort::id, crowd::TrackSort::x,
-                                            crowd::TrackSort::y, crowd::TrackSort::timing, crowd::TrackSort::end};
+  static const crowd::TrackSort sort_by[] = {crowd::TrackSort::index, crowd::TrackSort::id,     crowd::TrackSort::x,
+                                             crowd::TrackSort::y,     crowd::TrackSort::timing, crowd::TrackSort::end};
   ImGui::SameLine();
   ImGui::SetNextItemWidth(90);
   if (ImGui::BeginCombo("sort", "by...")) {
@@ -330,7 +345,8 @@ int run_crowd_editor(const EditorAppOptions& o) {
       std::fprintf(stderr, "recovered the autosave %s\n", autosave.c_str());
     } else if (o.recover == EditorAppOptions::Recover::ask) {
       if (headless)
-        std::fprintf(stderr, "note: an autosave newer than the scene exists (%s); --recover loads it\n", autosave.c_str());
+        std::fprintf(stderr, "note: an autosave newer than the scene exists (%s); --recover loads it\n",
+                     autosave.c_str());
       else
         offer_recovery = true;
     }
@@ -381,7 +397,8 @@ int run_crowd_editor(const EditorAppOptions& o) {
     const int w = window.width, h = window.height;
     // The canvas: right of the panel, above the status bar.
     View2D& view = editor->view();
-    const double cw = std::max(1.0, w - static_cast<double>(kPanelWidth)), ch = std::max(1.0, h - static_cast<double>(kStatusHeight));
+    const double cw = std::max(1.0, w - static_cast<double>(kPanelWidth)),
+                 ch = std::max(1.0, h - static_cast<double>(kStatusHeight));
     const double time_h = editor->show_time_tracks ? std::max(120.0, std::round(0.3 * ch)) : 0;
     view.origin = {kPanelWidth, 0};
     view.size = {cw, std::max(1.0, ch - time_h)};
@@ -449,10 +466,11 @@ int run_crowd_editor(const EditorAppOptions& o) {
     std::printf("frames: %zu, frame time median %.2f ms, 95%% %.2f ms (window %dx%d, renderer: %s)\n", frame_ms.size(),
                 base::median(frame_ms), base::percentile(frame_ms, 0.95), o.width, o.height, window.renderer().c_str());
     std::printf("path uploads: %zu, median %.2f ms\n", upload_ms.size(), base::median(upload_ms));
-    std::printf("edit update per mouse move while dragging: %zu moves, median %.3f ms, 95%% %.3f ms "
-                "(solve median %.3f ms, path update median %.3f ms)\n",
-                editor->move_ms().size(), base::median(editor->move_ms()), base::percentile(editor->move_ms(), 0.95),
-                base::median(editor->solve_ms()), base::median(editor->multiply_ms()));
+    std::printf(
+        "edit update per mouse move while dragging: %zu moves, median %.3f ms, 95%% %.3f ms "
+        "(solve median %.3f ms, path update median %.3f ms)\n",
+        editor->move_ms().size(), base::median(editor->move_ms()), base::percentile(editor->move_ms(), 0.95),
+        base::median(editor->solve_ms()), base::median(editor->multiply_ms()));
   }
   return 0;
 }

@@ -257,8 +257,7 @@ void CrowdEditor::finish_stroke(int mods) {
   for (const Vec2& p : stroke_)
     if (pts.empty() || norm(v.to_screen(p) - v.to_screen(pts.back())) >= 1) pts.push_back(p);
   const auto domain_name = [](CageDomain d) { return d == CageDomain::space ? "space" : "time"; };
-  const bool selected_here =
-      selected_ >= 0 && scene().cages[static_cast<std::size_t>(selected_)].domain == domain_;
+  const bool selected_here = selected_ >= 0 && scene().cages[static_cast<std::size_t>(selected_)].domain == domain_;
   if (tool_ == Tool::cut) {
     if (pts.size() < 2) return;
     const int cage = selected_here ? selected_ : cage_at(pts[pts.size() / 2], domain_);

@@ -65,7 +65,8 @@ bool Gl3d::init() {
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, reinterpret_cast<const void*>(offsetof(Vertex, colour)));
+  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride,
+                        reinterpret_cast<const void*>(offsetof(Vertex, colour)));
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offsetof(Vertex, size)));
   glBindVertexArray(0);
@@ -101,7 +102,8 @@ void Gl3d::bone(const Vec3& a, const Vec3& b, double width_cm, std::uint32_t col
   const double n = motion::norm(side);
   if (!(n > 1e-9)) return line(a, b, colour);
   side = side * (0.5 * width_cm / n);
-  const Vertex v[4] = {vertex(a - side, colour), vertex(a + side, colour), vertex(b + side, colour), vertex(b - side, colour)};
+  const Vertex v[4] = {vertex(a - side, colour), vertex(a + side, colour), vertex(b + side, colour),
+                       vertex(b - side, colour)};
   tris_.insert(tris_.end(), {v[0], v[1], v[2], v[0], v[2], v[3]});
 }
 
@@ -157,7 +159,8 @@ void Gl3d::flush() {
   glUniformMatrix4fv(u_mvp_, 1, GL_FALSE, mvp_);
   glUniform1f(u_pixels_, pixels_per_cm_);
   glBindVertexArray(vao_);
-  const auto t = static_cast<GLint>(tris_.size()), l = static_cast<GLint>(lines_.size()), p = static_cast<GLint>(points_.size());
+  const auto t = static_cast<GLint>(tris_.size()), l = static_cast<GLint>(lines_.size()),
+             p = static_cast<GLint>(points_.size());
   glUniform1i(u_round_, 0);
   if (t) glDrawArrays(GL_TRIANGLES, 0, t);
   if (l) glDrawArrays(GL_LINES, t, l);

@@ -42,7 +42,8 @@ class Gl3d {
   void point(const motion::Vec3& p, double diameter_cm, std::uint32_t colour);
   // Lines on the ground plane y = 0 every `spacing_cm` within `half_extent_cm`
   // of `centre` (snapped to the spacing), every fifth in `major`.
-  void grid(const motion::Vec3& centre, double half_extent_cm, double spacing_cm, std::uint32_t minor, std::uint32_t major);
+  void grid(const motion::Vec3& centre, double half_extent_cm, double spacing_cm, std::uint32_t minor,
+            std::uint32_t major);
   // The frame's x, y, z axes `length_cm` long in red, green and blue, and a dot at its origin.
   void axes(const motion::Transform& frame, double length_cm, double width_cm);
 
@@ -63,7 +64,7 @@ class Gl3d {
   std::string error_;
   motion::Vec3 eye_;
   float mvp_[16] = {};
-  float pixels_per_cm_ = 1;   // at one cm from the eye
+  float pixels_per_cm_ = 1;  // at one cm from the eye
   int width_ = 1, height_ = 1;
   std::vector<Vertex> tris_, lines_, points_, all_;
 };

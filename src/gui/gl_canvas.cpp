@@ -99,7 +99,8 @@ void GlCanvas::set_uniforms(float point_size) const {
   glUseProgram(program_);
   glUniform2f(u_scale_, static_cast<float>(2 * view_.pixels_per_metre / view_.size.x),
               static_cast<float>(2 * view_.pixels_per_unit_y() / view_.size.y));
-  glUniform2f(u_offset_, static_cast<float>(origin_.x - view_.centre.x), static_cast<float>(origin_.y - view_.centre.y));
+  glUniform2f(u_offset_, static_cast<float>(origin_.x - view_.centre.x),
+              static_cast<float>(origin_.y - view_.centre.y));
   glUniform1f(u_point_, point_size);
   glUniform1i(u_round_, point_size > 2 ? 1 : 0);
 }
@@ -164,7 +165,8 @@ void GlCanvas::draw_layer(int layer, std::uint64_t revision, const std::function
     queued.swap(lines_);  // what the frame queued so far waits
     fill(*this);
     glBindBuffer(GL_ARRAY_BUFFER, l.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lines_.size() * sizeof(Vertex)), lines_.data(), GL_DYNAMIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lines_.size() * sizeof(Vertex)), lines_.data(),
+                 GL_DYNAMIC_DRAW);
     l.count = lines_.size();
     l.revision = revision;
     l.origin = origin_;

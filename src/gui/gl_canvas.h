@@ -60,7 +60,7 @@ class GlCanvas {
 
  private:
   struct Vertex {
-    float x, y;           // metres relative to origin_
+    float x, y;  // metres relative to origin_
     std::uint32_t colour;
   };
   void set_uniforms(float point_size) const;
@@ -69,17 +69,17 @@ class GlCanvas {
   unsigned program_ = 0, vao_ = 0, vbo_ = 0, paths_vao_ = 0, paths_vbo_ = 0;
   int u_scale_ = -1, u_offset_ = -1, u_point_ = -1, u_round_ = -1;
   std::string error_;
-  Vec2 origin_{};                      // the world point the vertices are relative to (float precision)
+  Vec2 origin_{};  // the world point the vertices are relative to (float precision)
   bool origin_set_ = false;
   View2D view_;
   std::uint64_t uploaded_revision_ = 0;
   std::vector<int> firsts_;
   std::vector<int> counts_;
   std::size_t path_vertices_ = 0;
-  std::vector<Vertex> scratch_;        // the paths' vertices while uploading
-  std::vector<Vertex> lines_;          // queued segments (GL_LINES)
-  std::vector<Vertex> triangles_;      // queued thick segments (GL_TRIANGLES)
-  std::vector<Vertex> points_;         // queued points, in runs of one size
+  std::vector<Vertex> scratch_;    // the paths' vertices while uploading
+  std::vector<Vertex> lines_;      // queued segments (GL_LINES)
+  std::vector<Vertex> triangles_;  // queued thick segments (GL_TRIANGLES)
+  std::vector<Vertex> points_;     // queued points, in runs of one size
   struct PointRun {
     std::size_t first, count;
     float size;
@@ -87,9 +87,9 @@ class GlCanvas {
   std::vector<PointRun> runs_;
   struct Layer {
     unsigned vao = 0, vbo = 0;
-    std::size_t count = 0;          // vertices
-    std::uint64_t revision = 0;     // of the last upload (0: none)
-    Vec2 origin;                    // origin_ at that upload
+    std::size_t count = 0;       // vertices
+    std::uint64_t revision = 0;  // of the last upload (0: none)
+    Vec2 origin;                 // origin_ at that upload
   };
   std::vector<Layer> layers_;
 };

@@ -17,7 +17,8 @@ Mat4 multiply(const Mat4& a, const Mat4& b) {
   for (int c = 0; c < 4; ++c)
     for (int row = 0; row < 4; ++row) {
       double s = 0;
-      for (int k = 0; k < 4; ++k) s += a[static_cast<std::size_t>(4 * k + row)] * b[static_cast<std::size_t>(4 * c + k)];
+      for (int k = 0; k < 4; ++k)
+        s += a[static_cast<std::size_t>(4 * k + row)] * b[static_cast<std::size_t>(4 * c + k)];
       r[static_cast<std::size_t>(4 * c + row)] = s;
     }
   return r;
@@ -45,10 +46,22 @@ Vec3 OrbitCamera::up() const { return motion::cross(right(), forward()); }
 
 Mat4 OrbitCamera::view() const {
   const Vec3 r = right(), u = up(), f = forward(), e = eye();
-  return {r.x, u.x, -f.x, 0,  //
-          r.y, u.y, -f.y, 0,  //
-          r.z, u.z, -f.z, 0,  //
-          -motion::dot(r, e), -motion::dot(u, e), motion::dot(f, e), 1};
+  return {r.x,
+          u.x,
+          -f.x,
+          0,  //
+          r.y,
+          u.y,
+          -f.y,
+          0,  //
+          r.z,
+          u.z,
+          -f.z,
+          0,  //
+          -motion::dot(r, e),
+          -motion::dot(u, e),
+          motion::dot(f, e),
+          1};
 }
 
 Mat4 OrbitCamera::projection(double aspect) const {

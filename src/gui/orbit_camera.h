@@ -25,16 +25,16 @@ struct OrbitCamera {
   double distance = 500;          // eye to target, cm, in [kMinDistance, kMaxDistance]
   double fov_y = 0.785398;        // vertical field of view, radians (45°)
 
-  static constexpr double kMaxPitch = 1.55;  // radians, just under 90° (the view never flips)
+  static constexpr double kMaxPitch = 1.55;                       // radians, just under 90° (the view never flips)
   static constexpr double kMinDistance = 10, kMaxDistance = 1e5;  // cm
 
-  motion::Vec3 eye() const;      // cm
-  motion::Vec3 forward() const;  // unit, eye → target
-  motion::Vec3 right() const;    // unit, horizontal, to the right on screen
-  motion::Vec3 up() const;       // unit, up on screen (right × up = −forward)
-  Mat4 view() const;                               // world → eye coordinates
-  Mat4 projection(double aspect) const;            // eye → clip space; aspect = width ÷ height
-  Mat4 view_projection(double aspect) const;       // projection · view
+  motion::Vec3 eye() const;                   // cm
+  motion::Vec3 forward() const;               // unit, eye → target
+  motion::Vec3 right() const;                 // unit, horizontal, to the right on screen
+  motion::Vec3 up() const;                    // unit, up on screen (right × up = −forward)
+  Mat4 view() const;                          // world → eye coordinates
+  Mat4 projection(double aspect) const;       // eye → clip space; aspect = width ÷ height
+  Mat4 view_projection(double aspect) const;  // projection · view
   // Normalised device coordinates of a world point: x right, y up, both in
   // [−1, 1] inside the view, z depth in [−1, 1]. False when the point is
   // behind the eye (ndc is then not set).

@@ -1,6 +1,6 @@
+#include "gui/perf_viewer.h"
 #include "base/clock.h"
 #include "base/math.h"
-#include "gui/perf_viewer.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,12 +9,12 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "base/error.h"
+#include "base/file_io.h"
 #include "base/json_read.h"
 #include "gui/script_json.h"
 #include "motion/bvh.h"
 #include "motion/data_folder.h"
-#include "base/error.h"
-#include "base/file_io.h"
 #include "motion/fk.h"
 #include "perf/evaluation.h"
 #include "perf/sensor_layout.h"
@@ -41,7 +41,8 @@ bool known_method(const std::string& m) {
 }
 
 void require_method(const std::string& m) {
-  if (!known_method(m)) throw base::Error("view: unknown method '" + m + "' (expected one of " + join(perf::method_names()) + ")");
+  if (!known_method(m))
+    throw base::Error("view: unknown method '" + m + "' (expected one of " + join(perf::method_names()) + ")");
 }
 
 Vec3 normalized(const Vec3& v) {
@@ -68,12 +69,11 @@ void pose_points(const motion::Skeleton& s, const motion::PoseRef& pose, std::ve
 // ---------------------------------------------------------------------------
 // Orbit camera
 
-
 // ---------------------------------------------------------------------------
 // Inputs
 
-ViewerInput input_from_clip(const perf::MotionDatabase& db, const motion::Clip& clip, const perf::PerformerOptions& performer,
-                            std::string name) {
+ViewerInput input_from_clip(const perf::MotionDatabase& db, const motion::Clip& clip,
+                            const perf::PerformerOptions& performer, std::string name) {
   if (clip.frame_count() == 0) throw base::Error("view: " + name + " has no frames");
   if (performer.calibration_frames < 1)
     throw base::Error("view: the synthetic performer needs a calibration hold of at least one frame");
@@ -108,14 +108,17 @@ std::string resolve_clip_path(const std::string& path, const std::string& data_f
   const motion::DataFolder data = motion::locate_data_folder(data_flag);
   const std::string candidate = (fs::path(data.path) / path).string();
   if (fs::is_regular_file(candidate, ec)) return candidate;
-  throw base::Error("view: cannot find the clip '" + path + "': looked at " + path + " (from the working directory) and " +
-                      candidate + " (in the data folder, found by " + data.source + ")");
+  throw base::Error("view: cannot find the clip '" + path + "': looked at " + path +
+                    " (from the working directory) and " + candidate + " (in the data folder, found by " + data.source +
+                    ")");
 }
 
 const char* number_or_dash(double value, const char* format, char* out, std::size_t size) {
   if (size == 0) return out;
-  if (!std::isfinite(value)) std::snprintf(out, size, "%s", "\xE2\x80\x94");  // —
-  else std::snprintf(out, size, format, value);
+  if (!std::isfinite(value))
+    std::snprintf(out, size, "%s", "\xE2\x80\x94");  // —
+  else
+    std::snprintf(out, size, format, value);
   return out;
 }
 
@@ -127,7 +130,8 @@ std::string number_or_dash(double value, const char* format) {
 // ---------------------------------------------------------------------------
 // The viewer
 
-PerfViewer::PerfViewer(std::shared_ptr<const perf::MotionDatabase> db, ViewerInput input, const perf::PipelineOptions& options)
+PerfViewer::PerfViewer(std::shared_ptr<const perf::MotionDatabase> db, ViewerInput input,
+                       const perf::PipelineOptions& options)
     : db_(std::move(db)), input_(std::move(input)), options_(options) {
   if (!db_) throw base::Error("view: no motion database");
   const perf::SensorStream& s = input_.stream;
@@ -135,19 +139,20 @@ PerfViewer::PerfViewer(std::shared_ptr<const perf::MotionDatabase> db, ViewerInp
   frames_ = s.frame_count() - hold_;
   if (hold_ < 1 || frames_ < 1)
     throw base::Error("view: " + input_.name + " has " + std::to_string(s.frame_count()) +
-                        " frames, no frame after a calibration hold of " + std::to_string(hold_));
+                      " frames, no frame after a calibration hold of " + std::to_string(hold_));
   calibration_ = perf::calibrate_stream(*db_, s, hold_);
   const motion::Skeleton& sk = db_->skeleton;
   const int J = sk.joint_count();
   if (has_truth() && (input_.truth.joint_count() != J || input_.truth.frame_count() != frames_))
     throw base::Error("view: the truth of " + input_.name + " has " + std::to_string(input_.truth.frame_count()) +
-                        " frames of " + std::to_string(input_.truth.joint_count()) + " joints, the performance " +
-                        std::to_string(frames_) + " frames and the database's skeleton " + std::to_string(J) + " joints");
+                      " frames of " + std::to_string(input_.truth.joint_count()) + " joints, the performance " +
+                      std::to_string(frames_) + " frames and the database's skeleton " + std::to_string(J) + " joints");
   const auto t0 = std::chrono::steady_clock::now();
   pipeline_ = std::make_unique<perf::PerformancePipeline>(*db_, calibration_, options_);
 
   result_.skeleton = sk;
-  result_.frame_time = s.frame_count() > 1 ? (s.times.back() - s.times.front()) / (s.frame_count() - 1) : db_->frame_time;
+  result_.frame_time =
+      s.frame_count() > 1 ? (s.times.back() - s.times.front()) / (s.frame_count() - 1) : db_->frame_time;
   result_.resize(frames_);
   stats_.assign(static_cast<std::size_t>(frames_), FrameStats{});
   run_ms_.reserve(static_cast<std::size_t>(4 * frames_));
@@ -156,7 +161,8 @@ PerfViewer::PerfViewer(std::shared_ptr<const perf::MotionDatabase> db, ViewerInp
     c->frame_time = result_.frame_time;
     c->resize(1);
   }
-  const auto UJ = static_cast<std::size_t>(J), UE = sk.end_sites().size(), n = static_cast<std::size_t>(s.sensor_count());
+  const auto UJ = static_cast<std::size_t>(J), UE = sk.end_sites().size(),
+             n = static_cast<std::size_t>(s.sensor_count());
   globals_.resize(UJ);
   result_joints_.resize(UJ);
   result_sites_.resize(UE);
@@ -183,7 +189,8 @@ PerfViewer::PerfViewer(std::shared_ptr<const perf::MotionDatabase> db, ViewerInp
     const auto p = motion::joint_positions(input_.truth);
     for (int f = 0; f < frames_; ++f) {
       const Vec3& q = p[static_cast<std::size_t>(f) * UJ + static_cast<std::size_t>(db_->pelvis)];
-      min_x = std::min(min_x, q.x), max_x = std::max(max_x, q.x), min_z = std::min(min_z, q.z), max_z = std::max(max_z, q.z);
+      min_x = std::min(min_x, q.x), max_x = std::max(max_x, q.x), min_z = std::min(min_z, q.z),
+      max_z = std::max(max_z, q.z);
     }
     if (max_x - min_x > max_z - min_z) across = {0, 0, 1};
   }
@@ -212,7 +219,8 @@ void PerfViewer::compute_through(int f) {
     const motion::Pose& p = pipeline_->pose();
     const std::size_t o = static_cast<std::size_t>(computed_) * static_cast<std::size_t>(J);
     std::copy(p.rotations.begin(), p.rotations.end(), result_.rotations.begin() + static_cast<std::ptrdiff_t>(o));
-    std::copy(p.translations.begin(), p.translations.end(), result_.translations.begin() + static_cast<std::ptrdiff_t>(o));
+    std::copy(p.translations.begin(), p.translations.end(),
+              result_.translations.begin() + static_cast<std::ptrdiff_t>(o));
     FrameStats st = has_truth() ? compare(input_.truth.pose(computed_), result_.pose(computed_)) : FrameStats{};
     st.latency_ms = ms;
     st.report = report;
@@ -227,7 +235,7 @@ FrameStats PerfViewer::compare(const motion::PoseRef& truth, const motion::PoseR
   if (truth.joint_count() != J || result.joint_count() != J || truth.translations.size() != truth.rotations.size() ||
       result.translations.size() != result.rotations.size())
     throw base::Error("view: compare: poses of " + std::to_string(truth.joint_count()) + " and " +
-                        std::to_string(result.joint_count()) + " joints, the skeleton has " + std::to_string(J));
+                      std::to_string(result.joint_count()) + " joints, the skeleton has " + std::to_string(J));
   // perf::evaluate compares clips: copy the poses into one-frame clips.
   motion::Clip& t = one_truth_;
   motion::Clip& r = one_result_;
@@ -249,8 +257,8 @@ FrameStats PerfViewer::compare(const motion::PoseRef& truth, const motion::PoseR
 void PerfViewer::set_frame(int f) {
   if (f < 0 || f >= frames_)
     throw base::Error("view: frame " + std::to_string(f) + " is outside 0 … " + std::to_string(frames_ - 1) + " (" +
-                        input_.name + " has " + std::to_string(frames_) + " frames after the " + std::to_string(hold_) +
-                        "-frame calibration hold)");
+                      input_.name + " has " + std::to_string(frames_) + " frames after the " + std::to_string(hold_) +
+                      "-frame calibration hold)");
   compute_through(f);
   frame_ = f;
   time_ = frame_seconds(f);
@@ -328,8 +336,8 @@ SeenTotals PerfViewer::seen() const {
 
 motion::PoseRef PerfViewer::result_pose(int f) const {
   if (f < 0 || f >= computed_)
-    throw base::Error("view: frame " + std::to_string(f) + " is not computed (frames 0 … " + std::to_string(computed_ - 1) +
-                        " are)");
+    throw base::Error("view: frame " + std::to_string(f) + " is not computed (frames 0 … " +
+                      std::to_string(computed_ - 1) + " are)");
   return result_.pose(f);
 }
 
@@ -422,10 +430,11 @@ class ScriptReader {
   std::vector<ViewEvent> read() {
     const json doc = base::parse_json_strict(text_, name_);
     wrapped_ = doc.is_object();
-    const json& events =
-        script_event_list(doc, "troupe-view-script", [&](const std::string& w, const std::string& what) { fail(w, what); });
+    const json& events = script_event_list(doc, "troupe-view-script",
+                                           [&](const std::string& w, const std::string& what) { fail(w, what); });
     std::vector<ViewEvent> out;
-    for (std::size_t k = 0; k < events.size(); ++k) out.push_back(event(events[k], "events[" + std::to_string(k) + "]"));
+    for (std::size_t k = 0; k < events.size(); ++k)
+      out.push_back(event(events[k], "events[" + std::to_string(k) + "]"));
     return out;
   }
 
@@ -505,15 +514,17 @@ std::vector<ViewEvent> parse_view_script(std::string_view text, const std::strin
   return base::read_json_checked(name, [&] { return ScriptReader(text, name).read(); });
 }
 
-std::vector<ViewEvent> load_view_script(const std::string& path) { return parse_view_script(base::read_file(path), path); }
+std::vector<ViewEvent> load_view_script(const std::string& path) {
+  return parse_view_script(base::read_file(path), path);
+}
 
 void check_view_script(const std::vector<ViewEvent>& events, const PerfViewer& viewer, const std::string& name) {
   for (const ViewEvent& e : events)
     if (e.kind == ViewEvent::Kind::frame && e.count >= viewer.frame_count())
       throw base::ParseError(name, e.line,
-                               "frame " + std::to_string(e.count) + " is outside 0 … " +
-                                   std::to_string(viewer.frame_count() - 1) + " (" + viewer.input_name() + " has " +
-                                   std::to_string(viewer.frame_count()) + " frames after the calibration hold)");
+                             "frame " + std::to_string(e.count) + " is outside 0 … " +
+                                 std::to_string(viewer.frame_count() - 1) + " (" + viewer.input_name() + " has " +
+                                 std::to_string(viewer.frame_count()) + " frames after the calibration hold)");
 }
 
 bool ViewScriptPlayer::step(PerfViewer& viewer, std::string& screenshot) {
@@ -522,13 +533,27 @@ bool ViewScriptPlayer::step(PerfViewer& viewer, std::string& screenshot) {
   const ViewEvent& e = events_[next_];
   bool finished = true;
   switch (e.kind) {
-    case ViewEvent::Kind::frame: viewer.set_frame(e.count); break;
-    case ViewEvent::Kind::method: viewer.set_method(e.text); break;
-    case ViewEvent::Kind::orbit: viewer.orbit_degrees(e.a, e.b); break;
-    case ViewEvent::Kind::zoom: viewer.zoom(e.a); break;
-    case ViewEvent::Kind::frames: finished = ++sub_ >= std::max(1, e.count); break;
-    case ViewEvent::Kind::screenshot: screenshot = e.text; break;
-    case ViewEvent::Kind::play: viewer.playing = e.flag; break;
+    case ViewEvent::Kind::frame:
+      viewer.set_frame(e.count);
+      break;
+    case ViewEvent::Kind::method:
+      viewer.set_method(e.text);
+      break;
+    case ViewEvent::Kind::orbit:
+      viewer.orbit_degrees(e.a, e.b);
+      break;
+    case ViewEvent::Kind::zoom:
+      viewer.zoom(e.a);
+      break;
+    case ViewEvent::Kind::frames:
+      finished = ++sub_ >= std::max(1, e.count);
+      break;
+    case ViewEvent::Kind::screenshot:
+      screenshot = e.text;
+      break;
+    case ViewEvent::Kind::play:
+      viewer.playing = e.flag;
+      break;
   }
   if (finished) ++next_, sub_ = 0;
   return true;

@@ -24,9 +24,9 @@
 #include <string_view>
 #include <vector>
 
-#include "motion/clip.h"
 #include "base/math.h"
 #include "gui/orbit_camera.h"
+#include "motion/clip.h"
 #include "motion/vec.h"
 #include "perf/calibration.h"
 #include "perf/motion_database.h"
@@ -115,7 +115,7 @@ class PerfViewer {
   // not computed yet (none when going back). Throws base::Error when f is
   // outside [0, frame_count()).
   void set_frame(int f);
-  void step(int frames);  // ± frames, clamped to the clip
+  void step(int frames);                      // ± frames, clamped to the clip
   int computed() const { return computed_; }  // frames [0, computed()) are cached
   double frame_seconds(int f) const;          // time of frame f after frame 0, s
   double duration() const { return frame_seconds(frames_ - 1); }
@@ -140,9 +140,9 @@ class PerfViewer {
 
   // ---- numbers ----
   bool has_truth() const { return input_.truth.frame_count() > 0; }
-  const FrameStats& stats(int f) const;       // NaNs for a frame not computed yet
+  const FrameStats& stats(int f) const;  // NaNs for a frame not computed yet
   const FrameStats& current() const { return stats(frame_); }
-  SeenTotals seen() const;                    // over the frames computed
+  SeenTotals seen() const;  // over the frames computed
   // Every PerformancePipeline::run time of this viewer's life (all methods,
   // replays included), ms: the --bench latency.
   const std::vector<double>& run_ms() const { return run_ms_; }
@@ -154,11 +154,11 @@ class PerfViewer {
 
   // ---- what to draw (the current frame; character space, cm) ----
   const motion::Skeleton& skeleton() const { return db_->skeleton; }
-  const std::vector<motion::Vec3>& result_joints() const { return result_joints_; }     // #J
-  const std::vector<motion::Vec3>& result_end_sites() const { return result_sites_; }   // #E, skeleton's end sites
-  const std::vector<motion::Vec3>& truth_joints() const { return truth_joints_; }       // #J (empty without truth)
-  const std::vector<motion::Vec3>& truth_end_sites() const { return truth_sites_; }     // #E (empty without truth)
-  const std::vector<SensorFrame>& sensors() const { return sensors_; }                  // #n, layout order
+  const std::vector<motion::Vec3>& result_joints() const { return result_joints_; }    // #J
+  const std::vector<motion::Vec3>& result_end_sites() const { return result_sites_; }  // #E, skeleton's end sites
+  const std::vector<motion::Vec3>& truth_joints() const { return truth_joints_; }      // #J (empty without truth)
+  const std::vector<motion::Vec3>& truth_end_sites() const { return truth_sites_; }    // #E (empty without truth)
+  const std::vector<SensorFrame>& sensors() const { return sensors_; }                 // #n, layout order
   // The cached pose of a computed frame (#J rotations and translations);
   // throws base::Error for a frame not computed yet.
   motion::PoseRef result_pose(int f) const;
@@ -196,16 +196,16 @@ class PerfViewer {
   perf::Calibration calibration_;
   std::unique_ptr<perf::PerformancePipeline> pipeline_;
   int frames_ = 0, hold_ = 0, frame_ = 0, computed_ = 0;
-  double time_ = 0;      // playback time since frame 0, s
+  double time_ = 0;  // playback time since frame 0, s
   double rebuild_ms_ = 0;
 
-  motion::Clip result_;                  // #frames_ poses, the first computed_ of them valid
-  std::vector<FrameStats> stats_;        // #frames_
+  motion::Clip result_;            // #frames_ poses, the first computed_ of them valid
+  std::vector<FrameStats> stats_;  // #frames_
   std::vector<double> run_ms_;
   mutable motion::Clip one_truth_, one_result_;  // one-frame scratch clips for perf::evaluate
 
   // Draw state (sized once).
-  std::vector<motion::Transform> globals_;   // #J scratch
+  std::vector<motion::Transform> globals_;  // #J scratch
   std::vector<motion::Vec3> result_joints_, result_sites_, truth_joints_, truth_sites_;
   std::vector<perf::SensorSample> calibrated_;  // #n
   std::vector<SensorFrame> sensors_;            // #n
@@ -215,11 +215,11 @@ class PerfViewer {
 };
 
 struct PerfViewerFiles {
-  std::string db;         // motion database (troupe perf build-db)
-  std::string from_bvh;   // a clip to synthesise the sensors from (the truth), or
-  std::string sensors;    // a recorded sensor CSV (exactly one of the two)
-  std::string data;       // --data: where a relative from_bvh may be ("" : $TROUPE_DATA, ../shared/data)
-  double calibration_s = 1.0;  // the hold at the start of `sensors`, s
+  std::string db;                    // motion database (troupe perf build-db)
+  std::string from_bvh;              // a clip to synthesise the sensors from (the truth), or
+  std::string sensors;               // a recorded sensor CSV (exactly one of the two)
+  std::string data;                  // --data: where a relative from_bvh may be ("" : $TROUPE_DATA, ../shared/data)
+  double calibration_s = 1.0;        // the hold at the start of `sensors`, s
   perf::PerformerOptions performer;  // the synthetic performer of `from_bvh`
   perf::PipelineOptions pipeline;
 };
@@ -241,11 +241,11 @@ std::unique_ptr<PerfViewer> open_perf_viewer(const PerfViewerFiles& files);
 // drawing that frame, "play" starts (true) or pauses (false) playback.
 struct ViewEvent {
   enum class Kind { frame, method, orbit, zoom, frames, screenshot, play } kind = Kind::frames;
-  int count = 0;           // frame: the frame; frames: how many
-  double a = 0, b = 0;     // orbit: yaw, pitch degrees; zoom: factor (a)
-  bool flag = false;       // play
-  std::string text;        // method, screenshot file
-  long line = 0;           // where it is in the script, 1-based
+  int count = 0;        // frame: the frame; frames: how many
+  double a = 0, b = 0;  // orbit: yaw, pitch degrees; zoom: factor (a)
+  bool flag = false;    // play
+  std::string text;     // method, screenshot file
+  long line = 0;        // where it is in the script, 1-based
 };
 
 // Throws base::ParseError naming the file, the line and what was

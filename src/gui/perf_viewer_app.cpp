@@ -1,6 +1,6 @@
+#include "gui/perf_viewer_app.h"
 #include "base/clock.h"
 #include "base/stats.h"
-#include "gui/perf_viewer_app.h"
 
 #include <epoxy/gl.h>
 #define GLFW_INCLUDE_NONE
@@ -15,17 +15,17 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "gui/app_window.h"
 #include "gui/gl_3d.h"
 #include "gui/perf_viewer.h"
-#include "base/error.h"
 
 namespace troupe::gui {
 
 namespace {
 
-using motion::Vec3;
 using base::Clock;
+using motion::Vec3;
 
 constexpr float kPanelWidth = 330;  // window pixels
 
@@ -34,7 +34,8 @@ constexpr int kResult[3] = {232, 122, 30}, kResultJoint[3] = {190, 85, 15};
 constexpr int kTruth[3] = {45, 125, 205}, kTruthJoint[3] = {25, 80, 160};
 constexpr std::uint32_t colour_of(const int (&c)[3], int a = 255) { return rgba(c[0], c[1], c[2], a); }
 ImVec4 imgui_colour(const int (&c)[3]) {
-  return ImVec4(static_cast<float>(c[0]) / 255.f, static_cast<float>(c[1]) / 255.f, static_cast<float>(c[2]) / 255.f, 1.f);
+  return ImVec4(static_cast<float>(c[0]) / 255.f, static_cast<float>(c[1]) / 255.f, static_cast<float>(c[2]) / 255.f,
+                1.f);
 }
 ImU32 imgui_u32(const int (&c)[3]) { return IM_COL32(c[0], c[1], c[2], 255); }
 
@@ -54,14 +55,29 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
   PerfViewer& v = *win->viewer;
   const int stride = (mods & GLFW_MOD_SHIFT) ? 10 : 1;
   switch (key) {
-    case GLFW_KEY_SPACE: v.playing = !v.playing; break;
-    case GLFW_KEY_LEFT: v.step(-stride); break;
-    case GLFW_KEY_RIGHT: v.step(stride); break;
-    case GLFW_KEY_HOME: v.set_frame(0); break;
-    case GLFW_KEY_END: v.set_frame(v.frame_count() - 1); break;
-    case GLFW_KEY_R: v.reset_camera(); break;
-    case GLFW_KEY_F: v.follow = !v.follow; break;
-    default: break;
+    case GLFW_KEY_SPACE:
+      v.playing = !v.playing;
+      break;
+    case GLFW_KEY_LEFT:
+      v.step(-stride);
+      break;
+    case GLFW_KEY_RIGHT:
+      v.step(stride);
+      break;
+    case GLFW_KEY_HOME:
+      v.set_frame(0);
+      break;
+    case GLFW_KEY_END:
+      v.set_frame(v.frame_count() - 1);
+      break;
+    case GLFW_KEY_R:
+      v.reset_camera();
+      break;
+    case GLFW_KEY_F:
+      v.follow = !v.follow;
+      break;
+    default:
+      break;
   }
 }
 
@@ -72,12 +88,16 @@ void on_mouse_button(GLFWwindow* w, int button, int action, int) {
   if (action == GLFW_PRESS) {
     if (ImGui::GetIO().WantCaptureMouse || x < kPanelWidth) return;
     win->last_x = x, win->last_y = y;
-    if (button == GLFW_MOUSE_BUTTON_LEFT) win->orbiting = true;
-    else win->panning = true;  // right or middle
+    if (button == GLFW_MOUSE_BUTTON_LEFT)
+      win->orbiting = true;
+    else
+      win->panning = true;  // right or middle
   } else {
     // Always, so a gesture ends even over the panel.
-    if (button == GLFW_MOUSE_BUTTON_LEFT) win->orbiting = false;
-    else win->panning = false;
+    if (button == GLFW_MOUSE_BUTTON_LEFT)
+      win->orbiting = false;
+    else
+      win->panning = false;
   }
 }
 
@@ -135,7 +155,8 @@ void draw_figure(Gl3d& gl, const motion::Skeleton& sk, int pelvis, const std::ve
     gl.bone(a + offset, b + offset, 3.2, bone);
     gl.line(ground(a), ground(b), shadow);
   }
-  for (int j = std::max(0, pelvis); j < sk.joint_count(); ++j) gl.point(joints[static_cast<std::size_t>(j)] + offset, 5.5, joint);
+  for (int j = std::max(0, pelvis); j < sk.joint_count(); ++j)
+    gl.point(joints[static_cast<std::size_t>(j)] + offset, 5.5, joint);
 }
 
 // The highest point of a figure (for its label).
@@ -154,12 +175,15 @@ struct ViewRect {
 // Text centred above a world point, when it is in front of the camera.
 void label(const PerfViewer& v, const ViewRect& r, const Vec3& world, const char* text, ImU32 colour) {
   Vec3 ndc;
-  if (!v.camera.project(world, r.w / std::max(1.f, r.h), ndc) || std::fabs(ndc.x) > 1.2 || std::fabs(ndc.y) > 1.2) return;
-  const float x = r.x + static_cast<float>(ndc.x + 1) * 0.5f * r.w, y = r.y + static_cast<float>(1 - ndc.y) * 0.5f * r.h;
+  if (!v.camera.project(world, r.w / std::max(1.f, r.h), ndc) || std::fabs(ndc.x) > 1.2 || std::fabs(ndc.y) > 1.2)
+    return;
+  const float x = r.x + static_cast<float>(ndc.x + 1) * 0.5f * r.w,
+              y = r.y + static_cast<float>(1 - ndc.y) * 0.5f * r.h;
   const ImVec2 size = ImGui::CalcTextSize(text);
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   const ImVec2 at(x - 0.5f * size.x, y - size.y);
-  dl->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + size.x + 4, at.y + size.y + 2), IM_COL32(255, 255, 255, 200), 3);
+  dl->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + size.x + 4, at.y + size.y + 2),
+                    IM_COL32(255, 255, 255, 200), 3);
   dl->AddText(at, colour, text);
 }
 
@@ -200,7 +224,7 @@ void draw_view(Gl3d& gl, PerfViewer& v, bool show_sensors, const ViewRect& r, do
 
 struct PanelState {
   bool show_sensors = true;
-  std::string message;          // the last failed action
+  std::string message;           // the last failed action
   std::vector<ImVec2> polyline;  // the error timeline's points (kept: no allocation per frame)
   std::vector<std::string> methods = perf::method_names();
   std::int64_t nearest_frame = -2;  // the database frame `nearest` names
@@ -224,7 +248,9 @@ void error_timeline(PerfViewer& v, PanelState& ps) {
   const ImVec2 p0 = ImGui::GetCursorScreenPos(), p1(p0.x + size.x, p0.y + size.y);
   ImGui::InvisibleButton("##error_timeline", size);
   const int N = v.frame_count();
-  const auto x_of = [&](int f) { return p0.x + (N > 1 ? static_cast<float>(f) / static_cast<float>(N - 1) : 0.f) * size.x; };
+  const auto x_of = [&](int f) {
+    return p0.x + (N > 1 ? static_cast<float>(f) / static_cast<float>(N - 1) : 0.f) * size.x;
+  };
   if (ImGui::IsItemActive() && N > 1) {
     const float t = std::clamp((ImGui::GetIO().MousePos.x - p0.x) / size.x, 0.f, 1.f);
     const int f = static_cast<int>(std::lround(t * static_cast<float>(N - 1)));
@@ -243,7 +269,8 @@ void error_timeline(PerfViewer& v, PanelState& ps) {
     ps.polyline.push_back(ImVec2(x_of(f), p1.y - 2 - static_cast<float>(e / (1.1 * top)) * (size.y - 4)));
   }
   if (ps.polyline.size() > 1)
-    dl->AddPolyline(ps.polyline.data(), static_cast<int>(ps.polyline.size()), imgui_u32(kResultJoint), ImDrawFlags_None, 1.5f);
+    dl->AddPolyline(ps.polyline.data(), static_cast<int>(ps.polyline.size()), imgui_u32(kResultJoint), ImDrawFlags_None,
+                    1.5f);
   const float xc = x_of(v.frame());
   dl->AddLine(ImVec2(xc, p0.y), ImVec2(xc, p1.y), IM_COL32(40, 40, 48, 255), 1.5f);
   char top_text[32];
@@ -254,7 +281,8 @@ void error_timeline(PerfViewer& v, PanelState& ps) {
 void side_panel(PerfViewer& v, PanelState& ps, float height) {
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImVec2(kPanelWidth, height));
-  ImGui::Begin("troupe view", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Begin("troupe view", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   const perf::MotionDatabase& db = v.database();
   ImGui::TextWrapped("%s", v.input_name().c_str());
   ImGui::TextWrapped("database %s: %lld frames, %zu clips, %d sensors", ps.db_name.c_str(),
@@ -283,7 +311,8 @@ void side_panel(PerfViewer& v, PanelState& ps, float height) {
   ImGui::Separator();
   int f = v.frame();
   ImGui::SetNextItemWidth(-1);
-  if (ImGui::SliderInt("##timeline", &f, 0, v.frame_count() - 1, "frame %d")) v.set_frame(std::clamp(f, 0, v.frame_count() - 1));
+  if (ImGui::SliderInt("##timeline", &f, 0, v.frame_count() - 1, "frame %d"))
+    v.set_frame(std::clamp(f, 0, v.frame_count() - 1));
   if (ImGui::Button("|<")) v.set_frame(0);
   ImGui::SameLine();
   if (ImGui::Button("<")) v.step(-1);
@@ -317,8 +346,10 @@ void side_panel(PerfViewer& v, PanelState& ps, float height) {
     ps.nearest = v.database_frame_name(st.report.nearest);
   }
   ImGui::TextWrapped("nearest: %s", ps.nearest.empty() ? "\xE2\x80\x94" : ps.nearest.c_str());
-  if (st.report.holding) ImGui::TextColored(ImVec4(0.8f, 0.2f, 0.2f, 1), "holding: a sensor is missing for long");
-  else if (st.report.bridged > 0) ImGui::TextColored(ImVec4(0.7f, 0.45f, 0.1f, 1), "%d sensors bridged", st.report.bridged);
+  if (st.report.holding)
+    ImGui::TextColored(ImVec4(0.8f, 0.2f, 0.2f, 1), "holding: a sensor is missing for long");
+  else if (st.report.bridged > 0)
+    ImGui::TextColored(ImVec4(0.7f, 0.45f, 0.1f, 1), "%d sensors bridged", st.report.bridged);
 
   // The frames seen.
   ImGui::Separator();
@@ -390,7 +421,8 @@ int run_perf_viewer(const ViewerAppOptions& o) {
     const auto frame_start = Clock::now();
     window.begin_frame();
     const int w = window.width, h = window.height;
-    const ViewRect view{kPanelWidth, 0, std::max(1.f, static_cast<float>(w) - kPanelWidth), std::max(1.f, static_cast<float>(h))};
+    const ViewRect view{kPanelWidth, 0, std::max(1.f, static_cast<float>(w) - kPanelWidth),
+                        std::max(1.f, static_cast<float>(h))};
     win.view_height = view.h;
 
     std::string shot;
@@ -414,13 +446,14 @@ int run_perf_viewer(const ViewerAppOptions& o) {
 
   if (o.bench) {
     const std::vector<double>& run = viewer->run_ms();
-    std::printf("troupe view bench: %s, method %s, window %dx%d\n", viewer->input_name().c_str(), viewer->method().c_str(),
-                o.width, o.height);
+    std::printf("troupe view bench: %s, method %s, window %dx%d\n", viewer->input_name().c_str(),
+                viewer->method().c_str(), o.width, o.height);
     std::printf("renderer              %s\n", window.renderer().c_str());
     std::printf("%-22s %8s %10s %10s\n", "", "count", "median", "95%");
     std::printf("%-22s %8zu %10.3f %10.3f\n", "frames drawn (ms)", frame_ms.size(), base::median(frame_ms),
                 base::percentile(frame_ms, 0.95));
-    std::printf("%-22s %8zu %10.4f %10.4f\n", "pipeline latency (ms)", run.size(), base::median(run), base::percentile(run, 0.95));
+    std::printf("%-22s %8zu %10.4f %10.4f\n", "pipeline latency (ms)", run.size(), base::median(run),
+                base::percentile(run, 0.95));
   }
   return 0;
 }

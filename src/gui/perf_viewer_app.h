@@ -13,12 +13,12 @@
 namespace troupe::gui {
 
 struct ViewerAppOptions {
-  PerfViewerFiles files;        // database, input, performer, pipeline
-  std::string script;           // view script to play (perf_viewer.h); the viewer closes after it
-  std::string screenshot;       // PNG of the window when the run ends (a run with it closes by itself)
-  int frames = 0;               // > 0: close after this many drawn frames (after the script, if any)
-  int frame = 0;                // the frame to start at (after the calibration hold)
-  bool bench = false;           // print frame-time and pipeline-latency statistics at the end
+  PerfViewerFiles files;           // database, input, performer, pipeline
+  std::string script;              // view script to play (perf_viewer.h); the viewer closes after it
+  std::string screenshot;          // PNG of the window when the run ends (a run with it closes by itself)
+  int frames = 0;                  // > 0: close after this many drawn frames (after the script, if any)
+  int frame = 0;                   // the frame to start at (after the calibration hold)
+  bool bench = false;              // print frame-time and pipeline-latency statistics at the end
   int width = 1280, height = 800;  // window size, pixels
 };
 

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "base/json_read.h"
-#include "gui/script_json.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/json_read.h"
+#include "gui/script_json.h"
 
 namespace troupe::gui {
 
@@ -21,12 +21,13 @@ class Reader {
 
   std::vector<UiEvent> read() {
     const json doc = base::parse_json_strict(text_, name_);
-    const json& events =
-        script_event_list(doc, "troupe-ui-script", [&](const std::string& w, const std::string& what) { fail(w, what); });
+    const json& events = script_event_list(doc, "troupe-ui-script",
+                                           [&](const std::string& w, const std::string& what) { fail(w, what); });
     // Locations as json_line_of reads them: "events[k]" in the object form, "[k]" in a bare array.
     const std::string prefix = doc.is_object() ? "events" : "";
     std::vector<UiEvent> out;
-    for (std::size_t k = 0; k < events.size(); ++k) out.push_back(event(events[k], prefix + "[" + std::to_string(k) + "]"));
+    for (std::size_t k = 0; k < events.size(); ++k)
+      out.push_back(event(events[k], prefix + "[" + std::to_string(k) + "]"));
     return out;
   }
 
@@ -55,8 +56,9 @@ class Reader {
       return p;
     }
     if (!j.is_object())
-      fail(w, "expected a point: [x, y] pixels, {\"world\": [x, y]}, {\"track\": [t, row]}, {\"vertex\": [cage, k]} or "
-              "{\"point\": [id, index]}");
+      fail(w,
+           "expected a point: [x, y] pixels, {\"world\": [x, y]}, {\"track\": [t, row]}, {\"vertex\": [cage, k]} or "
+           "{\"point\": [id, index]}");
     int kinds = 0;
     for (const auto& [key, value] : j.items()) {
       const std::string kw = w + "." + key;
@@ -99,10 +101,14 @@ class Reader {
     if (!m.is_array()) fail(w + ".mods", "expected an array such as [\"shift\", \"ctrl\"]");
     int bits = 0;
     for (const auto& x : m) {
-      if (x == "shift") bits |= kShift;
-      else if (x == "ctrl") bits |= kCtrl;
-      else if (x == "alt") bits |= kAlt;
-      else fail(w + ".mods", "expected \"shift\", \"ctrl\" or \"alt\"");
+      if (x == "shift")
+        bits |= kShift;
+      else if (x == "ctrl")
+        bits |= kCtrl;
+      else if (x == "alt")
+        bits |= kAlt;
+      else
+        fail(w + ".mods", "expected \"shift\", \"ctrl\" or \"alt\"");
     }
     return bits;
   }
@@ -139,7 +145,8 @@ class Reader {
       const json& d = e["drag"];
       if (!d.is_array() || d.size() < 2) fail(w + ".drag", "expected at least 2 points");
       if (d.size() > 10001) fail(w + ".drag", "expected at most 10001 points (10000 segments)");
-      for (std::size_t k = 0; k < d.size(); ++k) ev.points.push_back(point(d[k], w + ".drag[" + std::to_string(k) + "]"));
+      for (std::size_t k = 0; k < d.size(); ++k)
+        ev.points.push_back(point(d[k], w + ".drag[" + std::to_string(k) + "]"));
       if (e.contains("steps")) {
         const long s = whole(e["steps"], w + ".steps");
         if (s < 1 || s > 100000) fail(w + ".steps", "expected 1 … 100000 moves per segment");
@@ -174,8 +181,18 @@ class Reader {
     }
     if (e.contains("command")) {
       ev.text = text(single("command", K::command), w + ".command");
-      static const char* known[] = {"resolve_collisions", "check_collisions", "save", "fit", "merge", "convert",
-                                    "delete", "unpin", "undo", "redo", "play", "pause"};
+      static const char* known[] = {"resolve_collisions",
+                                    "check_collisions",
+                                    "save",
+                                    "fit",
+                                    "merge",
+                                    "convert",
+                                    "delete",
+                                    "unpin",
+                                    "undo",
+                                    "redo",
+                                    "play",
+                                    "pause"};
       bool ok = false;
       for (const char* k : known) ok = ok || ev.text == k;
       if (!ok) fail(w + ".command", "unknown command \"" + ev.text + "\"");
@@ -200,8 +217,9 @@ class Reader {
     }
     if (e.contains("save_edit_script"))
       return ev.text = text(single("save_edit_script", K::save_edit_script), w + ".save_edit_script"), ev;
-    fail(w, "unknown event (expected down, move, up, drag, scroll, key, tool, command, time, frames, screenshot, "
-            "save_edit_script or export)");
+    fail(w,
+         "unknown event (expected down, move, up, drag, scroll, key, tool, command, time, frames, screenshot, "
+         "save_edit_script or export)");
   }
 
   std::string_view text_;
@@ -241,7 +259,8 @@ Vec2 resolve_point(const CrowdEditor& editor, const ScriptPoint& p) {
         if (c.id == p.character && p.index >= 0 && p.index < static_cast<int>(c.path.size()))
           at = editor.view().to_screen(c.path[static_cast<std::size_t>(p.index)]), found = true;
       if (!found)
-        throw base::Error("script: no path point " + std::to_string(p.index) + " of character " + std::to_string(p.character));
+        throw base::Error("script: no path point " + std::to_string(p.index) + " of character " +
+                          std::to_string(p.character));
       break;
     }
   }
@@ -251,18 +270,30 @@ Vec2 resolve_point(const CrowdEditor& editor, const ScriptPoint& p) {
 namespace {
 
 void run_command(CrowdEditor& ed, const std::string& c) {
-  if (c == "resolve_collisions") ed.resolve_collisions();
-  else if (c == "check_collisions") ed.check_collisions();
-  else if (c == "save") ed.save();
-  else if (c == "fit") ed.fit_view();
-  else if (c == "merge") ed.merge_selected_cages();
-  else if (c == "convert") ed.convert_selected_cage();
-  else if (c == "delete") ed.delete_selected_cage();
-  else if (c == "unpin") ed.unpin_selected_cage();
-  else if (c == "undo") ed.undo();
-  else if (c == "redo") ed.redo();
-  else if (c == "play") ed.playing = true;
-  else if (c == "pause") ed.playing = false;
+  if (c == "resolve_collisions")
+    ed.resolve_collisions();
+  else if (c == "check_collisions")
+    ed.check_collisions();
+  else if (c == "save")
+    ed.save();
+  else if (c == "fit")
+    ed.fit_view();
+  else if (c == "merge")
+    ed.merge_selected_cages();
+  else if (c == "convert")
+    ed.convert_selected_cage();
+  else if (c == "delete")
+    ed.delete_selected_cage();
+  else if (c == "unpin")
+    ed.unpin_selected_cage();
+  else if (c == "undo")
+    ed.undo();
+  else if (c == "redo")
+    ed.redo();
+  else if (c == "play")
+    ed.playing = true;
+  else if (c == "pause")
+    ed.playing = false;
 }
 
 Tool tool_of(const std::string& t) {
@@ -282,16 +313,36 @@ bool UiScriptPlayer::step(CrowdEditor& ed, std::string& screenshot) {
   bool finished = true;
   try {
     switch (e.kind) {
-      case K::down: ed.mouse_down(resolve_point(ed, e.points[0]), e.button, e.mods); break;
-      case K::move: ed.mouse_move(resolve_point(ed, e.points[0])); break;
-      case K::up: ed.mouse_up(resolve_point(ed, e.points[0]), e.button); break;
-      case K::scroll: ed.scroll(resolve_point(ed, e.points[0]), e.number); break;
-      case K::key: ed.key(e.text); break;
-      case K::tool: ed.set_tool(tool_of(e.text)); break;
-      case K::command: run_command(ed, e.text); break;
-      case K::time: ed.set_time(e.number); break;
-      case K::screenshot: screenshot = e.text; break;
-      case K::save_edit_script: ed.save_edit_script(e.text); break;
+      case K::down:
+        ed.mouse_down(resolve_point(ed, e.points[0]), e.button, e.mods);
+        break;
+      case K::move:
+        ed.mouse_move(resolve_point(ed, e.points[0]));
+        break;
+      case K::up:
+        ed.mouse_up(resolve_point(ed, e.points[0]), e.button);
+        break;
+      case K::scroll:
+        ed.scroll(resolve_point(ed, e.points[0]), e.number);
+        break;
+      case K::key:
+        ed.key(e.text);
+        break;
+      case K::tool:
+        ed.set_tool(tool_of(e.text));
+        break;
+      case K::command:
+        run_command(ed, e.text);
+        break;
+      case K::time:
+        ed.set_time(e.number);
+        break;
+      case K::screenshot:
+        screenshot = e.text;
+        break;
+      case K::save_edit_script:
+        ed.save_edit_script(e.text);
+        break;
       case K::export_:
         // Frame 0 starts it; the event lasts until the export is done.
         if (sub_++ == 0) {
@@ -317,7 +368,8 @@ bool UiScriptPlayer::step(CrowdEditor& ed, std::string& screenshot) {
           ed.mouse_down(drag_points_[0], e.button, e.mods);
         } else if (sub_ < total - 1) {
           const int k = sub_ - 1, seg = k / e.steps, s = k % e.steps + 1;
-          const Vec2 a = drag_points_[static_cast<std::size_t>(seg)], b = drag_points_[static_cast<std::size_t>(seg) + 1];
+          const Vec2 a = drag_points_[static_cast<std::size_t>(seg)],
+                     b = drag_points_[static_cast<std::size_t>(seg) + 1];
           ed.mouse_move(a + (static_cast<double>(s) / e.steps) * (b - a));
         } else {
           ed.mouse_up(drag_points_.back(), e.button);

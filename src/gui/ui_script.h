@@ -42,23 +42,37 @@ namespace troupe::gui {
 
 struct ScriptPoint {
   enum class Kind { pixels, world, track, vertex, path_point } kind = Kind::pixels;
-  Vec2 xy;                 // pixels, metres, or (seconds, row)
+  Vec2 xy;  // pixels, metres, or (seconds, row)
   int cage = 0, vertex = 0;
   long character = 0;
   int index = 0;
-  Vec2 by;                 // pixels added
+  Vec2 by;  // pixels added
 };
 
 struct UiEvent {
-  enum class Kind { down, move, up, drag, scroll, key, tool, command, time, frames, screenshot, save_edit_script, export_ } kind;
+  enum class Kind {
+    down,
+    move,
+    up,
+    drag,
+    scroll,
+    key,
+    tool,
+    command,
+    time,
+    frames,
+    screenshot,
+    save_edit_script,
+    export_
+  } kind;
   std::vector<ScriptPoint> points;  // down/move/up/scroll: one; drag: ≥ 2
   int steps = 10;                   // drag: moves per segment
   int button = kLeft;
   int mods = 0;
-  double number = 0;                // scroll clicks, time seconds, frames
-  std::string text;                 // key chord, tool, command, file; export: the glTF file
-  std::string text2;                // export: the BVH folder
-  long line = 0;                    // where it is in the script
+  double number = 0;  // scroll clicks, time seconds, frames
+  std::string text;   // key chord, tool, command, file; export: the glTF file
+  std::string text2;  // export: the BVH folder
+  long line = 0;      // where it is in the script
 };
 
 // Parses a script; throws base::ParseError naming the file, the line and
@@ -83,7 +97,7 @@ class UiScriptPlayer {
  private:
   std::vector<UiEvent> events_;
   std::size_t next_ = 0;
-  int sub_ = 0;  // progress inside a drag or a frames event
+  int sub_ = 0;                    // progress inside a drag or a frames event
   std::vector<Vec2> drag_points_;  // the drag's points on screen, resolved at its press
 };
 

@@ -12,11 +12,11 @@ namespace troupe::gui {
 using crowd::Vec2;
 
 struct View2D {
-  Vec2 centre{0, 0};           // world point at the middle of the canvas (metres; in the time plane: seconds, rows)
+  Vec2 centre{0, 0};             // world point at the middle of the canvas (metres; in the time plane: seconds, rows)
   double pixels_per_metre = 40;  // pixels per unit along x
-  double aspect = 1;           // pixels per unit along y ÷ along x (1 on the ground; the time plane stretches rows)
-  Vec2 origin{0, 0};           // the canvas's top-left corner in the window, pixels
-  Vec2 size{800, 600};         // the canvas's width and height, pixels
+  double aspect = 1;             // pixels per unit along y ÷ along x (1 on the ground; the time plane stretches rows)
+  Vec2 origin{0, 0};             // the canvas's top-left corner in the window, pixels
+  Vec2 size{800, 600};           // the canvas's width and height, pixels
 
   double pixels_per_unit_y() const { return pixels_per_metre * aspect; }
   // Window pixels (x right, y down) of a world point (x east, y north).
@@ -51,7 +51,9 @@ struct View2D {
       pixels_per_metre = std::clamp(std::min(sx, sy / aspect), 1e-3, 1e5);
     }
   }
-  bool contains(Vec2 s) const { return s.x >= origin.x && s.y >= origin.y && s.x < origin.x + size.x && s.y < origin.y + size.y; }
+  bool contains(Vec2 s) const {
+    return s.x >= origin.x && s.y >= origin.y && s.x < origin.x + size.x && s.y < origin.y + size.y;
+  }
 };
 
 }  // namespace troupe::gui

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "motion/bvh.h"
-#include "base/math.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/math.h"
 #include "base/text.h"
+#include "motion/bvh.h"
 
 namespace troupe::motion {
 
@@ -47,7 +47,9 @@ class Parser {
 
  private:
   // Joint names are copied into messages raw; escape what binary junk left in them.
-  [[noreturn]] void fail(const std::string& what) const { throw base::ParseError(name_, line_, base::escape_control(what)); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw base::ParseError(name_, line_, base::escape_control(what));
+  }
 
   void skip_space() {
     while (p_ < end_ && is_space(*p_)) {
@@ -74,8 +76,8 @@ class Parser {
   void expect_keyword(std::string_view keyword, std::string_view context = {}) {
     const auto t = next_token();
     if (t != keyword)
-      fail("expected '" + std::string(keyword) + "'" + (context.empty() ? "" : " " + std::string(context)) +
-           ", got " + base::quote_token(t));
+      fail("expected '" + std::string(keyword) + "'" + (context.empty() ? "" : " " + std::string(context)) + ", got " +
+           base::quote_token(t));
   }
 
   // The rest of the line, trimmed: joint names may contain spaces. A '{' at
@@ -161,8 +163,8 @@ class Parser {
       const auto c = next_token();
       const auto ch = parse_channel(c);
       if (!ch)
-        fail("expected " + std::to_string(n) + " channel names for joint '" + joint + "' (" +
-             std::to_string(i) + " read), got " + base::quote_token(c));
+        fail("expected " + std::to_string(n) + " channel names for joint '" + joint + "' (" + std::to_string(i) +
+             " read), got " + base::quote_token(c));
       const unsigned bit = 1u << static_cast<unsigned>(*ch);
       if (seen & bit) fail("channel " + std::string(c) + " appears twice on joint '" + joint + "'");
       seen |= bit;
@@ -188,7 +190,8 @@ class Parser {
       if (t == "JOINT") {
         if (sk.joint_count() >= kMaxJoints) fail("more than 100000 joints");
         if (stack.size() >= static_cast<std::size_t>(kMaxBvhDepth))
-          fail("joints nested more than " + std::to_string(kMaxBvhDepth) + " deep (a real skeleton has fewer than 20 levels)");
+          fail("joints nested more than " + std::to_string(kMaxBvhDepth) +
+               " deep (a real skeleton has fewer than 20 levels)");
         Joint j;
         j.name = rest_of_line_name("JOINT");
         j.parent = stack.back();
@@ -312,8 +315,8 @@ class Parser {
     }
     skip_blank_lines();
     if (p_ < end_)
-      fail("expected the end of the file after " + std::to_string(frames) + " frames ('Frames: " +
-           std::to_string(frames) + "'), got more data: " + base::quote_token(next_token()));
+      fail("expected the end of the file after " + std::to_string(frames) +
+           " frames ('Frames: " + std::to_string(frames) + "'), got more data: " + base::quote_token(next_token()));
   }
 
   PoseRef rest_pose_ref(std::vector<Quat>& rot, std::vector<Vec3>& trans) {
@@ -406,9 +409,7 @@ class Parser {
 
 }  // namespace
 
-Clip parse_bvh(std::string_view text, const std::string& source_name) {
-  return Parser(text, source_name).parse();
-}
+Clip parse_bvh(std::string_view text, const std::string& source_name) { return Parser(text, source_name).parse(); }
 
 Clip read_bvh_file(const std::string& path) { return parse_bvh(base::read_file(path), path); }
 

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "motion/bvh.h"
-#include "base/math.h"
 #include "base/error.h"
-#include "motion/euler.h"
 #include "base/file_io.h"
+#include "base/math.h"
+#include "motion/bvh.h"
+#include "motion/euler.h"
 
 namespace troupe::motion {
 
@@ -61,13 +61,10 @@ RotationPlan rotation_plan(const Joint& joint) {
 }
 
 // The equivalent of angle `a` nearest to `previous` (adds multiples of 360°).
-double unwrap(double a, double previous) {
-  return a - 360.0 * std::round((a - previous) / 360.0);
-}
+double unwrap(double a, double previous) { return a - 360.0 * std::round((a - previous) / 360.0); }
 
 void write_hierarchy(std::string& out, const Skeleton& sk, int j, int depth, std::vector<int>& order,
-                     const std::vector<std::vector<int>>& children,
-                     const std::vector<std::vector<int>>& sites) {
+                     const std::vector<std::vector<int>>& children, const std::vector<std::vector<int>>& sites) {
   // Explicit stack: (joint, depth, next child index); avoids recursion depth
   // limits on deep chains.
   struct Frame {
@@ -158,8 +155,9 @@ std::string write_bvh(const Clip& clip) {
       if (plans[ju].listed > 0) {
         const Vec3 a = quat_to_euler(clip.rotation(f, j), plans[ju].order) * kRadToDeg;
         deg = {a.x, a.y, a.z};
-        for (int k = 0; k < 3; ++k) deg[static_cast<std::size_t>(k)] =
-            unwrap(deg[static_cast<std::size_t>(k)], previous[ju][static_cast<std::size_t>(k)]);
+        for (int k = 0; k < 3; ++k)
+          deg[static_cast<std::size_t>(k)] =
+              unwrap(deg[static_cast<std::size_t>(k)], previous[ju][static_cast<std::size_t>(k)]);
         previous[ju] = deg;
       }
       int rot_index = 0;

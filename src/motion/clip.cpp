@@ -37,8 +37,8 @@ void Clip::append(const PoseRef& pose) {
 Clip slice(const Clip& clip, int first, int last) {
   if (first < 0 || last > clip.frame_count() || first >= last)
     throw base::Error("slice: frames [" + std::to_string(first) + ", " + std::to_string(last) +
-                ") are not a non-empty range inside the clip's " + std::to_string(clip.frame_count()) +
-                " frames");
+                      ") are not a non-empty range inside the clip's " + std::to_string(clip.frame_count()) +
+                      " frames");
   Clip out;
   out.skeleton = clip.skeleton;
   out.frame_time = clip.frame_time;

@@ -65,8 +65,7 @@ struct Clip {
 
  private:
   std::size_t index(int frame, int joint) const {
-    return static_cast<std::size_t>(frame) * static_cast<std::size_t>(joint_count()) +
-           static_cast<std::size_t>(joint);
+    return static_cast<std::size_t>(frame) * static_cast<std::size_t>(joint_count()) + static_cast<std::size_t>(joint);
   }
 };
 

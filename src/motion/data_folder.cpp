@@ -25,9 +25,7 @@ std::string clean(const std::string& p) {
 }
 }  // namespace
 
-std::vector<std::string> default_data_folders() {
-  return {TROUPE_DEFAULT_DATA_DIR, "../shared/data", "shared/data"};
-}
+std::vector<std::string> default_data_folders() { return {TROUPE_DEFAULT_DATA_DIR, "../shared/data", "shared/data"}; }
 
 DataFolder locate_data_folder(const std::string& flag) {
   if (!flag.empty()) {
@@ -35,7 +33,8 @@ DataFolder locate_data_folder(const std::string& flag) {
     return {clean(flag), "--data"};
   }
   if (const char* env = std::getenv("TROUPE_DATA"); env != nullptr && *env != '\0') {
-    if (!is_dir(env)) throw base::Error(std::string("data folder given by TROUPE_DATA does not exist or is not a folder: ") + env);
+    if (!is_dir(env))
+      throw base::Error(std::string("data folder given by TROUPE_DATA does not exist or is not a folder: ") + env);
     return {clean(env), "TROUPE_DATA"};
   }
   const auto candidates = default_data_folders();

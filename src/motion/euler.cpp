@@ -9,8 +9,12 @@ namespace troupe::motion {
 
 const std::array<RotationOrder, 6>& all_rotation_orders() {
   static const std::array<RotationOrder, 6> orders = {{
-      {Axis::x, Axis::y, Axis::z}, {Axis::x, Axis::z, Axis::y}, {Axis::y, Axis::x, Axis::z},
-      {Axis::y, Axis::z, Axis::x}, {Axis::z, Axis::x, Axis::y}, {Axis::z, Axis::y, Axis::x},
+      {Axis::x, Axis::y, Axis::z},
+      {Axis::x, Axis::z, Axis::y},
+      {Axis::y, Axis::x, Axis::z},
+      {Axis::y, Axis::z, Axis::x},
+      {Axis::z, Axis::x, Axis::y},
+      {Axis::z, Axis::y, Axis::x},
   }};
   return orders;
 }
@@ -36,9 +40,15 @@ Quat euler_to_quat(const double* angles, const Axis* axes, int count) {
     const double s = std::sin(h), c = std::cos(h);
     Quat r{c, 0, 0, 0};
     switch (axes[i]) {
-      case Axis::x: r.x = s; break;
-      case Axis::y: r.y = s; break;
-      case Axis::z: r.z = s; break;
+      case Axis::x:
+        r.x = s;
+        break;
+      case Axis::y:
+        r.y = s;
+        break;
+      case Axis::z:
+        r.z = s;
+        break;
     }
     q = q * r;
   }
@@ -74,9 +84,24 @@ Mat3 axis_rotation_matrix(Axis axis, double angle) {
   const double c = std::cos(angle), s = std::sin(angle);
   Mat3 r;
   switch (axis) {
-    case Axis::x: r.m[1][1] = c; r.m[1][2] = -s; r.m[2][1] = s; r.m[2][2] = c; break;
-    case Axis::y: r.m[0][0] = c; r.m[0][2] = s; r.m[2][0] = -s; r.m[2][2] = c; break;
-    case Axis::z: r.m[0][0] = c; r.m[0][1] = -s; r.m[1][0] = s; r.m[1][1] = c; break;
+    case Axis::x:
+      r.m[1][1] = c;
+      r.m[1][2] = -s;
+      r.m[2][1] = s;
+      r.m[2][2] = c;
+      break;
+    case Axis::y:
+      r.m[0][0] = c;
+      r.m[0][2] = s;
+      r.m[2][0] = -s;
+      r.m[2][2] = c;
+      break;
+    case Axis::z:
+      r.m[0][0] = c;
+      r.m[0][1] = -s;
+      r.m[1][0] = s;
+      r.m[1][1] = c;
+      break;
   }
   return r;
 }

@@ -70,8 +70,7 @@ double max_joint_distance(const Clip& a, const Clip& b) {
 std::vector<Vec3> end_site_positions(const Skeleton& skeleton, const std::vector<Transform>& globals) {
   std::vector<Vec3> out;
   out.reserve(skeleton.end_sites().size());
-  for (const auto& e : skeleton.end_sites())
-    out.push_back(globals[static_cast<std::size_t>(e.parent)].apply(e.offset));
+  for (const auto& e : skeleton.end_sites()) out.push_back(globals[static_cast<std::size_t>(e.parent)].apply(e.offset));
   return out;
 }
 

@@ -73,9 +73,7 @@ bool LimbIkJob::Validate() const {
   const Vec3 tm = translations[mid], te = translations[end];
   if (!(norm(tm) > 1e-9) || !(norm(te) > 1e-9)) return false;
   if (!is_finite(target_position) || !is_finite(pole) || !(norm(pole) > 0)) return false;
-  if (use_target_orientation &&
-      (!is_finite(target_orientation) || !(norm(target_orientation) > 1e-12)))
-    return false;
+  if (use_target_orientation && (!is_finite(target_orientation) || !(norm(target_orientation) > 1e-12))) return false;
   return std::isfinite(softness) && softness >= 0 && softness <= 0.5;
 }
 
@@ -180,14 +178,12 @@ bool place_root(const Skeleton& skeleton, std::span<Quat> rotations, std::span<V
   const int joint_count = skeleton.joint_count();
   if (rotations.size() != static_cast<std::size_t>(joint_count) ||
       translations.size() != static_cast<std::size_t>(joint_count) || !valid_index(joint, joint_count) ||
-      !is_finite(global_position) ||
-      !is_finite(global_rotation) || !(norm(global_rotation) > 1e-12))
+      !is_finite(global_position) || !is_finite(global_rotation) || !(norm(global_rotation) > 1e-12))
     return false;
   const int p = skeleton.joint(joint).parent;
   const Transform parent = p >= 0 ? global_transform(skeleton, rotations, translations, p) : Transform{};
   const Quat inverse = conjugate(parent.rotation);
-  rotations[joint] =
-      align_hemisphere(inverse * normalized(global_rotation), rotations[joint]);
+  rotations[joint] = align_hemisphere(inverse * normalized(global_rotation), rotations[joint]);
   translations[joint] = rotate(inverse, global_position - parent.translation);
   return true;
 }

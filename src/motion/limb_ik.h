@@ -48,23 +48,23 @@
 namespace troupe::motion {
 
 struct LimbIkResult {
-  double reach = 0;          // a + b, cm
+  double reach = 0;            // a + b, cm
   double target_distance = 0;  // D = |target − p_upper| before the solve, cm
-  double end_error = 0;      // |p_end − target| after the solve, cm
-  bool reached = false;      // target within the exactly reachable range (see step 1)
-  bool used_pole = false;    // the input limb was straight or folded: `pole` chose the plane
+  double end_error = 0;        // |p_end − target| after the solve, cm
+  bool reached = false;        // target within the exactly reachable range (see step 1)
+  bool used_pole = false;      // the input limb was straight or folded: `pole` chose the plane
 };
 
 struct LimbIkJob {
   // Inputs.
-  const Skeleton* skeleton = nullptr;      // topologically ordered joints
-  std::span<const Vec3> translations;      // #J local translations, cm
-  int upper = -1, mid = -1, end = -1;      // the chain; parent(mid) = upper, parent(end) = mid
-  Vec3 target_position;                    // global target of the end joint, cm
+  const Skeleton* skeleton = nullptr;  // topologically ordered joints
+  std::span<const Vec3> translations;  // #J local translations, cm
+  int upper = -1, mid = -1, end = -1;  // the chain; parent(mid) = upper, parent(end) = mid
+  Vec3 target_position;                // global target of the end joint, cm
   bool use_target_orientation = false;
-  Quat target_orientation;                 // global rotation of the end joint (unit), if used
-  Vec3 pole{0, 0, 1};                      // global bend direction for straight limbs (≠ 0)
-  double softness = 1e-3;                  // soft-zone width, fraction of a + b, [0, 0.5]
+  Quat target_orientation;  // global rotation of the end joint (unit), if used
+  Vec3 pole{0, 0, 1};       // global bend direction for straight limbs (≠ 0)
+  double softness = 1e-3;   // soft-zone width, fraction of a + b, [0, 0.5]
 
   // In/out: #J local rotations (unit); upper's, mid's (and end's) are rewritten.
   std::span<Quat> rotations;

@@ -18,16 +18,26 @@ struct Pattern {
 
 // Longest patterns first so "Left" wins over "L".
 constexpr std::array<Pattern, 12> kPatterns = {{
-    {"Left", "Right", true},  {"left", "right", true},  {"LEFT", "RIGHT", true},
-    {"Left", "Right", false}, {"left", "right", false}, {"_L", "_R", false},
-    {"_l", "_r", false},      {".L", ".R", false},      {".l", ".r", false},
-    {"L_", "R_", true},       {"l_", "r_", true},       {"-L", "-R", false},
+    {"Left", "Right", true},
+    {"left", "right", true},
+    {"LEFT", "RIGHT", true},
+    {"Left", "Right", false},
+    {"left", "right", false},
+    {"_L", "_R", false},
+    {"_l", "_r", false},
+    {".L", ".R", false},
+    {".l", ".r", false},
+    {"L_", "R_", true},
+    {"l_", "r_", true},
+    {"-L", "-R", false},
 }};
 
 // The four reflections in a joint's frame that are diagonal sign matrices.
 constexpr std::array<Reflection, 4> kCandidates = {{{-1, 1, 1}, {1, -1, 1}, {1, 1, -1}, {-1, -1, -1}}};
 
-bool starts_with(const std::string& s, std::string_view p) { return s.size() > p.size() && s.compare(0, p.size(), p) == 0; }
+bool starts_with(const std::string& s, std::string_view p) {
+  return s.size() > p.size() && s.compare(0, p.size(), p) == 0;
+}
 bool ends_with(const std::string& s, std::string_view p) {
   return s.size() > p.size() && s.compare(s.size() - p.size(), p.size(), p) == 0;
 }
@@ -47,8 +57,7 @@ Quat conjugate_by(const Reflection& a, const Quat& r, const Reflection& b) {
 // joint j. `worst` (optional) takes the largest misfit over the bones whose
 // translation is the offset (not animated by position channels): only those
 // can end up displaced.
-double offset_cost(const Skeleton& sk, const std::vector<int>& partner, int j, const Reflection& s,
-                   double* worst) {
+double offset_cost(const Skeleton& sk, const std::vector<int>& partner, int j, const Reflection& s, double* worst) {
   double cost = 0;
   const int mj = partner[static_cast<std::size_t>(j)];
   for (int c = j + 1; c < sk.joint_count(); ++c) {
@@ -97,16 +106,18 @@ MirrorMap mirror_map(const Skeleton& sk, const Clip* motion) {
   }
   map.pair_count /= 2;
   if (map.pair_count == 0)
-    throw base::Error("mirror: no left/right joint pairs found by name (expected names like Hand_L/Hand_R or LeftHand/RightHand)");
+    throw base::Error(
+        "mirror: no left/right joint pairs found by name (expected names like Hand_L/Hand_R or LeftHand/RightHand)");
   for (int j = 0; j < J; ++j) {
     const int k = map.partner[static_cast<std::size_t>(j)];
     if (map.partner[static_cast<std::size_t>(k)] != j)
-      throw base::Error("mirror: joint '" + sk.joint(j).name + "' and '" + sk.joint(k).name + "' do not pair both ways");
+      throw base::Error("mirror: joint '" + sk.joint(j).name + "' and '" + sk.joint(k).name +
+                        "' do not pair both ways");
     const int pj = sk.joint(j).parent, pk = sk.joint(k).parent;
     const int mpj = pj < 0 ? -1 : map.partner[static_cast<std::size_t>(pj)];
     if (mpj != pk)
       throw base::Error("mirror: joint '" + sk.joint(j).name + "' pairs with '" + sk.joint(k).name +
-                  "' but their parents are not mirror images");
+                        "' but their parents are not mirror images");
   }
   if (motion && motion->joint_count() != J) motion = nullptr;
 
@@ -122,7 +133,8 @@ MirrorMap mirror_map(const Skeleton& sk, const Clip* motion) {
     std::array<double, kCandidates.size()> misfit{}, motion_cost{};
     double bone_scale = 0;
     for (int c = 0; c < J; ++c)
-      if (sk.joint(c).parent == j || sk.joint(c).parent == mj) bone_scale = std::max(bone_scale, norm(sk.joint(c).offset));
+      if (sk.joint(c).parent == j || sk.joint(c).parent == mj)
+        bone_scale = std::max(bone_scale, norm(sk.joint(c).offset));
     for (std::size_t i = 0; i < kCandidates.size(); ++i) {
       const Reflection& s = kCandidates[i];
       misfit[i] = std::sqrt(offset_cost(sk, map.partner, j, s, nullptr) +

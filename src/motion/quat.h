@@ -31,9 +31,7 @@ Quat slerp(const Quat& a, const Quat& b, double t);
 
 // Returns q or −q, whichever lies in the hemisphere of `reference`
 // (dot ≥ 0). Needed before averaging or regressing quaternions.
-inline Quat align_hemisphere(const Quat& q, const Quat& reference) {
-  return dot(q, reference) < 0 ? -q : q;
-}
+inline Quat align_hemisphere(const Quat& q, const Quat& reference) { return dot(q, reference) < 0 ? -q : q; }
 // Aligns every quaternion of a sequence to its predecessor, in place.
 void align_hemisphere_sequence(Quat* quats, std::size_t count, std::size_t stride = 1);
 

@@ -9,13 +9,15 @@
 namespace troupe::motion {
 
 Clip resample(const Clip& clip, double fps) {
-  if (!std::isfinite(fps) || fps <= 0) throw base::Error("resample: frame rate must be positive, got " + std::to_string(fps));
+  if (!std::isfinite(fps) || fps <= 0)
+    throw base::Error("resample: frame rate must be positive, got " + std::to_string(fps));
   if (clip.frame_count() == 0) throw base::Error("resample: the clip has no frames");
   const double duration = clip.duration();
   // A tolerance of a thousandth of a frame: files store rounded frame times
   // (0.0333333 for 1/30 s), and 30 frames at 30 fps must still become 59 at 60.
   const auto out_frames = static_cast<long long>(std::floor(duration * fps + 1e-3)) + 1;
-  if (out_frames > 100000000LL) throw base::Error("resample: " + std::to_string(out_frames) + " output frames is too many");
+  if (out_frames > 100000000LL)
+    throw base::Error("resample: " + std::to_string(out_frames) + " output frames is too many");
 
   Clip out;
   out.skeleton = clip.skeleton;

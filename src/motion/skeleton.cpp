@@ -7,8 +7,8 @@
 namespace troupe::motion {
 
 namespace {
-constexpr std::array<std::string_view, 6> kChannelNames = {
-    "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+constexpr std::array<std::string_view, 6> kChannelNames = {"Xposition", "Yposition", "Zposition",
+                                                           "Xrotation", "Yrotation", "Zrotation"};
 }
 
 std::string_view channel_name(Channel c) { return kChannelNames[static_cast<std::size_t>(c)]; }
@@ -36,7 +36,7 @@ void Skeleton::add_joint(Joint joint) {
   if (index == 0 && joint.parent != -1) throw base::Error("skeleton: the first joint must be the root");
   if (index > 0 && (joint.parent < 0 || joint.parent >= index))
     throw base::Error("skeleton: joint '" + joint.name + "' has parent " + std::to_string(joint.parent) +
-                ", expected a joint defined before it");
+                      ", expected a joint defined before it");
   joints_.push_back(std::move(joint));
 }
 

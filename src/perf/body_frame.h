@@ -15,8 +15,12 @@ struct BodyFrame {
   motion::Vec3 origin;   // (anchor.x, 0, anchor.z), cm
   motion::Quat heading;  // rotation about +Y
 
-  motion::Vec3 to_body(const motion::Vec3& world) const { return motion::rotate(motion::conjugate(heading), world - origin); }
-  motion::Vec3 direction_to_body(const motion::Vec3& world) const { return motion::rotate(motion::conjugate(heading), world); }
+  motion::Vec3 to_body(const motion::Vec3& world) const {
+    return motion::rotate(motion::conjugate(heading), world - origin);
+  }
+  motion::Vec3 direction_to_body(const motion::Vec3& world) const {
+    return motion::rotate(motion::conjugate(heading), world);
+  }
   motion::Quat to_body(const motion::Quat& world) const { return motion::conjugate(heading) * world; }
   motion::Vec3 to_world(const motion::Vec3& body) const { return motion::rotate(heading, body) + origin; }
   motion::Quat to_world(const motion::Quat& body) const { return heading * body; }

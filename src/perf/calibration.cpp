@@ -28,10 +28,10 @@ Calibration calibrate(const SensorStream& stream, int first, int count, const st
   const int n = stream.sensor_count();
   if (static_cast<int>(targets.size()) != n)
     throw base::Error("calibration: the stream has " + std::to_string(n) + " sensors, the layout " +
-                        std::to_string(targets.size()));
+                      std::to_string(targets.size()));
   if (first < 0 || count < 1 || first + count > stream.frame_count())
     throw base::Error("calibration: frames [" + std::to_string(first) + ", " + std::to_string(first + count) +
-                        ") are not inside the stream's " + std::to_string(stream.frame_count()) + " frames");
+                      ") are not inside the stream's " + std::to_string(stream.frame_count()) + " frames");
   // Mean reading of each sensor over the hold.
   std::vector<Vec3> b(static_cast<std::size_t>(n));
   std::vector<Quat> qs(static_cast<std::size_t>(n));
@@ -50,7 +50,7 @@ Calibration calibrate(const SensorStream& stream, int first, int count, const st
     }
     if (used == 0)
       throw base::Error("calibration: sensor '" + stream.names[static_cast<std::size_t>(i)] +
-                          "' is invalid during the whole calibration hold");
+                        "' is invalid during the whole calibration hold");
     b[static_cast<std::size_t>(i)] = sum / used;
     qs[static_cast<std::size_t>(i)] = motion::normalized(qsum);
   }
@@ -102,7 +102,8 @@ Calibration calibrate(const SensorStream& stream, int first, int count, const st
   for (int i = 0; i < n; ++i) {
     const motion::Transform& tj = targets[static_cast<std::size_t>(i)];
     const Vec3 p_char = motion::rotate(inv_heading, b[static_cast<std::size_t>(i)] - cal.translation) / cal.scale;
-    cal.mount_rotation.push_back(motion::normalized(motion::conjugate(tj.rotation) * inv_heading * qs[static_cast<std::size_t>(i)]));
+    cal.mount_rotation.push_back(
+        motion::normalized(motion::conjugate(tj.rotation) * inv_heading * qs[static_cast<std::size_t>(i)]));
     cal.mount_offset.push_back(motion::rotate(motion::conjugate(tj.rotation), p_char - tj.translation));
     cal.residual.push_back(motion::distance(p_char, tj.translation) * cal.scale);
   }

@@ -67,7 +67,8 @@ std::vector<SiteKinematics> clip_kinematics(const motion::Clip& clip, const std:
     auto& g = (*globals_out)[static_cast<std::size_t>(f)];
     g = motion::forward_kinematics(clip.skeleton, clip.pose(f));
     site_transforms(site_joints, g, sites.data());
-    tracker.update(sites.data(), clip.frame_time, out.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(n));
+    tracker.update(sites.data(), clip.frame_time,
+                   out.data() + static_cast<std::size_t>(f) * static_cast<std::size_t>(n));
   }
   // The first two frames lack complete backward differences: they take the
   // derivatives of the first frame that has them (their own p and q).
@@ -128,7 +129,8 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
       throw base::Error("build database: clip " + names[c] + " has another skeleton than " + names[0]);
   const std::size_t cal = static_cast<std::size_t>(options.calibration_clip);
   if (cal >= input_clips.size() || input_clips[cal].frame_count() == 0)
-    throw base::Error("build database: calibration clip " + std::to_string(options.calibration_clip) + " does not exist");
+    throw base::Error("build database: calibration clip " + std::to_string(options.calibration_clip) +
+                      " does not exist");
   {
     motion::Pose standing;
     const motion::PoseRef first = input_clips[cal].pose(0);
@@ -141,7 +143,8 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
       if (db.site_joints[i] == pelvis) continue;
       const int mid = db.skeleton.joint(db.site_joints[i]).parent;
       const int upper = mid >= 0 ? db.skeleton.joint(mid).parent : -1;
-      if (upper >= 0 && g[static_cast<std::size_t>(upper)].translation.y > g[static_cast<std::size_t>(pelvis)].translation.y)
+      if (upper >= 0 &&
+          g[static_cast<std::size_t>(upper)].translation.y > g[static_cast<std::size_t>(pelvis)].translation.y)
         hands.push_back(db.site_joints[i]);
     }
     db.calibration_pose = make_t_pose(db.skeleton, standing, hands);
@@ -231,7 +234,8 @@ MotionDatabase build_database(const std::vector<motion::Clip>& input_clips, cons
     const SiteKinematics* k = kin.data() + i * n;
     space.query(k, db.queries.data() + i * D);
     space.input(k, x.data());
-    for (int d = 0; d < dx; ++d) db.inputs[static_cast<std::size_t>(i * dx + d)] = static_cast<float>(x[static_cast<std::size_t>(d)]);
+    for (int d = 0; d < dx; ++d)
+      db.inputs[static_cast<std::size_t>(i * dx + d)] = static_cast<float>(x[static_cast<std::size_t>(d)]);
   }
   db.outputs = std::move(outputs);
 
@@ -275,7 +279,8 @@ nlohmann::json meta_json(const MotionDatabase& db) {
   j["pelvis_joint"] = db.skeleton.joint(db.pelvis).name;
   j["output_dim"] = db.output_dim();
   nlohmann::json clips = nlohmann::json::array();
-  for (const auto& c : db.clips) clips.push_back({{"name", c.name}, {"first", c.first}, {"count", c.count}, {"mirrored", c.mirrored}});
+  for (const auto& c : db.clips)
+    clips.push_back({{"name", c.name}, {"first", c.first}, {"count", c.count}, {"mirrored", c.mirrored}});
   j["clips"] = clips;
   return j;
 }

@@ -18,7 +18,7 @@ namespace troupe::perf {
 
 struct DatabaseBuildOptions {
   FeatureWeights weights;
-  bool mirror = false;                // also add every clip mirrored left/right
+  bool mirror = false;                    // also add every clip mirrored left/right
   std::optional<KnnBackend> knn_backend;  // none: default_knn_backend()
   // The calibration pose: frame 0 of this clip with the arms of the sensor
   // sites stretched out sideways (a T-pose, see t_pose.h).

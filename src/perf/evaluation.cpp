@@ -1,6 +1,6 @@
 #include "perf/evaluation.h"
-#include "base/math.h"
 #include "base/clock.h"
+#include "base/math.h"
 #include "base/stats.h"
 
 #include <algorithm>
@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <set>
 
-#include "motion/bvh.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "motion/bvh.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
 #include "perf/database_build.h"
@@ -25,15 +25,15 @@ Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& strea
   const int n = db.layout.size();
   if (stream.sensor_count() != n)
     throw base::Error("reconstruct: the stream has " + std::to_string(stream.sensor_count()) +
-                        " sensors, the database layout " + std::to_string(n));
+                      " sensors, the database layout " + std::to_string(n));
   for (int i = 0; i < n; ++i)
     if (stream.names[static_cast<std::size_t>(i)] != db.layout.sites[static_cast<std::size_t>(i)].name)
       throw base::Error("reconstruct: sensor " + std::to_string(i + 1) + " of the stream is '" +
-                          stream.names[static_cast<std::size_t>(i)] + "', the database layout expects '" +
-                          db.layout.sites[static_cast<std::size_t>(i)].name + "'");
+                        stream.names[static_cast<std::size_t>(i)] + "', the database layout expects '" +
+                        db.layout.sites[static_cast<std::size_t>(i)].name + "'");
   if (calibration_frames < 1 || calibration_frames >= stream.frame_count())
     throw base::Error("reconstruct: the stream has " + std::to_string(stream.frame_count()) +
-                        " frames, too few for a calibration hold of " + std::to_string(calibration_frames));
+                      " frames, too few for a calibration hold of " + std::to_string(calibration_frames));
   // Calibration targets: the sensor joints in the calibration pose.
   const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
   std::vector<motion::Transform> targets(static_cast<std::size_t>(n));
@@ -47,8 +47,9 @@ Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream,
   out.calibration = calibrate_stream(db, stream, calibration_frames);
   PerformancePipeline pipeline(db, out.calibration, options);
   out.clip.skeleton = db.skeleton;
-  out.clip.frame_time = stream.frame_count() > 1 ? (stream.times.back() - stream.times.front()) / (stream.frame_count() - 1)
-                                                 : db.frame_time;
+  out.clip.frame_time = stream.frame_count() > 1
+                            ? (stream.times.back() - stream.times.front()) / (stream.frame_count() - 1)
+                            : db.frame_time;
   out.frame_ms.reserve(static_cast<std::size_t>(stream.frame_count() - calibration_frames));
   for (int f = calibration_frames; f < stream.frame_count(); ++f) {
     const double dt = stream.times[static_cast<std::size_t>(f)] - stream.times[static_cast<std::size_t>(f - 1)];
@@ -91,8 +92,8 @@ Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const st
                  const std::vector<double>& frame_ms, std::vector<double>* frame_error) {
   if (truth.joint_count() != result.joint_count() || truth.frame_count() != result.frame_count())
     throw base::Error("evaluate: truth has " + std::to_string(truth.frame_count()) + " frames of " +
-                        std::to_string(truth.joint_count()) + " joints, the result " +
-                        std::to_string(result.frame_count()) + " of " + std::to_string(result.joint_count()));
+                      std::to_string(truth.joint_count()) + " joints, the result " +
+                      std::to_string(result.frame_count()) + " of " + std::to_string(result.joint_count()));
   Metrics m;
   const auto J = static_cast<std::size_t>(truth.joint_count());
   const auto F = static_cast<std::size_t>(truth.frame_count());
@@ -220,7 +221,8 @@ EvalResult evaluate_variants(const MotionDatabase& db, const EvalSetup& setup) {
     out.test_frames += ce.frames;
     for (std::size_t v = 0; v < V; ++v) {
       if (setup.progress)
-        setup.progress(static_cast<int>(c), static_cast<int>(setup.test_clips.size()), ce.name, setup.variants[v].label);
+        setup.progress(static_cast<int>(c), static_cast<int>(setup.test_clips.size()), ce.name,
+                       setup.variants[v].label);
       Reconstruction r = reconstruct(db, synth.stream, po.calibration_frames, setup.variants[v].pipeline);
       std::vector<double> frame_error;
       Metrics met = evaluate(ce.truth, r.clip, db.site_joints, r.frame_ms, &frame_error);

@@ -23,16 +23,16 @@ struct Metrics {
   double ee_cm = 0;         // mean distance of the sensor joints but the pelvis (hands, ankles) to their true place, cm
   double ms_median = 0;     // per-frame pipeline time, milliseconds
   double ms_p99 = 0;
-  int held_frames = 0;      // frames where the pipeline held its pose (sensor missing too long)
+  int held_frames = 0;  // frames where the pipeline held its pose (sensor missing too long)
   // Per joint (#J, skeleton order): mean angle error (degrees), mean jerk of
   // the result and of the truth (cm/s³).
   std::vector<double> joint_angle_deg, joint_jitter, joint_jitter_truth;
 };
 
 struct Reconstruction {
-  motion::Clip clip;               // one pose per stream frame after the calibration hold
-  std::vector<double> frame_ms;    // per-frame pipeline time
-  std::vector<double> frame_error; // per-frame mean joint angle error, degrees (filled by evaluate)
+  motion::Clip clip;                // one pose per stream frame after the calibration hold
+  std::vector<double> frame_ms;     // per-frame pipeline time
+  std::vector<double> frame_error;  // per-frame mean joint angle error, degrees (filled by evaluate)
   int held_frames = 0;
   Calibration calibration;
 };
@@ -82,29 +82,29 @@ std::vector<EvalVariant> method_variants(const std::vector<Method>& methods, con
 // clip a synthetic performer (seed = performer.seed + clip index) acts it
 // out, and every variant reconstructs it from the same sensor stream.
 struct EvalSetup {
-  std::vector<std::string> test_clips;   // BVH paths
+  std::vector<std::string> test_clips;  // BVH paths
   std::vector<EvalVariant> variants;
   PerformerOptions performer;
-  int max_frames = 0;                    // frames of each clip used (0: all)
-  bool keep_clips = false;               // keep the truth and every result clip (for pictures)
+  int max_frames = 0;       // frames of each clip used (0: all)
+  bool keep_clips = false;  // keep the truth and every result clip (for pictures)
   // Called before each (clip, variant): clip index, clip count, clip file name, variant label.
   std::function<void(int, int, const std::string&, const std::string&)> progress;
 };
 
 struct ClipEvaluation {
-  std::string name;                                // file name of the clip
-  int frames = 0;                                  // evaluated frames (after the calibration hold)
-  std::vector<Metrics> metrics;                    // per variant
-  std::vector<std::vector<double>> frame_error;    // per variant: per-frame mean joint angle error, degrees
-  motion::Clip truth;                              // when keep_clips
-  std::vector<motion::Clip> results;               // per variant, when keep_clips
+  std::string name;                              // file name of the clip
+  int frames = 0;                                // evaluated frames (after the calibration hold)
+  std::vector<Metrics> metrics;                  // per variant
+  std::vector<std::vector<double>> frame_error;  // per variant: per-frame mean joint angle error, degrees
+  motion::Clip truth;                            // when keep_clips
+  std::vector<motion::Clip> results;             // per variant, when keep_clips
 };
 
 struct EvalResult {
   long long test_frames = 0;
-  std::vector<Metrics> overall;        // per variant, frame-weighted over the clips
-  double truth_jitter = 0;             // jitter of the ground truth over the same frames, cm/s³
-  std::vector<ClipEvaluation> clips;   // in test_clips order
+  std::vector<Metrics> overall;       // per variant, frame-weighted over the clips
+  double truth_jitter = 0;            // jitter of the ground truth over the same frames, cm/s³
+  std::vector<ClipEvaluation> clips;  // in test_clips order
 };
 
 // Throws base::Error when a test clip is in the database (by file name,

@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "base/error.h"
-#include "motion/quat.h"
 #include "base/text.h"
+#include "motion/quat.h"
 #include "perf/body_frame.h"
 
 namespace troupe::perf {
@@ -29,7 +29,8 @@ FeatureWeights parse_feature_weights(const std::string& text) {
         if (item[0] == keys[i]) k = i;
     double v = 0;
     if (k < 0 || !base::parse_finite_double(std::string_view(item).substr(2), v) || v < 0)
-      throw base::Error("feature weights: expected items like p=0.6 (keys p q v w a e, values ≥ 0), got '" + item + "'");
+      throw base::Error("feature weights: expected items like p=0.6 (keys p q v w a e, values ≥ 0), got '" + item +
+                        "'");
     w.c[static_cast<std::size_t>(k)] = v;
     any = any || v > 0;
   }
@@ -98,7 +99,8 @@ inline float feature(double v) { return std::fabs(v) < 1e-9 ? 0.0f : static_cast
 void FeatureSpace::query(const SiteKinematics* k, float* out) const {
   std::array<double, kFeatureTypes> f{};
   for (int t = 0; t < kFeatureTypes; ++t)
-    f[static_cast<std::size_t>(t)] = std::sqrt(weights.c[static_cast<std::size_t>(t)]) / sigma[static_cast<std::size_t>(t)];
+    f[static_cast<std::size_t>(t)] =
+        std::sqrt(weights.c[static_cast<std::size_t>(t)]) / sigma[static_cast<std::size_t>(t)];
   int o = 0;
   for (int i = 0; i < sites; ++i) {
     const SiteKinematics& s = k[i];

@@ -22,7 +22,14 @@
 
 namespace troupe::perf {
 
-enum FeatureType : int { kPosition = 0, kOrientation, kVelocity, kAngularVelocity, kAcceleration, kAngularAcceleration };
+enum FeatureType : int {
+  kPosition = 0,
+  kOrientation,
+  kVelocity,
+  kAngularVelocity,
+  kAcceleration,
+  kAngularAcceleration
+};
 inline constexpr int kFeatureTypes = 6;
 inline constexpr std::array<int, kFeatureTypes> kFeatureWidth = {3, 4, 3, 3, 3, 3};
 inline constexpr std::array<const char*, kFeatureTypes> kFeatureNames = {
@@ -62,10 +69,10 @@ class KinematicsTracker {
  private:
   int n_ = 0;
   int seen_ = 0;
-  std::array<motion::Vec3, kMaxSensors> prev_p_{};      // world positions at t−1
-  std::array<motion::Vec3, kMaxSensors> prev_v_{};      // world velocities at t−1
-  std::array<motion::Quat, kMaxSensors> prev_q_{};      // world orientations at t−1
-  std::array<motion::Vec3, kMaxSensors> prev_w_{};      // local angular velocities at t−1
+  std::array<motion::Vec3, kMaxSensors> prev_p_{};  // world positions at t−1
+  std::array<motion::Vec3, kMaxSensors> prev_v_{};  // world velocities at t−1
+  std::array<motion::Quat, kMaxSensors> prev_q_{};  // world orientations at t−1
+  std::array<motion::Vec3, kMaxSensors> prev_w_{};  // local angular velocities at t−1
 };
 
 // Normalisation and layout of the two vectors, fixed when a database is built.
@@ -73,15 +80,15 @@ struct FeatureSpace {
   int sites = 0;
   FeatureWeights weights;
   std::array<double, kFeatureTypes> sigma = {1, 1, 1, 1, 1, 1};  // RMS spread of each type over the database
-  std::vector<motion::Quat> reference;                            // #n hemisphere references for q
-  double input_position_scale = 0.01;                             // cm → m for the model input
+  std::vector<motion::Quat> reference;                           // #n hemisphere references for q
+  double input_position_scale = 0.01;                            // cm → m for the model input
 
   // Feature types with c > 0, in order: the query holds, per site, those
   // types' components.
   int query_dim() const;
   int input_dim() const { return 7 * sites; }
-  void query(const SiteKinematics* k, float* out) const;    // #query_dim
-  void input(const SiteKinematics* k, double* out) const;   // #7n
+  void query(const SiteKinematics* k, float* out) const;   // #query_dim
+  void input(const SiteKinematics* k, double* out) const;  // #7n
 };
 
 }  // namespace troupe::perf

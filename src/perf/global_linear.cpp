@@ -26,7 +26,7 @@ void GlobalLinearModel::fit(const MotionDatabase& db, double ridge) {
   const double lambda = ridge * xtx.trace() / dx_ + 1e-12;
   xtx.diagonal().array() += lambda;
   const Eigen::MatrixXd w = xtx.ldlt().solve(xty).transpose();  // dy × dx
-  w_.assign(w.data(), w.data() + w.size());  // column-major dy × dx
+  w_.assign(w.data(), w.data() + w.size());                     // column-major dy × dx
   x_mean_.assign(mx.data(), mx.data() + dx_);
   y_mean_.assign(my.data(), my.data() + dy_);
 }

@@ -18,7 +18,7 @@ class GlobalLinearModel {
 
  private:
   int dx_ = 0, dy_ = 0;
-  std::vector<double> w_;      // dy × dx, column-major
+  std::vector<double> w_;  // dy × dx, column-major
   std::vector<double> x_mean_, y_mean_;
 };
 

@@ -66,7 +66,8 @@ class AnnIndex final : public KnnIndex {
     TopK top(out, kk);
     for (int i = 0; i < kk; ++i) {
       const auto id = static_cast<std::uint32_t>(idx_[static_cast<std::size_t>(i)]);
-      top.addPoint(squared_distance(q, points_ + static_cast<std::size_t>(id) * static_cast<std::size_t>(dim_), dim_), id);
+      top.addPoint(squared_distance(q, points_ + static_cast<std::size_t>(id) * static_cast<std::size_t>(dim_), dim_),
+                   id);
     }
     return top.size();
   }

@@ -208,7 +208,7 @@ class HnswIndex final : public KnnIndex {
     const int ef = std::max(kEfSearch, k);
     if (pool_.size() < static_cast<std::size_t>(ef) + 1)
       pool_.resize(static_cast<std::size_t>(ef) + 1);  // only for a k above every earlier one
-    if (++epoch_ == 0) {  // wrapped: clear the marks
+    if (++epoch_ == 0) {                               // wrapped: clear the marks
       std::fill(visited_.begin(), visited_.end(), 0);
       epoch_ = 1;
     }

@@ -75,8 +75,7 @@ std::string seal(const char (&magic)[9], std::int64_t n, int dim, std::string_vi
   return w.take();
 }
 
-std::string_view unseal(std::string_view bytes, const char (&magic)[9], std::int64_t n, int dim,
-                        std::string_view who) {
+std::string_view unseal(std::string_view bytes, const char (&magic)[9], std::int64_t n, int dim, std::string_view who) {
   auto r = payload_reader(bytes, who);
   char m[8];
   r.get_array(m, 8);
@@ -86,8 +85,8 @@ std::string_view unseal(std::string_view bytes, const char (&magic)[9], std::int
   const auto sdim = r.get<std::int64_t>();
   if (sn != n || sdim != dim)
     throw base::Error("knn " + std::string(who) + ": index was built over " + std::to_string(sn) +
-                      " points of dimension " + std::to_string(sdim) + ", restored over " + std::to_string(n) +
-                      " of " + std::to_string(dim));
+                      " points of dimension " + std::to_string(sdim) + ", restored over " + std::to_string(n) + " of " +
+                      std::to_string(dim));
   return r.get_sealed();
 }
 

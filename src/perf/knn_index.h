@@ -63,7 +63,7 @@ class KnnIndex {
 // listing the valid names.
 std::unique_ptr<KnnIndex> make_knn_index(KnnBackend backend);
 std::unique_ptr<KnnIndex> make_knn_index(std::string_view name);  // make_knn_index(parse_knn_backend(name))
-std::vector<std::string> knn_index_names();                        // in listing order
+std::vector<std::string> knn_index_names();                       // in listing order
 // The back-end used when none is asked for (chosen by bench/bench_knn).
 KnnBackend default_knn_backend();
 std::string_view default_knn_index();  // its name

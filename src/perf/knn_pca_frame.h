@@ -29,9 +29,9 @@ namespace troupe::perf::detail {
 
 struct PcaFrame {
   int dim = 0;
-  int reduced = 1;            // r
-  std::vector<float> mean;    // #dim
-  std::vector<float> basis;   // #dim by #dim, row a = principal axis a (falling variance)
+  int reduced = 1;           // r
+  std::vector<float> mean;   // #dim
+  std::vector<float> basis;  // #dim by #dim, row a = principal axis a (falling variance)
 
   // r = the fewest leading axes explaining `variance_kept` of the variance,
   // at most max_reduced.

@@ -124,7 +124,7 @@ class PcaKdTreeIndex final : public KnnIndex {
  private:
   using Tree = TreeOf<PcaRows>;
   static constexpr std::size_t kLeafSize = 16;
-  static constexpr int kMaxReduced = 8;          // measured best of 6..16 on the mocap features (D 50 and 95)
+  static constexpr int kMaxReduced = 8;           // measured best of 6..16 on the mocap features (D 50 and 95)
   static constexpr double kVarianceKept = 0.999;  // i.e. fewer only for nearly degenerate data
   static constexpr float kPruneFactor = 1.0f;     // nanoflann's 1+eps: 1 = exact
   static constexpr char kMagic[9] = "tknnpca2";
@@ -137,7 +137,8 @@ class PcaKdTreeIndex final : public KnnIndex {
     rho_.resize(count);
     {
       const FlushSubnormals flush;  // as in query()
-      for (std::size_t i = 0; i < count; ++i) rho_[i] = pca_.rotate(points + i * d, rotated_.data() + i * d, centred_.data());
+      for (std::size_t i = 0; i < count; ++i)
+        rho_[i] = pca_.rotate(points + i * d, rotated_.data() + i * d, centred_.data());
     }
     rows_ = PcaRows{rotated_.data(), rho_.data(), count, dim, pca_.reduced, nullptr, nullptr};
     cell_dists_.assign(static_cast<std::size_t>(pca_.reduced) + 1, 0.0f);

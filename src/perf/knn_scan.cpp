@@ -23,9 +23,7 @@ class ScanIndex final : public KnnIndex {
  public:
   std::string_view name() const override { return "scan"; }
 
-  void build(const float* points, std::int64_t n, int dim, const KnnBuildOptions&) override {
-    set(points, n, dim);
-  }
+  void build(const float* points, std::int64_t n, int dim, const KnnBuildOptions&) override { set(points, n, dim); }
 
   std::string serialize() const override {
     base::BinaryWriter w;

@@ -96,9 +96,9 @@ std::unique_ptr<TreeOf<Rows>> load_tree(const Rows& rows, int tree_dim, base::Bi
   using Tree = TreeOf<Rows>;
   using Node = typename Tree::Node;
   auto bad = [&] { throw base::Error("knn " + std::string(who) + ": serialized tree is corrupt"); };
-  auto tree = std::make_unique<Tree>(
-      tree_dim, rows,
-      nanoflann::KDTreeSingleIndexAdaptorParams(leaf_size, nanoflann::KDTreeSingleIndexAdaptorFlags::SkipInitialBuildIndex));
+  auto tree = std::make_unique<Tree>(tree_dim, rows,
+                                     nanoflann::KDTreeSingleIndexAdaptorParams(
+                                         leaf_size, nanoflann::KDTreeSingleIndexAdaptorFlags::SkipInitialBuildIndex));
   const std::size_t n = rows.kdtree_get_point_count();
   if (r.get<std::uint64_t>() != leaf_size || r.get<std::uint64_t>() != static_cast<std::uint64_t>(tree_dim)) bad();
   tree->root_bbox.resize(static_cast<std::size_t>(tree_dim));

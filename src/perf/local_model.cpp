@@ -34,8 +34,7 @@ void check_options(const LocalModelOptions& o) {
   }
   if (!(o.kcca_regularization >= 0.0) || !std::isfinite(o.kcca_regularization))
     fail("kcca_regularization must be a finite number >= 0, got " + number(o.kcca_regularization));
-  if (!(o.ridge >= 0.0) || !std::isfinite(o.ridge))
-    fail("ridge must be a finite number >= 0, got " + number(o.ridge));
+  if (!(o.ridge >= 0.0) || !std::isfinite(o.ridge)) fail("ridge must be a finite number >= 0, got " + number(o.ridge));
 }
 
 }  // namespace

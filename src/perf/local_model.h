@@ -39,9 +39,9 @@ struct LocalModelOptions {
   double sigma_scale = 1.0;
   double poly_c = 1.0;
   int poly_degree = 5;
-  int bases = 5;                  // l: kept canonical bases (kcca), principal components (local_pca)
+  int bases = 5;                      // l: kept canonical bases (kcca), principal components (local_pca)
   double kcca_regularization = 1e-3;  // κ of regularised kernel CCA (Hardoon et al.), relative
-  double ridge = 1e-3;            // λ of the least-squares steps and of local_linear, relative
+  double ridge = 1e-3;                // λ of the least-squares steps and of local_linear, relative
 };
 
 class LocalModel {

@@ -25,13 +25,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "base/error.h"
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include "perf/local_model.h"
 #include "base/error.h"
+
+#include "base/error.h"
+#include "perf/local_model.h"
 
 namespace troupe::perf::detail {
 

@@ -56,13 +56,27 @@ MotionDatabase load_database(const std::string& path) {
     if (len > sections.remaining()) throw fail("a section runs past the end of the file");
     const std::string_view body = sections.get_bytes(len);
     switch (tag) {
-      case detail::kMeta: meta = body; break;
-      case detail::kSkeleton: skel = body; break;
-      case detail::kQueries: queries = body; break;
-      case detail::kInputs: inputs = body; break;
-      case detail::kOutputs: outputs = body; break;
-      case detail::kIndex: index = body; have_index = true; break;
-      default: break;  // unknown sections of later minor versions are skipped
+      case detail::kMeta:
+        meta = body;
+        break;
+      case detail::kSkeleton:
+        skel = body;
+        break;
+      case detail::kQueries:
+        queries = body;
+        break;
+      case detail::kInputs:
+        inputs = body;
+        break;
+      case detail::kOutputs:
+        outputs = body;
+        break;
+      case detail::kIndex:
+        index = body;
+        have_index = true;
+        break;
+      default:
+        break;  // unknown sections of later minor versions are skipped
     }
   }
   if (meta.empty() || skel.empty() || !have_index) throw fail("missing sections (expected META, SKEL, KNNI)");

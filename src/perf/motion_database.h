@@ -31,7 +31,7 @@ namespace troupe::perf {
 inline constexpr std::uint32_t kDatabaseVersion = 2;
 
 struct DatabaseClip {
-  std::string name;   // file name (with "(mirrored)" for mirrored copies)
+  std::string name;        // file name (with "(mirrored)" for mirrored copies)
   std::int64_t first = 0;  // first database frame
   std::int64_t count = 0;
   bool mirrored = false;
@@ -41,16 +41,16 @@ struct MotionDatabase {
   motion::Skeleton skeleton;
   motion::Pose calibration_pose;  // the T-pose performers hold to calibrate
   SensorLayout layout;
-  std::vector<int> site_joints;   // #n joint index of each sensor site
-  int pelvis = -1;                // the skeleton's pelvis joint (pelvis_joint())
-  int pelvis_site = -1;           // the site riding on it, −1 when none does (then y carries its position)
+  std::vector<int> site_joints;  // #n joint index of each sensor site
+  int pelvis = -1;               // the skeleton's pelvis joint (pelvis_joint())
+  int pelvis_site = -1;          // the site riding on it, −1 when none does (then y carries its position)
   FeatureSpace space;
   double frame_time = 1.0 / 30;
   std::vector<DatabaseClip> clips;
-  std::int64_t frames = 0;        // #N
-  std::vector<float> queries;     // #N × space.query_dim()
-  std::vector<float> inputs;      // #N × 7n
-  std::vector<float> outputs;     // #N × output_dim(): see pose_to_output()
+  std::int64_t frames = 0;                    // #N
+  std::vector<float> queries;                 // #N × space.query_dim()
+  std::vector<float> inputs;                  // #N × 7n
+  std::vector<float> outputs;                 // #N × output_dim(): see pose_to_output()
   KnnBackend knn_backend = KnnBackend::scan;  // the metadata's "knn_backend": to_string()
   std::unique_ptr<KnnIndex> index;
 

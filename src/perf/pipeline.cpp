@@ -6,22 +6,23 @@
 #include "base/error.h"
 #include "base/text.h"
 #include "motion/fk.h"
+#include "motion/limb_ik.h"
 #include "motion/quat.h"
 #include "perf/body_frame.h"
 #include "perf/global_linear.h"
-#include "motion/limb_ik.h"
 
 namespace troupe::perf {
 
-using motion::LimbIkJob;
 using motion::global_transform;
+using motion::LimbIkJob;
 using motion::place_root;
 
 using motion::Quat;
 using motion::Vec3;
 
 namespace {
-constexpr double kMaxOffUnit = 0.25;  // mean |‖q‖ − 1| of a local model's joint quaternions beyond which it extrapolated
+constexpr double kMaxOffUnit =
+    0.25;  // mean |‖q‖ − 1| of a local model's joint quaternions beyond which it extrapolated
 }  // namespace
 
 PerformancePipeline::PerformancePipeline(const MotionDatabase& db, const Calibration& calibration,
@@ -38,7 +39,7 @@ PerformancePipeline::PerformancePipeline(const MotionDatabase& db, const Calibra
     throw base::Error("pipeline: the database has no pelvis joint or no sensor sites (rebuild it)");
   if (static_cast<int>(calibration.mount_rotation.size()) != n_)
     throw base::Error("pipeline: the calibration is for " + std::to_string(calibration.mount_rotation.size()) +
-                        " sensors, the database layout has " + std::to_string(n_));
+                      " sensors, the database layout has " + std::to_string(n_));
   if (options.k < 1 || options.k > 8) throw base::Error("pipeline: k must be 1 to 8, got " + std::to_string(options.k));
   if (options.method == Method::global_linear) {
     global_model_ = std::make_unique<GlobalLinearModel>();
@@ -140,7 +141,8 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
       if (options_.previous_neighbors)
         for (int i = 0; i < previous_count_; ++i) {
           const std::int64_t r = previous_[static_cast<std::size_t>(i)].index;
-          if (std::find(training_rows_.begin(), training_rows_.end(), r) == training_rows_.end()) training_rows_.push_back(r);
+          if (std::find(training_rows_.begin(), training_rows_.end(), r) == training_rows_.end())
+            training_rows_.push_back(r);
         }
       std::copy(neighbors_.begin(), neighbors_.begin() + found, previous_.begin());
       previous_count_ = found;
@@ -200,8 +202,7 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
     const Quat pelvis_rotation = options_.ik || options_.method == Method::ik
                                      ? s.rotation
                                      : body.to_world(pose_.rotations[static_cast<std::size_t>(pelvis_)]);
-    place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_, s.translation,
-               pelvis_rotation);
+    place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_, s.translation, pelvis_rotation);
     return;
   }
   // Without a pelvis sensor: turned as the model says, and placed at the mean
@@ -228,8 +229,7 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
                             db_.site_joints[static_cast<std::size_t>(i)])
                .translation;
   const Vec3 pelvis_position = (body.to_world(modelled) + fit / n_) * 0.5;
-  place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_, pelvis_position,
-             pelvis_rotation);
+  place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_, pelvis_position, pelvis_rotation);
 }
 
 void PerformancePipeline::apply_ik() {

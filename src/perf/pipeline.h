@@ -37,23 +37,23 @@ namespace troupe::perf {
 class GlobalLinearModel;
 
 struct PipelineOptions {
-  Method method = Method::kcca;     // names.h: parse_method(), to_string()
-  int k = 8;                        // nearest database frames per query
-  bool previous_neighbors = true;   // also train on the previous frame's k (thesis §3.4.3)
-  bool filter = true;               // temporal filter eq. 3.6
+  Method method = Method::kcca;    // names.h: parse_method(), to_string()
+  int k = 8;                       // nearest database frames per query
+  bool previous_neighbors = true;  // also train on the previous frame's k (thesis §3.4.3)
+  bool filter = true;              // temporal filter eq. 3.6
   TemporalFilterOptions filter_options;
-  bool ik = true;                   // pin the pelvis and the limbs that have sensors to them
+  bool ik = true;  // pin the pelvis and the limbs that have sensors to them
   LocalModelOptions model;
-  int bridge_frames = 15;           // a sensor missing up to this many frames is predicted; longer: hold
-  SmoothingOptions smoothing;       // of the calibrated sensors, before features and IK
+  int bridge_frames = 15;               // a sensor missing up to this many frames is predicted; longer: hold
+  SmoothingOptions smoothing;           // of the calibrated sensors, before features and IK
   PoseSmoothingOptions pose_smoothing;  // of the model's joint rotations, after the filter, before IK
 };
 
 struct FrameReport {
-  bool posed = false;     // a pose was produced this frame (false: holding the previous one)
-  bool holding = false;   // a sensor has been missing longer than bridge_frames
-  int bridged = 0;        // sensors predicted this frame
-  int neighbors = 0;      // training pairs of the local model
+  bool posed = false;         // a pose was produced this frame (false: holding the previous one)
+  bool holding = false;       // a sensor has been missing longer than bridge_frames
+  int bridged = 0;            // sensors predicted this frame
+  int neighbors = 0;          // training pairs of the local model
   bool extrapolated = false;  // the local model's output was far off unit quaternions: the neighbours' mean was used
   std::int64_t nearest = -1;  // the nearest database frame
 };
@@ -99,8 +99,8 @@ class PerformancePipeline {
   PipelineOptions options_;
   int n_ = 0, J_ = 0, dx_ = 0, dy_ = 0, D_ = 0;
   long long unsolved_limbs_ = 0;
-  int pelvis_ = 0;                    // the skeleton's pelvis joint
-  int pelvis_site_ = -1;              // the sensor on it, −1: none (the model places the pelvis)
+  int pelvis_ = 0;        // the skeleton's pelvis joint
+  int pelvis_site_ = -1;  // the sensor on it, −1: none (the model places the pelvis)
   // The calibration pose's pelvis in the body frame of the first sensor's
   // joint: rotation, and position in cm (the ik method's model of the pelvis
   // without a pelvis sensor, and the fallback for a non-finite prediction).
@@ -125,10 +125,10 @@ class PerformancePipeline {
   std::vector<double> x_;                              // #dx
   std::vector<Neighbor> neighbors_, previous_;         // #k each
   int previous_count_ = 0;
-  int found_ = 0;                                      // neighbours found this frame
-  std::vector<std::int64_t> training_rows_;            // ≤ 2k
-  std::vector<double> train_x_, train_y_;              // ≤ 2k × dx, ≤ 2k × dy
-  std::vector<double> y_;                              // #dy
+  int found_ = 0;                            // neighbours found this frame
+  std::vector<std::int64_t> training_rows_;  // ≤ 2k
+  std::vector<double> train_x_, train_y_;    // ≤ 2k × dx, ≤ 2k × dy
+  std::vector<double> y_;                    // #dy
   motion::Pose pose_;
   bool have_pose_ = false;
 };

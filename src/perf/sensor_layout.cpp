@@ -29,7 +29,8 @@ SensorLayout SensorLayout::subset(const std::vector<std::string>& wanted) const 
   if (wanted.empty()) throw base::Error("sensor layout: a subset needs at least one sensor name");
   for (std::size_t i = 0; i < wanted.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
-      if (wanted[i] == wanted[k]) throw base::Error("sensor layout: sensor '" + wanted[i] + "' is named twice in the subset");
+      if (wanted[i] == wanted[k])
+        throw base::Error("sensor layout: sensor '" + wanted[i] + "' is named twice in the subset");
   for (const auto& w : wanted) {
     bool known = false;
     for (const auto& s : sites) known = known || s.name == w;
@@ -93,8 +94,8 @@ SensorLayout parse_layout(std::string_view text, const std::string& name) {
     throw base::ParseError(name, 0, "expected an object with a \"sensors\" array");
   const auto& arr = j["sensors"];
   if (arr.empty() || arr.size() > static_cast<std::size_t>(kMaxSensors))
-    throw base::ParseError(name, 0, "expected 1 to " + std::to_string(kMaxSensors) + " sensors, got " +
-                                  std::to_string(arr.size()));
+    throw base::ParseError(
+        name, 0, "expected 1 to " + std::to_string(kMaxSensors) + " sensors, got " + std::to_string(arr.size()));
   SensorLayout l;
   std::set<std::string> seen;
   for (std::size_t i = 0; i < arr.size(); ++i) {
@@ -106,7 +107,8 @@ SensorLayout parse_layout(std::string_view text, const std::string& name) {
     SensorSite site;
     site.name = s["name"].get<std::string>();
     site.joint = s["joint"].get<std::string>();
-    if (!seen.insert(site.name).second) throw base::ParseError(name, 0, where + ": sensor name '" + site.name + "' appears twice");
+    if (!seen.insert(site.name).second)
+      throw base::ParseError(name, 0, where + ": sensor name '" + site.name + "' appears twice");
     if (s.contains("offset")) {
       const auto& o = s["offset"];
       if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() || !o[2].is_number())

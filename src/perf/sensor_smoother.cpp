@@ -30,7 +30,8 @@ std::array<double, 3> kalman_gain(std::array<double, 9>& P, double dt, double q,
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) FP[3 * i + j] = F[3 * i] * P[j] + F[3 * i + 1] * P[3 + j] + F[3 * i + 2] * P[6 + j];
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) Pp[3 * i + j] = FP[3 * i] * F[3 * j] + FP[3 * i + 1] * F[3 * j + 1] + FP[3 * i + 2] * F[3 * j + 2];
+    for (int j = 0; j < 3; ++j)
+      Pp[3 * i + j] = FP[3 * i] * F[3 * j] + FP[3 * i + 1] * F[3 * j + 1] + FP[3 * i + 2] * F[3 * j + 2];
   const double d2 = dt * dt, d3 = d2 * dt, d4 = d3 * dt, d5 = d4 * dt;
   const double Q[9] = {d5 / 20, d4 / 8, d3 / 6, d4 / 8, d3 / 3, d2 / 2, d3 / 6, d2 / 2, dt};
   for (int i = 0; i < 9; ++i) Pp[i] += q * Q[i];
@@ -38,21 +39,23 @@ std::array<double, 3> kalman_gain(std::array<double, 9>& P, double dt, double q,
   const std::array<double, 3> K = {Pp[0] / s, Pp[3] / s, Pp[6] / s};
   // P = (I − K·H)·P⁻ with H = (1 0 0).
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) P[static_cast<std::size_t>(3 * i + j)] = Pp[3 * i + j] - K[static_cast<std::size_t>(i)] * Pp[j];
+    for (int j = 0; j < 3; ++j)
+      P[static_cast<std::size_t>(3 * i + j)] = Pp[3 * i + j] - K[static_cast<std::size_t>(i)] * Pp[j];
   return K;
 }
 
 // Initial covariance: the first reading known to its noise, rates unknown.
-std::array<double, 9> initial_covariance(double r2) {
-  return {r2, 0, 0, 0, 1e6, 0, 0, 0, 1e8};
-}
+std::array<double, 9> initial_covariance(double r2) { return {r2, 0, 0, 0, 1e6, 0, 0, 0, 1e8}; }
 
 }  // namespace
 
 bool parse_smoothing_method(const std::string& text, SmoothingMethod& out) {
-  if (text == "kalman") out = SmoothingMethod::kalman;
-  else if (text == "one_euro") out = SmoothingMethod::one_euro;
-  else return false;
+  if (text == "kalman")
+    out = SmoothingMethod::kalman;
+  else if (text == "one_euro")
+    out = SmoothingMethod::one_euro;
+  else
+    return false;
   return true;
 }
 
@@ -65,8 +68,10 @@ void SensorSmoother::apply(motion::Transform* sensors, double dt, const Smoothin
   if (!o.enabled || !(dt > 0)) return;
   for (int i = 0; i < n_; ++i) {
     Sensor& s = sensors_[static_cast<std::size_t>(i)];
-    if (o.method == SmoothingMethod::kalman) apply_kalman(s, sensors[i], dt, o);
-    else apply_one_euro(s, sensors[i], dt, o);
+    if (o.method == SmoothingMethod::kalman)
+      apply_kalman(s, sensors[i], dt, o);
+    else
+      apply_one_euro(s, sensors[i], dt, o);
   }
 }
 

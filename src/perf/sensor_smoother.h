@@ -31,17 +31,17 @@ struct SmoothingOptions {
   bool enabled = true;
   SmoothingMethod method = SmoothingMethod::one_euro;
   // kalman
-  double noise_cm = 0.5;             // measurement noise σ of a position, cm
-  double jerk_cm = 2000;             // process noise: √q of the white jerk, cm/s^2.5
-  double noise_deg = 1.0;            // measurement noise σ of an orientation, degrees
-  double jerk_deg = 2000;            // √q of the angular jerk, deg/s^2.5
+  double noise_cm = 0.5;   // measurement noise σ of a position, cm
+  double jerk_cm = 2000;   // process noise: √q of the white jerk, cm/s^2.5
+  double noise_deg = 1.0;  // measurement noise σ of an orientation, degrees
+  double jerk_deg = 2000;  // √q of the angular jerk, deg/s^2.5
   // one_euro
-  double min_cutoff_hz = 1.5;        // cutoff at rest
-  double beta = 0.02;                // cutoff growth per cm/s of speed (Hz·s/cm)
-  double min_cutoff_rot_hz = 1.5;    // the same for orientations
-  double beta_rot = 1.0;             // Hz per rad/s
+  double min_cutoff_hz = 1.5;      // cutoff at rest
+  double beta = 0.02;              // cutoff growth per cm/s of speed (Hz·s/cm)
+  double min_cutoff_rot_hz = 1.5;  // the same for orientations
+  double beta_rot = 1.0;           // Hz per rad/s
   double derivative_cutoff_hz = 1.0;
-  int stages = 2;                    // cascaded filters: 1 or 2
+  int stages = 2;  // cascaded filters: 1 or 2
 };
 
 // "kalman" or "one_euro"; false for anything else.
@@ -58,17 +58,17 @@ class SensorSmoother {
   // covariance P (3×3, symmetric) shared by the axes.
   struct Kalman {
     bool primed = false;
-    motion::Vec3 x, v, a;   // value, rate, rate of rate
+    motion::Vec3 x, v, a;  // value, rate, rate of rate
     std::array<double, 9> P{};
   };
   struct OneEuroStage {
     bool primed = false;
-    motion::Vec3 p, dp;     // filtered position, filtered velocity (cm/s)
-    motion::Quat q;         // filtered orientation
-    double w = 0;           // filtered angular speed (rad/s)
+    motion::Vec3 p, dp;  // filtered position, filtered velocity (cm/s)
+    motion::Quat q;      // filtered orientation
+    double w = 0;        // filtered angular speed (rad/s)
   };
   struct Sensor {
-    Kalman position, rotation;   // rotation: x = 0 after each update, the orientation is in q
+    Kalman position, rotation;  // rotation: x = 0 after each update, the orientation is in q
     motion::Quat q;
     std::array<OneEuroStage, 2> stages{};
   };

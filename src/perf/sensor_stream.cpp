@@ -58,8 +58,10 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
     if (seen_count != s.sensor_count()) {
       std::string missing;
       for (int i = 0; i < s.sensor_count(); ++i)
-        if (!seen[static_cast<std::size_t>(i)]) missing += (missing.empty() ? "" : ", ") + s.names[static_cast<std::size_t>(i)];
-      throw base::ParseError(name, at, "frame at time " + std::to_string(s.times.back()) + " lacks sensor(s) " + missing);
+        if (!seen[static_cast<std::size_t>(i)])
+          missing += (missing.empty() ? "" : ", ") + s.names[static_cast<std::size_t>(i)];
+      throw base::ParseError(name, at,
+                             "frame at time " + std::to_string(s.times.back()) + " lacks sensor(s) " + missing);
     }
   };
   while (pos < text.size()) {
@@ -91,25 +93,31 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
     for (int i = 0; i < 10; ++i) {
       if (i == 1) continue;
       if (!field_number(f[i], v[i]))
-        throw base::ParseError(name, line, std::string("expected a number for ") + kColumns[i] + ", got " + base::quote_token(f[i]));
+        throw base::ParseError(
+            name, line, std::string("expected a number for ") + kColumns[i] + ", got " + base::quote_token(f[i]));
     }
     if (!std::isfinite(v[0])) throw base::ParseError(name, line, "expected a finite time");
     // Bounds far beyond any capture, near enough that velocities and accelerations stay finite.
-    if (std::fabs(v[0]) > 1e7) throw base::ParseError(name, line, "expected a time within ±1e7 s, got " + base::quote_token(f[0]));
+    if (std::fabs(v[0]) > 1e7)
+      throw base::ParseError(name, line, "expected a time within ±1e7 s, got " + base::quote_token(f[0]));
     for (int i = 2; i < 5; ++i)
       if (std::isfinite(v[i]) && std::fabs(v[i]) > 1e7)
-        throw base::ParseError(name, line, std::string("expected ") + kColumns[i] + " within ±1e7 cm, got " + base::quote_token(f[i]));
+        throw base::ParseError(
+            name, line, std::string("expected ") + kColumns[i] + " within ±1e7 cm, got " + base::quote_token(f[i]));
     if (f[1].empty()) throw base::ParseError(name, line, "expected a sensor name");
-    if (!(v[9] == 0 || v[9] == 1)) throw base::ParseError(name, line, "expected valid to be 0 or 1, got " + base::quote_token(f[9]));
+    if (!(v[9] == 0 || v[9] == 1))
+      throw base::ParseError(name, line, "expected valid to be 0 or 1, got " + base::quote_token(f[9]));
     const std::string sensor(f[1]);
 
     const bool new_frame = s.times.empty() || v[0] != frame_time;
     if (new_frame) {
       if (!s.times.empty() && !(v[0] > frame_time))
-        throw base::ParseError(name, line, "time " + std::string(f[0]) + " does not increase (previous frame at " +
-                                         std::to_string(frame_time) + ")");
+        throw base::ParseError(
+            name, line,
+            "time " + std::string(f[0]) + " does not increase (previous frame at " + std::to_string(frame_time) + ")");
       if (!s.times.empty() && v[0] - frame_time < 1e-6)
-        throw base::ParseError(name, line, "time " + std::string(f[0]) + " is less than a microsecond after the previous frame");
+        throw base::ParseError(name, line,
+                               "time " + std::string(f[0]) + " is less than a microsecond after the previous frame");
       if (!s.times.empty()) {
         close_frame(frame_line);
         first_frame_done = true;
@@ -128,12 +136,15 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
     const double qn = motion::norm(sample.orientation);
     sample.valid = v[9] == 1 && motion::is_finite(sample.position) && motion::is_finite(sample.orientation) &&
                    std::fabs(qn - 1.0) < 0.05;
-    if (sample.valid) sample.orientation = motion::normalized(sample.orientation);
-    else sample.orientation = motion::Quat::identity(), sample.position = {};
+    if (sample.valid)
+      sample.orientation = motion::normalized(sample.orientation);
+    else
+      sample.orientation = motion::Quat::identity(), sample.position = {};
 
     frame_line = line;
     if (!first_frame_done) {
-      if (s.find(sensor) >= 0) throw base::ParseError(name, line, "sensor '" + sensor + "' appears twice in the first frame");
+      if (s.find(sensor) >= 0)
+        throw base::ParseError(name, line, "sensor '" + sensor + "' appears twice in the first frame");
       if (s.sensor_count() >= 64) throw base::ParseError(name, line, "more than 64 sensors");
       s.names.push_back(sensor);
       s.samples.push_back(sample);
@@ -141,7 +152,8 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
       const int k = s.find(sensor);
       if (k < 0) throw base::ParseError(name, line, "sensor '" + sensor + "' is not among the first frame's sensors");
       if (seen[static_cast<std::size_t>(k)])
-        throw base::ParseError(name, line, "sensor '" + sensor + "' appears twice in the frame at time " + std::string(f[0]));
+        throw base::ParseError(name, line,
+                               "sensor '" + sensor + "' appears twice in the frame at time " + std::string(f[0]));
       seen[static_cast<std::size_t>(k)] = true;
       ++seen_count;
       s.samples[s.samples.size() - s.names.size() + static_cast<std::size_t>(k)] = sample;
@@ -162,9 +174,10 @@ std::string sensor_csv(const SensorStream& s) {
     const SensorSample* row = s.frame(f);
     for (int i = 0; i < s.sensor_count(); ++i) {
       const auto& x = row[i];
-      std::snprintf(buf, sizeof buf, "%.6f,%s,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f,%.7f,%d\n", s.times[static_cast<std::size_t>(f)],
-                    s.names[static_cast<std::size_t>(i)].c_str(), x.position.x, x.position.y, x.position.z,
-                    x.orientation.w, x.orientation.x, x.orientation.y, x.orientation.z, x.valid ? 1 : 0);
+      std::snprintf(buf, sizeof buf, "%.6f,%s,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f,%.7f,%d\n",
+                    s.times[static_cast<std::size_t>(f)], s.names[static_cast<std::size_t>(i)].c_str(), x.position.x,
+                    x.position.y, x.position.z, x.orientation.w, x.orientation.x, x.orientation.y, x.orientation.z,
+                    x.valid ? 1 : 0);
       out += buf;
     }
   }

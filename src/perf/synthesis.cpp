@@ -35,7 +35,7 @@ SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const Se
   const int J = clip.joint_count();
   if (static_cast<int>(calibration_pose.rotations.size()) != J)
     throw base::Error("synthesis: the calibration pose has " + std::to_string(calibration_pose.rotations.size()) +
-                        " joints, the clip " + std::to_string(J));
+                      " joints, the clip " + std::to_string(J));
   if (!(o.scale > 0)) throw base::Error("synthesis: performer scale must be positive");
   std::mt19937_64 rng(o.seed);
   std::normal_distribution<double> gauss(0, 1);
@@ -53,7 +53,8 @@ SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const Se
   // a random error.
   for (int i = 0; i < n; ++i) {
     const auto& site = layout.sites[static_cast<std::size_t>(i)];
-    out.mount_rotation.push_back(site.rotation * motion::quat_from_axis_angle(random_unit(rng), o.mount_rotation_deg * kDeg));
+    out.mount_rotation.push_back(site.rotation *
+                                 motion::quat_from_axis_angle(random_unit(rng), o.mount_rotation_deg * kDeg));
     out.mount_offset.push_back(site.offset + random_unit(rng) * o.mount_offset_cm);
   }
   std::vector<Vec3> drift_dir(static_cast<std::size_t>(n));

@@ -35,9 +35,9 @@ motion::Pose make_t_pose(const motion::Skeleton& sk, const motion::Pose& standin
     }
     if (motion::norm(out) < 1e-6) continue;
     out = out / motion::norm(out);
-    const double reach = motion::distance(g[static_cast<std::size_t>(mid)].translation, p_upper) +
-                         motion::distance(g[static_cast<std::size_t>(end)].translation,
-                                          g[static_cast<std::size_t>(mid)].translation);
+    const double reach =
+        motion::distance(g[static_cast<std::size_t>(mid)].translation, p_upper) +
+        motion::distance(g[static_cast<std::size_t>(end)].translation, g[static_cast<std::size_t>(mid)].translation);
     LimbIkJob job;
     job.skeleton = &sk;
     job.translations = pose.translations;

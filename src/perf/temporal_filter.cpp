@@ -118,9 +118,9 @@ bool TemporalFilter::predict_only(std::span<Quat> rotations, Vec3* translation) 
     const Quat& y1 = previous1_[static_cast<std::size_t>(j)];
     // Coasting compounds rounding frame after frame, so renormalise here
     // (apply() needs not: each of its outputs is anchored to a measurement).
-    rotations[j] = history_ == 2
-                       ? motion::normalized(temporal_predict(y1, previous2_[static_cast<std::size_t>(j)], options_.beta))
-                       : y1;
+    rotations[j] =
+        history_ == 2 ? motion::normalized(temporal_predict(y1, previous2_[static_cast<std::size_t>(j)], options_.beta))
+                      : y1;
   }
   if (translation != nullptr)
     *translation = history_ == 2 ? temporal_predict(previous1_translation_, previous2_translation_, options_.beta)

@@ -6,9 +6,9 @@
 #include <cctype>
 #include <filesystem>
 
-#include "base/spread.h"
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/spread.h"
 #include "base/text.h"
 #include "motion/fk.h"
 #include "viz/bar_chart.h"
@@ -31,7 +31,6 @@ std::string file_stem(const std::string& clip_name) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   return s;
 }
-
 
 // The variant the pose pictures and the per-clip and per-joint tables show:
 // "kcca" when evaluated, else the first.
@@ -69,7 +68,8 @@ void write_csvs(Writer& w, const perf::MotionDatabase& db, const std::vector<per
   methods += fmt::format("ground_truth,,,,{:.1f},,,,,1\n", r.truth_jitter);
   w.text("methods.csv", methods);
 
-  std::string clips = "clip,frames,method,mjae_deg,mpjpe_cm,mpjve_cm_s,jitter,ee_cm,ms_median,ms_p99,held_frames,jitter_truth\n";
+  std::string clips =
+      "clip,frames,method,mjae_deg,mpjpe_cm,mpjve_cm_s,jitter,ee_cm,ms_median,ms_p99,held_frames,jitter_truth\n";
   for (const auto& c : r.clips)
     for (std::size_t v = 0; v < V; ++v)
       clips += fmt::format("{},{},{},{},{:.1f}\n", csv_field(c.name), c.frames, csv_field(variants[v].label),
@@ -94,7 +94,8 @@ void write_csvs(Writer& w, const perf::MotionDatabase& db, const std::vector<per
   for (const auto& c : r.clips)
     for (int f = 0; f < c.frames; ++f) {
       frames += fmt::format("{},{}", csv_field(c.name), f);
-      for (std::size_t v = 0; v < V; ++v) frames += fmt::format(",{:.4f}", c.frame_error[v][static_cast<std::size_t>(f)]);
+      for (std::size_t v = 0; v < V; ++v)
+        frames += fmt::format(",{:.4f}", c.frame_error[v][static_cast<std::size_t>(f)]);
       frames += "\n";
     }
   w.text("frame_error.csv", frames);
@@ -104,7 +105,8 @@ viz::StickFigure figure_at(const std::vector<motion::Vec3>& positions, const mot
   viz::StickFigure fig;
   const int J = sk.joint_count();
   for (int j = 0; j < J; ++j) {
-    fig.joints.push_back(positions[static_cast<std::size_t>(frame) * static_cast<std::size_t>(J) + static_cast<std::size_t>(j)]);
+    fig.joints.push_back(
+        positions[static_cast<std::size_t>(frame) * static_cast<std::size_t>(J) + static_cast<std::size_t>(j)]);
     fig.parents.push_back(sk.joint(j).parent);
   }
   return fig;
@@ -141,7 +143,8 @@ void write_pictures(Writer& w, const std::vector<perf::EvalVariant>& variants, c
     const int width = std::clamp(static_cast<int>(r.clips.size()) * static_cast<int>(V) * 6 + 300, 960, 4000);
     viz::write_bar_chart_png(c, w.path("clips.png"), width, 600);
   }
-  for (std::size_t ci : base::spread_indices(r.clips.size(), static_cast<std::size_t>(std::max(info.sampled_clips, 0)))) {
+  for (std::size_t ci :
+       base::spread_indices(r.clips.size(), static_cast<std::size_t>(std::max(info.sampled_clips, 0)))) {
     const perf::ClipEvaluation& clip = r.clips[ci];
     const std::string stem = file_stem(clip.name);
     sampled.push_back(stem);
@@ -165,7 +168,8 @@ void write_pictures(Writer& w, const std::vector<perf::EvalVariant>& variants, c
     viz::FigureStrip strip;
     strip.title = fs::path(clip.name).stem().string() + ": ground truth and " + variants[pv].label;
     strip.legend = {"ground truth", variants[pv].label};
-    for (std::size_t fi : base::spread_indices(static_cast<std::size_t>(clip.frames), static_cast<std::size_t>(std::max(info.sampled_frames, 0)))) {
+    for (std::size_t fi : base::spread_indices(static_cast<std::size_t>(clip.frames),
+                                               static_cast<std::size_t>(std::max(info.sampled_frames, 0)))) {
       const int f = static_cast<int>(fi);
       viz::FigurePanel p;
       p.label = fmt::format("frame {} ({:.1f}°)", f, clip.frame_error[pv][fi]);
@@ -177,19 +181,23 @@ void write_pictures(Writer& w, const std::vector<perf::EvalVariant>& variants, c
 }
 
 std::string report_markdown(const perf::MotionDatabase& db, const std::vector<perf::EvalVariant>& variants,
-                            const perf::EvalResult& r, const ReportInfo& info, const std::vector<std::string>& sampled) {
+                            const perf::EvalResult& r, const ReportInfo& info,
+                            const std::vector<std::string>& sampled) {
   const std::size_t V = variants.size();
   std::string md = "# " + info.title + "\n\n";
   if (!info.command.empty()) md += "Made by `" + info.command + "`.\n\n";
-  md += fmt::format("Database: {} frames. Test: {} frames from {} held-out clips. Ground-truth jitter {:.0f} cm/s³.\n\n",
-                    info.db_frames ? info.db_frames : db.frames, r.test_frames, r.clips.size(), r.truth_jitter);
-  md += "| method | joint angle ° | joint position cm | velocity cm/s | jitter cm/s³ | jitter ÷ truth | end effectors cm | ms median | ms p99 |\n";
+  md +=
+      fmt::format("Database: {} frames. Test: {} frames from {} held-out clips. Ground-truth jitter {:.0f} cm/s³.\n\n",
+                  info.db_frames ? info.db_frames : db.frames, r.test_frames, r.clips.size(), r.truth_jitter);
+  md +=
+      "| method | joint angle ° | joint position cm | velocity cm/s | jitter cm/s³ | jitter ÷ truth | end effectors cm "
+      "| ms median | ms p99 |\n";
   md += "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (std::size_t v = 0; v < V; ++v) {
     const perf::Metrics& m = r.overall[v];
-    md += fmt::format("| {} | {:.2f} | {:.2f} | {:.1f} | {:.0f} | {:.2f} | {:.2f} | {:.3f} | {:.3f} |\n", variants[v].label,
-                      m.mjae_deg, m.mpjpe_cm, m.mpjve_cm_s, m.jitter, r.truth_jitter > 0 ? m.jitter / r.truth_jitter : 0.0,
-                      m.ee_cm, m.ms_median, m.ms_p99);
+    md += fmt::format("| {} | {:.2f} | {:.2f} | {:.1f} | {:.0f} | {:.2f} | {:.2f} | {:.3f} | {:.3f} |\n",
+                      variants[v].label, m.mjae_deg, m.mpjpe_cm, m.mpjve_cm_s, m.jitter,
+                      r.truth_jitter > 0 ? m.jitter / r.truth_jitter : 0.0, m.ee_cm, m.ms_median, m.ms_p99);
   }
   md += "\n![error per method](methods.png)\n\n![error per clip](clips.png)\n\n";
   const std::size_t pv = primary_variant(variants);
@@ -197,9 +205,12 @@ std::string report_markdown(const perf::MotionDatabase& db, const std::vector<pe
   if (!r.clips.empty()) {
     std::vector<std::size_t> order(r.clips.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t a, std::size_t b) { return r.clips[a].metrics[pv].mjae_deg < r.clips[b].metrics[pv].mjae_deg; });
-    md += "## Clips, " + variants[pv].label + ", best to worst\n\n| clip | frames | joint angle ° | joint position cm | jitter ÷ truth |\n|---|---:|---:|---:|---:|\n";
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return r.clips[a].metrics[pv].mjae_deg < r.clips[b].metrics[pv].mjae_deg;
+    });
+    md += "## Clips, " + variants[pv].label +
+          ", best to worst\n\n| clip | frames | joint angle ° | joint position cm | jitter ÷ truth "
+          "|\n|---|---:|---:|---:|---:|\n";
     for (std::size_t i : order) {
       const auto& c = r.clips[i];
       const perf::Metrics& m = c.metrics[pv];
@@ -211,7 +222,8 @@ std::string report_markdown(const perf::MotionDatabase& db, const std::vector<pe
   // Per joint, the primary variant.
   const perf::Metrics& a = r.overall[pv];
   if (!a.joint_angle_deg.empty()) {
-    md += "## Joints, " + variants[pv].label + "\n\n| joint | angle error ° | jitter cm/s³ | truth jitter cm/s³ |\n|---|---:|---:|---:|\n";
+    md += "## Joints, " + variants[pv].label +
+          "\n\n| joint | angle error ° | jitter cm/s³ | truth jitter cm/s³ |\n|---|---:|---:|---:|\n";
     for (int j = 0; j < db.skeleton.joint_count(); ++j) {
       const auto jj = static_cast<std::size_t>(j);
       md += fmt::format("| {} | {:.2f} | {:.0f} | {:.0f} |\n", db.skeleton.joint(j).name, a.joint_angle_deg[jj],
@@ -222,10 +234,11 @@ std::string report_markdown(const perf::MotionDatabase& db, const std::vector<pe
   md += "## Sampled clips\n\n";
   for (const auto& s : sampled) {
     md += "![per-frame error](frame_error_" + s + ".png)\n\n";
-    if (!r.clips.front().results.empty())
-      md += "![ground truth beside the reconstruction](poses_" + s + ".png)\n\n";
+    if (!r.clips.front().results.empty()) md += "![ground truth beside the reconstruction](poses_" + s + ".png)\n\n";
   }
-  md += "Data: `methods.csv`, `clips.csv`, `joints.csv`, `frame_error.csv` (per-frame mean joint angle error, degrees).\n";
+  md +=
+      "Data: `methods.csv`, `clips.csv`, `joints.csv`, `frame_error.csv` (per-frame mean joint angle error, "
+      "degrees).\n";
   return md;
 }
 
@@ -236,7 +249,7 @@ std::vector<std::string> write_eval_report(const std::string& dir, const perf::M
                                            const perf::EvalResult& result, const ReportInfo& info) {
   if (variants.size() != result.overall.size())
     throw base::Error("report: " + std::to_string(variants.size()) + " methods but results for " +
-                        std::to_string(result.overall.size()));
+                      std::to_string(result.overall.size()));
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw base::Error("cannot create the report folder " + dir + ": " + ec.message());

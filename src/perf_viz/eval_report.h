@@ -27,10 +27,10 @@ namespace troupe::perf_viz {
 
 struct ReportInfo {
   std::string title = "troupe perf eval";
-  std::string command;        // how the report was made, quoted in report.md
+  std::string command;  // how the report was made, quoted in report.md
   long long db_frames = 0;
-  int sampled_clips = 4;      // clips with per-frame plots and pose pictures
-  int sampled_frames = 6;     // frames per pose picture
+  int sampled_clips = 4;   // clips with per-frame plots and pose pictures
+  int sampled_frames = 6;  // frames per pose picture
 };
 
 // `result` from evaluate_variants() with keep_clips set (the pose pictures

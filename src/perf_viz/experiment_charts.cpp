@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <numeric>
 
+#include "base/error.h"
 #include "viz/bar_chart.h"
 #include "viz/figure_strip.h"
 #include "viz/line_chart.h"
-#include "base/error.h"
 
 namespace troupe::perf_viz {
 

@@ -82,8 +82,10 @@ Axis log_axis(double lo, double hi, int target) {
     if (step != 1 || k >= d1) continue;
     for (int m = 2; m <= 9; ++m) {
       const double at = k + std::log10(m);
-      if (fine && (m == 2 || m == 5)) a.major.push_back({at, format_power(m, static_cast<int>(k))});
-      else if (d1 - d0 <= 10) a.minor.push_back(at);
+      if (fine && (m == 2 || m == 5))
+        a.major.push_back({at, format_power(m, static_cast<int>(k))});
+      else if (d1 - d0 <= 10)
+        a.minor.push_back(at);
     }
   }
   return a;

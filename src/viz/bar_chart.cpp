@@ -129,8 +129,8 @@ BarLayout bar_layout(cairo_t* cr, const BarChart& c, double legend_w, double w, 
     // A slanted first label reaches left of its category by about its length × cos 45°.
     if (b.labels.angle > 0 && b.labels.angle < kPi / 2) {
       set_font(cr, {b.labels.size});
-      left_extra = std::min(0.3 * w, st.pad + text_width(cr, b.labels.text.front()) * std::cos(b.labels.angle) -
-                                         gw / 2);
+      left_extra =
+          std::min(0.3 * w, st.pad + text_width(cr, b.labels.text.front()) * std::cos(b.labels.angle) - gw / 2);
     }
     f.plot.y1 = h - st.pad - b.labels.height - st.tick_len - 2 * st.s;
   }
@@ -143,9 +143,10 @@ void draw_category_labels(cairo_t* cr, const BarLayout& b, const Style& st) {
   const double y = b.frame.plot.y1 + st.tick_len;
   for (std::size_t i = 0; i < b.labels.text.size(); i += b.labels.stride) {
     const double x = b.frame.plot.x0 + b.group_w() * (static_cast<double>(i) + 0.5);
-    if (b.labels.angle == 0) draw_text(cr, b.labels.text[i], x, y + 2 * st.s, 0.5, 0);
-    else draw_text(cr, b.labels.text[i], x, y + 0.4 * line_height(cr) * std::cos(b.labels.angle), 1, 0.5,
-                   -b.labels.angle);
+    if (b.labels.angle == 0)
+      draw_text(cr, b.labels.text[i], x, y + 2 * st.s, 0.5, 0);
+    else
+      draw_text(cr, b.labels.text[i], x, y + 0.4 * line_height(cr) * std::cos(b.labels.angle), 1, 0.5, -b.labels.angle);
   }
 }
 

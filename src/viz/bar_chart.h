@@ -17,7 +17,7 @@ namespace troupe::viz {
 
 struct BarSeries {
   std::string name;
-  std::vector<double> values;   // one value per category; non-finite values leave a gap
+  std::vector<double> values;  // one value per category; non-finite values leave a gap
 };
 
 struct BarChart {

@@ -53,8 +53,7 @@ std::string Canvas::png() const {
 void Canvas::check(const char* what) const {
   cairo_status_t st = cairo_surface_status(surface_.get());
   if (st == CAIRO_STATUS_SUCCESS) st = cairo_status(cr_.get());
-  if (st != CAIRO_STATUS_SUCCESS)
-    throw base::Error(std::string("cannot ") + what + ": " + cairo_status_to_string(st));
+  if (st != CAIRO_STATUS_SUCCESS) throw base::Error(std::string("cannot ") + what + ": " + cairo_status_to_string(st));
 }
 
 void free_caches() {

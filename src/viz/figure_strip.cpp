@@ -18,8 +18,8 @@ constexpr base::Rgb kGround{0xC8, 0xC8, 0xC8};
 constexpr base::Rgb kSeparator{0xEE, 0xEE, 0xEE};
 
 std::string figure_name(std::size_t panel, const std::string& label, std::size_t figure) {
-  return "figure strip panel " + std::to_string(panel + 1) +
-         (label.empty() ? "" : " ('" + printable(label) + "')") + " figure " + std::to_string(figure);
+  return "figure strip panel " + std::to_string(panel + 1) + (label.empty() ? "" : " ('" + printable(label) + "')") +
+         " figure " + std::to_string(figure);
 }
 
 void check_strip(const FigureStrip& s) {

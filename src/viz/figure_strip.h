@@ -19,7 +19,7 @@ namespace troupe::viz {
 // One panel: figures drawn overlaid; figure 0 in grey ("truth"), figure k >= 1
 // in series_colour(k - 1).
 struct FigurePanel {
-  std::string label;            // printed under the panel
+  std::string label;  // printed under the panel
   std::vector<StickFigure> figures;
 };
 
@@ -31,7 +31,7 @@ struct FigureStrip {
   std::string title;
   std::vector<std::string> legend;  // names of figure 0, 1, ... (e.g. "ground truth", "kcca")
   std::vector<FigurePanel> panels;
-  View view = View::front;          // front: x right, y up; side: z right, y up
+  View view = View::front;  // front: x right, y up; side: z right, y up
 };
 
 // PNG bytes of the strip: panel_width × panels wide (at most 32000 pixels),
@@ -39,7 +39,6 @@ struct FigureStrip {
 std::string render_figure_strip_png(const FigureStrip& strip, int panel_width = 220, int height = 420);
 
 // The same, written to `path` atomically (base::write_file_atomic).
-void write_figure_strip_png(const FigureStrip& strip, const std::string& path, int panel_width = 220,
-                            int height = 420);
+void write_figure_strip_png(const FigureStrip& strip, const std::string& path, int panel_width = 220, int height = 420);
 
 }  // namespace troupe::viz

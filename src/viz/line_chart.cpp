@@ -32,8 +32,10 @@ std::vector<Run> series_runs(const Series& s, bool log_x, bool log_y) {
   std::vector<Run> runs(1);
   for (std::size_t i = 0; i < s.x.size(); ++i) {
     const auto x = axis_value(s.x[i], log_x), y = axis_value(s.y[i], log_y);
-    if (x && y) runs.back().push_back({*x, *y});
-    else if (!runs.back().empty()) runs.emplace_back();
+    if (x && y)
+      runs.back().push_back({*x, *y});
+    else if (!runs.back().empty())
+      runs.emplace_back();
   }
   if (runs.back().empty()) runs.pop_back();
   return runs;

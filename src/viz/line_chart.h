@@ -19,8 +19,8 @@ namespace troupe::viz {
 
 // A line chart series: points (x[i], y[i]) joined in the order given.
 struct Series {
-  std::string name;             // legend entry; no legend when every name is empty
-  std::vector<double> x, y;     // x.size() == y.size()
+  std::string name;          // legend entry; no legend when every name is empty
+  std::vector<double> x, y;  // x.size() == y.size()
 };
 
 struct LineChart {

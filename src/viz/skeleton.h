@@ -24,7 +24,7 @@ enum class View { front, side };
 // parent joint (-1 for the root). Bones join each joint to its parent.
 struct StickFigure {
   std::vector<motion::Vec3> joints;
-  std::vector<int> parents;     // parents.size() == joints.size()
+  std::vector<int> parents;  // parents.size() == joints.size()
 };
 
 // Throws base::Error ("<name>: …") when the parent list is not one index in

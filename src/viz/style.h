@@ -24,9 +24,9 @@ base::Rgb series_colour(std::size_t i);
 base::Rgb truth_colour();
 
 // The fixed colours of a chart.
-inline constexpr base::Rgb kWhite{0xFF, 0xFF, 0xFF};         // background
+inline constexpr base::Rgb kWhite{0xFF, 0xFF, 0xFF};  // background
 inline constexpr base::Rgb kText{0x22, 0x22, 0x22};
-inline constexpr base::Rgb kAxis{0x55, 0x55, 0x55};          // plot border, ticks, zero line
+inline constexpr base::Rgb kAxis{0x55, 0x55, 0x55};  // plot border, ticks, zero line
 inline constexpr base::Rgb kGrid{0xE6, 0xE6, 0xE6};
 inline constexpr base::Rgb kLegendBorder{0xCC, 0xCC, 0xCC};
 

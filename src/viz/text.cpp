@@ -57,8 +57,10 @@ std::string fit_text(cairo_t* cr, const std::string& s, double max_w) {
   std::size_t lo = 0, hi = cuts.size();  // the answer keeps cuts[k] bytes for some k in [lo, hi)
   while (hi - lo > 1) {
     const std::size_t mid = (lo + hi) / 2;
-    if (text_width(cr, t.substr(0, cuts[mid]) + kEllipsis) <= max_w) lo = mid;
-    else hi = mid;
+    if (text_width(cr, t.substr(0, cuts[mid]) + kEllipsis) <= max_w)
+      lo = mid;
+    else
+      hi = mid;
   }
   return t.substr(0, cuts.empty() ? 0 : cuts[lo]) + kEllipsis;
 }

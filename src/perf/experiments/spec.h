@@ -13,19 +13,19 @@
 #include <cstddef>
 #include <functional>
 #include <map>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "motion/clip.h"
 #include "perf/evaluation.h"
-#include "perf/names.h"
 #include "perf/experiments/chart.h"
 #include "perf/experiments/context.h"
 #include "perf/experiments/table.h"
 #include "perf/features.h"
 #include "perf/motion_database.h"
+#include "perf/names.h"
 
 namespace troupe::perf::experiments {
 

@@ -135,12 +135,14 @@ void charts(const Context& ctx, Outcome& o) {
   times.series = {{"k-NN, k = 8", "db_frames", "knn_k8_ms_median"},
                   {"k-NN, k = 16", "db_frames", "knn_k16_ms_median"},
                   {"exact scan, k = 8", "db_frames", "scan_k8_ms_median"},
-                  {"whole pipeline per frame (" + std::string(perf::to_string(ctx.pipeline.method)) + ")", "db_frames", "ms_median"}};
+                  {"whole pipeline per frame (" + std::string(perf::to_string(ctx.pipeline.method)) + ")", "db_frames",
+                   "ms_median"}};
   add_chart(o, std::move(times));
   Chart acc;
   acc.kind = Chart::Kind::line;
   acc.file = "db-size_accuracy.png";
-  acc.title = fmt::format("Database length vs accuracy ({}, {} test frames)", perf::to_string(ctx.pipeline.method), o.test_frames);
+  acc.title = fmt::format("Database length vs accuracy ({}, {} test frames)", perf::to_string(ctx.pipeline.method),
+                          o.test_frames);
   acc.x_label = "database frames";
   acc.y_label = "mean joint angle error (°)";
   acc.log_x = acc.points = true;
@@ -178,8 +180,8 @@ std::string finding(const Context& ctx, const Outcome& o) {
       " The whole pipeline ({}) takes a median {:.3f} ms per frame with the largest database ({:.0f} frames per "
       "second; "
       "the thesis ran at about 80). Joint angle error: {} with {} frames, {} with {} ({}).",
-      perf::to_string(ctx.pipeline.method), ms_frame, ms_frame > 0 ? 1000.0 / ms_frame : 0.0, deg(t.real(lo, "mjae_deg")), frames(lo),
-      deg(t.real(hi, "mjae_deg")), frames(hi),
+      perf::to_string(ctx.pipeline.method), ms_frame, ms_frame > 0 ? 1000.0 / ms_frame : 0.0,
+      deg(t.real(lo, "mjae_deg")), frames(lo), deg(t.real(hi, "mjae_deg")), frames(hi),
       t.real(hi, "mjae_deg") < t.real(lo, "mjae_deg") ? "the larger database is more accurate"
                                                       : "the larger database is not more accurate");
   return f;

@@ -89,9 +89,9 @@ std::string finding(const Context& ctx, const Outcome& o) {
       "on "
       "{} held-out clips, {} test frames): the best is {} at {} mean joint angle error ({}), the worst {} at {}; "
       "ranking: {}.",
-      quick_note(ctx), perf::to_string(ctx.pipeline.method), t.field(0, "db_frames"), t.field(0, "db_clips"), o.test_clips,
-      o.test_frames, best.label, deg(err(best)), cm(t.real(best, "mpjpe_cm")), worst.label, deg(err(worst)),
-      ranking(t));
+      quick_note(ctx), perf::to_string(ctx.pipeline.method), t.field(0, "db_frames"), t.field(0, "db_clips"),
+      o.test_clips, o.test_frames, best.label, deg(err(best)), cm(t.real(best, "mpjpe_cm")), worst.label,
+      deg(err(worst)), ranking(t));
   const Row* pos = t.find("POS");
   const Row* ang = t.find("ANG");
   const Row* pa = t.find("POS+ANG");

@@ -120,7 +120,8 @@ void after_trial(const Context&, const TrialRun& run, Outcome& o) {
       double best = 1e300;
       for (const auto& c : set.clips)
         for (int g = 0; g < c.frame_count(); ++g)
-          best = std::min(best, perf::mean_angle_deg(ce.truth.pose(f).rotations.data(), c.pose(g).rotations.data(), below));
+          best = std::min(best,
+                          perf::mean_angle_deg(ce.truth.pose(f).rotations.data(), c.pose(g).rotations.data(), below));
       oracle += best;
       ++oracle_frames;
     }
