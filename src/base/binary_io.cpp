@@ -1,26 +1,13 @@
 #include "base/binary_io.h"
 
+#include "base/checksum.h"
 #include "base/error.h"
 
 namespace troupe::base {
 
-namespace {
-
-// 64-bit FNV-1a: the hash of sealed blobs (see binary_io.h for why not checksum64).
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-}  // namespace
-
 void BinaryWriter::put_sealed(std::string_view payload) {
   put(static_cast<std::uint64_t>(payload.size()));
-  put(fnv1a64(payload));
+  put(checksum64(payload.data(), payload.size()));
   put_bytes(payload);
 }
 
@@ -36,7 +23,7 @@ std::string_view BinaryReader::get_sealed() {
   const auto hash = get<std::uint64_t>();
   const std::string_view payload = rest();
   pos_ = bytes_.size();
-  if (payload.size() != size || fnv1a64(payload) != hash)
+  if (payload.size() != size || checksum64(payload.data(), payload.size()) != hash)
     throw Error(context_ + ": serialized data is corrupt (size or checksum)");
   return payload;
 }

@@ -3,11 +3,8 @@
 // back where they were written), and read back with bounds checks.
 //
 // A sealed blob (put_sealed / get_sealed) is the payload's size (uint64), its
-// 64-bit FNV-1a hash (uint64), then the payload: the framing of the k-NN
-// indexes inside a motion database. FNV-1a is not checksum64 (checksum.h):
-// the k-NN format used it before checksum64 existed, and a sealed blob keeps
-// it so that database files keep their bytes. Everything else hashes with
-// checksum64.
+// checksum64 (checksum.h, uint64), then the payload: the framing of the k-NN
+// indexes inside a motion database.
 #pragma once
 
 #include <cstddef>
@@ -32,7 +29,7 @@ class BinaryWriter {
     bytes_.append(reinterpret_cast<const char*>(p), count * sizeof(T));
   }
   void put_bytes(std::string_view b) { bytes_.append(b); }
-  // size (uint64), FNV-1a hash (uint64), payload.
+  // size (uint64), checksum64 (uint64), payload.
   void put_sealed(std::string_view payload);
 
   const std::string& bytes() const { return bytes_; }
@@ -64,7 +61,7 @@ class BinaryReader {
   }
   // The next `size` bytes (a view into the reader's bytes).
   std::string_view get_bytes(std::size_t size);
-  // The rest of the bytes after a size and FNV-1a hash that must match it
+  // The rest of the bytes after a size and checksum64 that must match it
   // (put_sealed); throws "<context>: serialized data is corrupt (size or
   // checksum)" when they do not. Consumes everything.
   std::string_view get_sealed();

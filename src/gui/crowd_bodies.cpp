@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "base/checksum.h"
 #include "base/error.h"
 #include "crowd/full_body.h"
 #include "motion/fk.h"
@@ -12,12 +13,9 @@ namespace troupe::gui {
 CrowdBodies::CrowdBodies(std::string data_dir) : clips_(std::move(data_dir)) {}
 
 std::uint64_t CrowdBodies::key_of(const crowd::Character& c) {
-  // FNV-1a over what the synthesis reads.
-  std::uint64_t h = 1469598103934665603ull;
-  const auto mix = [&](const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
-  };
+  // checksum64 over what the synthesis reads, each field seeded with the hash so far.
+  std::uint64_t h = 0;
+  const auto mix = [&](const void* p, std::size_t n) { h = base::checksum64(p, n, h); };
   mix(c.path.data(), c.path.size() * sizeof(c.path[0]));
   mix(c.time.data(), c.time.size() * sizeof(double));
   mix(c.clip.data(), c.clip.size());

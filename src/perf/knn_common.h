@@ -46,7 +46,7 @@ inline void check_points(std::string_view who, const float* points, std::int64_t
 
 // Serialised form of every back-end but the scan: an 8-byte magic, n and
 // dim (int64), then the payload sealed (base/binary_io.h: its size and
-// FNV-1a hash, then the bytes). unseal() returns the payload and throws
+// checksum, then the bytes). unseal() returns the payload and throws
 // base::Error when the magic, sizes or hash do not match.
 std::string seal(const char (&magic)[9], std::int64_t n, int dim, std::string_view payload);
 std::string_view unseal(std::string_view bytes, const char (&magic)[9], std::int64_t n, int dim, std::string_view who);

@@ -28,7 +28,9 @@
 
 namespace troupe::perf {
 
-inline constexpr std::uint32_t kDatabaseVersion = 2;
+// The file format's version; a file of another version is refused with a hint to rebuild it.
+// 3: the k-NN index blobs are sealed with base::checksum64 (version 2 used FNV-1a).
+inline constexpr std::uint32_t kDatabaseVersion = 3;
 
 struct DatabaseClip {
   std::string name;        // file name (with "(mirrored)" for mirrored copies)
