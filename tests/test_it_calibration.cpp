@@ -54,14 +54,14 @@ CalibrationErrors calibrate_and_measure(const perf::PerformerOptions& po) {
   int count = 0;
   std::vector<perf::SensorSample> out(joints.size());
   for (int f = 0; f < po.calibration_frames; ++f) {
-    perf::apply_calibration(cal, synth.stream.frame(f), static_cast<int>(joints.size()), out.data());
+    EXPECT_TRUE(perf::apply_calibration(cal, synth.stream.frame(f), out));
     const auto g = motion::forward_kinematics(synth.truth.skeleton, synth.truth.pose(f));
     for (std::size_t i = 0; i < joints.size(); ++i)
       e.hold_cm =
           std::max(e.hold_cm, motion::distance(out[i].position, g[static_cast<std::size_t>(joints[i])].translation));
   }
   for (int f = po.calibration_frames; f < synth.stream.frame_count(); ++f) {
-    perf::apply_calibration(cal, synth.stream.frame(f), static_cast<int>(joints.size()), out.data());
+    EXPECT_TRUE(perf::apply_calibration(cal, synth.stream.frame(f), out));
     const auto g = motion::forward_kinematics(synth.truth.skeleton, synth.truth.pose(f));
     const auto& tp = g[static_cast<std::size_t>(joints[0])];
     const perf::BodyFrame body_true = perf::body_frame(tp.translation, tp.rotation);

@@ -235,7 +235,7 @@ TEST(SensorSubsets, CalibrationWithoutThePelvis) {
     double worst_deg = 0, worst_cm = 0;
     const int frames = n > 1 ? synth.stream.frame_count() : po.calibration_frames;
     for (int f = 0; f < frames; ++f) {
-      perf::apply_calibration(cal, synth.stream.frame(f), n, out.data());
+      ASSERT_TRUE(perf::apply_calibration(cal, synth.stream.frame(f), out));
       const auto g = motion::forward_kinematics(synth.truth.skeleton, synth.truth.pose(f));
       for (int i = 0; i < n; ++i) {
         const auto& t = g[static_cast<std::size_t>(db.site_joints[static_cast<std::size_t>(i)])];

@@ -189,6 +189,32 @@ TEST(Pipeline, RefusesMismatchedInput) {
   EXPECT_THROW(perf::reconstruct(db, s, 1, {}), troupe::base::Error);
 }
 
+TEST(Pipeline, AFrameOfAnotherSensorCountIsRefusedAndChangesNothing) {
+  TROUPE_REQUIRE_DATA();
+  const auto& db = small_db();
+  const auto po = clean_performer();
+  const auto synth = perf::synthesize_performance(test_clip(), db.layout, db.calibration_pose, po);
+  const perf::Calibration cal = perf::calibrate_stream(db, synth.stream, po.calibration_frames);
+  perf::PerformancePipeline pipeline(db, cal, {});
+  const double dt = synth.stream.times[1] - synth.stream.times[0];
+  const int f = po.calibration_frames;
+  ASSERT_TRUE(pipeline.run(synth.stream.frame(f), dt).posed);
+  const std::vector<motion::Quat> before = pipeline.pose().rotations;
+  const auto frame = synth.stream.frame(f + 1);
+  const perf::FrameReport shorter = pipeline.run(frame.first(frame.size() - 1), dt);
+  EXPECT_TRUE(shorter.refused);
+  EXPECT_FALSE(shorter.posed);
+  std::vector<perf::SensorSample> longer(frame.begin(), frame.end());
+  longer.push_back(longer.back());
+  EXPECT_TRUE(pipeline.run(longer, dt).refused);
+  ASSERT_EQ(pipeline.pose().rotations.size(), before.size());
+  for (std::size_t j = 0; j < before.size(); ++j)
+    EXPECT_EQ(motion::geodesic_angle(pipeline.pose().rotations[j], before[j]), 0.0) << "joint " << j;
+  const perf::FrameReport next = pipeline.run(frame, dt);
+  EXPECT_FALSE(next.refused);
+  EXPECT_TRUE(next.posed);
+}
+
 TEST(Pipeline, NoAllocationPerFrameAfterWarmUp) {
   TROUPE_REQUIRE_DATA();
   expect_no_allocation_per_frame(small_db(), test_clip());

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "motion/quat.h"
@@ -53,7 +54,7 @@ TEST_P(SensorSmoothing, ConstantReadingsStayConstant) {
   const Transform still{troupe::motion::quat_from_axis_angle({0, 1, 0}, 0.7), {12.5, 90.0, -3.25}};
   for (int f = 0; f < 200; ++f) {
     Transform t[2] = {still, still};
-    s.apply(t, kDt, sensor_options(GetParam()));
+    ASSERT_TRUE(s.apply(t, kDt, sensor_options(GetParam())));
     for (const Transform& x : t) {
       EXPECT_NEAR(x.translation.x, 12.5, 1e-9);
       EXPECT_NEAR(x.translation.y, 90.0, 1e-9);
@@ -75,7 +76,7 @@ TEST_P(SensorSmoothing, ReducesTheJerkOfNoisyPositionsAndFollowsTheMotion) {
     truth.push_back(x);
     raw.push_back(x + noise(rng));
     Transform t{Quat::identity(), {raw.back(), 0, 0}};
-    s.apply(&t, kDt, sensor_options(GetParam()));
+    ASSERT_TRUE(s.apply({&t, 1}, kDt, sensor_options(GetParam())));
     out.push_back(t.translation.x);
   }
   // One Euro (defaults tuned for the evaluation's jitter) removes most of the
@@ -93,9 +94,20 @@ TEST_P(SensorSmoothing, DisabledPassesThrough) {
   o.enabled = false;
   for (int f = 0; f < 10; ++f) {
     Transform t{Quat::identity(), {static_cast<double>(f * f), 1, 2}};
-    s.apply(&t, kDt, o);
+    ASSERT_TRUE(s.apply({&t, 1}, kDt, o));
     EXPECT_EQ(t.translation.x, static_cast<double>(f * f));
   }
+}
+
+TEST_P(SensorSmoothing, RejectsAWrongSensorCountWithoutWriting) {
+  SensorSmoother s;
+  s.reset(2);
+  Transform three[3] = {};
+  three[0].translation = {1, 2, 3};
+  EXPECT_FALSE(s.apply(three, kDt, sensor_options(GetParam())));
+  EXPECT_EQ(three[0].translation.x, 1.0);
+  Transform none[1] = {};
+  EXPECT_FALSE(s.apply(std::span<Transform>(none, 0), kDt, sensor_options(GetParam())));
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, SensorSmoothing,
@@ -120,7 +132,7 @@ TEST(PoseSmoothing, ConstantPoseIsAFixedPointAndTheFirstFramePasses) {
                      troupe::motion::quat_from_axis_angle({0, 0, 1}, -1.2)};
   for (int f = 0; f < 50; ++f) {
     Quat r[3] = {q[0], q[1], q[2]};
-    ASSERT_TRUE(s.apply(r, 3, kDt, {}));
+    ASSERT_TRUE(s.apply(r, kDt, {}));
     for (int j = 0; j < 3; ++j) EXPECT_LT(troupe::motion::geodesic_angle(r[j], q[j]), 1e-7) << "frame " << f;
   }
 }
@@ -134,7 +146,7 @@ TEST(PoseSmoothing, RemovesSmallStepsAndFollowsFastTurns) {
     const double a = 0.2 + ((f % 2) ? 0.5 : -0.5) * 3.14159265358979 / 180;
     raw.push_back(a);
     Quat r = troupe::motion::quat_from_axis_angle({0, 1, 0}, a);
-    ASSERT_TRUE(s.apply(&r, 1, kDt, {}));
+    ASSERT_TRUE(s.apply({&r, 1}, kDt, {}));
     out.push_back(2 * std::atan2(r.y, r.w));
   }
   EXPECT_LT(mean_jerk(out), 0.3 * mean_jerk(raw));
@@ -144,7 +156,7 @@ TEST(PoseSmoothing, RemovesSmallStepsAndFollowsFastTurns) {
   for (int f = 0; f < 30; ++f) {
     const double a = 3.0 * f * kDt;
     Quat r = troupe::motion::quat_from_axis_angle({0, 1, 0}, a);
-    ASSERT_TRUE(s.apply(&r, 1, kDt, {}));
+    ASSERT_TRUE(s.apply({&r, 1}, kDt, {}));
     last_error = std::abs(2 * std::atan2(r.y, r.w) - a);
   }
   EXPECT_LT(last_error, 0.3);  // rad: under 0.1 s of lag at 3 rad/s
@@ -154,11 +166,12 @@ TEST(PoseSmoothing, RejectsAWrongJointCountAndHoldsNonFiniteJoints) {
   PoseSmoother s;
   s.reset(2);
   Quat r[2] = {Quat::identity(), Quat::identity()};
-  EXPECT_FALSE(s.apply(r, 3, kDt, {}));
-  EXPECT_FALSE(s.apply(r, 2, 0.0, {}));
-  ASSERT_TRUE(s.apply(r, 2, kDt, {}));
+  Quat three[3] = {Quat::identity(), Quat::identity(), Quat::identity()};
+  EXPECT_FALSE(s.apply(three, kDt, {}));
+  EXPECT_FALSE(s.apply(r, 0.0, {}));
+  ASSERT_TRUE(s.apply(r, kDt, {}));
   r[1] = Quat{std::nan(""), 0, 0, 0};
-  ASSERT_TRUE(s.apply(r, 2, kDt, {}));
+  ASSERT_TRUE(s.apply(r, kDt, {}));
   EXPECT_TRUE(troupe::motion::is_finite(r[1]));
   EXPECT_LT(troupe::motion::geodesic_angle(r[1], Quat::identity()), 1e-9);
 }

@@ -352,7 +352,7 @@ void PerfViewer::refresh() {
   pose_points(sk, result_.pose(frame_), globals_, result_joints_, result_sites_);
   if (has_truth()) pose_points(sk, input_.truth.pose(frame_), globals_, truth_joints_, truth_sites_);
   const int n = input_.stream.sensor_count();
-  perf::apply_calibration(calibration_, input_.stream.frame(hold_ + frame_), n, calibrated_.data());
+  if (!perf::apply_calibration(calibration_, input_.stream.frame(hold_ + frame_), calibrated_)) return;
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
     const perf::SensorSample& c = calibrated_[i];
     SensorFrame& out = sensors_[i];

@@ -110,20 +110,22 @@ Calibration calibrate(const SensorStream& stream, int first, int count, const st
   return cal;
 }
 
-void apply_calibration(const Calibration& cal, const SensorSample* in, int n, SensorSample* out) {
+bool apply_calibration(const Calibration& cal, std::span<const SensorSample> in, std::span<SensorSample> out) {
+  if (in.size() != out.size() || in.size() != cal.mount_rotation.size() || in.size() != cal.mount_offset.size())
+    return false;
   const Quat inv_heading = motion::conjugate(cal.heading);
   const double inv_scale = 1.0 / cal.scale;
-  for (int i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < in.size(); ++i) {
     if (!in[i].valid) {
       out[i] = in[i];
       continue;
     }
-    const auto ui = static_cast<std::size_t>(i);
-    const Quat q = motion::normalized(inv_heading * in[i].orientation * motion::conjugate(cal.mount_rotation[ui]));
+    const Quat q = motion::normalized(inv_heading * in[i].orientation * motion::conjugate(cal.mount_rotation[i]));
     const Vec3 p = motion::rotate(inv_heading, in[i].position - cal.translation) * inv_scale -
-                   motion::rotate(q, cal.mount_offset[ui]);
+                   motion::rotate(q, cal.mount_offset[i]);
     out[i] = {p, q, true};
   }
+  return true;
 }
 
 }  // namespace troupe::perf

@@ -18,6 +18,7 @@
 // (So T_p = R_θ⁻¹/s and b = −T_p·t − q_joint·m, T_q = R_θ⁻¹·(·)·M⁻¹ in eq. 3.1.)
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "motion/vec.h"
@@ -41,7 +42,8 @@ struct Calibration {
 Calibration calibrate(const SensorStream& stream, int first, int count, const std::vector<motion::Transform>& targets);
 
 // One frame of readings (#n) → character-space joint transforms (#n).
-// Invalid samples stay invalid (their values are not touched).
-void apply_calibration(const Calibration& calibration, const SensorSample* in, int n, SensorSample* out);
+// Invalid samples stay invalid (their values are not touched). Returns false
+// (writing nothing) when `in`, `out` and the calibration differ in #n.
+bool apply_calibration(const Calibration& calibration, std::span<const SensorSample> in, std::span<SensorSample> out);
 
 }  // namespace troupe::perf

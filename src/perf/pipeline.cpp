@@ -260,15 +260,18 @@ void PerformancePipeline::apply_ik() {
                targets_[static_cast<std::size_t>(pelvis_site_)].rotation);
 }
 
-FrameReport PerformancePipeline::run(const SensorSample* raw, double dt) {
+FrameReport PerformancePipeline::run(std::span<const SensorSample> raw, double dt) {
   FrameReport report;
+  if (!apply_calibration(calibration_, raw, calibrated_)) {
+    report.refused = true;
+    return report;  // another sensor count than the layout's: pose_ keeps the last output
+  }
   if (!(dt > 0) || !std::isfinite(dt)) dt = db_.frame_time;
-  apply_calibration(calibration_, raw, n_, calibrated_.data());
   if (!bridge_sensors(calibrated_.data(), report)) {
     report.holding = true;
     return report;  // pose_ keeps the last output
   }
-  smoother_.apply(targets_.data(), dt, options_.smoothing);
+  smoother_.apply(targets_, dt, options_.smoothing);
   tracker_.update(targets_.data(), dt, kinematics_.data());
   db_.space.query(kinematics_.data(), query_.data());
   db_.space.input(kinematics_.data(), x_.data());
@@ -281,7 +284,7 @@ FrameReport PerformancePipeline::run(const SensorSample* raw, double dt) {
      // smoothed already); else it is the model's and smoothed like the rest.
     const bool pinned = pelvis_site_ >= 0 && (options_.ik || options_.method == Method::ik);
     const Quat pelvis = pose_.rotations[static_cast<std::size_t>(pelvis_)];
-    pose_smoother_.apply(pose_.rotations.data(), J_, dt, options_.pose_smoothing);
+    pose_smoother_.apply(pose_.rotations, dt, options_.pose_smoothing);
     if (pinned) pose_.rotations[static_cast<std::size_t>(pelvis_)] = pelvis;
   }
   if (options_.ik || options_.method == Method::ik) apply_ik();

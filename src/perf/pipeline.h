@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,7 @@ struct PipelineOptions {
 
 struct FrameReport {
   bool posed = false;         // a pose was produced this frame (false: holding the previous one)
+  bool refused = false;       // the frame held another count of readings than the layout's #n: nothing was done
   bool holding = false;       // a sensor has been missing longer than bridge_frames
   int bridged = 0;            // sensors predicted this frame
   int neighbors = 0;          // training pairs of the local model
@@ -72,8 +74,9 @@ class PerformancePipeline {
 
   // One frame. `raw`: #n readings in the room frame, in layout order; `dt`:
   // seconds since the previous frame (≤ 0 or non-finite: the database's frame
-  // time). NaN or infinite readings count as missing.
-  FrameReport run(const SensorSample* raw, double dt);
+  // time). NaN or infinite readings count as missing. A frame of another
+  // size than #n is refused (FrameReport::refused) and changes nothing.
+  FrameReport run(std::span<const SensorSample> raw, double dt);
 
   // The current pose (#J local rotations and translations, cm).
   const motion::Pose& pose() const { return pose_; }

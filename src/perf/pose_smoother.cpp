@@ -20,17 +20,17 @@ void PoseSmoother::reset(int joint_count) {
   primed_ = false;
 }
 
-bool PoseSmoother::apply(motion::Quat* rotations, int joint_count, double dt, const PoseSmoothingOptions& o) {
-  if (joint_count != static_cast<int>(joints_.size()) || !(dt > 0) || !std::isfinite(dt)) return false;
+bool PoseSmoother::apply(std::span<motion::Quat> rotations, double dt, const PoseSmoothingOptions& o) {
+  if (rotations.size() != joints_.size() || !(dt > 0) || !std::isfinite(dt)) return false;
   if (!o.enabled) return true;
   if (!primed_) {
-    for (int j = 0; j < joint_count; ++j) joints_[static_cast<std::size_t>(j)] = {rotations[j], 0};
+    for (std::size_t j = 0; j < rotations.size(); ++j) joints_[j] = {rotations[j], 0};
     primed_ = true;
     return true;
   }
   const double a_d = low_pass_alpha(o.derivative_cutoff_hz, dt);
-  for (int j = 0; j < joint_count; ++j) {
-    Joint& s = joints_[static_cast<std::size_t>(j)];
+  for (std::size_t j = 0; j < rotations.size(); ++j) {
+    Joint& s = joints_[j];
     if (!motion::is_finite(rotations[j])) {  // a missing joint: hold
       rotations[j] = s.q;
       continue;

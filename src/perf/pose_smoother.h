@@ -19,6 +19,7 @@
 // is sized by reset(); apply() does not allocate.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "motion/quat.h"
@@ -37,8 +38,9 @@ class PoseSmoother {
   // Forgets the history, sizes the state for #J joints (allocates).
   void reset(int joint_count);
   // In place: #J unit quaternions; dt seconds (> 0). Returns false (writing
-  // nothing) when joint_count differs from reset()'s or dt is not positive.
-  bool apply(motion::Quat* rotations, int joint_count, double dt, const PoseSmoothingOptions& options);
+  // nothing) when rotations.size() differs from reset()'s #J or dt is not
+  // positive.
+  bool apply(std::span<motion::Quat> rotations, double dt, const PoseSmoothingOptions& options);
 
  private:
   struct Joint {

@@ -64,15 +64,17 @@ void SensorSmoother::reset(int sensors) {
   for (auto& s : sensors_) s = {};
 }
 
-void SensorSmoother::apply(motion::Transform* sensors, double dt, const SmoothingOptions& o) {
-  if (!o.enabled || !(dt > 0)) return;
-  for (int i = 0; i < n_; ++i) {
-    Sensor& s = sensors_[static_cast<std::size_t>(i)];
+bool SensorSmoother::apply(std::span<motion::Transform> sensors, double dt, const SmoothingOptions& o) {
+  if (sensors.size() != static_cast<std::size_t>(n_)) return false;
+  if (!o.enabled || !(dt > 0)) return true;
+  for (std::size_t i = 0; i < sensors.size(); ++i) {
+    Sensor& s = sensors_[i];
     if (o.method == SmoothingMethod::kalman)
       apply_kalman(s, sensors[i], dt, o);
     else
       apply_one_euro(s, sensors[i], dt, o);
   }
+  return true;
 }
 
 void SensorSmoother::apply_kalman(Sensor& s, motion::Transform& t, double dt, const SmoothingOptions& o) {

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <string>
 
 #include "motion/vec.h"
@@ -50,8 +51,10 @@ bool parse_smoothing_method(const std::string& text, SmoothingMethod& out);
 class SensorSmoother {
  public:
   void reset(int sensors);
-  // In place: #n transforms (position cm, orientation); dt seconds.
-  void apply(motion::Transform* sensors, double dt, const SmoothingOptions& options);
+  // In place: #n transforms (position cm, orientation); dt seconds. Returns
+  // false (writing nothing) when sensors.size() differs from reset()'s #n;
+  // with smoothing off or dt not positive the transforms pass unchanged.
+  bool apply(std::span<motion::Transform> sensors, double dt, const SmoothingOptions& options);
 
  private:
   // Constant-acceleration Kalman state of one quantity (3 axes) with the

@@ -171,7 +171,7 @@ std::string sensor_csv(const SensorStream& s) {
   std::string out = std::string(kHeader) + "\n";
   char buf[256];
   for (int f = 0; f < s.frame_count(); ++f) {
-    const SensorSample* row = s.frame(f);
+    const std::span<const SensorSample> row = s.frame(f);
     for (int i = 0; i < s.sensor_count(); ++i) {
       const auto& x = row[i];
       std::snprintf(buf, sizeof buf, "%.6f,%s,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f,%.7f,%d\n",

@@ -12,6 +12,7 @@
 // must list every sensor named in the first frame, once.
 #pragma once
 
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,8 +34,13 @@ struct SensorStream {
 
   int sensor_count() const { return static_cast<int>(names.size()); }
   int frame_count() const { return static_cast<int>(times.size()); }
-  const SensorSample* frame(int f) const { return samples.data() + static_cast<std::size_t>(f) * names.size(); }
-  SensorSample* frame(int f) { return samples.data() + static_cast<std::size_t>(f) * names.size(); }
+  // Frame f's #n samples, in layout order.
+  std::span<const SensorSample> frame(int f) const {
+    return std::span(samples).subspan(static_cast<std::size_t>(f) * names.size(), names.size());
+  }
+  std::span<SensorSample> frame(int f) {
+    return std::span(samples).subspan(static_cast<std::size_t>(f) * names.size(), names.size());
+  }
   // Index of a sensor by name, or −1.
   int find(std::string_view name) const;
 };

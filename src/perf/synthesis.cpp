@@ -79,7 +79,7 @@ SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const Se
     out.stream.times[static_cast<std::size_t>(f)] = t;
     fk.pose = out.truth.pose(std::max(0, f - o.latency_frames));
     if (!fk.Run()) throw base::Error("synthesis: frame " + std::to_string(f) + " of the clip is not finite");
-    SensorSample* row = out.stream.frame(f);
+    const std::span<SensorSample> row = out.stream.frame(f);
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       const motion::Transform& g = globals[static_cast<std::size_t>(joints[ui])];
