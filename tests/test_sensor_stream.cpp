@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "base/error.h"
 #include "motion/skeleton.h"
@@ -99,6 +101,29 @@ TEST(SensorLayout, DefaultSubsetsAndJson) {
   } catch (const troupe::base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("Hand_L (sensor hand_l)"), std::string::npos) << e.what();
   }
+}
+
+TEST(SensorLayout, ErrorsNameTheLineOfTheSensor) {
+  const auto error = [](const std::string& text) -> std::pair<long, std::string> {
+    try {
+      perf::parse_layout_json(text, "rig.json");
+    } catch (const troupe::base::ParseError& e) {
+      return {e.line(), e.what()};
+    }
+    return {-1, "no error"};
+  };
+  const std::string head = "{\n  \"sensors\": [\n    {\"name\": \"pelvis\", \"joint\": \"Hips\"},\n";
+  // Line 4: the second sensor.
+  EXPECT_EQ(error(head + "    {\"name\": \"hand\", \"joint\": \"Hand_L\", \"offset\": [1, 2]}\n  ]\n}\n"),
+            (std::pair<long, std::string>{4, "rig.json:4: sensor 2: expected \"offset\" as [x, y, z]"}));
+  EXPECT_EQ(error(head + "    {\"name\": \"pelvis\", \"joint\": \"Head\"}\n  ]\n}\n").first, 4);
+  const auto rotation =
+      error(head + "    {\"name\": \"h\", \"joint\": \"Head\",\n     \"rotation\": [2, 0, 0, 0]}\n  ]\n}\n");
+  EXPECT_EQ(rotation.first, 5) << rotation.second;
+  EXPECT_NE(rotation.second.find("unit quaternion"), std::string::npos) << rotation.second;
+  EXPECT_EQ(
+      error(head + "    7\n  ]\n}\n"),
+      (std::pair<long, std::string>{4, "rig.json:4: sensor 2: expected an object with string \"name\" and \"joint\""}));
 }
 
 TEST(SensorLayout, PelvisJointIsTheFirstBranchingJointFromTheRoot) {

@@ -1,5 +1,4 @@
 #include "perf/sensor_layout.h"
-#include "base/json_read.h"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -7,6 +6,7 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
+#include "base/json_read.h"
 
 namespace troupe::perf {
 
@@ -90,42 +90,47 @@ SensorLayout default_layout() {
 namespace {
 SensorLayout parse_layout(std::string_view text, const std::string& name) {
   const nlohmann::json j = base::parse_json_strict(text, name);
+  // An error at a JSON location ("sensors[2].offset") names its line.
+  const auto fail = [&](const std::string& where, const std::string& what) {
+    return base::ParseError(name, base::json_line_of(text, where), what);
+  };
   if (!j.is_object() || !j.contains("sensors") || !j["sensors"].is_array())
-    throw base::ParseError(name, 0, "expected an object with a \"sensors\" array");
+    throw fail("", "expected an object with a \"sensors\" array");
   const auto& arr = j["sensors"];
   if (arr.empty() || arr.size() > static_cast<std::size_t>(kMaxSensors))
-    throw base::ParseError(
-        name, 0, "expected 1 to " + std::to_string(kMaxSensors) + " sensors, got " + std::to_string(arr.size()));
+    throw fail("sensors",
+               "expected 1 to " + std::to_string(kMaxSensors) + " sensors, got " + std::to_string(arr.size()));
   SensorLayout l;
   std::set<std::string> seen;
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const auto& s = arr[i];
+    const std::string at = "sensors[" + std::to_string(i) + "]";
     const std::string where = "sensor " + std::to_string(i + 1);
     if (!s.is_object() || !s.contains("name") || !s["name"].is_string() || !s.contains("joint") ||
         !s["joint"].is_string())
-      throw base::ParseError(name, 0, where + ": expected an object with string \"name\" and \"joint\"");
+      throw fail(at, where + ": expected an object with string \"name\" and \"joint\"");
     SensorSite site;
     site.name = s["name"].get<std::string>();
     site.joint = s["joint"].get<std::string>();
     if (!seen.insert(site.name).second)
-      throw base::ParseError(name, 0, where + ": sensor name '" + site.name + "' appears twice");
+      throw fail(at + ".name", where + ": sensor name '" + site.name + "' appears twice");
     if (s.contains("offset")) {
       const auto& o = s["offset"];
       if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() || !o[2].is_number())
-        throw base::ParseError(name, 0, where + ": expected \"offset\" as [x, y, z]");
+        throw fail(at + ".offset", where + ": expected \"offset\" as [x, y, z]");
       site.offset = {o[0].get<double>(), o[1].get<double>(), o[2].get<double>()};
       for (int k = 0; k < 3; ++k)
         if (!(std::fabs(site.offset[k]) <= 1e4))
-          throw base::ParseError(name, 0, where + ": \"offset\" must be within ±10000 (cm) on each axis");
+          throw fail(at + ".offset", where + ": \"offset\" must be within ±10000 (cm) on each axis");
     }
     if (s.contains("rotation")) {
       const auto& r = s["rotation"];
       if (!r.is_array() || r.size() != 4 || !r[0].is_number() || !r[1].is_number() || !r[2].is_number() ||
           !r[3].is_number())
-        throw base::ParseError(name, 0, where + ": expected \"rotation\" as a quaternion [w, x, y, z]");
+        throw fail(at + ".rotation", where + ": expected \"rotation\" as a quaternion [w, x, y, z]");
       const motion::Quat q{r[0].get<double>(), r[1].get<double>(), r[2].get<double>(), r[3].get<double>()};
       if (!(std::fabs(motion::norm(q) - 1.0) < 1e-3))
-        throw base::ParseError(name, 0, where + ": \"rotation\" must be a unit quaternion");
+        throw fail(at + ".rotation", where + ": \"rotation\" must be a unit quaternion");
       site.rotation = motion::normalized(q);
     }
     l.sites.push_back(std::move(site));
