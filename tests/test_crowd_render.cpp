@@ -398,6 +398,9 @@ TEST(CrowdRender, BadOptionsAndScenes) {
   o = {};
   o.radius = -1;
   EXPECT_NE(message(o, s).find("collision radius must be a positive number"), std::string::npos);
+  o.radius = 1e300;
+  EXPECT_EQ(message(o, s),
+            "crowd render: the collision radius must be a positive number of metres up to 10, got 1e+300");
   Scene far = s;
   far.characters[0].path[3] = {5e9, 0};
   EXPECT_NE(message({}, far).find("reaches beyond ±1e9"), std::string::npos) << message({}, far);

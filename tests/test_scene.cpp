@@ -147,6 +147,10 @@ TEST(SceneValidate, RejectsEachBadCaseNamingIt) {
        "character 0 (id 1): path point 1 is not finite (nan, 0)", "characters[0].path[1]"},
       {"infinite y", [&](Scene& s) { s.characters[1].path[0].y = -inf; },
        "character 1 (id 2): path point 0 is not finite (0, -inf)", "characters[1].path[0]"},
+      {"x beyond the bound", [&](Scene& s) { s.characters[0].path[1].x = 2e9; },
+       "character 0 (id 1): path point 1 reaches beyond ±1e9 m (2e+09, 0)", "characters[0].path[1]"},
+      {"time beyond the bound", [&](Scene& s) { s.characters[0].time[2] = 1e300; },
+       "character 0 (id 1): time of point 2 reaches beyond ±1e9 s (1e+300)", "characters[0].time[2]"},
       {"nan heading", [&](Scene& s) { s.characters[1].heading_offset_deg = nan; },
        "character 1 (id 2): heading_offset_deg is not finite (nan)", "characters[1].heading_offset_deg"},
       {"duplicate id", [](Scene& s) { s.characters[1].id = 1; }, "character 1 (id 1): id already used by character 0",
@@ -177,6 +181,8 @@ TEST(SceneValidate, RejectsEachBadCaseNamingIt) {
        "obstacle 0: 2 vertices, expected at least 3", "obstacles[0].polygon"},
       {"obstacle nan vertex", [&](Scene& s) { s.obstacles[0].polygon[2].y = nan; },
        "obstacle 0: vertex 2 is not finite (5.5, nan)", "obstacles[0].polygon[2]"},
+      {"obstacle vertex beyond the bound", [&](Scene& s) { s.obstacles[0].polygon[1].y = -1e12; },
+       "obstacle 0: vertex 1 reaches beyond ±1e9 m (6, -1e+12)", "obstacles[0].polygon[1]"},
   };
   for (const Case& c : cases) {
     Scene s = small_scene();
@@ -265,11 +271,18 @@ TEST(SceneJson, TrickyDoublesReadBackBitIdentical) {
   Character& c = s.characters[0];
   c.path.clear();
   c.time.clear();
-  double t = -1e300;
+  // Coordinates and times are bounded (±kMaxSceneExtent): a value beyond it
+  // is scaled down into the bound there, and every value is also written
+  // whole as a temporal coefficient, which is not bounded.
+  double t = -kMaxSceneExtent;
   for (double v : tricky) {
-    c.path.push_back({v, -v});
+    const double x = std::abs(v) <= kMaxSceneExtent ? v : v * 1e-300;
+    c.path.push_back({x, -x});
     c.time.push_back(t);
-    t = t < 0 ? t / 1e10 + 1 : t * 3 + 0.1;  // strictly increasing, through many magnitudes
+    t = t < 0 ? t / 1e10 + 1 : t * 1.8 + 0.1;  // strictly increasing, through many magnitudes
+    TemporalInteraction g = s.temporal[0];
+    g.g = v;
+    s.temporal.push_back(g);
   }
   c.heading_offset_deg = -0.0;
   s.fps = 29.97;
@@ -298,7 +311,7 @@ TEST(SceneJson, RandomBitPatternsReadBackBitIdentical) {
       double v[2];
       for (double& x : v) {
         do x = std::bit_cast<double>(rng());
-        while (!std::isfinite(x));
+        while (!(std::isfinite(x) && std::abs(x) <= kMaxSceneExtent));
       }
       c.path.push_back({v[0], v[1]});
       t += 1.0 / 30.0 + static_cast<double>(rng() % 1000) * 1e-9;

@@ -9,9 +9,11 @@
 #include <optional>
 #include <string>
 
+#include "app/cli_checks.h"
 #include "app/commands.h"
 #include "base/error.h"
 #include "base/text.h"
+#include "crowd/edit_ops.h"
 #include "crowd/scene_json.h"
 #include "crowd_viz/render.h"
 #include "viz/canvas.h"
@@ -98,7 +100,9 @@ void register_crowd_render(CLI::App& crowd) {
   cmd->add_option("--before", o->before, "Scene drawn in light grey underneath (e.g. the scene before an edit)");
   cmd->add_flag("--collisions", o->render.collisions,
                 "Mark pairs of characters closer than --radius in the same frame (top view)");
-  cmd->add_option("--radius", o->render.radius, "Collision radius, metres (positive)")->capture_default_str();
+  cmd->add_option("--radius", o->render.radius, "Collision radius, metres")
+      ->capture_default_str()
+      ->check(above(0, crowd::kMaxCollisionRadius, "a radius in metres"));
   cmd->add_option("--size", o->size, "Image size WxH, pixels (each 100..8000)")->capture_default_str();
   cmd->add_option("--title", o->render.title, "Title (default: the scene's file name and source)");
   cmd->add_flag("--json", o->json, "Print a JSON summary");

@@ -23,6 +23,14 @@ std::string pt(Vec2 p) { return "(" + num(p.x) + ", " + num(p.y) + ")"; }
 
 bool finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 
+// "" for a finite point within ±kMaxSceneExtent, else what is wrong with it.
+std::string point_problem(Vec2 p) {
+  static_assert(kMaxSceneExtent == 1e9, "the messages below name the bound");
+  if (!finite(p)) return "is not finite";
+  if (std::abs(p.x) > kMaxSceneExtent || std::abs(p.y) > kMaxSceneExtent) return "reaches beyond ±1e9 m";
+  return "";
+}
+
 std::string idx(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
 
 std::string plural(std::size_t n, const char* one, const char* many) {
@@ -103,13 +111,17 @@ void validate(const Scene& s) {
                            std::to_string(c.path.size()) + " path points",
                        where + ".time");
     for (std::size_t k = 0; k < c.path.size(); ++k)
-      if (!finite(c.path[k]))
-        throw SceneError(name + ": path point " + std::to_string(k) + " is not finite " + pt(c.path[k]),
+      if (const std::string why = point_problem(c.path[k]); !why.empty())
+        throw SceneError(name + ": path point " + std::to_string(k) + " " + why + " " + pt(c.path[k]),
                          where + ".path[" + std::to_string(k) + "]");
     for (std::size_t k = 0; k < c.time.size(); ++k) {
       if (!std::isfinite(c.time[k]))
         throw SceneError(name + ": time of point " + std::to_string(k) + " is not finite (" + num(c.time[k]) + ")",
                          where + ".time[" + std::to_string(k) + "]");
+      if (std::abs(c.time[k]) > kMaxSceneExtent)
+        throw SceneError(
+            name + ": time of point " + std::to_string(k) + " reaches beyond ±1e9 s (" + num(c.time[k]) + ")",
+            where + ".time[" + std::to_string(k) + "]");
       if (k > 0 && !(c.time[k] > c.time[k - 1]))
         throw SceneError(name + ": time track not strictly increasing at point " + std::to_string(k) + " (" +
                              num(c.time[k]) + " s after " + num(c.time[k - 1]) + " s)",
@@ -124,10 +136,10 @@ void validate(const Scene& s) {
     const SpatialInteraction& it = s.spatial[n];
     check_ends(s, it, "spatial", "spatial", n);
     const std::string name = "spatial interaction " + std::to_string(n);
-    if (!finite({it.cx, it.cy}))
-      throw SceneError(name + ": c = " + pt({it.cx, it.cy}) + " is not finite", idx("spatial", n) + ".c");
-    if (!finite({it.dx, it.dy}))
-      throw SceneError(name + ": d = " + pt({it.dx, it.dy}) + " is not finite", idx("spatial", n) + ".d");
+    if (const std::string why = point_problem({it.cx, it.cy}); !why.empty())
+      throw SceneError(name + ": c = " + pt({it.cx, it.cy}) + " " + why, idx("spatial", n) + ".c");
+    if (const std::string why = point_problem({it.dx, it.dy}); !why.empty())
+      throw SceneError(name + ": d = " + pt({it.dx, it.dy}) + " " + why, idx("spatial", n) + ".d");
   }
   for (std::size_t n = 0; n < s.temporal.size(); ++n) {
     const TemporalInteraction& it = s.temporal[n];
@@ -144,8 +156,8 @@ void validate(const Scene& s) {
     if (o.polygon.size() < 3)
       throw SceneError(name + ": " + plural(o.polygon.size(), "vertex", "vertices") + ", expected at least 3", where);
     for (std::size_t k = 0; k < o.polygon.size(); ++k)
-      if (!finite(o.polygon[k]))
-        throw SceneError(name + ": vertex " + std::to_string(k) + " is not finite " + pt(o.polygon[k]),
+      if (const std::string why = point_problem(o.polygon[k]); !why.empty())
+        throw SceneError(name + ": vertex " + std::to_string(k) + " " + why + " " + pt(o.polygon[k]),
                          where + "[" + std::to_string(k) + "]");
   }
 
@@ -158,8 +170,8 @@ void validate(const Scene& s) {
     double area2 = 0;
     for (std::size_t k = 0; k < c.boundary.size(); ++k) {
       const Vec2 p = c.boundary[k], q = c.boundary[(k + 1) % c.boundary.size()];
-      if (!finite(p))
-        throw SceneError(name + ": vertex " + std::to_string(k) + " is not finite " + pt(p),
+      if (const std::string why = point_problem(p); !why.empty())
+        throw SceneError(name + ": vertex " + std::to_string(k) + " " + why + " " + pt(p),
                          where + "[" + std::to_string(k) + "]");
       area2 += p.x * q.y - q.x * p.y;
     }

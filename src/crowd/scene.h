@@ -79,6 +79,7 @@ inline constexpr int kSceneVersion = 1;
 // (collision resolution, exports) ends in seconds.
 inline constexpr int kMaxStartFrame = 10'000'000;  // |start_frame|, frames
 inline constexpr double kMaxSceneFps = 1000;       // fps
+inline constexpr double kMaxSceneExtent = 1e9;     // |coordinate|, metres; |time|, seconds
 
 struct Scene {
   double fps = 30;     // scene frames per second
@@ -140,8 +141,8 @@ class SceneError : public base::Error {
 // Throws SceneError naming the first problem: fps not positive and
 // finite or above kMaxSceneFps, a start_frame beyond ±kMaxStartFrame, a
 // character with fewer than 2 path points, a time track of
-// another length or not strictly increasing, a non-finite coordinate,
-// time or heading offset, a duplicate id, an interaction naming a
+// another length or not strictly increasing, a coordinate or time that is
+// not finite or beyond ±kMaxSceneExtent, a non-finite heading offset, a duplicate id, an interaction naming a
 // character or path point that does not exist (or a character with
 // itself) or with a non-finite coefficient, an obstacle with fewer than 3
 // vertices or a non-finite vertex, a cage with fewer than 3 vertices, a

@@ -5,6 +5,7 @@
 #include "base/error.h"
 #include "base/math.h"
 #include "crowd/palette.h"
+#include "crowd/scene.h"
 #include "viz/axes.h"
 #include "viz/canvas.h"
 
@@ -18,7 +19,7 @@ using viz::set_colour;
 using viz::set_font;
 using viz::text_width;
 
-constexpr double kMaxCoordinate = 1e9;  // metres or seconds; beyond it the scene is refused
+constexpr double kMaxCoordinate = crowd::kMaxSceneExtent;  // metres or seconds; beyond it the scene is refused
 constexpr base::Rgb kGrid{0xEB, 0xEB, 0xEB};
 constexpr base::Rgb kFrame{0xB4, 0xB4, 0xB4};
 

@@ -4,6 +4,7 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
+#include "crowd/edit_ops.h"
 #include "crowd_viz/views.h"
 #include "viz/canvas.h"
 #include "viz/text.h"
@@ -14,9 +15,9 @@ namespace {
 
 void check_options(const CrowdRenderOptions& o) {
   viz::check_size(o.width, o.height, "crowd render: image");
-  if (!(std::isfinite(o.radius) && o.radius > 0))
-    throw base::Error("crowd render: the collision radius must be a positive number of metres, got " +
-                      viz::format_general(o.radius, 6));
+  if (!(std::isfinite(o.radius) && o.radius > 0 && o.radius <= crowd::kMaxCollisionRadius))
+    throw base::Error("crowd render: the collision radius must be a positive number of metres up to " +
+                      viz::format_general(crowd::kMaxCollisionRadius, 6) + ", got " + viz::format_general(o.radius, 6));
   if (!(std::isfinite(o.path_width_px) && o.path_width_px >= 0 && o.path_width_px <= 100))
     throw base::Error("crowd render: the path width must be 0..100 pixels, got " +
                       viz::format_general(o.path_width_px, 6));
