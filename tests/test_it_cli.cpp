@@ -180,6 +180,14 @@ TEST(Cli, NumberOptionsOutOfRangeAreErrorsWithTheRange) {
   expect_range_error("perf reconstruct --db x.db --out y.bvh --bases 1000000000", "--bases", "1000000000");
   expect_range_error("perf reconstruct --db x.db --out y.bvh --latency-frames 1000000000", "--latency-frames",
                      "1000000000");
+  expect_range_error("perf eval --db x.db --noise-cm -1", "--noise-cm", "-1");
+  expect_range_error("perf eval --db x.db --drift-cm-s 1e300", "--drift-cm-s", "1e300");
+  expect_range_error("perf eval --db x.db --alpha 2", "--alpha", "2");
+  expect_range_error("perf eval --db x.db --beta nan", "--beta", "nan");
+  expect_range_error("perf run --db x.db --sensors s.csv --out y.bvh --smooth-cutoff 0", "--smooth-cutoff", "0");
+  expect_range_error("perf run --db x.db --sensors s.csv --out y.bvh --smooth-stages 3", "--smooth-stages", "3");
+  expect_range_error("perf reconstruct --db x.db --out y.bvh --sigma-scale -0.5", "--sigma-scale", "-0.5");
+  expect_range_error("crowd render s.json --out s.png --radius 1e300", "--radius", "1e300");
   expect_range_error("crowd import t.csv --out s.json --fps 1e5", "--fps", "1e5");
   expect_range_error("crowd import t.csv --out s.json --source-fps 1e9", "--source-fps", "1e9");
   const auto r = run_troupe("convert in.bvh");  // a missing argument is an error like the others
