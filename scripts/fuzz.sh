@@ -8,6 +8,8 @@
 #                                    build/fuzz/findings/TARGET)
 #   scripts/fuzz.sh --replay         run every committed corpus and regression file once (for CI); fails on
 #                                    any crash, leak, sanitizer report or timeout
+#   scripts/fuzz.sh --smoke SECONDS  fuzz every target for SECONDS each on a scratch copy of its corpus (for
+#                                    CI); fails on the first finding and keeps it in build/fuzz/findings/TARGET
 #   scripts/fuzz.sh --list           the targets
 #
 # Every input must end in success or a troupe::base::Error; anything else is
@@ -25,12 +27,9 @@ COMMON=(-rss_limit_mb=2048 -timeout=10)
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
-usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 
-build() {
-  cmake --preset fuzz >/dev/null
-  cmake --build "$BUILD" -j"${JOBS:-2}" --target "$@"
-}
+build() { "$ROOT/scripts/build.sh" fuzz "$@"; }
 
 # Extra seeds read in place from the shared data folder (never copied into the repository).
 extra_seeds() {
@@ -58,6 +57,30 @@ case "$1" in
         { tail -40 "$BUILD/replay-$t.log"; echo "fuzz replay: $t FAILED (log: $BUILD/replay-$t.log)" >&2; exit 1; }
     done
     echo "fuzz replay: all targets clean in $(($(date +%s) - start)) s"
+    exit 0 ;;
+  --smoke)
+    [ $# -eq 2 ] && [[ "$2" =~ ^[0-9]+$ ]] || usage
+    build "${TARGETS[@]/#/fuzz_}"
+    for t in "${TARGETS[@]}"; do
+      work=$(mktemp -d)
+      findings="$BUILD/findings/$t"
+      mkdir -p "$findings"
+      cp "$ROOT/fuzz/corpus/$t"/* "$work"/ 2>/dev/null || true
+      dict=()
+      [ -f "$ROOT/fuzz/$t.dict" ] && dict=(-dict="$ROOT/fuzz/$t.dict")
+      log="$BUILD/smoke-$t.log"
+      if ! (cd "$findings" && "$BUILD/fuzz/fuzz_$t" "${COMMON[@]}" "${dict[@]}" -max_len="${MAX_LEN[$t]}" \
+              -max_total_time="$2" -print_final_stats=1 -artifact_prefix="$findings/" "$work") >"$log" 2>&1; then
+        tail -40 "$log"
+        rm -rf "$work"
+        echo "fuzz smoke: $t FOUND A PROBLEM (input in $findings, log: $log)" >&2
+        exit 1
+      fi
+      rm -rf "$work"
+      runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
+      cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1)
+      echo "fuzz smoke: $t clean, ${runs:-?} inputs in $2 s, ${cov:-cov: ?}"
+    done
     exit 0 ;;
   -h|--help) usage ;;
 esac
