@@ -303,13 +303,14 @@ TEST(CrowdContacts, MeetingTwiceAndWalkingSideBySide) {
 TEST(CrowdContacts, AcrossCellBordersAndFarAway) {
   Scene s;
   s.fps = 1;
-  // 0.31 m apart across x = 0 (cells −1 and 0 for radius 0.5).
+  // 0.31 m apart across x = 0 (cells −1 and 0 for radius 0.4).
   s.characters.push_back(walker(1, {-0.01, 3}, {-0.01, 4}, 2, 0, 1));
   s.characters.push_back(walker(2, {0.3, 3}, {0.3, 4}, 2, 0, 1));
-  // Far from the origin (cells clamped): still found.
-  s.characters.push_back(walker(3, {1e12, 0}, {1e12, 1}, 2, 0, 1));
-  s.characters.push_back(walker(4, {1e12 + 0.25, 0}, {1e12 + 0.25, 1}, 2, 0, 1));
-  const auto k = crowd::find_contacts(s, 0.5);
+  // Near the scene's bound, 9.9e8 m from the origin (cell 2.5e9, beyond an
+  // int: clamped): still found.
+  s.characters.push_back(walker(3, {9.9e8, 0}, {9.9e8, 1}, 2, 0, 1));
+  s.characters.push_back(walker(4, {9.9e8 + 0.25, 0}, {9.9e8 + 0.25, 1}, 2, 0, 1));
+  const auto k = crowd::find_contacts(s, 0.4);
   ASSERT_EQ(k.size(), 2u);
   EXPECT_EQ(k[0].a, 0);
   EXPECT_EQ(k[0].b, 1);

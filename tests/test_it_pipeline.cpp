@@ -208,8 +208,10 @@ TEST(Pipeline, AFrameOfAnotherSensorCountIsRefusedAndChangesNothing) {
   longer.push_back(longer.back());
   EXPECT_TRUE(pipeline.run(longer, dt).refused);
   ASSERT_EQ(pipeline.pose().rotations.size(), before.size());
-  for (std::size_t j = 0; j < before.size(); ++j)
-    EXPECT_EQ(motion::geodesic_angle(pipeline.pose().rotations[j], before[j]), 0.0) << "joint " << j;
+  for (std::size_t j = 0; j < before.size(); ++j) {
+    const motion::Quat& q = pipeline.pose().rotations[j];
+    EXPECT_TRUE(q.w == before[j].w && q.x == before[j].x && q.y == before[j].y && q.z == before[j].z) << "joint " << j;
+  }
   const perf::FrameReport next = pipeline.run(frame, dt);
   EXPECT_FALSE(next.refused);
   EXPECT_TRUE(next.posed);

@@ -288,7 +288,7 @@ TEST(SceneJson, TrickyDoublesReadBackBitIdentical) {
   s.fps = 29.97;
   s.spatial[0] = {0, 3, 1, 1, 0.1, -0.0, 1e-300, 5e-324};
   s.temporal[0].g = -0.0;
-  s.obstacles[0].polygon = {{0.1, 0.2}, {-0.0, 1e-300}, {1e300, -5e-324}};
+  s.obstacles[0].polygon = {{0.1, 0.2}, {-0.0, 1e-300}, {kMaxSceneExtent, -5e-324}};
   const Scene back = scene_from_json(scene_to_json(s), "tricky.json");
   expect_identical(back, s);
   EXPECT_TRUE(std::signbit(back.characters[0].heading_offset_deg));
