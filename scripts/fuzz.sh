@@ -29,7 +29,11 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
 usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 
-build() { "$ROOT/scripts/build.sh" fuzz "$@"; }
+# One build at a time: fuzzers started side by side share the build folder.
+build() {
+  mkdir -p "$BUILD"
+  flock "$BUILD/.build-lock" "$ROOT/scripts/build.sh" fuzz "$@"
+}
 
 # Extra seeds read in place from the shared data folder (never copied into the repository).
 extra_seeds() {
