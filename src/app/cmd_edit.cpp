@@ -25,12 +25,7 @@ void register_edit(CLI::App& app) {
   cmd->add_option("--out", o->out, "Save the scene here when the run ends");
   cmd->add_option("--edit-script", o->edit_script,
                   "Write the session's edit ops here when the run ends (troupe crowd edit replays them)");
-  cmd->add_option("--width", o->width, "Window width, pixels")
-      ->capture_default_str()
-      ->check(between(320, 8192, "a width in pixels"));
-  cmd->add_option("--height", o->height, "Window height, pixels")
-      ->capture_default_str()
-      ->check(between(240, 8192, "a height in pixels"));
+  add_window_size_options(*cmd, o->width, o->height);
   cmd->add_flag("--recover", *recover, "Load the autosave (SCENE.autosave.json) when it is newer than the scene");
   cmd->add_flag("--no-recover", *no_recover, "Ignore an autosave without asking");
   cmd->add_option("--autosave", o->autosave_s, "Seconds between autosaves to SCENE.autosave.json (0: off)")

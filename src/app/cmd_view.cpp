@@ -44,12 +44,7 @@ void register_view(CLI::App& app) {
   cmd->add_flag(
       "--bench", o->bench,
       "Print a table at the end: frames drawn, frame time and pipeline latency (median, 95th percentile), renderer");
-  cmd->add_option("--width", o->width, "Window width, pixels")
-      ->capture_default_str()
-      ->check(between(320, 8192, "a width in pixels"));
-  cmd->add_option("--height", o->height, "Window height, pixels")
-      ->capture_default_str()
-      ->check(between(240, 8192, "a height in pixels"));
+  add_window_size_options(*cmd, o->width, o->height);
   add_pipeline_options(*cmd, o->files.pipeline);
   add_performer_options(*cmd, o->files.performer);
   cmd->footer(
