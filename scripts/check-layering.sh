@@ -4,10 +4,11 @@
 #   motion    → base
 #   perf      → base, motion          (never crowd)
 #   crowd     → base, motion          (never perf)
+#   live      → base, motion          (network input and output: OSC, VMC)
 #   viz       → base, motion          (never a system: perf, crowd)
 #   crowd_viz → base, motion, crowd, viz
 #   perf_viz  → base, motion, perf, viz (never crowd)
-#   gui       → base, motion, perf, crowd
+#   gui       → base, motion, perf, crowd, live
 #   app       → anything below it
 # Nothing but app includes app, and nothing but app includes gui.
 # Usage: scripts/check-layering.sh [SRC_DIR]   (default: src beside this script)
@@ -21,10 +22,11 @@ rules='base:
 motion:base
 perf:base motion
 crowd:base motion
+live:base motion
 viz:base motion
 crowd_viz:base motion crowd viz
 perf_viz:base motion perf viz
-gui:base motion perf crowd
+gui:base motion perf crowd live
 app:*'
 
 modules=$(find "$src" -mindepth 1 -maxdepth 1 -type d -printf '%f\n' | sort | tr '\n' ' ')

@@ -11,6 +11,7 @@ PACKAGES=(
   libassimp-dev                                # independent BVH cross-check and speed reference
   libcairo2-dev                                # PNG charts for reports and experiments
   libcgal-dev libgmp-dev libmpfr-dev           # crowd: concave hulls, constrained Delaunay cages
+  liblo-dev                                    # live: OSC over UDP (VMC protocol)
   libsdp-dev                                   # crowd: SDP lower bound for the snapback test (CSDP)
   libglfw3-dev libimgui-dev libepoxy-dev       # studio: window, Dear ImGui, OpenGL loading
   xvfb xauth libgl1-mesa-dri                   # studio tests: a virtual display with Mesa's software OpenGL

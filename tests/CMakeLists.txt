@@ -16,6 +16,7 @@ set(TROUPE_MODULE_LIBRARY_motion troupe_motion)
 set(TROUPE_MODULE_LIBRARY_perf troupe_perf_offline)  # the runtime and what builds and evaluates
 set(TROUPE_MODULE_LIBRARY_perf/experiments troupe_perf_experiments)
 set(TROUPE_MODULE_LIBRARY_crowd troupe_crowd)
+set(TROUPE_MODULE_LIBRARY_live troupe_live)
 set(TROUPE_MODULE_LIBRARY_viz troupe_viz)
 set(TROUPE_MODULE_LIBRARY_crowd_viz troupe_crowd_viz)
 set(TROUPE_MODULE_LIBRARY_perf_viz troupe_perf_viz)
@@ -98,10 +99,10 @@ set_tests_properties(layering.SourceTreeKeepsTheLayering layering.CheckFailsOnAn
 # under the sanitizers in the sanitizer build (label unit). Fuzzing itself is
 # scripts/fuzz.sh, with clang's libFuzzer.
 set(TROUPE_FUZZ_DIR ${PROJECT_SOURCE_DIR}/fuzz)
-foreach(t bvh scene edit_ops ui_script view_script sensor_csv sensor_layout database trajectory)
+foreach(t bvh scene edit_ops ui_script view_script sensor_csv sensor_layout database trajectory osc)
   add_executable(fuzz_replay_${t} ${TROUPE_FUZZ_DIR}/fuzz_${t}.cpp ${TROUPE_FUZZ_DIR}/replay_main.cpp)
-  target_link_libraries(fuzz_replay_${t} PRIVATE troupe_gui_core troupe_crowd troupe_perf_offline troupe_motion
-                        troupe_base troupe_warnings)
+  target_link_libraries(fuzz_replay_${t} PRIVATE troupe_gui_core troupe_crowd troupe_perf_offline troupe_live
+                        troupe_motion troupe_base troupe_warnings)
   set(inputs ${TROUPE_FUZZ_DIR}/corpus/${t})
   if(EXISTS ${TROUPE_FUZZ_DIR}/regressions/${t})
     list(APPEND inputs ${TROUPE_FUZZ_DIR}/regressions/${t})
