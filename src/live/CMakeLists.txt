@@ -8,6 +8,7 @@ pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 add_library(troupe_live STATIC
   osc_encode.cpp
   osc_packet.cpp
+  udp_socket.cpp
   unity_frame.cpp
   vmc_input.cpp
 )
