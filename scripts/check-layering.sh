@@ -8,7 +8,8 @@
 #   viz       → base, motion          (never a system: perf, crowd)
 #   crowd_viz → base, motion, crowd, viz
 #   perf_viz  → base, motion, perf, viz (never crowd)
-#   gui       → base, motion, perf, crowd, live
+#   perf_live → base, motion, perf, live (never crowd)
+#   gui       → base, motion, perf, crowd, live, perf_live
 #   app       → anything below it
 # Nothing but app includes app, and nothing but app includes gui.
 # Usage: scripts/check-layering.sh [SRC_DIR]   (default: src beside this script)
@@ -26,7 +27,8 @@ live:base motion
 viz:base motion
 crowd_viz:base motion crowd viz
 perf_viz:base motion perf viz
-gui:base motion perf crowd live
+perf_live:base motion perf live
+gui:base motion perf crowd live perf_live
 app:*'
 
 modules=$(find "$src" -mindepth 1 -maxdepth 1 -type d -printf '%f\n' | sort | tr '\n' ' ')

@@ -20,6 +20,7 @@ set(TROUPE_MODULE_LIBRARY_live troupe_live)
 set(TROUPE_MODULE_LIBRARY_viz troupe_viz)
 set(TROUPE_MODULE_LIBRARY_crowd_viz troupe_crowd_viz)
 set(TROUPE_MODULE_LIBRARY_perf_viz troupe_perf_viz)
+set(TROUPE_MODULE_LIBRARY_perf_live troupe_perf_live)
 set(TROUPE_MODULE_LIBRARY_gui troupe_gui_core)  # the studio's logic, without a window
 set(TROUPE_MODULE_LIBRARY_app troupe_app_lib)
 function(troupe_test_libraries source out)

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "base/error.h"
+#include "motion/quat.h"
 #include "motion/skeleton.h"
 #include "perf/sensor_layout.h"
 #include "perf/sensor_stream.h"
@@ -72,6 +74,37 @@ TEST(SensorCsv, MalformedStreamsAreClearErrors) {
   expect_error(std::string(kHeader) + "0,pelvis,1,2,3,1,0,0,0,1\n0,pelvis,1,2,3,1,0,0,0,1\n", 3, "appears twice");
   expect_error(std::string(kHeader) + "0,pelvis,1,2,3,1,0,0,0,1\n0.1,ghost,1,2,3,1,0,0,0,1\n", 3, "not among");
   expect_error(std::string(kHeader), 0, "no sensor rows");
+}
+
+TEST(SensorStream, SampledBetweenFramesByInterpolation) {
+  perf::SensorStream s;
+  s.names = {"a", "b"};
+  s.times = {0.0, 0.1, 0.2};
+  const motion::Quat q90 = motion::quat_from_axis_angle({0, 1, 0}, 1.5707963267948966);
+  s.samples = {{{0, 0, 0}, {}, true},  {{5, 0, 0}, {}, true},  {{10, 0, 0}, q90, true},
+               {{7, 0, 0}, {}, false}, {{20, 0, 0}, {}, true}, {{9, 9, 9}, {}, true}};
+  std::vector<perf::SensorSample> out(2);
+  ASSERT_TRUE(perf::sample_stream_at(s, 0.05, out));
+  EXPECT_NEAR(out[0].position.x, 5, 1e-12);
+  EXPECT_NEAR(motion::geodesic_angle(out[0].orientation, motion::quat_from_axis_angle({0, 1, 0}, 0.7853981633974483)),
+              0, 1e-9);
+  EXPECT_FALSE(out[1].valid);  // b is lost at 0.1 s: so is every time next to it
+  ASSERT_TRUE(perf::sample_stream_at(s, 0.1, out));
+  EXPECT_NEAR(out[0].position.x, 10, 1e-12);
+  EXPECT_FALSE(out[1].valid);
+  ASSERT_TRUE(perf::sample_stream_at(s, 0.2, out));
+  EXPECT_TRUE(out[1].valid);
+  EXPECT_EQ(out[1].position.x, 9);
+  // Before the first frame, after the last, NaN: the nearest end.
+  ASSERT_TRUE(perf::sample_stream_at(s, -3, out));
+  EXPECT_EQ(out[1].position.x, 5);
+  ASSERT_TRUE(perf::sample_stream_at(s, 99, out));
+  EXPECT_EQ(out[1].position.x, 9);
+  ASSERT_TRUE(perf::sample_stream_at(s, std::nan(""), out));
+  EXPECT_EQ(out[0].position.x, 0);
+  std::vector<perf::SensorSample> three(3);
+  EXPECT_FALSE(perf::sample_stream_at(s, 0.05, three));
+  EXPECT_FALSE(perf::sample_stream_at(perf::SensorStream{}, 0, std::span<perf::SensorSample>{}));
 }
 
 TEST(SensorLayout, DefaultSubsetsAndJson) {

@@ -23,10 +23,12 @@ add_executable(troupe
   cmd_perf.cpp
   cmd_perf_bench.cpp
   cmd_perf_run.cpp
+  cmd_perf_send.cpp
   cmd_perf_experiment.cpp
   cmd_view.cpp
 )
 target_compile_definitions(troupe PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(troupe PRIVATE troupe_app_lib troupe_crowd_viz troupe_perf_viz troupe_gui troupe_perf_experiments troupe_perf_offline
+                      troupe_perf_live
                       troupe_motion fmt::fmt
                       nlohmann_json::nlohmann_json CLI11::CLI11 troupe_warnings)

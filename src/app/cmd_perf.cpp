@@ -276,6 +276,7 @@ void register_perf(CLI::App& app) {
     cmd->callback([o] { run_eval(*o); });
   }
   register_perf_run(*perf);
+  register_perf_send(*perf);
   register_perf_bench(*perf);
   register_perf_experiment(*perf);
 }

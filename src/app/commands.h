@@ -29,6 +29,8 @@ void register_crowd_export(CLI::App& crowd);
 void register_perf_bench(CLI::App& perf);
 // Adds `run` (a live session from a sensor stream) to the `perf` subcommand.
 void register_perf_run(CLI::App& perf);
+// Adds `send` (a sensor stream out as VMC tracker messages) to the `perf` subcommand.
+void register_perf_send(CLI::App& perf);
 // Adds `experiment` (the thesis's chapter-3 experiments) to the `perf` subcommand.
 void register_perf_experiment(CLI::App& perf);
 

@@ -6,6 +6,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 
 add_library(troupe_live STATIC
+  faulty_link.cpp
   osc_encode.cpp
   osc_packet.cpp
   udp_socket.cpp

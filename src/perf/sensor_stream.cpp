@@ -1,5 +1,6 @@
 #include "perf/sensor_stream.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +8,7 @@
 #include "base/error.h"
 #include "base/file_io.h"
 #include "base/text.h"
+#include "motion/quat.h"
 
 namespace troupe::perf {
 
@@ -166,6 +168,32 @@ SensorStream parse_sensor_csv(std::string_view text, const std::string& name) {
 }
 
 SensorStream read_sensor_csv(const std::string& path) { return parse_sensor_csv(base::read_file(path), path); }
+
+bool sample_stream_at(const SensorStream& s, double t, std::span<SensorSample> out) {
+  if (out.size() != s.names.size() || s.times.empty() || s.samples.size() != s.times.size() * s.names.size())
+    return false;
+  if (!(t > s.times.front()) || t >= s.times.back()) {  // NaN: the first frame
+    const auto frame = s.frame(t >= s.times.back() ? s.frame_count() - 1 : 0);
+    std::copy(frame.begin(), frame.end(), out.begin());
+    return true;
+  }
+  const auto upper = std::upper_bound(s.times.begin(), s.times.end(), t);
+  const int f1 = static_cast<int>(upper - s.times.begin()), f0 = f1 - 1;
+  const double t0 = s.times[static_cast<std::size_t>(f0)], t1 = s.times[static_cast<std::size_t>(f1)];
+  const double u = (t - t0) / (t1 - t0);  // in [0, 1): times increase strictly
+  const auto a = s.frame(f0), b = s.frame(f1);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (u == 0) {
+      out[i] = a[i];
+    } else if (!a[i].valid || !b[i].valid) {
+      out[i] = {a[i].position, a[i].orientation, false};
+    } else {
+      out[i] = {a[i].position + (b[i].position - a[i].position) * u,
+                motion::slerp(a[i].orientation, b[i].orientation, u), true};
+    }
+  }
+  return true;
+}
 
 std::string sensor_csv(const SensorStream& s) {
   std::string out = std::string(kHeader) + "\n";

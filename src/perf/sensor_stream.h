@@ -45,6 +45,13 @@ struct SensorStream {
   int find(std::string_view name) const;
 };
 
+// The readings at time t (seconds), interpolated between the frames around
+// it (positions linearly, orientations by slerp), as a tracker sampling at
+// another rate would give them; before the first frame or after the last,
+// that frame's. A sample is invalid when either frame's is. Returns false
+// (writing nothing) when `out` does not hold #n samples or the stream is empty.
+bool sample_stream_at(const SensorStream& stream, double t, std::span<SensorSample> out);
+
 // Throws base::ParseError (file, line, what was expected) for a missing
 // header, a wrong column count, a non-numeric field, a frame that lacks or
 // repeats a sensor, or time that does not increase.
