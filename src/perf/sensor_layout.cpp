@@ -1,5 +1,6 @@
 #include "perf/sensor_layout.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -92,7 +93,8 @@ SensorLayout parse_layout(std::string_view text, const std::string& name) {
   const nlohmann::json j = base::parse_json_strict(text, name);
   // An error at a JSON location ("sensors[2].offset") names its line.
   const auto fail = [&](const std::string& where, const std::string& what) {
-    return base::ParseError(name, base::json_line_of(text, where), what);
+    // The document as a whole: its first line.
+    return base::ParseError(name, std::max(1L, base::json_line_of(text, where)), what);
   };
   if (!j.is_object() || !j.contains("sensors") || !j["sensors"].is_array())
     throw fail("", "expected an object with a \"sensors\" array");
