@@ -277,6 +277,7 @@ void register_perf(CLI::App& app) {
   }
   register_perf_run(*perf);
   register_perf_send(*perf);
+  register_perf_live(*perf);
   register_perf_bench(*perf);
   register_perf_experiment(*perf);
 }

@@ -31,6 +31,8 @@ void register_perf_bench(CLI::App& perf);
 void register_perf_run(CLI::App& perf);
 // Adds `send` (a sensor stream out as VMC tracker messages) to the `perf` subcommand.
 void register_perf_send(CLI::App& perf);
+// Adds `live` (a live performance from VMC trackers) to the `perf` subcommand.
+void register_perf_live(CLI::App& perf);
 // Adds `experiment` (the thesis's chapter-3 experiments) to the `perf` subcommand.
 void register_perf_experiment(CLI::App& perf);
 

@@ -29,8 +29,9 @@ LiveSession::LiveSession(const perf::MotionDatabase& db, const perf::PipelineOpt
       frame_(static_cast<std::size_t>(db.layout.size())) {
   if (!(options.hold_s > 0 && options.hold_s <= 10))
     throw base::Error("the calibration hold must be above 0 and at most 10 s, got " + std::to_string(options.hold_s));
-  if (!(options.hold_tolerance > 0 && std::isfinite(options.hold_tolerance)))
-    throw base::Error("the hold tolerance must be positive");
+  if (!(options.hold_tolerance_m > 0 && options.hold_tolerance_m <= 1))
+    throw base::Error("the hold tolerance must be above 0 and at most 1 m");
+  hold_tolerance_ = options.hold_tolerance_m * options.units_per_metre;
   const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
   const int n = db.layout.size();
   // The pelvis's heading in the calibration pose, removed so that the
@@ -69,7 +70,7 @@ void LiveSession::discover(const live::TrackerReading& r, double arrival_s) {
   h.reading = r;
   const motion::Transform t = live::from_unity(r.pose, options_.units_per_metre);
   h.sample = {t.translation, t.rotation, true};
-  if (motion::distance(t.translation, h.anchor) > options_.hold_tolerance) {
+  if (motion::distance(t.translation, h.anchor) > hold_tolerance_) {
     h.anchor = t.translation;
     h.still_since_s = arrival_s;
   }
@@ -147,7 +148,7 @@ bool LiveSession::hold_complete(double now_s) const {
   const auto& first = hold_.front().samples;
   for (const HeldFrame& f : hold_)
     for (std::size_t k = 0; k < f.samples.size(); ++k)
-      if (!f.samples[k].valid || motion::distance(f.samples[k].position, first[k].position) > options_.hold_tolerance)
+      if (!f.samples[k].valid || motion::distance(f.samples[k].position, first[k].position) > hold_tolerance_)
         return false;
   return true;
 }

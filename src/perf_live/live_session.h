@@ -5,7 +5,7 @@
 //             file, or assigned from the first still T-pose: tracker_map.h)
 //             and every tracker is fresh;
 //   holding   collecting the calibration hold: hold_s of frames in which no
-//             tracker moves more than hold_tolerance (or, when calibration
+//             tracker moves more than hold_tolerance_m (or, when calibration
 //             was asked for — a key, /troupe/calibrate, calibrate_after_s —
 //             the next hold_s of frames, still or not); then calibrates;
 //   running   every datagram that brings tracker readings is a frame: the
@@ -36,8 +36,8 @@ namespace troupe::perf_live {
 struct LiveOptions {
   double tracker_timeout_s = 0.25;  // a tracker silent this long is missing from the frame
   double units_per_metre = 100;     // the database's units to a metre (100: centimetres)
-  double hold_s = 1.0;              // length of the calibration hold
-  double hold_tolerance = 3.0;      // how far a tracker may move during a still hold, database units
+  double hold_s = 0.75;             // length of the calibration hold
+  double hold_tolerance_m = 0.03;   // how far a tracker may move during a still hold, metres
   double calibrate_after_s = -1;    // ≥ 0: calibrate this long after every tracker is first fresh, still or not
 };
 
@@ -100,6 +100,7 @@ class LiveSession {
   const perf::MotionDatabase& db_;
   perf::PipelineOptions pipeline_options_;
   LiveOptions options_;
+  double hold_tolerance_;  // database units
   std::vector<std::string> names_;
   std::vector<motion::Transform> targets_;  // #n sensor joints in the calibration pose
   std::vector<motion::Vec3> t_pose_sites_;  // #n their positions facing +Z (for assignment)

@@ -1,0 +1,237 @@
+// troupe perf live: a live performance from trackers over the network (VMC
+// over OSC/UDP): calibrates from the performer's T-pose, runs the pipeline
+// at the trackers' arrival rate, records the take, and shows a status line.
+// Ctrl+C or SIGTERM ends it and finishes the recordings.
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/cli_checks.h"
+#include "app/commands.h"
+#include "app/perf_cli.h"
+#include "base/clock.h"
+#include "base/error.h"
+#include "base/stats.h"
+#include "live/osc_packet.h"
+#include "live/udp_socket.h"
+#include "motion/bvh.h"
+#include "perf/motion_database.h"
+#include "perf/sensor_stream.h"
+#include "perf_live/live_session.h"
+
+namespace troupe::app {
+
+namespace {
+
+struct LiveCliOptions {
+  std::string db, listen = "127.0.0.1:39540", map, record, record_sensors;
+  double duration_s = 0;  // 0: until Ctrl+C
+  double timeout_ms = 250;
+  bool json = false;
+  perf_live::LiveOptions live;
+  perf::PipelineOptions pipeline;
+};
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop = true; }
+
+const char* state_name(perf_live::LiveState s) {
+  switch (s) {
+    case perf_live::LiveState::waiting:
+      return "waiting for trackers";
+    case perf_live::LiveState::holding:
+      return "hold the T-pose";
+    case perf_live::LiveState::running:
+      return "live";
+  }
+  return "";
+}
+
+constexpr double kSaveEveryS = 10;  // recordings are rewritten this often: a crash loses at most this much
+
+// The take at the database's frame rate: the newest pose at every tick.
+struct TakeRecorder {
+  motion::Clip clip;
+  double next_s = -1;
+  void add(const motion::Pose& pose, double now_s) {
+    if (next_s < 0) next_s = now_s;
+    while (now_s >= next_s) {
+      clip.append(pose.ref());
+      next_s += clip.frame_time;
+    }
+  }
+};
+
+void run_perf_live(const LiveCliOptions& o) {
+  const perf::MotionDatabase db = perf::load_database(o.db);
+  std::optional<perf_live::TrackerMap> map;
+  if (!o.map.empty()) map = perf_live::read_tracker_map(o.map, db.layout);
+  perf_live::LiveOptions lo = o.live;
+  lo.tracker_timeout_s = o.timeout_ms / 1000;
+  perf_live::LiveSession session(db, o.pipeline, lo, map);
+  const live::UdpEndpoint at = live::parse_endpoint(o.listen, "--listen");
+  live::UdpSocket socket = live::UdpSocket::bind(at);
+
+  g_stop = false;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+
+  TakeRecorder take;
+  take.clip.skeleton = db.skeleton;
+  take.clip.frame_time = db.frame_time;
+  perf::SensorStream arrived;
+  arrived.names = db.layout.names();
+  const auto save = [&] {
+    if (!o.record.empty() && take.clip.frame_count() > 0) motion::write_bvh_file(take.clip, o.record);
+    if (!o.record_sensors.empty() && arrived.frame_count() > 0) perf::write_sensor_csv(arrived, o.record_sensors);
+  };
+
+  if (!o.json)
+    fmt::print(stderr, "perf live: listening on {} for {} sensors ({}){}\n", live::to_string(at), db.layout.size(),
+               fmt::join(arrived.names, ", "), map ? "" : "; the first still T-pose assigns the trackers");
+  std::vector<std::byte> buffer(live::kMaxOscPacketBytes + 1);
+  std::vector<double> latency_ms, window_latency_ms;
+  long window_frames = 0, oversized = 0;
+  bool announced_map = false;
+  const auto t0 = base::Clock::now();
+  double last_status = 0, last_save = 0, last_log = -5;
+  while (!g_stop) {
+    const double now0 = base::seconds_since(t0);
+    if (o.duration_s > 0 && now0 >= o.duration_s) break;
+    const auto wait_ms = static_cast<int>(
+        std::clamp((std::min(last_status + 1.0, o.duration_s > 0 ? o.duration_s : 1e9) - now0) * 1000, 0.0, 100.0));
+    const std::size_t n = socket.receive(buffer, wait_ms);
+    const auto arrival = base::Clock::now();
+    const double now = base::seconds_since(t0);
+    if (n > live::kMaxOscPacketBytes) {
+      ++oversized;
+    } else if (n > 0 && session.receive(std::span(buffer).first(n), now)) {
+      const bool posed = session.step(now);
+      if (session.state() != perf_live::LiveState::waiting) {
+        const auto frame = session.frame();
+        arrived.times.push_back(arrived.times.empty() || now > arrived.times.back() ? now
+                                                                                    : arrived.times.back() + 1e-6);
+        arrived.samples.insert(arrived.samples.end(), frame.begin(), frame.end());
+      }
+      if (posed) {
+        take.add(session.pose(), now);
+        const double ms = base::ms_since(arrival);
+        latency_ms.push_back(ms);
+        window_latency_ms.push_back(ms);
+        ++window_frames;
+      }
+    }
+    if (session.map_assigned() && !announced_map) {
+      announced_map = true;
+      if (!o.json)
+        fmt::print(stderr, "\nperf live: trackers assigned from the T-pose:\n{}", session.map().to_json(db.layout));
+    }
+    if (now - last_save >= kSaveEveryS) {
+      last_save = now;
+      save();
+    }
+    if (now - last_status >= 1.0) {
+      const double span = now - last_status;
+      last_status = now;
+      if (!o.json && (is_terminal_stderr() || now - last_log >= 5.0)) {
+        last_log = now;
+        std::string ages;
+        for (int k = 0; k < db.layout.size(); ++k) {
+          const double a = session.trackers().age_s(k, now);
+          ages += fmt::format(" {} {}", arrived.names[static_cast<std::size_t>(k)],
+                              std::isinf(a) ? std::string("-") : fmt::format("{:.0f}ms", a * 1000));
+        }
+        const auto& c = session.counts();
+        const std::string status = fmt::format(
+            "perf live: {} | {:.0f} fps | age{} | latency p50 {:.2f} ms | stale {} malformed {} unknown {}{}",
+            state_name(session.state()), static_cast<double>(window_frames) / span, ages,
+            window_latency_ms.empty() ? 0.0 : base::percentile(window_latency_ms, 0.5),
+            session.trackers().counts().stale, c.malformed_packets + c.malformed_messages, c.unknown_messages,
+            session.last_problem().empty() ? "" : " | " + session.last_problem());
+        if (is_terminal_stderr())
+          progress_line(status);
+        else
+          fmt::print(stderr, "{}\n", status);  // a log line every 5 s
+      }
+      window_frames = 0;
+      window_latency_ms.clear();
+    }
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  save();
+  const auto& c = session.counts();
+  const double wall = base::seconds_since(t0);
+  if (o.json) {
+    nlohmann::json j = {{"listen", live::to_string(at)},
+                        {"seconds", wall},
+                        {"packets", c.packets},
+                        {"malformed_packets", c.malformed_packets + oversized},
+                        {"malformed_messages", c.malformed_messages},
+                        {"unknown_messages", c.unknown_messages},
+                        {"stale_readings", session.trackers().counts().stale},
+                        {"unmapped_readings", session.trackers().counts().unmapped},
+                        {"frames", c.frames},
+                        {"held_frames", c.held_frames},
+                        {"calibrations", c.calibrations},
+                        {"map_assigned", session.map_assigned()},
+                        {"map", nlohmann::json::parse(session.map().to_json(db.layout))["trackers"]},
+                        {"recorded_frames", take.clip.frame_count()},
+                        {"latency_ms_median", latency_ms.empty() ? 0.0 : base::percentile(latency_ms, 0.5)},
+                        {"latency_ms_p99", latency_ms.empty() ? 0.0 : base::percentile(latency_ms, 0.99)}};
+    fmt::print("{}\n", j.dump(2));
+    return;
+  }
+  progress_line("", true);
+  fmt::print("{} packets in {:.1f} s: {} frames ({} held), {} calibrations; malformed {}, unknown {}, stale {}\n",
+             c.packets, wall, c.frames, c.held_frames, c.calibrations,
+             c.malformed_packets + c.malformed_messages + oversized, c.unknown_messages,
+             session.trackers().counts().stale);
+  if (!o.record.empty() && take.clip.frame_count() > 0)
+    fmt::print("wrote {} ({} frames at {:.0f} fps)\n", o.record, take.clip.frame_count(), take.clip.fps());
+  if (!o.record_sensors.empty() && arrived.frame_count() > 0)
+    fmt::print("wrote {} ({} frames as they arrived)\n", o.record_sensors, arrived.frame_count());
+}
+
+}  // namespace
+
+void register_perf_live(CLI::App& perf) {
+  auto o = std::make_shared<LiveCliOptions>();
+  auto* cmd = perf.add_subcommand("live", "A live performance from VMC trackers over UDP (OSC), recorded as BVH.");
+  cmd->add_option("--db", o->db, "Motion database (troupe perf build-db)")->required();
+  cmd->add_option("--listen", o->listen, "Where to receive tracker messages, HOST:PORT")->capture_default_str();
+  cmd->add_option("--map", o->map,
+                  "Tracker map JSON {\"trackers\": {SERIAL: SENSOR}} (default: assigned from the first still T-pose)");
+  cmd->add_option("--calibrate-after", o->live.calibrate_after_s,
+                  "Calibrate this many seconds after every tracker is on, still or not (default: a still hold)")
+      ->check(between(0, 600, "a delay in seconds"));
+  cmd->add_option("--hold-seconds", o->live.hold_s, "Length of the calibration hold")
+      ->capture_default_str()
+      ->check(above(0, 10, "a hold in seconds"));
+  cmd->add_option("--timeout-ms", o->timeout_ms, "A tracker silent this long is missing from the frame")
+      ->capture_default_str()
+      ->check(above(0, 10000, "a timeout in milliseconds"));
+  cmd->add_option("--record", o->record, "Write the take as BVH (at the end, and every 10 s)");
+  cmd->add_option("--record-sensors", o->record_sensors,
+                  "Write the frames as they arrived as sensor CSV (replay with perf run)");
+  cmd->add_option("--duration", o->duration_s, "Stop after this many seconds (default: at Ctrl+C)")
+      ->check(between(0, 1e6, "a duration in seconds"));
+  cmd->add_flag("--json", o->json, "Print a JSON summary at the end (no status line)");
+  add_pipeline_options(*cmd, o->pipeline);
+  cmd->footer(
+      "Send /troupe/calibrate to calibrate again at any time.\n"
+      "Example:\n  troupe perf live --db perf.db --record take.bvh\n"
+      "  troupe perf send --sensors walk.sensors.csv --rate 120   # in another terminal: trackers for it");
+  cmd->callback([o] { run_perf_live(*o); });
+}
+
+}  // namespace troupe::app
