@@ -42,19 +42,25 @@ bool decode_message(std::span<const std::byte> bytes, std::vector<OscMessage>& o
   for (int k = 0; k < argc; ++k) {
     OscArgument& a = msg.arguments[static_cast<std::size_t>(k)];
     a.type = types[k];
-    const lo_arg* v = argv[k];
+    // liblo's arguments sit at 4-byte offsets in its buffer while lo_arg
+    // (a union with 8-byte members) wants 8: read them by copying bytes.
+    const auto* v = reinterpret_cast<const unsigned char*>(argv[k]);
+    const auto read = [v](auto value) {
+      std::memcpy(&value, v, sizeof value);
+      return value;
+    };
     switch (a.type) {
       case LO_INT32:
-        a.number = v->i;
+        a.number = read(std::int32_t{});
         break;
       case LO_INT64:
-        a.number = static_cast<double>(v->h);
+        a.number = static_cast<double>(read(std::int64_t{}));
         break;
       case LO_FLOAT:
-        a.number = v->f;
+        a.number = read(float{});
         break;
       case LO_DOUBLE:
-        a.number = v->d;
+        a.number = read(double{});
         break;
       case LO_TRUE:
         a.number = 1;
@@ -64,7 +70,7 @@ bool decode_message(std::span<const std::byte> bytes, std::vector<OscMessage>& o
         break;
       case LO_STRING:
       case LO_SYMBOL:
-        a.text = &v->s;
+        a.text = reinterpret_cast<const char*>(v);
         break;
       default:
         break;
