@@ -41,14 +41,17 @@ inline CLI::Validator between(double lo, double hi, const std::string& what, boo
 // The same, above lo (exclusive).
 inline CLI::Validator above(double lo, double hi, const std::string& what) { return between(lo, hi, what, true); }
 
+// A number option with its default shown and its range checked.
+template <class T>
+CLI::Option* add_number(CLI::App& cmd, const std::string& name, T& value, const std::string& help,
+                        const CLI::Validator& range) {
+  return cmd.add_option(name, value, help)->capture_default_str()->check(range);
+}
+
 // --width and --height of a studio window, in pixels.
 inline void add_window_size_options(CLI::App& cmd, int& width, int& height) {
-  cmd.add_option("--width", width, "Window width, pixels")
-      ->capture_default_str()
-      ->check(between(320, 8192, "a width in pixels"));
-  cmd.add_option("--height", height, "Window height, pixels")
-      ->capture_default_str()
-      ->check(between(240, 8192, "a height in pixels"));
+  add_number(cmd, "--width", width, "Window width, pixels", between(320, 8192, "a width in pixels"));
+  add_number(cmd, "--height", height, "Window height, pixels", between(240, 8192, "a height in pixels"));
 }
 
 }  // namespace troupe::app

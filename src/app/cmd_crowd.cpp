@@ -133,23 +133,18 @@ void register_crowd(CLI::App& app) {
   cmd->add_option("--groups", o->groups,
                   "groups.txt of pedestrians walking together (default: groups.txt beside FILE, if any)");
   cmd->add_flag("--no-groups", o->no_groups, "Make no walking-together interactions");
-  cmd->add_option("--fps", o->import.fps, "Scene frame rate")
-      ->capture_default_str()
-      ->check(above(0, 1000, "a scene frame rate"));
+  add_number(*cmd, "--fps", o->import.fps, "Scene frame rate", above(0, 1000, "a scene frame rate"));
   cmd->add_option("--source-fps", o->import.source_fps,
                   "Frames per second of the file's frame numbers (default: obsmat: its step is 0.4 s; CSV: --fps)")
       ->check(between(0, 10000, "a frame rate of the file's frame numbers (0: automatic)"));
-  cmd->add_option("--interval", o->import.interaction_interval_s, "Seconds between walking-together interactions")
-      ->capture_default_str()
-      ->check(above(0, 3600, "an interval in seconds"));
-  cmd->add_option("--together-within", o->import.together_within_m,
-                  "Metres: group members further apart get no interaction at that moment")
-      ->capture_default_str()
-      ->check(above(0, 1000, "a distance in metres"));
-  cmd->add_option("--min-speed", o->import.min_walking_speed,
-                  "m/s: nor when either walks slower (a standing partner has no heading for eq. 4.1's frame)")
-      ->capture_default_str()
-      ->check(between(0, 100, "a speed in m/s"));
+  add_number(*cmd, "--interval", o->import.interaction_interval_s, "Seconds between walking-together interactions",
+             above(0, 3600, "an interval in seconds"));
+  add_number(*cmd, "--together-within", o->import.together_within_m,
+             "Metres: group members further apart get no interaction at that moment",
+             above(0, 1000, "a distance in metres"));
+  add_number(*cmd, "--min-speed", o->import.min_walking_speed,
+             "m/s: nor when either walks slower (a standing partner has no heading for eq. 4.1's frame)",
+             between(0, 100, "a speed in m/s"));
   cmd->add_option("--clip", o->import.clip, "Locomotion clip every character plays (path relative to the data folder)");
   cmd->add_flag("--no-clips", o->no_clips,
                 "Leave the characters' clips empty (default: the locomotion clip nearest each one's speed)");

@@ -99,9 +99,8 @@ void register_crowd_bench(CLI::App& crowd) {
   auto* cmd =
       crowd.add_subcommand("bench", "Time the cage editor against the thesis's table 4.2, or collision avoidance.");
   cmd->add_flag("--collisions", o->collisions, "Run the fig. 4.8 scene (100 characters crossing) instead");
-  cmd->add_option("--repeats", o->repeats, "Measurements averaged per figure")
-      ->capture_default_str()
-      ->check(between(1, 1000, "a number of repeats"));
+  add_number(*cmd, "--repeats", o->repeats, "Measurements averaged per figure",
+             between(1, 1000, "a number of repeats"));
   cmd->add_option("--threads", o->threads, "Threads for the path update (0 = all cores)")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print JSON: {\"rows\": [...]} (or the collision figures)");
   cmd->footer("Examples:\n  troupe crowd bench\n  troupe crowd bench --collisions --json");

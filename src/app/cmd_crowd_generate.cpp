@@ -81,9 +81,8 @@ void register_crowd_generate(CLI::App& crowd) {
   for (const auto& k : crowd::generated_kinds()) kinds += fmt::format("\n  {:<12} {}", k.name, k.description);
   cmd->add_option("kind", o->kind, kinds)->required();
   cmd->add_option("--out", o->out, "Scene file to write (JSON)")->required();
-  cmd->add_option("--fps", o->generate.fps, "Scene frame rate (the table-4.2 kinds keep their path point counts)")
-      ->capture_default_str()
-      ->check(between(1, 1000, "a scene frame rate"));
+  add_number(*cmd, "--fps", o->generate.fps, "Scene frame rate (the table-4.2 kinds keep their path point counts)",
+             between(1, 1000, "a scene frame rate"));
   cmd->add_option("--seed", o->generate.seed, "Seed of the random layout, speeds and wander")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print a JSON summary");
   cmd->footer("Example:\n  troupe crowd generate crossing --out crossing.json");

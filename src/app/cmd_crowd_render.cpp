@@ -100,9 +100,8 @@ void register_crowd_render(CLI::App& crowd) {
   cmd->add_option("--before", o->before, "Scene drawn in light grey underneath (e.g. the scene before an edit)");
   cmd->add_flag("--collisions", o->render.collisions,
                 "Mark pairs of characters closer than --radius in the same frame (top view)");
-  cmd->add_option("--radius", o->render.radius, "Collision radius, metres")
-      ->capture_default_str()
-      ->check(above(0, crowd::kMaxCollisionRadius, "a radius in metres"));
+  add_number(*cmd, "--radius", o->render.radius, "Collision radius, metres",
+             above(0, crowd::kMaxCollisionRadius, "a radius in metres"));
   cmd->add_option("--size", o->size, "Image size WxH, pixels (each 100..8000)")->capture_default_str();
   cmd->add_option("--title", o->render.title, "Title (default: the scene's file name and source)");
   cmd->add_flag("--json", o->json, "Print a JSON summary");

@@ -28,18 +28,13 @@ void register_edit(CLI::App& app) {
   add_window_size_options(*cmd, o->width, o->height);
   cmd->add_flag("--recover", *recover, "Load the autosave (SCENE.autosave.json) when it is newer than the scene");
   cmd->add_flag("--no-recover", *no_recover, "Ignore an autosave without asking");
-  cmd->add_option("--autosave", o->autosave_s, "Seconds between autosaves to SCENE.autosave.json (0: off)")
-      ->capture_default_str()
-      ->check(between(0, 86400, "seconds between autosaves"));
-  cmd->add_option("--margin", o->margin, "Cage margin, metres")
-      ->capture_default_str()
-      ->check(above(0, crowd::kMaxMargin, "a margin in metres"));
-  cmd->add_option("--max-vertices", o->max_vertices, "Cage vertices at most")
-      ->capture_default_str()
-      ->check(between(4, crowd::kMaxCageVertices, "a number of vertices"));
-  cmd->add_option("--radius", o->collision_radius, "Collision radius, metres")
-      ->capture_default_str()
-      ->check(above(0, crowd::kMaxCollisionRadius, "a radius in metres"));
+  add_number(*cmd, "--autosave", o->autosave_s, "Seconds between autosaves to SCENE.autosave.json (0: off)",
+             between(0, 86400, "seconds between autosaves"));
+  add_number(*cmd, "--margin", o->margin, "Cage margin, metres", above(0, crowd::kMaxMargin, "a margin in metres"));
+  add_number(*cmd, "--max-vertices", o->max_vertices, "Cage vertices at most",
+             between(4, crowd::kMaxCageVertices, "a number of vertices"));
+  add_number(*cmd, "--radius", o->collision_radius, "Collision radius, metres",
+             above(0, crowd::kMaxCollisionRadius, "a radius in metres"));
   cmd->add_option("--data", o->data,
                   "Data folder with mocap/ for the full-body export (default: $TROUPE_DATA, then ../shared/data)");
   cmd->add_option("--threads", o->session.threads, "Threads for the path update (0: all cores)")

@@ -242,10 +242,9 @@ void register_perf(CLI::App& app) {
     cmd->add_option("--db", o->db, "Motion database (troupe perf build-db)")->required();
     cmd->add_option("--sensors", o->sensors,
                     "Sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid); starts with the calibration hold");
-    cmd->add_option("--calibration-seconds", o->calibration_s,
-                    "Length of the calibration hold at the start of --sensors")
-        ->capture_default_str()
-        ->check(above(0, 600, "a calibration hold in seconds"));
+    add_number(*cmd, "--calibration-seconds", o->calibration_s,
+               "Length of the calibration hold at the start of --sensors",
+               above(0, 600, "a calibration hold in seconds"));
     cmd->add_option("--from-bvh", o->from_bvh, "Synthesise the sensors of a performer acting out this clip");
     cmd->add_option("--sensors-out", o->sensors_out,
                     "Where to write the synthesised sensors (default: OUT.sensors.csv)");
@@ -267,9 +266,8 @@ void register_perf(CLI::App& app) {
     cmd->add_option("--weights", o->weights, "Query metric weights when building the database")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print one JSON object: db_frames, test_frames, methods.{name}.{mjae_deg,...}");
     cmd->add_option("--report", o->report, "Write a report folder: report.md, CSVs, PNG plots and pose pictures");
-    cmd->add_option("--max-frames", o->max_frames, "Use at most this many frames of each clip (0: all)")
-        ->capture_default_str()
-        ->check(between(0, 1e9, "a number of frames (0: all)"));
+    add_number(*cmd, "--max-frames", o->max_frames, "Use at most this many frames of each clip (0: all)",
+               between(0, 1e9, "a number of frames (0: all)"));
     add_pipeline_options(*cmd, o->pipeline);
     add_performer_options(*cmd, o->performer);
     cmd->footer("Examples:\n  troupe perf eval --json\n  troupe perf eval --db perf.db --report eval-report");

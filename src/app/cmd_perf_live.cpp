@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -23,9 +24,8 @@
 #include "base/stats.h"
 #include "live/osc_packet.h"
 #include "live/udp_socket.h"
-#include "motion/bvh.h"
 #include "perf/motion_database.h"
-#include "perf/sensor_stream.h"
+#include "perf_live/live_recorder.h"
 #include "perf_live/live_session.h"
 
 namespace troupe::app {
@@ -44,32 +44,7 @@ struct LiveCliOptions {
 std::atomic<bool> g_stop{false};
 extern "C" void on_stop_signal(int) { g_stop = true; }
 
-const char* state_name(perf_live::LiveState s) {
-  switch (s) {
-    case perf_live::LiveState::waiting:
-      return "waiting for trackers";
-    case perf_live::LiveState::holding:
-      return "hold the T-pose";
-    case perf_live::LiveState::running:
-      return "live";
-  }
-  return "";
-}
-
 constexpr double kSaveEveryS = 10;  // recordings are rewritten this often: a crash loses at most this much
-
-// The take at the database's frame rate: the newest pose at every tick.
-struct TakeRecorder {
-  motion::Clip clip;
-  double next_s = -1;
-  void add(const motion::Pose& pose, double now_s) {
-    if (next_s < 0) next_s = now_s;
-    while (now_s >= next_s) {
-      clip.append(pose.ref());
-      next_s += clip.frame_time;
-    }
-  }
-};
 
 void run_perf_live(const LiveCliOptions& o) {
   const perf::MotionDatabase db = perf::load_database(o.db);
@@ -85,19 +60,11 @@ void run_perf_live(const LiveCliOptions& o) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
 
-  TakeRecorder take;
-  take.clip.skeleton = db.skeleton;
-  take.clip.frame_time = db.frame_time;
-  perf::SensorStream arrived;
-  arrived.names = db.layout.names();
-  const auto save = [&] {
-    if (!o.record.empty() && take.clip.frame_count() > 0) motion::write_bvh_file(take.clip, o.record);
-    if (!o.record_sensors.empty() && arrived.frame_count() > 0) perf::write_sensor_csv(arrived, o.record_sensors);
-  };
+  perf_live::LiveRecorder recorder(db, o.record, o.record_sensors);
 
   if (!o.json)
     fmt::print(stderr, "perf live: listening on {} for {} sensors ({}){}\n", live::to_string(at), db.layout.size(),
-               fmt::join(arrived.names, ", "), map ? "" : "; the first still T-pose assigns the trackers");
+               fmt::join(session.sensor_names(), ", "), map ? "" : "; the first still T-pose assigns the trackers");
   std::vector<std::byte> buffer(live::kMaxOscPacketBytes + 1);
   std::vector<double> latency_ms, window_latency_ms;
   long window_frames = 0, oversized = 0;
@@ -116,14 +83,9 @@ void run_perf_live(const LiveCliOptions& o) {
       ++oversized;
     } else if (n > 0 && session.receive(std::span(buffer).first(n), now)) {
       const bool posed = session.step(now);
-      if (session.state() != perf_live::LiveState::waiting) {
-        const auto frame = session.frame();
-        arrived.times.push_back(arrived.times.empty() || now > arrived.times.back() ? now
-                                                                                    : arrived.times.back() + 1e-6);
-        arrived.samples.insert(arrived.samples.end(), frame.begin(), frame.end());
-      }
+      if (session.state() != perf_live::LiveState::waiting) recorder.add_frame(session.frame(), now);
       if (posed) {
-        take.add(session.pose(), now);
+        recorder.add_pose(session.pose(), now);
         const double ms = base::ms_since(arrival);
         latency_ms.push_back(ms);
         window_latency_ms.push_back(ms);
@@ -137,26 +99,21 @@ void run_perf_live(const LiveCliOptions& o) {
     }
     if (now - last_save >= kSaveEveryS) {
       last_save = now;
-      save();
+      try {
+        recorder.save();
+      } catch (const base::Error& e) {  // a full disk does not end the performance; the final save says so
+        fmt::print(stderr, "\nperf live: could not save the recordings: {}\n", e.what());
+      }
     }
     if (now - last_status >= 1.0) {
       const double span = now - last_status;
       last_status = now;
       if (!o.json && (is_terminal_stderr() || now - last_log >= 5.0)) {
         last_log = now;
-        std::string ages;
-        for (int k = 0; k < db.layout.size(); ++k) {
-          const double a = session.trackers().age_s(k, now);
-          ages += fmt::format(" {} {}", arrived.names[static_cast<std::size_t>(k)],
-                              std::isinf(a) ? std::string("-") : fmt::format("{:.0f}ms", a * 1000));
-        }
-        const auto& c = session.counts();
-        const std::string status = fmt::format(
-            "perf live: {} | {:.0f} fps | age{} | latency p50 {:.2f} ms | stale {} malformed {} unknown {}{}",
-            state_name(session.state()), static_cast<double>(window_frames) / span, ages,
-            window_latency_ms.empty() ? 0.0 : base::percentile(window_latency_ms, 0.5),
-            session.trackers().counts().stale, c.malformed_packets + c.malformed_messages, c.unknown_messages,
-            session.last_problem().empty() ? "" : " | " + session.last_problem());
+        const std::string status =
+            "perf live: " +
+            perf_live::status_line(session, now, static_cast<double>(window_frames) / span,
+                                   window_latency_ms.empty() ? 0.0 : base::percentile(window_latency_ms, 0.5));
         if (is_terminal_stderr())
           progress_line(status);
         else
@@ -168,7 +125,7 @@ void run_perf_live(const LiveCliOptions& o) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  save();
+  recorder.save();
   const auto& c = session.counts();
   const double wall = base::seconds_since(t0);
   if (o.json) {
@@ -185,7 +142,7 @@ void run_perf_live(const LiveCliOptions& o) {
                         {"calibrations", c.calibrations},
                         {"map_assigned", session.map_assigned()},
                         {"map", nlohmann::json::parse(session.map().to_json(db.layout))["trackers"]},
-                        {"recorded_frames", take.clip.frame_count()},
+                        {"recorded_frames", recorder.take_frames()},
                         {"latency_ms_median", latency_ms.empty() ? 0.0 : base::percentile(latency_ms, 0.5)},
                         {"latency_ms_p99", latency_ms.empty() ? 0.0 : base::percentile(latency_ms, 0.99)}};
     fmt::print("{}\n", j.dump(2));
@@ -196,10 +153,10 @@ void run_perf_live(const LiveCliOptions& o) {
              c.packets, wall, c.frames, c.held_frames, c.calibrations,
              c.malformed_packets + c.malformed_messages + oversized, c.unknown_messages,
              session.trackers().counts().stale);
-  if (!o.record.empty() && take.clip.frame_count() > 0)
-    fmt::print("wrote {} ({} frames at {:.0f} fps)\n", o.record, take.clip.frame_count(), take.clip.fps());
-  if (!o.record_sensors.empty() && arrived.frame_count() > 0)
-    fmt::print("wrote {} ({} frames as they arrived)\n", o.record_sensors, arrived.frame_count());
+  if (!o.record.empty() && recorder.take_frames() > 0)
+    fmt::print("wrote {} ({} frames at {:.0f} fps)\n", o.record, recorder.take_frames(), recorder.take_fps());
+  if (!o.record_sensors.empty() && recorder.arrived_frames() > 0)
+    fmt::print("wrote {} ({} frames as they arrived)\n", o.record_sensors, recorder.arrived_frames());
 }
 
 }  // namespace
@@ -214,12 +171,10 @@ void register_perf_live(CLI::App& perf) {
   cmd->add_option("--calibrate-after", o->live.calibrate_after_s,
                   "Calibrate this many seconds after every tracker is on, still or not (default: a still hold)")
       ->check(between(0, 600, "a delay in seconds"));
-  cmd->add_option("--hold-seconds", o->live.hold_s, "Length of the calibration hold")
-      ->capture_default_str()
-      ->check(above(0, 10, "a hold in seconds"));
-  cmd->add_option("--timeout-ms", o->timeout_ms, "A tracker silent this long is missing from the frame")
-      ->capture_default_str()
-      ->check(above(0, 10000, "a timeout in milliseconds"));
+  add_number(*cmd, "--hold-seconds", o->live.hold_s, "Length of the calibration hold",
+             above(0, 10, "a hold in seconds"));
+  add_number(*cmd, "--timeout-ms", o->timeout_ms, "A tracker silent this long is missing from the frame",
+             above(0, 10000, "a timeout in milliseconds"));
   cmd->add_option("--record", o->record, "Write the take as BVH (at the end, and every 10 s)");
   cmd->add_option("--record-sensors", o->record_sensors,
                   "Write the frames as they arrived as sensor CSV (replay with perf run)");

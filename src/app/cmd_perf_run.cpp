@@ -171,9 +171,8 @@ void register_perf_run(CLI::App& perf) {
   cmd->add_option("--sensors", o->sensors,
                   "Sensor stream CSV (time,sensor,px,py,pz,qw,qx,qy,qz,valid); starts with the calibration hold")
       ->required();
-  cmd->add_option("--calibration-seconds", o->calibration_s, "Length of the calibration hold at the start")
-      ->capture_default_str()
-      ->check(above(0, 600, "a calibration hold in seconds"));
+  add_number(*cmd, "--calibration-seconds", o->calibration_s, "Length of the calibration hold at the start",
+             above(0, 600, "a calibration hold in seconds"));
   cmd->add_flag("--realtime", o->realtime, "Deliver frames at their capture times (else as fast as possible)");
   cmd->add_option("--speed", o->speed, "With --realtime: play the stream this many times faster")
       ->capture_default_str();

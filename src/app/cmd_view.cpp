@@ -26,13 +26,11 @@ void register_view(CLI::App& app) {
                   "hold; no ground truth");
   cmd->add_option("--data", o->files.data,
                   "Data folder for a relative --from-bvh (default: $TROUPE_DATA, else ../shared/data)");
-  cmd->add_option("--calibration-seconds", o->files.calibration_s,
-                  "Length of the calibration hold at the start of --sensors")
-      ->capture_default_str()
-      ->check(above(0, 600, "a calibration hold in seconds"));
-  cmd->add_option("--frame", o->frame, "Frame to start at, 0-based, counted after the calibration hold")
-      ->capture_default_str()
-      ->check(between(0, 1e9, "a frame index"));
+  add_number(*cmd, "--calibration-seconds", o->files.calibration_s,
+             "Length of the calibration hold at the start of --sensors",
+             above(0, 600, "a calibration hold in seconds"));
+  add_number(*cmd, "--frame", o->frame, "Frame to start at, 0-based, counted after the calibration hold",
+             between(0, 1e9, "a frame index"));
   cmd->add_option("--script", o->script,
                   "View script to play, one event a frame: a JSON list of {\"frame\": F}, {\"method\": M}, "
                   "{\"orbit\": [yaw_deg, pitch_deg]}, {\"zoom\": factor (> 1: closer)}, {\"frames\": N}, "

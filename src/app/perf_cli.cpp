@@ -44,36 +44,24 @@ std::vector<std::string> held_out_clips(const std::string& split, const std::str
 }
 
 void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o) {
-  cmd.add_option("--noise-cm", o.position_noise_cm, "Sensor position noise, σ in cm")
-      ->capture_default_str()
-      ->check(between(0, 100, "a noise σ in cm"));
-  cmd.add_option("--noise-deg", o.orientation_noise_deg, "Sensor orientation noise, σ in degrees")
-      ->capture_default_str()
-      ->check(between(0, 90, "a noise σ in degrees"));
-  cmd.add_option("--performer-scale", o.scale, "Performer size ÷ character size")
-      ->capture_default_str()
-      ->check(between(0.01, 100, "a size ratio"));
-  cmd.add_option("--performer-heading", o.heading_deg, "Performer's heading in the room, degrees")
-      ->capture_default_str()
-      ->check(between(-360, 360, "a heading in degrees"));
-  cmd.add_option("--mount-deg", o.mount_rotation_deg, "Random sensor mounting rotation, degrees")
-      ->capture_default_str()
-      ->check(between(0, 180, "a mounting rotation in degrees"));
-  cmd.add_option("--mount-cm", o.mount_offset_cm, "Random sensor mounting offset, cm")
-      ->capture_default_str()
-      ->check(between(0, 100, "a mounting offset in cm"));
-  cmd.add_option("--drift-cm-s", o.drift_cm_per_s, "Sensor position drift, cm/s")
-      ->capture_default_str()
-      ->check(between(0, 100, "a drift in cm/s"));
-  cmd.add_option("--drift-deg-s", o.drift_deg_per_s, "Sensor yaw drift, degrees/s")
-      ->capture_default_str()
-      ->check(between(0, 90, "a drift in degrees/s"));
-  cmd.add_option("--dropouts-per-s", o.dropouts_per_s, "Tracking losses per second per sensor")
-      ->capture_default_str()
-      ->check(between(0, 100, "a rate per second"));
-  cmd.add_option("--latency-frames", o.latency_frames, "Sensor latency, frames")
-      ->capture_default_str()
-      ->check(between(0, 1000, "a latency in frames"));
+  add_number(cmd, "--noise-cm", o.position_noise_cm, "Sensor position noise, σ in cm",
+             between(0, 100, "a noise σ in cm"));
+  add_number(cmd, "--noise-deg", o.orientation_noise_deg, "Sensor orientation noise, σ in degrees",
+             between(0, 90, "a noise σ in degrees"));
+  add_number(cmd, "--performer-scale", o.scale, "Performer size ÷ character size", between(0.01, 100, "a size ratio"));
+  add_number(cmd, "--performer-heading", o.heading_deg, "Performer's heading in the room, degrees",
+             between(-360, 360, "a heading in degrees"));
+  add_number(cmd, "--mount-deg", o.mount_rotation_deg, "Random sensor mounting rotation, degrees",
+             between(0, 180, "a mounting rotation in degrees"));
+  add_number(cmd, "--mount-cm", o.mount_offset_cm, "Random sensor mounting offset, cm",
+             between(0, 100, "a mounting offset in cm"));
+  add_number(cmd, "--drift-cm-s", o.drift_cm_per_s, "Sensor position drift, cm/s", between(0, 100, "a drift in cm/s"));
+  add_number(cmd, "--drift-deg-s", o.drift_deg_per_s, "Sensor yaw drift, degrees/s",
+             between(0, 90, "a drift in degrees/s"));
+  add_number(cmd, "--dropouts-per-s", o.dropouts_per_s, "Tracking losses per second per sensor",
+             between(0, 100, "a rate per second"));
+  add_number(cmd, "--latency-frames", o.latency_frames, "Sensor latency, frames",
+             between(0, 1000, "a latency in frames"));
   cmd.add_option("--seed", o.seed, "Random seed of the synthetic performer")->capture_default_str();
 }
 
@@ -82,28 +70,20 @@ void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
          "--method", [&o](const std::string& name) { o.method = perf::parse_method(name); },
          "kcca (default), knn_blend, local_pca, local_linear, global_linear or ik")
       ->default_str(std::string(perf::to_string(o.method)));
-  cmd.add_option("-k,--neighbors", o.k, "Nearest database frames per query (1-8)")
-      ->capture_default_str()
-      ->check(between(1, 8, "a number of neighbours"));
-  cmd.add_option("--bases", o.model.bases, "Kernel CCA bases / PCA components")
-      ->capture_default_str()
-      ->check(between(1, 100, "a number of bases"));
-  cmd.add_option("--sigma-scale", o.model.sigma_scale, "Gaussian kernel width ÷ the spread of the training inputs")
-      ->capture_default_str()
-      ->check(above(0, 100, "a kernel width ratio"));
-  cmd.add_option("--kcca-reg", o.model.kcca_regularization, "Kernel CCA regularisation κ (relative)")
-      ->capture_default_str()
-      ->check(between(0, 10, "a relative regularisation"));
-  cmd.add_option("--ridge", o.model.ridge, "Ridge λ of the least-squares steps (relative)")
-      ->capture_default_str()
-      ->check(between(0, 10, "a relative ridge"));
+  add_number(cmd, "-k,--neighbors", o.k, "Nearest database frames per query (1-8)",
+             between(1, 8, "a number of neighbours"));
+  add_number(cmd, "--bases", o.model.bases, "Kernel CCA bases / PCA components", between(1, 100, "a number of bases"));
+  add_number(cmd, "--sigma-scale", o.model.sigma_scale, "Gaussian kernel width ÷ the spread of the training inputs",
+             above(0, 100, "a kernel width ratio"));
+  add_number(cmd, "--kcca-reg", o.model.kcca_regularization, "Kernel CCA regularisation κ (relative)",
+             between(0, 10, "a relative regularisation"));
+  add_number(cmd, "--ridge", o.model.ridge, "Ridge λ of the least-squares steps (relative)",
+             between(0, 10, "a relative ridge"));
   cmd.add_flag("!--no-filter", o.filter, "Skip the temporal filter (eq. 3.6)");
-  cmd.add_option("--alpha", o.filter_options.alpha, "Temporal filter α: weight of the prediction")
-      ->capture_default_str()
-      ->check(between(0, 1, "a filter weight"));
-  cmd.add_option("--beta", o.filter_options.beta, "Temporal filter β: share of the last step predicted")
-      ->capture_default_str()
-      ->check(between(0, 1, "a share of the last step"));
+  add_number(cmd, "--alpha", o.filter_options.alpha, "Temporal filter α: weight of the prediction",
+             between(0, 1, "a filter weight"));
+  add_number(cmd, "--beta", o.filter_options.beta, "Temporal filter β: share of the last step predicted",
+             between(0, 1, "a share of the last step"));
   cmd.add_flag("!--no-ik", o.ik, "Skip pinning the limbs to the sensors");
   cmd.add_flag("!--no-previous", o.previous_neighbors, "Do not train on the previous frame's neighbours");
   cmd.add_flag("!--no-smoothing", o.smoothing.enabled, "Do not smooth the sensors before use");
@@ -111,41 +91,30 @@ void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {
       ->transform(CLI::CheckedTransformer(std::map<std::string, perf::SmoothingMethod>{
           {"kalman", perf::SmoothingMethod::kalman}, {"one_euro", perf::SmoothingMethod::one_euro}}))
       ->default_str("one_euro");
-  cmd.add_option("--smooth-noise-cm", o.smoothing.noise_cm, "Kalman: sensor position noise σ assumed, cm")
-      ->capture_default_str()
-      ->check(above(0, 100, "a noise σ in cm"));
-  cmd.add_option("--smooth-jerk-cm", o.smoothing.jerk_cm,
-                 "Kalman: motion's jerk noise √q, cm/s^2.5 (higher: less lag, more noise)")
-      ->capture_default_str()
-      ->check(above(0, 1e7, "a jerk noise in cm/s^2.5"));
-  cmd.add_option("--smooth-noise-deg", o.smoothing.noise_deg, "Kalman: sensor orientation noise σ assumed, degrees")
-      ->capture_default_str()
-      ->check(above(0, 90, "a noise σ in degrees"));
-  cmd.add_option("--smooth-jerk-deg", o.smoothing.jerk_deg, "Kalman: angular jerk noise √q, deg/s^2.5")
-      ->capture_default_str()
-      ->check(above(0, 1e7, "a jerk noise in deg/s^2.5"));
-  cmd.add_option("--smooth-cutoff", o.smoothing.min_cutoff_hz, "One Euro: sensor smoothing cutoff at rest, Hz")
-      ->capture_default_str()
-      ->check(above(0, 1000, "a cutoff in Hz"));
-  cmd.add_option("--smooth-beta", o.smoothing.beta, "Sensor smoothing cutoff growth, Hz per cm/s")
-      ->capture_default_str()
-      ->check(between(0, 100, "a cutoff growth in Hz per cm/s"));
-  cmd.add_option("--smooth-cutoff-rot", o.smoothing.min_cutoff_rot_hz, "Orientation smoothing cutoff at rest, Hz")
-      ->capture_default_str()
-      ->check(above(0, 1000, "a cutoff in Hz"));
-  cmd.add_option("--smooth-beta-rot", o.smoothing.beta_rot, "Orientation smoothing cutoff growth, Hz per rad/s")
-      ->capture_default_str()
-      ->check(between(0, 100, "a cutoff growth in Hz per rad/s"));
+  add_number(cmd, "--smooth-noise-cm", o.smoothing.noise_cm, "Kalman: sensor position noise σ assumed, cm",
+             above(0, 100, "a noise σ in cm"));
+  add_number(cmd, "--smooth-jerk-cm", o.smoothing.jerk_cm,
+             "Kalman: motion's jerk noise √q, cm/s^2.5 (higher: less lag, more noise)",
+             above(0, 1e7, "a jerk noise in cm/s^2.5"));
+  add_number(cmd, "--smooth-noise-deg", o.smoothing.noise_deg, "Kalman: sensor orientation noise σ assumed, degrees",
+             above(0, 90, "a noise σ in degrees"));
+  add_number(cmd, "--smooth-jerk-deg", o.smoothing.jerk_deg, "Kalman: angular jerk noise √q, deg/s^2.5",
+             above(0, 1e7, "a jerk noise in deg/s^2.5"));
+  add_number(cmd, "--smooth-cutoff", o.smoothing.min_cutoff_hz, "One Euro: sensor smoothing cutoff at rest, Hz",
+             above(0, 1000, "a cutoff in Hz"));
+  add_number(cmd, "--smooth-beta", o.smoothing.beta, "Sensor smoothing cutoff growth, Hz per cm/s",
+             between(0, 100, "a cutoff growth in Hz per cm/s"));
+  add_number(cmd, "--smooth-cutoff-rot", o.smoothing.min_cutoff_rot_hz, "Orientation smoothing cutoff at rest, Hz",
+             above(0, 1000, "a cutoff in Hz"));
+  add_number(cmd, "--smooth-beta-rot", o.smoothing.beta_rot, "Orientation smoothing cutoff growth, Hz per rad/s",
+             between(0, 100, "a cutoff growth in Hz per rad/s"));
   cmd.add_flag("!--no-pose-smoothing", o.pose_smoothing.enabled, "Do not smooth the model's joint rotations before IK");
-  cmd.add_option("--pose-cutoff", o.pose_smoothing.min_cutoff_hz, "Pose smoothing: cutoff of a joint at rest, Hz")
-      ->capture_default_str()
-      ->check(above(0, 1000, "a cutoff in Hz"));
-  cmd.add_option("--pose-beta", o.pose_smoothing.beta, "Pose smoothing: cutoff growth, Hz per rad/s")
-      ->capture_default_str()
-      ->check(between(0, 100, "a cutoff growth in Hz per rad/s"));
-  cmd.add_option("--smooth-stages", o.smoothing.stages, "Cascaded smoothing stages (1 or 2)")
-      ->capture_default_str()
-      ->check(between(1, 2, "a number of stages"));
+  add_number(cmd, "--pose-cutoff", o.pose_smoothing.min_cutoff_hz, "Pose smoothing: cutoff of a joint at rest, Hz",
+             above(0, 1000, "a cutoff in Hz"));
+  add_number(cmd, "--pose-beta", o.pose_smoothing.beta, "Pose smoothing: cutoff growth, Hz per rad/s",
+             between(0, 100, "a cutoff growth in Hz per rad/s"));
+  add_number(cmd, "--smooth-stages", o.smoothing.stages, "Cascaded smoothing stages (1 or 2)",
+             between(1, 2, "a number of stages"));
 }
 
 void add_knn_option(CLI::App& cmd, std::optional<perf::KnnBackend>& knn) {

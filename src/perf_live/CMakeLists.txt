@@ -3,9 +3,11 @@
 # session. Joins perf's runtime to live's transport; the CLI and the studio
 # use it.
 add_library(troupe_perf_live STATIC
+  live_recorder.cpp
   live_session.cpp
   tracker_frame.cpp
   tracker_map.cpp
+  tracker_playback.cpp
   tracker_send.cpp
 )
 target_include_directories(troupe_perf_live PUBLIC ${PROJECT_SOURCE_DIR}/src)

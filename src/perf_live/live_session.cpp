@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "base/error.h"
@@ -232,6 +233,33 @@ bool LiveSession::step(double now_s) {
   if (!r.posed) ++counts_.held_frames;
   posed_ = posed_ || r.posed;
   return r.posed;
+}
+
+std::string status_line(const LiveSession& session, double now_s, double fps, double latency_p50_ms) {
+  const char* state = session.state() == LiveState::running   ? "live"
+                      : session.state() == LiveState::holding ? "hold the T-pose"
+                                                              : "waiting for trackers";
+  char buf[64];
+  std::string line = state;
+  std::snprintf(buf, sizeof buf, " | %.0f fps | age", fps);
+  line += buf;
+  for (int k = 0; k < static_cast<int>(session.sensor_names().size()); ++k) {
+    const double a = session.trackers().age_s(k, now_s);
+    line += " " + session.sensor_names()[static_cast<std::size_t>(k)] + " ";
+    if (std::isinf(a)) {
+      line += "-";
+    } else {
+      std::snprintf(buf, sizeof buf, "%.0fms", a * 1000);
+      line += buf;
+    }
+  }
+  const LiveCounts& c = session.counts();
+  std::snprintf(buf, sizeof buf, " | latency p50 %.2f ms", latency_p50_ms);
+  line += buf;
+  line += " | stale " + std::to_string(session.trackers().counts().stale) + " malformed " +
+          std::to_string(c.malformed_packets + c.malformed_messages) + " unknown " + std::to_string(c.unknown_messages);
+  if (!session.last_problem().empty()) line += " | " + session.last_problem();
+  return line;
 }
 
 }  // namespace troupe::perf_live

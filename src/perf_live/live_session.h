@@ -133,4 +133,10 @@ class LiveSession {
   std::string last_problem_;
 };
 
+// The status line of a session at now_s: its state, the frame rate, each
+// tracker's age, the latency, the stale, malformed and unknown counts and
+// the last problem, e.g. "live | 111 fps | age pelvis 12ms … | latency p50
+// 0.09 ms | stale 60 malformed 0 unknown 0".
+std::string status_line(const LiveSession& session, double now_s, double fps, double latency_p50_ms);
+
 }  // namespace troupe::perf_live
