@@ -5,7 +5,10 @@
 // about 10 s.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <thread>
 
 #include "live/udp_socket.h"
@@ -14,6 +17,21 @@
 #include "test_support.h"
 
 using namespace troupe;
+
+namespace {
+
+// Whether a UDP socket is bound to 127.0.0.1:port, from the kernel's table
+// (looking does not disturb the process that binds it).
+bool udp_port_bound(std::uint16_t port) {
+  std::ifstream table("/proc/net/udp");
+  char want[16];
+  std::snprintf(want, sizeof want, "0100007F:%04X", port);
+  for (std::string line; std::getline(table, line);)
+    if (line.find(want) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
 
 TEST(PerfLive, TrackersFromPerfSendBecomeARecordedTake) {
   TROUPE_REQUIRE_DATA();
@@ -41,7 +59,9 @@ TEST(PerfLive, TrackersFromPerfSendBecomeARecordedTake) {
                             std::to_string(seconds) + " --record " + dir.file("take.bvh") + " --record-sensors " +
                             dir.file("take.csv") + " --json");
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Send once perf live listens (it loads the database first).
+  for (int k = 0; k < 200 && !udp_port_bound(port); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_TRUE(udp_port_bound(port)) << "perf live did not bind " << at;  // (the thread is joined below either way)
   const auto send = test::run_troupe("perf send --sensors " + dir.file("rec.sensors.csv") + " --to " + at +
                                      " --rate 120 --loss 0.05 --jitter-ms 10 --json");
   receiver.join();
