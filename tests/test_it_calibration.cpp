@@ -12,6 +12,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "base/error.h"
 #include "motion/bvh.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
@@ -33,6 +34,8 @@ struct CalibrationErrors {
   double absolute_mean_cm = 0;                                // absolute position, whole clip
 };
 
+// With po.mounting_frames > 0 the performer holds the mounting pose after
+// the T-pose, and the calibration uses both holds.
 CalibrationErrors calibrate_and_measure(const perf::PerformerOptions& po) {
   const motion::Clip clip = motion::read_bvh_file(test::data_dir() + "/mocap/bandai1/dataset-1_walk_normal_001.bvh");
   const motion::Clip cal_clip = motion::read_bvh_file(test::data_dir() + "/mocap/bandai1/dataset-1_bow_normal_001.bvh");
@@ -47,7 +50,24 @@ CalibrationErrors calibrate_and_measure(const perf::PerformerOptions& po) {
   const auto cal_globals = motion::forward_kinematics(clip.skeleton, cal_pose.ref());
   std::vector<motion::Transform> targets(joints.size());
   perf::site_transforms(joints, cal_globals, targets.data());
-  const perf::Calibration cal = perf::calibrate(synth.stream, 0, po.calibration_frames, targets, 100);
+  perf::Calibration cal;
+  if (po.mounting_frames > 0) {
+    const motion::Pose mounting = perf::make_mounting_pose(clip.skeleton, cal_pose, joints);
+    std::vector<motion::Transform> mounting_targets(joints.size());
+    perf::site_transforms(joints, motion::forward_kinematics(clip.skeleton, mounting.ref()), mounting_targets.data());
+    cal = perf::calibrate_with_mounting(synth.stream, {0, po.calibration_frames, targets},
+                                        {po.calibration_frames, po.mounting_frames, mounting_targets}, 100);
+    EXPECT_TRUE(cal.mounting);
+    if (po.position_noise_cm == 0 && po.orientation_noise_deg == 0) {
+      // Exact holds: the fit and every offset are the truth's.
+      EXPECT_NEAR(cal.scale, po.scale, 1e-9);
+      EXPECT_NEAR(motion::distance(cal.translation, po.room_offset), 0, 1e-7);
+      for (std::size_t i = 0; i < joints.size(); ++i)
+        EXPECT_NEAR(motion::distance(cal.mount_offset[i], synth.mount_offset[i]), 0, 1e-7) << i;
+    }
+  } else {
+    cal = perf::calibrate(synth.stream, 0, po.calibration_frames, targets, 100);
+  }
   EXPECT_NEAR(cal.scale, po.scale, 0.05);
 
   CalibrationErrors e;
@@ -60,7 +80,7 @@ CalibrationErrors calibrate_and_measure(const perf::PerformerOptions& po) {
       e.hold_cm =
           std::max(e.hold_cm, motion::distance(out[i].position, g[static_cast<std::size_t>(joints[i])].translation));
   }
-  for (int f = po.calibration_frames; f < synth.stream.frame_count(); ++f) {
+  for (int f = po.calibration_frames + po.mounting_frames; f < synth.stream.frame_count(); ++f) {
     EXPECT_TRUE(perf::apply_calibration(cal, synth.stream.frame(f), out));
     const auto g = motion::forward_kinematics(synth.truth.skeleton, synth.truth.pose(f));
     const auto& tp = g[static_cast<std::size_t>(joints[0])];
@@ -121,4 +141,69 @@ TEST(Calibration, WithinTwoDegreesAndThreeCentimetresUnderSensorNoise) {
             << e.mean_cm << " cm max " << e.max_cm << " cm\n";
   EXPECT_LE(e.mean_deg, 2.0);
   EXPECT_LE(e.mean_cm, 3.0);
+}
+
+TEST(Calibration, AMountingHoldTellsTheOffsetsFromTheBodysFit) {
+  TROUPE_REQUIRE_DATA();
+  auto po = awkward_performer();
+  const auto t_pose_only = calibrate_and_measure(po);
+  po.mounting_frames = po.calibration_frames;
+  const auto both = calibrate_and_measure(po);
+  std::cout << "absolute position error over the clip: T-pose " << t_pose_only.absolute_mean_cm
+            << " cm, T-pose and mounting pose " << both.absolute_mean_cm << " cm\n";
+  // From one pose the 3 cm offsets leave the body's fit off by centimetres;
+  // with the mounting pose nothing is left without noise.
+  EXPECT_GT(t_pose_only.absolute_mean_cm, 0.5);
+  EXPECT_LT(both.absolute_mean_cm, 1e-6);
+  EXPECT_LT(both.max_deg, 1e-6);
+}
+
+TEST(Calibration, AMountingHoldStaysCloseUnderSensorNoise) {
+  TROUPE_REQUIRE_DATA();
+  auto po = awkward_performer();
+  po.position_noise_cm = 0.5;
+  po.orientation_noise_deg = 1.0;
+  const auto t_pose_only = calibrate_and_measure(po);
+  po.mounting_frames = po.calibration_frames;
+  const auto both = calibrate_and_measure(po);
+  std::cout << "noise 0.5 cm / 1°, absolute position error: T-pose " << t_pose_only.absolute_mean_cm
+            << " cm, with the mounting pose " << both.absolute_mean_cm << " cm\n";
+  // The noise moves the two-hold fit too (its size most), but less than the
+  // offsets move the T-pose's.
+  EXPECT_LT(both.absolute_mean_cm, 0.8 * t_pose_only.absolute_mean_cm);
+}
+
+TEST(Calibration, AHoldThatIsNotTheMountingPoseIsRefused) {
+  TROUPE_REQUIRE_DATA();
+  // The performer walks off after the T-pose instead of holding the
+  // mounting pose: the walk's first frames do not fit it.
+  const motion::Clip clip = motion::read_bvh_file(test::data_dir() + "/mocap/bandai1/dataset-1_walk_normal_001.bvh");
+  const perf::SensorLayout layout = perf::default_layout();
+  const auto joints = layout.joint_indices(clip.skeleton);
+  motion::Pose standing;
+  standing.rotations.assign(clip.pose(0).rotations.begin(), clip.pose(0).rotations.end());
+  standing.translations.assign(clip.pose(0).translations.begin(), clip.pose(0).translations.end());
+  const motion::Pose cal_pose = perf::make_t_pose(clip.skeleton, standing, {joints[1], joints[2]});
+  perf::PerformerOptions po = awkward_performer();
+  const auto synth = perf::synthesize_performance(clip, layout, cal_pose, po, 100);
+  std::vector<motion::Transform> t_pose(joints.size()), mounting(joints.size());
+  perf::site_transforms(joints, motion::forward_kinematics(clip.skeleton, cal_pose.ref()), t_pose.data());
+  perf::site_transforms(
+      joints,
+      motion::forward_kinematics(clip.skeleton, perf::make_mounting_pose(clip.skeleton, cal_pose, joints).ref()),
+      mounting.data());
+  try {
+    (void)perf::calibrate_with_mounting(synth.stream, {0, po.calibration_frames, t_pose},
+                                        {po.calibration_frames, 10, mounting}, 100);
+    ADD_FAILURE() << "a walk was taken for the mounting pose";
+  } catch (const base::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("was the mounting pose held?"), std::string::npos) << e.what();
+  }
+  // Two holds of the same pose cannot tell the offsets apart.
+  try {
+    (void)perf::calibrate_with_mounting(synth.stream, {0, 15, t_pose}, {15, 15, t_pose}, 100);
+    ADD_FAILURE() << "two T-poses were taken for a mounting calibration";
+  } catch (const base::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no sensor turns"), std::string::npos) << e.what();
+  }
 }

@@ -2,6 +2,7 @@
 // stands, dropout handling, error cases, and no allocation per frame.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #include "perf/features.h"
 #include "perf/motion_database.h"
 #include "perf/pipeline.h"
+#include "perf/sensor_layout.h"
 #include "perf/synthesis.h"
 #include "perf/tracker_noise.h"
 #include "test_support.h"
@@ -162,6 +164,44 @@ TEST(Pipeline, QuietTrackersAreSmoothedLessAndNoisyOnesAsTuned) {
   const auto noisy = run(perf::TrackerNoise::noisy, true), noisy_fixed = run(perf::TrackerNoise::noisy, false);
   EXPECT_EQ(noisy.ee_cm, noisy_fixed.ee_cm);
   EXPECT_EQ(noisy.jitter, noisy_fixed.jitter);
+}
+
+TEST(Pipeline, LimbsEndAtTheirSensorsWhateverTheFilterDidToThePelvis) {
+  TROUPE_REQUIRE_DATA();
+  // The temporal filter and the pose smoothing move the pelvis off its
+  // sensor before IK; the pelvis is put back first, so the hands and ankles
+  // the IK puts on their sensors stay there (exact sensors, no smoothing of
+  // them, so the targets are the truth's joints).
+  const auto& db = small_db();
+  const auto po = clean_performer();
+  const auto synth =
+      perf::synthesize_performance(test_clip(), db.layout, db.calibration_pose, po, db.units_per_metre());
+  const perf::Calibration cal = perf::calibrate_stream(db, synth.stream, po.calibration_frames);
+  perf::PipelineOptions o;
+  o.smoothing.enabled = false;
+  ASSERT_TRUE(o.filter);
+  ASSERT_TRUE(o.pose_smoothing.enabled);
+  perf::PerformancePipeline pipeline(db, cal, o);
+  const int pelvis = perf::pelvis_joint(db.skeleton);
+  std::vector<double> misses;
+  double pelvis_miss = 0;
+  for (int f = po.calibration_frames; f < synth.stream.frame_count(); ++f) {
+    ASSERT_TRUE(pipeline.run(synth.stream.frame(f), synth.stream.times[1] - synth.stream.times[0]).posed);
+    const auto g = motion::forward_kinematics(db.skeleton, pipeline.pose().ref());
+    for (std::size_t i = 0; i < db.site_joints.size(); ++i) {
+      const double miss = motion::distance(g[static_cast<std::size_t>(db.site_joints[i])].translation,
+                                           pipeline.sensor_targets()[i].translation);
+      if (db.site_joints[i] == pelvis)
+        pelvis_miss = std::max(pelvis_miss, miss);
+      else
+        misses.push_back(miss);
+    }
+  }
+  std::sort(misses.begin(), misses.end());
+  const double median = misses[misses.size() / 2];
+  EXPECT_LT(pelvis_miss, 1e-9);
+  // Reached exactly but where a target lies beyond the limb's soft reach.
+  EXPECT_LT(median, 1e-6) << "the median hand or ankle is " << median << " cm off its sensor";
 }
 
 TEST(Pipeline, ShortDropoutsAreBridgedLongOnesHeldAndNaNNeverReachesThePose) {

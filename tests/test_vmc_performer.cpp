@@ -16,6 +16,7 @@
 #include "motion/clip.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
+#include "test_support_humanoid.h"
 
 using namespace troupe;
 using live::HumanoidBone;
@@ -24,40 +25,7 @@ using motion::Vec3;
 
 namespace {
 
-// The shared data's skeleton, shape only (cm, facing +Z, left = +X), with
-// the arms out sideways: its rest pose is a T-pose.
-motion::Skeleton body(const std::map<std::string, std::string>& rename = {}) {
-  motion::Skeleton s;
-  const auto add = [&](const std::string& name, const std::string& parent, Vec3 offset) {
-    int p = -1;
-    for (int j = 0; j < s.joint_count(); ++j)
-      if (s.joint(j).name == (rename.count(parent) ? rename.at(parent) : parent)) p = j;
-    s.add_joint({rename.count(name) ? rename.at(name) : name, p, offset, {}});
-  };
-  add("joint_Root", "", {0, 0, 0});
-  add("Hips", "joint_Root", {0, 95, 0});
-  add("Spine", "Hips", {0, 10, 0});
-  add("Chest", "Spine", {0, 20, 0});
-  add("Neck", "Chest", {0, 20, 0});
-  add("Head", "Neck", {0, 10, 0});
-  for (const char* side : {"L", "R"}) {
-    const double x = side[0] == 'L' ? 1 : -1;
-    const std::string s_ = std::string("_") + side;
-    add("Shoulder" + s_, "Chest", {x * 5, 15, 0});
-    add("UpperArm" + s_, "Shoulder" + s_, {x * 12, 0, 0});
-    add("LowerArm" + s_, "UpperArm" + s_, {x * 28, 0, 0});
-    add("Hand" + s_, "LowerArm" + s_, {x * 25, 0, 0});
-  }
-  for (const char* side : {"L", "R"}) {
-    const double x = side[0] == 'L' ? 1 : -1;
-    const std::string s_ = std::string("_") + side;
-    add("UpperLeg" + s_, "Hips", {x * 9, -5, 0});
-    add("LowerLeg" + s_, "UpperLeg" + s_, {0, -42, 0});
-    add("Foot" + s_, "LowerLeg" + s_, {0, -40, 0});
-    add("Toes" + s_, "Foot" + s_, {0, -6, 12});
-  }
-  return s;
-}
+using test::body;
 
 motion::Pose random_pose(const motion::Skeleton& s, std::uint32_t seed, double max_angle) {
   std::mt19937 rng(seed);
@@ -70,10 +38,10 @@ motion::Pose random_pose(const motion::Skeleton& s, std::uint32_t seed, double m
 }
 
 struct Received {
-  std::vector<std::string> order;                  // addresses, in the bundle's order
-  std::map<std::string, live::UnityPose> bones;    // Bone/Pos by name
-  std::vector<std::string> bone_names;             // in order
-  std::vector<double> ok;                          // /VMC/Ext/OK arguments
+  std::vector<std::string> order;                // addresses, in the bundle's order
+  std::map<std::string, live::UnityPose> bones;  // Bone/Pos by name
+  std::vector<std::string> bone_names;           // in order
+  std::vector<double> ok;                        // /VMC/Ext/OK arguments
   double time = -1;
 };
 
@@ -140,20 +108,30 @@ TEST(HumanoidMap, SharedSkeletonNamesMapEveryBodyBone) {
 }
 
 TEST(HumanoidMap, MixamoUnrealAndBlenderSpellings) {
-  const auto mixamo = body({{"Hips", "mixamorig:Hips"},       {"Spine", "mixamorig:Spine"},
-                            {"Chest", "mixamorig:Spine1"},    {"Neck", "mixamorig:Neck"},
-                            {"Head", "mixamorig:Head"},       {"Shoulder_L", "mixamorig:LeftShoulder"},
-                            {"UpperArm_L", "mixamorig:LeftArm"}, {"LowerArm_L", "mixamorig:LeftForeArm"},
-                            {"Hand_L", "mixamorig:LeftHand"}, {"UpperLeg_R", "mixamorig:RightUpLeg"},
-                            {"LowerLeg_R", "mixamorig:RightLeg"}, {"Toes_R", "mixamorig:RightToeBase"}});
+  const auto mixamo = body({{"Hips", "mixamorig:Hips"},
+                            {"Spine", "mixamorig:Spine"},
+                            {"Chest", "mixamorig:Spine1"},
+                            {"Neck", "mixamorig:Neck"},
+                            {"Head", "mixamorig:Head"},
+                            {"Shoulder_L", "mixamorig:LeftShoulder"},
+                            {"UpperArm_L", "mixamorig:LeftArm"},
+                            {"LowerArm_L", "mixamorig:LeftForeArm"},
+                            {"Hand_L", "mixamorig:LeftHand"},
+                            {"UpperLeg_R", "mixamorig:RightUpLeg"},
+                            {"LowerLeg_R", "mixamorig:RightLeg"},
+                            {"Toes_R", "mixamorig:RightToeBase"}});
   const live::HumanoidMap m = live::guess_humanoid_map(mixamo);
   EXPECT_EQ(mixamo.joint(m.of(HumanoidBone::chest)).name, "mixamorig:Spine1");
   EXPECT_EQ(mixamo.joint(m.of(HumanoidBone::left_upper_arm)).name, "mixamorig:LeftArm");
   EXPECT_EQ(mixamo.joint(m.of(HumanoidBone::left_lower_arm)).name, "mixamorig:LeftForeArm");
   EXPECT_EQ(mixamo.joint(m.of(HumanoidBone::right_lower_leg)).name, "mixamorig:RightLeg");
   EXPECT_EQ(mixamo.joint(m.of(HumanoidBone::right_toes)).name, "mixamorig:RightToeBase");
-  const auto blender = body({{"UpperArm_L", "upper_arm.L"}, {"LowerArm_L", "forearm.L"}, {"UpperLeg_L", "thigh.L"},
-                             {"LowerLeg_L", "shin.L"}, {"Hand_R", "hand_r"}, {"Foot_R", "foot_r"}});
+  const auto blender = body({{"UpperArm_L", "upper_arm.L"},
+                             {"LowerArm_L", "forearm.L"},
+                             {"UpperLeg_L", "thigh.L"},
+                             {"LowerLeg_L", "shin.L"},
+                             {"Hand_R", "hand_r"},
+                             {"Foot_R", "foot_r"}});
   const live::HumanoidMap b = live::guess_humanoid_map(blender);
   EXPECT_EQ(blender.joint(b.of(HumanoidBone::left_upper_arm)).name, "upper_arm.L");
   EXPECT_EQ(blender.joint(b.of(HumanoidBone::left_lower_leg)).name, "shin.L");
@@ -187,8 +165,7 @@ TEST(HumanoidMap, FileErrorsNameTheLine) {
   EXPECT_NE(error_of("[1]").find("rig.json:1: expected {\"bones\""), std::string::npos) << error_of("[1]");
   std::string t = all;
   t.replace(t.find("\"Neck\": \"Neck\""), 14, "\"Nek\": \"Neck\"");
-  EXPECT_NE(error_of(t).find("rig.json:6: the skeleton has no joint 'Nek' (it has joint_Root, Hips"),
-            std::string::npos)
+  EXPECT_NE(error_of(t).find("rig.json:6: the skeleton has no joint 'Nek' (it has joint_Root, Hips"), std::string::npos)
       << error_of(t);
   t = all;
   t.replace(t.find("\"Head\": \"Head\""), 14, "\"Head\": \"Kopf\"");
@@ -302,8 +279,9 @@ TEST(VmcPerformer, ChainingWorksAcrossUnmappedJointsAndInMetres) {
     while (s.joint(j).name != joint) ++j;
     const int b = static_cast<int>(std::find(map.joint.begin(), map.joint.end(), j) - map.joint.begin());
     const std::string name(live::to_string(static_cast<HumanoidBone>(b)));
-    EXPECT_LT(motion::distance(world.at(name).translation, live::to_unity(g[static_cast<std::size_t>(j)], 1).position_m),
-              1e-5)
+    EXPECT_LT(
+        motion::distance(world.at(name).translation, live::to_unity(g[static_cast<std::size_t>(j)], 1).position_m),
+        1e-5)
         << joint;
   }
 }

@@ -93,6 +93,7 @@ void run_build_db(const BuildDbOptions& o) {
 struct ReconstructOptions {
   std::string db, sensors, from_bvh, out, sensors_out;
   double calibration_s = 1.0;
+  double mounting_s = 0;
   bool json = false;
   perf::PerformerOptions performer = default_performer();
   perf::PipelineOptions pipeline;
@@ -104,26 +105,29 @@ void run_reconstruct(const ReconstructOptions& o) {
   const perf::MotionDatabase db = perf::load_database(o.db);
   perf::SensorStream stream;
   motion::Clip truth;
-  int calibration_frames = 0;
+  int calibration_frames = 0, mounting_frames = 0;
   if (!o.from_bvh.empty()) {
     const motion::Clip clip = motion::read_bvh_file(o.from_bvh);
     auto synth = perf::synthesize_performance(clip, db.layout, db.calibration_pose, o.performer, db.units_per_metre());
     stream = std::move(synth.stream);
-    truth = motion::slice(synth.truth, o.performer.calibration_frames, synth.truth.frame_count());
     calibration_frames = o.performer.calibration_frames;
+    mounting_frames = o.performer.mounting_frames;
+    truth = motion::slice(synth.truth, calibration_frames + mounting_frames, synth.truth.frame_count());
     const std::string sensors_out =
         o.sensors_out.empty() ? fs::path(o.out).replace_extension(".sensors.csv").string() : o.sensors_out;
     perf::write_sensor_csv(stream, sensors_out);
     if (!o.json)
-      fmt::print("synthesised sensors: {} ({} frames, calibration hold {} frames)\n", sensors_out, stream.frame_count(),
-                 calibration_frames);
+      fmt::print("synthesised sensors: {} ({} frames, calibration hold {} frames{})\n", sensors_out,
+                 stream.frame_count(), calibration_frames,
+                 mounting_frames > 0 ? fmt::format(", then the mounting pose {} frames", mounting_frames) : "");
   } else {
     stream = perf::read_sensor_csv(o.sensors);
     const double dt =
         stream.frame_count() > 1 ? (stream.times.back() - stream.times.front()) / (stream.frame_count() - 1) : 1;
     calibration_frames = std::max(1, static_cast<int>(std::lround(o.calibration_s / dt)));
+    mounting_frames = o.mounting_s > 0 ? std::max(1, static_cast<int>(std::lround(o.mounting_s / dt))) : 0;
   }
-  const perf::Reconstruction r = perf::reconstruct(db, stream, calibration_frames, o.pipeline);
+  const perf::Reconstruction r = perf::reconstruct(db, stream, calibration_frames, o.pipeline, mounting_frames);
   motion::write_bvh_file(r.clip, o.out);
   nlohmann::json j{{"out", o.out},
                    {"frames", r.clip.frame_count()},
@@ -279,6 +283,9 @@ void register_perf(CLI::App& app) {
     add_number(*cmd, "--calibration-seconds", o->calibration_s,
                "Length of the calibration hold at the start of --sensors",
                above(0, 600, "a calibration hold in seconds"));
+    add_number(*cmd, "--mounting-seconds", o->mounting_s,
+               "Length of the mounting-pose hold after the T-pose in --sensors (0: none; docs/perf.md)",
+               between(0, 600, "a mounting hold in seconds"));
     cmd->add_option("--from-bvh", o->from_bvh, "Synthesise the sensors of a performer acting out this clip");
     cmd->add_option("--sensors-out", o->sensors_out,
                     "Where to write the synthesised sensors (default: OUT.sensors.csv)");

@@ -34,6 +34,7 @@ using Clock = std::chrono::steady_clock;
 struct RunOptions {
   std::string db, sensors, out;
   double calibration_s = 1.0;
+  double mounting_s = 0;
   bool realtime = false;
   double speed = 1.0;
   bool json = false;
@@ -84,8 +85,10 @@ void run_perf_run(const RunOptions& o) {
   const int F = stream.frame_count();
   if (F < 2) throw base::Error(o.sensors + ": a stream needs at least two frames, it has " + std::to_string(F));
   const double dt_mean = (stream.times.back() - stream.times.front()) / (F - 1);
-  const int calibration_frames = std::max(1, static_cast<int>(std::lround(o.calibration_s / dt_mean)));
-  const perf::Calibration calibration = perf::calibrate_stream(db, stream, calibration_frames);
+  const int t_pose_frames = std::max(1, static_cast<int>(std::lround(o.calibration_s / dt_mean)));
+  const int mounting_frames = o.mounting_s > 0 ? std::max(1, static_cast<int>(std::lround(o.mounting_s / dt_mean))) : 0;
+  const perf::Calibration calibration = perf::calibrate_stream(db, stream, t_pose_frames, mounting_frames);
+  const int calibration_frames = t_pose_frames + mounting_frames;  // the performance starts after both holds
   perf::PerformancePipeline pipeline(db, calibration, o.pipeline);
   std::optional<perf_live::AvatarOutput> avatar;
   if (!o.avatar.send.empty())
@@ -185,6 +188,9 @@ void register_perf_run(CLI::App& perf) {
       ->required();
   add_number(*cmd, "--calibration-seconds", o->calibration_s, "Length of the calibration hold at the start",
              above(0, 600, "a calibration hold in seconds"));
+  add_number(*cmd, "--mounting-seconds", o->mounting_s,
+             "Length of the mounting-pose hold after the T-pose (0: none; docs/perf.md, \"Mounting calibration\")",
+             between(0, 600, "a mounting hold in seconds"));
   cmd->add_flag("--realtime", o->realtime, "Deliver frames at their capture times (else as fast as possible)");
   cmd->add_option("--speed", o->speed, "With --realtime: play the stream this many times faster")
       ->capture_default_str();

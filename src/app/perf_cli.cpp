@@ -68,6 +68,10 @@ void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o) {
   add_number(cmd, "--latency-frames", o.latency_frames, "Sensor latency, frames",
              between(0, 1000, "a latency in frames"));
   cmd.add_option("--seed", o.seed, "Random seed of the synthetic performer")->capture_default_str();
+  cmd.add_flag_callback(
+      "--mounting-hold", [&o] { o.mounting_frames = o.calibration_frames; },
+      "After the T-pose the performer holds the mounting pose (arms lowered 45°, toes out 30°) as long, and the "
+      "calibration finds the sensors' offsets from both holds (docs/perf.md, \"Mounting calibration\")");
 }
 
 void add_pipeline_options(CLI::App& cmd, perf::PipelineOptions& o) {

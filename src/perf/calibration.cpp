@@ -1,12 +1,16 @@
 #include "perf/calibration.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "base/error.h"
 #include "base/math.h"
 #include "base/stats.h"
 #include "motion/quat.h"
+
+#include <Eigen/QR>
 
 namespace troupe::perf {
 
@@ -24,23 +28,17 @@ namespace {
 // the feet together) is 7° off from positions, 3° from orientations; the
 // five sensors (~6,400 cm²) 0.6° from positions, 1.9° from orientations.
 constexpr double kMinHeadingSpreadPerSensor = 80.0;
-}  // namespace
 
-Calibration calibrate(const SensorStream& stream, int first, int count, const std::vector<motion::Transform>& targets,
-                      double units_per_metre) {
-  if (!(units_per_metre > 0) || !std::isfinite(units_per_metre))
-    throw base::Error("calibration: units per metre must be a positive number");
-  const double cm2 = (units_per_metre / 100) * (units_per_metre / 100);  // a cm² in the data's units
+// The mean reading of each sensor (#n) over frames [first, first + count).
+struct HoldMeans {
+  std::vector<Vec3> position;
+  std::vector<Quat> orientation;
+};
+HoldMeans mean_readings(const SensorStream& stream, int first, int count) {
   const int n = stream.sensor_count();
-  if (static_cast<int>(targets.size()) != n)
-    throw base::Error("calibration: the stream has " + std::to_string(n) + " sensors, the layout " +
-                      std::to_string(targets.size()));
-  if (first < 0 || count < 1 || first + count > stream.frame_count())
-    throw base::Error("calibration: frames [" + std::to_string(first) + ", " + std::to_string(first + count) +
-                      ") are not inside the stream's " + std::to_string(stream.frame_count()) + " frames");
-  // Mean reading of each sensor over the hold.
-  std::vector<Vec3> b(static_cast<std::size_t>(n));
-  std::vector<Quat> qs(static_cast<std::size_t>(n));
+  HoldMeans out;
+  out.position.resize(static_cast<std::size_t>(n));
+  out.orientation.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     Vec3 sum;
     Quat qsum{0, 0, 0, 0};
@@ -57,9 +55,33 @@ Calibration calibrate(const SensorStream& stream, int first, int count, const st
     if (used == 0)
       throw base::Error("calibration: sensor '" + stream.names[static_cast<std::size_t>(i)] +
                         "' is invalid during the whole calibration hold");
-    b[static_cast<std::size_t>(i)] = sum / used;
-    qs[static_cast<std::size_t>(i)] = motion::normalized(qsum);
+    out.position[static_cast<std::size_t>(i)] = sum / used;
+    out.orientation[static_cast<std::size_t>(i)] = motion::normalized(qsum);
   }
+  return out;
+}
+
+void check_hold(const SensorStream& stream, int first, int count, std::size_t targets) {
+  const int n = stream.sensor_count();
+  if (targets != static_cast<std::size_t>(n))
+    throw base::Error("calibration: the stream has " + std::to_string(n) + " sensors, the layout " +
+                      std::to_string(targets));
+  if (first < 0 || count < 1 || first + count > stream.frame_count())
+    throw base::Error("calibration: frames [" + std::to_string(first) + ", " + std::to_string(first + count) +
+                      ") are not inside the stream's " + std::to_string(stream.frame_count()) + " frames");
+}
+}  // namespace
+
+Calibration calibrate(const SensorStream& stream, int first, int count, const std::vector<motion::Transform>& targets,
+                      double units_per_metre) {
+  if (!(units_per_metre > 0) || !std::isfinite(units_per_metre))
+    throw base::Error("calibration: units per metre must be a positive number");
+  const double cm2 = (units_per_metre / 100) * (units_per_metre / 100);  // a cm² in the data's units
+  const int n = stream.sensor_count();
+  check_hold(stream, first, count, targets.size());
+  const HoldMeans means = mean_readings(stream, first, count);
+  const std::vector<Vec3>& b = means.position;
+  const std::vector<Quat>& qs = means.orientation;
 
   // The noise: each sensor's spread about its mean over the hold.
   Calibration cal;
@@ -136,6 +158,120 @@ Calibration calibrate(const SensorStream& stream, int first, int count, const st
         motion::normalized(motion::conjugate(tj.rotation) * inv_heading * qs[static_cast<std::size_t>(i)]));
     cal.mount_offset.push_back(motion::rotate(motion::conjugate(tj.rotation), p_char - tj.translation));
     cal.residual.push_back(motion::distance(p_char, tj.translation) * cal.scale);
+  }
+  return cal;
+}
+
+Calibration calibrate_with_mounting(const SensorStream& stream, const CalibrationHold& t_pose,
+                                    const CalibrationHold& mounting, double units_per_metre) {
+  Calibration cal = calibrate(stream, t_pose.first, t_pose.count, t_pose.targets, units_per_metre);
+  check_hold(stream, mounting.first, mounting.count, mounting.targets.size());
+  const int n = stream.sensor_count();
+  const auto un = static_cast<std::size_t>(n);
+  const HoldMeans held[2] = {mean_readings(stream, t_pose.first, t_pose.count),
+                             mean_readings(stream, mounting.first, mounting.count)};
+  const std::vector<motion::Transform>* targets[2] = {&t_pose.targets, &mounting.targets};
+  // Did any sensor turn between the holds? Without that the offsets and the
+  // fit cannot be told apart.
+  double turned = 0;
+  for (std::size_t i = 0; i < un; ++i)
+    turned = std::max(turned, motion::geodesic_angle((*targets[0])[i].rotation, (*targets[1])[i].rotation));
+  if (turned < 5 * base::kPi / 180)
+    throw base::Error("calibration: no sensor turns between the T-pose and the mounting pose");
+
+  // b_ik = s·R_θ·a_ik + R_θ·Q_ik·w_i + t, w_i = s·m_i: linear in (s, t, w)
+  // for a given θ (6n equations, 4 + 3n unknowns). θ minimises what the
+  // linear fit leaves (golden-section search within 20° of the T-pose's).
+  const int unknowns = 4 + 3 * n;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 * n, unknowns);
+  Eigen::VectorXd rhs(6 * n), x(unknowns);
+  bool ranked = true;
+  const auto fit = [&](double theta) {
+    const Quat R = motion::quat_from_axis_angle({0, 1, 0}, theta);
+    for (int k = 0; k < 2; ++k)
+      for (int i = 0; i < n; ++i) {
+        const auto ui = static_cast<std::size_t>(i);
+        const int row = 3 * (k * n + i);
+        const Vec3 ra = motion::rotate(R, (*targets[k])[ui].translation);
+        const Quat rq = R * (*targets[k])[ui].rotation;
+        const Vec3 e[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+        for (int c = 0; c < 3; ++c) {
+          const Vec3 col = motion::rotate(rq, e[c]);
+          A(row + 0, 4 + 3 * i + c) = col.x;
+          A(row + 1, 4 + 3 * i + c) = col.y;
+          A(row + 2, 4 + 3 * i + c) = col.z;
+          A(row + c, 1 + c) = 1;
+        }
+        A(row + 0, 0) = ra.x;
+        A(row + 1, 0) = ra.y;
+        A(row + 2, 0) = ra.z;
+        const Vec3& b = held[k].position[ui];
+        rhs(row + 0) = b.x;
+        rhs(row + 1) = b.y;
+        rhs(row + 2) = b.z;
+      }
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    if (qr.rank() < unknowns) ranked = false;
+    x = qr.solve(rhs);
+    return (A * x - rhs).squaredNorm();
+  };
+  const double theta0 = 2 * std::atan2(cal.heading.y, cal.heading.w);
+  constexpr double kSearch = 20 * base::kPi / 180;
+  const double golden = (std::sqrt(5.0) - 1) / 2;
+  double lo = theta0 - kSearch, hi = theta0 + kSearch;
+  double c = hi - golden * (hi - lo), d = lo + golden * (hi - lo);
+  double fc = fit(c), fd = fit(d);
+  while (hi - lo > 1e-12) {
+    if (fc < fd) {
+      hi = d;
+      d = c;
+      fd = fc;
+      c = hi - golden * (hi - lo);
+      fc = fit(c);
+    } else {
+      lo = c;
+      c = d;
+      fc = fd;
+      d = lo + golden * (hi - lo);
+      fd = fit(d);
+    }
+  }
+  const double theta = 0.5 * (lo + hi);
+  fit(theta);
+  if (!ranked)
+    throw base::Error("calibration: the T-pose and the mounting pose do not tell the sensors' offsets apart");
+  if (!(x(0) > 0) || !x.allFinite())
+    throw base::Error(
+        "calibration: the second hold does not fit the mounting pose (no positive performer size): was the mounting "
+        "pose held?");
+  cal.scale = x(0);
+  cal.heading = motion::quat_from_axis_angle({0, 1, 0}, theta);
+  cal.translation = {x(1), x(2), x(3)};
+  cal.mounting = true;
+  const Quat inv_heading = motion::conjugate(cal.heading);
+  const double cm = 100 / units_per_metre;
+  for (std::size_t i = 0; i < un; ++i) {
+    const motion::Transform& tj = t_pose.targets[i];
+    cal.mount_rotation[i] = motion::normalized(motion::conjugate(tj.rotation) * inv_heading * held[0].orientation[i]);
+    cal.mount_offset[i] =
+        Vec3{x(4 + 3 * static_cast<long>(i)), x(5 + 3 * static_cast<long>(i)), x(6 + 3 * static_cast<long>(i))} /
+        cal.scale;
+    double misfit2 = 0;
+    for (int k = 0; k < 2; ++k) {
+      const motion::Transform& g = (*targets[k])[i];
+      const Vec3 model =
+          motion::rotate(cal.heading, g.translation + motion::rotate(g.rotation, cal.mount_offset[i])) * cal.scale +
+          cal.translation;
+      const double miss = motion::distance(model, held[k].position[i]);
+      misfit2 += miss * miss;
+      if (k == 1 && miss * cm > kMaxMountingMisfitCm) {
+        char what[96];
+        std::snprintf(what, sizeof what, "' is %.1f cm off the mounting pose (more than %.0f cm)", miss * cm,
+                      kMaxMountingMisfitCm);
+        throw base::Error("calibration: sensor '" + stream.names[i] + what + ": was the mounting pose held?");
+      }
+    }
+    cal.residual[i] = std::sqrt(misfit2 / 2);
   }
   return cal;
 }

@@ -16,6 +16,16 @@
 // transform of the joint it rides on:
 //   p_char = R_θ⁻¹(p − t)/s,  q_joint = R_θ⁻¹·q·M⁻¹,  p_joint = p_char − q_joint·m.
 // (So T_p = R_θ⁻¹/s and b = −T_p·t − q_joint·m, T_q = R_θ⁻¹·(·)·M⁻¹ in eq. 3.1.)
+//
+// One still pose cannot tell a sensor strapped a little off its joint from
+// an error of the body's fit: the fit takes the mean of the offsets for a
+// shift of the body (about 1 cm with five sensors 2 cm off), which shows
+// once the limbs turn. calibrate_with_mounting() adds a second hold, the
+// mounting pose (t_pose.h: the arms lowered, the legs turned toes out), in
+// which each limb sensor has turned relative to the others: the offsets and
+// the fit are then one linear least-squares problem (for a given heading;
+// alternated with the heading's closed form), as a tracker's "mounting
+// calibration" does.
 #pragma once
 
 #include <span>
@@ -32,7 +42,10 @@ struct Calibration {
   motion::Vec3 translation;                  // room position of the character-space origin, data units
   std::vector<motion::Quat> mount_rotation;  // #n: sensor frame relative to its joint's frame
   std::vector<motion::Vec3> mount_offset;    // #n: sensor position in its joint's frame, character units
-  std::vector<double> residual;  // #n: position misfit of the similarity at the calibration pose, data units
+  // #n: position misfit of the similarity at the calibration pose (with a
+  // mounting hold: of the whole fit, RMS over the two holds), data units.
+  std::vector<double> residual;
+  bool mounting = false;  // the offsets come from a mounting hold too (calibrate_with_mounting)
   // The trackers' noise as the hold shows it: per sensor the RMS deviation
   // of its readings from their mean, per axis (positions, cm) and per
   // rotation axis (orientations, degrees); the median over the sensors. A
@@ -50,6 +63,23 @@ struct Calibration {
 // units_per_metre()), for the spread the heading needs from positions.
 Calibration calibrate(const SensorStream& stream, int first, int count, const std::vector<motion::Transform>& targets,
                       double units_per_metre);
+
+// A still hold: frames [first, first + count) of a stream, in which the
+// performer holds a pose whose sensor joints are at `targets` (#n
+// character-space global transforms).
+struct CalibrationHold {
+  int first = 0, count = 0;
+  std::vector<motion::Transform> targets;
+};
+
+// The T-pose hold and then the mounting hold. Throws base::Error as
+// calibrate() does for either hold, when the two do not tell the offsets
+// apart (no sensor turned between them), or when the mounting hold does not
+// fit the mounting pose (a sensor's misfit above kMaxMountingMisfitCm: the
+// performer held another pose). Heading noise as calibrate(): from the T-pose.
+inline constexpr double kMaxMountingMisfitCm = 5;
+Calibration calibrate_with_mounting(const SensorStream& stream, const CalibrationHold& t_pose,
+                                    const CalibrationHold& mounting, double units_per_metre);
 
 // One frame of readings (#n) → character-space joint transforms (#n).
 // Invalid samples stay invalid (their values are not touched). Returns false

@@ -16,13 +16,22 @@
 #include "motion/quat.h"
 #include "motion/resample.h"
 #include "perf/database_build.h"
+#include "perf/t_pose.h"
 
 namespace troupe::perf {
 
 namespace fs = std::filesystem;
 using motion::Vec3;
 
-Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames) {
+std::vector<motion::Transform> site_targets(const MotionDatabase& db, const motion::Pose& pose) {
+  const auto globals = motion::forward_kinematics(db.skeleton, pose.ref());
+  std::vector<motion::Transform> targets(db.site_joints.size());
+  site_transforms(db.site_joints, globals, targets.data());
+  return targets;
+}
+
+Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
+                             int mounting_frames) {
   const int n = db.layout.size();
   if (stream.sensor_count() != n)
     throw base::Error("reconstruct: the stream has " + std::to_string(stream.sensor_count()) +
@@ -32,27 +41,32 @@ Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& strea
       throw base::Error("reconstruct: sensor " + std::to_string(i + 1) + " of the stream is '" +
                         stream.names[static_cast<std::size_t>(i)] + "', the database layout expects '" +
                         db.layout.sites[static_cast<std::size_t>(i)].name + "'");
-  if (calibration_frames < 1 || calibration_frames >= stream.frame_count())
+  if (mounting_frames < 0) throw base::Error("reconstruct: a mounting hold of a negative length");
+  if (calibration_frames < 1 || calibration_frames + mounting_frames >= stream.frame_count())
     throw base::Error("reconstruct: the stream has " + std::to_string(stream.frame_count()) +
-                      " frames, too few for a calibration hold of " + std::to_string(calibration_frames));
+                      " frames, too few for a calibration hold of " +
+                      std::to_string(calibration_frames + mounting_frames));
   // Calibration targets: the sensor joints in the calibration pose.
-  const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
-  std::vector<motion::Transform> targets(static_cast<std::size_t>(n));
-  site_transforms(db.site_joints, globals, targets.data());
-  return calibrate(stream, 0, calibration_frames, targets, db.units_per_metre());
+  const CalibrationHold t_pose{0, calibration_frames, site_targets(db, db.calibration_pose)};
+  if (mounting_frames == 0) return calibrate(stream, t_pose.first, t_pose.count, t_pose.targets, db.units_per_metre());
+  const CalibrationHold mounting{
+      calibration_frames, mounting_frames,
+      site_targets(db, make_mounting_pose(db.skeleton, db.calibration_pose, db.site_joints))};
+  return calibrate_with_mounting(stream, t_pose, mounting, db.units_per_metre());
 }
 
 Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
-                           const PipelineOptions& options) {
+                           const PipelineOptions& options, int mounting_frames) {
   Reconstruction out;
-  out.calibration = calibrate_stream(db, stream, calibration_frames);
+  out.calibration = calibrate_stream(db, stream, calibration_frames, mounting_frames);
   PerformancePipeline pipeline(db, out.calibration, options);
   out.clip.skeleton = db.skeleton;
   out.clip.frame_time = stream.frame_count() > 1
                             ? (stream.times.back() - stream.times.front()) / (stream.frame_count() - 1)
                             : db.frame_time;
-  out.frame_ms.reserve(static_cast<std::size_t>(stream.frame_count() - calibration_frames));
-  for (int f = calibration_frames; f < stream.frame_count(); ++f) {
+  const int start = calibration_frames + mounting_frames;
+  out.frame_ms.reserve(static_cast<std::size_t>(stream.frame_count() - start));
+  for (int f = start; f < stream.frame_count(); ++f) {
     const double dt = stream.times[static_cast<std::size_t>(f)] - stream.times[static_cast<std::size_t>(f - 1)];
     const auto t0 = std::chrono::steady_clock::now();
     const FrameReport r = pipeline.run(stream.frame(f), dt);
@@ -253,20 +267,24 @@ EvalResult evaluate_variants(const MotionDatabase& db, const EvalSetup& setup) {
     po.seed = setup.performer.seed + c;
     if (setup.rate_hz > 0) {
       const double hold_s = po.calibration_frames * clip.frame_time;
+      const double mounting_s = po.mounting_frames * clip.frame_time;
       clip = motion::resample(clip, setup.rate_hz);
       po.calibration_frames = std::max(1, static_cast<int>(std::lround(hold_s * setup.rate_hz)));
+      po.mounting_frames =
+          po.mounting_frames > 0 ? std::max(1, static_cast<int>(std::lround(mounting_s * setup.rate_hz))) : 0;
     }
     const auto synth = synthesize_performance(clip, db.layout, db.calibration_pose, po, db.units_per_metre());
     ClipEvaluation ce;
     ce.name = fs::path(setup.test_clips[c]).filename().string();
-    ce.truth = motion::slice(synth.truth, po.calibration_frames, synth.truth.frame_count());
+    ce.truth = motion::slice(synth.truth, po.calibration_frames + po.mounting_frames, synth.truth.frame_count());
     ce.frames = ce.truth.frame_count();
     out.test_frames += ce.frames;
     for (std::size_t v = 0; v < V; ++v) {
       if (setup.progress)
         setup.progress(static_cast<int>(c), static_cast<int>(setup.test_clips.size()), ce.name,
                        setup.variants[v].label);
-      Reconstruction r = reconstruct(db, synth.stream, po.calibration_frames, setup.variants[v].pipeline);
+      Reconstruction r =
+          reconstruct(db, synth.stream, po.calibration_frames, setup.variants[v].pipeline, po.mounting_frames);
       std::vector<double> frame_error;
       Metrics met = evaluate(ce.truth, r.clip, db.site_joints, r.frame_ms, db.units_per_metre(), &frame_error);
       met.held_frames = r.held_frames;

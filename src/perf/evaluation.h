@@ -41,16 +41,23 @@ struct Reconstruction {
   Calibration calibration;
 };
 
-// The calibration (eq. 3.1) of a stream whose frames [0, calibration_frames)
-// hold the database's calibration pose. Throws base::Error when the
-// stream's sensors are not the layout's (count, names, order) or the stream
-// is too short for the hold.
-Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames);
+// The #n sensor joints (character-space global transforms) of the database's
+// skeleton in `pose`: the calibration holds' targets.
+std::vector<motion::Transform> site_targets(const MotionDatabase& db, const motion::Pose& pose);
 
-// Calibrates on frames [0, calibration_frames) of the stream, then runs the
-// pipeline on every later frame.
+// The calibration (eq. 3.1) of a stream whose frames [0, calibration_frames)
+// hold the database's calibration pose and, when mounting_frames > 0, the
+// next mounting_frames its mounting pose (t_pose.h: calibrate_with_mounting).
+// Throws base::Error when the stream's sensors are not the layout's (count,
+// names, order), the stream is too short for the holds, or the mounting hold
+// does not fit the mounting pose.
+Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
+                             int mounting_frames = 0);
+
+// Calibrates on the holds (calibrate_stream), then runs the pipeline on
+// every later frame.
 Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
-                           const PipelineOptions& options);
+                           const PipelineOptions& options, int mounting_frames = 0);
 
 // Compares result and truth frame by frame (same skeleton and frame count;
 // throws base::Error otherwise). `sites`: the sensor joints; all but the

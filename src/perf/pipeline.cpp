@@ -235,7 +235,14 @@ void PerformancePipeline::predict_pose(FrameReport& report) {
 }
 
 void PerformancePipeline::apply_ik() {
-  // Every limb with a sensor at its end (the pelvis sensor is no limb).
+  // The pelvis first, at its sensor: the limbs hang from it, so solving them
+  // against the filtered pelvis and moving it afterwards would carry every
+  // hand and foot off its sensor by the filter's lag.
+  if (pelvis_site_ >= 0)
+    place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_,
+               targets_[static_cast<std::size_t>(pelvis_site_)].translation,
+               targets_[static_cast<std::size_t>(pelvis_site_)].rotation);
+  // Then every limb with a sensor at its end (the pelvis sensor is no limb).
   for (int i = 0; i < n_; ++i) {
     const int end = db_.site_joints[static_cast<std::size_t>(i)];
     if (end == pelvis_) continue;
@@ -256,10 +263,6 @@ void PerformancePipeline::apply_ik() {
     // finite) keeps the model's pose: a live session never dies on its input.
     if (!job.Run()) ++unsolved_limbs_;
   }
-  if (pelvis_site_ >= 0)
-    place_root(db_.skeleton, pose_.rotations, pose_.translations, pelvis_,
-               targets_[static_cast<std::size_t>(pelvis_site_)].translation,
-               targets_[static_cast<std::size_t>(pelvis_site_)].rotation);
 }
 
 FrameReport PerformancePipeline::run(std::span<const SensorSample> raw, double dt) {

@@ -1,12 +1,14 @@
 #include "perf/synthesis.h"
-#include "base/math.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "base/error.h"
+#include "base/math.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
+#include "perf/t_pose.h"
 
 namespace troupe::perf {
 
@@ -50,6 +52,11 @@ SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const Se
   out.truth.skeleton = clip.skeleton;
   out.truth.frame_time = clip.frame_time;
   for (int f = 0; f < o.calibration_frames; ++f) out.truth.append(calibration_pose.ref());
+  if (o.mounting_frames > 0) {
+    const motion::Pose mounting = make_mounting_pose(clip.skeleton, calibration_pose, joints);
+    for (int f = 0; f < o.mounting_frames; ++f) out.truth.append(mounting.ref());
+  }
+  const int holds = o.calibration_frames + std::max(0, o.mounting_frames);
   for (int f = 0; f < clip.frame_count(); ++f) out.truth.append(clip.pose(f));
   const int F = out.truth.frame_count();
 
@@ -100,9 +107,9 @@ SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const Se
       const double s = 0.5 * o.orientation_noise_deg * kDeg;
       q = motion::normalized(motion::oplus(q, Vec3{gauss(rng), gauss(rng), gauss(rng)} * s));
       // Dropouts: a Poisson process of losses with exponential lengths;
-      // never during the calibration hold.
+      // never during the calibration holds.
       bool valid = true;
-      if (f >= o.calibration_frames && o.dropouts_per_s > 0) {
+      if (f >= holds && o.dropouts_per_s > 0) {
         if (dropout_left[ui] == 0 && uniform(rng) < o.dropouts_per_s * dt) {
           std::exponential_distribution<double> len(dt / std::max(o.dropout_mean_s, dt));
           dropout_left[ui] = 1 + static_cast<int>(len(rng));

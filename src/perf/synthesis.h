@@ -1,6 +1,7 @@
 // Synthetic performers: sensor streams made from a clip, as a tracker would
 // report them for a performer acting out that clip (docs/perf.md, evaluation
-// protocol). The performer first holds the calibration pose, then performs.
+// protocol). The performer first holds the calibration pose (and, when asked
+// for, the mounting pose), then performs.
 #pragma once
 
 #include <cstdint>
@@ -28,12 +29,13 @@ struct PerformerOptions {
   double dropout_mean_s = 0.2;       // mean length of a loss
   int latency_frames = 0;            // readings report the pose this many frames late
   int calibration_frames = 30;       // frames of the calibration pose before the clip
+  int mounting_frames = 0;           // then frames of the mounting pose (t_pose.h), 0: none
   std::uint64_t seed = 1;
 };
 
 struct SynthesizedPerformance {
-  SensorStream stream;  // room frame, what the tracker reports; #F = calibration_frames + clip frames
-  motion::Clip truth;   // the character's motion, the same #F frames (calibration hold, then the clip)
+  SensorStream stream;  // room frame, what the tracker reports; #F = calibration_frames + mounting_frames + clip frames
+  motion::Clip truth;   // the character's motion, the same #F frames (the holds, then the clip)
   // The true mounting of each sensor (#n), joint frame, character units.
   std::vector<motion::Vec3> mount_offset;
   std::vector<motion::Quat> mount_rotation;

@@ -1,4 +1,6 @@
-// The calibration T-pose: a standing pose with the arms stretched out
+// The calibration poses.
+//
+// The T-pose: a standing pose with the arms stretched out
 // sideways, horizontal. A wide pose makes the calibration's heading estimate
 // far less sensitive to sensors strapped a little off their joints (the
 // hands are ~80 cm from the body's centre instead of ~20 cm).
@@ -16,5 +18,23 @@ namespace troupe::perf {
 // out, horizontally, away from the body's centre line, palms as they were
 // relative to the forearm. The rest of the pose is kept.
 motion::Pose make_t_pose(const motion::Skeleton& skeleton, const motion::Pose& standing, const std::vector<int>& hands);
+
+// The mounting pose, held after the T-pose to tell each sensor's offset on
+// its joint from the error of the body's fit (calibration.h,
+// calibrate_with_mounting): the T-pose with every limb that carries a sensor
+// at its end turned at its upper joint. An arm (its upper joint above the
+// pelvis, the limb out sideways) is lowered by kMountingArmDeg, to hang a
+// little away from the hips; a leg (below the pelvis, upright) is turned
+// about the vertical by kMountingLegDeg, toes out: a relaxed stand. Each of
+// those sensors then turns relative to the others, about two different
+// axes, which one still pose cannot show. Other sites (pelvis, head) keep
+// the T-pose. The larger the turns, the less the sensors' noise moves the
+// fit: with 0.5 cm noise and sensors 3 cm off (tests/test_it_calibration.cpp)
+// arms lowered 45° left the performer's size 2.5 % off and the joints 5.7 cm
+// off over a walk, 80° 1.4 % and 3.1 cm (the T-pose alone: 1.7 %, 4.8 cm).
+inline constexpr double kMountingArmDeg = 80;
+inline constexpr double kMountingLegDeg = 30;
+motion::Pose make_mounting_pose(const motion::Skeleton& skeleton, const motion::Pose& t_pose,
+                                const std::vector<int>& site_joints);
 
 }  // namespace troupe::perf
