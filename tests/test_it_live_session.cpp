@@ -6,7 +6,9 @@
 // that is not finite.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -29,10 +31,11 @@ namespace {
 const perf::MotionDatabase& small_db() { return test::small_perf_db(); }
 
 // The held-out walk acted by a performer who faces +Z of the room during
-// the T-pose (as VR play spaces assume), 1.5 s of hold first.
-perf::SynthesizedPerformance performance(const perf::MotionDatabase& db) {
+// the T-pose (as VR play spaces assume), 1.5 s of hold first (`po`'s
+// heading, place and hold are set here; the rest is the caller's).
+// With mounting_frames the performer then holds the mounting pose that long.
+perf::SynthesizedPerformance performance(const perf::MotionDatabase& db, perf::PerformerOptions po = {}) {
   const motion::Clip clip = test::held_out_walk();
-  perf::PerformerOptions po;
   po.calibration_frames = 45;
   const auto g = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
   const motion::Quat h = perf::heading_of(g[static_cast<std::size_t>(perf::pelvis_joint(db.skeleton))].rotation);
@@ -184,4 +187,64 @@ TEST(LiveSession, CalibratesAgainWhenAsked) {
   const Played again = play(session, perf, {});  // the sender starts over (a restart): the hold comes first
   EXPECT_EQ(session.counts().calibrations, 2);
   EXPECT_EQ(again.not_finite, 0);
+}
+
+// The performer of the mounting tests: quiet trackers (lighthouse-like),
+// strapped 3 cm off their joints, 1.5 s of T-pose then 1.5 s of the
+// mounting pose.
+perf::PerformerOptions strapped_performer() {
+  perf::PerformerOptions po;
+  po.position_noise_cm = 0.03;
+  po.orientation_noise_deg = 0.05;
+  po.mount_offset_cm = 3;
+  po.mount_rotation_deg = 10;
+  po.mounting_frames = 45;
+  return po;
+}
+
+double worst_offset_error_cm(const perf::Calibration& cal, const perf::SynthesizedPerformance& perf) {
+  double worst = 0;
+  for (std::size_t i = 0; i < cal.mount_offset.size(); ++i)
+    worst = std::max(worst, motion::distance(cal.mount_offset[i], perf.mount_offset[i]));
+  return worst;
+}
+
+TEST(LiveSession, AStillMountingPoseAfterTheTPoseRefinesTheSensorsOffsets) {
+  TROUPE_REQUIRE_DATA();
+  const auto& db = small_db();
+  const auto perf = performance(db, strapped_performer());
+  perf_live::LiveSession session(db, {}, {}, serial_map(db));
+  const Played run = play(session, perf, {});
+  EXPECT_EQ(session.counts().calibrations, 2) << session.last_problem();
+  EXPECT_EQ(session.counts().mounting_calibrations, 1) << session.last_problem();
+  ASSERT_NE(session.calibration(), nullptr);
+  EXPECT_TRUE(session.calibration()->mounting);
+  EXPECT_EQ(run.not_finite, 0);
+  EXPECT_NE(perf_live::status_line(session, 20, 120, 0.1).find("live (T-pose + mounting)"), std::string::npos);
+  // The same performance with the refinement off: the T-pose's offsets.
+  perf_live::LiveOptions off;
+  off.mounting = false;
+  perf_live::LiveSession t_pose_only(db, {}, off, serial_map(db));
+  play(t_pose_only, perf, {});
+  EXPECT_EQ(t_pose_only.counts().calibrations, 1);
+  ASSERT_NE(t_pose_only.calibration(), nullptr);
+  const double refined = worst_offset_error_cm(*session.calibration(), perf);
+  const double from_t_pose = worst_offset_error_cm(*t_pose_only.calibration(), perf);
+  std::cout << "worst sensor offset error: T-pose " << from_t_pose << " cm, with the mounting pose " << refined
+            << " cm\n";
+  EXPECT_LT(refined, 0.3);
+  EXPECT_GT(from_t_pose, 2 * refined);
+}
+
+TEST(LiveSession, AWalkAfterTheTPoseIsNotTakenForTheMountingPose) {
+  TROUPE_REQUIRE_DATA();
+  const auto& db = small_db();
+  auto po = strapped_performer();
+  po.mounting_frames = 0;
+  const auto perf = performance(db, po);
+  perf_live::LiveSession session(db, {}, {}, serial_map(db));
+  play(session, perf, {});
+  EXPECT_EQ(session.counts().calibrations, 1);
+  EXPECT_EQ(session.counts().mounting_calibrations, 0);
+  EXPECT_NE(perf_live::status_line(session, 20, 120, 0.1).find("live (T-pose)"), std::string::npos);
 }

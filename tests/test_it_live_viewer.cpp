@@ -86,7 +86,7 @@ TEST(LiveViewer, TrackersMoveTheFigureInCentimetresWhateverTheUnits) {
   EXPECT_GT(cm.height, 120);  // the shared skeleton's T-pose, about 1.4 m
   EXPECT_LT(cm.height, 200);
   EXPECT_GT(cm.pelvis_travel_cm, 100);  // the walk walks
-  EXPECT_EQ(cm.status.rfind("live | ", 0), 0u) << cm.status;
+  EXPECT_EQ(cm.status.rfind("live (T-pose) | ", 0), 0u) << cm.status;
   // The same in metres: drawn the same size, moving the same way.
   EXPECT_EQ(m.poses, cm.poses);
   EXPECT_NEAR(m.height, cm.height, 1e-6 * cm.height);

@@ -117,6 +117,44 @@ TEST(PerfCli, BuildReconstructEvaluate) {
   EXPECT_EQ(pngs, 2 + 4 + 4);  // methods, clips; per-frame error and poses of 4 sampled clips
 }
 
+TEST(PerfCli, TheMountingHoldCalibratesFromBothPoses) {
+  TROUPE_REQUIRE_DATA();
+  troupe::test::ScratchDir dir("perf-cli-mounting");
+  const std::string db = dir.file("small.db");
+  auto r =
+      run_troupe("perf build-db --knn scan --out '" + db + "' --files '" + clip("dataset-1_walk_normal_001.bvh") +
+                 "' '" + clip("dataset-1_run_normal_001.bvh") + "' '" + clip("dataset-1_bye_normal_001.bvh") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // A synthetic performer who holds the T-pose, then the mounting pose, a
+  // second each, with quiet trackers strapped 3 cm off: the errors against
+  // the clip, with and without the second hold.
+  const std::string common = " --db '" + db + "' --from-bvh '" + clip("dataset-1_walk_happy_001.bvh") +
+                             "' --noise lighthouse --mount-cm 3 --json --out '";
+  r = run_troupe("perf reconstruct" + common + dir.file("t.bvh") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double ee_t_pose = parse_json(r.output).at("metrics").at("ee_cm").get<double>();
+  r = run_troupe("perf reconstruct --mounting-hold" + common + dir.file("tm.bvh") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto j = parse_json(r.output);
+  const double ee_mounting = j.at("metrics").at("ee_cm").get<double>();
+  EXPECT_LT(ee_mounting, ee_t_pose) << "end effectors: T-pose " << ee_t_pose << " cm, with the mounting pose "
+                                    << ee_mounting << " cm";
+  const int frames = j.at("frames").get<int>();
+  // Its sensor file replays with --mounting-seconds 1 (the 30 frames at 30 fps).
+  const std::string sensors = dir.file("tm.sensors.csv");
+  r = run_troupe("perf run --json --mounting-seconds 1 --db '" + db + "' --sensors '" + sensors + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(parse_json(r.output).at("frames").get<int>(), frames);
+  r = run_troupe("perf reconstruct --mounting-seconds 1 --db '" + db + "' --sensors '" + sensors + "' --out '" +
+                 dir.file("tm2.bvh") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(troupe::motion::read_bvh_file(dir.file("tm2.bvh")).frame_count(), frames);
+  // A file without the mounting hold: the walk is not the mounting pose.
+  r = run_troupe("perf run --mounting-seconds 1 --db '" + db + "' --sensors '" + dir.file("t.sensors.csv") + "'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("was the mounting pose held?"), std::string::npos) << r.output;
+}
+
 TEST(PerfCli, ClearErrors) {
   TROUPE_REQUIRE_DATA();
   troupe::test::ScratchDir dir("perf-cli-errors");

@@ -51,6 +51,7 @@ TEST(PerfLive, TrackersFromPerfSendBecomeARecordedTake) {
   EXPECT_EQ(j["packets"], s["bundles_sent"]);  // loopback loses nothing of what was sent
   EXPECT_EQ(j["malformed_packets"], 0);
   EXPECT_EQ(j["calibrations"], 1);
+  EXPECT_EQ(j["mounting_calibrations"], 0);  // the performer walks off after the T-pose
   EXPECT_TRUE(j["map_assigned"].get<bool>());
   for (const std::string name : {"pelvis", "hand_l", "hand_r", "ankle_l", "ankle_r"})
     EXPECT_EQ(j["map"][name], name);  // perf send names each tracker after its sensor

@@ -121,6 +121,7 @@ void run_perf_live(const LiveCliOptions& o) {
   std::vector<double> latency_ms, window_latency_ms;
   long window_frames = 0, oversized = 0;
   bool announced_map = false;
+  long announced_calibrations = 0;
   const auto t0 = base::Clock::now();
   double last_status = 0, last_save = 0, last_log = -5, last_avatar_status = -1;
   auto avatar_state = perf_live::LiveState::running;  // none sent yet
@@ -149,6 +150,19 @@ void run_perf_live(const LiveCliOptions& o) {
     if (enter.pressed()) {
       session.request_calibration();
       if (!o.json) fmt::print(stderr, "\nperf live: calibrating: hold the T-pose\n");
+    }
+    if (session.counts().calibrations != announced_calibrations) {
+      announced_calibrations = session.counts().calibrations;
+      const bool refined = session.calibration() && session.calibration()->mounting;
+      if (!o.json && refined)
+        fmt::print(stderr,
+                   "\nperf live: mounting calibration: the sensors' offsets from the T-pose and the "
+                   "mounting pose\n");
+      else if (!o.json && o.live.mounting)
+        fmt::print(stderr,
+                   "\nperf live: calibrated from the T-pose; to refine the sensors' offsets, stand "
+                   "relaxed for {:.1f} s: arms down a little away from the hips, toes out\n",
+                   o.live.hold_s);
     }
     if (session.map_assigned() && !announced_map) {
       announced_map = true;
@@ -204,6 +218,7 @@ void run_perf_live(const LiveCliOptions& o) {
                         {"frames", c.frames},
                         {"held_frames", c.held_frames},
                         {"calibrations", c.calibrations},
+                        {"mounting_calibrations", c.mounting_calibrations},
                         {"map_assigned", session.map_assigned()},
                         {"map", nlohmann::json::parse(session.map().to_json(db.layout))["trackers"]},
                         {"recorded_frames", recorder.take_frames()},
@@ -214,10 +229,11 @@ void run_perf_live(const LiveCliOptions& o) {
     return;
   }
   progress_line("", true);
-  fmt::print("{} packets in {:.1f} s: {} frames ({} held), {} calibrations; malformed {}, unknown {}, stale {}\n",
-             c.packets, wall, c.frames, c.held_frames, c.calibrations,
-             c.malformed_packets + c.malformed_messages + oversized, c.unknown_messages,
-             session.trackers().counts().stale);
+  fmt::print(
+      "{} packets in {:.1f} s: {} frames ({} held), {} calibrations ({} with the mounting pose); malformed {}, "
+      "unknown {}, stale {}\n",
+      c.packets, wall, c.frames, c.held_frames, c.calibrations, c.mounting_calibrations,
+      c.malformed_packets + c.malformed_messages + oversized, c.unknown_messages, session.trackers().counts().stale);
   if (!o.record.empty() && recorder.take_frames() > 0)
     fmt::print("wrote {} ({} frames at {:.0f} fps)\n", o.record, recorder.take_frames(), recorder.take_fps());
   if (!o.record_sensors.empty() && recorder.arrived_frames() > 0)
@@ -238,6 +254,8 @@ void register_perf_live(CLI::App& perf) {
       ->check(between(0, 600, "a delay in seconds"));
   add_number(*cmd, "--hold-seconds", o->live.hold_s, "Length of the calibration hold",
              above(0, 10, "a hold in seconds"));
+  cmd->add_flag("!--no-mounting", o->live.mounting,
+                "Do not refine the calibration from a still mounting pose (arms down, toes out) after the T-pose");
   add_number(*cmd, "--timeout-ms", o->timeout_ms, "A tracker silent this long is missing from the frame",
              above(0, 10000, "a timeout in milliseconds"));
   cmd->add_option("--record", o->record, "Write the take as BVH (at the end, and every 10 s)");
@@ -249,7 +267,9 @@ void register_perf_live(CLI::App& perf) {
   add_avatar_send_options(*cmd, o->avatar);
   add_pipeline_options(*cmd, o->pipeline);
   cmd->footer(
-      "Press Enter (or send /troupe/calibrate) to calibrate again at any time.\n"
+      "Hold the T-pose to calibrate; then stand relaxed (arms down a little away from the hips, toes out) as long\n"
+      "to refine the sensors' offsets (the mounting calibration, docs/perf.md). Press Enter (or send\n"
+      "/troupe/calibrate) to calibrate again at any time.\n"
       "Example:\n  troupe perf live --db perf.db --record take.bvh --send 127.0.0.1:39539\n"
       "  troupe perf send --sensors walk.sensors.csv --rate 120   # in another terminal: trackers for it");
   cmd->callback([o] { run_perf_live(*o); });

@@ -1,7 +1,7 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # troupe_perf: the per-frame runtime of performance animation: the pipeline,
-# calibration, body frame, features, sensor layout/stream/smoothers, k-NN
+# calibration and its poses, body frame, features, sensor layout/stream/smoothers, k-NN
 # queries and back-ends, local models, temporal filter, pose smoother and
 # loading a motion database. What a live performance needs, nothing more.
 add_library(troupe_perf STATIC
@@ -28,6 +28,7 @@ add_library(troupe_perf STATIC
   sensor_smoother.cpp
   sensor_stream.cpp
   temporal_filter.cpp
+  t_pose.cpp
 )
 target_include_directories(troupe_perf PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(troupe_perf PUBLIC troupe_motion PRIVATE troupe_warnings Eigen3::Eigen nlohmann_json::nlohmann_json)
@@ -35,7 +36,7 @@ target_link_libraries(troupe_perf PUBLIC troupe_motion PRIVATE troupe_warnings E
 target_link_libraries(troupe_perf PRIVATE ann)
 
 # troupe_perf_offline: what only builds, evaluates or tunes: building and
-# saving motion databases (with the calibration T-pose), synthetic
+# saving motion databases, synthetic
 # performances, the evaluation protocol, clip sampling and query timing for
 # the experiments, the pipeline's speed table (bench). Depends on
 # troupe_perf, never the reverse.
@@ -47,6 +48,5 @@ add_library(troupe_perf_offline STATIC
   query_timing.cpp
   synthesis.cpp
   tracker_noise.cpp
-  t_pose.cpp
 )
 target_link_libraries(troupe_perf_offline PUBLIC troupe_perf PRIVATE troupe_warnings nlohmann_json::nlohmann_json)

@@ -23,13 +23,6 @@ namespace troupe::perf {
 namespace fs = std::filesystem;
 using motion::Vec3;
 
-std::vector<motion::Transform> site_targets(const MotionDatabase& db, const motion::Pose& pose) {
-  const auto globals = motion::forward_kinematics(db.skeleton, pose.ref());
-  std::vector<motion::Transform> targets(db.site_joints.size());
-  site_transforms(db.site_joints, globals, targets.data());
-  return targets;
-}
-
 Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
                              int mounting_frames) {
   const int n = db.layout.size();
@@ -47,11 +40,11 @@ Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& strea
                       " frames, too few for a calibration hold of " +
                       std::to_string(calibration_frames + mounting_frames));
   // Calibration targets: the sensor joints in the calibration pose.
-  const CalibrationHold t_pose{0, calibration_frames, site_targets(db, db.calibration_pose)};
+  const CalibrationHold t_pose{0, calibration_frames, hold_targets(db.skeleton, db.calibration_pose, db.site_joints)};
   if (mounting_frames == 0) return calibrate(stream, t_pose.first, t_pose.count, t_pose.targets, db.units_per_metre());
   const CalibrationHold mounting{
       calibration_frames, mounting_frames,
-      site_targets(db, make_mounting_pose(db.skeleton, db.calibration_pose, db.site_joints))};
+      hold_targets(db.skeleton, make_mounting_pose(db.skeleton, db.calibration_pose, db.site_joints), db.site_joints)};
   return calibrate_with_mounting(stream, t_pose, mounting, db.units_per_metre());
 }
 

@@ -41,10 +41,6 @@ struct Reconstruction {
   Calibration calibration;
 };
 
-// The #n sensor joints (character-space global transforms) of the database's
-// skeleton in `pose`: the calibration holds' targets.
-std::vector<motion::Transform> site_targets(const MotionDatabase& db, const motion::Pose& pose);
-
 // The calibration (eq. 3.1) of a stream whose frames [0, calibration_frames)
 // hold the database's calibration pose and, when mounting_frames > 0, the
 // next mounting_frames its mounting pose (t_pose.h: calibrate_with_mounting).

@@ -105,4 +105,12 @@ motion::Pose make_mounting_pose(const motion::Skeleton& sk, const motion::Pose& 
   return pose;
 }
 
+std::vector<motion::Transform> hold_targets(const motion::Skeleton& sk, const motion::Pose& pose,
+                                            const std::vector<int>& site_joints) {
+  const auto g = motion::forward_kinematics(sk, pose.ref());
+  std::vector<motion::Transform> out;
+  for (const int j : site_joints) out.push_back(g[static_cast<std::size_t>(j)]);
+  return out;
+}
+
 }  // namespace troupe::perf

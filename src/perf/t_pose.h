@@ -37,4 +37,9 @@ inline constexpr double kMountingLegDeg = 30;
 motion::Pose make_mounting_pose(const motion::Skeleton& skeleton, const motion::Pose& t_pose,
                                 const std::vector<int>& site_joints);
 
+// The global transforms of the sensor joints (#n) in a pose: the targets of
+// a calibration hold in it (calibration.h).
+std::vector<motion::Transform> hold_targets(const motion::Skeleton& skeleton, const motion::Pose& pose,
+                                            const std::vector<int>& site_joints);
+
 }  // namespace troupe::perf

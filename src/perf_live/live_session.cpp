@@ -6,16 +6,32 @@
 #include <limits>
 
 #include "base/error.h"
+#include "base/math.h"
 #include "live/unity_frame.h"
 #include "live/vmc_input.h"
 #include "motion/fk.h"
 #include "perf/body_frame.h"
 #include "perf/calibration.h"
+#include "perf/t_pose.h"
 
 namespace troupe::perf_live {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Appends held frames to a stream, their times kept increasing.
+void append_frames(const std::deque<LiveSession::HeldFrame>& frames, perf::SensorStream& stream) {
+  for (const auto& f : frames) {
+    stream.times.push_back(stream.times.empty() || f.time_s > stream.times.back() ? f.time_s
+                                                                                  : stream.times.back() + 1e-6);
+    stream.samples.insert(stream.samples.end(), f.samples.begin(), f.samples.end());
+  }
+}
+
+// A site relative to the first site, its heading removed (perf/body_frame.h).
+motion::Transform in_body_frame(const perf::BodyFrame& body, const motion::Vec3& p, const motion::Quat& q) {
+  return {body.to_body(q), body.to_body(p)};
+}
 }  // namespace
 
 LiveSession::LiveSession(const perf::MotionDatabase& db, const perf::PipelineOptions& pipeline,
@@ -32,6 +48,10 @@ LiveSession::LiveSession(const perf::MotionDatabase& db, const perf::PipelineOpt
     throw base::Error("the calibration hold must be above 0 and at most 10 s, got " + std::to_string(options.hold_s));
   if (!(options.hold_tolerance_m > 0 && options.hold_tolerance_m <= 1))
     throw base::Error("the hold tolerance must be above 0 and at most 1 m");
+  if (!(options.mounting_tolerance_m > 0 && options.mounting_tolerance_m <= 1))
+    throw base::Error("the mounting pose tolerance must be above 0 and at most 1 m");
+  if (!(options.mounting_tolerance_deg > 0 && options.mounting_tolerance_deg <= 90))
+    throw base::Error("the mounting pose's orientation tolerance must be above 0 and at most 90°");
   hold_tolerance_ = options.hold_tolerance_m * db.units_per_metre();
   const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
   const int n = db.layout.size();
@@ -50,6 +70,12 @@ LiveSession::LiveSession(const perf::MotionDatabase& db, const perf::PipelineOpt
     trackers_.set_map(std::move(*map));
   }
   rest_pose_ = db.calibration_pose;
+  mounting_targets_ = perf::hold_targets(
+      db.skeleton, perf::make_mounting_pose(db.skeleton, db.calibration_pose, db.site_joints), db.site_joints);
+  const perf::BodyFrame body = perf::body_frame(mounting_targets_[0].translation, mounting_targets_[0].rotation);
+  for (const motion::Transform& t : mounting_targets_)
+    mounting_sites_.push_back(in_body_frame(body, t.translation, t.rotation));
+  calibrated_.resize(static_cast<std::size_t>(n));
 }
 
 LiveSession::~LiveSession() = default;
@@ -154,18 +180,70 @@ bool LiveSession::hold_complete(double now_s) const {
   return true;
 }
 
+void LiveSession::start_pipeline(const perf::Calibration& calibration) {
+  pipeline_ = std::make_unique<perf::PerformancePipeline>(db_, calibration, pipeline_options_);
+  calibration_ = calibration;
+  posed_ = false;
+  ++counts_.calibrations;
+}
+
 void LiveSession::calibrate_from_hold() {
   perf::SensorStream stream;
   stream.names = names_;
-  for (const HeldFrame& f : hold_) {
-    stream.times.push_back(stream.times.empty() || f.time_s > stream.times.back() ? f.time_s
-                                                                                  : stream.times.back() + 1e-6);
-    stream.samples.insert(stream.samples.end(), f.samples.begin(), f.samples.end());
+  append_frames(hold_, stream);
+  start_pipeline(perf::calibrate(stream, 0, stream.frame_count(), targets_, db_.units_per_metre()));
+  t_pose_hold_ = hold_;
+  mounting_hold_.clear();
+  mounting_tried_ = false;
+}
+
+bool LiveSession::near_mounting_pose() const {
+  for (const perf::SensorSample& s : calibrated_)
+    if (!s.valid) return false;
+  const perf::BodyFrame body = perf::body_frame(calibrated_[0].position, calibrated_[0].orientation);
+  const double tolerance = options_.mounting_tolerance_m * db_.units_per_metre();
+  const double tolerance_rad = options_.mounting_tolerance_deg * base::kPi / 180;
+  for (std::size_t i = 0; i < calibrated_.size(); ++i) {
+    const motion::Transform t = in_body_frame(body, calibrated_[i].position, calibrated_[i].orientation);
+    if (motion::distance(t.translation, mounting_sites_[i].translation) > tolerance ||
+        motion::geodesic_angle(t.rotation, mounting_sites_[i].rotation) > tolerance_rad)
+      return false;
   }
-  const perf::Calibration cal = perf::calibrate(stream, 0, stream.frame_count(), targets_, db_.units_per_metre());
-  pipeline_ = std::make_unique<perf::PerformancePipeline>(db_, cal, pipeline_options_);
-  posed_ = false;
-  ++counts_.calibrations;
+  return true;
+}
+
+void LiveSession::watch_for_mounting(double now_s) {
+  const bool near = perf::apply_calibration(calibration_, frame_, calibrated_) && near_mounting_pose();
+  // Still: every reading within the hold tolerance of the hold's first.
+  bool still = near && !mounting_hold_.empty();
+  for (std::size_t k = 0; still && k < frame_.size(); ++k)
+    still = motion::distance(frame_[k].position, mounting_hold_.front().samples[k].position) <= hold_tolerance_;
+  if (!near || !still) {
+    if (!near) mounting_tried_ = false;  // left the pose: a new hold may be tried
+    mounting_hold_.clear();
+    if (!near) return;
+  }
+  if (mounting_tried_) return;
+  mounting_hold_.push_back({now_s, frame_});
+  while (mounting_hold_.size() > kMaxHoldFrames) mounting_hold_.pop_front();
+  if (now_s - mounting_hold_.front().time_s < options_.hold_s) return;
+  perf::SensorStream stream;
+  stream.names = names_;
+  append_frames(t_pose_hold_, stream);
+  append_frames(mounting_hold_, stream);
+  const int t_frames = static_cast<int>(t_pose_hold_.size());
+  try {
+    const perf::Calibration refined = perf::calibrate_with_mounting(
+        stream, {0, t_frames, targets_}, {t_frames, static_cast<int>(mounting_hold_.size()), mounting_targets_},
+        db_.units_per_metre());
+    start_pipeline(refined);
+    ++counts_.mounting_calibrations;
+    last_problem_.clear();
+  } catch (const base::Error& e) {
+    last_problem_ = std::string("mounting calibration failed: ") + e.what();
+  }
+  mounting_tried_ = true;
+  mounting_hold_.clear();
 }
 
 bool LiveSession::step(double now_s) {
@@ -225,6 +303,7 @@ bool LiveSession::step(double now_s) {
     }
   }
   if (!pipeline_) return false;
+  if (options_.mounting && !calibration_requested_ && !calibration_.mounting && fresh == n) watch_for_mounting(now_s);
   state_ = calibration_requested_ ? LiveState::holding : LiveState::running;
   const double dt = last_step_s_ >= 0 ? now_s - last_step_s_ : db_.frame_time;
   last_step_s_ = now_s;
@@ -236,7 +315,9 @@ bool LiveSession::step(double now_s) {
 }
 
 std::string status_line(const LiveSession& session, double now_s, double fps, double latency_p50_ms) {
-  const char* state = session.state() == LiveState::running   ? "live"
+  const perf::Calibration* cal = session.calibration();
+  const char* state = session.state() == LiveState::running
+                          ? (cal && cal->mounting ? "live (T-pose + mounting)" : "live (T-pose)")
                       : session.state() == LiveState::holding ? "hold the T-pose"
                                                               : "waiting for trackers";
   char buf[64];

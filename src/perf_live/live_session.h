@@ -14,7 +14,18 @@
 //
 // Calibrating again (request_calibration) collects a new hold while the
 // running pipeline goes on, and swaps in the new calibration when it is
-// done. Times are the caller's clock in seconds.
+// done.
+//
+// The mounting calibration (perf/calibration.h, calibrate_with_mounting):
+// while running, a still hold_s in the mounting pose (perf/t_pose.h: arms
+// down, toes out), which the performer takes after the T-pose, refines the
+// calibration from both holds. The pose is told by the sensors: every
+// sensor joint, calibrated, within mounting_tolerance_m and
+// mounting_tolerance_deg of where the mounting pose puts it relative to the
+// first sensor (heading removed).
+// Until then, and whenever the refinement fails (its message is the last
+// problem), the T-pose's calibration stands. A new T-pose calibration
+// starts over. Times are the caller's clock in seconds.
 #pragma once
 
 #include <deque>
@@ -34,10 +45,13 @@
 namespace troupe::perf_live {
 
 struct LiveOptions {
-  double tracker_timeout_s = 0.25;  // a tracker silent this long is missing from the frame
-  double hold_s = 0.75;             // length of the calibration hold
-  double hold_tolerance_m = 0.03;   // how far a tracker may move during a still hold, metres
-  double calibrate_after_s = -1;    // ≥ 0: calibrate this long after every tracker is first fresh, still or not
+  double tracker_timeout_s = 0.25;     // a tracker silent this long is missing from the frame
+  double hold_s = 0.75;                // length of the calibration hold
+  double hold_tolerance_m = 0.03;      // how far a tracker may move during a still hold, metres
+  double calibrate_after_s = -1;       // ≥ 0: calibrate this long after every tracker is first fresh, still or not
+  bool mounting = true;                // a still mounting pose after the T-pose refines the calibration
+  double mounting_tolerance_m = 0.15;  // how near the mounting pose the sensor joints must be, metres
+  double mounting_tolerance_deg = 20;  // ... and how near in orientation, degrees
 };
 
 enum class LiveState { waiting, holding, running };
@@ -50,6 +64,7 @@ struct LiveCounts {
   long frames = 0;              // pipeline frames run
   long held_frames = 0;         // frames the pipeline held (a tracker missing too long)
   long calibrations = 0;
+  long mounting_calibrations = 0;  // of them, refined by a mounting hold
 };
 
 class LiveSession {
@@ -72,7 +87,10 @@ class LiveSession {
 
   LiveState state() const { return state_; }
   bool posed() const { return posed_; }  // a pose has been produced since calibrating
-  const motion::Pose& pose() const;      // the latest pose (#J); the calibration pose before the first
+  // The calibration in use (the T-pose's, or refined by the mounting pose:
+  // calibration().mounting); nullptr before the first.
+  const perf::Calibration* calibration() const { return pipeline_ ? &calibration_ : nullptr; }
+  const motion::Pose& pose() const;  // the latest pose (#J); the calibration pose before the first
   std::span<const perf::SensorSample> frame() const { return frame_; }  // the last step's readings, room frame
   const TrackerFrame& trackers() const { return trackers_; }
   const LiveCounts& counts() const { return counts_; }
@@ -84,25 +102,32 @@ class LiveSession {
   // The last problem with the input, for the status line ("" when none).
   const std::string& last_problem() const { return last_problem_; }
 
- private:
-  struct HeldFrame {
+  struct HeldFrame {  // one frame of a calibration hold
     double time_s;
     std::vector<perf::SensorSample> samples;
   };
+
+ private:
   void discover(const live::TrackerReading& r, double arrival_s);
   bool try_assign_map(double now_s);
   bool hold_complete(double now_s) const;
   static constexpr std::size_t kMaxHeard = 64;         // trackers remembered before a map exists
   static constexpr std::size_t kMaxHoldFrames = 4096;  // frames kept for the hold (> 10 s at 240 Hz)
   void calibrate_from_hold();
+  // Collects a still mounting hold from frame_; refines when it is complete.
+  void watch_for_mounting(double now_s);
+  bool near_mounting_pose() const;
+  void start_pipeline(const perf::Calibration& calibration);
 
   const perf::MotionDatabase& db_;
   perf::PipelineOptions pipeline_options_;
   LiveOptions options_;
   double hold_tolerance_;  // database units
   std::vector<std::string> names_;
-  std::vector<motion::Transform> targets_;  // #n sensor joints in the calibration pose
-  std::vector<motion::Vec3> t_pose_sites_;  // #n their positions facing +Z (for assignment)
+  std::vector<motion::Transform> targets_;           // #n sensor joints in the calibration pose
+  std::vector<motion::Transform> mounting_targets_;  // #n sensor joints in the mounting pose
+  std::vector<motion::Transform> mounting_sites_;    // #n the same relative to the first sensor's, heading removed
+  std::vector<motion::Vec3> t_pose_sites_;           // #n their positions facing +Z (for assignment)
   TrackerFrame trackers_;
   bool map_assigned_ = false;
   struct Heard {  // a tracker heard before there is a map
@@ -121,6 +146,11 @@ class LiveSession {
   double hold_start_s_ = -1;
   std::deque<HeldFrame> hold_;
   std::unique_ptr<perf::PerformancePipeline> pipeline_;
+  perf::Calibration calibration_;               // the pipeline's
+  std::deque<HeldFrame> t_pose_hold_;           // the hold calibration_ came from
+  std::deque<HeldFrame> mounting_hold_;         // a still mounting pose so far
+  bool mounting_tried_ = false;                 // this stillness was tried already (failed): wait for a new one
+  std::vector<perf::SensorSample> calibrated_;  // #n frame_ through calibration_
   motion::Pose rest_pose_;
   bool posed_ = false;
   double last_step_s_ = -1;
@@ -134,8 +164,8 @@ class LiveSession {
 
 // The status line of a session at now_s: its state, the frame rate, each
 // tracker's age, the latency, the stale, malformed and unknown counts and
-// the last problem, e.g. "live | 111 fps | age pelvis 12ms … | latency p50
-// 0.09 ms | stale 60 malformed 0 unknown 0".
+// the last problem, e.g. "live (T-pose + mounting) | 111 fps | age pelvis
+// 12ms … | latency p50 0.09 ms | stale 60 malformed 0 unknown 0".
 std::string status_line(const LiveSession& session, double now_s, double fps, double latency_p50_ms);
 
 }  // namespace troupe::perf_live
