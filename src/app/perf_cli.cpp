@@ -70,7 +70,7 @@ void add_performer_options(CLI::App& cmd, perf::PerformerOptions& o) {
   cmd.add_option("--seed", o.seed, "Random seed of the synthetic performer")->capture_default_str();
   cmd.add_flag_callback(
       "--mounting-hold", [&o] { o.mounting_frames = o.calibration_frames; },
-      "After the T-pose the performer holds the mounting pose (arms lowered 45°, toes out 30°) as long, and the "
+      "After the T-pose the performer holds the mounting pose (arms lowered 80°, toes out 30°) as long, and the "
       "calibration finds the sensors' offsets from both holds (docs/perf.md, \"Mounting calibration\")");
 }
 

@@ -23,9 +23,9 @@
 // once the limbs turn. calibrate_with_mounting() adds a second hold, the
 // mounting pose (t_pose.h: the arms lowered, the legs turned toes out), in
 // which each limb sensor has turned relative to the others: the offsets and
-// the fit are then one linear least-squares problem (for a given heading;
-// alternated with the heading's closed form), as a tracker's "mounting
-// calibration" does.
+// the fit are then one linear least-squares problem for a given heading,
+// and the heading the one that leaves the least (a golden-section search
+// within 20° of the T-pose's), as a tracker's "mounting calibration" does.
 #pragma once
 
 #include <span>

@@ -96,9 +96,12 @@ double mean_jerk(const std::vector<Vec3>& p, std::size_t J, std::size_t F, doubl
 
 // How far the end effectors (the sites but the pelvis) trail their true
 // place: the shift s ≥ 0 (frames, up to 0.5 s) that minimises the mean
-// distance between the result at frame f and the truth at f − s, refined
-// between frames by a parabola through the minimum and its neighbours;
-// milliseconds. 0 without end effectors or with fewer than 4 frames.
+// distance between the result at frame f and the truth at time f − s (the
+// truth linear between its frames), to 0.01 frame: the whole frames first,
+// then every 0.01 frame within one of the best; milliseconds. 0 without end
+// effectors or with fewer than 4 frames. (A parabola through the whole
+// frames' errors, as before, read lags below a frame as 0 or too short: the
+// error is V-shaped about its minimum.)
 double end_effector_lag_ms(const std::vector<Vec3>& pt, const std::vector<Vec3>& pr, const std::vector<int>& sites,
                            std::size_t pelvis, std::size_t J, std::size_t F, double dt) {
   std::vector<std::size_t> ee;
@@ -106,16 +109,28 @@ double end_effector_lag_ms(const std::vector<Vec3>& pt, const std::vector<Vec3>&
     if (static_cast<std::size_t>(s) != pelvis) ee.push_back(static_cast<std::size_t>(s));
   if (ee.empty() || F < 4 || !(dt > 0)) return 0;
   const auto S = std::min<std::size_t>(F / 2, static_cast<std::size_t>(std::ceil(0.5 / dt)));
-  std::vector<double> e(S + 1, 0);
-  for (std::size_t s = 0; s <= S; ++s) {
-    for (std::size_t f = S; f < F; ++f)  // the same frames for every shift
-      for (const std::size_t j : ee) e[s] += motion::distance(pr[f * J + j], pt[(f - s) * J + j]);
-  }
-  const auto best = static_cast<std::size_t>(std::min_element(e.begin(), e.end()) - e.begin());
+  // The error at a shift of s frames, over the same frames for every shift.
+  const auto error = [&](double s) {
+    const auto whole = static_cast<std::size_t>(std::floor(s));
+    const double a = s - static_cast<double>(whole);
+    double e = 0;
+    for (std::size_t f = S + 1; f < F; ++f)
+      for (const std::size_t j : ee) {
+        const Vec3& t0 = pt[(f - whole) * J + j];
+        const Vec3& t1 = pt[(f - whole - 1) * J + j];
+        e += motion::distance(pr[f * J + j], t0 + (t1 - t0) * a);
+      }
+    return e;
+  };
+  std::size_t best = 0;
+  double best_error = error(0);
+  for (std::size_t s = 1; s <= S; ++s)
+    if (const double e = error(static_cast<double>(s)); e < best_error) best = s, best_error = e;
   double shift = static_cast<double>(best);
-  if (best > 0 && best < S) {
-    const double a = e[best - 1], b = e[best], c = e[best + 1], d = a - 2 * b + c;
-    if (d > 0) shift += 0.5 * (a - c) / d;
+  const int from = best > 0 ? -100 : 1, to = best < S ? 100 : -1;
+  for (int k = from; k <= to; ++k) {
+    const double s = static_cast<double>(best) + 0.01 * k;
+    if (const double e = error(s); e < best_error) shift = s, best_error = e;
   }
   return shift * dt * 1000;
 }

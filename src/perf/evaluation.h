@@ -62,7 +62,7 @@ Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream,
 // from `frame_ms` when given. The clips' lengths are in units of which
 // units_per_metre make a metre (the database's units_per_metre()); the
 // metrics are in centimetres whatever they are. lag_ms: the shift (0 to
-// 0.5 s, refined between frames) that brings the end effectors of the
+// 0.5 s, to 0.01 frame) that brings the end effectors of the
 // result closest to the truth's earlier positions.
 Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const std::vector<int>& sites,
                  const std::vector<double>& frame_ms, double units_per_metre,

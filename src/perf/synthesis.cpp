@@ -44,6 +44,8 @@ SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const Se
     throw base::Error("synthesis: units per metre must be a positive number");
   const double cm = units_per_metre / 100;  // the clip's units in a centimetre
   std::mt19937_64 rng(o.seed);
+  std::mt19937_64 mounting_rng(o.seed ^ 0x6d6f756e74696e67ull);  // the mounting hold's noise
+  std::normal_distribution<double> mounting_gauss(0, 1);
   std::normal_distribution<double> gauss(0, 1);
   std::uniform_real_distribution<double> uniform(0, 1);
 
@@ -103,9 +105,15 @@ SynthesizedPerformance synthesize_performance(const motion::Clip& clip, const Se
       // Drift and noise.
       p += drift_dir[ui] * (o.drift_cm_per_s * cm * t);
       q = motion::quat_from_axis_angle({0, 1, 0}, drift_sign[ui] * o.drift_deg_per_s * kDeg * t) * q;
-      p += Vec3{gauss(rng), gauss(rng), gauss(rng)} * (o.position_noise_cm * cm);
+      // The mounting hold draws its noise from a stream of its own, so that
+      // the performance after it is the same draw with or without it.
+      const bool mounting_frame = f >= o.calibration_frames && f < holds;
+      std::mt19937_64& engine = mounting_frame ? mounting_rng : rng;
+      std::normal_distribution<double>& normal = mounting_frame ? mounting_gauss : gauss;
+      const auto draw = [&] { return normal(engine); };
+      p += Vec3{draw(), draw(), draw()} * (o.position_noise_cm * cm);
       const double s = 0.5 * o.orientation_noise_deg * kDeg;
-      q = motion::normalized(motion::oplus(q, Vec3{gauss(rng), gauss(rng), gauss(rng)} * s));
+      q = motion::normalized(motion::oplus(q, Vec3{draw(), draw(), draw()} * s));
       // Dropouts: a Poisson process of losses with exponential lengths;
       // never during the calibration holds.
       bool valid = true;
