@@ -158,19 +158,24 @@ TEST(Calibration, AMountingHoldTellsTheOffsetsFromTheBodysFit) {
   EXPECT_LT(both.max_deg, 1e-6);
 }
 
-TEST(Calibration, AMountingHoldStaysCloseUnderSensorNoise) {
+TEST(Calibration, AMountingHoldStaysCloserUnderSensorNoise) {
   TROUPE_REQUIRE_DATA();
-  auto po = awkward_performer();
-  po.position_noise_cm = 0.5;
-  po.orientation_noise_deg = 1.0;
-  const auto t_pose_only = calibrate_and_measure(po);
-  po.mounting_frames = po.calibration_frames;
-  const auto both = calibrate_and_measure(po);
-  std::cout << "noise 0.5 cm / 1°, absolute position error: T-pose " << t_pose_only.absolute_mean_cm
-            << " cm, with the mounting pose " << both.absolute_mean_cm << " cm\n";
-  // The noise moves the two-hold fit too (its size most), but less than the
-  // offsets move the T-pose's.
-  EXPECT_LT(both.absolute_mean_cm, 0.8 * t_pose_only.absolute_mean_cm);
+  // Over eight performers (seeds): the noise moves the two-hold fit too
+  // (its size most), but less on average than the offsets move the
+  // T-pose's.
+  double t_pose_only = 0, both = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    auto po = awkward_performer();
+    po.seed = seed;
+    po.position_noise_cm = 0.5;
+    po.orientation_noise_deg = 1.0;
+    t_pose_only += calibrate_and_measure(po).absolute_mean_cm / 8;
+    po.mounting_frames = po.calibration_frames;
+    both += calibrate_and_measure(po).absolute_mean_cm / 8;
+  }
+  std::cout << "noise 0.5 cm / 1°, mean absolute position error over 8 performers: T-pose " << t_pose_only
+            << " cm, with the mounting pose " << both << " cm\n";
+  EXPECT_LT(both, 0.8 * t_pose_only);
 }
 
 TEST(Calibration, AHoldThatIsNotTheMountingPoseIsRefused) {

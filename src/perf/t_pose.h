@@ -29,9 +29,9 @@ motion::Pose make_t_pose(const motion::Skeleton& skeleton, const motion::Pose& s
 // those sensors then turns relative to the others, about two different
 // axes, which one still pose cannot show. Other sites (pelvis, head) keep
 // the T-pose. The larger the turns, the less the sensors' noise moves the
-// fit: with 0.5 cm noise and sensors 3 cm off (tests/test_it_calibration.cpp)
-// arms lowered 45° left the performer's size 2.5 % off and the joints 5.7 cm
-// off over a walk, 80° 1.4 % and 3.1 cm (the T-pose alone: 1.7 %, 4.8 cm).
+// fit: with 0.5 cm noise and sensors 3 cm off (tests/test_it_calibration.cpp,
+// the mean of eight performers over a walk) the joints were 2.6 cm off with
+// the arms lowered 45°, 1.4 cm with 80° (the T-pose alone: 5.1 cm).
 inline constexpr double kMountingArmDeg = 80;
 inline constexpr double kMountingLegDeg = 30;
 motion::Pose make_mounting_pose(const motion::Skeleton& skeleton, const motion::Pose& t_pose,
