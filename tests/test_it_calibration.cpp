@@ -204,6 +204,34 @@ TEST(Calibration, AHoldThatIsNotTheMountingPoseIsRefused) {
   } catch (const base::Error& e) {
     EXPECT_NE(std::string(e.what()).find("was the mounting pose held?"), std::string::npos) << e.what();
   }
+  // A performer who holds the mounting pose with the toes turned out 30°,
+  // taken for one whose feet are not turned: the ankles' readings are 30°
+  // off what that pose and the T-pose's mounting give.
+  {
+    auto po_m = awkward_performer();
+    po_m.mounting_frames = 10;
+    const auto held = perf::synthesize_performance(clip, layout, cal_pose, po_m, 100);
+    motion::Pose feet_ahead = perf::make_mounting_pose(clip.skeleton, cal_pose, joints);
+    for (const char* leg : {"UpperLeg_L", "UpperLeg_R"}) {
+      const int j = clip.skeleton.find(leg);
+      ASSERT_GE(j, 0) << leg;
+      feet_ahead.rotations[static_cast<std::size_t>(j)] = cal_pose.rotations[static_cast<std::size_t>(j)];
+    }
+    std::vector<motion::Transform> other(joints.size());
+    perf::site_transforms(joints, motion::forward_kinematics(clip.skeleton, feet_ahead.ref()), other.data());
+    try {
+      (void)perf::calibrate_with_mounting(held.stream, {0, po_m.calibration_frames, t_pose},
+                                          {po_m.calibration_frames, 10, other}, 100);
+      ADD_FAILURE() << "toes turned out 30° were taken for feet ahead";
+    } catch (const base::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("is turned 30° from the mounting pose"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("ankle"), std::string::npos) << e.what();
+    }
+    // The same hold against the pose it is: accepted.
+    EXPECT_TRUE(perf::calibrate_with_mounting(held.stream, {0, po_m.calibration_frames, t_pose},
+                                              {po_m.calibration_frames, 10, mounting}, 100)
+                    .mounting);
+  }
   // Two holds of the same pose cannot tell the offsets apart.
   try {
     (void)perf::calibrate_with_mounting(synth.stream, {0, 15, t_pose}, {15, 15, t_pose}, 100);

@@ -1,5 +1,5 @@
 // The mounting pose (perf/t_pose.h): from a T-pose, the arms with a sensor
-// at the hand are lowered by 45°, the legs with a sensor at the ankle turned
+// at the hand are lowered by 80°, the legs with a sensor at the ankle turned
 // 30° about the vertical, toes out; everything else keeps the T-pose.
 #include <gtest/gtest.h>
 

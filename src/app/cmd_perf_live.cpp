@@ -161,7 +161,7 @@ void run_perf_live(const LiveCliOptions& o) {
       else if (!o.json && o.live.mounting)
         fmt::print(stderr,
                    "\nperf live: calibrated from the T-pose; to refine the sensors' offsets, stand "
-                   "relaxed for {:.1f} s: arms down a little away from the hips, toes out\n",
+                   "relaxed for {:g} s: arms down a little away from the hips, toes out\n",
                    o.live.hold_s);
     }
     if (session.map_assigned() && !announced_map) {

@@ -272,6 +272,15 @@ Calibration calibrate_with_mounting(const SensorStream& stream, const Calibratio
       }
     }
     cal.residual[i] = std::sqrt(misfit2 / 2);
+    // The orientation the mounting pose gives the sensor, against its reading.
+    const Quat expected = cal.heading * mounting.targets[i].rotation * cal.mount_rotation[i];
+    const double turn_deg = motion::geodesic_angle(expected, held[1].orientation[i]) * 180 / base::kPi;
+    if (turn_deg > kMaxMountingTurnDeg) {
+      char what[112];
+      std::snprintf(what, sizeof what, "' is turned %.0f° from the mounting pose (more than %.0f°)", turn_deg,
+                    kMaxMountingTurnDeg);
+      throw base::Error("calibration: sensor '" + stream.names[i] + what + ": was the mounting pose held?");
+    }
   }
   return cal;
 }

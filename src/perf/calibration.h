@@ -75,9 +75,13 @@ struct CalibrationHold {
 // The T-pose hold and then the mounting hold. Throws base::Error as
 // calibrate() does for either hold, when the two do not tell the offsets
 // apart (no sensor turned between them), or when the mounting hold does not
-// fit the mounting pose (a sensor's misfit above kMaxMountingMisfitCm: the
-// performer held another pose). Heading noise as calibrate(): from the T-pose.
+// fit the mounting pose (the performer held another pose: a sensor's
+// position misfit above kMaxMountingMisfitCm, or its orientation turned
+// more than kMaxMountingTurnDeg from what the T-pose's mounting and the
+// mounting pose give, as toes turned out 10° instead of 30° would be).
+// Heading noise as calibrate(): from the T-pose.
 inline constexpr double kMaxMountingMisfitCm = 5;
+inline constexpr double kMaxMountingTurnDeg = 10;
 Calibration calibrate_with_mounting(const SensorStream& stream, const CalibrationHold& t_pose,
                                     const CalibrationHold& mounting, double units_per_metre);
 
