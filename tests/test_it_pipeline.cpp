@@ -51,6 +51,18 @@ perf::PerformerOptions clean_performer() {
   return po;
 }
 
+// The held-out walk by the clean performer, and its calibration.
+struct CleanRun {
+  perf::SynthesizedPerformance synth;
+  perf::Calibration cal;
+};
+CleanRun clean_run(const perf::MotionDatabase& db) {
+  const auto po = clean_performer();
+  CleanRun r{perf::synthesize_performance(test_clip(), db.layout, db.calibration_pose, po, db.units_per_metre()), {}};
+  r.cal = perf::calibrate_stream(db, r.synth.stream, po.calibration_frames);
+  return r;
+}
+
 // The largest change (radians) of a local joint rotation below the pelvis,
 // over every frame, when the same performance is given by a performer
 // standing elsewhere in the room and facing another way.
@@ -174,9 +186,7 @@ TEST(Pipeline, LimbsEndAtTheirSensorsWhateverTheFilterDidToThePelvis) {
   // them, so the targets are the truth's joints).
   const auto& db = small_db();
   const auto po = clean_performer();
-  const auto synth =
-      perf::synthesize_performance(test_clip(), db.layout, db.calibration_pose, po, db.units_per_metre());
-  const perf::Calibration cal = perf::calibrate_stream(db, synth.stream, po.calibration_frames);
+  const auto [synth, cal] = clean_run(db);
   perf::PipelineOptions o;
   o.smoothing.enabled = false;
   ASSERT_TRUE(o.filter);
@@ -263,9 +273,7 @@ TEST(Pipeline, AFrameOfAnotherSensorCountIsRefusedAndChangesNothing) {
   TROUPE_REQUIRE_DATA();
   const auto& db = small_db();
   const auto po = clean_performer();
-  const auto synth =
-      perf::synthesize_performance(test_clip(), db.layout, db.calibration_pose, po, db.units_per_metre());
-  const perf::Calibration cal = perf::calibrate_stream(db, synth.stream, po.calibration_frames);
+  const auto [synth, cal] = clean_run(db);
   perf::PerformancePipeline pipeline(db, cal, {});
   const double dt = synth.stream.times[1] - synth.stream.times[0];
   const int f = po.calibration_frames;
