@@ -16,13 +16,15 @@
 #include "motion/quat.h"
 #include "motion/resample.h"
 #include "perf/database_build.h"
+#include "perf/t_pose.h"
 
 namespace troupe::perf {
 
 namespace fs = std::filesystem;
 using motion::Vec3;
 
-Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames) {
+Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
+                             int mounting_frames) {
   const int n = db.layout.size();
   if (stream.sensor_count() != n)
     throw base::Error("reconstruct: the stream has " + std::to_string(stream.sensor_count()) +
@@ -32,27 +34,32 @@ Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& strea
       throw base::Error("reconstruct: sensor " + std::to_string(i + 1) + " of the stream is '" +
                         stream.names[static_cast<std::size_t>(i)] + "', the database layout expects '" +
                         db.layout.sites[static_cast<std::size_t>(i)].name + "'");
-  if (calibration_frames < 1 || calibration_frames >= stream.frame_count())
+  if (mounting_frames < 0) throw base::Error("reconstruct: a mounting hold of a negative length");
+  if (calibration_frames < 1 || calibration_frames + mounting_frames >= stream.frame_count())
     throw base::Error("reconstruct: the stream has " + std::to_string(stream.frame_count()) +
-                      " frames, too few for a calibration hold of " + std::to_string(calibration_frames));
+                      " frames, too few for a calibration hold of " +
+                      std::to_string(calibration_frames + mounting_frames));
   // Calibration targets: the sensor joints in the calibration pose.
-  const auto globals = motion::forward_kinematics(db.skeleton, db.calibration_pose.ref());
-  std::vector<motion::Transform> targets(static_cast<std::size_t>(n));
-  site_transforms(db.site_joints, globals, targets.data());
-  return calibrate(stream, 0, calibration_frames, targets, db.units_per_metre());
+  const CalibrationHold t_pose{0, calibration_frames, hold_targets(db.skeleton, db.calibration_pose, db.site_joints)};
+  if (mounting_frames == 0) return calibrate(stream, t_pose.first, t_pose.count, t_pose.targets, db.units_per_metre());
+  const CalibrationHold mounting{
+      calibration_frames, mounting_frames,
+      hold_targets(db.skeleton, make_mounting_pose(db.skeleton, db.calibration_pose, db.site_joints), db.site_joints)};
+  return calibrate_with_mounting(stream, t_pose, mounting, db.units_per_metre());
 }
 
 Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
-                           const PipelineOptions& options) {
+                           const PipelineOptions& options, int mounting_frames) {
   Reconstruction out;
-  out.calibration = calibrate_stream(db, stream, calibration_frames);
+  out.calibration = calibrate_stream(db, stream, calibration_frames, mounting_frames);
   PerformancePipeline pipeline(db, out.calibration, options);
   out.clip.skeleton = db.skeleton;
   out.clip.frame_time = stream.frame_count() > 1
                             ? (stream.times.back() - stream.times.front()) / (stream.frame_count() - 1)
                             : db.frame_time;
-  out.frame_ms.reserve(static_cast<std::size_t>(stream.frame_count() - calibration_frames));
-  for (int f = calibration_frames; f < stream.frame_count(); ++f) {
+  const int start = calibration_frames + mounting_frames;
+  out.frame_ms.reserve(static_cast<std::size_t>(stream.frame_count() - start));
+  for (int f = start; f < stream.frame_count(); ++f) {
     const double dt = stream.times[static_cast<std::size_t>(f)] - stream.times[static_cast<std::size_t>(f - 1)];
     const auto t0 = std::chrono::steady_clock::now();
     const FrameReport r = pipeline.run(stream.frame(f), dt);
@@ -89,9 +96,12 @@ double mean_jerk(const std::vector<Vec3>& p, std::size_t J, std::size_t F, doubl
 
 // How far the end effectors (the sites but the pelvis) trail their true
 // place: the shift s ≥ 0 (frames, up to 0.5 s) that minimises the mean
-// distance between the result at frame f and the truth at f − s, refined
-// between frames by a parabola through the minimum and its neighbours;
-// milliseconds. 0 without end effectors or with fewer than 4 frames.
+// distance between the result at frame f and the truth at time f − s (the
+// truth linear between its frames), to 0.01 frame: the whole frames first,
+// then every 0.01 frame within one of the best; milliseconds. 0 without end
+// effectors or with fewer than 4 frames. (A parabola through the whole
+// frames' errors, as before, read lags below a frame as 0 or too short: the
+// error is V-shaped about its minimum.)
 double end_effector_lag_ms(const std::vector<Vec3>& pt, const std::vector<Vec3>& pr, const std::vector<int>& sites,
                            std::size_t pelvis, std::size_t J, std::size_t F, double dt) {
   std::vector<std::size_t> ee;
@@ -99,16 +109,28 @@ double end_effector_lag_ms(const std::vector<Vec3>& pt, const std::vector<Vec3>&
     if (static_cast<std::size_t>(s) != pelvis) ee.push_back(static_cast<std::size_t>(s));
   if (ee.empty() || F < 4 || !(dt > 0)) return 0;
   const auto S = std::min<std::size_t>(F / 2, static_cast<std::size_t>(std::ceil(0.5 / dt)));
-  std::vector<double> e(S + 1, 0);
-  for (std::size_t s = 0; s <= S; ++s) {
-    for (std::size_t f = S; f < F; ++f)  // the same frames for every shift
-      for (const std::size_t j : ee) e[s] += motion::distance(pr[f * J + j], pt[(f - s) * J + j]);
-  }
-  const auto best = static_cast<std::size_t>(std::min_element(e.begin(), e.end()) - e.begin());
+  // The error at a shift of s frames, over the same frames for every shift.
+  const auto error = [&](double s) {
+    const auto whole = static_cast<std::size_t>(std::floor(s));
+    const double a = s - static_cast<double>(whole);
+    double e = 0;
+    for (std::size_t f = S + 1; f < F; ++f)
+      for (const std::size_t j : ee) {
+        const Vec3& t0 = pt[(f - whole) * J + j];
+        const Vec3& t1 = pt[(f - whole - 1) * J + j];
+        e += motion::distance(pr[f * J + j], t0 + (t1 - t0) * a);
+      }
+    return e;
+  };
+  std::size_t best = 0;
+  double best_error = error(0);
+  for (std::size_t s = 1; s <= S; ++s)
+    if (const double e = error(static_cast<double>(s)); e < best_error) best = s, best_error = e;
   double shift = static_cast<double>(best);
-  if (best > 0 && best < S) {
-    const double a = e[best - 1], b = e[best], c = e[best + 1], d = a - 2 * b + c;
-    if (d > 0) shift += 0.5 * (a - c) / d;
+  const int from = best > 0 ? -100 : 1, to = best < S ? 100 : -1;
+  for (int k = from; k <= to; ++k) {
+    const double s = static_cast<double>(best) + 0.01 * k;
+    if (const double e = error(s); e < best_error) shift = s, best_error = e;
   }
   return shift * dt * 1000;
 }
@@ -253,20 +275,24 @@ EvalResult evaluate_variants(const MotionDatabase& db, const EvalSetup& setup) {
     po.seed = setup.performer.seed + c;
     if (setup.rate_hz > 0) {
       const double hold_s = po.calibration_frames * clip.frame_time;
+      const double mounting_s = po.mounting_frames * clip.frame_time;
       clip = motion::resample(clip, setup.rate_hz);
       po.calibration_frames = std::max(1, static_cast<int>(std::lround(hold_s * setup.rate_hz)));
+      po.mounting_frames =
+          po.mounting_frames > 0 ? std::max(1, static_cast<int>(std::lround(mounting_s * setup.rate_hz))) : 0;
     }
     const auto synth = synthesize_performance(clip, db.layout, db.calibration_pose, po, db.units_per_metre());
     ClipEvaluation ce;
     ce.name = fs::path(setup.test_clips[c]).filename().string();
-    ce.truth = motion::slice(synth.truth, po.calibration_frames, synth.truth.frame_count());
+    ce.truth = motion::slice(synth.truth, po.calibration_frames + po.mounting_frames, synth.truth.frame_count());
     ce.frames = ce.truth.frame_count();
     out.test_frames += ce.frames;
     for (std::size_t v = 0; v < V; ++v) {
       if (setup.progress)
         setup.progress(static_cast<int>(c), static_cast<int>(setup.test_clips.size()), ce.name,
                        setup.variants[v].label);
-      Reconstruction r = reconstruct(db, synth.stream, po.calibration_frames, setup.variants[v].pipeline);
+      Reconstruction r =
+          reconstruct(db, synth.stream, po.calibration_frames, setup.variants[v].pipeline, po.mounting_frames);
       std::vector<double> frame_error;
       Metrics met = evaluate(ce.truth, r.clip, db.site_joints, r.frame_ms, db.units_per_metre(), &frame_error);
       met.held_frames = r.held_frames;

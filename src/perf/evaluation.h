@@ -42,15 +42,18 @@ struct Reconstruction {
 };
 
 // The calibration (eq. 3.1) of a stream whose frames [0, calibration_frames)
-// hold the database's calibration pose. Throws base::Error when the
-// stream's sensors are not the layout's (count, names, order) or the stream
-// is too short for the hold.
-Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames);
+// hold the database's calibration pose and, when mounting_frames > 0, the
+// next mounting_frames its mounting pose (t_pose.h: calibrate_with_mounting).
+// Throws base::Error when the stream's sensors are not the layout's (count,
+// names, order), the stream is too short for the holds, or the mounting hold
+// does not fit the mounting pose.
+Calibration calibrate_stream(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
+                             int mounting_frames = 0);
 
-// Calibrates on frames [0, calibration_frames) of the stream, then runs the
-// pipeline on every later frame.
+// Calibrates on the holds (calibrate_stream), then runs the pipeline on
+// every later frame.
 Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream, int calibration_frames,
-                           const PipelineOptions& options);
+                           const PipelineOptions& options, int mounting_frames = 0);
 
 // Compares result and truth frame by frame (same skeleton and frame count;
 // throws base::Error otherwise). `sites`: the sensor joints; all but the
@@ -59,7 +62,7 @@ Reconstruction reconstruct(const MotionDatabase& db, const SensorStream& stream,
 // from `frame_ms` when given. The clips' lengths are in units of which
 // units_per_metre make a metre (the database's units_per_metre()); the
 // metrics are in centimetres whatever they are. lag_ms: the shift (0 to
-// 0.5 s, refined between frames) that brings the end effectors of the
+// 0.5 s, to 0.01 frame) that brings the end effectors of the
 // result closest to the truth's earlier positions.
 Metrics evaluate(const motion::Clip& truth, const motion::Clip& result, const std::vector<int>& sites,
                  const std::vector<double>& frame_ms, double units_per_metre,
