@@ -37,9 +37,7 @@ crowd::Scene walkers() {
   crowd::Scene s;
   s.characters.push_back(test::walker(1, {0, 0}, {0.05, 0}, 60));
   s.characters.push_back(test::walker(2, {0, 0.6}, {0.05, 0}, 60));
-  crowd::Character late = test::walker(3, {0, 4}, {0.05, 0}, 60);
-  late.start_frame = 30;
-  s.characters.push_back(late);
+  s.characters.push_back(test::walker(3, {0, 4}, {0.05, 0}, 60, 30));  // from frame 30
   crowd::validate(s);
   return s;
 }

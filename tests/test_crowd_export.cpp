@@ -4,8 +4,10 @@
 // in both containers.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -19,6 +21,7 @@
 #include "crowd/export_csv.h"
 #include "crowd/export_gltf.h"
 #include "crowd/scene.h"
+#include "crowd/time_track.h"
 #include "motion/bvh.h"
 #include "motion/fk.h"
 #include "motion/quat.h"
@@ -41,7 +44,7 @@ crowd::Scene two_characters() {
   b.id = 3;
   b.start_frame = 0;
   b.path = {{0, 0}, {0.1, 0.2}};
-  b.time = {0, 1.0 / 3.0};
+  b.time = {0, 1.0 / 30.0};  // unedited: its points are scene frames 0 and 1
   s.characters = {a, b};
   return s;
 }
@@ -117,21 +120,60 @@ int node_named(const json& doc, const std::string& name) {
 
 }  // namespace
 
-TEST(CrowdCsv, OneRowPerPathPointWithSceneFrameAndTimeTrack) {
+TEST(CrowdCsv, OneRowPerSceneFrameWhereTheTimeTrackPutsTheCharacter) {
   const crowd::Scene s = two_characters();
-  EXPECT_EQ(crowd::paths_csv(s),
-            "id,frame,time,x,y\n"
-            "17,240,8,1.25,-0.5\n"
-            "17,241,8.1,1.5,-0.5\n"
-            "17,242,8.25,1.75,-0.25\n"
-            "3,0,0,0,0\n"
-            "3,1,0.3333333333333333,0.1,0.2\n");
-  EXPECT_EQ(crowd::paths_csv(s, {1}), "id,frame,time,x,y\n3,0,0,0,0\n3,1,0.3333333333333333,0.1,0.2\n");
+  // b: an unedited track, its rows its path points. a: a track of 8 … 8.25 s
+  // whose points are 3, 4.5 frames apart: the scene frames 240 … 247,
+  // positions linear in time between the points.
+  EXPECT_EQ(crowd::paths_csv(s, {1}), "id,frame,time,x,y\n3,0,0,0,0\n3,1,0.03333333333333333,0.1,0.2\n");
+  const std::string csv = crowd::paths_csv(s, {0});
+  std::vector<std::string> rows;
+  for (std::size_t p = 0, e; (e = csv.find('\n', p)) != std::string::npos; p = e + 1)
+    rows.push_back(csv.substr(p, e - p));
+  ASSERT_EQ(rows.size(), 1u + 8u) << csv;
+  EXPECT_EQ(rows[1], "17,240,8,1.25,-0.5");
+  EXPECT_EQ(rows[8].rfind("17,247,8.233333333333333,", 0), 0u) << rows[8];
+  for (int n = 0; n < 8; ++n) {
+    double f = 0, t = 0, x = 0, y = 0;
+    long id = 0;
+    ASSERT_EQ(std::sscanf(rows[static_cast<std::size_t>(n) + 1].c_str(), "%ld,%lf,%lf,%lf,%lf", &id, &f, &t, &x, &y),
+              5);
+    EXPECT_EQ(f, 240 + n);
+    EXPECT_DOUBLE_EQ(t, f / 30);  // time = frame ÷ fps
+    crowd::Vec2 p;
+    ASSERT_TRUE(crowd::position_at_time(s.characters[0], t, p));
+    EXPECT_DOUBLE_EQ(x, p.x);
+    EXPECT_DOUBLE_EQ(y, p.y);
+  }
+  // 8.1 s is point 1 exactly: frame 243.
+  EXPECT_EQ(rows[4], "17,243,8.1,1.5,-0.5");
+  EXPECT_EQ(crowd::paths_csv(s), csv + crowd::paths_csv(s, {1}).substr(std::string("id,frame,time,x,y\n").size()));
   EXPECT_THROW(crowd::paths_csv(s, {2}), troupe::base::Error);
   troupe::test::ScratchDir dir("crowd-csv");
   crowd::save_paths_csv(s, dir.file("p.csv"), {0});
   EXPECT_EQ(troupe::base::read_file(dir.file("p.csv")).size(), crowd::paths_csv(s, {0}).size());
   EXPECT_THROW(crowd::save_paths_csv(s, dir.file("no/such/dir/p.csv")), troupe::base::Error);
+}
+
+TEST(CrowdCsv, ATimeShiftOfThreeSecondsMovesEveryRowByThreeSeconds) {
+  crowd::Scene s = two_characters();
+  const crowd::Scene before = s;
+  for (double& t : s.characters[0].time) t += 3;
+  const std::string a = crowd::paths_csv(before, {0}), b = crowd::paths_csv(s, {0});
+  std::vector<std::array<double, 5>> ra, rb;
+  for (const auto* text : {&a, &b})
+    for (std::size_t p = text->find('\n') + 1, e; (e = text->find('\n', p)) != std::string::npos; p = e + 1) {
+      std::array<double, 5> r{};
+      std::sscanf(text->substr(p, e - p).c_str(), "%lf,%lf,%lf,%lf,%lf", &r[0], &r[1], &r[2], &r[3], &r[4]);
+      (text == &a ? ra : rb).push_back(r);
+    }
+  ASSERT_EQ(ra.size(), rb.size());
+  for (std::size_t k = 0; k < ra.size(); ++k) {
+    EXPECT_EQ(rb[k][1], ra[k][1] + 90) << k;  // frames
+    EXPECT_NEAR(rb[k][2], ra[k][2] + 3, 1e-12) << k;
+    EXPECT_NEAR(rb[k][3], ra[k][3], 1e-12) << k;
+    EXPECT_NEAR(rb[k][4], ra[k][4], 1e-12) << k;
+  }
 }
 
 TEST(CrowdBvh, OneFilePerCharacterNamedByIdThatReadsBack) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "crowd/foot_contacts.h"
 #include "crowd/full_body.h"
 #include "crowd/locomotion.h"
+#include "crowd/time_track.h"
 #include "motion/clip.h"
 #include "motion/fk.h"
 #include "motion/limb_ik.h"
@@ -284,21 +286,90 @@ TEST(FullBody, LoopsTheCyclicSegmentForAnyLength) {
   for (int k = 0; k < body.frame_count(); ++k) EXPECT_DOUBLE_EQ(tau[k], c.time[k]);
 }
 
-TEST(FullBody, HalfSpeedTimeTrackPlaysTheClipAtHalfSpeed) {
+TEST(FullBody, AHalfSpeedTimeTrackTakesTwiceAsLongAndPlaysTheClipAtHalfSpeed) {
   const LocomotionClip w = walker();
-  for (const auto rate : {crowd::PlayRate::speed, crowd::PlayRate::time_track}) {
-    crowd::FullBodyOptions o;
-    o.play_rate = rate;
-    o.clean_feet = false;
-    const Character full = straight(121, 1.0, 0);
-    Character half = full;
-    for (std::size_t k = 0; k < half.time.size(); ++k) half.time[k] = full.time[k] / 2;
-    const motion::Clip a = crowd::synthesize_full_body(full, kFps, w, o);
-    const motion::Clip b = crowd::synthesize_full_body(half, kFps, w, o);
-    for (int k = 0; 2 * k < b.frame_count(); k += 5) EXPECT_LT(max_rotation_difference(b, 2 * k, a, k), 1e-9) << k;
-    // and it is not the same motion played at full speed
-    EXPECT_GT(max_rotation_difference(b, 20, a, 20), 0.05);
+  const Character full = straight(121, 1.0, 0);
+  Character half = full;  // the same path over twice the time
+  for (std::size_t k = 0; k < half.time.size(); ++k) half.time[k] = full.time[k] * 2;
+  crowd::FullBodyOptions o;
+  o.clean_feet = false;
+  const motion::Clip a = crowd::synthesize_full_body(full, kFps, w, o);
+  crowd::FullBodyReport rep;
+  const motion::Clip b = crowd::synthesize_full_body(half, kFps, w, o, &rep);
+  ASSERT_EQ(a.frame_count(), 121);
+  ASSERT_EQ(b.frame_count(), 241);  // scene frames 0 … 240
+  EXPECT_EQ(rep.first_frame, 0);
+  EXPECT_NEAR(rep.mean_play_rate, 0.5, 1e-9);
+  // By the path's speed: at scene frame 2k it is where it was at k, in the same pose.
+  for (int k = 0; k < a.frame_count(); k += 5) {
+    EXPECT_LT(max_rotation_difference(b, 2 * k, a, k), 1e-9) << k;
+    EXPECT_NEAR(b.translation(2 * k, kRoot).x, a.translation(k, kRoot).x, 1e-9) << k;
   }
+  // Between the path points: halfway in place.
+  EXPECT_NEAR(b.translation(21, kRoot).x, 0.5 * (a.translation(10, kRoot).x + a.translation(11, kRoot).x), 1e-9);
+  // At the clip's own speed: the same clip time at the same scene time, elsewhere on the path.
+  o.play_rate = crowd::PlayRate::time_track;
+  const motion::Clip ta = crowd::synthesize_full_body(full, kFps, w, o);
+  const motion::Clip tb = crowd::synthesize_full_body(half, kFps, w, o);
+  for (int k = 0; k < ta.frame_count(); k += 5) {
+    const auto ga = globals_at(ta, k), gb = globals_at(tb, k);
+    EXPECT_NEAR(motion::geodesic_angle(ga[kSpine].rotation, gb[kSpine].rotation), 0, 1e-9) << k;
+  }
+  EXPECT_GT(max_rotation_difference(b, 20, a, 20), 0.05);  // not the same motion played at full speed
+}
+
+TEST(FullBody, ATimeShiftMovesTheMotionByExactlyThatTime) {
+  const LocomotionClip w = walker();
+  const Character c = straight(90, 1.2, 40, {1, 2});
+  Character later = c;
+  for (double& t : later.time) t += 3.0;  // a time cage moved by +3 s
+  crowd::FullBodyReport rc, rl;
+  const motion::Clip a = crowd::synthesize_full_body(c, kFps, w, {}, &rc);
+  const motion::Clip b = crowd::synthesize_full_body(later, kFps, w, {}, &rl);
+  EXPECT_EQ(rl.first_frame, rc.first_frame + 90);
+  ASSERT_EQ(a.frame_count(), b.frame_count());
+  for (int k = 0; k < a.frame_count(); ++k) {
+    ASSERT_NEAR(a.translation(k, kRoot).x, b.translation(k, kRoot).x, 1e-9) << k;  // cm
+    ASSERT_NEAR(a.translation(k, kRoot).z, b.translation(k, kRoot).z, 1e-9) << k;
+    ASSERT_LT(max_rotation_difference(a, k, b, k), 1e-9) << k;
+  }
+}
+
+TEST(FullBody, ATimeWarpChangesTheSpeedAndThePlayRateFollowsWithoutSliding) {
+  const LocomotionClip w = walker();
+  // The path of a walk at the clip's speed, its time track warped: the
+  // local rate dt/dk runs from 0.5 to 2 frames per point and back.
+  const Character c = straight(241, 1.0, 0);
+  Character warped = c;
+  double t = 0;
+  for (std::size_t k = 0; k < warped.time.size(); ++k) {
+    warped.time[k] = t;
+    const double phase = static_cast<double>(k) / 240.0;
+    const double rate = std::pow(2.0, std::sin(2 * kPi * phase));  // 0.5 … 2
+    t += rate / kFps;
+  }
+  crowd::FullBodyReport rep;
+  crowd::FullBodyOptions o;
+  o.clean_feet = false;
+  const motion::Clip body = crowd::synthesize_full_body(warped, kFps, w, o, &rep);
+  EXPECT_EQ(body.frame_count(), crowd::scene_frames(warped, kFps).count());
+  // The speed in scene time is the path's step over the warped step.
+  double slowest = 1e9, fastest = 0;
+  for (int f = 1; f < body.frame_count(); ++f) {
+    const double v = std::abs(body.translation(f, kRoot).x - body.translation(f - 1, kRoot).x) * kFps / 100;
+    slowest = std::min(slowest, v), fastest = std::max(fastest, v);
+  }
+  EXPECT_NEAR(slowest, 0.5, 0.02);
+  EXPECT_NEAR(fastest, 2.0, 0.05);
+  // The clip follows: its feet stay planted (the synthetic walk has no sway).
+  ASSERT_GT(rep.feet.contacts, 4);
+  std::cout << "time warp 0.5..2: foot sliding " << rep.feet.before.mean_speed_cm_s << " cm/s\n";
+  EXPECT_LT(rep.feet.before.mean_speed_cm_s, 1.0);
+  // Played at the clip's own speed instead, the feet slide.
+  o.play_rate = crowd::PlayRate::time_track;
+  crowd::FullBodyReport own;
+  crowd::synthesize_full_body(warped, kFps, w, o, &own);
+  EXPECT_GT(own.feet.before.mean_speed_cm_s, 10 * std::max(rep.feet.before.mean_speed_cm_s, 0.5));
 }
 
 TEST(FullBody, PlayRateFromSpeedKeepsFeetPlanted) {

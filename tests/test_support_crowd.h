@@ -9,13 +9,14 @@
 namespace troupe::test {
 
 // A character walking in a straight line from `a` in steps of `step`
-// (metres), one point a frame at 30 fps.
-inline crowd::Character walker(long id, crowd::Vec2 a, crowd::Vec2 step, int points) {
+// (metres), one point a frame at 30 fps from scene frame start_frame.
+inline crowd::Character walker(long id, crowd::Vec2 a, crowd::Vec2 step, int points, int start_frame = 0) {
   crowd::Character c;
   c.id = id;
+  c.start_frame = start_frame;
   for (int k = 0; k < points; ++k) {
     c.path.push_back(a + static_cast<double>(k) * step);
-    c.time.push_back(k / 30.0);
+    c.time.push_back((start_frame + k) / 30.0);  // an unedited track at 30 fps
   }
   return c;
 }

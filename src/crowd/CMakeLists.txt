@@ -6,6 +6,7 @@ add_library(troupe_crowd STATIC
   data_check.cpp
   dense_qp.cpp
   temporal_editor.cpp
+  time_track.cpp
   track_order.cpp
   cage_triangulate.cpp
   collision.cpp

@@ -8,6 +8,7 @@
 
 #include "base/error.h"
 #include "crowd/polygon.h"
+#include "crowd/time_track.h"
 
 namespace troupe::crowd {
 namespace {
@@ -20,9 +21,11 @@ void check_radius(double r, const char* what) {
 
 long long floor_div(long long a, long long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-int first_frame(const Character& c) { return c.start_frame; }
-int last_frame(const Character& c) { return c.start_frame + static_cast<int>(c.path.size()) - 1; }
-Vec2 at_frame(const Character& c, int f) { return c.path[static_cast<std::size_t>(f - c.start_frame)]; }
+// Characters are sampled at scene frames by their time tracks (time_track.h).
+using Samplers = std::vector<FrameSampler>;
+int first_frame(const FrameSampler& c) { return c.span().first; }
+int last_frame(const FrameSampler& c) { return c.span().last; }
+Vec2 at_frame(const FrameSampler& c, int f) { return c.at(f); }
 
 // A character's part of one step window: frames [f0, f1] and the bounding
 // box of its path points there, grown by r/2 on every side.
@@ -44,7 +47,7 @@ struct CellEntry {
 };
 
 // The closest approach over frames [s, e] (both alive there).
-Collision approach(const Character& ca, const Character& cb, int s, int e) {
+Collision approach(const FrameSampler& ca, const FrameSampler& cb, int s, int e) {
   const Vec2 pa0 = at_frame(ca, s), pa1 = at_frame(ca, e);
   const Vec2 pb0 = at_frame(cb, s), pb1 = at_frame(cb, e);
   const Vec2 w0 = pa0 - pb0;
@@ -63,10 +66,10 @@ Collision approach(const Character& ca, const Character& cb, int s, int e) {
 // Narrow phase: the relative linear motion of two characters over the
 // frames both are alive in within window [a, b]. Appends a Collision when
 // it comes closer than r.
-void narrow_phase(const Scene& scene, int ia, int ib, int a, int b, int last_scene_frame, double r,
+void narrow_phase(const Samplers& scene, int ia, int ib, int a, int b, int last_scene_frame, double r,
                   std::vector<Collision>& out) {
-  const Character& ca = scene.characters[static_cast<std::size_t>(ia)];
-  const Character& cb = scene.characters[static_cast<std::size_t>(ib)];
+  const FrameSampler& ca = scene[static_cast<std::size_t>(ia)];
+  const FrameSampler& cb = scene[static_cast<std::size_t>(ib)];
   const int s = std::max({a, first_frame(ca), first_frame(cb)});
   const int e = std::min({b, last_frame(ca), last_frame(cb)});
   if (s > e) return;
@@ -80,12 +83,12 @@ void narrow_phase(const Scene& scene, int ia, int ib, int a, int b, int last_sce
 
 // Broad phase of one window [a, b]: the parts' boxes on a uniform grid;
 // each pair is tested in the first cell both boxes cover.
-void detect_window(const Scene& scene, int a, int b, int last_scene_frame, double r, std::vector<WindowPart>& parts,
+void detect_window(const Samplers& scene, int a, int b, int last_scene_frame, double r, std::vector<WindowPart>& parts,
                    std::vector<CellEntry>& cells, std::vector<double>& extents, std::vector<Collision>& out) {
   parts.clear();
-  const int nc = static_cast<int>(scene.characters.size());
+  const int nc = static_cast<int>(scene.size());
   for (int c = 0; c < nc; ++c) {
-    const Character& ch = scene.characters[static_cast<std::size_t>(c)];
+    const FrameSampler& ch = scene[static_cast<std::size_t>(c)];
     WindowPart p;
     p.character = c;
     p.f0 = std::max(a, first_frame(ch));
@@ -150,11 +153,11 @@ bool before(const Alive& u, const Alive& v) { return u.x != v.x ? u.x < v.x : u.
 // so the previous order is kept and insertion-sorted: O(#alive) a frame.
 class AliveSweep {
  public:
-  explicit AliveSweep(const Scene& scene) : scene_(scene) {
-    for (int c = 0; c < static_cast<int>(scene.characters.size()); ++c) by_start_.push_back(c);
+  explicit AliveSweep(const Samplers& scene) : scene_(scene) {
+    for (int c = 0; c < static_cast<int>(scene.size()); ++c)
+      if (scene[static_cast<std::size_t>(c)].span().count() > 0) by_start_.push_back(c);
     std::stable_sort(by_start_.begin(), by_start_.end(), [&](int a, int b) {
-      return first_frame(scene.characters[static_cast<std::size_t>(a)]) <
-             first_frame(scene.characters[static_cast<std::size_t>(b)]);
+      return first_frame(scene[static_cast<std::size_t>(a)]) < first_frame(scene[static_cast<std::size_t>(b)]);
     });
   }
 
@@ -162,14 +165,14 @@ class AliveSweep {
   const std::vector<Alive>& at(int f) {
     std::size_t keep = 0;
     for (const Alive& e : list_) {
-      const Character& ch = scene_.characters[static_cast<std::size_t>(e.character)];
+      const FrameSampler& ch = scene_[static_cast<std::size_t>(e.character)];
       if (last_frame(ch) < f) continue;
       const Vec2 p = at_frame(ch, f);
       list_[keep++] = {p.x, p.y, e.character};
     }
     list_.resize(keep);
     for (; next_ < by_start_.size(); ++next_) {
-      const Character& ch = scene_.characters[static_cast<std::size_t>(by_start_[next_])];
+      const FrameSampler& ch = scene_[static_cast<std::size_t>(by_start_[next_])];
       if (first_frame(ch) > f) break;
       if (last_frame(ch) < f) continue;
       const Vec2 p = at_frame(ch, f);
@@ -185,8 +188,8 @@ class AliveSweep {
   }
 
  private:
-  const Scene& scene_;
-  std::vector<int> by_start_;  // character indices by first frame
+  const Samplers& scene_;
+  std::vector<int> by_start_;  // character indices (in the scene at some frame) by first frame
   std::size_t next_ = 0;       // the first of them not yet born
   std::vector<Alive> list_;
 };
@@ -197,11 +200,10 @@ std::uint64_t pair_key(int a, int b) {
 }
 
 // Scene frame range [first, last] over all characters; false when empty.
-bool frame_range(const Scene& scene, int& first, int& last) {
-  if (scene.characters.empty()) return false;
+bool frame_range(const Samplers& scene, int& first, int& last) {
   first = std::numeric_limits<int>::max(), last = std::numeric_limits<int>::min();
-  for (const Character& c : scene.characters) {
-    if (c.path.empty()) continue;
+  for (const FrameSampler& c : scene) {
+    if (c.span().count() == 0) continue;
     first = std::min(first, first_frame(c)), last = std::max(last, last_frame(c));
   }
   return first <= last;
@@ -214,8 +216,9 @@ struct FrameHit {
   bool operator<(const FrameHit& o) const { return key < o.key; }
 };
 
-std::vector<Collision> contacts_per_frame(const Scene& scene, double r) {
+std::vector<Collision> contacts_per_frame(const Scene& s, double r) {
   std::vector<Collision> runs;
+  const Samplers scene = frame_samplers(s);
   int f0 = 0, f1 = 0;
   if (!frame_range(scene, f0, f1)) return runs;
   AliveSweep sweep(scene);
@@ -253,8 +256,8 @@ std::vector<Collision> contacts_per_frame(const Scene& scene, double r) {
       if (h.distance < c.distance) {
         c.distance = h.distance;
         c.frame = f;
-        c.pa = at_frame(scene.characters[static_cast<std::size_t>(c.a)], f);
-        c.pb = at_frame(scene.characters[static_cast<std::size_t>(c.b)], f);
+        c.pa = at_frame(scene[static_cast<std::size_t>(c.a)], f);
+        c.pb = at_frame(scene[static_cast<std::size_t>(c.b)], f);
       }
       cur.emplace_back(h.key, run);
     }
@@ -271,7 +274,8 @@ std::vector<Collision> detect_collisions(const Scene& scene, const DetectOptions
     throw base::Error("collision detection: step must be ≥ 1 frame (0 = 1 s), got " + std::to_string(o.step_frames));
   std::vector<Collision> out;
   int f0 = 0, f1 = 0;
-  if (scene.characters.size() < 2 || !frame_range(scene, f0, f1)) return out;
+  const Samplers samplers = frame_samplers(scene);
+  if (scene.characters.size() < 2 || !frame_range(samplers, f0, f1)) return out;
   const int step = o.step_frames > 0
                        ? o.step_frames
                        : std::max(1, static_cast<int>(std::lround(std::isfinite(scene.fps) ? scene.fps : 1)));
@@ -280,7 +284,7 @@ std::vector<Collision> detect_collisions(const Scene& scene, const DetectOptions
   std::vector<double> extents;
   const long long base = floor_div(f0, step) * step;
   for (long long a = base; a < f1; a += step)
-    detect_window(scene, static_cast<int>(a), static_cast<int>(a + step), f1, o.radius, parts, cells, extents, out);
+    detect_window(samplers, static_cast<int>(a), static_cast<int>(a + step), f1, o.radius, parts, cells, extents, out);
   std::sort(out.begin(), out.end(), [](const Collision& u, const Collision& v) {
     if (u.a != v.a) return u.a < v.a;
     if (u.b != v.b) return u.b < v.b;
@@ -294,8 +298,8 @@ Collision closest_approach(const Scene& scene, int a, int b, int frame0, int fra
   if (a < 0 || b < 0 || a >= nc || b >= nc)
     throw base::Error("closest approach: character " + std::to_string(a < 0 || a >= nc ? a : b) +
                       " does not exist (the scene has " + std::to_string(nc) + ")");
-  const Character& ca = scene.characters[static_cast<std::size_t>(a)];
-  const Character& cb = scene.characters[static_cast<std::size_t>(b)];
+  const FrameSampler ca(scene.characters[static_cast<std::size_t>(a)], scene.fps);
+  const FrameSampler cb(scene.characters[static_cast<std::size_t>(b)], scene.fps);
   const int s = std::max({frame0, first_frame(ca), first_frame(cb)});
   const int e = std::min({frame1, last_frame(ca), last_frame(cb)});
   Collision c;
@@ -327,8 +331,9 @@ std::vector<Collision> frame_contacts(const Scene& scene, double radius) {
   return contacts_per_frame(scene, radius);
 }
 
-double min_separation(const Scene& scene) {
+double min_separation(const Scene& s) {
   double best = std::numeric_limits<double>::infinity();
+  const Samplers scene = frame_samplers(s);
   int f0 = 0, f1 = 0;
   if (!frame_range(scene, f0, f1)) return best;
   AliveSweep sweep(scene);

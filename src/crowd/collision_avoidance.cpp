@@ -16,6 +16,7 @@
 #include "crowd/collision.h"
 #include "crowd/obstacle_push.h"
 #include "crowd/polygon.h"
+#include "crowd/time_track.h"
 
 namespace troupe::crowd {
 namespace {
@@ -393,11 +394,112 @@ long long count_left(const Scene& scene, double r, const std::vector<std::uint64
   return static_cast<long long>(cs.size());
 }
 
+// The scene as it plays: every character's path resampled at its scene
+// frames by its time track (time_track.h), its time track those frames'
+// times, so that path point k is scene frame start_frame + k, as the
+// resolver's cages and blends count. Characters in fewer than two scene
+// frames are left out (nothing can collide with them); interactions are
+// moved to the frames nearest their points' times, and those of characters
+// left out dropped.
+struct Baked {
+  Scene scene;
+  std::vector<int> of_original;  // #characters of the original: its index in `scene`, −1 when left out
+};
+
+Baked bake(const Scene& scene) {
+  Baked b;
+  b.scene.fps = scene.fps;
+  b.scene.source = scene.source;
+  b.scene.obstacles = scene.obstacles;
+  b.scene.cages = scene.cages;
+  b.of_original.assign(scene.characters.size(), -1);
+  std::vector<FrameSpan> spans;
+  for (std::size_t c = 0; c < scene.characters.size(); ++c) {
+    const Character& ch = scene.characters[c];
+    const FrameSampler at(ch, scene.fps);
+    if (at.span().count() < 2) continue;
+    Character baked = ch;
+    baked.start_frame = at.span().first;
+    baked.path.clear();
+    baked.time.clear();
+    for (int f = at.span().first; f <= at.span().last; ++f) {
+      baked.path.push_back(at.at(f));
+      baked.time.push_back(f / scene.fps);
+    }
+    b.of_original[c] = static_cast<int>(b.scene.characters.size());
+    b.scene.characters.push_back(std::move(baked));
+    spans.push_back(at.span());
+  }
+  const auto point = [&](int c, int k) {
+    const int n = b.of_original[static_cast<std::size_t>(c)];
+    const double f = scene.characters[static_cast<std::size_t>(c)].time[static_cast<std::size_t>(k)] * scene.fps;
+    const FrameSpan& sp = spans[static_cast<std::size_t>(n)];
+    return static_cast<int>(std::clamp(std::lround(f) - sp.first, 0L, static_cast<long>(sp.count() - 1)));
+  };
+  for (SpatialInteraction it : scene.spatial) {
+    if (b.of_original[static_cast<std::size_t>(it.a)] < 0 || b.of_original[static_cast<std::size_t>(it.b)] < 0)
+      continue;
+    const int i = point(it.a, it.i), j = point(it.b, it.j);
+    it.a = b.of_original[static_cast<std::size_t>(it.a)], it.b = b.of_original[static_cast<std::size_t>(it.b)];
+    it.i = i, it.j = j;
+    b.scene.spatial.push_back(it);
+  }
+  for (TemporalInteraction it : scene.temporal) {
+    if (b.of_original[static_cast<std::size_t>(it.a)] < 0 || b.of_original[static_cast<std::size_t>(it.b)] < 0)
+      continue;
+    const int i = point(it.a, it.i), j = point(it.b, it.j);
+    it.a = b.of_original[static_cast<std::size_t>(it.a)], it.b = b.of_original[static_cast<std::size_t>(it.b)];
+    it.i = i, it.j = j;
+    b.scene.temporal.push_back(it);
+  }
+  return b;
+}
+
+CollisionStats resolve_on_frames(Scene& scene, const CollisionOptions& o);
+
 }  // namespace
 
 CollisionStats resolve_collisions(Scene& scene, const CollisionOptions& o) {
   check(o);
   validate(scene);
+  bool on_frames = true;
+  for (const Character& c : scene.characters) on_frames = on_frames && FrameSampler(c, scene.fps).on_frames();
+  if (on_frames) return resolve_on_frames(scene, o);
+  // Edited time tracks: resolved as the scene plays, and each frame's push
+  // carried back to the path points by their times.
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  Baked b = bake(scene);
+  const Scene played = b.scene;
+  CollisionStats st = resolve_on_frames(b.scene, o);
+  Scene out = scene;
+  for (std::size_t c = 0; c < out.characters.size(); ++c) {
+    const int n = b.of_original[c];
+    if (n < 0) continue;
+    const Character& before = played.characters[static_cast<std::size_t>(n)];
+    const Character& after = b.scene.characters[static_cast<std::size_t>(n)];
+    const int count = static_cast<int>(before.path.size());
+    Character& ch = out.characters[c];
+    for (std::size_t k = 0; k < ch.path.size(); ++k) {
+      const double u = std::clamp(ch.time[k] * scene.fps - before.start_frame, 0.0, count - 1.0);
+      const auto n0 = static_cast<std::size_t>(std::floor(u));
+      const std::size_t n1 = std::min(n0 + 1, static_cast<std::size_t>(count - 1));
+      const double a = u - static_cast<double>(n0);
+      const Vec2 d0 = after.path[n0] - before.path[n0], d1 = after.path[n1] - before.path[n1];
+      ch.path[k] = ch.path[k] + d0 + a * (d1 - d0);
+    }
+  }
+  check_finite(out);
+  deviation(scene, out, st);
+  scene = std::move(out);
+  st.seconds = base::seconds_since(t0);
+  st.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  return st;
+}
+
+namespace {
+
+CollisionStats resolve_on_frames(Scene& scene, const CollisionOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
   CollisionStats st;
@@ -452,5 +554,7 @@ CollisionStats resolve_collisions(Scene& scene, const CollisionOptions& o) {
   st.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   return st;
 }
+
+}  // namespace
 
 }  // namespace troupe::crowd

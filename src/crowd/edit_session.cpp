@@ -387,126 +387,127 @@ OpReport EditSession::apply(const EditOp& op) {
     }
   };
 
-  std::visit(Overload{[&](const MakeCageOp& o) {
-                        const HullOptions hull{o.margin, o.max_vertices};
-                        CageShape c;
-                        if (!o.lasso.empty()) {
-                          c = make_cage(work, o.lasso, o.domain, hull);
-                        } else {
-                          std::vector<PointRef> pts;
-                          for (long id : o.characters) {
-                            const int ci = character_index(work, id);
-                            const Character& ch = work.characters[ci];
-                            for (int k = 0; k < static_cast<int>(ch.path.size()); ++k) {
-                              const int f = ch.start_frame + k;
-                              if ((o.frame_from < 0 || f >= o.frame_from) && (o.frame_to < 0 || f <= o.frame_to))
-                                pts.push_back({ci, k});
-                            }
-                          }
-                          if (pts.empty())
-                            throw base::Error("make_cage: the characters have no path point in the frames");
-                          c = cage_around(work, pts, o.domain, hull);
-                        }
-                        work.cages.push_back(std::move(c));
-                      },
-                      [&](const DeleteCageOp& o) {
-                        delete_cage(work, o.cage);
-                        next.pins = Impl::drop_pins(next.pins, o.cage, -1);
-                      },
-                      [&](const DragOp& o) { drag(o.cage, o.handles, o.steps, o.release, true); },
-                      [&](const TimeDragOp& o) { drag(o.cage, o.handles, o.steps, o.release, false); },
-                      [&](const PinOp& o) {
-                        if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-                          throw base::Error("pin: no cage " + std::to_string(o.cage));
-                        if (o.at.is_vertex()) {
-                          if (o.at.vertex >= static_cast<int>(work.cages[o.cage].boundary.size()))
-                            throw base::Error("pin: cage " + std::to_string(o.cage) + " has no vertex " +
-                                              std::to_string(o.at.vertex));
-                        } else {
-                          const PointRef p = point_of(work, o.at);
-                          const CageBinding b = bind_cage(work, ccw(work.cages[o.cage]), {d.opt.padding});
-                          if (b.row(p) < 0)
-                            throw base::Error("pin: the path point is not inside cage " + std::to_string(o.cage));
-                        }
-                        const Pin p{o.cage, o.at};
-                        if (std::find(next.pins.begin(), next.pins.end(), p) == next.pins.end()) next.pins.push_back(p);
-                      },
-                      [&](const UnpinOp& o) {
-                        if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-                          throw base::Error("unpin: no cage " + std::to_string(o.cage));
-                        next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-                      },
-                      [&](const MoveOp&) {},  // handled before the copy above
-                      [&](const ReleaseOp&) {
-                        if (!d.open) throw base::Error("release: no drag is open");
-                        d.release(*d.open, work, r);
-                        replace_state = true;
-                      },
-                      [&](const CutOp& o) {
-                        cut_cage(work, o.cage, o.polyline);
-                        next.pins = Impl::drop_pins(next.pins, o.cage, +1);
-                      },
-                      [&](const MergeOp& o) {
-                        const int keep = merge_cages(work, o.a, o.b, {o.margin, o.max_vertices});
-                        const int gone = std::max(o.a, o.b);
-                        next.pins = Impl::drop_pins(Impl::drop_pins(next.pins, keep, 0), gone, -1);
-                      },
-                      [&](const AppendOp& o) {
-                        append_to_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
-                        next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-                      },
-                      [&](const CropOp& o) {
-                        crop_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
-                        next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-                      },
-                      [&](const ConvertOp& o) {
-                        if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-                          throw base::Error("convert: no cage " + std::to_string(o.cage));
-                        work.cages[o.cage] = convert_cage(work, work.cages[o.cage], o.to, {o.margin, o.max_vertices});
-                        next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-                      },
-                      [&](const SortTracksOp& o) { sort_tracks(work, o.by, o.axis); },
-                      [&](const MoveTrackOp& o) {
-                        const int c = character_index(work, o.character);
-                        const int n = static_cast<int>(work.characters.size());
-                        if (o.row >= n)
-                          throw base::Error("move_track: row " + std::to_string(o.row) + " is past the last track (" +
-                                            std::to_string(n - 1) + ")");
-                        std::vector<int> order = work.track_order;
-                        if (order.empty())
-                          for (int k = 0; k < n; ++k) order.push_back(k);
-                        order.erase(std::find(order.begin(), order.end(), c));
-                        order.insert(order.begin() + o.row, c);
-                        work.track_order = std::move(order);
-                      },
-                      [&](const ResolveCollisionsOp& o) {
-                        CollisionOptions co;
-                        co.radius = o.radius;
-                        const CollisionStats st = resolve_collisions(work, co);
-                        r.collisions_before = st.collisions_before;
-                        r.collisions_after = st.collisions_after;
-                        r.mean_deviation_m = st.mean_deviation_m;
-                        r.interaction_residual_m = max_spatial_residual(work);
-                        r.partner_distance_change_m = max_partner_distance_change(d.cur().scene, work);
-                        if (!st.converged) r.note = "stopped at the iteration cap with collisions left";
-                      },
-                      [&](const UndoOp&) {
-                        new_state = false;
-                        if (d.open) {  // cancel the open drag: drop the state that showed it
-                          d.open.reset();
-                          d.states.resize(d.cursor);
-                          --d.cursor;
-                          return;
-                        }
-                        if (d.cursor == 0) throw base::Error("undo: nothing to undo");
-                        --d.cursor;
-                      },
-                      [&](const RedoOp&) {
-                        new_state = false;
-                        if (d.cursor + 1 >= d.states.size()) throw base::Error("redo: nothing to redo");
-                        ++d.cursor;
-                      }},
-             op);
+  std::visit(
+      Overload{[&](const MakeCageOp& o) {
+                 const HullOptions hull{o.margin, o.max_vertices};
+                 CageShape c;
+                 if (!o.lasso.empty()) {
+                   c = make_cage(work, o.lasso, o.domain, hull);
+                 } else {
+                   std::vector<PointRef> pts;
+                   for (long id : o.characters) {
+                     const int ci = character_index(work, id);
+                     const Character& ch = work.characters[ci];
+                     for (int k = 0; k < static_cast<int>(ch.path.size()); ++k) {
+                       // The scene frame the point is at, by its time track.
+                       const double f = ch.time[static_cast<std::size_t>(k)] * work.fps;
+                       if ((o.frame_from < 0 || f >= o.frame_from - 1e-6) && (o.frame_to < 0 || f <= o.frame_to + 1e-6))
+                         pts.push_back({ci, k});
+                     }
+                   }
+                   if (pts.empty()) throw base::Error("make_cage: the characters have no path point in the frames");
+                   c = cage_around(work, pts, o.domain, hull);
+                 }
+                 work.cages.push_back(std::move(c));
+               },
+               [&](const DeleteCageOp& o) {
+                 delete_cage(work, o.cage);
+                 next.pins = Impl::drop_pins(next.pins, o.cage, -1);
+               },
+               [&](const DragOp& o) { drag(o.cage, o.handles, o.steps, o.release, true); },
+               [&](const TimeDragOp& o) { drag(o.cage, o.handles, o.steps, o.release, false); },
+               [&](const PinOp& o) {
+                 if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+                   throw base::Error("pin: no cage " + std::to_string(o.cage));
+                 if (o.at.is_vertex()) {
+                   if (o.at.vertex >= static_cast<int>(work.cages[o.cage].boundary.size()))
+                     throw base::Error("pin: cage " + std::to_string(o.cage) + " has no vertex " +
+                                       std::to_string(o.at.vertex));
+                 } else {
+                   const PointRef p = point_of(work, o.at);
+                   const CageBinding b = bind_cage(work, ccw(work.cages[o.cage]), {d.opt.padding});
+                   if (b.row(p) < 0)
+                     throw base::Error("pin: the path point is not inside cage " + std::to_string(o.cage));
+                 }
+                 const Pin p{o.cage, o.at};
+                 if (std::find(next.pins.begin(), next.pins.end(), p) == next.pins.end()) next.pins.push_back(p);
+               },
+               [&](const UnpinOp& o) {
+                 if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+                   throw base::Error("unpin: no cage " + std::to_string(o.cage));
+                 next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+               },
+               [&](const MoveOp&) {},  // handled before the copy above
+               [&](const ReleaseOp&) {
+                 if (!d.open) throw base::Error("release: no drag is open");
+                 d.release(*d.open, work, r);
+                 replace_state = true;
+               },
+               [&](const CutOp& o) {
+                 cut_cage(work, o.cage, o.polyline);
+                 next.pins = Impl::drop_pins(next.pins, o.cage, +1);
+               },
+               [&](const MergeOp& o) {
+                 const int keep = merge_cages(work, o.a, o.b, {o.margin, o.max_vertices});
+                 const int gone = std::max(o.a, o.b);
+                 next.pins = Impl::drop_pins(Impl::drop_pins(next.pins, keep, 0), gone, -1);
+               },
+               [&](const AppendOp& o) {
+                 append_to_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
+                 next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+               },
+               [&](const CropOp& o) {
+                 crop_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
+                 next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+               },
+               [&](const ConvertOp& o) {
+                 if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+                   throw base::Error("convert: no cage " + std::to_string(o.cage));
+                 work.cages[o.cage] = convert_cage(work, work.cages[o.cage], o.to, {o.margin, o.max_vertices});
+                 next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+               },
+               [&](const SortTracksOp& o) { sort_tracks(work, o.by, o.axis); },
+               [&](const MoveTrackOp& o) {
+                 const int c = character_index(work, o.character);
+                 const int n = static_cast<int>(work.characters.size());
+                 if (o.row >= n)
+                   throw base::Error("move_track: row " + std::to_string(o.row) + " is past the last track (" +
+                                     std::to_string(n - 1) + ")");
+                 std::vector<int> order = work.track_order;
+                 if (order.empty())
+                   for (int k = 0; k < n; ++k) order.push_back(k);
+                 order.erase(std::find(order.begin(), order.end(), c));
+                 order.insert(order.begin() + o.row, c);
+                 work.track_order = std::move(order);
+               },
+               [&](const ResolveCollisionsOp& o) {
+                 CollisionOptions co;
+                 co.radius = o.radius;
+                 const CollisionStats st = resolve_collisions(work, co);
+                 r.collisions_before = st.collisions_before;
+                 r.collisions_after = st.collisions_after;
+                 r.mean_deviation_m = st.mean_deviation_m;
+                 r.interaction_residual_m = max_spatial_residual(work);
+                 r.partner_distance_change_m = max_partner_distance_change(d.cur().scene, work);
+                 if (!st.converged) r.note = "stopped at the iteration cap with collisions left";
+               },
+               [&](const UndoOp&) {
+                 new_state = false;
+                 if (d.open) {  // cancel the open drag: drop the state that showed it
+                   d.open.reset();
+                   d.states.resize(d.cursor);
+                   --d.cursor;
+                   return;
+                 }
+                 if (d.cursor == 0) throw base::Error("undo: nothing to undo");
+                 --d.cursor;
+               },
+               [&](const RedoOp&) {
+                 new_state = false;
+                 if (d.cursor + 1 >= d.states.size()) throw base::Error("redo: nothing to redo");
+                 ++d.cursor;
+               }},
+      op);
 
   if (new_state) {
     validate(work);

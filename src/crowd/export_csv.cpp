@@ -5,6 +5,7 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
+#include "crowd/time_track.h"
 
 namespace troupe::crowd {
 
@@ -34,17 +35,20 @@ std::string paths_csv(const Scene& scene, const std::vector<int>& characters) {
     if (c < 0 || c >= static_cast<int>(scene.characters.size()))
       throw base::Error("character index " + std::to_string(c) + " names no character (the scene has " +
                         std::to_string(scene.characters.size()) + ")");
-    const Character& ch = scene.characters[c];
-    for (std::size_t k = 0; k < ch.path.size(); ++k) {
+    const Character& ch = scene.characters[static_cast<std::size_t>(c)];
+    const FrameSpan span = scene_frames(ch, scene.fps);
+    for (int f = span.first; f <= span.last; ++f) {
+      Vec2 p;
+      if (!position_at_frame(ch, f, scene.fps, p)) continue;
       append_number(out, ch.id);
       out += ',';
-      append_number(out, static_cast<long>(ch.start_frame) + static_cast<long>(k));
+      append_number(out, static_cast<long>(f));
       out += ',';
-      append_number(out, k < ch.time.size() ? ch.time[k] : 0.0);
+      append_number(out, static_cast<double>(f) / scene.fps);
       out += ',';
-      append_number(out, ch.path[k].x);
+      append_number(out, p.x);
       out += ',';
-      append_number(out, ch.path[k].y);
+      append_number(out, p.y);
       out += '\n';
     }
   }

@@ -1,12 +1,14 @@
-// CSV export of crowd motion paths: one row per path point,
+// CSV export of crowd motion: one row per character per scene frame it is
+// in (time_track.h: the frames its time track spans),
 //
 //   id,frame,time,x,y
 //   17,240,8,1.25,-0.5
 //
-// id = the character's id, frame = its start_frame + the point's index
-// (scene frames), time = the point's time-track value (seconds), x, y =
-// the path point (metres). Numbers are the shortest decimals that read back
-// to the same doubles.
+// id = the character's id, frame = the scene frame, time = frame ÷ fps
+// (seconds), x, y = where the time track puts it then (metres, between
+// path points linearly in time). An unedited character's rows are its path
+// points. Numbers are the shortest decimals that read back to the same
+// doubles.
 #pragma once
 
 #include <string>

@@ -4,6 +4,7 @@
 #include "crowd/export_bvh.h"
 #include "crowd/export_csv.h"
 #include "crowd/export_gltf.h"
+#include "crowd/time_track.h"
 
 namespace troupe::crowd {
 
@@ -34,6 +35,7 @@ ExportResult export_scene(const Scene& scene, const ExportRequest& rq) {
   if (!rq.bvh_dir.empty() || !rq.gltf.empty()) {
     ClipSource source(rq.data_dir);
     std::vector<motion::Clip> bodies;  // kept for the glTF
+    std::vector<GltfCharacter> gc;
     for (std::size_t n = 0; n < selected.size(); ++n) {
       Character ch = scene.characters[static_cast<std::size_t>(selected[n])];
       if (rq.progress) rq.progress(static_cast<int>(n), static_cast<int>(selected.size()), ch.id);
@@ -48,16 +50,18 @@ ExportResult export_scene(const Scene& scene, const ExportRequest& rq) {
       r.clip = ch.clip;
       motion::Clip body = synthesize_full_body(ch, scene.fps, source.get(ch.clip), rq.full_body, &r.report);
       out.frames += body.frame_count();
-      if (!rq.bvh_dir.empty()) out.files.push_back(save_character_bvh(body, ch.id, rq.bvh_dir));
-      if (!rq.gltf.empty()) bodies.push_back(std::move(body));
+      const bool shown = body.frame_count() > 0;  // its time track spans a scene frame
+      if (!shown) ++out.without_frames;
+      if (shown && !rq.bvh_dir.empty()) out.files.push_back(save_character_bvh(body, ch.id, rq.bvh_dir));
+      if (shown && !rq.gltf.empty()) {
+        gc.push_back({ch.id, r.report.first_frame, nullptr});
+        bodies.push_back(std::move(body));
+      }
       out.characters.push_back(std::move(r));
     }
     if (!rq.gltf.empty()) {
-      std::vector<GltfCharacter> gc;
-      for (std::size_t n = 0; n < selected.size(); ++n) {
-        const Character& ch = scene.characters[static_cast<std::size_t>(selected[n])];
-        gc.push_back({ch.id, ch.start_frame, &bodies[n]});
-      }
+      if (gc.empty()) throw base::Error("export: no character is in any scene frame, nothing to put in " + rq.gltf);
+      for (std::size_t n = 0; n < gc.size(); ++n) gc[n].clip = &bodies[n];
       save_gltf(gc, scene.fps, rq.gltf);
       out.files.push_back(rq.gltf);
     }
@@ -65,7 +69,7 @@ ExportResult export_scene(const Scene& scene, const ExportRequest& rq) {
   if (!rq.csv.empty()) {
     save_paths_csv(scene, rq.csv, selected);
     for (const int c : selected)
-      out.csv_rows += static_cast<long>(scene.characters[static_cast<std::size_t>(c)].path.size());
+      out.csv_rows += scene_frames(scene.characters[static_cast<std::size_t>(c)], scene.fps).count();
     out.files.push_back(rq.csv);
   }
   return out;

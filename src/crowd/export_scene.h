@@ -1,7 +1,8 @@
 // Exporting a scene (shared by `troupe crowd export` and the
 // editor's Export): the selected characters' full-body motion re-synthesised
-// along their paths (full_body.h) as one BVH each and/or one glTF of all,
-// and their paths as CSV.
+// along their paths and time tracks (full_body.h) as one BVH each and/or
+// one glTF of all, and their positions per scene frame as CSV; every output
+// is sampled by the time tracks (time_track.h).
 #pragma once
 
 #include <functional>
@@ -53,6 +54,7 @@ struct ExportResult {
   std::vector<ExportedCharacter> characters;
   long frames = 0;  // full-body frames synthesised
   long csv_rows = 0;
+  long without_frames = 0;  // characters whose time track spans no scene frame: in no BVH or glTF
 };
 
 // Writes what the request asks for. Throws base::Error before writing

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "base/error.h"
+#include "crowd/time_track.h"
 #include "motion/limb_ik.h"
 #include "motion/quat.h"
 
@@ -39,11 +40,15 @@ std::vector<double> clip_times(const Character& character, double fps, const Loc
   const std::size_t F = p.size();
   auto rate = [&](std::size_t k) {
     if (options.play_rate == PlayRate::time_track || !(clip.speed > 0)) return 1.0;
-    const double v = std::hypot(p[k + 1].x - p[k].x, p[k + 1].y - p[k].y) * fps;  // m/s
+    const double dt = t[k + 1] - t[k];
+    if (!(dt > 0)) return 0.0;
+    const double v = std::hypot(p[k + 1].x - p[k].x, p[k + 1].y - p[k].y) / dt;  // m per second of the track
     return std::clamp(v / clip.speed, 0.0, options.max_play_rate);
   };
   std::vector<double> tau(F);
-  tau[0] = (F > 1 ? rate(0) : 1.0) * t[0];
+  // The phase it starts in: from its start frame, which time edits leave
+  // alone (an unedited track: t_0), so a time shift moves the motion as it is.
+  tau[0] = (F > 1 ? rate(0) : 1.0) * (character.start_frame / fps);
   for (std::size_t k = 0; k + 1 < F; ++k) tau[k + 1] = tau[k] + rate(k) * (t[k + 1] - t[k]);
   return tau;
 }
@@ -95,7 +100,8 @@ motion::Clip synthesize_full_body(const Character& character, double fps, const 
   check_tracks(character, fps);
   const std::vector<double> tau = clip_times(character, fps, clip, options);
   const std::vector<double> facing = facing_track(character, clip);
-  const int F = static_cast<int>(character.path.size());
+  const FrameSpan span = scene_frames(character, fps);
+  const int F = span.count();
   const motion::Skeleton& sk = clip.clip.skeleton;
   const int J = sk.joint_count();
 
@@ -104,25 +110,38 @@ motion::Clip synthesize_full_body(const Character& character, double fps, const 
   out.frame_time = 1.0 / fps;
   out.resize(F);
   motion::Pose pose;
-  for (int k = 0; k < F; ++k) {
-    sample_loop(clip, tau[k], pose);
+  for (int n = 0; n < F; ++n) {
+    PathPlace at;
+    if (!place_at_time(character, (span.first + n) / fps, at)) at = {n == 0 ? 0 : static_cast<int>(tau.size()) - 1, 0};
+    const auto k = static_cast<std::size_t>(at.k), k1 = std::min(k + 1, tau.size() - 1);
+    const double a = at.alpha;
+    const double clip_time = tau[k] + a * (tau[k1] - tau[k]);
+    const double turn = std::remainder(facing[k1] - facing[k], 360.0);  // the shorter way round
+    const double face = facing[k] + a * turn;
+    const Vec2 place = position_at(character, at);
+    sample_loop(clip, clip_time, pose);
     const motion::Transform pelvis = motion::global_transform(sk, pose.rotations, pose.translations, clip.pelvis);
-    const Quat yaw = motion::quat_from_axis_angle({0, 1, 0}, -(facing[k] - clip.facing_deg()) * kRad);
-    const Vec3 ground{character.path[k].x * kCmPerM, 0, character.path[k].y * kCmPerM};
+    const Quat yaw = motion::quat_from_axis_angle({0, 1, 0}, -(face - clip.facing_deg()) * kRad);
+    const Vec3 ground{place.x * kCmPerM, 0, place.y * kCmPerM};
     if (clip.pelvis != 0) {
       pose.rotations[0] = yaw;
       pose.translations[0] = {ground.x, pose.translations[0].y, ground.z};
     }
     motion::place_root(sk, pose.rotations, pose.translations, clip.pelvis, {ground.x, pelvis.translation.y, ground.z},
                        yaw * pelvis.rotation);
-    std::copy(pose.rotations.begin(), pose.rotations.end(), out.rotations.begin() + static_cast<long>(k) * J);
-    std::copy(pose.translations.begin(), pose.translations.end(), out.translations.begin() + static_cast<long>(k) * J);
+    std::copy(pose.rotations.begin(), pose.rotations.end(), out.rotations.begin() + static_cast<long>(n) * J);
+    std::copy(pose.translations.begin(), pose.translations.end(), out.translations.begin() + static_cast<long>(n) * J);
   }
 
   FullBodyReport r;
   r.frames = F;
-  const double span = character.time.back() - character.time.front();
-  r.mean_play_rate = F > 1 && span > 0 ? (tau.back() - tau.front()) / span : 1.0;
+  r.first_frame = span.first;
+  const double track_s = character.time.back() - character.time.front();
+  r.mean_play_rate = tau.size() > 1 && track_s > 0 ? (tau.back() - tau.front()) / track_s : 1.0;
+  if (F == 0) {
+    if (report != nullptr) *report = r;
+    return out;
+  }
   if (options.clean_feet) {
     r.feet = clean_foot_sliding(out, options.feet);
   } else {

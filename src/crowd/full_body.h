@@ -2,18 +2,20 @@
 // its locomotion clip re-placed along its motion path and re-timed by its
 // time track, then cleaned of foot sliding.
 //
-// For scene frame start_frame + k (k = 0 … #F − 1), at the scene fps:
+// Per path point k (k = 0 … #F − 1):
 //   1. Timing. The clip is sampled at clip time τ_k, looped over its cyclic
 //      segment (frame loop_first + (τ_k / frame_time mod the loop's
 //      length); rotations by slerp, translations linearly between the two
 //      frames around it). τ advances with the time track:
-//        τ_0 = ρ_0 · t_0,   τ_{k+1} = τ_k + ρ_k · (t_{k+1} − t_k),
+//        τ_0 = ρ_0 · start_frame / fps,   τ_{k+1} = τ_k + ρ_k · (t_{k+1} − t_k)
+//      (τ_0: the phase it starts in, from its start frame, which time edits
+//      leave alone; for an unedited track start_frame / fps = t_0),
 //      with the play rate ρ_k
 //        PlayRate::speed (default): the path's own speed over the step k →
-//          k+1 (m per scene second) ÷ the clip's speed, at most
-//          max_play_rate. On a time track that runs with the scene
-//          (t = frame / fps) the clip then covers exactly the distance the
-//          path does, step by step, so the feet do not slide; a time track
+//          k+1, ‖p_{k+1} − p_k‖ ÷ (t_{k+1} − t_k) (m per second of the time
+//          track), ÷ the clip's speed, at most max_play_rate. The clip then
+//          covers exactly the distance the path does, step by step, however
+//          the time track is warped, so the feet do not slide: a track
 //          slowed to half speed plays the clip at half speed;
 //        PlayRate::time_track: ρ = 1, τ_k = t_k: the clip plays at its own
 //          speed whatever the path does (the feet slide when they differ).
@@ -28,10 +30,15 @@
 //      still) the last defined heading is kept (the first one before it).
 //      The BVH root (joint 0) is put on the ground under the pelvis with
 //      that heading when the pelvis is below it.
-//   3. Feet (clean_feet): crowd/foot_contacts.h.
+// The output has one frame per scene frame of the character (time_track.h:
+// the frames f whose time f / fps its time track spans), each sampled at
+// its place on the path: clip time, facing (the shorter way round) and
+// ground position interpolated between the two path points around it. An
+// unedited track gives one frame per path point, at the points.
+//   3. Feet (clean_feet): crowd/foot_contacts.h, on those frames.
 //
 // The output clip has the locomotion clip's skeleton (cm, Y up), frame time
-// 1 / fps and as many frames as the path has points.
+// 1 / fps, and its frame 0 is scene frame scene_frames(character, fps).first.
 #pragma once
 
 #include <vector>
@@ -53,7 +60,8 @@ struct FullBodyOptions {
 };
 
 struct FullBodyReport {
-  int frames = 0;
+  int frames = 0;             // output frames (scene frames of the character)
+  int first_frame = 0;        // the scene frame of output frame 0
   double mean_play_rate = 0;  // mean ρ over the steps
   FootCleanupReport feet;     // contacts and sliding (before = after when clean_feet is off)
 };
@@ -72,9 +80,9 @@ void sample_loop(const LocomotionClip& clip, double t, motion::Pose& pose);
 // tangent's direction plus heading_offset_deg, step 2 above; NaN-free.
 std::vector<double> facing_track(const Character& character, const LocomotionClip& clip);
 
-// The character's full-body motion, steps 1–3. Throws base::Error (naming
-// the character) for a path and time track of different lengths, or fps
-// not positive.
+// The character's full-body motion, steps 1–3 (no frames when its time
+// track spans no scene frame). Throws base::Error (naming the character)
+// for a path and time track of different lengths, or fps not positive.
 motion::Clip synthesize_full_body(const Character& character, double fps, const LocomotionClip& clip,
                                   const FullBodyOptions& options = {}, FullBodyReport* report = nullptr);
 

@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "base/error.h"
+#include "crowd/time_track.h"
 
 namespace troupe::crowd {
 
@@ -44,11 +45,10 @@ struct FrameGrid {
   std::vector<Entry> entries;
 
   // The positions at scene frame `frame` of the characters in `active`.
-  void fill(const Scene& s, const std::vector<int>& active, long long frame, double cell) {
+  void fill(const std::vector<FrameSampler>& s, const std::vector<int>& active, long long frame, double cell) {
     entries.clear();
     for (const int c : active) {
-      const Character& ch = s.characters[static_cast<std::size_t>(c)];
-      const Vec2 p = ch.path[static_cast<std::size_t>(frame - ch.start_frame)];
+      const Vec2 p = s[static_cast<std::size_t>(c)].at(static_cast<int>(frame));
       entries.push_back({cell_key(cell_of(p.x, cell), cell_of(p.y, cell)), c, p});
     }
     std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
@@ -113,16 +113,15 @@ std::vector<Contact> find_contacts(const Scene& scene, double radius) {
     throw base::Error(std::string("contacts: the radius must be a positive number of metres, got ") + got);
   }
   validate(scene);
-  if (scene.characters.empty()) return {};
-  const auto start = [&](int c) {
-    return static_cast<long long>(scene.characters[static_cast<std::size_t>(c)].start_frame);
-  };
-  const auto end = [&](int c) {  // last frame
-    return start(c) + static_cast<long long>(scene.characters[static_cast<std::size_t>(c)].path.size()) - 1;
-  };
-  // Characters by first frame; `active`: the ones in the frame being checked.
-  std::vector<int> by_start(scene.characters.size());
-  for (std::size_t c = 0; c < by_start.size(); ++c) by_start[c] = static_cast<int>(c);
+  // Positions at scene frames by the time tracks (time_track.h).
+  const std::vector<FrameSampler> at = frame_samplers(scene);
+  const auto start = [&](int c) { return static_cast<long long>(at[static_cast<std::size_t>(c)].span().first); };
+  const auto end = [&](int c) { return static_cast<long long>(at[static_cast<std::size_t>(c)].span().last); };
+  // Characters (in some scene frame) by first frame; `active`: the ones in the frame being checked.
+  std::vector<int> by_start;
+  for (std::size_t c = 0; c < scene.characters.size(); ++c)
+    if (at[c].span().count() > 0) by_start.push_back(static_cast<int>(c));
+  if (by_start.empty()) return {};
   std::stable_sort(by_start.begin(), by_start.end(), [&](int x, int y) { return start(x) < start(y); });
   std::vector<int> active;
   std::size_t next = 0;
@@ -131,7 +130,7 @@ std::vector<Contact> find_contacts(const Scene& scene, double radius) {
   for (long long f = start(by_start[0]); next < by_start.size() || !active.empty(); ++f) {
     if (active.empty()) f = std::max(f, start(by_start[next]));  // skip frames nobody is in
     while (next < by_start.size() && start(by_start[next]) <= f) active.push_back(by_start[next++]);
-    grid.fill(scene, active, f, radius);
+    grid.fill(at, active, f, radius);
     close_pairs(grid, radius, static_cast<int>(f), log);
     std::erase_if(active, [&](int c) { return end(c) <= f; });
   }

@@ -6,6 +6,7 @@
 #include "base/checksum.h"
 #include "base/error.h"
 #include "crowd/full_body.h"
+#include "crowd/time_track.h"
 #include "motion/fk.h"
 
 namespace troupe::gui {
@@ -26,8 +27,13 @@ std::uint64_t CrowdBodies::key_of(const crowd::Character& c) {
 
 namespace {
 
-bool alive_at(const crowd::Character& c, double frame) {
-  return frame >= c.start_frame && frame <= c.start_frame + static_cast<double>(c.path.size()) - 1;
+// The character's body frame at scene frame `frame` (its span's, by its
+// time track), −1 when it is not in the scene then.
+int body_frame_at(const crowd::Character& c, double fps, double frame) {
+  const crowd::FrameSpan span = crowd::scene_frames(c, fps);
+  const auto f = static_cast<long long>(std::llround(frame));
+  if (f < span.first || f > span.last) return -1;
+  return static_cast<int>(f - span.first);
 }
 
 }  // namespace
@@ -43,7 +49,7 @@ int CrowdBodies::update(const crowd::Scene& scene, std::uint64_t revision, doubl
   int missing = 0;
   for (std::size_t c = 0; c < scene.characters.size(); ++c) {
     const crowd::Character& ch = scene.characters[c];
-    if (!alive_at(ch, frame)) continue;
+    if (body_frame_at(ch, scene.fps, frame) < 0) continue;
     Body& b = bodies_[c];
     const std::uint64_t key = keys_[c];
     if (b.valid && b.key == key) continue;
@@ -79,8 +85,9 @@ bool CrowdBodies::joints_at(const crowd::Scene& scene, int c, double time_s, std
   const Body& b = bodies_[static_cast<std::size_t>(c)];
   if (static_cast<std::size_t>(c) >= keys_.size() || b.key != keys_[static_cast<std::size_t>(c)]) return false;
   const double frame = time_s * scene.fps;
-  if (!alive_at(ch, frame)) return false;
-  const int k = std::min(b.clip.frame_count() - 1, static_cast<int>(std::lround(frame - ch.start_frame)));
+  const int at = body_frame_at(ch, scene.fps, frame);
+  if (at < 0 || b.clip.frame_count() == 0) return false;
+  const int k = std::min(b.clip.frame_count() - 1, at);
   const std::vector<motion::Transform> g = motion::forward_kinematics(b.clip.skeleton, b.clip.pose(k));
   out.resize(g.size());
   parents.resize(g.size());

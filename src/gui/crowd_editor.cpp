@@ -14,6 +14,7 @@
 #include "crowd/collision.h"
 #include "crowd/export_scene.h"
 #include "crowd/scene_json.h"
+#include "crowd/time_track.h"
 
 namespace troupe::gui {
 
@@ -67,18 +68,15 @@ std::string autosave_path_for(const std::string& scene_path) {
 
 namespace {
 
+// The scene's time span by the time tracks (crowd/time_track.h).
 double scene_duration(const crowd::Scene& s, double& start) {
-  int first = std::numeric_limits<int>::max(), last = std::numeric_limits<int>::min();
-  for (const auto& c : s.characters) {
-    first = std::min(first, c.start_frame);
-    last = std::max(last, c.start_frame + static_cast<int>(c.path.size()) - 1);
-  }
-  if (first > last) {
+  const crowd::FrameSpan span = crowd::scene_frames(s);
+  if (span.count() == 0) {
     start = 0;
     return 0;
   }
-  start = first / s.fps;
-  return (last - first) / s.fps;
+  start = span.first / s.fps;
+  return (span.last - span.first) / s.fps;
 }
 
 }  // namespace
@@ -342,15 +340,9 @@ std::vector<Vec2> CrowdEditor::pinned_points() const {
 std::vector<std::pair<int, Vec2>> CrowdEditor::characters_now() const {
   std::vector<std::pair<int, Vec2>> out;
   const crowd::Scene& s = scene();
-  const double f = time_ * s.fps;
   for (std::size_t c = 0; c < s.characters.size(); ++c) {
-    const auto& ch = s.characters[c];
-    const double k = f - ch.start_frame;
-    if (k < 0 || k > static_cast<double>(ch.path.size() - 1)) continue;
-    const auto k0 = static_cast<std::size_t>(std::floor(k));
-    const std::size_t k1 = std::min(k0 + 1, ch.path.size() - 1);
-    const double u = k - static_cast<double>(k0);
-    out.emplace_back(static_cast<int>(c), ch.path[k0] + u * (ch.path[k1] - ch.path[k0]));
+    Vec2 p;
+    if (crowd::position_at_time(s.characters[c], time_, p)) out.emplace_back(static_cast<int>(c), p);
   }
   return out;
 }

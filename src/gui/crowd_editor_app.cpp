@@ -18,6 +18,7 @@
 #include "base/error.h"
 #include "base/file_io.h"
 #include "crowd/scene_json.h"
+#include "crowd/time_track.h"
 #include "gui/app_window.h"
 #include "gui/crowd_bodies.h"
 #include "gui/crowd_editor.h"
@@ -157,13 +158,10 @@ void draw_time_tracks(GlCanvas& canvas, const CrowdEditor& ed) {
       g.segment({ch.time.front(), row}, {ch.time.back(), row}, character_colour(static_cast<int>(c), 150));
     }
   });
-  const double f = ed.time() * s.fps;
-  for (std::size_t c = 0; c < s.characters.size(); ++c) {
-    const auto& ch = s.characters[c];
-    const double k = f - ch.start_frame;
-    if (k < 0 || k > static_cast<double>(ch.time.size()) - 1) continue;
-    canvas.point({ch.time[static_cast<std::size_t>(k)], static_cast<double>(rows[c])},
-                 character_colour(static_cast<int>(c), 255), 4.f);
+  for (std::size_t c = 0; c < s.characters.size(); ++c) {  // who is in the scene now, on its time track
+    crowd::PathPlace at;
+    if (!crowd::place_at_time(s.characters[c], ed.time(), at)) continue;
+    canvas.point({ed.time(), static_cast<double>(rows[c])}, character_colour(static_cast<int>(c), 255), 4.f);
   }
   for (std::size_t c = 0; c < s.cages.size(); ++c) {
     const auto& cage = s.cages[c];
