@@ -12,7 +12,7 @@ scripts/build.sh ci-release
 echo "troupe: running all tests (release)"
 ctest --preset ci-release -j "$(nproc)"
 
-scripts/build.sh ci-asan
+scripts/build.sh ci-asan troupe_unit_tests  # what the unit tests need, no more
 echo "troupe: running unit tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --preset ci-asan -j "$(nproc)"

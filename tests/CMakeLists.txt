@@ -47,6 +47,12 @@ function(troupe_test_libraries source out)
   set(${out} ${libraries} PARENT_SCOPE)
 endfunction()
 
+# What the unit tests need, to build alone (the sanitizer stage of
+# scripts/test.sh runs only them): their executables, the fuzz replays and
+# the troupe command some of them run.
+add_custom_target(troupe_unit_tests)
+add_dependencies(troupe_unit_tests troupe)
+
 foreach(src IN LISTS TROUPE_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -77,6 +83,7 @@ foreach(src IN LISTS TROUPE_TEST_SOURCES)
     set(label integration)
   else()
     set(label unit)
+    add_dependencies(troupe_unit_tests ${name})
   endif()
   gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endforeach()
@@ -110,4 +117,5 @@ foreach(t bvh scene edit_ops ui_script view_script sensor_csv sensor_layout data
   endif()
   add_test(NAME fuzz_replay.${t} COMMAND fuzz_replay_${t} ${inputs})
   set_tests_properties(fuzz_replay.${t} PROPERTIES LABELS unit TIMEOUT 300)
+  add_dependencies(troupe_unit_tests fuzz_replay_${t})
 endforeach()
