@@ -436,22 +436,19 @@ Baked bake(const Scene& scene) {
     const FrameSpan& sp = spans[static_cast<std::size_t>(n)];
     return static_cast<int>(std::clamp(std::lround(f) - sp.first, 0L, static_cast<long>(sp.count() - 1)));
   };
-  for (SpatialInteraction it : scene.spatial) {
+  // An interaction moved onto the played frames (false: a character left out).
+  const auto move = [&](auto& it) {
     if (b.of_original[static_cast<std::size_t>(it.a)] < 0 || b.of_original[static_cast<std::size_t>(it.b)] < 0)
-      continue;
+      return false;
     const int i = point(it.a, it.i), j = point(it.b, it.j);
     it.a = b.of_original[static_cast<std::size_t>(it.a)], it.b = b.of_original[static_cast<std::size_t>(it.b)];
     it.i = i, it.j = j;
-    b.scene.spatial.push_back(it);
-  }
-  for (TemporalInteraction it : scene.temporal) {
-    if (b.of_original[static_cast<std::size_t>(it.a)] < 0 || b.of_original[static_cast<std::size_t>(it.b)] < 0)
-      continue;
-    const int i = point(it.a, it.i), j = point(it.b, it.j);
-    it.a = b.of_original[static_cast<std::size_t>(it.a)], it.b = b.of_original[static_cast<std::size_t>(it.b)];
-    it.i = i, it.j = j;
-    b.scene.temporal.push_back(it);
-  }
+    return true;
+  };
+  for (SpatialInteraction it : scene.spatial)
+    if (move(it)) b.scene.spatial.push_back(it);
+  for (TemporalInteraction it : scene.temporal)
+    if (move(it)) b.scene.temporal.push_back(it);
   return b;
 }
 
