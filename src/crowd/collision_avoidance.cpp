@@ -394,6 +394,18 @@ long long count_left(const Scene& scene, double r, const std::vector<std::uint64
   return static_cast<long long>(cs.size());
 }
 
+// The result checked and put in place of the scene, with its deviation from
+// it and the time since t0 (wall) and c0 (processor).
+CollisionStats finish(Scene& scene, Scene&& result, CollisionStats& st, std::chrono::steady_clock::time_point t0,
+                      std::clock_t c0) {
+  check_finite(result);
+  deviation(scene, result, st);
+  scene = std::move(result);
+  st.seconds = base::seconds_since(t0);
+  st.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  return st;
+}
+
 // The scene as it plays: every character's path resampled at its scene
 // frames by its time track (time_track.h), its time track those frames'
 // times, so that path point k is scene frame start_frame + k, as the
@@ -486,12 +498,7 @@ CollisionStats resolve_collisions(Scene& scene, const CollisionOptions& o) {
       ch.path[k] = ch.path[k] + d0 + a * (d1 - d0);
     }
   }
-  check_finite(out);
-  deviation(scene, out, st);
-  scene = std::move(out);
-  st.seconds = base::seconds_since(t0);
-  st.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  return st;
+  return finish(scene, std::move(out), st, t0, c0);
 }
 
 namespace {
@@ -543,13 +550,7 @@ CollisionStats resolve_on_frames(Scene& scene, const CollisionOptions& o) {
   st.collisions_after = count_left(work, r, exempt);
   st.obstacle_contacts_after = o.obstacles ? count_obstacle_contacts(work, 0.5 * r) : 0;
   st.converged = st.collisions_after == 0 && st.obstacle_contacts_after == 0;
-  check_finite(work);
-
-  deviation(scene, work, st);
-  scene = std::move(work);
-  st.seconds = base::seconds_since(t0);
-  st.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  return st;
+  return finish(scene, std::move(work), st, t0, c0);
 }
 
 }  // namespace
