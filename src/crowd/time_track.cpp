@@ -76,12 +76,13 @@ bool position_at_frame(const Character& c, int f, double fps, Vec2& out) {
 
 FrameSampler::FrameSampler(const Character& c, double fps) : character_(&c), fps_(fps), span_(scene_frames(c, fps)) {
   on_frames_ = span_.count() == static_cast<int>(c.path.size());
+  // t_k · fps = first + k, to 1e-9 s.
+  const double tolerance = 1e-9 * fps;
   for (std::size_t k = 0; on_frames_ && k < c.time.size(); ++k)
-    on_frames_ = std::fabs(c.time[k] - (span_.first + static_cast<double>(k)) / fps) <= 1e-9;
+    on_frames_ = std::fabs(c.time[k] * fps - (span_.first + static_cast<double>(k))) <= tolerance;
 }
 
-Vec2 FrameSampler::at(int f) const {
-  if (on_frames_) return character_->path[static_cast<std::size_t>(f - span_.first)];
+Vec2 FrameSampler::between_points(int f) const {
   Vec2 p;
   if (position_at_frame(*character_, f, fps_, p)) return p;
   // Within the span by the caller's contract: only rounding at its ends.

@@ -67,9 +67,12 @@ class FrameSampler {
   // Its path points are its scene frames (an unedited track).
   bool on_frames() const { return on_frames_; }
   // The position at scene frame f, which must be in span().
-  Vec2 at(int f) const;
+  Vec2 at(int f) const {
+    return on_frames_ ? character_->path[static_cast<std::size_t>(f - span_.first)] : between_points(f);
+  }
 
  private:
+  Vec2 between_points(int f) const;
   const Character* character_;
   double fps_;
   FrameSpan span_;
