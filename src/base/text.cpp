@@ -64,6 +64,20 @@ std::string quote_token(std::string_view token, std::size_t max_chars) {
   return "'" + escape_control(token.substr(0, max_chars)) + (cut ? "...'" : "'");
 }
 
+std::size_t split_blanks(std::string_view l, std::string_view* out, std::size_t max) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+  std::size_t n = 0, i = 0;
+  while (i < l.size()) {
+    while (i < l.size() && blank(l[i])) ++i;
+    if (i >= l.size()) break;
+    const std::size_t s = i;
+    while (i < l.size() && !blank(l[i])) ++i;
+    if (n < max) out[n] = l.substr(s, i - s);
+    ++n;
+  }
+  return n;
+}
+
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string out = "\"";

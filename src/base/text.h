@@ -25,6 +25,10 @@ std::string quote_token(std::string_view token, std::size_t max_chars = 32);
 // comma, quote or newline.
 std::string csv_field(const std::string& s);
 
+// Splits `line` at runs of spaces and tabs: the number of fields, of which
+// the first `max` are stored in out[0..max) (the rest only counted).
+std::size_t split_blanks(std::string_view line, std::string_view* out, std::size_t max);
+
 // Calls fn(line_number, line) for every line of text: 1-based numbers, the
 // line without its "\n" or "\r\n". A last line without an end counts; an
 // empty text has no lines.

@@ -16,20 +16,6 @@ namespace {
 
 bool is_blank(char c) { return c == ' ' || c == '\t'; }
 
-// Splits a line into whitespace-separated tokens (at most `max` + 1 kept).
-std::size_t tokens(std::string_view l, std::string_view* out, std::size_t max) {
-  std::size_t n = 0, i = 0;
-  while (i < l.size()) {
-    while (i < l.size() && is_blank(l[i])) ++i;
-    if (i >= l.size()) break;
-    const std::size_t s = i;
-    while (i < l.size() && !is_blank(l[i])) ++i;
-    if (n <= max) out[n] = l.substr(s, i - s);
-    ++n;
-  }
-  return n;
-}
-
 }  // namespace
 
 std::vector<Observation> parse_obsmat(std::string_view text, const std::string& name) {
@@ -37,8 +23,8 @@ std::vector<Observation> parse_obsmat(std::string_view text, const std::string& 
                                               "pos_y",        "v_x",           "v_z",   "v_y"};
   std::vector<Observation> out;
   base::for_each_line(text, [&](long line, std::string_view l) {
-    std::string_view t[9];
-    const std::size_t n = tokens(l, t, 8);
+    std::string_view t[8];
+    const std::size_t n = base::split_blanks(l, t, 8);
     if (n == 0) return;
     if (n != 8)
       throw base::ParseError(
@@ -53,7 +39,7 @@ std::vector<Observation> parse_obsmat(std::string_view text, const std::string& 
       if (v[i] != std::floor(v[i]) || std::fabs(v[i]) > 1e15)
         throw base::ParseError(
             name, line, std::string("expected a whole number for ") + kColumns[i] + ", got " + base::quote_token(t[i]));
-    out.push_back({static_cast<long>(v[0]), static_cast<long>(v[1]), v[2], v[4], v[5], v[7]});
+    out.push_back({static_cast<long>(v[0]), static_cast<long>(v[1]), v[2], v[4], v[5], v[7], line});
   });
   if (out.empty()) throw base::ParseError(name, 0, "no observations: expected lines of 8 numbers");
   return out;

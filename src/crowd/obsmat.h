@@ -17,6 +17,7 @@ struct Observation {
   long id = 0;            // pedestrian id
   double x = 0, y = 0;    // ground position, metres (pos_x, pos_y)
   double vx = 0, vy = 0;  // ground velocity, metres per second
+  long line = 0;          // the file's line it was read from (1-based)
 };
 
 // Throws base::ParseError naming the line and what was expected for a line
