@@ -1,9 +1,12 @@
 // Scenes from trajectories (crowd/import.h): format detection, the CSV
-// reader's errors, resampling through the observations, and the
-// walking-together interactions holding exactly (eq. 4.1, 4.2).
+// reader's errors, resampling through the observations, the
+// walking-together interactions holding exactly (eq. 4.1, 4.2), and the
+// scenes of the hand-made files of each format in tests/data/trajectories
+// (the source rate each gets, pixels through a homography).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <string>
 
 #include "base/error.h"
@@ -26,8 +29,12 @@ TEST(CrowdImport, TellsTheFormatFromTheContent) {
   EXPECT_EQ(troupe::crowd::detect_trajectory_format("id,frame,x,y\n1,2,3,4\n", "a.txt"), "csv");
   EXPECT_EQ(troupe::crowd::detect_trajectory_format("  7.8e+02 1 8.4 0 3.5 1.6 0 0.17\n", "b.csv"), "obsmat");
   const std::string e = error_of([] { troupe::crowd::detect_trajectory_format("\n1 2 3\n", "bad.txt"); });
-  EXPECT_NE(e.find("bad.txt:2:"), std::string::npos) << e;
-  EXPECT_NE(e.find("obsmat line (8 numbers) or CSV id,frame,x,y"), std::string::npos) << e;
+  EXPECT_EQ(e, std::string("bad.txt:2: no known trajectory format fits: expected ") +
+                   troupe::crowd::kTrajectoryFormatsKnown + ", got '1 2 3' (3 fields)");
+  EXPECT_NE(e.find("obsmat (8 numbers"), std::string::npos) << e;
+  EXPECT_NE(e.find("frame id x y text (4 numbers"), std::string::npos) << e;
+  EXPECT_NE(e.find("CSV (commas: id,frame,x,y, or a header naming the columns)"), std::string::npos) << e;
+  EXPECT_EQ(troupe::crowd::detect_trajectory_format("10.0\t1.0\t0.5\t1.0\n", "sgan.txt"), "frame-id-x-y");
   EXPECT_NE(error_of([] { troupe::crowd::detect_trajectory_format("", "empty.txt"); }).find("empty"),
             std::string::npos);
 }
@@ -171,6 +178,187 @@ TEST(CrowdImport, GroupMembersApartOrStandingGetNoInteraction) {
               troupe::crowd::scene_from_tracks(pts, 25, {{1, 2}}, o);
             }).find("walking-together distance"),
             std::string::npos);
+}
+
+// ---------------------------------------------------------------- the formats, imported
+
+std::string trajectories(const std::string& name) { return troupe::test::corpus_dir() + "/trajectories/" + name; }
+
+const Character& character(const Scene& s, long id) {
+  for (const Character& c : s.characters)
+    if (c.id == id) return c;
+  ADD_FAILURE() << "no character " << id;
+  return s.characters.at(0);
+}
+
+// The position of c at scene frame f.
+Vec2 at_frame(const Character& c, long f) {
+  EXPECT_GE(f, c.start_frame);
+  EXPECT_LT(f - c.start_frame, static_cast<long>(c.path.size()));
+  return c.path.at(static_cast<std::size_t>(f - c.start_frame));
+}
+
+TEST(CrowdImportFormats, SocialGanTextFramesEvery10AreAt25Fps) {
+  troupe::crowd::ImportReport rep;
+  const Scene s = troupe::crowd::import_trajectories(trajectories("valid_social_gan.txt"), ImportOptions{}, &rep);
+  EXPECT_EQ(rep.format, "frame-id-x-y");
+  EXPECT_EQ(rep.columns, "");
+  EXPECT_FALSE(rep.times_in_seconds);
+  EXPECT_DOUBLE_EQ(rep.source_fps, 25.0);  // the most common step, 10 frames, is 0.4 s
+  EXPECT_EQ(rep.source_rate, "frame step 10 = 0.4 s");
+  EXPECT_EQ(rep.observations, 24);
+  EXPECT_EQ(rep.pedestrians, 3);
+  EXPECT_EQ(rep.dropped, 0);
+  ASSERT_EQ(s.characters.size(), 3u);
+  // Pedestrian 1: frames 0..90 → 0..3.6 s → scene frames 0..108, x = 0.5 m per observation.
+  const Character& a = character(s, 1);
+  EXPECT_EQ(a.start_frame, 0);
+  EXPECT_EQ(a.path.size(), 109u);
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_NEAR(at_frame(a, 12 * k).x, 0.5 * k, 1e-9) << k;
+    EXPECT_NEAR(at_frame(a, 12 * k).y, 1.0, 1e-9) << k;
+    EXPECT_NEAR(a.time.at(static_cast<std::size_t>(12 * k)), 0.4 * k, 1e-12);
+  }
+  // Pedestrian 2: frames 30..120 → 1.2..4.8 s → scene frames 36..144.
+  const Character& b = character(s, 2);
+  EXPECT_EQ(b.start_frame, 36);
+  EXPECT_EQ(b.path.size(), 109u);
+  EXPECT_NEAR(at_frame(b, 36).x, 8.0, 1e-9);
+  EXPECT_NEAR(at_frame(b, 144).x, 4.4, 1e-9);
+  EXPECT_NEAR(at_frame(b, 144).y, 2.9, 1e-9);
+  // Pedestrian 3: frames 50..80 → 2.0..3.2 s → scene frames 60..96.
+  const Character& c = character(s, 3);
+  EXPECT_EQ(c.start_frame, 60);
+  EXPECT_EQ(c.path.size(), 37u);
+  EXPECT_NEAR(at_frame(c, 96).y, -0.85, 1e-9);
+}
+
+TEST(CrowdImportFormats, TrajNetTextFramesEvery6AreAt15FpsUnlessSourceFpsSaysOtherwise) {
+  troupe::crowd::ImportReport rep;
+  const Scene s = troupe::crowd::import_trajectories(trajectories("valid_trajnet.txt"), ImportOptions{}, &rep);
+  EXPECT_DOUBLE_EQ(rep.source_fps, 15.0);
+  EXPECT_EQ(rep.source_rate, "frame step 6 = 0.4 s");
+  EXPECT_EQ(rep.pedestrians, 3);
+  EXPECT_EQ(rep.dropped, 1);  // pedestrian 9, seen once
+  ASSERT_EQ(s.characters.size(), 2u);
+  // Pedestrian 5: frames 780..834 → 52..55.6 s → scene frames 1560..1668.
+  const Character& a = character(s, 5);
+  EXPECT_EQ(a.start_frame, 1560);
+  EXPECT_EQ(a.path.size(), 109u);
+  for (int k = 0; k < 10; ++k) EXPECT_NEAR(at_frame(a, 1560 + 12 * k).x, 1.0 + 0.6 * k, 1e-9) << k;
+  const Character& b = character(s, 7);
+  EXPECT_EQ(b.start_frame, 1584);  // frame 792 of 15 fps: 52.8 s
+  EXPECT_NEAR(at_frame(b, 1584 + 12 * 8).y, 4.0, 1e-9);
+  // The same file with its frame numbers at 25 fps: 780 → 31.2 s.
+  ImportOptions o;
+  o.source_fps = 25;
+  const Scene t = troupe::crowd::import_trajectories(trajectories("valid_trajnet.txt"), o, &rep);
+  EXPECT_DOUBLE_EQ(rep.source_fps, 25.0);
+  EXPECT_EQ(rep.source_rate, "--source-fps");
+  EXPECT_EQ(character(t, 5).start_frame, 936);
+  EXPECT_EQ(character(t, 5).path.size(), 65u);  // to frame 834 = 33.36 s: scene frames 936..1000
+}
+
+TEST(CrowdImportFormats, CsvHeaderFramesAreAtTheSceneFpsUnlessSourceFpsIsGiven) {
+  troupe::crowd::ImportReport rep;
+  const Scene s = troupe::crowd::import_trajectories(trajectories("valid_header_frames.csv"), ImportOptions{}, &rep);
+  EXPECT_EQ(rep.format, "csv");
+  EXPECT_EQ(rep.columns, "Agent_ID,Frame_ID,pos_x,pos_y");
+  EXPECT_DOUBLE_EQ(rep.source_fps, 30.0);
+  EXPECT_EQ(rep.source_rate, "--fps");
+  ASSERT_EQ(s.characters.size(), 2u);
+  const Character& a = character(s, 11);
+  EXPECT_EQ(a.start_frame, 0);
+  EXPECT_EQ(a.path.size(), 106u);  // frames 0..105
+  for (int k = 0; k < 8; ++k) EXPECT_NEAR(at_frame(a, 15 * k).x, 0.75 * k, 1e-9) << k;
+  const Character& b = character(s, 12);
+  EXPECT_EQ(b.start_frame, 30);
+  EXPECT_NEAR(at_frame(b, 135).x, 10 - 1.5 * 7, 1e-9);
+  EXPECT_NEAR(at_frame(b, 135).y, 2.0, 1e-9);
+  ImportOptions o;
+  o.source_fps = 15;  // frame 15 is then 1 s: scene frame 30
+  const Scene t = troupe::crowd::import_trajectories(trajectories("valid_header_frames.csv"), o, &rep);
+  EXPECT_EQ(rep.source_rate, "--source-fps");
+  EXPECT_NEAR(at_frame(character(t, 11), 30).x, 0.75, 1e-9);
+  EXPECT_EQ(character(t, 11).path.size(), 211u);
+}
+
+TEST(CrowdImportFormats, CsvTimeColumnInSeconds) {
+  troupe::crowd::ImportReport rep;
+  const Scene s = troupe::crowd::import_trajectories(trajectories("valid_header_seconds.csv"), ImportOptions{}, &rep);
+  EXPECT_EQ(rep.columns, "track_id,t,x,y");
+  EXPECT_TRUE(rep.times_in_seconds);
+  EXPECT_DOUBLE_EQ(rep.source_fps, 0.0);
+  EXPECT_EQ(rep.source_rate, "");
+  EXPECT_EQ(rep.observations, 12);
+  ASSERT_EQ(s.characters.size(), 2u);
+  // Track 3: 0..2 s every 0.4 s; the second row at 2.0 s (9.99, 9.99) is a repeat, the first kept.
+  const Character& a = character(s, 3);
+  EXPECT_EQ(a.start_frame, 0);
+  EXPECT_EQ(a.path.size(), 61u);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_NEAR(at_frame(a, 12 * k).x, 1.0 + 0.5 * k, 1e-9) << k;
+    EXPECT_NEAR(at_frame(a, 12 * k).y, -1.0, 1e-9) << k;
+  }
+  // Track 4: 1..3 s every 0.5 s → scene frames 30..90.
+  const Character& b = character(s, 4);
+  EXPECT_EQ(b.start_frame, 30);
+  EXPECT_EQ(b.path.size(), 61u);
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(at_frame(b, 30 + 15 * k).y, 0.6 * k, 1e-9) << k;
+  EXPECT_NEAR(b.time.front(), 1.0, 1e-12);
+  // A rate for frame numbers makes no sense here: refused, saying why.
+  ImportOptions o;
+  o.source_fps = 25;
+  EXPECT_EQ(error_of([&] { troupe::crowd::import_trajectories(trajectories("valid_header_seconds.csv"), o); }),
+            "import: --source-fps does not apply to " + trajectories("valid_header_seconds.csv") +
+                ": its header (track_id,t,x,y) has a time column in seconds");
+}
+
+TEST(CrowdImportFormats, HeaderlessCsvIsIdFrameXYAtTheSceneFps) {
+  troupe::crowd::ImportReport rep;
+  const Scene s = troupe::crowd::import_trajectories(trajectories("valid_headerless.csv"), ImportOptions{}, &rep);
+  EXPECT_EQ(rep.format, "csv");
+  EXPECT_EQ(rep.columns, "");
+  EXPECT_EQ(rep.source_rate, "--fps");
+  ASSERT_EQ(s.characters.size(), 2u);
+  EXPECT_EQ(character(s, 1).start_frame, 0);
+  EXPECT_EQ(character(s, 1).path.size(), 51u);
+  EXPECT_NEAR(at_frame(character(s, 1), 50).x, 2.0, 1e-9);
+  EXPECT_EQ(character(s, 2).start_frame, 5);
+  EXPECT_NEAR(at_frame(character(s, 2), 55).y, 3.0, 1e-9);
+}
+
+TEST(CrowdImportFormats, PixelsThroughAHomographyBecomeMetres) {
+  ImportOptions o;
+  o.homography_path = trajectories("valid_pixels_H.txt");
+  troupe::crowd::ImportReport rep;
+  const Scene s = troupe::crowd::import_trajectories(trajectories("valid_pixels.txt"), o, &rep);
+  EXPECT_EQ(rep.homography, o.homography_path);
+  EXPECT_DOUBLE_EQ(rep.source_fps, 25.0);
+  ASSERT_EQ(s.characters.size(), 2u);
+  // H = [[0.01 0 0] [0 0.01 0] [0.001 0 1]]: (u, v) → (0.01 u, 0.01 v) / (1 + 0.001 u).
+  const double u[5] = {0, 250, 500, 750, 1000};
+  const Character& a = character(s, 21);
+  for (int k = 0; k < 5; ++k) {
+    const double w = 1 + 0.001 * u[k];
+    EXPECT_NEAR(at_frame(a, 12 * k).x, 0.01 * u[k] / w, 1e-12) << k;
+    EXPECT_NEAR(at_frame(a, 12 * k).y, 1.0 / w, 1e-12) << k;
+  }
+  EXPECT_NEAR(at_frame(a, 48).x, 5.0, 1e-12);
+  EXPECT_NEAR(at_frame(a, 48).y, 0.5, 1e-12);
+  const Character& b = character(s, 22);  // u = 400: W = 1.4, v = 0, 140, 280, 420 → y = 0, 1, 2, 3
+  EXPECT_EQ(b.start_frame, 24);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(at_frame(b, 24 + 12 * k).x, 4.0 / 1.4, 1e-12) << k;
+    EXPECT_NEAR(at_frame(b, 24 + 12 * k).y, 1.0 * k, 1e-12) << k;
+  }
+  // A homography applies to every format: the seconds CSV through the identity scaled by 2.
+  troupe::test::ScratchDir dir("import-homography");
+  std::ofstream(dir.file("H2.txt")) << "2 0 0\n0 2 0\n0 0 1\n";
+  o.homography_path = dir.file("H2.txt");
+  const Scene t = troupe::crowd::import_trajectories(trajectories("valid_header_seconds.csv"), o);
+  EXPECT_NEAR(at_frame(character(t, 3), 60).x, 7.0, 1e-12);
+  EXPECT_NEAR(at_frame(character(t, 3), 60).y, -2.0, 1e-12);
 }
 
 }  // namespace

@@ -82,6 +82,10 @@ void run_import(const ImportCliOptions& o) {
   if (o.json) {
     nlohmann::json j{{"out", o.out},
                      {"format", rep.format},
+                     {"columns", rep.columns},
+                     {"times_in_seconds", rep.times_in_seconds},
+                     {"source_rate", rep.source_rate},
+                     {"homography", rep.homography},
                      {"characters", scene.characters.size()},
                      {"path_points", scene.path_points()},
                      {"spatial_interactions", scene.spatial.size()},
@@ -101,8 +105,13 @@ void run_import(const ImportCliOptions& o) {
     fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
-  fmt::print("{}: {} observations ({}, frame numbers at {:g} fps) of {} pedestrians\n", o.file, rep.observations,
-             rep.format, rep.source_fps, rep.pedestrians);
+  const std::string header = rep.columns.empty() ? "" : fmt::format(", header columns {}", rep.columns);
+  const std::string timing = rep.times_in_seconds
+                                 ? std::string("times in seconds")
+                                 : fmt::format("frame numbers at {:g} fps ({})", rep.source_fps, rep.source_rate);
+  const std::string pixels = rep.homography.empty() ? "" : fmt::format(", pixels mapped by {}", rep.homography);
+  fmt::print("{}: {} observations ({}{}, {}{}) of {} pedestrians\n", o.file, rep.observations, rep.format, header,
+             timing, pixels, rep.pedestrians);
   if (!io.groups_path.empty())
     fmt::print(
         "groups: {}{}: {} groups -> {} walking-together interactions in space and {} in time{}\n"
@@ -128,15 +137,25 @@ void register_crowd(CLI::App& app) {
   crowd->require_subcommand(1);
   auto o = std::make_shared<ImportCliOptions>();
   auto* cmd = crowd->add_subcommand(
-      "import", "Make a scene from pedestrian trajectories (ETH/UCY obsmat.txt or CSV id,frame,x,y).");
-  cmd->add_option("file", o->file, "Trajectory file; the format is told from its content")->required();
+      "import",
+      "Make a scene from pedestrian trajectories: ETH/UCY obsmat.txt, frame id x y text (TrajNet, Social-GAN, "
+      "OpenTraj) or CSV (id,frame,x,y, or a header naming the columns).");
+  cmd->add_option("file", o->file,
+                  "Trajectory file; the format is told from its first data line: commas: CSV; else 8 fields: "
+                  "obsmat; 4 fields: frame id x y")
+      ->required();
   cmd->add_option("--groups", o->groups,
                   "groups.txt of pedestrians walking together (default: groups.txt beside FILE, if any)");
   cmd->add_flag("--no-groups", o->no_groups, "Make no walking-together interactions");
   add_number(*cmd, "--fps", o->import.fps, "Scene frame rate", above(0, 1000, "a scene frame rate"));
   cmd->add_option("--source-fps", o->import.source_fps,
-                  "Frames per second of the file's frame numbers (default: obsmat: its step is 0.4 s; CSV: --fps)")
+                  "Frames per second of the file's frame numbers, for the formats that do not carry it: obsmat "
+                  "and frame id x y text (default: their most common frame step is 0.4 s) and CSV with a frame "
+                  "column (default: --fps); not for a CSV time column in seconds")
       ->check(between(0, 10000, "a frame rate of the file's frame numbers (0: automatic)"));
+  cmd->add_option("--homography", o->import.homography_path,
+                  "H.txt: 3x3 matrix mapping the file's positions from image pixels to metres, "
+                  "[X Y W] = H [x y 1], (X/W, Y/W); any format (ETH's H.txt takes (row, column) pixels)");
   add_number(*cmd, "--interval", o->import.interaction_interval_s, "Seconds between walking-together interactions",
              above(0, 3600, "an interval in seconds"));
   add_number(*cmd, "--together-within", o->import.together_within_m,
@@ -152,7 +171,13 @@ void register_crowd(CLI::App& app) {
                   "Data folder with mocap/ for the clips (default: $TROUPE_DATA, then ../shared/data)");
   cmd->add_option("--out", o->out, "Scene file to write (JSON)")->required();
   cmd->add_flag("--json", o->json, "Print a JSON summary");
-  cmd->footer("Example:\n  troupe crowd import ../shared/data/crowd/ucy/students03/obsmat.txt --out students03.json");
+  cmd->footer(
+      "Examples:\n"
+      "  troupe crowd import ../shared/data/crowd/ucy/students03/obsmat.txt --out students03.json\n"
+      "  troupe crowd import biwi_hotel.txt --out hotel.json              # frame id x y, frames every 0.4 s\n"
+      "  troupe crowd import tracks.csv --source-fps 25 --out tracks.json  # id,frame,x,y at 25 fps\n"
+      "  troupe crowd import agents.csv --out agents.json                  # header agent_id,t,pos_x,pos_y\n"
+      "  troupe crowd import pixels.txt --homography H.txt --out s.json    # positions in image pixels");
   cmd->callback([o] { run_import(*o); });
   register_crowd_generate(*crowd);
   register_crowd_render(*crowd);

@@ -17,6 +17,7 @@ add_library(troupe_crowd STATIC
   export_scene.cpp
   foot_contacts.cpp
   full_body.cpp
+  homography.cpp
   locomotion.cpp
   mvc.cpp
   polygon.cpp
@@ -33,6 +34,9 @@ add_library(troupe_crowd STATIC
   selection.cpp
   snapback.cpp
   spatial_editor.cpp
+  trajectory_csv.cpp
+  trajectory_format.cpp
+  trajectory_text.cpp
 )
 target_include_directories(troupe_crowd PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(troupe_crowd PUBLIC troupe_motion PRIVATE troupe_warnings nlohmann_json::nlohmann_json)

@@ -10,14 +10,13 @@
 
 #include "base/error.h"
 #include "base/file_io.h"
-#include "base/text.h"
+#include "crowd/homography.h"
 #include "crowd/polygon.h"
+#include "crowd/trajectory_text.h"
 
 namespace troupe::crowd {
 
 namespace {
-
-using base::for_each_line;
 
 constexpr double kAnnotationInterval = 0.4;  // seconds: ETH and UCY annotate every 0.4 s
 // Resampled path points of a whole import at most: the largest real set
@@ -31,30 +30,6 @@ std::string num(double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
   return std::string(buf, r.ptr);
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split(std::string_view s, char sep) {
-  std::vector<std::string_view> out;
-  std::size_t pos = 0;
-  while (true) {
-    const std::size_t end = s.find(sep, pos);
-    out.push_back(trim(s.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos)));
-    if (end == std::string_view::npos) break;
-    pos = end + 1;
-  }
-  return out;
-}
-
-bool whole_number(double v, long& out) {
-  if (!(std::fabs(v) < 9e15) || v != std::floor(v)) return false;
-  out = static_cast<long>(v);
-  return true;
 }
 
 // One pedestrian's observations, ordered by time: times τ_k (s) and positions.
@@ -167,100 +142,40 @@ long modal_step(const std::vector<TrackPoint>& sorted) {
   return best;
 }
 
-}  // namespace
+// How a file's time stamps read, for the report and the messages.
+struct Timing {
+  double source_fps = 0;  // frames per second of the frame numbers (0: seconds)
+  std::string stamps;     // "the frame numbers at 25 per second" or "the times in seconds"
+  std::string check;      // what to check when the times make no scene: "--source-fps and the frame numbers"
+};
 
-std::string detect_trajectory_format(std::string_view text, const std::string& source_name) {
-  std::string format;
-  long bad_line = 0;
-  std::string bad;
-  base::for_each_line(text, [&](long number, std::string_view line) {
-    if (!format.empty() || bad_line) return;
-    line = trim(line);
-    if (line.empty() || line.front() == '#') return;
-    if (line.find(',') != std::string_view::npos) {
-      format = "csv";
-      return;
-    }
-    int tokens = 0;
-    std::size_t pos = 0;
-    while (pos < line.size()) {
-      while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
-      if (pos >= line.size()) break;
-      ++tokens;
-      while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
-    }
-    if (tokens == 8)
-      format = "obsmat";
-    else {
-      bad_line = number;
-      bad = std::string(line.substr(0, 60));
-    }
-  });
-  if (!format.empty()) return format;
-  throw base::ParseError(
-      source_name, bad_line,
-      bad_line ? "expected an ETH/UCY obsmat line (8 numbers) or CSV id,frame,x,y, got " + base::quote_token(bad, 60)
-               : "no trajectory data (the file is empty)");
+Timing frame_timing(double source_fps) {
+  return {source_fps, "the frame numbers at " + num(source_fps) + " per second", "--source-fps and the frame numbers"};
 }
 
-std::vector<TrackPoint> parse_trajectory_csv(std::string_view text, const std::string& source_name) {
-  std::vector<TrackPoint> out;
-  bool first = true;
-  base::for_each_line(text, [&](long number, std::string_view raw) {
-    const std::string_view line = trim(raw);
-    if (line.empty() || line.front() == '#') return;
-    const auto f = split(line, ',');
-    double v[4];
-    bool numeric = f.size() == 4;
-    for (std::size_t k = 0; numeric && k < 4; ++k) numeric = base::parse_finite_double(f[k], v[k]);
-    if (!numeric && first && f.size() == 4) {  // a header line
-      first = false;
-      return;
-    }
-    first = false;
-    if (f.size() != 4)
-      throw base::ParseError(source_name, number,
-                             "expected 4 comma-separated fields id,frame,x,y, got " + std::to_string(f.size()));
-    static const char* names[4] = {"id", "frame", "x", "y"};
-    for (std::size_t k = 0; k < 4; ++k)
-      if (!base::parse_finite_double(f[k], v[k]))
-        throw base::ParseError(
-            source_name, number,
-            std::string("expected a finite number for ") + names[k] + ", got " + base::quote_token(f[k]));
-    TrackPoint p;
-    if (!whole_number(v[0], p.id)) throw base::ParseError(source_name, number, "expected a whole number for id");
-    if (!whole_number(v[1], p.frame)) throw base::ParseError(source_name, number, "expected a whole number for frame");
-    p.x = v[2];
-    p.y = v[3];
-    out.push_back(p);
-  });
-  if (out.empty()) throw base::ParseError(source_name, 0, "no trajectory rows (expected id,frame,x,y)");
-  return out;
-}
-
-Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const std::vector<Group>& groups,
-                        const ImportOptions& o, ImportReport* report) {
+void check_options(const ImportOptions& o) {
   if (!(o.fps > 0) || !std::isfinite(o.fps) || o.fps > kMaxSceneFps)
     throw base::Error("import: the scene fps must be a positive number at most " + num(kMaxSceneFps) +
                       " (--fps), got " + num(o.fps));
-  if (!(source_fps > 0) || !std::isfinite(source_fps) || source_fps > kMaxSourceFps)
-    throw base::Error(
-        "import: the rate of the file's frame numbers (--source-fps, or the obsmat frame step) must be "
-        "above 0 and at most " +
-        num(kMaxSourceFps) + " per second, got " + num(source_fps));
   if (!(o.interaction_interval_s > 0) || !std::isfinite(o.interaction_interval_s))
     throw base::Error("import: the interaction interval must be a positive number of seconds");
   if (!(o.together_within_m > 0) || !std::isfinite(o.together_within_m))
     throw base::Error("import: the walking-together distance must be a positive number of metres");
   if (!(o.min_walking_speed >= 0) || !std::isfinite(o.min_walking_speed))
     throw base::Error("import: the minimum walking speed must be a non-negative number of m/s");
+}
+
+// The scene of observations stamped with seconds, in any order (the core of
+// scene_from_tracks and scene_from_timed).
+Scene scene_from_points(std::vector<TimedPoint> points, const Timing& timing, const std::vector<Group>& groups,
+                        const ImportOptions& o, ImportReport* report) {
   ImportReport rep;
   rep.observations = static_cast<long>(points.size());
-  rep.source_fps = source_fps;
+  rep.source_fps = timing.source_fps;
+  rep.times_in_seconds = timing.source_fps == 0;
   rep.groups = static_cast<long>(groups.size());
-  std::stable_sort(points.begin(), points.end(), [](const TrackPoint& a, const TrackPoint& b) {
-    return a.id != b.id ? a.id < b.id : a.frame < b.frame;
-  });
+  std::stable_sort(points.begin(), points.end(),
+                   [](const TimedPoint& a, const TimedPoint& b) { return a.id != b.id ? a.id < b.id : a.t < b.t; });
   Scene scene;
   scene.fps = o.fps;
   long long total = 0;
@@ -269,8 +184,8 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
     Track tr;
     tr.id = points[k].id;
     for (; k < points.size() && points[k].id == tr.id; ++k) {
-      const double t = static_cast<double>(points[k].frame) / source_fps;
-      if (!tr.t.empty() && t <= tr.t.back()) continue;  // a repeated frame: keep the first
+      const double t = points[k].t;
+      if (!tr.t.empty() && t <= tr.t.back()) continue;  // a repeated time stamp: keep the first
       tr.t.push_back(t);
       tr.p.push_back({points[k].x, points[k].y});
     }
@@ -282,13 +197,13 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
       if (total > kMaxImportPoints)
         throw base::Error("import: resampled at " + num(o.fps) + " fps the trajectories give more than " +
                           std::to_string(kMaxImportPoints) + " path points (pedestrian " + std::to_string(tr.id) +
-                          " alone spans " + num(span_s) + " s with the frame numbers at " + num(source_fps) +
-                          " per second); check --fps, --source-fps and the frame numbers");
+                          " alone spans " + num(span_s) + " s with " + timing.stamps + "); check --fps, " +
+                          timing.check);
       const double last_frame = std::max(std::abs(tr.t.front()), std::abs(tr.t.back())) * o.fps;
       if (last_frame > kMaxStartFrame)
         throw base::Error("import: pedestrian " + std::to_string(tr.id) + " is seen at scene frame " + num(last_frame) +
-                          ", beyond ±" + std::to_string(kMaxStartFrame) + " (frame numbers at " + num(source_fps) +
-                          " per second; check --source-fps and the frame numbers)");
+                          ", beyond ±" + std::to_string(kMaxStartFrame) + " (" + timing.stamps + "; check " +
+                          timing.check + ")");
     }
     Character c;
     c.clip = o.clip;
@@ -298,24 +213,74 @@ Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const
       ++rep.dropped;
   }
   if (scene.characters.empty())
-    throw base::Error("import: no pedestrian spans two scene frames at " + num(o.fps) +
-                      " fps: with the file's frame numbers at " + num(source_fps) +
-                      " per second the longest track lasts " + num(longest_s) + " s (check --source-fps and --fps)");
+    throw base::Error("import: no pedestrian spans two scene frames at " + num(o.fps) + " fps: with " + timing.stamps +
+                      " the longest track lasts " + num(longest_s) + " s (check " + timing.check + " and --fps)");
   add_group_interactions(scene, groups, o, rep);
   validate(scene);
   if (report) *report = rep;
   return scene;
 }
 
+void check_source_fps(double source_fps) {
+  if (!(source_fps > 0) || !std::isfinite(source_fps) || source_fps > kMaxSourceFps)
+    throw base::Error(
+        "import: the rate of the file's frame numbers (--source-fps, or the frame step of obsmat and "
+        "frame id x y text) must be above 0 and at most " +
+        num(kMaxSourceFps) + " per second, got " + num(source_fps));
+}
+
+std::vector<TimedPoint> in_seconds(const std::vector<TrackPoint>& points, double source_fps) {
+  std::vector<TimedPoint> out;
+  out.reserve(points.size());
+  for (const TrackPoint& p : points) out.push_back({p.id, static_cast<double>(p.frame) / source_fps, p.x, p.y, p.line});
+  return out;
+}
+
+}  // namespace
+
+Scene scene_from_tracks(std::vector<TrackPoint> points, double source_fps, const std::vector<Group>& groups,
+                        const ImportOptions& o, ImportReport* report) {
+  check_options(o);
+  check_source_fps(source_fps);
+  return scene_from_points(in_seconds(points, source_fps), frame_timing(source_fps), groups, o, report);
+}
+
+Scene scene_from_timed(std::vector<TimedPoint> points, const std::vector<Group>& groups, const ImportOptions& o,
+                       ImportReport* report) {
+  check_options(o);
+  return scene_from_points(std::move(points), {0, "the times in seconds", "the time column"}, groups, o, report);
+}
+
 Scene import_trajectories(const std::string& path, const ImportOptions& o, ImportReport* report) {
   const std::string text = base::read_file(path);
   const std::string format = detect_trajectory_format(text, path);
-  std::vector<TrackPoint> points;
-  double source_fps = o.source_fps;
+  TrackTable table;
   if (format == "obsmat") {
-    for (const Observation& ob : parse_obsmat(text, path)) points.push_back({ob.id, ob.frame, ob.x, ob.y});
-    if (source_fps <= 0) {
-      auto sorted = points;
+    for (const Observation& ob : parse_obsmat(text, path))
+      table.frames.push_back({ob.id, ob.frame, ob.x, ob.y, ob.line});
+  } else if (format == "frame-id-x-y") {
+    table = parse_frame_id_xy(text, path);
+  } else {
+    table = parse_trajectory_csv(text, path);
+  }
+  if (!o.homography_path.empty()) apply_homography(read_homography_file(o.homography_path), table, path);
+  const std::vector<Group> groups = o.groups_path.empty() ? std::vector<Group>{} : read_groups_file(o.groups_path);
+  ImportReport rep;
+  Scene scene;
+  std::string rule;
+  if (!table.timed.empty()) {
+    if (o.source_fps > 0)
+      throw base::Error("import: --source-fps does not apply to " + path + ": its header (" + table.columns +
+                        ") has a time column in seconds");
+    scene = scene_from_timed(std::move(table.timed), groups, o, &rep);
+  } else {
+    double source_fps = o.source_fps;
+    rule = "--source-fps";
+    if (source_fps <= 0 && format == "csv") {
+      source_fps = o.fps;
+      rule = "--fps";
+    } else if (source_fps <= 0) {
+      auto sorted = table.frames;
       std::stable_sort(sorted.begin(), sorted.end(), [](const TrackPoint& a, const TrackPoint& b) {
         return a.id != b.id ? a.id < b.id : a.frame < b.frame;
       });
@@ -323,15 +288,14 @@ Scene import_trajectories(const std::string& path, const ImportOptions& o, Impor
       if (step <= 0)
         throw base::ParseError(path, 0, "cannot tell the frame rate: no pedestrian is seen twice (give --source-fps)");
       source_fps = static_cast<double>(step) / kAnnotationInterval;
+      rule = "frame step " + std::to_string(step) + " = " + num(kAnnotationInterval) + " s";
     }
-  } else {
-    points = parse_trajectory_csv(text, path);
-    if (source_fps <= 0) source_fps = o.fps;
+    scene = scene_from_tracks(std::move(table.frames), source_fps, groups, o, &rep);
   }
-  const std::vector<Group> groups = o.groups_path.empty() ? std::vector<Group>{} : read_groups_file(o.groups_path);
-  ImportReport rep;
-  Scene scene = scene_from_tracks(std::move(points), source_fps, groups, o, &rep);
   rep.format = format;
+  rep.columns = table.columns;
+  rep.source_rate = rule;
+  rep.homography = o.homography_path;
   scene.source = path;
   if (report) *report = rep;
   return scene;
