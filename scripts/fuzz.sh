@@ -40,7 +40,7 @@ extra_seeds() {
   local data="${TROUPE_DATA:-$ROOT/../shared/data}"
   case "$1" in
     bvh) ls -S -r "$data"/mocap/bandai1/*.bvh 2>/dev/null | head -3 || true ;;  # the three smallest clips
-    trajectory) ls "$data"/crowd/*/*/obsmat.txt "$data"/crowd/*/*/groups.txt 2>/dev/null || true ;;
+    trajectory) ls "$data"/crowd/*/*/obsmat.txt "$data"/crowd/*/*/groups.txt "$data"/crowd/*/*/H.txt 2>/dev/null || true ;;
   esac
 }
 
