@@ -16,12 +16,19 @@ TEST(CrowdBench, SmallestTableSceneHasTheThesisSizesAndFiniteTimes) {
   EXPECT_EQ(r.path_points, 14040);
   EXPECT_EQ(r.cage_vertices, 15);
   for (const double ms : {r.solve_ms, r.multiply_ms, r.multiply_1t_ms, r.snapback_ms, r.laplacian_ms,
-                          r.laplacian_setup_ms, r.precompute_ms}) {
+                          r.laplacian_setup_ms, r.precompute_ms, r.bind_ms}) {
     EXPECT_TRUE(std::isfinite(ms));
     EXPECT_GE(ms, 0.0);
   }
+  EXPECT_GT(r.bind_ms, 0.0);  // 14,040 points' coordinates take time
   EXPECT_DOUBLE_EQ(r.update_ms(), r.solve_ms + r.multiply_ms);
   EXPECT_DOUBLE_EQ(r.laplacian_full_ms(), r.laplacian_setup_ms + r.laplacian_ms);
+  EXPECT_DOUBLE_EQ(r.speedup_per_move(), r.laplacian_ms / r.update_ms());
+  // A whole drag: each side's setup once, then n moves.
+  for (const int n : {1, 10, 100}) {
+    EXPECT_DOUBLE_EQ(r.cage_drag_ms(n), r.bind_ms + r.precompute_ms + n * r.update_ms()) << n;
+    EXPECT_DOUBLE_EQ(r.laplacian_drag_ms(n), r.laplacian_setup_ms + n * r.laplacian_ms) << n;
+  }
   EXPECT_LE(r.snapback_max_ratio, 2.0 + 1e-3);
 }
 

@@ -232,3 +232,29 @@ TEST(Cli, SceneStartFramesFarOutAreRefusedInsteadOfRunningForMinutes) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("steps: must be from 1 to 10000"), std::string::npos) << r.output;
 }
+
+TEST(Cli, CrowdBenchPrintsThePerMoveAndPerDragFigures) {
+  const auto r = run_troupe("crowd bench --json --repeats 1 --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output.substr(0, 2000);
+  const auto j = parse_json(r.output);
+  ASSERT_EQ(j.at("rows").size(), 4u);
+  for (const auto& row : j.at("rows")) {
+    for (const char* key : {"solve_ms", "multiply_ms", "snapback_ms", "laplacian_ms", "precompute_ms", "bind_ms",
+                            "laplacian_setup_ms", "speedup_vs_laplacian", "speedup_vs_laplacian_full"})
+      EXPECT_GE(row.at(key).get<double>(), 0) << key;
+    const double update = row.at("solve_ms").get<double>() + row.at("multiply_ms").get<double>();
+    EXPECT_NEAR(row.at("speedup_vs_laplacian").get<double>(), row.at("laplacian_ms").get<double>() / update, 1e-9);
+    ASSERT_EQ(row.at("drags").size(), 3u);
+    int k = 0;
+    for (const int n : {1, 10, 100}) {
+      const auto& d = row.at("drags").at(k++);
+      EXPECT_EQ(d.at("moves").get<int>(), n);
+      EXPECT_NEAR(d.at("cage_ms").get<double>(),
+                  row.at("bind_ms").get<double>() + row.at("precompute_ms").get<double>() + n * update, 1e-6);
+      EXPECT_NEAR(d.at("laplacian_ms").get<double>(),
+                  row.at("laplacian_setup_ms").get<double>() + n * row.at("laplacian_ms").get<double>(), 1e-6);
+      EXPECT_NEAR(d.at("speedup").get<double>(), d.at("laplacian_ms").get<double>() / d.at("cage_ms").get<double>(),
+                  1e-9);
+    }
+  }
+}

@@ -22,6 +22,18 @@ struct BenchCliOptions {
   int threads = 0;
 };
 
+// A whole drag of n = 1, 10 and 100 mouse moves, from nothing, both ways.
+constexpr int kDragMoves[] = {1, 10, 100};
+nlohmann::json drags(const crowd::CageBenchRow& r) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const int n : kDragMoves)
+    out.push_back({{"moves", n},
+                   {"cage_ms", r.cage_drag_ms(n)},
+                   {"laplacian_ms", r.laplacian_drag_ms(n)},
+                   {"speedup", r.laplacian_drag_ms(n) / r.cage_drag_ms(n)}});
+  return out;
+}
+
 void run_table(const BenchCliOptions& o) {
   std::vector<crowd::CageBenchRow> rows;
   for (crowd::GeneratedKind k : crowd::kTable42Scenes) {
@@ -42,8 +54,10 @@ void run_table(const BenchCliOptions& o) {
                    {"laplacian_setup_ms", r.laplacian_setup_ms},
                    {"laplacian_full_ms", r.laplacian_full_ms()},
                    {"precompute_ms", r.precompute_ms},
-                   {"speedup_vs_laplacian", r.laplacian_ms / r.update_ms()},
+                   {"bind_ms", r.bind_ms},
+                   {"speedup_vs_laplacian", r.speedup_per_move()},
                    {"speedup_vs_laplacian_full", r.laplacian_full_ms() / r.update_ms()},
+                   {"drags", drags(r)},
                    {"snapback_violated_edges", r.snapback_violations},
                    {"snapback_max_ratio", r.snapback_max_ratio}});
     fmt::print("{}\n", nlohmann::json{{"repeats", o.repeats}, {"rows", j}}.dump(
@@ -51,21 +65,32 @@ void run_table(const BenchCliOptions& o) {
     return;
   }
   fmt::print("thesis table 4.2 (each figure the mean of {}; ms per mouse move unless said)\n", o.repeats);
-  fmt::print("{:>6} {:>9} {:>5} {:>7} {:>9} {:>9} {:>9} {:>10} {:>8} {:>11} {:>8} {:>9}\n", "chars", "path pts", "cage",
-             "solve", "multiply", "(1 thr.)", "snapback", "Laplacian", "speedup", "Lap. + fact", "speedup", "precomp.");
+  fmt::print("{:>6} {:>9} {:>5} {:>7} {:>9} {:>9} {:>9} {:>10} {:>9} {:>8} {:>9}\n", "chars", "path pts", "cage",
+             "solve", "multiply", "(1 thr.)", "snapback", "Laplacian", "per move", "bind", "precomp.");
+  for (const crowd::CageBenchRow& r : rows)
+    fmt::print("{:>6} {:>9} {:>5} {:>7.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>10.3f} {:>8.1f}x {:>8.1f} {:>9.1f}\n",
+               r.characters, r.path_points, r.cage_vertices, r.solve_ms, r.multiply_ms, r.multiply_1t_ms, r.snapback_ms,
+               r.laplacian_ms, r.speedup_per_move(), r.bind_ms, r.precompute_ms);
+  fmt::print(
+      "\nwhole drags from nothing (ms; cage: bind + precompute + n moves; Laplacian: assembly + factorization "
+      "+ n moves)\n");
+  fmt::print("{:>6}", "chars");
+  for (const int n : kDragMoves) fmt::print(" {:>28}", fmt::format("n = {}: cage / Lap. (ratio)", n));
+  fmt::print("   Lap. re-factorized each move (thesis)\n");
   for (const crowd::CageBenchRow& r : rows) {
-    const double update = r.update_ms(), full = r.laplacian_full_ms();
-    fmt::print(
-        "{:>6} {:>9} {:>5} {:>7.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>10.3f} {:>7.1f}x {:>11.1f} {:>7.0f}x {:>9.1f}\n",
-        r.characters, r.path_points, r.cage_vertices, r.solve_ms, r.multiply_ms, r.multiply_1t_ms, r.snapback_ms,
-        r.laplacian_ms, r.laplacian_ms / update, full, full / update, r.precompute_ms);
+    fmt::print("{:>6}", r.characters);
+    for (const int n : kDragMoves)
+      fmt::print(" {:>28}", fmt::format("{:.1f} / {:.1f} ({:.1f}x)", r.cage_drag_ms(n), r.laplacian_drag_ms(n),
+                                        r.laplacian_drag_ms(n) / r.cage_drag_ms(n)));
+    fmt::print("   {:.1f} ms, {:.0f}x\n", r.laplacian_full_ms(), r.laplacian_full_ms() / r.update_ms());
   }
   fmt::print(
       "solve: the local/global iterations of one mouse move; multiply: the path update p̂ = Λ·v̂ (all threads, then "
       "one);\n"
-      "Laplacian: the baseline's update with its factorization reused; Lap. + fact: with the assembly and\n"
-      "factorization of its system (what re-solving the whole system costs); speedup: over our update\n"
-      "(solve + multiply); precomp.: the cage editor's factorization at a drag start.\n"
+      "Laplacian: the baseline's update with its factorization reused; per move: its ratio to our update (solve +\n"
+      "multiply), both reusing their factorization; bind: the cage's triangulation and the enclosed points'\n"
+      "coordinates; precomp.: the cage editor's factorization at a drag start. The thesis's framing re-factorizes\n"
+      "the baseline at every update (last column).\n"
       "Thesis (i7 2014), 600 characters: solve 3, multiply 42, snapback 621, Laplacian 7,324 ms.\n");
 }
 

@@ -43,12 +43,14 @@ CageBenchRow bench_cage_editor(GeneratedKind kind, const CageBenchOptions& o) {
   for (int c = 0; c < row.characters; ++c)
     for (int k = 0; k < static_cast<int>(scene.characters[c].path.size()); ++k) all.push_back({c, k});
   const CageShape shape = cage_around(scene, all, CageDomain::space, {2.0, thesis_cage_vertices(kind)});
+  const auto bind_start = Clock::now();  // the cage's own setup: triangulation and coordinates
   const CageMesh mesh = triangulate_cage(shape.boundary);
   const CageBinding binding = bind_cage(
       scene,
       {CageDomain::space, mesh.vertices.size() > 0
                               ? std::vector<Vec2>(mesh.vertices.begin(), mesh.vertices.begin() + mesh.boundary_count)
                               : shape.boundary});
+  row.bind_ms = ms_since(bind_start);
   const int m = mesh.boundary_count;
   row.cage_vertices = m;
   // The drag: pin vertex 0, pull the opposite vertex away from the centre.

@@ -34,13 +34,22 @@ struct CageBenchRow {
   double laplacian_ms = 0;        // the baseline's update, its factorization reused
   double laplacian_setup_ms = 0;  // the baseline's assembly and factorization at a drag start
   double precompute_ms = 0;       // the cage editor's factorization at a drag start
+  double bind_ms = 0;             // the cage's triangulation and the enclosed points' coordinates (once per cage)
   int snapback_violations = 0;    // edges still beyond the ratio after snapback
   double snapback_max_ratio = 0;  // the largest edge ratio after snapback
 
   // Our update per mouse move (solve + multiply), ms.
   double update_ms() const { return solve_ms + multiply_ms; }
-  // The baseline re-solving its whole system (setup + update), ms.
+  // The baseline re-solving its whole system (setup + update), ms: the
+  // thesis's framing (its Laplacian times are whole solves).
   double laplacian_full_ms() const { return laplacian_setup_ms + laplacian_ms; }
+  // Per mouse move, both reusing their factorization: the like-for-like ratio.
+  double speedup_per_move() const { return laplacian_ms / update_ms(); }
+  // A whole drag of n mouse moves from nothing, ms: the cage bound and
+  // factorized, then n updates; against the baseline assembled and
+  // factorized, then n updates.
+  double cage_drag_ms(int n) const { return bind_ms + precompute_ms + n * update_ms(); }
+  double laplacian_drag_ms(int n) const { return laplacian_setup_ms + n * laplacian_ms; }
 };
 
 // Generates the scene of `kind` and measures its row. Throws base::Error
