@@ -136,8 +136,13 @@ TEST(CrowdExportCli, ZaraCharactersToBvhGltfAndCsv) {
   EXPECT_EQ(rows, points);
   EXPECT_EQ(j.at("csv_rows").get<long>(), points);
   const auto doc = nlohmann::json::parse(troupe::base::read_file(gltf));
-  EXPECT_EQ(doc.at("nodes").size(), 5u * 23u);  // a character node and 22 joints each
+  EXPECT_EQ(doc.at("nodes").size(), 5u * 24u);  // a character node, 22 joints and a body node each
   EXPECT_EQ(doc.at("skins").size(), 5u);
+  // A body mesh per skeleton the clips have, shared by their characters.
+  std::set<std::string> clips;
+  for (const auto& c : j.at("per_character")) clips.insert(c.at("clip").get<std::string>());
+  EXPECT_GE(doc.at("meshes").size(), 1u);
+  EXPECT_LE(doc.at("meshes").size(), clips.size());
 
   // Bad requests: clear errors, nothing written.
   r = run_troupe("crowd export " + q(scene_path) + " --characters 1,99999 --csv " + q(dir.file("x.csv")));
