@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The test command: installs what is missing, builds with warnings as errors,
+# The test command: installs what is missing (Debian packages, and the npm
+# test tools: the glTF validator), builds with warnings as errors,
 # runs every test (unit + integration on ../shared/data), then builds with
 # AddressSanitizer + UndefinedBehaviorSanitizer and runs the unit tests, then
 # fuzzes every reader for 20 s (libFuzzer, scripts/fuzz.sh).
@@ -7,6 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/check-layering.sh
 scripts/install-deps.sh
+scripts/install-test-tools.sh
+export TROUPE_REQUIRE_GLTF_VALIDATOR=1  # installed above: the validator test must run, not skip
 
 scripts/build.sh ci-release
 echo "troupe: running all tests (release)"
