@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Opens a crowd glTF export in Blender and in three.js and checks both
-# against the scene (see the two scripts). Not part of the test suite:
+# against the scene: a skinned body per character, root joints on their
+# path points, hidden outside their frames, and the viewers' framing box
+# equal to the scene's extent (see the two scripts). Not part of the test
+# suite:
 # it installs Blender (Debian `blender`, `python3-numpy`) and three.js
 # (npm `three`, into a temporary folder), which the tests do not need.
 #   tools/gltf-check/run.sh CROWD.glb SCENE.json
