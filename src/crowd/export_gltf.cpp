@@ -45,9 +45,11 @@ class BufferBuilder {
   // Appends `values` (floats) as one accessor of `type` ("SCALAR", "VEC3",
   // ...) to `view`; returns its index.
   int add_floats(int view, const std::vector<float>& values, int components, const char* type, bool with_bounds) {
-    std::string bytes(values.size() * sizeof(float), '\0');
-    std::memcpy(bytes.data(), values.data(), bytes.size());
-    json a = accessor(view, bytes, kFloat, values.size() / static_cast<std::size_t>(components), type);
+    std::string& data = start(view);
+    json a = accessor(view, data.size(), kFloat, values.size() / static_cast<std::size_t>(components), type);
+    const std::size_t at = data.size();
+    data.resize(at + values.size() * sizeof(float));
+    std::memcpy(data.data() + at, values.data(), values.size() * sizeof(float));
     if (with_bounds) bounds(a, values, components);
     return push(std::move(a));
   }
@@ -57,18 +59,22 @@ class BufferBuilder {
   int add_uints(int view, const std::vector<std::uint32_t>& values, int component_type, int components,
                 const char* type, bool with_bounds) {
     const std::size_t size = component_type == kUnsignedByte ? 1 : component_type == kUnsignedShort ? 2 : 4;
-    std::string bytes(values.size() * size, '\0');
-    for (std::size_t i = 0; i < values.size(); ++i)
-      for (std::size_t b = 0; b < size; ++b) bytes[i * size + b] = static_cast<char>(values[i] >> (8 * b) & 0xff);
-    json a = accessor(view, bytes, component_type, values.size() / static_cast<std::size_t>(components), type);
+    std::string& data = start(view);
+    json a = accessor(view, data.size(), component_type, values.size() / static_cast<std::size_t>(components), type);
+    for (const std::uint32_t v : values)
+      for (std::size_t b = 0; b < size; ++b) data += static_cast<char>(v >> (8 * b) & 0xff);
     if (with_bounds) bounds(a, values, components);
     return push(std::move(a));
   }
 
   // The buffer's bytes; fills `buffer_views` (the views that hold data, each
   // starting on a multiple of 4 bytes) and points the accessors at them.
+  // Empties the views.
   std::string finish(json& buffer_views) {
     std::string out;
+    std::size_t total = 0;
+    for (const auto& v : views_) total += v.bytes.size() + 3;
+    out.reserve(total);
     std::vector<int> index(views_.size(), -1);
     buffer_views = json::array();
     for (std::size_t v = 0; v < views_.size(); ++v) {
@@ -79,6 +85,7 @@ class BufferBuilder {
       index[v] = static_cast<int>(buffer_views.size());
       buffer_views.push_back(std::move(bv));
       out += views_[v].bytes;
+      std::string().swap(views_[v].bytes);  // each byte held twice at most for one view's time
     }
     for (auto& a : accessors_) a["bufferView"] = index[a["bufferView"].get<std::size_t>()];
     return out;
@@ -91,12 +98,15 @@ class BufferBuilder {
     int target = 0;
   };
 
-  json accessor(int view, const std::string& bytes, int component_type, std::size_t count, const char* type) {
+  // The view's bytes, padded to a multiple of 4 for the next accessor.
+  std::string& start(int view) {
     std::string& data = views_[static_cast<std::size_t>(view)].bytes;
     while (data.size() % 4 != 0) data += '\0';
+    return data;
+  }
+  static json accessor(int view, std::size_t offset, int component_type, std::size_t count, const char* type) {
     json a{{"bufferView", view}, {"componentType", component_type}, {"count", count}, {"type", type}};
-    if (!data.empty()) a["byteOffset"] = data.size();
-    data += bytes;
+    if (offset != 0) a["byteOffset"] = offset;
     return a;
   }
   template <class T>
@@ -521,19 +531,19 @@ std::string make_gltf(const std::vector<GltfCharacter>& characters, double fps, 
   doc["buffers"] = {{{"byteLength", bytes.size()}}};
   std::string text = doc.dump();
   while (text.size() % 4 != 0) text += ' ';
-  std::string bin = bytes;
-  while (bin.size() % 4 != 0) bin += '\0';
+  const std::size_t bin = (bytes.size() + 3) / 4 * 4;
   std::string out;
-  out.reserve(28 + text.size() + bin.size());
+  out.reserve(28 + text.size() + bin);
   append_u32(out, 0x46546C67u);  // "glTF"
   append_u32(out, 2);
-  append_u32(out, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+  append_u32(out, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin));
   append_u32(out, static_cast<std::uint32_t>(text.size()));
   append_u32(out, 0x4E4F534Au);  // "JSON"
   out += text;
-  append_u32(out, static_cast<std::uint32_t>(bin.size()));
+  append_u32(out, static_cast<std::uint32_t>(bin));
   append_u32(out, 0x004E4942u);  // "BIN\0"
-  out += bin;
+  out += bytes;
+  out.resize(out.size() + (bin - bytes.size()), '\0');
   return out;
 }
 
