@@ -3,9 +3,9 @@
 # against the scene: a skinned body per character, root joints on their
 # path points, hidden outside their frames, and the viewers' framing box
 # equal to the scene's extent (see the two scripts). Not part of the test
-# suite:
-# it installs Blender (Debian `blender`, `python3-numpy`) and three.js
-# (npm `three`, into a temporary folder), which the tests do not need.
+# suite: it installs Blender (Debian `blender`, `python3-numpy`) and
+# three.js (npm `three`, into a temporary folder), which the tests do not
+# need.
 #   tools/gltf-check/run.sh CROWD.glb SCENE.json
 set -euo pipefail
 [ $# -eq 2 ] || { echo "usage: $0 CROWD.glb SCENE.json" >&2; exit 2; }
