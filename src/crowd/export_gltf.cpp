@@ -226,13 +226,14 @@ bool named_head(const std::string& name) {
 }
 
 // The stand-in body of a skeleton, in its rest pose (bind space, cm → m):
-// a capsule around every bone below the pelvis's parent (a joint to each
-// child joint and to each End Site), bound to the bone's upper joint, and
+// a capsule around every bone from the pelvis outwards (a joint to each
+// child joint and to each End Site; not the bones above the pelvis, such
+// as a BVH root on the ground under it), bound to the bone's upper joint, and
 // one at every joint that ends a chain without an End Site of length (a
 // head for a joint named *head*, else a hand or toe), along its parent
 // bone. With S the longest bone, a bone's radius is 0.2 S in the trunk
-// (its upper joint above two or more chain ends: pelvis, chest,
-// shoulders), else 15 % of its length within [0.05 S, 0.15 S]; bones
+// (its upper joint above two or more chain ends: a humanoid's pelvis,
+// spine and chest), else 15 % of its length within [0.05 S, 0.15 S]; bones
 // shorter than 0.02 S are left out.
 BodyMesh body_mesh(const motion::Skeleton& sk) {
   const int J = sk.joint_count();
