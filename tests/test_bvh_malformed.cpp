@@ -274,15 +274,7 @@ TEST_P(MalformedBvh, IsAParseErrorNamingFileLineAndExpectation) {
   EXPECT_FALSE(has_control_bytes(o.what)) << o.what;
 }
 
-std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-  std::string s = info.param.file;
-  s = s.substr(0, s.rfind('.'));
-  for (char& ch : s)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return s;
-}
-
-INSTANTIATE_TEST_SUITE_P(Corpus, MalformedBvh, ::testing::ValuesIn(kCases), case_name);
+INSTANTIATE_TEST_SUITE_P(Corpus, MalformedBvh, ::testing::ValuesIn(kCases), troupe::test::corpus_case_name<Case>);
 
 TEST(MalformedBvhCorpus, EveryFileHasAnExpectationAndViceVersa) {
   std::set<std::string> in_table, on_disk;

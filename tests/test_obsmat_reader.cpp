@@ -96,15 +96,8 @@ TEST_P(MalformedTrajectories, IsAParseErrorNamingFileLineAndExpectation) {
   }
 }
 
-std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-  std::string s = info.param.file;
-  s = s.substr(0, s.rfind('.'));
-  for (char& ch : s)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return s;
-}
-
-INSTANTIATE_TEST_SUITE_P(Corpus, MalformedTrajectories, ::testing::ValuesIn(kCases), case_name);
+INSTANTIATE_TEST_SUITE_P(Corpus, MalformedTrajectories, ::testing::ValuesIn(kCases),
+                         troupe::test::corpus_case_name<Case>);
 
 TEST(MalformedTrajectoriesCorpus, EveryMalformedFileHasAnExpectation) {
   std::set<std::string> in_table;

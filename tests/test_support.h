@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -23,6 +24,18 @@ inline std::string data_dir() {
 
 // The hand-made test inputs in tests/data.
 inline std::string corpus_dir() { return TROUPE_TEST_CORPUS_DIR; }
+
+// The name of a test over a corpus file (a parameter with a `file`
+// member): the file name without its extension, every other character
+// than a letter or digit an underscore ("bad-header.bvh" → "bad_header").
+template <class Param>
+std::string corpus_case_name(const ::testing::TestParamInfo<Param>& info) {
+  std::string s = info.param.file;
+  s = s.substr(0, s.rfind('.'));
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return s;
+}
 
 // The built troupe command.
 inline std::string troupe_binary() { return TROUPE_BINARY; }
