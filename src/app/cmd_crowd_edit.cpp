@@ -52,6 +52,17 @@ std::string describe(const crowd::OpReport& r) {
         "{:.2f} cm at most, eq. 4.1 residual {:.2f} cm",
         r.collisions_before, r.collisions_after, r.mean_deviation_m, 100 * r.partner_distance_change_m,
         100 * r.interaction_residual_m);
+  if (r.op == "copy") return fmt::format("{} characters on the clipboard", r.clipboard_characters);
+  if (r.op == "paste" || r.op == "duplicate_with_variation")
+    return fmt::format("{} characters added, eq. 4.1 residual {:.2f} cm; {} cages in the scene", r.characters_added,
+                       100 * r.interaction_residual_m, r.cages);
+  if (r.op == "transform") return fmt::format("eq. 4.1 residual {:.2f} cm", 100 * r.interaction_residual_m);
+  if (r.op == "stitch")
+    return fmt::format(
+        "{} pairs joined ({} characters fewer), starts {:.2f} cm from their targets, transitions at most {:.2f} m/s, "
+        "eq. 4.1 residual {:.2f} cm",
+        r.stitched_pairs, r.characters_removed, 100 * r.handle_residual, r.transition_max_speed_m_s,
+        100 * r.interaction_residual_m);
   return fmt::format("{} cage{} in the scene", r.cages, r.cages == 1 ? "" : "s");
 }
 
@@ -91,6 +102,11 @@ void run_edit(const EditCliOptions& o) {
                          {"collisions_after", r.collisions_after},
                          {"mean_deviation_m", r.mean_deviation_m},
                          {"partner_distance_change_m", r.partner_distance_change_m},
+                         {"clipboard_characters", r.clipboard_characters},
+                         {"characters_added", r.characters_added},
+                         {"characters_removed", r.characters_removed},
+                         {"stitched_pairs", r.stitched_pairs},
+                         {"transition_max_speed_m_s", r.transition_max_speed_m_s},
                          {"note", r.note}});
     } else {
       fmt::print("op {} {} (line {}): {:.1f} ms, {} points changed; {}{}\n", n, r.op, ops[n].line, r.ms, r.moved_points,
@@ -114,8 +130,8 @@ void run_edit(const EditCliOptions& o) {
 
 void register_crowd_edit(CLI::App& crowd) {
   auto o = std::make_shared<EditCliOptions>();
-  auto* cmd =
-      crowd.add_subcommand("edit", "Apply an edit script (cages, drags, cuts, time warps, collisions) to a scene.");
+  auto* cmd = crowd.add_subcommand(
+      "edit", "Apply an edit script (cages, drags, cuts, time warps, copy/paste/stitch, collisions) to a scene.");
   cmd->add_option("scene", o->scene, "Scene file (JSON)")->required();
   cmd->add_option("--ops", o->ops,
                   "Edit script: {\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [...]} (docs/crowd.md)")

@@ -3,6 +3,7 @@ add_library(troupe_crowd STATIC
   cage_binding.cpp
   cage_convert.cpp
   cage_ops.cpp
+  cage_transform.cpp
   data_check.cpp
   dense_qp.cpp
   temporal_editor.cpp
@@ -23,6 +24,7 @@ add_library(troupe_crowd STATIC
   mvc.cpp
   polygon.cpp
   generate.cpp
+  group_clip.cpp
   edit_ops.cpp
   edit_session.cpp
   import.cpp
@@ -35,6 +37,7 @@ add_library(troupe_crowd STATIC
   selection.cpp
   snapback.cpp
   spatial_editor.cpp
+  stitch.cpp
   trajectory_csv.cpp
   trajectory_format.cpp
   trajectory_text.cpp

@@ -195,6 +195,42 @@ class Reader {
     return c;
   }
 
+  // The keys of a GroupTransform (offset, rotation_deg, scale, pivot,
+  // time_offset, time_scale, time_pivot), all optional.
+  GroupTransform transform(const json& j, const std::string& w) const {
+    GroupTransform t;
+    if (j.contains("offset")) t.offset = point(j["offset"], dot(w, "offset"));
+    if (j.contains("rotation_deg")) {
+      t.rotation_deg = number(j["rotation_deg"], dot(w, "rotation_deg"));
+      if (std::abs(t.rotation_deg) > kMaxAngle) fail(dot(w, "rotation_deg"), "must be within ±" + text(kMaxAngle));
+    }
+    t.scale = scale(j, "scale", w);
+    if (j.contains("pivot")) t.pivot = point(j["pivot"], dot(w, "pivot"));
+    if (j.contains("time_offset")) t.time_offset = number(j["time_offset"], dot(w, "time_offset"));
+    t.time_scale = scale(j, "time_scale", w);
+    if (j.contains("time_pivot")) t.time_pivot = number(j["time_pivot"], dot(w, "time_pivot"));
+    for (const double v : {t.offset.x, t.offset.y, t.time_offset, t.pivot.value_or(Vec2{}).x,
+                           t.pivot.value_or(Vec2{}).y, t.time_pivot.value_or(0.0)})
+      if (std::abs(v) > kMaxSceneExtent) fail(w, "an offset or pivot is beyond ±" + text(kMaxSceneExtent));
+    return t;
+  }
+  double scale(const json& o, const char* key, const std::string& w) const {
+    const auto it = o.find(key);
+    if (it == o.end()) return 1;
+    const double v = number(*it, dot(w, key));
+    if (!(v >= 1 / kMaxScale && v <= kMaxScale))
+      fail(dot(w, key), "must be from " + text(1 / kMaxScale) + " to " + text(kMaxScale) + ", got " + text(v));
+    return v;
+  }
+  double nonnegative(const json& o, const char* key, const std::string& w, double hi, const char* unit) const {
+    const auto it = o.find(key);
+    if (it == o.end()) return 0;
+    const double v = number(*it, dot(w, key));
+    if (!(v >= 0) || v > hi)
+      fail(dot(w, key), std::string("must be from 0 to ") + text(hi) + " " + unit + ", got " + text(v));
+    return v;
+  }
+
   EditOp op(const json& j, const std::string& w) const {
     if (!j.is_object()) fail(w, "expected an op object {\"op\": …}");
     const json& name = req(j, "op", w);
@@ -314,6 +350,48 @@ class Reader {
       known(j, w, {"op", "radius"});
       return ResolveCollisionsOp{positive(j, "radius", w, 0.5, kMaxCollisionRadius, "m")};
     }
+    if (n == "copy") {
+      known(j, w, {"op", "cage"});
+      return CopyOp{cage(j, w)};
+    }
+    if (n == "paste" || n == "duplicate_with_variation") {
+      const bool vary = n == "duplicate_with_variation";
+      if (vary)
+        known(j, w,
+              {"op", "offset", "rotation_deg", "scale", "pivot", "time_offset", "time_scale", "time_pivot", "make_cage",
+               "first_id", "jitter", "time_jitter", "vary_clip", "seed"});
+      else
+        known(j, w,
+              {"op", "offset", "rotation_deg", "scale", "pivot", "time_offset", "time_scale", "time_pivot", "make_cage",
+               "first_id"});
+      const GroupTransform t = transform(j, w);
+      const bool make = flag(j, "make_cage", w, true);
+      const long first = j.contains("first_id") ? id(j["first_id"], dot(w, "first_id")) : 0;
+      if (!vary) return PasteOp{t, make, first};
+      GroupVariation v;
+      v.position = nonnegative(j, "jitter", w, kMaxMargin, "m");
+      v.time = nonnegative(j, "time_jitter", w, kMaxMargin, "s");
+      v.clip = flag(j, "vary_clip", w, false);
+      if (j.contains("seed")) {
+        const json& sd = j["seed"];
+        if (!sd.is_number_unsigned()) fail(dot(w, "seed"), "expected a whole number ≥ 0");
+        v.seed = sd.get<std::uint64_t>();
+      }
+      return DuplicateWithVariationOp{t, v, make, first};
+    }
+    if (n == "transform") {
+      known(j, w,
+            {"op", "cage", "offset", "rotation_deg", "scale", "pivot", "time_offset", "time_scale", "time_pivot"});
+      return TransformOp{cage(j, w), transform(j, w)};
+    }
+    if (n == "stitch") {
+      known(j, w, {"op", "cages", "gap"});
+      const json& c = req(j, "cages", w);
+      if (!c.is_array() || c.size() != 2) fail(dot(w, "cages"), "expected [from, to]");
+      StitchOp o{whole(c[0], dot(w, "cages") + "[0]"), whole(c[1], dot(w, "cages") + "[1]")};
+      o.gap = positive(j, "gap", w, o.gap, kMaxMargin, "s");
+      return o;
+    }
     if (n == "undo") {
       known(j, w, {"op"});
       return UndoOp{};
@@ -324,7 +402,8 @@ class Reader {
     }
     fail(dot(w, "op"), "unknown op \"" + n +
                            "\" (expected make_cage, delete_cage, drag, time_drag, pin, unpin, release, cut, merge, "
-                           "append, crop, convert, sort_tracks, resolve_collisions, undo, redo)");
+                           "append, crop, convert, sort_tracks, move_track, resolve_collisions, copy, paste, "
+                           "duplicate_with_variation, transform, stitch, undo, redo)");
   }
 
   std::string_view text_;
@@ -377,6 +456,26 @@ void put_handles(std::string& out, const std::vector<HandleSpec>& hs, bool time)
   }
   out += ']';
 }
+void put_transform(std::string& out, const GroupTransform& t) {
+  out += ", \"offset\": ";
+  put(out, t.offset);
+  out += ", \"rotation_deg\": ";
+  put(out, t.rotation_deg);
+  out += ", \"scale\": ";
+  put(out, t.scale);
+  if (t.pivot) {
+    out += ", \"pivot\": ";
+    put(out, *t.pivot);
+  }
+  out += ", \"time_offset\": ";
+  put(out, t.time_offset);
+  out += ", \"time_scale\": ";
+  put(out, t.time_scale);
+  if (t.time_pivot) {
+    out += ", \"time_pivot\": ";
+    put(out, *t.time_pivot);
+  }
+}
 const char* sort_name(TrackSort s) {
   switch (s) {
     case TrackSort::index:
@@ -400,18 +499,30 @@ const char* sort_name(TrackSort s) {
 }  // namespace
 
 std::string op_name(const EditOp& op) {
-  return std::visit(
-      Overload{[](const MakeCageOp&) { return "make_cage"; }, [](const DeleteCageOp&) { return "delete_cage"; },
-               [](const DragOp&) { return "drag"; }, [](const TimeDragOp&) { return "time_drag"; },
-               [](const PinOp&) { return "pin"; }, [](const UnpinOp&) { return "unpin"; },
-               [](const MoveOp&) { return "move"; }, [](const ReleaseOp&) { return "release"; },
-               [](const CutOp&) { return "cut"; }, [](const MergeOp&) { return "merge"; },
-               [](const AppendOp&) { return "append"; }, [](const CropOp&) { return "crop"; },
-               [](const ConvertOp&) { return "convert"; }, [](const SortTracksOp&) { return "sort_tracks"; },
-               [](const MoveTrackOp&) { return "move_track"; },
-               [](const ResolveCollisionsOp&) { return "resolve_collisions"; }, [](const UndoOp&) { return "undo"; },
-               [](const RedoOp&) { return "redo"; }},
-      op);
+  return std::visit(Overload{[](const MakeCageOp&) { return "make_cage"; },
+                             [](const DeleteCageOp&) { return "delete_cage"; },
+                             [](const DragOp&) { return "drag"; },
+                             [](const TimeDragOp&) { return "time_drag"; },
+                             [](const PinOp&) { return "pin"; },
+                             [](const UnpinOp&) { return "unpin"; },
+                             [](const MoveOp&) { return "move"; },
+                             [](const ReleaseOp&) { return "release"; },
+                             [](const CutOp&) { return "cut"; },
+                             [](const MergeOp&) { return "merge"; },
+                             [](const AppendOp&) { return "append"; },
+                             [](const CropOp&) { return "crop"; },
+                             [](const ConvertOp&) { return "convert"; },
+                             [](const SortTracksOp&) { return "sort_tracks"; },
+                             [](const MoveTrackOp&) { return "move_track"; },
+                             [](const ResolveCollisionsOp&) { return "resolve_collisions"; },
+                             [](const CopyOp&) { return "copy"; },
+                             [](const PasteOp&) { return "paste"; },
+                             [](const DuplicateWithVariationOp&) { return "duplicate_with_variation"; },
+                             [](const TransformOp&) { return "transform"; },
+                             [](const StitchOp&) { return "stitch"; },
+                             [](const UndoOp&) { return "undo"; },
+                             [](const RedoOp&) { return "redo"; }},
+                    op);
 }
 
 std::vector<ScriptOp> parse_ops(std::string_view text, const std::string& name) {
@@ -506,7 +617,33 @@ std::string ops_to_json(const std::vector<EditOp>& ops) {
               out += ", \"radius\": ";
               put(out, o.radius);
             },
-            [&](const UndoOp&) {}, [&](const RedoOp&) {}},
+            [&](const CopyOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
+            [&](const PasteOp& o) {
+              put_transform(out, o.transform);
+              out += std::string(", \"make_cage\": ") + (o.cage ? "true" : "false");
+              if (o.first_id != 0) out += ", \"first_id\": " + std::to_string(o.first_id);
+            },
+            [&](const DuplicateWithVariationOp& o) {
+              put_transform(out, o.transform);
+              out += std::string(", \"make_cage\": ") + (o.cage ? "true" : "false");
+              if (o.first_id != 0) out += ", \"first_id\": " + std::to_string(o.first_id);
+              out += ", \"jitter\": ";
+              put(out, o.variation.position);
+              out += ", \"time_jitter\": ";
+              put(out, o.variation.time);
+              out += std::string(", \"vary_clip\": ") + (o.variation.clip ? "true" : "false");
+              out += ", \"seed\": " + std::to_string(o.variation.seed);
+            },
+            [&](const TransformOp& o) {
+              out += ", \"cage\": " + std::to_string(o.cage);
+              put_transform(out, o.transform);
+            },
+            [&](const StitchOp& o) {
+              out += ", \"cages\": [" + std::to_string(o.from) + ", " + std::to_string(o.to) + "], \"gap\": ";
+              put(out, o.gap);
+            },
+            [&](const UndoOp&) {},
+            [&](const RedoOp&) {}},
         ops[n]);
     out += "}";
   }

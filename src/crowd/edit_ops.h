@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "crowd/group_clip.h"
 #include "crowd/scene.h"
 #include "crowd/track_order.h"
 
@@ -124,6 +125,38 @@ struct ResolveCollisionsOp {
   double radius = 0.5;  // metres
   friend bool operator==(const ResolveCollisionsOp&, const ResolveCollisionsOp&) = default;
 };
+// Clip operations (group_clip.h, cage_transform.h, stitch.h). The
+// clipboard belongs to the session: "copy" fills it and changes no scene
+// (undo does not undo a copy); "paste" and "duplicate_with_variation" add
+// its characters with new ids and, with "cage", a space cage around them
+// (the last cage), ready to drag or transform.
+struct CopyOp {
+  int cage = 0;
+  friend bool operator==(const CopyOp&, const CopyOp&) = default;
+};
+struct PasteOp {
+  GroupTransform transform;
+  bool cage = true;
+  long first_id = 0;  // ≤ 0: one past the scene's largest id
+  friend bool operator==(const PasteOp&, const PasteOp&) = default;
+};
+struct DuplicateWithVariationOp {
+  GroupTransform transform;
+  GroupVariation variation;
+  bool cage = true;
+  long first_id = 0;
+  friend bool operator==(const DuplicateWithVariationOp&, const DuplicateWithVariationOp&) = default;
+};
+struct TransformOp {  // a cage's contents moved in space and/or time as a whole
+  int cage = 0;
+  GroupTransform transform;
+  friend bool operator==(const TransformOp&, const TransformOp&) = default;
+};
+struct StitchOp {  // the paths ending in cage `from` walk on as those starting in cage `to`
+  int from = 0, to = 1;
+  double gap = 1.0;  // seconds
+  friend bool operator==(const StitchOp&, const StitchOp&) = default;
+};
 struct UndoOp {
   friend bool operator==(const UndoOp&, const UndoOp&) = default;
 };
@@ -131,9 +164,9 @@ struct RedoOp {
   friend bool operator==(const RedoOp&, const RedoOp&) = default;
 };
 
-using EditOp =
-    std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp, MergeOp,
-                 AppendOp, CropOp, ConvertOp, SortTracksOp, MoveTrackOp, ResolveCollisionsOp, UndoOp, RedoOp>;
+using EditOp = std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp,
+                            MergeOp, AppendOp, CropOp, ConvertOp, SortTracksOp, MoveTrackOp, ResolveCollisionsOp,
+                            CopyOp, PasteOp, DuplicateWithVariationOp, TransformOp, StitchOp, UndoOp, RedoOp>;
 
 // The op's name in the format ("make_cage", "drag", …).
 std::string op_name(const EditOp& op);
@@ -150,6 +183,8 @@ inline constexpr int kMaxCageVertices = 1'000;      // max_vertices
 inline constexpr double kMaxMargin = 100;           // margin, metres or seconds
 inline constexpr double kMaxCollisionRadius = 10;   // resolve_collisions: radius, metres
 inline constexpr int kMaxScriptFrame = 20'000'000;  // make_cage: |frames| (scene frames)
+inline constexpr double kMaxScale = 100;            // transform, paste: scale and time_scale in [1/100, 100]
+inline constexpr double kMaxAngle = 1e6;            // |rotation_deg|
 
 // Parses a script; throws base::ParseError naming the file, the line and
 // the op ("ops[3]: drag: \"steps\" must be a whole number ≥ 1, got 0").

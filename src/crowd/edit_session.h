@@ -47,7 +47,13 @@ struct OpReport {
   // collision resolution
   long long collisions_before = 0, collisions_after = 0;
   double mean_deviation_m = 0;
-  std::string note;  // e.g. "drag open: release to finish"
+  // clip operations
+  int clipboard_characters = 0;  // copy: characters on the clipboard (paste: pasted)
+  int characters_added = 0;      // paste, duplicate_with_variation
+  int characters_removed = 0;    // stitch: the starts joined to their ends
+  int stitched_pairs = 0;
+  double transition_max_speed_m_s = 0;  // stitch: fastest walk across a transition
+  std::string note;                     // e.g. "drag open: release to finish"
 };
 
 class EditSession {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "base/error.h"
+#include "base/rng.h"
 
 namespace troupe::crowd {
 
@@ -16,26 +17,7 @@ namespace {
 
 using base::kPi;
 
-// ---------------------------------------------------------------- random numbers
-
-// Uniform and normal numbers from std::mt19937_64 by our own mapping, so a
-// seed gives the same scene with every standard library.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : engine_(seed) {}
-  // [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  // Standard normal (Box–Muller, one of the pair).
-  double normal() {
-    const double u1 = 1.0 - uniform();  // (0, 1]
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
+using base::Rng;
 
 // ---------------------------------------------------------------- groups
 
