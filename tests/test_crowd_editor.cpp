@@ -624,3 +624,39 @@ TEST(CrowdEditorTracks, DraggingATrackMovesItToTheRowUnderTheMouse) {
   EXPECT_TRUE(ed.scene().track_order.empty());
   EXPECT_EQ(ed.track_rows(), (std::vector<int>{0, 1, 2}));
 }
+
+// ---- clip tools ----
+
+// Ctrl+C then Ctrl+V pastes the selected cage's walkers with their centre
+// at the mouse, selects the new cage, and every step is an op of the
+// history that undo takes back; "[" rotates the selection's contents.
+TEST(CrowdEditorClipTools, CopyPasteAtTheMouseRotateAndUndo) {
+  CrowdEditor ed = south_cage_editor();
+  ed.set_tool(Tool::select);
+  click(ed, {1.525, 0.3});
+  ASSERT_EQ(ed.selected_cage(), 0);
+  EXPECT_TRUE(ed.key("ctrl+v"));  // bound, but nothing is on the clipboard yet
+  EXPECT_TRUE(ed.message_is_error());
+  EXPECT_NE(ed.message().find("copy a cage first"), std::string::npos) << ed.message();
+  ASSERT_TRUE(ed.copy_selected_cage()) << ed.message();
+  EXPECT_EQ(ed.session().clipboard().characters.size(), 2u);
+  const Vec2 mouse{1.5, 2.2};
+  ed.mouse_move(ed.view().to_screen(mouse));
+  ASSERT_TRUE(ed.key("ctrl+v"));
+  ASSERT_EQ(ed.scene().characters.size(), 5u) << ed.message();
+  EXPECT_EQ(ed.selected_cage(), 1);
+  Vec2 centre;
+  int n = 0;
+  for (int c = 3; c < 5; ++c)
+    for (const Vec2& p : ed.scene().characters[static_cast<std::size_t>(c)].path) centre = centre + p, ++n;
+  expect_near((1.0 / n) * centre, mouse, 1e-9, "pasted centroid");
+  EXPECT_EQ(crowd::op_name(ed.session().history().back()), "paste");
+
+  const Vec2 before = ed.scene().characters[3].path.back();
+  ASSERT_TRUE(ed.rotate_selected_cage(15)) << ed.message();
+  EXPECT_EQ(crowd::op_name(ed.session().history().back()), "transform");
+  EXPECT_GT(base::norm(ed.scene().characters[3].path.back() - before), 0.3);  // 15° about the centre, 1.5 m out
+  ed.undo();
+  ed.undo();
+  EXPECT_EQ(ed.scene().characters.size(), 3u);
+}

@@ -361,6 +361,7 @@ const std::vector<EditOp>& EditSession::history() const { return impl_->history;
 bool EditSession::can_undo() const { return impl_->cursor > 0 || impl_->open != nullptr; }
 bool EditSession::can_redo() const { return impl_->cursor + 1 < impl_->states.size(); }
 bool EditSession::drag_open() const { return impl_->open != nullptr; }
+const GroupClip& EditSession::clipboard() const { return impl_->clipboard; }
 std::vector<std::pair<int, HandleSpec>> EditSession::pins() const {
   std::vector<std::pair<int, HandleSpec>> out;
   for (const Pin& p : impl_->cur().pins) out.emplace_back(p.cage, p.at);

@@ -75,6 +75,8 @@ class EditSession {
   bool can_undo() const;
   bool can_redo() const;
   bool drag_open() const;
+  // What "copy" put on the clipboard (empty before any copy).
+  const GroupClip& clipboard() const;
   // The pins of the current state: (cage index, where), in the order made.
   std::vector<std::pair<int, HandleSpec>> pins() const;
 

@@ -46,6 +46,11 @@ const std::vector<Shortcut>& shortcuts() {
       {"M", "merge the selected cage with the second one"},
       {"T", "convert the selected cage between space and time"},
       {"Delete", "delete the selected cage"},
+      {"Ctrl+C / Ctrl+V", "copy the selected cage's characters / paste them at the mouse (new ids, a new cage)"},
+      {"Ctrl+D", "paste a varied duplicate at the mouse (jitter in place, timing and clip)"},
+      {"[ / ]", "rotate the selected cage's contents by 15 degrees (counter-clockwise / clockwise)"},
+      {", / .", "shift the selected cage's contents 1 s earlier / later"},
+      {"J", "stitch: the paths ending in the selected cage walk on as those starting in the second"},
       {"R", "resolve collisions (radius in the side panel)"},
       {"K", "show the collisions (per-frame contacts closer than the radius)"},
       {"Space", "play / pause"},
@@ -314,6 +319,51 @@ bool CrowdEditor::convert_selected_cage() {
   return apply(op);
 }
 
+bool CrowdEditor::copy_selected_cage() {
+  if (selected_ < 0) return fail("copy: select a cage first");
+  return apply(crowd::CopyOp{selected_});
+}
+
+bool CrowdEditor::paste_at_mouse(bool vary) {
+  const crowd::GroupClip& clip = session_.clipboard();
+  if (clip.characters.empty()) return fail("paste: copy a cage first (Ctrl+C)");
+  crowd::GroupTransform t;
+  t.offset = view_.to_world(last_px_) - clip.centroid();
+  bool ok = false;
+  if (vary) {
+    crowd::DuplicateWithVariationOp op;
+    op.transform = t;
+    op.variation = {0.3, 0.5, true, revision_};
+    ok = apply(op);
+  } else {
+    ok = apply(crowd::PasteOp{t});
+  }
+  if (ok) selected_ = static_cast<int>(scene().cages.size()) - 1, second_ = -1;
+  return ok;
+}
+
+bool CrowdEditor::rotate_selected_cage(double degrees) {
+  if (selected_ < 0) return fail("rotate: select a cage first");
+  crowd::TransformOp op;
+  op.cage = selected_;
+  op.transform.rotation_deg = degrees;
+  return apply(op);
+}
+
+bool CrowdEditor::shift_selected_cage_in_time(double seconds) {
+  if (selected_ < 0) return fail("time shift: select a cage first");
+  crowd::TransformOp op;
+  op.cage = selected_;
+  op.transform.time_offset = seconds;
+  return apply(op);
+}
+
+bool CrowdEditor::stitch_selected_cages() {
+  if (selected_ < 0 || second_ < 0)
+    return fail("stitch: select the cage where paths end, then Ctrl+click the one where they start");
+  return apply(crowd::StitchOp{selected_, second_, 1.0});
+}
+
 bool CrowdEditor::unpin_selected_cage() {
   if (selected_ < 0) return fail("unpin: select a cage first");
   return apply(crowd::UnpinOp{selected_});
@@ -386,6 +436,14 @@ bool CrowdEditor::key(const std::string& chord) {
   if (chord == "m") return merge_selected_cages(), true;
   if (chord == "t") return convert_selected_cage(), true;
   if (chord == "delete") return delete_selected_cage(), true;
+  if (chord == "ctrl+c") return copy_selected_cage(), true;
+  if (chord == "ctrl+v") return paste_at_mouse(false), true;
+  if (chord == "ctrl+d") return paste_at_mouse(true), true;
+  if (chord == "[") return rotate_selected_cage(15), true;
+  if (chord == "]") return rotate_selected_cage(-15), true;
+  if (chord == ",") return shift_selected_cage_in_time(-1), true;
+  if (chord == ".") return shift_selected_cage_in_time(1), true;
+  if (chord == "j") return stitch_selected_cages(), true;
   if (chord == "r") return resolve_collisions(), true;
   if (chord == "k") return check_collisions(), true;
   if (chord == "space") return playing = !playing, true;

@@ -80,6 +80,16 @@ class CrowdEditor {
   bool merge_selected_cages();
   bool convert_selected_cage();  // space → time (or back)
   bool unpin_selected_cage();
+  // Clip operations (crowd/group_clip.h): copy the selected cage's
+  // characters; paste them (or a varied duplicate) with their centroid at
+  // the mouse, which selects the new cage; rotate the selected cage's
+  // contents about their centre or shift them in time; stitch the selected
+  // cage's path ends to the second cage's path starts.
+  bool copy_selected_cage();
+  bool paste_at_mouse(bool vary = false);
+  bool rotate_selected_cage(double degrees);
+  bool shift_selected_cage_in_time(double seconds);
+  bool stitch_selected_cages();
   void fit_view();  // the whole scene in the top view, all tracks in the time panel
   bool sort_tracks(crowd::TrackSort by);
   // The time-track panel (x: reference time, s; y: the track's row): shown

@@ -189,6 +189,10 @@ class Reader {
                                     "convert",
                                     "delete",
                                     "unpin",
+                                    "copy",
+                                    "paste",
+                                    "duplicate",
+                                    "stitch",
                                     "undo",
                                     "redo",
                                     "play",
@@ -286,6 +290,14 @@ void run_command(CrowdEditor& ed, const std::string& c) {
     ed.delete_selected_cage();
   else if (c == "unpin")
     ed.unpin_selected_cage();
+  else if (c == "copy")
+    ed.copy_selected_cage();
+  else if (c == "paste")
+    ed.paste_at_mouse(false);
+  else if (c == "duplicate")
+    ed.paste_at_mouse(true);
+  else if (c == "stitch")
+    ed.stitch_selected_cages();
   else if (c == "undo")
     ed.undo();
   else if (c == "redo")
