@@ -27,9 +27,10 @@ using crowd::Vec2;
 
 namespace {
 
-constexpr GeneratedKind kAllKinds[] = {GeneratedKind::table_4_2_a, GeneratedKind::table_4_2_b,
-                                       GeneratedKind::table_4_2_c, GeneratedKind::table_4_2_d,
-                                       GeneratedKind::crossing,    GeneratedKind::dense_group};
+constexpr GeneratedKind kAllKinds[] = {
+    GeneratedKind::table_4_2_a, GeneratedKind::table_4_2_b, GeneratedKind::table_4_2_c,   GeneratedKind::table_4_2_d,
+    GeneratedKind::crossing,    GeneratedKind::dense_group, GeneratedKind::walk_straight, GeneratedKind::walk_turn,
+    GeneratedKind::chatting,    GeneratedKind::loiterers};
 
 const Scene& generated(GeneratedKind kind) {
   static std::map<GeneratedKind, Scene> cache;
@@ -162,8 +163,11 @@ TEST(CrowdGenerate, WalkingSpeedAndSmoothPaths) {
         }
       }
     }
-    EXPECT_GE(lo, 1.0);
-    EXPECT_LE(hi, 1.6);
+    // Walking pace, but in the slower group clips.
+    const double slowest = k == GeneratedKind::chatting ? 0.55 : k == GeneratedKind::loiterers ? 0.2 : 1.0;
+    const double fastest = k == GeneratedKind::chatting ? 1.05 : k == GeneratedKind::loiterers ? 0.7 : 1.6;
+    EXPECT_GE(lo, slowest);
+    EXPECT_LE(hi, fastest);
     // Smooth: turning at most 0.5 degree a frame (15 degrees a second) and accelerating below 0.5 m/s².
     EXPECT_LT(worst_turn, 0.5 * 3.14159265358979 / 180) << worst_turn;
     EXPECT_LT(worst_accel, 0.5) << worst_accel;
@@ -171,8 +175,9 @@ TEST(CrowdGenerate, WalkingSpeedAndSmoothPaths) {
 }
 
 TEST(CrowdGenerate, GroupsNeverCollideWithinThemselves) {
-  for (GeneratedKind k : {GeneratedKind::table_4_2_a, GeneratedKind::table_4_2_c, GeneratedKind::table_4_2_d,
-                          GeneratedKind::dense_group}) {
+  for (GeneratedKind k :
+       {GeneratedKind::table_4_2_a, GeneratedKind::table_4_2_c, GeneratedKind::table_4_2_d, GeneratedKind::dense_group,
+        GeneratedKind::walk_straight, GeneratedKind::walk_turn, GeneratedKind::chatting, GeneratedKind::loiterers}) {
     const Scene& s = generated(k);
     SCOPED_TRACE(std::string(crowd::generated_kind_name(k)));
     const auto group = interaction_groups(s);
@@ -272,7 +277,7 @@ TEST(CrowdGenerate, CrossingFromFourDirectionsCollides) {
 // ---------------------------------------------------------------- names and errors
 
 TEST(CrowdGenerate, KindNames) {
-  ASSERT_EQ(crowd::generated_kinds().size(), 6u);
+  ASSERT_EQ(crowd::generated_kinds().size(), 10u);
   for (const auto& k : crowd::generated_kinds()) {
     EXPECT_EQ(crowd::parse_generated_kind(k.name), k.kind);
     EXPECT_EQ(crowd::generated_kind_name(k.kind), k.name);
@@ -282,7 +287,9 @@ TEST(CrowdGenerate, KindNames) {
   EXPECT_EQ(crowd::parse_generated_kind("dense-group"), GeneratedKind::dense_group);
   EXPECT_FALSE(crowd::parse_generated_kind("Crossing"));
   EXPECT_FALSE(crowd::parse_generated_kind(""));
-  EXPECT_EQ(crowd::generated_kind_names(), "table-4.2a, table-4.2b, table-4.2c, table-4.2d, crossing, dense-group");
+  EXPECT_EQ(crowd::generated_kind_names(),
+            "table-4.2a, table-4.2b, table-4.2c, table-4.2d, crossing, dense-group, walk-straight, walk-turn, "
+            "chatting, loiterers");
 }
 
 TEST(CrowdGenerate, BadFpsIsRefused) {
@@ -331,7 +338,7 @@ TEST(CrowdGenerateCli, RejectsAnUnknownKind) {
   const auto r = troupe::test::run_troupe("crowd generate table-4.2e --out '" + out + "'");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("unknown scene kind 'table-4.2e' (expected one of: table-4.2a, table-4.2b, table-4.2c, "
-                          "table-4.2d, crossing, dense-group)"),
+                          "table-4.2d, crossing, dense-group, walk-straight, walk-turn, chatting, loiterers)"),
             std::string::npos)
       << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));

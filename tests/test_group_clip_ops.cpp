@@ -80,7 +80,7 @@ std::string error_of(EditSession& session, const EditOp& op) {
 TEST(ClipOps, PasteMovesACopyRigidlyInSpaceAndTimeWithItsInteractions) {
   EditSession session(two_pairs());
   session.apply(cage_of({10, 11}));
-  const OpReport copied = session.apply(CopyOp{0});
+  const OpReport copied = session.apply(CopyOp{0, {}});
   EXPECT_EQ(copied.clipboard_characters, 2);
   EXPECT_EQ(session.scene().characters.size(), 4u);  // copy changes nothing …
   EXPECT_TRUE(session.can_undo());                   // … and is not a step of its own
@@ -124,7 +124,7 @@ TEST(ClipOps, ACageAcrossPathsCopiesThePartsInside) {
   m.lasso = {{1.0, -2}, {2.0, -2}, {2.0, 3}, {1.0, 3}};  // x ∈ [1, 2]: points 25 … 50 of the first pair
   m.margin = 0.01;
   session.apply(m);
-  session.apply(CopyOp{0});
+  session.apply(CopyOp{0, {}});
   session.apply(PasteOp{});
   const Scene& s = session.scene();
   ASSERT_EQ(s.characters.size(), 6u);
@@ -146,7 +146,7 @@ TEST(ClipOps, DuplicateWithVariationJittersInteractingCharactersTogether) {
   const auto run = [](std::uint64_t seed) {
     EditSession session(two_pairs());
     session.apply(cage_of({10, 11, 20, 21}));
-    session.apply(CopyOp{0});
+    session.apply(CopyOp{0, {}});
     DuplicateWithVariationOp d;
     d.transform.offset = {0, 20};
     d.variation = {0.5, 0.3, true, seed};
@@ -295,7 +295,7 @@ TEST(ClipOps, ScriptsRoundTripAndBadClipOpsSayWhy) {
 
   EditSession session(two_pairs());
   EXPECT_NE(error_of(session, PasteOp{}).find("clipboard is empty"), std::string::npos);
-  EXPECT_NE(error_of(session, CopyOp{0}).find("no cage 0"), std::string::npos);
+  EXPECT_NE(error_of(session, CopyOp{0, {}}).find("no cage 0"), std::string::npos);
   session.apply(cage_of({10, 11}));
   EXPECT_NE(error_of(session, StitchOp{0, 0, 1}).find("must differ"), std::string::npos);
   session.apply(cage_of({20, 21}));

@@ -5,19 +5,25 @@
 #include <fmt/core.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
+#include "base/stats.h"
 #include "crowd/bench.h"
+#include "crowd/scene_json.h"
 
 namespace troupe::app {
 namespace {
 
 struct BenchCliOptions {
   bool json = false, collisions = false;
+  std::string scene, out;  // --scene SCRIPT, --out SCENE
   int repeats = 20;
   int threads = 0;
 };
@@ -117,6 +123,46 @@ void run_collisions(const BenchCliOptions& o) {
   fmt::print("thesis: 4 s (Kwon et al.: 240 s)\n");
 }
 
+// --scene: every op of a scene script timed, and what it built.
+void run_scene(const BenchCliOptions& o) {
+  const std::vector<crowd::ScriptOp> ops = crowd::load_ops(o.scene);
+  const auto progress = [&](std::size_t done, std::size_t all) {
+    if (!o.json && (done == all || done % 50 == 0)) fmt::print(stderr, "\rbench: {} / {} ops", done, all);
+    if (!o.json && done == all) fmt::print(stderr, "\n");
+  };
+  const crowd::SceneScriptBench b = crowd::bench_scene_script(ops, 30, o.threads, progress);
+  if (!o.out.empty()) crowd::save_scene(b.scene, o.out);
+  // Per op name: count, total, median and max.
+  std::map<std::string, std::vector<double>> by_name;
+  for (const crowd::SceneOpTime& t : b.ops) by_name[t.name].push_back(t.ms);
+  if (o.json) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const crowd::SceneOpTime& t : b.ops)
+      list.push_back(
+          {{"name", t.name}, {"line", t.line}, {"ms", t.ms}, {"characters", t.characters}, {"frames", t.frames}});
+    fmt::print("{}\n", nlohmann::json{{"script", o.scene},
+                                      {"characters", b.characters},
+                                      {"frames", b.frames},
+                                      {"cages", b.cages},
+                                      {"obstacles", b.obstacles},
+                                      {"total_ms", b.total_ms},
+                                      {"ops", list}}
+                           .dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+    return;
+  }
+  fmt::print(
+      "{}: {} ops built {} characters, {} frames (all characters' path points at 30 fps), {} cages, "
+      "{} obstacles in {:.2f} s\n",
+      o.scene, b.ops.size(), b.characters, b.frames, b.cages, b.obstacles, b.total_ms / 1000);
+  fmt::print("{:<26} {:>6} {:>11} {:>11} {:>11}\n", "op", "count", "total ms", "median ms", "max ms");
+  for (auto& [name, ms] : by_name) {
+    double total = 0;
+    for (double x : ms) total += x;
+    fmt::print("{:<26} {:>6} {:>11.1f} {:>11.2f} {:>11.2f}\n", name, ms.size(), total, base::median(ms),
+               *std::max_element(ms.begin(), ms.end()));
+  }
+}
+
 }  // namespace
 
 void register_crowd_bench(CLI::App& crowd) {
@@ -124,12 +170,24 @@ void register_crowd_bench(CLI::App& crowd) {
   auto* cmd =
       crowd.add_subcommand("bench", "Time the cage editor against the thesis's table 4.2, or collision avoidance.");
   cmd->add_flag("--collisions", o->collisions, "Run the fig. 4.8 scene (100 characters crossing) instead");
+  cmd->add_option("--scene", o->scene,
+                  "Build a scene from a script (examples/crowd/small-town.json) op by op and time every op");
+  cmd->add_option("--out", o->out, "With --scene: also save the scene it built");
   add_number(*cmd, "--repeats", o->repeats, "Measurements averaged per figure",
              between(1, 1000, "a number of repeats"));
   cmd->add_option("--threads", o->threads, "Threads for the path update (0 = all cores)")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print JSON: {\"rows\": [...]} (or the collision figures)");
-  cmd->footer("Examples:\n  troupe crowd bench\n  troupe crowd bench --collisions --json");
-  cmd->callback([o] { o->collisions ? run_collisions(*o) : run_table(*o); });
+  cmd->footer(
+      "Examples:\n  troupe crowd bench\n  troupe crowd bench --collisions --json\n"
+      "  troupe crowd bench --scene examples/crowd/small-town.json --json");
+  cmd->callback([o] {
+    if (!o->scene.empty())
+      run_scene(*o);
+    else if (o->collisions)
+      run_collisions(*o);
+    else
+      run_table(*o);
+  });
 }
 
 }  // namespace troupe::app

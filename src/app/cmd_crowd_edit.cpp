@@ -17,6 +17,7 @@ namespace {
 
 struct EditCliOptions {
   std::string scene, ops, out, history;
+  double fps = 30;  // of the empty scene a script without a scene file starts from
   bool json = false;
   crowd::SessionOptions session;
 };
@@ -53,7 +54,7 @@ std::string describe(const crowd::OpReport& r) {
         r.collisions_before, r.collisions_after, r.mean_deviation_m, 100 * r.partner_distance_change_m,
         100 * r.interaction_residual_m);
   if (r.op == "copy") return fmt::format("{} characters on the clipboard", r.clipboard_characters);
-  if (r.op == "paste" || r.op == "duplicate_with_variation")
+  if (r.op == "paste" || r.op == "duplicate_with_variation" || r.op == "generate")
     return fmt::format("{} characters added, eq. 4.1 residual {:.2f} cm; {} cages in the scene", r.characters_added,
                        100 * r.interaction_residual_m, r.cages);
   if (r.op == "transform") return fmt::format("eq. 4.1 residual {:.2f} cm", 100 * r.interaction_residual_m);
@@ -67,7 +68,11 @@ std::string describe(const crowd::OpReport& r) {
 }
 
 void run_edit(const EditCliOptions& o) {
-  crowd::Scene scene = crowd::load_scene(o.scene);
+  crowd::Scene scene;
+  if (o.scene.empty())
+    scene.fps = o.fps;  // the script builds the scene (generate, add_obstacle, …)
+  else
+    scene = crowd::load_scene(o.scene);
   const std::vector<crowd::ScriptOp> ops = crowd::load_ops(o.ops);  // all ops parse before any runs
   crowd::EditSession session(std::move(scene), o.session);
   nlohmann::json reports = nlohmann::json::array();
@@ -132,7 +137,12 @@ void register_crowd_edit(CLI::App& crowd) {
   auto o = std::make_shared<EditCliOptions>();
   auto* cmd = crowd.add_subcommand(
       "edit", "Apply an edit script (cages, drags, cuts, time warps, copy/paste/stitch, collisions) to a scene.");
-  cmd->add_option("scene", o->scene, "Scene file (JSON)")->required();
+  cmd->add_option("scene", o->scene,
+                  "Scene file (JSON); without it the script starts from an empty scene (and builds one with "
+                  "\"generate\", \"add_obstacle\", …)");
+  cmd->add_option("--fps", o->fps, "Frame rate of the empty scene a script without a scene file starts from")
+      ->check(CLI::Range(1.0, crowd::kMaxSceneFps))
+      ->capture_default_str();
   cmd->add_option("--ops", o->ops,
                   "Edit script: {\"format\": \"troupe-ops\", \"version\": 1, \"ops\": [...]} (docs/crowd.md)")
       ->required();
@@ -147,7 +157,8 @@ void register_crowd_edit(CLI::App& crowd) {
   cmd->footer(
       "Each op's report: what it changed, the interaction residuals and snapback of drags, the time of its\n"
       "solve and path update per mouse move. If an op fails, nothing is written.\n"
-      "Example:\n  troupe crowd edit students03.json --ops edit.json --out edited.json");
+      "Examples:\n  troupe crowd edit students03.json --ops edit.json --out edited.json\n"
+      "  troupe crowd edit --ops examples/crowd/small-town.json --out small-town.json");
   cmd->callback([o] { run_edit(*o); });
 }
 

@@ -7,6 +7,7 @@
 #include "base/error.h"
 #include "crowd/cage.h"
 #include "crowd/cage_binding.h"
+#include "crowd/edit_session.h"
 #include "crowd/laplacian_editor.h"
 #include "crowd/polygon.h"
 #include "crowd/selection.h"
@@ -145,6 +146,37 @@ CollisionBench bench_collisions() {
   b.stats = resolve_collisions(scene, co);
   b.characters = static_cast<int>(scene.characters.size());
   b.radius_m = co.radius;
+  return b;
+}
+
+SceneScriptBench bench_scene_script(const std::vector<ScriptOp>& ops, double fps, int threads,
+                                    const std::function<void(std::size_t, std::size_t)>& progress) {
+  Scene empty;
+  empty.fps = fps;
+  SessionOptions so;
+  so.threads = threads;
+  EditSession session(std::move(empty), so);
+  SceneScriptBench b;
+  const auto all = Clock::now();
+  for (std::size_t n = 0; n < ops.size(); ++n) {
+    const auto t0 = Clock::now();
+    try {
+      session.apply(ops[n].op);
+    } catch (const base::Error& e) {
+      throw base::Error("op " + std::to_string(n) + " (" + op_name(ops[n].op) + ", line " +
+                        std::to_string(ops[n].line) + "): " + e.what());
+    }
+    const Scene& s = session.scene();
+    b.ops.push_back(
+        {op_name(ops[n].op), ops[n].line, ms_since(t0), static_cast<int>(s.characters.size()), s.path_points()});
+    if (progress) progress(n + 1, ops.size());
+  }
+  b.total_ms = ms_since(all);
+  b.scene = session.scene();
+  b.characters = static_cast<int>(b.scene.characters.size());
+  b.frames = b.scene.path_points();
+  b.cages = static_cast<int>(b.scene.cages.size());
+  b.obstacles = static_cast<int>(b.scene.obstacles.size());
   return b;
 }
 

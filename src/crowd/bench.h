@@ -7,7 +7,12 @@
 
 #include <array>
 
+#include <functional>
+#include <string>
+#include <vector>
+
 #include "crowd/collision_avoidance.h"
+#include "crowd/edit_ops.h"
 #include "crowd/generate.h"
 
 namespace troupe::crowd {
@@ -64,5 +69,28 @@ struct CollisionBench {
   CollisionStats stats;
 };
 CollisionBench bench_collisions();
+
+// A scene script (edit_ops.h; the thesis's Small Town, examples/crowd/)
+// run op by op from an empty scene at `fps` through an edit session, each
+// op timed.
+struct SceneOpTime {
+  std::string name;    // op_name
+  long line = 0;       // in the script
+  double ms = 0;       // wall-clock time of EditSession::apply
+  int characters = 0;  // in the scene after it
+  long long frames = 0;
+};
+struct SceneScriptBench {
+  int characters = 0;
+  long long frames = 0;  // total animation frames of all characters (Σ path points)
+  int cages = 0, obstacles = 0;
+  double total_ms = 0;
+  std::vector<SceneOpTime> ops;
+  Scene scene;  // the scene the script built
+};
+// `progress` (optional) is called after every op with (ops done, ops in all).
+// Throws base::Error naming the op and its line when an op fails.
+SceneScriptBench bench_scene_script(const std::vector<ScriptOp>& ops, double fps, int threads = 0,
+                                    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace troupe::crowd

@@ -351,8 +351,15 @@ class Reader {
       return ResolveCollisionsOp{positive(j, "radius", w, 0.5, kMaxCollisionRadius, "m")};
     }
     if (n == "copy") {
-      known(j, w, {"op", "cage"});
-      return CopyOp{cage(j, w)};
+      known(j, w, {"op", "cage", "characters"});
+      CopyOp o;
+      if (j.contains("characters") == j.contains("cage")) fail(w, "expected exactly one of \"cage\" or \"characters\"");
+      if (j.contains("cage")) return CopyOp{cage(j, w), {}};
+      const json& c = j["characters"];
+      if (!c.is_array() || c.empty()) fail(dot(w, "characters"), "expected a non-empty array of character ids");
+      for (std::size_t k = 0; k < c.size(); ++k)
+        o.characters.push_back(id(c[k], dot(w, "characters") + "[" + std::to_string(k) + "]"));
+      return o;
     }
     if (n == "paste" || n == "duplicate_with_variation") {
       const bool vary = n == "duplicate_with_variation";
@@ -392,6 +399,30 @@ class Reader {
       o.gap = positive(j, "gap", w, o.gap, kMaxMargin, "s");
       return o;
     }
+    if (n == "generate") {
+      known(j, w,
+            {"op", "kind", "seed", "offset", "rotation_deg", "scale", "pivot", "time_offset", "time_scale",
+             "time_pivot", "make_cage", "first_id"});
+      GenerateOp o;
+      const json& k = req(j, "kind", w);
+      const auto kind = k.is_string() ? parse_generated_kind(k.get<std::string>()) : std::nullopt;
+      if (!kind) fail(dot(w, "kind"), "expected one of " + generated_kind_names());
+      o.kind = *kind;
+      if (j.contains("seed")) {
+        if (!j["seed"].is_number_unsigned()) fail(dot(w, "seed"), "expected a whole number ≥ 0");
+        o.seed = j["seed"].get<std::uint64_t>();
+      }
+      o.transform = transform(j, w);
+      o.cage = flag(j, "make_cage", w, true);
+      if (j.contains("first_id")) o.first_id = id(j["first_id"], dot(w, "first_id"));
+      return o;
+    }
+    if (n == "add_obstacle") {
+      known(j, w, {"op", "polygon"});
+      AddObstacleOp o{points(req(j, "polygon", w), dot(w, "polygon"))};
+      if (o.polygon.size() < 3) fail(dot(w, "polygon"), "expected at least 3 [x, y] vertices");
+      return o;
+    }
     if (n == "undo") {
       known(j, w, {"op"});
       return UndoOp{};
@@ -403,7 +434,7 @@ class Reader {
     fail(dot(w, "op"), "unknown op \"" + n +
                            "\" (expected make_cage, delete_cage, drag, time_drag, pin, unpin, release, cut, merge, "
                            "append, crop, convert, sort_tracks, move_track, resolve_collisions, copy, paste, "
-                           "duplicate_with_variation, transform, stitch, undo, redo)");
+                           "duplicate_with_variation, transform, stitch, generate, add_obstacle, undo, redo)");
   }
 
   std::string_view text_;
@@ -520,6 +551,8 @@ std::string op_name(const EditOp& op) {
                              [](const DuplicateWithVariationOp&) { return "duplicate_with_variation"; },
                              [](const TransformOp&) { return "transform"; },
                              [](const StitchOp&) { return "stitch"; },
+                             [](const GenerateOp&) { return "generate"; },
+                             [](const AddObstacleOp&) { return "add_obstacle"; },
                              [](const UndoOp&) { return "undo"; },
                              [](const RedoOp&) { return "redo"; }},
                     op);
@@ -617,7 +650,16 @@ std::string ops_to_json(const std::vector<EditOp>& ops) {
               out += ", \"radius\": ";
               put(out, o.radius);
             },
-            [&](const CopyOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
+            [&](const CopyOp& o) {
+              if (o.characters.empty()) {
+                out += ", \"cage\": " + std::to_string(o.cage);
+                return;
+              }
+              out += ", \"characters\": [";
+              for (std::size_t k = 0; k < o.characters.size(); ++k)
+                out += (k ? ", " : "") + std::to_string(o.characters[k]);
+              out += "]";
+            },
             [&](const PasteOp& o) {
               put_transform(out, o.transform);
               out += std::string(", \"make_cage\": ") + (o.cage ? "true" : "false");
@@ -641,6 +683,17 @@ std::string ops_to_json(const std::vector<EditOp>& ops) {
             [&](const StitchOp& o) {
               out += ", \"cages\": [" + std::to_string(o.from) + ", " + std::to_string(o.to) + "], \"gap\": ";
               put(out, o.gap);
+            },
+            [&](const GenerateOp& o) {
+              out += ", \"kind\": \"" + std::string(generated_kind_name(o.kind)) +
+                     "\", \"seed\": " + std::to_string(o.seed);
+              put_transform(out, o.transform);
+              out += std::string(", \"make_cage\": ") + (o.cage ? "true" : "false");
+              if (o.first_id != 0) out += ", \"first_id\": " + std::to_string(o.first_id);
+            },
+            [&](const AddObstacleOp& o) {
+              out += ", \"polygon\": ";
+              put(out, o.polygon);
             },
             [&](const UndoOp&) {},
             [&](const RedoOp&) {}},

@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "crowd/generate.h"
 #include "crowd/group_clip.h"
 #include "crowd/scene.h"
 #include "crowd/track_order.h"
@@ -132,6 +133,7 @@ struct ResolveCollisionsOp {
 // (the last cage), ready to drag or transform.
 struct CopyOp {
   int cage = 0;
+  std::vector<long> characters;  // non-empty: these characters whole (by id) instead of a cage's contents
   friend bool operator==(const CopyOp&, const CopyOp&) = default;
 };
 struct PasteOp {
@@ -157,6 +159,20 @@ struct StitchOp {  // the paths ending in cage `from` walk on as those starting 
   double gap = 1.0;  // seconds
   friend bool operator==(const StitchOp&, const StitchOp&) = default;
 };
+// Building a scene from nothing (the thesis's Small Town): a generated
+// group clip (generate.h) added like a paste, and an obstacle.
+struct GenerateOp {
+  GeneratedKind kind = GeneratedKind::walk_straight;
+  std::uint64_t seed = 1;
+  GroupTransform transform;
+  bool cage = true;
+  long first_id = 0;
+  friend bool operator==(const GenerateOp&, const GenerateOp&) = default;
+};
+struct AddObstacleOp {
+  std::vector<Vec2> polygon;  // ≥ 3 vertices, metres
+  friend bool operator==(const AddObstacleOp&, const AddObstacleOp&) = default;
+};
 struct UndoOp {
   friend bool operator==(const UndoOp&, const UndoOp&) = default;
 };
@@ -164,9 +180,10 @@ struct RedoOp {
   friend bool operator==(const RedoOp&, const RedoOp&) = default;
 };
 
-using EditOp = std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp,
-                            MergeOp, AppendOp, CropOp, ConvertOp, SortTracksOp, MoveTrackOp, ResolveCollisionsOp,
-                            CopyOp, PasteOp, DuplicateWithVariationOp, TransformOp, StitchOp, UndoOp, RedoOp>;
+using EditOp =
+    std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp, MergeOp,
+                 AppendOp, CropOp, ConvertOp, SortTracksOp, MoveTrackOp, ResolveCollisionsOp, CopyOp, PasteOp,
+                 DuplicateWithVariationOp, TransformOp, StitchOp, GenerateOp, AddObstacleOp, UndoOp, RedoOp>;
 
 // The op's name in the format ("make_cage", "drag", …).
 std::string op_name(const EditOp& op);

@@ -15,6 +15,7 @@
 #include "crowd/cage_transform.h"
 #include "crowd/collision.h"
 #include "crowd/collision_avoidance.h"
+#include "crowd/generate.h"
 #include "crowd/group_clip.h"
 #include "crowd/polygon.h"
 #include "crowd/selection.h"
@@ -311,16 +312,16 @@ struct EditSession::Impl {
 
   // paste / duplicate_with_variation: the clipboard into `work`, and a
   // space cage around what came in.
-  void paste(Scene& work, const GroupTransform& t, const GroupVariation& v, bool make_cage, long first_id,
-             OpReport& r) {
-    const std::vector<int> added = paste_group(work, clipboard, t, v, first_id);
+  void paste(Scene& work, const GroupClip& clip, const GroupTransform& t, const GroupVariation& v, bool make_cage,
+             long first_id, OpReport& r) {
+    const std::vector<int> added = paste_group(work, clip, t, v, first_id);
     std::vector<PointRef> pts;
     for (int c : added)
       for (int k = 0; k < static_cast<int>(work.characters[static_cast<std::size_t>(c)].path.size()); ++k)
         pts.push_back({c, k});
     if (make_cage) work.cages.push_back(cage_around(work, pts, CageDomain::space, HullOptions{}));
     r.characters_added = static_cast<int>(added.size());
-    r.clipboard_characters = static_cast<int>(clipboard.characters.size());
+    r.clipboard_characters = static_cast<int>(clip.characters.size());
     r.moved_points = static_cast<long long>(pts.size());
     r.interaction_residual_m = max_spatial_residual(work);
   }
@@ -409,161 +410,179 @@ OpReport EditSession::apply(const EditOp& op) {
   };
 
   std::visit(
-      Overload{
-          [&](const MakeCageOp& o) {
-            const HullOptions hull{o.margin, o.max_vertices};
-            CageShape c;
-            if (!o.lasso.empty()) {
-              c = make_cage(work, o.lasso, o.domain, hull);
-            } else {
-              std::vector<PointRef> pts;
-              for (long id : o.characters) {
-                const int ci = character_index(work, id);
-                const Character& ch = work.characters[ci];
-                for (int k = 0; k < static_cast<int>(ch.path.size()); ++k) {
-                  // The scene frame the point is at, by its time track.
-                  const double f = ch.time[static_cast<std::size_t>(k)] * work.fps;
-                  if ((o.frame_from < 0 || f >= o.frame_from - 1e-6) && (o.frame_to < 0 || f <= o.frame_to + 1e-6))
-                    pts.push_back({ci, k});
-                }
-              }
-              if (pts.empty()) throw base::Error("make_cage: the characters have no path point in the frames");
-              c = cage_around(work, pts, o.domain, hull);
-            }
-            work.cages.push_back(std::move(c));
-          },
-          [&](const DeleteCageOp& o) {
-            delete_cage(work, o.cage);
-            next.pins = Impl::drop_pins(next.pins, o.cage, -1);
-          },
-          [&](const DragOp& o) { drag(o.cage, o.handles, o.steps, o.release, true); },
-          [&](const TimeDragOp& o) { drag(o.cage, o.handles, o.steps, o.release, false); },
-          [&](const PinOp& o) {
-            if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-              throw base::Error("pin: no cage " + std::to_string(o.cage));
-            if (o.at.is_vertex()) {
-              if (o.at.vertex >= static_cast<int>(work.cages[o.cage].boundary.size()))
-                throw base::Error("pin: cage " + std::to_string(o.cage) + " has no vertex " +
-                                  std::to_string(o.at.vertex));
-            } else {
-              const PointRef p = point_of(work, o.at);
-              const CageBinding b = bind_cage(work, ccw(work.cages[o.cage]), {d.opt.padding});
-              if (b.row(p) < 0) throw base::Error("pin: the path point is not inside cage " + std::to_string(o.cage));
-            }
-            const Pin p{o.cage, o.at};
-            if (std::find(next.pins.begin(), next.pins.end(), p) == next.pins.end()) next.pins.push_back(p);
-          },
-          [&](const UnpinOp& o) {
-            if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-              throw base::Error("unpin: no cage " + std::to_string(o.cage));
-            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-          },
-          [&](const MoveOp&) {},  // handled before the copy above
-          [&](const ReleaseOp&) {
-            if (!d.open) throw base::Error("release: no drag is open");
-            d.release(*d.open, work, r);
-            replace_state = true;
-          },
-          [&](const CutOp& o) {
-            cut_cage(work, o.cage, o.polyline);
-            next.pins = Impl::drop_pins(next.pins, o.cage, +1);
-          },
-          [&](const MergeOp& o) {
-            const int keep = merge_cages(work, o.a, o.b, {o.margin, o.max_vertices});
-            const int gone = std::max(o.a, o.b);
-            next.pins = Impl::drop_pins(Impl::drop_pins(next.pins, keep, 0), gone, -1);
-          },
-          [&](const AppendOp& o) {
-            append_to_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
-            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-          },
-          [&](const CropOp& o) {
-            crop_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
-            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-          },
-          [&](const ConvertOp& o) {
-            if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
-              throw base::Error("convert: no cage " + std::to_string(o.cage));
-            work.cages[o.cage] = convert_cage(work, work.cages[o.cage], o.to, {o.margin, o.max_vertices});
-            next.pins = Impl::drop_pins(next.pins, o.cage, 0);
-          },
-          [&](const SortTracksOp& o) { sort_tracks(work, o.by, o.axis); },
-          [&](const MoveTrackOp& o) {
-            const int c = character_index(work, o.character);
-            const int n = static_cast<int>(work.characters.size());
-            if (o.row >= n)
-              throw base::Error("move_track: row " + std::to_string(o.row) + " is past the last track (" +
-                                std::to_string(n - 1) + ")");
-            std::vector<int> order = work.track_order;
-            if (order.empty())
-              for (int k = 0; k < n; ++k) order.push_back(k);
-            order.erase(std::find(order.begin(), order.end(), c));
-            order.insert(order.begin() + o.row, c);
-            work.track_order = std::move(order);
-          },
-          [&](const ResolveCollisionsOp& o) {
-            CollisionOptions co;
-            co.radius = o.radius;
-            const CollisionStats st = resolve_collisions(work, co);
-            r.collisions_before = st.collisions_before;
-            r.collisions_after = st.collisions_after;
-            r.mean_deviation_m = st.mean_deviation_m;
-            r.interaction_residual_m = max_spatial_residual(work);
-            r.partner_distance_change_m = max_partner_distance_change(d.cur().scene, work);
-            if (!st.converged) r.note = "stopped at the iteration cap with collisions left";
-          },
-          [&](const CopyOp& o) {
-            new_state = false;  // the scene is unchanged; the clipboard is not undone
-            GroupClip c = copy_group(work, o.cage);
-            r.clipboard_characters = static_cast<int>(c.characters.size());
-            d.clipboard = std::move(c);
-          },
-          [&](const PasteOp& o) { d.paste(work, o.transform, {}, o.cage, o.first_id, r); },
-          [&](const DuplicateWithVariationOp& o) { d.paste(work, o.transform, o.variation, o.cage, o.first_id, r); },
-          [&](const TransformOp& o) {
-            r.moved_points = transform_cage(work, o.cage, o.transform, {d.opt.padding});
-            r.interaction_residual_m = max_spatial_residual(work);
-          },
-          [&](const StitchOp& o) {
-            StitchOptions so;
-            so.gap = o.gap;
-            so.bind.padding = d.opt.padding;
-            const std::size_t before = work.characters.size();
-            const StitchReport st = stitch_groups(work, o.from, o.to, so);
-            r.stitched_pairs = st.pairs;
-            r.characters_removed = static_cast<int>(before - work.characters.size());
-            r.handle_residual = st.handle_residual_m;
-            r.transition_max_speed_m_s = st.max_speed_m_s;
-            r.interaction_residual_m = max_spatial_residual(work);
-            // Pins on the moved cage, and pins on joined characters, go.
-            std::vector<Pin> kept;
-            for (const Pin& p : Impl::drop_pins(next.pins, o.to, 0)) {
-              bool alive = p.at.is_vertex();
-              for (const Character& c : work.characters)
-                alive = alive || (c.id == p.at.character && p.at.index < static_cast<int>(c.path.size()));
-              if (alive) kept.push_back(p);
-            }
-            next.pins = std::move(kept);
-            if (st.unpaired_ends || st.unpaired_starts)
-              r.note = std::to_string(st.unpaired_ends) + " end(s) and " + std::to_string(st.unpaired_starts) +
-                       " start(s) had no partner";
-          },
-          [&](const UndoOp&) {
-            new_state = false;
-            if (d.open) {  // cancel the open drag: drop the state that showed it
-              d.open.reset();
-              d.states.resize(d.cursor);
-              --d.cursor;
-              return;
-            }
-            if (d.cursor == 0) throw base::Error("undo: nothing to undo");
-            --d.cursor;
-          },
-          [&](const RedoOp&) {
-            new_state = false;
-            if (d.cursor + 1 >= d.states.size()) throw base::Error("redo: nothing to redo");
-            ++d.cursor;
-          }},
+      Overload{[&](const MakeCageOp& o) {
+                 const HullOptions hull{o.margin, o.max_vertices};
+                 CageShape c;
+                 if (!o.lasso.empty()) {
+                   c = make_cage(work, o.lasso, o.domain, hull);
+                 } else {
+                   std::vector<PointRef> pts;
+                   for (long id : o.characters) {
+                     const int ci = character_index(work, id);
+                     const Character& ch = work.characters[ci];
+                     for (int k = 0; k < static_cast<int>(ch.path.size()); ++k) {
+                       // The scene frame the point is at, by its time track.
+                       const double f = ch.time[static_cast<std::size_t>(k)] * work.fps;
+                       if ((o.frame_from < 0 || f >= o.frame_from - 1e-6) && (o.frame_to < 0 || f <= o.frame_to + 1e-6))
+                         pts.push_back({ci, k});
+                     }
+                   }
+                   if (pts.empty()) throw base::Error("make_cage: the characters have no path point in the frames");
+                   c = cage_around(work, pts, o.domain, hull);
+                 }
+                 work.cages.push_back(std::move(c));
+               },
+               [&](const DeleteCageOp& o) {
+                 delete_cage(work, o.cage);
+                 next.pins = Impl::drop_pins(next.pins, o.cage, -1);
+               },
+               [&](const DragOp& o) { drag(o.cage, o.handles, o.steps, o.release, true); },
+               [&](const TimeDragOp& o) { drag(o.cage, o.handles, o.steps, o.release, false); },
+               [&](const PinOp& o) {
+                 if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+                   throw base::Error("pin: no cage " + std::to_string(o.cage));
+                 if (o.at.is_vertex()) {
+                   if (o.at.vertex >= static_cast<int>(work.cages[o.cage].boundary.size()))
+                     throw base::Error("pin: cage " + std::to_string(o.cage) + " has no vertex " +
+                                       std::to_string(o.at.vertex));
+                 } else {
+                   const PointRef p = point_of(work, o.at);
+                   const CageBinding b = bind_cage(work, ccw(work.cages[o.cage]), {d.opt.padding});
+                   if (b.row(p) < 0)
+                     throw base::Error("pin: the path point is not inside cage " + std::to_string(o.cage));
+                 }
+                 const Pin p{o.cage, o.at};
+                 if (std::find(next.pins.begin(), next.pins.end(), p) == next.pins.end()) next.pins.push_back(p);
+               },
+               [&](const UnpinOp& o) {
+                 if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+                   throw base::Error("unpin: no cage " + std::to_string(o.cage));
+                 next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+               },
+               [&](const MoveOp&) {},  // handled before the copy above
+               [&](const ReleaseOp&) {
+                 if (!d.open) throw base::Error("release: no drag is open");
+                 d.release(*d.open, work, r);
+                 replace_state = true;
+               },
+               [&](const CutOp& o) {
+                 cut_cage(work, o.cage, o.polyline);
+                 next.pins = Impl::drop_pins(next.pins, o.cage, +1);
+               },
+               [&](const MergeOp& o) {
+                 const int keep = merge_cages(work, o.a, o.b, {o.margin, o.max_vertices});
+                 const int gone = std::max(o.a, o.b);
+                 next.pins = Impl::drop_pins(Impl::drop_pins(next.pins, keep, 0), gone, -1);
+               },
+               [&](const AppendOp& o) {
+                 append_to_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
+                 next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+               },
+               [&](const CropOp& o) {
+                 crop_cage(work, o.cage, o.lasso, {o.margin, o.max_vertices});
+                 next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+               },
+               [&](const ConvertOp& o) {
+                 if (o.cage < 0 || o.cage >= static_cast<int>(work.cages.size()))
+                   throw base::Error("convert: no cage " + std::to_string(o.cage));
+                 work.cages[o.cage] = convert_cage(work, work.cages[o.cage], o.to, {o.margin, o.max_vertices});
+                 next.pins = Impl::drop_pins(next.pins, o.cage, 0);
+               },
+               [&](const SortTracksOp& o) { sort_tracks(work, o.by, o.axis); },
+               [&](const MoveTrackOp& o) {
+                 const int c = character_index(work, o.character);
+                 const int n = static_cast<int>(work.characters.size());
+                 if (o.row >= n)
+                   throw base::Error("move_track: row " + std::to_string(o.row) + " is past the last track (" +
+                                     std::to_string(n - 1) + ")");
+                 std::vector<int> order = work.track_order;
+                 if (order.empty())
+                   for (int k = 0; k < n; ++k) order.push_back(k);
+                 order.erase(std::find(order.begin(), order.end(), c));
+                 order.insert(order.begin() + o.row, c);
+                 work.track_order = std::move(order);
+               },
+               [&](const ResolveCollisionsOp& o) {
+                 CollisionOptions co;
+                 co.radius = o.radius;
+                 const CollisionStats st = resolve_collisions(work, co);
+                 r.collisions_before = st.collisions_before;
+                 r.collisions_after = st.collisions_after;
+                 r.mean_deviation_m = st.mean_deviation_m;
+                 r.interaction_residual_m = max_spatial_residual(work);
+                 r.partner_distance_change_m = max_partner_distance_change(d.cur().scene, work);
+                 if (!st.converged) r.note = "stopped at the iteration cap with collisions left";
+               },
+               [&](const CopyOp& o) {
+                 new_state = false;  // the scene is unchanged; the clipboard is not undone
+                 std::vector<int> chosen;
+                 for (long id : o.characters) chosen.push_back(character_index(work, id));
+                 GroupClip c = o.characters.empty() ? copy_group(work, o.cage) : copy_characters(work, chosen);
+                 r.clipboard_characters = static_cast<int>(c.characters.size());
+                 d.clipboard = std::move(c);
+               },
+               [&](const PasteOp& o) { d.paste(work, d.clipboard, o.transform, {}, o.cage, o.first_id, r); },
+               [&](const DuplicateWithVariationOp& o) {
+                 d.paste(work, d.clipboard, o.transform, o.variation, o.cage, o.first_id, r);
+               },
+               [&](const GenerateOp& o) {
+                 GenerateOptions go;
+                 go.fps = work.fps;
+                 go.seed = o.seed;
+                 Scene g = generate_scene(o.kind, go);
+                 GroupClip clip{g.fps, std::move(g.characters), std::move(g.spatial), std::move(g.temporal)};
+                 d.paste(work, clip, o.transform, {}, o.cage, o.first_id, r);
+                 const GroupTransform t = resolve_pivots(o.transform, clip.centroid(), clip.first_time());
+                 for (Obstacle& ob : g.obstacles) {
+                   for (Vec2& v : ob.polygon) v = transform_point(t, v);
+                   work.obstacles.push_back(std::move(ob));
+                 }
+               },
+               [&](const AddObstacleOp& o) { work.obstacles.push_back({o.polygon}); },
+               [&](const TransformOp& o) {
+                 r.moved_points = transform_cage(work, o.cage, o.transform, {d.opt.padding});
+                 r.interaction_residual_m = max_spatial_residual(work);
+               },
+               [&](const StitchOp& o) {
+                 StitchOptions so;
+                 so.gap = o.gap;
+                 so.bind.padding = d.opt.padding;
+                 const std::size_t before = work.characters.size();
+                 const StitchReport st = stitch_groups(work, o.from, o.to, so);
+                 r.stitched_pairs = st.pairs;
+                 r.characters_removed = static_cast<int>(before - work.characters.size());
+                 r.handle_residual = st.handle_residual_m;
+                 r.transition_max_speed_m_s = st.max_speed_m_s;
+                 r.interaction_residual_m = max_spatial_residual(work);
+                 // Pins on the moved cage, and pins on joined characters, go.
+                 std::vector<Pin> kept;
+                 for (const Pin& p : Impl::drop_pins(next.pins, o.to, 0)) {
+                   bool alive = p.at.is_vertex();
+                   for (const Character& c : work.characters)
+                     alive = alive || (c.id == p.at.character && p.at.index < static_cast<int>(c.path.size()));
+                   if (alive) kept.push_back(p);
+                 }
+                 next.pins = std::move(kept);
+                 if (st.unpaired_ends || st.unpaired_starts)
+                   r.note = std::to_string(st.unpaired_ends) + " end(s) and " + std::to_string(st.unpaired_starts) +
+                            " start(s) had no partner";
+               },
+               [&](const UndoOp&) {
+                 new_state = false;
+                 if (d.open) {  // cancel the open drag: drop the state that showed it
+                   d.open.reset();
+                   d.states.resize(d.cursor);
+                   --d.cursor;
+                   return;
+                 }
+                 if (d.cursor == 0) throw base::Error("undo: nothing to undo");
+                 --d.cursor;
+               },
+               [&](const RedoOp&) {
+                 new_state = false;
+                 if (d.cursor + 1 >= d.states.size()) throw base::Error("redo: nothing to redo");
+                 ++d.cursor;
+               }},
       op);
 
   if (new_state) {

@@ -276,7 +276,65 @@ Scene dense_group_scene(Rng& rng, double fps) {
   return scene;
 }
 
-constexpr std::array<GeneratedKindInfo, 6> kKinds{{
+// ---------------------------------------------------------------- group clips
+
+// The group motion clips Small Town is built from (thesis §4.6): one group
+// at the origin heading +x from t = 0, 20 s, tied by interactions every
+// 0.5 s between neighbours. `kind` picks formation, speed and spine.
+Scene group_clip_scene(GeneratedKind kind, Rng& rng, double fps) {
+  constexpr double kDuration = 20.0;
+  Scene scene;
+  scene.fps = fps;
+  GroupSpec g;
+  g.points = std::max(2, static_cast<int>(std::lround(kDuration * fps)));
+  Spine& s = g.spine;
+  s.heading0 = rng.uniform(-0.02, 0.02);
+  s.phase = rng.uniform(0, 2 * kPi);
+  switch (kind) {
+    case GeneratedKind::walk_straight:  // 12 in 4 rows of 3, 1 m apart, 1.2–1.4 m/s
+      g.spacing = 1.0;
+      g.members = formation(12, 3, g.spacing);
+      add_wander(g.members, 0.05, rng);
+      s.speed = rng.uniform(1.2, 1.4);
+      s.wobble = 0.03;
+      s.omega = 0.02 / s.wobble;
+      break;
+    case GeneratedKind::walk_turn:  // the same group turning left by 90° over the 20 s
+      g.spacing = 1.0;
+      g.members = formation(12, 3, g.spacing);
+      add_wander(g.members, 0.05, rng);
+      s.speed = rng.uniform(1.2, 1.4);
+      s.turn_period = kDuration;
+      s.turn = 0.25 * kPi;  // 2·turn = 90°
+      break;
+    case GeneratedKind::chatting:  // three side by side, 0.8 m apart, strolling at 0.7–0.9 m/s
+      g.spacing = 0.8;
+      g.members = formation(3, 3, g.spacing);
+      add_wander(g.members, 0.08, rng);
+      s.speed = rng.uniform(0.7, 0.9);
+      s.wobble = 0.2;
+      s.omega = 0.05 / s.wobble;
+      break;
+    case GeneratedKind::loiterers:  // two idling along together at 0.4–0.5 m/s, wandering back and forth
+      g.spacing = 1.0;
+      g.members = formation(2, 2, g.spacing);
+      add_wander(g.members, 0.1, rng);
+      s.speed = rng.uniform(0.4, 0.5);
+      s.wobble = 1.2;
+      s.omega = 0.12 / s.wobble;
+      break;
+    default:
+      throw base::Error("generate: not a group clip kind");
+  }
+  // The group's middle at the origin.
+  const double half = 0.5 * s.speed * (g.points - 1) / fps;
+  s.start = kind == GeneratedKind::walk_turn || kind == GeneratedKind::loiterers ? Vec2{0, 0} : Vec2{-half, 0};
+  const int first = add_group(scene, g, 1);
+  add_group_interactions(scene, g, first, 0.5, 0.5);
+  return scene;
+}
+
+constexpr std::array<GeneratedKindInfo, 10> kKinds{{
     {GeneratedKind::table_4_2_a, "table-4.2a",
      "thesis table 4.2 (a): 78 characters, 14,040 path points, groups of ~10"},
     {GeneratedKind::table_4_2_b, "table-4.2b", "thesis table 4.2 (b): 118 characters, 21,240 path points"},
@@ -286,6 +344,10 @@ constexpr std::array<GeneratedKindInfo, 6> kKinds{{
      "thesis fig. 4.8: 100 characters crossing a 10 m square from four directions, 12 s, many collisions"},
     {GeneratedKind::dense_group, "dense-group",
      "40 characters 0.9 m apart turning together for 20 s, interactions every 0.5 s between neighbours"},
+    {GeneratedKind::walk_straight, "walk-straight", "group clip: 12 walking straight along +x in 4 rows of 3, 20 s"},
+    {GeneratedKind::walk_turn, "walk-turn", "group clip: 12 walking and turning left by 90 degrees, 20 s"},
+    {GeneratedKind::chatting, "chatting", "group clip: 3 strolling and chatting side by side at 0.8 m/s, 20 s"},
+    {GeneratedKind::loiterers, "loiterers", "group clip: 2 idling back and forth together at 0.45 m/s, 20 s"},
 }};
 
 }  // namespace
@@ -339,6 +401,12 @@ Scene generate_scene(GeneratedKind kind, const GenerateOptions& o) {
       break;
     case GeneratedKind::dense_group:
       scene = dense_group_scene(rng, o.fps);
+      break;
+    case GeneratedKind::walk_straight:
+    case GeneratedKind::walk_turn:
+    case GeneratedKind::chatting:
+    case GeneratedKind::loiterers:
+      scene = group_clip_scene(kind, rng, o.fps);
       break;
     default:
       throw base::Error("generate: unknown scene kind " + std::to_string(static_cast<int>(kind)));

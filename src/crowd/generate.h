@@ -4,8 +4,8 @@
 // Every kind is deterministic: the same kind, seed and fps give the same
 // scene bit for bit on every platform (std::mt19937_64 mapped to uniform and
 // normal numbers by our own code, not by the standard library's
-// distributions). Every scene passes validate(); every character walks at
-// 1.0–1.6 m/s along a smooth path; its time track is its own time
+// distributions). Every scene passes validate(); every character walks
+// along a smooth path (at 1.0–1.6 m/s but in the slower group clips below); its time track is its own time
 // (t_i = (start_frame + i) / fps); its clip is left empty (a later step
 // assigns a locomotion clip) and its heading offset is 0.
 //
@@ -36,6 +36,14 @@
 //   dense-group  one dense group: 40 characters in 5 columns × 8 rows,
 //       0.9 m apart, 20 s, turning left by about 60°; a spatial and a
 //       temporal interaction every 0.5 s between every pair of neighbours.
+//   The group motion clips (thesis §4.6's Small Town is built from them by
+//   copying, pasting and stitching; the edit op "generate" adds one): one
+//   group centred near the origin heading +x from t = 0, 20 s, a spatial and
+//   a temporal interaction every 0.5 s between neighbours.
+//     walk-straight  12 in 4 rows of 3, 1 m apart, 1.2–1.4 m/s
+//     walk-turn      the same, turning left by 90° over the 20 s (starts at the origin)
+//     chatting       3 side by side, 0.8 m apart, strolling at 0.7–0.9 m/s
+//     loiterers      2 side by side at 0.4–0.5 m/s, weaving back and forth (starts at the origin)
 #pragma once
 
 #include <cstdint>
@@ -48,7 +56,18 @@
 
 namespace troupe::crowd {
 
-enum class GeneratedKind { table_4_2_a, table_4_2_b, table_4_2_c, table_4_2_d, crossing, dense_group };
+enum class GeneratedKind {
+  table_4_2_a,
+  table_4_2_b,
+  table_4_2_c,
+  table_4_2_d,
+  crossing,
+  dense_group,
+  walk_straight,
+  walk_turn,
+  chatting,
+  loiterers
+};
 
 struct GeneratedKindInfo {
   GeneratedKind kind;
@@ -59,7 +78,7 @@ struct GeneratedKindInfo {
 // Every kind, in the order above.
 std::span<const GeneratedKindInfo> generated_kinds();
 
-// The kind of a name ("table-4.2a", …, "crossing", "dense-group"); nullopt
+// The kind of a name ("table-4.2a", …, "crossing", "dense-group", "walk-straight", …); nullopt
 // for any other name.
 std::optional<GeneratedKind> parse_generated_kind(std::string_view name);
 

@@ -107,6 +107,32 @@ GroupClip copy_group(const Scene& scene, int cage) {
   return out;
 }
 
+GroupClip copy_characters(const Scene& scene, const std::vector<int>& characters) {
+  std::vector<int> slot(scene.characters.size(), -1);
+  GroupClip out;
+  out.fps = scene.fps;
+  for (int c : characters) {
+    if (c < 0 || c >= static_cast<int>(scene.characters.size()))
+      throw base::Error("copy: no character " + std::to_string(c));
+    if (slot[static_cast<std::size_t>(c)] >= 0)
+      throw base::Error("copy: character id " + std::to_string(scene.characters[static_cast<std::size_t>(c)].id) +
+                        " is named twice");
+    slot[static_cast<std::size_t>(c)] = static_cast<int>(out.characters.size());
+    out.characters.push_back(scene.characters[static_cast<std::size_t>(c)]);
+  }
+  for (SpatialInteraction s : scene.spatial)
+    if (slot[static_cast<std::size_t>(s.a)] >= 0 && slot[static_cast<std::size_t>(s.b)] >= 0) {
+      s.a = slot[static_cast<std::size_t>(s.a)], s.b = slot[static_cast<std::size_t>(s.b)];
+      out.spatial.push_back(s);
+    }
+  for (TemporalInteraction s : scene.temporal)
+    if (slot[static_cast<std::size_t>(s.a)] >= 0 && slot[static_cast<std::size_t>(s.b)] >= 0) {
+      s.a = slot[static_cast<std::size_t>(s.a)], s.b = slot[static_cast<std::size_t>(s.b)];
+      out.temporal.push_back(s);
+    }
+  return out;
+}
+
 GroupTransform resolve_pivots(GroupTransform t, Vec2 centroid, double first_time) {
   if (!t.pivot) t.pivot = centroid;
   if (!t.time_pivot) t.time_pivot = first_time;

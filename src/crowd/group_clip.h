@@ -38,6 +38,10 @@ struct GroupClip {
 // that encloses no run of two points.
 GroupClip copy_group(const Scene& scene, int cage);
 
+// Characters (scene indices, each once) whole, with the interactions among
+// them. Throws base::Error for an index out of range or a repeat.
+GroupClip copy_characters(const Scene& scene, const std::vector<int>& characters);
+
 // A similarity in space and an affine map in time:
 //   p ↦ pivot + scale·R(rotation)·(p − pivot) + offset
 //   t ↦ time_pivot + time_scale·(t − time_pivot) + time_offset

@@ -321,7 +321,7 @@ bool CrowdEditor::convert_selected_cage() {
 
 bool CrowdEditor::copy_selected_cage() {
   if (selected_ < 0) return fail("copy: select a cage first");
-  return apply(crowd::CopyOp{selected_});
+  return apply(crowd::CopyOp{selected_, {}});
 }
 
 bool CrowdEditor::paste_at_mouse(bool vary) {

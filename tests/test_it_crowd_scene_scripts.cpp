@@ -1,0 +1,58 @@
+// The thesis's scenes as replayable edit scripts (examples/crowd/): each
+// builds its scene from nothing through the edit ops, and the result has
+// the size and the properties the scene is for.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "crowd/polygon.h"
+#include "crowd/scene_json.h"
+#include "test_support.h"
+
+using namespace troupe;
+
+namespace {
+
+std::string example(const std::string& name) {
+  return std::string(TROUPE_TEST_CORPUS_DIR) + "/../../examples/crowd/" + name;
+}
+
+}  // namespace
+
+// Small Town (thesis §4.6): at least 900 characters and 521,600 frames,
+// built by generating, copying, pasting, stitching, deforming, cutting,
+// cropping and transforming group clips among a town's blocks; every op is
+// timed, and nobody walks through a building.
+TEST(CrowdSceneScripts, SmallTownBuildsTheThesisSizeAndTimesEveryOp) {
+  test::ScratchDir dir("small-town");
+  const std::string out = dir.file("small-town.json");
+  const auto r = test::run_troupe("crowd bench --scene " + example("small-town.json") + " --json --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  EXPECT_GE(j["characters"].get<int>(), 900);
+  EXPECT_GE(j["frames"].get<long long>(), 521'600);
+  std::set<std::string> names;
+  for (const auto& op : j["ops"]) {
+    names.insert(op["name"].get<std::string>());
+    EXPECT_GE(op["ms"].get<double>(), 0);
+  }
+  for (const char* want :
+       {"add_obstacle", "generate", "copy", "duplicate_with_variation", "stitch", "drag", "cut", "crop", "transform"})
+    EXPECT_TRUE(names.count(want)) << want;
+  EXPECT_EQ(j["ops"].back()["characters"], j["characters"]);
+
+  const crowd::Scene s = crowd::load_scene(out);
+  EXPECT_EQ(static_cast<int>(s.characters.size()), j["characters"].get<int>());
+  EXPECT_EQ(s.path_points(), j["frames"].get<long long>());
+  ASSERT_EQ(s.obstacles.size(), 12u);
+  long long inside = 0;
+  for (const auto& c : s.characters)
+    for (const auto& p : c.path)
+      for (const auto& o : s.obstacles) inside += crowd::point_in_polygon(o.polygon, p);
+  EXPECT_EQ(inside, 0) << "path points inside a block";
+  // The interactions of every pasted group came along and hold.
+  EXPECT_GT(s.spatial.size(), 40'000u);
+  EXPECT_LT(crowd::max_spatial_residual(s), 0.01);
+}
