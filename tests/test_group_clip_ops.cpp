@@ -266,7 +266,11 @@ TEST(ClipOps, ScriptsRoundTripAndBadClipOpsSayWhy) {
     {"op": "paste", "offset": [0, 20], "rotation_deg": 45, "pivot": [1, 2], "time_offset": 3},
     {"op": "duplicate_with_variation", "offset": [10, 0], "jitter": 0.4, "time_jitter": 0.2, "seed": 3, "vary_clip": true},
     {"op": "transform", "cage": 1, "scale": 1.2, "time_scale": 1.5},
-    {"op": "stitch", "cages": [0, 2], "gap": 0.5}
+    {"op": "stitch", "cages": [0, 2], "gap": 0.5},
+    {"op": "generate", "kind": "chatting", "seed": 2, "offset": [0, 40], "time_offset": 1.5},
+    {"op": "add_obstacle", "polygon": [[50, 50], [51, 50], [51, 51]]},
+    {"op": "copy", "characters": [10, 20]},
+    {"op": "untie", "cage": 0}
   ]})";
   const auto ops = parse_ops(script, "clip.json");
   std::vector<EditOp> plain;
@@ -318,4 +322,18 @@ TEST(ClipOps, ScriptsRoundTripAndBadClipOpsSayWhy) {
   for (const EditOp& o : run.history()) replay.apply(o);
   EXPECT_EQ(replay.scene(), run.scene());
   EXPECT_EQ(scene_to_json(replay.scene()), scene_to_json(run.scene()));
+}
+
+TEST(ClipOps, UntieRemovesOnlyTheTiesThatCrossTheCage) {
+  EditSession session(two_pairs());
+  session.apply(cage_of({10, 11}));
+  EXPECT_EQ(session.apply(UntieOp{0}).interactions_removed, 0);  // both partners inside
+  session.apply(cage_of({20}));
+  const OpReport r = session.apply(UntieOp{1});
+  EXPECT_EQ(r.interactions_removed, 18);  // 20's nine spatial and nine temporal ties to 21
+  EXPECT_EQ(session.scene().spatial.size(), 9u);
+  EXPECT_EQ(session.scene().temporal.size(), 9u);
+  for (const SpatialInteraction& it : session.scene().spatial) EXPECT_EQ(it.a + it.b, 1);  // the first pair's
+  session.apply(UndoOp{});
+  EXPECT_EQ(session.scene().spatial.size(), 18u);
 }

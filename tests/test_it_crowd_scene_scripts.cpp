@@ -7,7 +7,9 @@
 #include <set>
 #include <string>
 
+#include "crowd/generate.h"
 #include "crowd/polygon.h"
+#include "crowd/proximity.h"
 #include "crowd/scene_json.h"
 #include "test_support.h"
 
@@ -55,4 +57,35 @@ TEST(CrowdSceneScripts, SmallTownBuildsTheThesisSizeAndTimesEveryOp) {
   // The interactions of every pasted group came along and hold.
   EXPECT_GT(s.spatial.size(), 40'000u);
   EXPECT_LT(crowd::max_spatial_residual(s), 0.01);
+}
+
+// Dense group: the tightly packed synchronised group sorted by its columns,
+// cut in the time-track plane into three, two of them converted back to
+// space cages, untied and moved to two corners (one 2 s later): no two
+// characters come closer than 0.5 m, and the ties left still hold.
+TEST(CrowdSceneScripts, DenseGroupCutAndMovedToTwoCornersWithoutInterpenetration) {
+  test::ScratchDir dir("dense-group");
+  const std::string out = dir.file("dense-group.json");
+  const auto r = test::run_troupe("crowd edit --ops " + example("dense-group.json") + " --out " + out + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  int untied = 0, moved = 0;
+  for (const auto& op : j["ops"]) {
+    if (op["op"] == "untie") untied += op["interactions_removed"].get<int>();
+    if (op["op"] == "transform") {
+      EXPECT_EQ(op["moved_points"].get<long long>(), 16 * 600);  // two whole columns of 8, nothing else
+      ++moved;
+    }
+  }
+  EXPECT_EQ(moved, 2);
+  EXPECT_GT(untied, 0);
+  const crowd::Scene s = crowd::load_scene(out);
+  ASSERT_EQ(s.characters.size(), 40u);
+  EXPECT_TRUE(crowd::find_contacts(s, 0.5).empty());
+  EXPECT_LT(crowd::max_spatial_residual(s), 0.01);
+  // The two moved sub-groups are far from the one that stayed.
+  const crowd::Scene before = crowd::generate_scene(crowd::GeneratedKind::dense_group);
+  int far = 0;
+  for (std::size_t c = 0; c < 40; ++c) far += base::norm(s.characters[c].path[0] - before.characters[c].path[0]) > 19;
+  EXPECT_EQ(far, 32);
 }

@@ -57,6 +57,7 @@ std::string describe(const crowd::OpReport& r) {
   if (r.op == "paste" || r.op == "duplicate_with_variation" || r.op == "generate")
     return fmt::format("{} characters added, eq. 4.1 residual {:.2f} cm; {} cages in the scene", r.characters_added,
                        100 * r.interaction_residual_m, r.cages);
+  if (r.op == "untie") return fmt::format("{} interactions removed", r.interactions_removed);
   if (r.op == "transform") return fmt::format("eq. 4.1 residual {:.2f} cm", 100 * r.interaction_residual_m);
   if (r.op == "stitch")
     return fmt::format(
@@ -111,6 +112,7 @@ void run_edit(const EditCliOptions& o) {
                          {"characters_added", r.characters_added},
                          {"characters_removed", r.characters_removed},
                          {"stitched_pairs", r.stitched_pairs},
+                         {"interactions_removed", r.interactions_removed},
                          {"transition_max_speed_m_s", r.transition_max_speed_m_s},
                          {"note", r.note}});
     } else {

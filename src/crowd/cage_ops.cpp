@@ -338,4 +338,16 @@ void delete_cage(Scene& scene, int k) {
   scene.cages.erase(scene.cages.begin() + k);
 }
 
+int untie_cage(Scene& scene, int k) {
+  check_index(scene, k, "untie");
+  CageShape shape = scene.cages[static_cast<std::size_t>(k)];
+  if (signed_area2(shape.boundary) < 0) std::reverse(shape.boundary.begin(), shape.boundary.end());
+  const CageBinding b = bind_cage(scene, shape, {0.0});
+  const auto across = [&](int a, int i, int c, int j) { return (b.row({a, i}) >= 0) != (b.row({c, j}) >= 0); };
+  const std::size_t before = scene.spatial.size() + scene.temporal.size();
+  std::erase_if(scene.spatial, [&](const SpatialInteraction& it) { return across(it.a, it.i, it.b, it.j); });
+  std::erase_if(scene.temporal, [&](const TemporalInteraction& it) { return across(it.a, it.i, it.b, it.j); });
+  return static_cast<int>(before - scene.spatial.size() - scene.temporal.size());
+}
+
 }  // namespace troupe::crowd

@@ -70,4 +70,10 @@ int crop_cage(Scene& scene, int cage, const std::vector<Vec2>& lasso, const Hull
 // index out of range.
 void delete_cage(Scene& scene, int cage);
 
+// Unties what cage `cage` encloses from the rest of the scene (a group cut
+// out to walk on its own): removes every spatial and temporal interaction
+// between a point the cage encloses and one it does not. Returns how many
+// it removed. Throws for an index out of range.
+int untie_cage(Scene& scene, int cage);
+
 }  // namespace troupe::crowd

@@ -417,6 +417,10 @@ class Reader {
       if (j.contains("first_id")) o.first_id = id(j["first_id"], dot(w, "first_id"));
       return o;
     }
+    if (n == "untie") {
+      known(j, w, {"op", "cage"});
+      return UntieOp{cage(j, w)};
+    }
     if (n == "add_obstacle") {
       known(j, w, {"op", "polygon"});
       AddObstacleOp o{points(req(j, "polygon", w), dot(w, "polygon"))};
@@ -434,7 +438,7 @@ class Reader {
     fail(dot(w, "op"), "unknown op \"" + n +
                            "\" (expected make_cage, delete_cage, drag, time_drag, pin, unpin, release, cut, merge, "
                            "append, crop, convert, sort_tracks, move_track, resolve_collisions, copy, paste, "
-                           "duplicate_with_variation, transform, stitch, generate, add_obstacle, undo, redo)");
+                           "duplicate_with_variation, transform, stitch, generate, add_obstacle, untie, undo, redo)");
   }
 
   std::string_view text_;
@@ -553,6 +557,7 @@ std::string op_name(const EditOp& op) {
                              [](const StitchOp&) { return "stitch"; },
                              [](const GenerateOp&) { return "generate"; },
                              [](const AddObstacleOp&) { return "add_obstacle"; },
+                             [](const UntieOp&) { return "untie"; },
                              [](const UndoOp&) { return "undo"; },
                              [](const RedoOp&) { return "redo"; }},
                     op);
@@ -691,6 +696,7 @@ std::string ops_to_json(const std::vector<EditOp>& ops) {
               out += std::string(", \"make_cage\": ") + (o.cage ? "true" : "false");
               if (o.first_id != 0) out += ", \"first_id\": " + std::to_string(o.first_id);
             },
+            [&](const UntieOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
             [&](const AddObstacleOp& o) {
               out += ", \"polygon\": ";
               put(out, o.polygon);

@@ -169,6 +169,10 @@ struct GenerateOp {
   long first_id = 0;
   friend bool operator==(const GenerateOp&, const GenerateOp&) = default;
 };
+struct UntieOp {  // the interactions between what the cage encloses and the rest removed
+  int cage = 0;
+  friend bool operator==(const UntieOp&, const UntieOp&) = default;
+};
 struct AddObstacleOp {
   std::vector<Vec2> polygon;  // ≥ 3 vertices, metres
   friend bool operator==(const AddObstacleOp&, const AddObstacleOp&) = default;
@@ -183,7 +187,7 @@ struct RedoOp {
 using EditOp =
     std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp, MergeOp,
                  AppendOp, CropOp, ConvertOp, SortTracksOp, MoveTrackOp, ResolveCollisionsOp, CopyOp, PasteOp,
-                 DuplicateWithVariationOp, TransformOp, StitchOp, GenerateOp, AddObstacleOp, UndoOp, RedoOp>;
+                 DuplicateWithVariationOp, TransformOp, StitchOp, GenerateOp, AddObstacleOp, UntieOp, UndoOp, RedoOp>;
 
 // The op's name in the format ("make_cage", "drag", …).
 std::string op_name(const EditOp& op);

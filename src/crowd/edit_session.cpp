@@ -539,6 +539,7 @@ OpReport EditSession::apply(const EditOp& op) {
                  }
                },
                [&](const AddObstacleOp& o) { work.obstacles.push_back({o.polygon}); },
+               [&](const UntieOp& o) { r.interactions_removed = untie_cage(work, o.cage); },
                [&](const TransformOp& o) {
                  r.moved_points = transform_cage(work, o.cage, o.transform, {d.opt.padding});
                  r.interaction_residual_m = max_spatial_residual(work);

@@ -52,6 +52,7 @@ struct OpReport {
   int characters_added = 0;      // paste, duplicate_with_variation
   int characters_removed = 0;    // stitch: the starts joined to their ends
   int stitched_pairs = 0;
+  int interactions_removed = 0;         // untie
   double transition_max_speed_m_s = 0;  // stitch: fastest walk across a transition
   std::string note;                     // e.g. "drag open: release to finish"
 };
