@@ -75,5 +75,33 @@ TEST(CollisionCrossing, RecordedCrowdsHaveNoCollisionLeft) {
   }
 }
 
+// With their groups read (groups.txt, walking together as eq. 4.1 ties
+// every second), the recorded crowds keep every tie through collision
+// avoidance: each group moves as one and holds still over the frames
+// around its ties, so the tangents there do not turn (docs/crowd.md).
+TEST(CollisionCrossing, RecordedGroupsKeepTheirInteractionsWithinACentimetre) {
+  TROUPE_REQUIRE_DATA();
+  struct Case {
+    const char* name;
+    double radius;
+  };
+  for (const Case& c : {Case{"ucy/students03", 0.3}, Case{"ucy/zara01", 0.5}, Case{"ucy/zara01", 0.3}}) {
+    const std::string dir = test::data_dir() + "/crowd/" + c.name;
+    ImportOptions io;
+    io.groups_path = dir + "/groups.txt";
+    Scene s = import_trajectories(dir + "/obsmat.txt", io);
+    ASSERT_GT(s.spatial.size(), 500u) << c.name;
+    ASSERT_LT(max_spatial_residual(s), 1e-9) << c.name;
+    CollisionOptions co;
+    co.radius = c.radius;
+    const CollisionStats st = resolve_collisions(s, co);
+    std::printf("%s, r = %.1f m: %lld contacts -> %lld, eq. 4.1 residual %.3f cm (%zu ties)\n", c.name, c.radius,
+                st.collisions_before, st.collisions_after, 100 * max_spatial_residual(s), s.spatial.size());
+    EXPECT_GT(st.collisions_before, 0) << c.name;
+    EXPECT_TRUE(st.converged) << c.name;
+    EXPECT_LE(max_spatial_residual(s), 0.01) << c.name << " r = " << c.radius;
+  }
+}
+
 }  // namespace
 }  // namespace troupe::crowd

@@ -3,6 +3,7 @@
 #include "base/math.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -153,8 +154,10 @@ struct Workspace {
   std::vector<char> check;  // #C: characters to look at for obstacles (moved since, or pushed last time)
   std::vector<char> taken;
   std::vector<int> members;
-  std::vector<std::vector<int>> partners;  // #C: characters tied to each by spatial interactions
-  std::vector<char> grouped;               // #members: moves as a walking-together group (mark_groups)
+  std::vector<std::vector<int>> partners;    // #C: characters tied to each by spatial interactions
+  std::vector<std::vector<int>> tie_frames;  // #C: scene frames of each one's interaction points, sorted
+  std::vector<int> flats;                    // scratch: a group's interaction frames near a contact
+  std::vector<char> grouped;                 // #members: moves as a walking-together group (mark_groups)
 };
 
 // The padding blend of the enclosed points, in time along each path: a
@@ -213,6 +216,59 @@ double group_blend(int g, int f, int window) {
   return d <= window ? 1.0 : ease(static_cast<double>(2 * window - d) / window);
 }
 
+// A group's blend around a contact at frame f with its interaction frames
+// held flat: over k − 1 … k + 1 around every interaction frame k the group
+// moves by one amount (group_blend at k), so the tangents there — eq. 4.1's
+// frame, p_{k+1} − p_{k−1} — do not turn and each tie holds exactly; the
+// contact frame f keeps the full push. Between two such frames the amount
+// eases from one to the next; before the first and after the last it
+// returns to group_blend over a window.
+class FlatBlend {
+ public:
+  // `ties`: the group's interaction frames (sorted, unique) within the reach.
+  FlatBlend(const std::vector<int>& ties, int f, int window) : f_(f), window_(window) {
+    for (const int k : ties) {
+      if (!segments_.empty() && k - 1 <= segments_.back()[1] + 1) {
+        segments_.back()[1] = k + 1;
+        continue;
+      }
+      segments_.push_back({k - 1, k + 1});
+    }
+    // The contact frame as one more held frame (it keeps its full push) unless a tie holds it already.
+    bool covered = false;
+    for (const auto& sg : segments_) covered = covered || (f >= sg[0] && f <= sg[1]);
+    if (!covered) {
+      const auto at = std::lower_bound(segments_.begin(), segments_.end(), std::array<int, 2>{f, f});
+      segments_.insert(at, {f, f});
+    }
+    for (const auto& sg : segments_) value_.push_back(group_blend((sg[0] + sg[1]) / 2, f, window));
+  }
+  double at(int g) const {
+    const auto& sg = segments_;
+    if (g < sg.front()[0]) {
+      const double corr = value_.front() - group_blend(sg.front()[0], f_, window_);
+      return group_blend(g, f_, window_) + corr * std::max(0.0, 1.0 - double(sg.front()[0] - g) / window_);
+    }
+    if (g > sg.back()[1]) {
+      const double corr = value_.back() - group_blend(sg.back()[1], f_, window_);
+      return group_blend(g, f_, window_) + corr * std::max(0.0, 1.0 - double(g - sg.back()[1]) / window_);
+    }
+    for (std::size_t n = 0; n < sg.size(); ++n) {
+      if (g <= sg[n][1]) {
+        if (g >= sg[n][0]) return value_[n];
+        const double u = double(g - sg[n - 1][1]) / double(sg[n][0] - sg[n - 1][1]);
+        return value_[n - 1] + (value_[n] - value_[n - 1]) * ease(u);
+      }
+    }
+    return value_.back();
+  }
+
+ private:
+  int f_, window_;
+  std::vector<std::array<int, 2>> segments_;
+  std::vector<double> value_;
+};
+
 // Translates the local cage of `members` (collider first) by `move`:
 // binds it to the members' path parts around frame f (a scene of just
 // those parts, so no other character passing through the rectangle is
@@ -258,13 +314,23 @@ void translate_cage(Scene& scene, const std::vector<int>& members, int f, Vec2 m
     ch.path[static_cast<std::size_t>(pc.start_frame - ch.start_frame + p.index)] =
         pc.path[static_cast<std::size_t>(p.index)];
   }
+  // The grouped members' interaction frames within the reach: held flat.
+  w.flats.clear();
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    if (!w.grouped[k] || w.tie_frames.empty()) continue;
+    for (const int g : w.tie_frames[static_cast<std::size_t>(members[k])])
+      if (g >= f - reach && g <= f + reach) w.flats.push_back(g);
+  }
+  std::sort(w.flats.begin(), w.flats.end());
+  w.flats.erase(std::unique(w.flats.begin(), w.flats.end()), w.flats.end());
+  const FlatBlend blend(w.flats, f, s.window);
   for (std::size_t k = 0; k < members.size(); ++k) {
     if (!w.grouped[k]) continue;
     Character& ch = scene.characters[static_cast<std::size_t>(members[k])];
     const int g0 = part.characters[k].start_frame, g1 = g0 + static_cast<int>(part.characters[k].path.size());
     for (int g = g0; g < g1; ++g) {
       Vec2& q = ch.path[static_cast<std::size_t>(g - ch.start_frame)];
-      q = q + group_blend(g, f, s.window) * move;
+      q = q + blend.at(g) * move;
     }
   }
 }
@@ -526,6 +592,17 @@ CollisionStats resolve_on_frames(Scene& scene, const CollisionOptions& o) {
       const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
       w.partners[static_cast<std::size_t>(a)].push_back(b);
       w.partners[static_cast<std::size_t>(b)].push_back(a);
+    }
+    w.tie_frames.assign(work.characters.size(), {});
+    for (const SpatialInteraction& t : work.spatial) {
+      w.tie_frames[static_cast<std::size_t>(t.a)].push_back(work.characters[static_cast<std::size_t>(t.a)].start_frame +
+                                                            t.i);
+      w.tie_frames[static_cast<std::size_t>(t.b)].push_back(work.characters[static_cast<std::size_t>(t.b)].start_frame +
+                                                            t.j);
+    }
+    for (auto& v : w.tie_frames) {
+      std::sort(v.begin(), v.end());
+      v.erase(std::unique(v.begin(), v.end()), v.end());
     }
   }
   for (int it = 0; it < o.max_iterations; ++it) {
