@@ -30,7 +30,7 @@ namespace {
 constexpr GeneratedKind kAllKinds[] = {
     GeneratedKind::table_4_2_a, GeneratedKind::table_4_2_b, GeneratedKind::table_4_2_c,   GeneratedKind::table_4_2_d,
     GeneratedKind::crossing,    GeneratedKind::dense_group, GeneratedKind::walk_straight, GeneratedKind::walk_turn,
-    GeneratedKind::chatting,    GeneratedKind::loiterers};
+    GeneratedKind::chatting,    GeneratedKind::loiterers,   GeneratedKind::straight_run};
 
 const Scene& generated(GeneratedKind kind) {
   static std::map<GeneratedKind, Scene> cache;
@@ -164,8 +164,9 @@ TEST(CrowdGenerate, WalkingSpeedAndSmoothPaths) {
       }
     }
     // Walking pace, but in the slower group clips.
-    const double slowest = k == GeneratedKind::chatting ? 0.55 : k == GeneratedKind::loiterers ? 0.2 : 1.0;
-    const double fastest = k == GeneratedKind::chatting ? 1.05 : k == GeneratedKind::loiterers ? 0.7 : 1.6;
+    const bool run = k == GeneratedKind::straight_run;
+    const double slowest = k == GeneratedKind::chatting ? 0.55 : k == GeneratedKind::loiterers ? 0.2 : run ? 3.0 : 1.0;
+    const double fastest = k == GeneratedKind::chatting ? 1.05 : k == GeneratedKind::loiterers ? 0.7 : run ? 3.6 : 1.6;
     EXPECT_GE(lo, slowest);
     EXPECT_LE(hi, fastest);
     // Smooth: turning at most 0.5 degree a frame (15 degrees a second) and accelerating below 0.5 m/s².
@@ -277,7 +278,7 @@ TEST(CrowdGenerate, CrossingFromFourDirectionsCollides) {
 // ---------------------------------------------------------------- names and errors
 
 TEST(CrowdGenerate, KindNames) {
-  ASSERT_EQ(crowd::generated_kinds().size(), 10u);
+  ASSERT_EQ(crowd::generated_kinds().size(), 11u);
   for (const auto& k : crowd::generated_kinds()) {
     EXPECT_EQ(crowd::parse_generated_kind(k.name), k.kind);
     EXPECT_EQ(crowd::generated_kind_name(k.kind), k.name);
@@ -289,7 +290,7 @@ TEST(CrowdGenerate, KindNames) {
   EXPECT_FALSE(crowd::parse_generated_kind(""));
   EXPECT_EQ(crowd::generated_kind_names(),
             "table-4.2a, table-4.2b, table-4.2c, table-4.2d, crossing, dense-group, walk-straight, walk-turn, "
-            "chatting, loiterers");
+            "chatting, loiterers, straight-run");
 }
 
 TEST(CrowdGenerate, BadFpsIsRefused) {
@@ -337,9 +338,10 @@ TEST(CrowdGenerateCli, RejectsAnUnknownKind) {
   const std::string out = dir.file("x.json");
   const auto r = troupe::test::run_troupe("crowd generate table-4.2e --out '" + out + "'");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("unknown scene kind 'table-4.2e' (expected one of: table-4.2a, table-4.2b, table-4.2c, "
-                          "table-4.2d, crossing, dense-group, walk-straight, walk-turn, chatting, loiterers)"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find("unknown scene kind 'table-4.2e' (expected one of: table-4.2a, table-4.2b, table-4.2c, "
+                    "table-4.2d, crossing, dense-group, walk-straight, walk-turn, chatting, loiterers, straight-run)"),
+      std::string::npos)
       << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
   const auto f = troupe::test::run_troupe("crowd generate crossing --fps 0 --out '" + out + "'");

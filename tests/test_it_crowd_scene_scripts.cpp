@@ -89,3 +89,43 @@ TEST(CrowdSceneScripts, DenseGroupCutAndMovedToTwoCornersWithoutInterpenetration
   for (std::size_t c = 0; c < 40; ++c) far += base::norm(s.characters[c].path[0] - before.characters[c].path[0]) > 19;
   EXPECT_EQ(far, 32);
 }
+
+// Racing Track: one cage fits the 60-runner straight run onto a curved
+// track between an infield and an outer wall; a low ceiling slows whoever
+// runs under it to 30 %; each row's time tracks, in a time cage of their
+// own, are shifted a little later than the row in front: nobody collides,
+// nobody touches the track's walls.
+TEST(CrowdSceneScripts, RacingTrackFitsTheRunSlowsItAndNobodyCollides) {
+  test::ScratchDir dir("racing-track");
+  const std::string out = dir.file("racing-track.json");
+  const auto r = test::run_troupe("crowd edit --ops " + example("racing-track.json") + " --out " + out + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  bool fitted = false, slowed = false;
+  for (const auto& op : j["ops"]) {
+    if (op["op"] == "fit") {
+      fitted = true;
+      EXPECT_LT(op["handle_residual"].get<double>(), 0.2);  // the cage reached the track
+    }
+    if (op["op"] == "slow_region") {
+      slowed = true;
+      EXPECT_EQ(op["slowed_characters"].get<int>(), 60);
+    }
+  }
+  EXPECT_TRUE(fitted);
+  EXPECT_TRUE(slowed);
+  const crowd::Scene s = crowd::load_scene(out);
+  ASSERT_EQ(s.characters.size(), 60u);
+  ASSERT_EQ(s.obstacles.size(), 3u);
+  EXPECT_TRUE(crowd::find_contacts(s, 0.5).empty());
+  long long inside = 0;
+  double min_turn = 10;
+  for (const auto& c : s.characters) {
+    for (const auto& p : c.path)
+      for (const auto& o : s.obstacles) inside += crowd::point_in_polygon(o.polygon, p);
+    const base::Vec2 d0 = c.path[1] - c.path[0], d1 = c.path.back() - c.path[c.path.size() - 2];
+    min_turn = std::min(min_turn, std::abs(std::atan2(cross(d0, d1), dot(d0, d1))));
+  }
+  EXPECT_EQ(inside, 0);
+  EXPECT_GT(min_turn, 2.2);  // every runner came round the bend (66 m of a 26 m radius is 145°, 126° at its inside)
+}

@@ -29,7 +29,7 @@ std::string ratio_note(const crowd::OpReport& r) {
 }
 
 std::string describe(const crowd::OpReport& r) {
-  if (r.op == "drag")
+  if (r.op == "drag" || r.op == "fit")
     return fmt::format(
         "{} points in a cage of {} vertices, {} interactions, eq. 4.1 residual {:.2f} cm, handle {:.2f} cm; "
         "per move: solve {:.3f} ms, multiply {:.3f} ms{}",
@@ -57,6 +57,7 @@ std::string describe(const crowd::OpReport& r) {
   if (r.op == "paste" || r.op == "duplicate_with_variation" || r.op == "generate")
     return fmt::format("{} characters added, eq. 4.1 residual {:.2f} cm; {} cages in the scene", r.characters_added,
                        100 * r.interaction_residual_m, r.cages);
+  if (r.op == "slow_region") return fmt::format("{} characters slowed", r.slowed_characters);
   if (r.op == "untie") return fmt::format("{} interactions removed", r.interactions_removed);
   if (r.op == "transform") return fmt::format("eq. 4.1 residual {:.2f} cm", 100 * r.interaction_residual_m);
   if (r.op == "stitch")
@@ -113,6 +114,7 @@ void run_edit(const EditCliOptions& o) {
                          {"characters_removed", r.characters_removed},
                          {"stitched_pairs", r.stitched_pairs},
                          {"interactions_removed", r.interactions_removed},
+                         {"slowed_characters", r.slowed_characters},
                          {"transition_max_speed_m_s", r.transition_max_speed_m_s},
                          {"note", r.note}});
     } else {

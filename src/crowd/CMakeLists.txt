@@ -8,6 +8,7 @@ add_library(troupe_crowd STATIC
   dense_qp.cpp
   temporal_editor.cpp
   time_track.cpp
+  track_fit.cpp
   track_order.cpp
   cage_triangulate.cpp
   collision.cpp

@@ -417,6 +417,28 @@ class Reader {
       if (j.contains("first_id")) o.first_id = id(j["first_id"], dot(w, "first_id"));
       return o;
     }
+    if (n == "fit") {
+      known(j, w, {"op", "cage", "axis", "curve", "steps"});
+      FitOp o;
+      o.cage = cage(j, w);
+      const std::vector<Vec2> a = points(req(j, "axis", w), dot(w, "axis"));
+      if (a.size() != 2) fail(dot(w, "axis"), "expected [[x, y], [x, y]]: where the straight line starts and ends");
+      o.axis = {a[0], a[1]};
+      o.curve = points(req(j, "curve", w), dot(w, "curve"));
+      if (o.curve.size() < 2) fail(dot(w, "curve"), "expected at least 2 [x, y] points");
+      o.steps = between(j, "steps", w, 10, 1, kMaxDragSteps);
+      return o;
+    }
+    if (n == "slow_region") {
+      known(j, w, {"op", "polygon", "speed_factor", "ramp"});
+      SlowRegionOp o;
+      o.polygon = points(req(j, "polygon", w), dot(w, "polygon"));
+      if (o.polygon.size() < 3) fail(dot(w, "polygon"), "expected at least 3 [x, y] vertices");
+      o.speed_factor = positive(j, "speed_factor", w, o.speed_factor, 1.0, "(a fraction of the speed)");
+      o.ramp = nonnegative(j, "ramp", w, kMaxMargin, "m");
+      if (!j.contains("ramp")) o.ramp = 1.0;
+      return o;
+    }
     if (n == "untie") {
       known(j, w, {"op", "cage"});
       return UntieOp{cage(j, w)};
@@ -438,7 +460,8 @@ class Reader {
     fail(dot(w, "op"), "unknown op \"" + n +
                            "\" (expected make_cage, delete_cage, drag, time_drag, pin, unpin, release, cut, merge, "
                            "append, crop, convert, sort_tracks, move_track, resolve_collisions, copy, paste, "
-                           "duplicate_with_variation, transform, stitch, generate, add_obstacle, untie, undo, redo)");
+                           "duplicate_with_variation, transform, stitch, generate, add_obstacle, untie, fit, "
+                           "slow_region, undo, redo)");
   }
 
   std::string_view text_;
@@ -558,6 +581,8 @@ std::string op_name(const EditOp& op) {
                              [](const GenerateOp&) { return "generate"; },
                              [](const AddObstacleOp&) { return "add_obstacle"; },
                              [](const UntieOp&) { return "untie"; },
+                             [](const FitOp&) { return "fit"; },
+                             [](const SlowRegionOp&) { return "slow_region"; },
                              [](const UndoOp&) { return "undo"; },
                              [](const RedoOp&) { return "redo"; }},
                     op);
@@ -697,6 +722,21 @@ std::string ops_to_json(const std::vector<EditOp>& ops) {
               if (o.first_id != 0) out += ", \"first_id\": " + std::to_string(o.first_id);
             },
             [&](const UntieOp& o) { out += ", \"cage\": " + std::to_string(o.cage); },
+            [&](const FitOp& o) {
+              out += ", \"cage\": " + std::to_string(o.cage) + ", \"axis\": ";
+              put(out, std::vector<Vec2>{o.axis[0], o.axis[1]});
+              out += ", \"curve\": ";
+              put(out, o.curve);
+              out += ", \"steps\": " + std::to_string(o.steps);
+            },
+            [&](const SlowRegionOp& o) {
+              out += ", \"polygon\": ";
+              put(out, o.polygon);
+              out += ", \"speed_factor\": ";
+              put(out, o.speed_factor);
+              out += ", \"ramp\": ";
+              put(out, o.ramp);
+            },
             [&](const AddObstacleOp& o) {
               out += ", \"polygon\": ";
               put(out, o.polygon);

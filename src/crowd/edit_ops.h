@@ -7,6 +7,7 @@
 // point index). Units: metres, seconds.
 #pragma once
 
+#include <array>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -169,6 +170,24 @@ struct GenerateOp {
   long first_id = 0;
   friend bool operator==(const GenerateOp&, const GenerateOp&) = default;
 };
+// The Racing Track's ops (track_fit.h). "fit": every boundary vertex of a
+// space cage dragged to where it lies relative to a straight axis carried
+// along a curve (a drag of the spatial editor, snapback on release).
+struct FitOp {
+  int cage = 0;
+  std::array<Vec2, 2> axis{};  // from, to: the straight line the cage's contents run along
+  std::vector<Vec2> curve;     // ≥ 2 points: where that line goes
+  int steps = 10;
+  friend bool operator==(const FitOp&, const FitOp&) = default;
+};
+// "slow_region": who walks through the polygon slows to speed_factor of
+// their speed there (their time track stretched), easing over ramp metres.
+struct SlowRegionOp {
+  std::vector<Vec2> polygon;
+  double speed_factor = 0.5;
+  double ramp = 1.0;  // metres
+  friend bool operator==(const SlowRegionOp&, const SlowRegionOp&) = default;
+};
 struct UntieOp {  // the interactions between what the cage encloses and the rest removed
   int cage = 0;
   friend bool operator==(const UntieOp&, const UntieOp&) = default;
@@ -184,10 +203,10 @@ struct RedoOp {
   friend bool operator==(const RedoOp&, const RedoOp&) = default;
 };
 
-using EditOp =
-    std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp, MergeOp,
-                 AppendOp, CropOp, ConvertOp, SortTracksOp, MoveTrackOp, ResolveCollisionsOp, CopyOp, PasteOp,
-                 DuplicateWithVariationOp, TransformOp, StitchOp, GenerateOp, AddObstacleOp, UntieOp, UndoOp, RedoOp>;
+using EditOp = std::variant<MakeCageOp, DeleteCageOp, DragOp, TimeDragOp, PinOp, UnpinOp, MoveOp, ReleaseOp, CutOp,
+                            MergeOp, AppendOp, CropOp, ConvertOp, SortTracksOp, MoveTrackOp, ResolveCollisionsOp,
+                            CopyOp, PasteOp, DuplicateWithVariationOp, TransformOp, StitchOp, GenerateOp, AddObstacleOp,
+                            UntieOp, FitOp, SlowRegionOp, UndoOp, RedoOp>;
 
 // The op's name in the format ("make_cage", "drag", …).
 std::string op_name(const EditOp& op);

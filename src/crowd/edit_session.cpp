@@ -22,6 +22,7 @@
 #include "crowd/spatial_editor.h"
 #include "crowd/stitch.h"
 #include "crowd/temporal_editor.h"
+#include "crowd/track_fit.h"
 #include "crowd/track_order.h"
 
 namespace troupe::crowd {
@@ -540,6 +541,29 @@ OpReport EditSession::apply(const EditOp& op) {
                },
                [&](const AddObstacleOp& o) { work.obstacles.push_back({o.polygon}); },
                [&](const UntieOp& o) { r.interactions_removed = untie_cage(work, o.cage); },
+               [&](const FitOp& o) {
+                 check_cage(work, o.cage, CageDomain::space);
+                 // Vertices along the long sides first (at most 1/100 of the
+                 // perimeter apart, and 1 m), so the boundary can bend.
+                 std::vector<Vec2>& boundary = work.cages[static_cast<std::size_t>(o.cage)].boundary;
+                 double perimeter = 0;
+                 for (std::size_t v = 0; v < boundary.size(); ++v)
+                   perimeter += norm(boundary[(v + 1) % boundary.size()] - boundary[v]);
+                 boundary = subdivide_polygon(boundary, std::max(1.0, perimeter / 100));
+                 const std::vector<Vec2> to = carry_along_curve(
+                     ccw(work.cages[static_cast<std::size_t>(o.cage)]).boundary, o.axis[0], o.axis[1], o.curve);
+                 std::vector<HandleSpec> handles;
+                 for (std::size_t v = 0; v < to.size(); ++v) {
+                   HandleSpec h;
+                   h.vertex = static_cast<int>(v);
+                   h.value = to[v];
+                   handles.push_back(h);
+                 }
+                 drag(o.cage, handles, o.steps, true, true);
+               },
+               [&](const SlowRegionOp& o) {
+                 r.slowed_characters = slow_down_in_region(work, o.polygon, o.speed_factor, o.ramp);
+               },
                [&](const TransformOp& o) {
                  r.moved_points = transform_cage(work, o.cage, o.transform, {d.opt.padding});
                  r.interaction_residual_m = max_spatial_residual(work);

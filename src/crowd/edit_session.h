@@ -53,6 +53,7 @@ struct OpReport {
   int characters_removed = 0;    // stitch: the starts joined to their ends
   int stitched_pairs = 0;
   int interactions_removed = 0;         // untie
+  int slowed_characters = 0;            // slow_region
   double transition_max_speed_m_s = 0;  // stitch: fastest walk across a transition
   std::string note;                     // e.g. "drag open: release to finish"
 };

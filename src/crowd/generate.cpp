@@ -155,8 +155,13 @@ std::vector<int> instants(int points, double interval_s, double fps) {
 // Spatial interactions every `spatial_s` seconds between neighbours; temporal
 // ones every `temporal_s` seconds between neighbours (temporal_s > 0), or
 // (temporal_s == 0) once, at the middle of the path, between consecutive members.
-void add_group_interactions(Scene& scene, const GroupSpec& g, int first, double spatial_s, double temporal_s) {
-  const auto pairs = neighbour_pairs(g);
+void add_group_interactions(Scene& scene, const GroupSpec& g, int first, double spatial_s, double temporal_s,
+                            bool side_by_side_only = false) {
+  auto pairs = neighbour_pairs(g);
+  if (side_by_side_only)
+    std::erase_if(pairs, [&](const std::array<int, 2>& p) {
+      return g.members[static_cast<std::size_t>(p[0])].f != g.members[static_cast<std::size_t>(p[1])].f;
+    });
   for (int i : instants(g.points, spatial_s, scene.fps))
     for (const auto& p : pairs) add_spatial(scene, first + p[0], i, first + p[1], i);
   if (temporal_s > 0) {
@@ -315,6 +320,13 @@ Scene group_clip_scene(GeneratedKind kind, Rng& rng, double fps) {
       s.wobble = 0.2;
       s.omega = 0.05 / s.wobble;
       break;
+    case GeneratedKind::straight_run:  // 60 runners in 12 rows of 5, 1.2 m apart, 3.2–3.4 m/s, dead straight
+      g.spacing = 1.2;
+      g.members = formation(60, 5, g.spacing);
+      add_wander(g.members, 0.03, rng);
+      s.speed = rng.uniform(3.2, 3.4);
+      s.heading0 = 0;
+      break;
     case GeneratedKind::loiterers:  // two idling along together at 0.4–0.5 m/s, wandering back and forth
       g.spacing = 1.0;
       g.members = formation(2, 2, g.spacing);
@@ -330,11 +342,12 @@ Scene group_clip_scene(GeneratedKind kind, Rng& rng, double fps) {
   const double half = 0.5 * s.speed * (g.points - 1) / fps;
   s.start = kind == GeneratedKind::walk_turn || kind == GeneratedKind::loiterers ? Vec2{0, 0} : Vec2{-half, 0};
   const int first = add_group(scene, g, 1);
-  add_group_interactions(scene, g, first, 0.5, 0.5);
+  // Runners are tied to those beside them only: the rows of a race may fall apart.
+  add_group_interactions(scene, g, first, 0.5, 0.5, kind == GeneratedKind::straight_run);
   return scene;
 }
 
-constexpr std::array<GeneratedKindInfo, 10> kKinds{{
+constexpr std::array<GeneratedKindInfo, 11> kKinds{{
     {GeneratedKind::table_4_2_a, "table-4.2a",
      "thesis table 4.2 (a): 78 characters, 14,040 path points, groups of ~10"},
     {GeneratedKind::table_4_2_b, "table-4.2b", "thesis table 4.2 (b): 118 characters, 21,240 path points"},
@@ -348,6 +361,8 @@ constexpr std::array<GeneratedKindInfo, 10> kKinds{{
     {GeneratedKind::walk_turn, "walk-turn", "group clip: 12 walking and turning left by 90 degrees, 20 s"},
     {GeneratedKind::chatting, "chatting", "group clip: 3 strolling and chatting side by side at 0.8 m/s, 20 s"},
     {GeneratedKind::loiterers, "loiterers", "group clip: 2 idling back and forth together at 0.45 m/s, 20 s"},
+    {GeneratedKind::straight_run, "straight-run",
+     "group clip: 60 running straight along +x in 12 rows of 5, 3.3 m/s, 20 s"},
 }};
 
 }  // namespace
@@ -406,6 +421,7 @@ Scene generate_scene(GeneratedKind kind, const GenerateOptions& o) {
     case GeneratedKind::walk_turn:
     case GeneratedKind::chatting:
     case GeneratedKind::loiterers:
+    case GeneratedKind::straight_run:
       scene = group_clip_scene(kind, rng, o.fps);
       break;
     default:

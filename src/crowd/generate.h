@@ -44,6 +44,8 @@
 //     walk-turn      the same, turning left by 90° over the 20 s (starts at the origin)
 //     chatting       3 side by side, 0.8 m apart, strolling at 0.7–0.9 m/s
 //     loiterers      2 side by side at 0.4–0.5 m/s, weaving back and forth (starts at the origin)
+//     straight-run   60 runners in 12 rows of 5, 1.2 m apart, 3.2–3.4 m/s, dead straight (Racing Track);
+//                    tied to the runners beside them only, so the rows may fall apart
 #pragma once
 
 #include <cstdint>
@@ -66,7 +68,8 @@ enum class GeneratedKind {
   walk_straight,
   walk_turn,
   chatting,
-  loiterers
+  loiterers,
+  straight_run
 };
 
 struct GeneratedKindInfo {
