@@ -45,6 +45,7 @@ Scene small_scene() {
   s.characters.push_back(make_character(2, {{0, 1}, {1, 1}, {2, 1}}, {0.5, 0.6, 0.7}));
   s.characters[1].clip = "mocap/bandai1/dataset-1_walk_normal_001.bvh";
   s.characters[1].heading_offset_deg = -12.5;
+  s.characters[1].clip_phase_s = 0.375;
   s.characters[1].start_frame = 15;
   s.spatial.push_back({0, 1, 1, 1, 0, -0.5, 0, 0.5});
   s.temporal.push_back({0, 1, 1, 1, -0.5});
@@ -77,6 +78,7 @@ std::vector<std::uint64_t> bits(const Scene& s) {
   d(s.fps);
   for (const Character& c : s.characters) {
     d(c.heading_offset_deg);
+    d(c.clip_phase_s);
     for (Vec2 p : c.path) d(p.x), d(p.y);
     for (double t : c.time) d(t);
   }
@@ -153,6 +155,12 @@ TEST(SceneValidate, RejectsEachBadCaseNamingIt) {
        "character 0 (id 1): time of point 2 reaches beyond ±1e9 s (1e+300)", "characters[0].time[2]"},
       {"nan heading", [&](Scene& s) { s.characters[1].heading_offset_deg = nan; },
        "character 1 (id 2): heading_offset_deg is not finite (nan)", "characters[1].heading_offset_deg"},
+      {"nan clip phase", [&](Scene& s) { s.characters[0].clip_phase_s = nan; },
+       "character 0 (id 1): clip_phase_s is not a finite number of seconds within ±1e9 (nan)",
+       "characters[0].clip_phase_s"},
+      {"clip phase beyond the bound", [&](Scene& s) { s.characters[1].clip_phase_s = -2e9; },
+       "character 1 (id 2): clip_phase_s is not a finite number of seconds within ±1e9 (-2e+09)",
+       "characters[1].clip_phase_s"},
       {"duplicate id", [](Scene& s) { s.characters[1].id = 1; }, "character 1 (id 1): id already used by character 0",
        "characters[1].id"},
       {"spatial a missing character", [](Scene& s) { s.spatial[0].a = 5; },
@@ -237,6 +245,17 @@ TEST(SceneJson, RoundTripOfASmallSceneIsExact) {
   EXPECT_EQ(scene_to_json(scene_from_json(text, "small.json")), text);
 }
 
+TEST(SceneJson, ClipPhaseIsWrittenOnlyWhenSetSoScenesWithoutPhasesKeepTheirText) {
+  Scene s = small_scene();
+  const std::string with = scene_to_json(s);
+  EXPECT_NE(with.find("\"heading_offset_deg\": -12.5, \"clip_phase_s\": 0.375,"), std::string::npos) << with;
+  EXPECT_EQ(with.find("clip_phase_s"), with.rfind("clip_phase_s"));  // character 0 has none
+  s.characters[1].clip_phase_s = 0;
+  const std::string without = scene_to_json(s);
+  EXPECT_EQ(without.find("clip_phase_s"), std::string::npos) << without;
+  expect_identical(scene_from_json(without, "old.json"), s);
+}
+
 TEST(SceneJson, EmptySceneRoundTrips) {
   Scene s;
   s.fps = 25;
@@ -285,6 +304,7 @@ TEST(SceneJson, TrickyDoublesReadBackBitIdentical) {
     s.temporal.push_back(g);
   }
   c.heading_offset_deg = -0.0;
+  c.clip_phase_s = -0.0;
   s.fps = 29.97;
   s.spatial[0] = {0, 3, 1, 1, 0.1, -0.0, 1e-300, 5e-324};
   s.temporal[0].g = -0.0;
@@ -292,6 +312,7 @@ TEST(SceneJson, TrickyDoublesReadBackBitIdentical) {
   const Scene back = scene_from_json(scene_to_json(s), "tricky.json");
   expect_identical(back, s);
   EXPECT_TRUE(std::signbit(back.characters[0].heading_offset_deg));
+  EXPECT_TRUE(std::signbit(back.characters[0].clip_phase_s));
   EXPECT_TRUE(std::signbit(back.temporal[0].g));
   EXPECT_TRUE(std::signbit(back.characters[0].path.back().x));
 }
@@ -423,6 +444,7 @@ TEST(SceneJsonMalformed, TheGoodTextIsAccepted) {
   EXPECT_EQ(s.characters[1].clip, "walk.bvh");
   EXPECT_EQ(s.characters[0].clip, "");
   EXPECT_EQ(s.characters[0].heading_offset_deg, 0);
+  EXPECT_EQ(s.characters[1].clip_phase_s, 0);  // a scene from before phases: every phase 0
   EXPECT_EQ(s.source, "");
   EXPECT_EQ(s.spatial[0].cy, -0.5);
   EXPECT_EQ(s.obstacles[0].polygon[2], (Vec2{5.5, 6}));
@@ -487,8 +509,10 @@ TEST(SceneJsonMalformed, EachGivesFileLineAndLocation) {
       {"huge start_frame", spoiled("\"id\": 2, \"start_frame\": 0", "\"id\": 2, \"start_frame\": 9999999999"), 7,
        "bad.json:7: characters[1].start_frame: expected a whole number from -2147483648 to 2147483647, got 9999999999"},
       {"unknown key", spoiled("\"clip\": \"walk.bvh\"", "\"clip\": \"walk.bvh\", \"heading\": 3"), 7,
-       "bad.json:7: characters[1]: unknown key \"heading\" (expected id, start_frame, clip, heading_offset_deg, path, "
-       "time)"},
+       "bad.json:7: characters[1]: unknown key \"heading\" (expected id, start_frame, clip, heading_offset_deg, "
+       "clip_phase_s, path, time)"},
+      {"clip phase not a number", spoiled("\"clip\": \"walk.bvh\"", "\"clip\": \"walk.bvh\", \"clip_phase_s\": \"x\""),
+       7, "bad.json:7: characters[1].clip_phase_s: expected a finite number, got \"x\""},
       {"duplicate key", spoiled("\"fps\": 30,", "\"fps\": 30, \"fps\": 25,"), 0, "bad.json: duplicate key \"fps\""},
       {"duplicate key inside", spoiled("\"g\": 0", "\"g\": 0, \"g\": 1"), 10,
        "bad.json:10: temporal[0]: duplicate key \"g\""},

@@ -130,6 +130,10 @@ void validate(const Scene& s) {
     if (!std::isfinite(c.heading_offset_deg))
       throw SceneError(name + ": heading_offset_deg is not finite (" + num(c.heading_offset_deg) + ")",
                        where + ".heading_offset_deg");
+    if (!std::isfinite(c.clip_phase_s) || std::abs(c.clip_phase_s) > kMaxSceneExtent)
+      throw SceneError(
+          name + ": clip_phase_s is not a finite number of seconds within ±1e9 (" + num(c.clip_phase_s) + ")",
+          where + ".clip_phase_s");
   }
 
   for (std::size_t n = 0; n < s.spatial.size(); ++n) {

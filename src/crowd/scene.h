@@ -33,6 +33,7 @@ struct Character {
   std::vector<double> time;       // time track T: reference time of each path point, seconds (#F, increasing)
   std::string clip;               // the locomotion clip it plays (mocap path relative to the data folder; may be empty)
   double heading_offset_deg = 0;  // the clip's facing relative to the path tangent, degrees
+  double clip_phase_s = 0;        // added to the clip time it plays at (full_body.h), seconds: its phase in the loop
   friend bool operator==(const Character&, const Character&) = default;
 };
 
@@ -142,7 +143,8 @@ class SceneError : public base::Error {
 // finite or above kMaxSceneFps, a start_frame beyond ±kMaxStartFrame, a
 // character with fewer than 2 path points, a time track of
 // another length or not strictly increasing, a coordinate or time that is
-// not finite or beyond ±kMaxSceneExtent, a non-finite heading offset, a duplicate id, an interaction naming a
+// not finite or beyond ±kMaxSceneExtent, a non-finite heading offset, a clip phase
+// that is not finite or beyond ±kMaxSceneExtent, a duplicate id, an interaction naming a
 // character or path point that does not exist (or a character with
 // itself) or with a non-finite coefficient, an obstacle with fewer than 3
 // vertices or a non-finite vertex, a cage with fewer than 3 vertices, a

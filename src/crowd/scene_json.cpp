@@ -200,13 +200,14 @@ class Reader {
 
   Character character(const json& j, const std::string& w) const {
     const json& o = object(j, w);
-    known(o, w, {"id", "start_frame", "clip", "heading_offset_deg", "path", "time"});
+    known(o, w, {"id", "start_frame", "clip", "heading_offset_deg", "clip_phase_s", "path", "time"});
     Character c;
     c.id = whole<long>(required(o, "id", w), dot(w, "id"));
     c.start_frame = whole<int>(required(o, "start_frame", w), dot(w, "start_frame"));
     if (const auto it = o.find("clip"); it != o.end()) c.clip = string(*it, dot(w, "clip"));
     if (const auto it = o.find("heading_offset_deg"); it != o.end())
       c.heading_offset_deg = number(*it, dot(w, "heading_offset_deg"));
+    if (const auto it = o.find("clip_phase_s"); it != o.end()) c.clip_phase_s = number(*it, dot(w, "clip_phase_s"));
     c.path = points(required(o, "path", w), dot(w, "path"));
     const std::string tw = dot(w, "time");
     const json& track = array(required(o, "time", w), tw);
@@ -330,6 +331,11 @@ std::string scene_to_json(const Scene& s) {
     put_string(out, c.clip, ("the clip of character " + std::to_string(n)).c_str());
     out += ", \"heading_offset_deg\": ";
     put(out, c.heading_offset_deg);
+    if (c.clip_phase_s != 0 ||
+        std::signbit(c.clip_phase_s)) {  // written when set, so scenes without phases read as before
+      out += ", \"clip_phase_s\": ";
+      put(out, c.clip_phase_s);
+    }
     out += ",\n     \"path\": ";
     put_points(out, c.path);
     out += ",\n     \"time\": [";

@@ -21,6 +21,7 @@ std::uint64_t CrowdBodies::key_of(const crowd::Character& c) {
   mix(c.time.data(), c.time.size() * sizeof(double));
   mix(c.clip.data(), c.clip.size());
   mix(&c.heading_offset_deg, sizeof c.heading_offset_deg);
+  mix(&c.clip_phase_s, sizeof c.clip_phase_s);
   mix(&c.start_frame, sizeof c.start_frame);
   return h;
 }
