@@ -473,3 +473,107 @@ TEST(FullBody, StandingStillAndBadInput) {
   }
   EXPECT_THROW(crowd::synthesize_full_body(straight(10, 1, 0), 0.0, w), troupe::base::Error);
 }
+
+namespace {
+
+constexpr double kTurnDegS = 30;  // the turning walk's turn rate, counter-clockwise (scene convention)
+
+// The synthetic walk bent round a circle: every frame's body turned about
+// the vertical through the pelvis by the angle it has turned so far and
+// put on a circle of radius speed / turn rate, starting along +Z.
+motion::Clip turning_walk(double seconds = 4.0) {
+  motion::Clip clip = synthetic_walk(seconds);
+  const double omega = kTurnDegS * kPi / 180, radius = kSpeedCmS / omega;
+  for (int f = 0; f < clip.frame_count(); ++f) {
+    const double theta = omega * f * clip.frame_time;
+    clip.translation(f, kHips) = {-radius + radius * std::cos(theta), kHipHeight, radius * std::sin(theta)};
+    clip.rotation(f, kHips) = motion::quat_from_axis_angle({0, 1, 0}, -theta) * clip.rotation(f, kHips);
+  }
+  return clip;
+}
+
+LocomotionClip turner() {
+  crowd::LocomotionOptions o;
+  o.turning = true;
+  return crowd::analyze_locomotion(turning_walk(), "synthetic/walk-turn-left.bvh", "walk", o);
+}
+
+}  // namespace
+
+TEST(Locomotion, ATurningClipLoopsInItsOwnHeadingAndMeasuresItsTurnRate) {
+  const LocomotionClip t = turner();
+  const int n = t.loop_last - t.loop_first;
+  EXPECT_EQ(n % 30, 0) << "loop [" << t.loop_first << ", " << t.loop_last << "] is not whole 1 s cycles";
+  EXPECT_LT(t.loop_error_cm, 1e-6);  // the ends match once turned into their own heading
+  EXPECT_NEAR(t.turn_deg, kTurnDegS * n / 30.0, 1e-6);
+  EXPECT_NEAR(t.turn_rate_deg_s(), kTurnDegS, 1e-6);
+  EXPECT_NEAR(t.speed, 1.0, 1e-6);  // along the arc, not the chord
+  EXPECT_NEAR(t.facing_offset_deg, 0.0, 1e-6);
+  // Its own turn over the loop, relative to the middle: -half the loop's turn at its start.
+  EXPECT_NEAR(t.turn_at(0.0), -0.5 * t.turn_deg, 1e-9);
+  EXPECT_NEAR(t.turn_at(0.5 * t.loop_seconds()), 0.0, 1e-9);
+  EXPECT_NEAR(t.turn_at(t.loop_seconds() + 0.25), t.turn_at(0.25), 1e-9);  // looped
+
+  // Not told it turns: matched in the world's frame, no turn.
+  const LocomotionClip plain = crowd::analyze_locomotion(turning_walk(), "synthetic/walk.bvh", "walk");
+  EXPECT_EQ(plain.turn_deg, 0.0);
+  EXPECT_EQ(plain.turn_at(0.3), 0.0);
+  EXPECT_GT(plain.loop_error_cm, 1.0);
+}
+
+TEST(FullBody, ATurningClipOnAPathThatTurnsAlikeFacesAlongThePathAllTheWay) {
+  const LocomotionClip t = turner();
+  Character c;
+  c.id = 21;
+  c.heading_offset_deg = t.facing_offset_deg;
+  const double omega = kTurnDegS * kPi / 180, r = 1.0 / omega;  // 1 m/s, turning as the clip does
+  for (int k = 0; k < 240; ++k) {
+    const double a = omega * k / kFps;
+    c.path.push_back({-r + r * std::cos(a), r * std::sin(a)});
+    c.time.push_back(k / kFps);
+  }
+  const auto worst_facing_error = [&](const LocomotionClip& clip) {
+    crowd::FullBodyOptions o;
+    o.clean_feet = false;
+    const motion::Clip body = crowd::synthesize_full_body(c, kFps, clip, o);
+    double worst = 0;
+    for (int k = 0; k < body.frame_count(); ++k) {
+      const crowd::Vec2 tg = crowd::path_tangent(c, k);
+      const Vec3 f = hips_forward(globals_at(body, k));
+      worst = std::max(worst, std::fabs(std::remainder(std::atan2(f.z, f.x) - std::atan2(tg.y, tg.x), 2 * kPi)));
+    }
+    return worst * 180 / kPi;
+  };
+  EXPECT_LT(worst_facing_error(t), 0.1);  // the clip's own turn is taken out: the tangent alone turns the body
+  LocomotionClip kept = t;  // its own turn left in: the body turns twice, off by up to half the loop's turn
+  kept.turn_deg = 0;
+  EXPECT_GT(worst_facing_error(kept), 10.0);
+}
+
+TEST(FullBody, ClipPhaseShiftsTheClipTimeOfEveryPoint) {
+  const LocomotionClip w = walker();
+  Character c = straight(40, 1.0, 0);
+  c.start_frame = 12;
+  const std::vector<double> base = crowd::clip_times(c, kFps, w);
+  c.clip_phase_s = 0.375;
+  const std::vector<double> shifted = crowd::clip_times(c, kFps, w);
+  ASSERT_EQ(base.size(), shifted.size());
+  for (std::size_t k = 0; k < base.size(); ++k) EXPECT_NEAR(shifted[k], base[k] + 0.375, 1e-12) << k;
+}
+
+TEST(Locomotion, DatasetNamesGiveContentStyleGaitAndTurn) {
+  const crowd::DatasetName n = crowd::parse_dataset_name("dataset-2_walk-turn-left_active_017.bvh");
+  EXPECT_EQ(n.content, "walk-turn-left");
+  EXPECT_EQ(n.style, "active");
+  EXPECT_EQ(n.id, "017");
+  EXPECT_TRUE(crowd::parse_dataset_name("walk.bvh").content.empty());
+  EXPECT_TRUE(crowd::parse_dataset_name("dataset-1_walk_normal_001.txt").content.empty());
+  EXPECT_EQ(crowd::locomotion_gait("walk"), "walk");
+  EXPECT_EQ(crowd::locomotion_gait("walk-turn-left"), "walk");
+  EXPECT_EQ(crowd::locomotion_gait("run"), "run");
+  EXPECT_EQ(crowd::locomotion_gait("dash"), "dash");
+  EXPECT_EQ(crowd::locomotion_gait("bow"), "");
+  EXPECT_EQ(crowd::locomotion_gait("walkabout"), "");
+  EXPECT_TRUE(crowd::content_turns("walk-turn-right"));
+  EXPECT_FALSE(crowd::content_turns("walk-left"));
+}

@@ -32,9 +32,12 @@ std::string q(const std::string& s) { return "'" + s + "'"; }
 
 }  // namespace
 
-TEST(LocomotionLibraryOnMocap, WalkRunDashAndSlowWalkWithLoopsAndSpeeds) {
+TEST(LocomotionLibraryOnMocap, ClassicWalkRunDashAndSlowWalkWithLoopsAndSpeeds) {
   TROUPE_REQUIRE_DATA();
-  const crowd::LocomotionLibrary lib = crowd::load_locomotion_library(troupe::test::data_dir());
+  crowd::LocomotionOptions classic;
+  classic.library = crowd::LocomotionLibraryKind::classic;
+  const crowd::LocomotionLibrary lib = crowd::load_locomotion_library(troupe::test::data_dir(), classic);
+  EXPECT_EQ(lib.clips.size(), 6u);
   std::set<std::string> gaits;
   for (std::size_t i = 0; i < lib.clips.size(); ++i) {
     const auto& c = lib.clips[i];

@@ -48,7 +48,8 @@ std::vector<double> clip_times(const Character& character, double fps, const Loc
   std::vector<double> tau(F);
   // The phase it starts in: from its start frame, which time edits leave
   // alone (an unedited track: t_0), so a time shift moves the motion as it is.
-  tau[0] = (F > 1 ? rate(0) : 1.0) * (character.start_frame / fps);
+  // Plus its own phase in the loop (clip_phase_s), so characters that share a clip need not step in unison.
+  tau[0] = (F > 1 ? rate(0) : 1.0) * (character.start_frame / fps) + character.clip_phase_s;
   for (std::size_t k = 0; k + 1 < F; ++k) tau[k + 1] = tau[k] + rate(k) * (t[k + 1] - t[k]);
   return tau;
 }
@@ -121,7 +122,10 @@ motion::Clip synthesize_full_body(const Character& character, double fps, const 
     const Vec2 place = position_at(character, at);
     sample_loop(clip, clip_time, pose);
     const motion::Transform pelvis = motion::global_transform(sk, pose.rotations, pose.translations, clip.pelvis);
-    const Quat yaw = motion::quat_from_axis_angle({0, 1, 0}, -(face - clip.facing_deg()) * kRad);
+    // The clip's own facing then: its facing at the middle of the loop plus the turn it has made since
+    // (a turning clip; 0 for the others), so the path's tangent alone turns the body.
+    const double clip_facing = clip.facing_deg() + clip.turn_at(clip_time);
+    const Quat yaw = motion::quat_from_axis_angle({0, 1, 0}, -(face - clip_facing) * kRad);
     const Vec3 ground{place.x * kCmPerM, 0, place.y * kCmPerM};
     if (clip.pelvis != 0) {
       pose.rotations[0] = yaw;

@@ -7,9 +7,10 @@
 //      segment (frame loop_first + (τ_k / frame_time mod the loop's
 //      length); rotations by slerp, translations linearly between the two
 //      frames around it). τ advances with the time track:
-//        τ_0 = ρ_0 · start_frame / fps,   τ_{k+1} = τ_k + ρ_k · (t_{k+1} − t_k)
+//        τ_0 = ρ_0 · start_frame / fps + clip_phase_s,   τ_{k+1} = τ_k + ρ_k · (t_{k+1} − t_k)
 //      (τ_0: the phase it starts in, from its start frame, which time edits
-//      leave alone; for an unedited track start_frame / fps = t_0),
+//      leave alone; for an unedited track start_frame / fps = t_0; plus the
+//      character's own phase offset, clip_phase_s, 0 unless set),
 //      with the play rate ρ_k
 //        PlayRate::speed (default): the path's own speed over the step k →
 //          k+1, ‖p_{k+1} − p_k‖ ÷ (t_{k+1} − t_k) (m per second of the time
@@ -23,7 +24,9 @@
 //      its ground position is path[k] exactly (scene x, y → BVH X, Z; m →
 //      cm): the clip's own forward progress (and sway) is removed. The
 //      whole body is turned about the vertical so that the clip's facing
-//      points along the path tangent (scene.h path_tangent) turned by
+//      (facing_deg, plus for a turning clip the turn it has made since the
+//      middle of its loop, LocomotionClip::turn_at, so that its own turn is
+//      taken out) points along the path tangent (scene.h path_tangent) turned by
 //      heading_offset_deg; with heading_offset_deg = the clip's facing
 //      offset (what assign_clips sets) the clip's direction of travel
 //      follows the tangent. Where the tangent is zero (a character standing
