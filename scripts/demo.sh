@@ -59,7 +59,7 @@ echo "== troupe perf eval: every method on the held-out split, with a report fol
 
 crowd_src="$data/crowd/ucy/students03/obsmat.txt"
 echo
-echo "== troupe crowd import: students03 (UCY) with its groups as interactions and clips matched to speed"
+echo "== troupe crowd import: students03 (UCY) with its groups as interactions and varied clips matched to speed"
 "$troupe" crowd import "$crowd_src" "${data_args[@]}" --out "$out/students03.json"
 
 echo

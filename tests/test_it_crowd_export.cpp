@@ -78,15 +78,26 @@ TEST(CrowdExportCli, ZaraCharactersToBvhGltfAndCsv) {
   const std::string scene_path = dir.file("zara01.json");
   auto r = run_troupe("crowd import --json " + q(zara01()) + " --out " + q(scene_path));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(parse_json(r.output).at("clips_assigned").get<int>(), 148);
+  const auto imported = parse_json(r.output);
+  EXPECT_EQ(imported.at("clips_assigned").get<int>(), 148);
+  EXPECT_EQ(imported.at("clips").at("assigned").get<int>(), 148);
+  EXPECT_GE(imported.at("clips").at("distinct").get<int>(), 20);  // varied, not one clip per gait
   const crowd::Scene scene = crowd::load_scene(scene_path);
   const crowd::LocomotionLibrary lib = crowd::load_locomotion_library(troupe::test::data_dir());
   for (const auto& c : scene.characters) {
     const crowd::LocomotionClip* l = lib.find(c.clip);
     ASSERT_NE(l, nullptr) << "id " << c.id << " clip '" << c.clip << "'";
-    EXPECT_EQ(l, &lib.closest(crowd::character_speed(c, scene.fps)));
     EXPECT_EQ(c.heading_offset_deg, l->facing_offset_deg);
   }
+  // The old assignment, on request: the four-gait library, nearest speed.
+  r = run_troupe("crowd import --library classic --match nearest --json " + q(zara01()) + " --out " +
+                 q(dir.file("classic.json")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  crowd::LocomotionOptions classic;
+  classic.library = crowd::LocomotionLibraryKind::classic;
+  const crowd::LocomotionLibrary four = crowd::load_locomotion_library(troupe::test::data_dir(), classic);
+  for (const auto& c : crowd::load_scene(dir.file("classic.json")).characters)
+    EXPECT_EQ(c.clip, four.closest(crowd::character_speed(c, scene.fps)).path) << "id " << c.id;
   r = run_troupe("crowd import --no-clips --json " + q(zara01()) + " --out " + q(dir.file("bare.json")));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(parse_json(r.output).at("clips_assigned").get<int>(), 0);
@@ -109,6 +120,8 @@ TEST(CrowdExportCli, ZaraCharactersToBvhGltfAndCsv) {
             << j.at("contacts") << " contacts, foot sliding " << j.at("foot_sliding_before_cm_s") << " -> "
             << j.at("foot_sliding_after_cm_s") << " cm/s\n";
   EXPECT_EQ(j.at("characters").get<int>(), 5);
+  EXPECT_EQ(j.at("clips").at("with_clip").get<int>(), 5);
+  EXPECT_FALSE(j.at("clips").contains("assigned"));  // every one had its clip: none chosen here
   EXPECT_GT(j.at("contacts").get<int>(), 50);
   EXPECT_LT(j.at("foot_sliding_after_cm_s").get<double>(), 0.25 * j.at("foot_sliding_before_cm_s").get<double>());
   EXPECT_EQ(j.at("files").size(), 5u + 2u);

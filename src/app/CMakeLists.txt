@@ -13,6 +13,8 @@ add_executable(troupe
   cmd_convert.cpp
   cmd_crowd.cpp
   cmd_crowd_bench.cpp
+  cmd_crowd_clips.cpp
+  crowd_clip_options.cpp
   cmd_crowd_edit.cpp
   cmd_crowd_export.cpp
   cmd_crowd_generate.cpp

@@ -8,10 +8,13 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
+#include "app/crowd_clip_options.h"
 #include "base/error.h"
+#include "crowd/clip_variety.h"
 #include "crowd/import.h"
 #include "crowd/locomotion.h"
 #include "crowd/scene_json.h"
@@ -30,6 +33,7 @@ struct ImportCliOptions {
   std::string data;  // --data: where the locomotion clips are
   bool json = false;
   crowd::ImportOptions import;
+  ClipCliOptions clips;
 };
 
 void run_import(const ImportCliOptions& o) {
@@ -48,24 +52,33 @@ void run_import(const ImportCliOptions& o) {
       }
     }
   }
+  // The clip options are checked before anything is read.
+  const crowd::LocomotionOptions library_opts = library_options(o.clips, "crowd import");
+  const crowd::ClipChoiceOptions choice = choice_options(o.clips, "crowd import");
   crowd::ImportReport rep;
   crowd::Scene scene = crowd::import_trajectories(o.file, io, &rep);
-  // Characters without a clip get the locomotion clip nearest their speed (crowd/locomotion.h).
+  // Characters without a clip get a locomotion clip matched to their speed and turn rate, varied among
+  // neighbours (crowd/clip_variety.h).
   std::string clip_note;
   int clips_assigned = 0;
+  nlohmann::json clip_json;
   if (!o.no_clips) {
+    std::optional<crowd::LocomotionLibrary> library;
     try {
-      const motion::DataFolder data = motion::locate_data_folder(o.data);
-      const crowd::LocomotionLibrary library = crowd::load_locomotion_library(data.path);
-      clips_assigned = crowd::assign_clips(scene, library);
-      std::map<std::string, int> gaits;
-      for (const auto& c : scene.characters)
-        if (const auto* l = library.find(c.clip)) ++gaits[l->gait];
-      for (const auto& [gait, n] : gaits) clip_note += fmt::format("{}{} {}", clip_note.empty() ? "" : ", ", gait, n);
-      clip_note =
-          fmt::format("clips: {} characters matched to their speed ({}) from {}", clips_assigned, clip_note, data.path);
+      library = crowd::load_locomotion_library(motion::locate_data_folder(o.data).path, library_opts);
     } catch (const base::Error& e) {
+      if (styles_given(o.clips)) throw;  // styles asked for cannot be had
       fmt::print(stderr, "warning: no locomotion clips assigned (characters keep an empty clip): {}\n", e.what());
+    }
+    if (library) {
+      ClipOutcome outcome;
+      outcome.report = crowd::choose_clips(scene, *library, choice);
+      outcome.chosen = true;
+      outcome.library = &*library;
+      outcome.summary = crowd::summarize_clips(scene, &*library);
+      clips_assigned = outcome.report.assigned;
+      clip_note = clip_summary_text(outcome);
+      clip_json = clip_summary_json(outcome);
     }
   }
   crowd::save_scene(scene, o.out);
@@ -101,6 +114,7 @@ void run_import(const ImportCliOptions& o) {
                      {"skipped_standing", rep.standing},
                      {"groups_file", io.groups_path},
                      {"clips_assigned", clips_assigned},
+                     {"clips", clip_json},
                      {"bounds_m", {x0, y0, x1, y1}}};
     fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
@@ -121,7 +135,7 @@ void run_import(const ImportCliOptions& o) {
         rep.group_members_missing ? fmt::format(" ({} group ids without a pedestrian)", rep.group_members_missing) : "",
         o.import.interaction_interval_s, rep.apart, o.import.together_within_m, rep.standing,
         o.import.min_walking_speed);
-  if (!clip_note.empty()) fmt::print("{}\n", clip_note);
+  if (!clip_note.empty()) fmt::print("{}", clip_note);
   fmt::print("wrote {}: {} characters, {} path points at {:g} fps, {:.1f} s, {:.1f} x {:.1f} m{}\n", o.out,
              scene.characters.size(), scene.path_points(), scene.fps, seconds, x1 - x0, y1 - y0,
              rep.dropped ? fmt::format(" ({} seen too briefly dropped)",
@@ -166,9 +180,11 @@ void register_crowd(CLI::App& app) {
              between(0, 100, "a speed in m/s"));
   cmd->add_option("--clip", o->import.clip, "Locomotion clip every character plays (path relative to the data folder)");
   cmd->add_flag("--no-clips", o->no_clips,
-                "Leave the characters' clips empty (default: the locomotion clip nearest each one's speed)");
+                "Leave the characters' clips empty (default: a locomotion clip matched to each one's speed and turn "
+                "rate, varied among neighbours)");
   cmd->add_option("--data", o->data,
                   "Data folder with mocap/ for the clips (default: $TROUPE_DATA, then ../shared/data)");
+  add_clip_options(*cmd, o->clips);
   cmd->add_option("--out", o->out, "Scene file to write (JSON)")->required();
   cmd->add_flag("--json", o->json, "Print a JSON summary");
   cmd->footer(
@@ -184,6 +200,7 @@ void register_crowd(CLI::App& app) {
   register_crowd_export(*crowd);
   register_crowd_edit(*crowd);
   register_crowd_bench(*crowd);
+  register_crowd_clips(*crowd);
 }
 
 }  // namespace troupe::app

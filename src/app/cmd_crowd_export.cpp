@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/crowd_clip_options.h"
 #include "app/perf_cli.h"
 #include "base/error.h"
 #include "base/text.h"
@@ -30,6 +31,8 @@ struct ExportCliOptions {
   std::string scene, bvh_dir, gltf, csv, data, characters, play_rate = "speed";
   bool no_cleanup = false;
   bool json = false;
+  bool reassign = false;
+  ClipCliOptions clips;
 };
 
 // "3,17,40" → indices of the characters with those ids, in that order; all when empty.
@@ -76,9 +79,20 @@ void run_export(const ExportCliOptions& o) {
   if (o.bvh_dir.empty() && o.gltf.empty() && o.csv.empty())
     throw base::Error("crowd export: nothing to export; give --bvh DIR, --gltf FILE (.gltf or .glb) or --csv FILE");
   if (!o.gltf.empty()) crowd::gltf_container_for(o.gltf);  // a bad name is refused before anything is written
-  const crowd::Scene scene = crowd::load_scene(o.scene);
   crowd::ExportRequest rq;
+  rq.library = library_options(o.clips, "crowd export");
+  rq.choice = choice_options(o.clips, "crowd export");
+  rq.reassign = o.reassign;
+  const crowd::Scene scene = crowd::load_scene(o.scene);
   rq.characters = select_characters(scene, o.characters);
+  if (styles_given(o.clips) && !o.reassign) {
+    bool without = false;
+    for (const int c : rq.characters) without = without || scene.characters[static_cast<std::size_t>(c)].clip.empty();
+    if (!without)
+      throw base::Error(
+          "crowd export: the styles apply to the characters whose clip is chosen here, and every exported character "
+          "has a clip in the scene; add --reassign to choose theirs again for this export");
+  }
   if (o.play_rate == "speed")
     rq.full_body.play_rate = crowd::PlayRate::speed;
   else if (o.play_rate == "time-track")
@@ -101,18 +115,21 @@ void run_export(const ExportCliOptions& o) {
   const long frames = ex.frames, rows = ex.csv_rows;
 
   int matched = 0, contacts = 0;
-  std::map<std::string, int> clip_use;
   for (const auto& r : results) {
     matched += r.matched_here ? 1 : 0;
     contacts += r.report.feet.contacts;
-    ++clip_use[r.clip];
   }
+  ClipOutcome outcome;
+  outcome.summary = ex.clips;
+  outcome.chosen = ex.chosen;
+  outcome.report = ex.choice;
   const double before = pooled(results, false), after = pooled(results, true);
   if (o.json) {
     nlohmann::json per = nlohmann::json::array();
     for (const auto& r : results)
       per.push_back({{"id", r.id},
                      {"clip", r.clip},
+                     {"clip_phase_s", r.clip_phase_s},
                      {"matched_at_export", r.matched_here},
                      {"frames", r.report.frames},
                      {"mean_play_rate", r.report.mean_play_rate},
@@ -130,16 +147,23 @@ void run_export(const ExportCliOptions& o) {
                      {"contacts", contacts},
                      {"foot_sliding_before_cm_s", before},
                      {"foot_sliding_after_cm_s", after},
+                     {"clips", clip_summary_json(outcome)},
                      {"per_character", per}};
+    if (ex.library_clips > 0) {
+      j["clips"]["library_clips"] = ex.library_clips;
+      j["clips"]["library_skipped"] = ex.library_skipped;
+      j["clips"]["library_load_s"] = ex.library_load_s;
+    }
     fmt::print("{}\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     return;
   }
   if (!results.empty()) {
-    std::string uses;
-    for (const auto& [clip, n] : clip_use)
-      uses += fmt::format("{}{} x{}", uses.empty() ? "" : ", ", fs::path(clip).stem().string(), n);
-    fmt::print("{}: {} characters, {} frames at {:g} fps; clips: {}{}\n", o.scene, results.size(), frames, scene.fps,
-               uses, matched ? fmt::format(" ({} without a clip matched to their speed here)", matched) : "");
+    fmt::print("{}: {} characters, {} frames at {:g} fps{}\n", o.scene, results.size(), frames, scene.fps,
+               matched ? fmt::format(" ({} given a clip here)", matched) : "");
+    fmt::print("{}", clip_summary_text(outcome));
+    if (ex.library_clips > 0)
+      fmt::print("  library: {} clips ({} skipped), loaded in {:.1f} s\n", ex.library_clips, ex.library_skipped,
+                 ex.library_load_s);
     fmt::print("foot sliding during {} contacts: {:.1f} cm/s before cleanup, {:.1f} cm/s after{}\n", contacts, before,
                after, fbo.clean_feet ? "" : " (cleanup off)");
   }
@@ -165,8 +189,15 @@ void register_crowd_export(CLI::App& crowd) {
                   "plays at the time track's pace")
       ->capture_default_str();
   cmd->add_flag("--no-cleanup", o->no_cleanup, "Keep the foot sliding (no contact IK)");
+  cmd->add_flag("--reassign", o->reassign,
+                "Choose every exported character's clip again for this export (default: only those without one; "
+                "the scene file is not changed)");
+  add_clip_options(*cmd, o->clips);
   cmd->add_flag("--json", o->json, "Print a JSON summary");
-  cmd->footer("Example:\n  troupe crowd export zara01.json --bvh zara01-bvh --gltf zara01.glb --csv zara01.csv");
+  cmd->footer(
+      "Examples:\n"
+      "  troupe crowd export zara01.json --bvh zara01-bvh --gltf zara01.glb --csv zara01.csv\n"
+      "  troupe crowd export zara01.json --reassign --style tired,old --gltf zara01-tired.glb");
   cmd->callback([o] { run_export(*o); });
 }
 

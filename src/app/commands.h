@@ -23,6 +23,8 @@ void register_crowd_generate(CLI::App& crowd);
 void register_crowd_render(CLI::App& crowd);
 void register_crowd_edit(CLI::App& crowd);
 void register_crowd_bench(CLI::App& crowd);
+// Adds `clips` (varied locomotion clips for a scene; the library) to the `crowd` subcommand.
+void register_crowd_clips(CLI::App& crowd);
 // Adds `export` (full-body BVH / glTF, paths CSV) to the `crowd` subcommand.
 void register_crowd_export(CLI::App& crowd);
 // Adds `bench` to the `perf` subcommand.

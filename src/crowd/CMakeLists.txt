@@ -3,6 +3,7 @@ add_library(troupe_crowd STATIC
   cage_binding.cpp
   cage_convert.cpp
   cage_ops.cpp
+  clip_variety.cpp
   data_check.cpp
   dense_qp.cpp
   temporal_editor.cpp

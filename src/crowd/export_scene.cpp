@@ -9,13 +9,15 @@
 namespace troupe::crowd {
 
 const LocomotionClip& ClipSource::get(const std::string& path) {
+  if (library_)
+    if (const LocomotionClip* c = library_->find(path)) return *c;
   auto it = clips_.find(path);
   if (it == clips_.end()) it = clips_.emplace(path, load_locomotion_clip(data_dir_, path)).first;
   return it->second;
 }
 
 const LocomotionLibrary& ClipSource::library() {
-  if (!library_) library_ = std::make_unique<LocomotionLibrary>(load_locomotion_library(data_dir_));
+  if (!library_) library_ = std::make_unique<LocomotionLibrary>(load_locomotion_library(data_dir_, options_));
   return *library_;
 }
 
@@ -33,21 +35,38 @@ ExportResult export_scene(const Scene& scene, const ExportRequest& rq) {
 
   ExportResult out;
   if (!rq.bvh_dir.empty() || !rq.gltf.empty()) {
-    ClipSource source(rq.data_dir);
+    ClipSource source(rq.data_dir, rq.library);
+    // The clips of those without (all, with reassign), chosen over the whole scene so that
+    // neighbours differ as they would in it.
+    const Scene* with_clips = &scene;
+    Scene chosen;
+    bool choose = rq.reassign;
+    for (const int c : selected) choose = choose || scene.characters[static_cast<std::size_t>(c)].clip.empty();
+    if (choose) {
+      chosen = scene;
+      ClipChoiceOptions co = rq.choice;
+      co.replace = rq.reassign;
+      out.choice = choose_clips(chosen, source.library(), co);
+      out.chosen = true;
+      with_clips = &chosen;
+    }
+    if (source.library_loaded()) {
+      out.library_clips = static_cast<int>(source.library().clips.size());
+      out.library_skipped = static_cast<int>(source.library().skipped.size());
+      out.library_load_s = source.library().load_seconds;
+    }
+    out.clips = summarize_clips(*with_clips, source.library_loaded() ? &source.library() : nullptr, selected);
     std::vector<motion::Clip> bodies;  // kept for the glTF
     std::vector<GltfCharacter> gc;
     for (std::size_t n = 0; n < selected.size(); ++n) {
-      Character ch = scene.characters[static_cast<std::size_t>(selected[n])];
+      const auto c = static_cast<std::size_t>(selected[n]);
+      const Character& ch = with_clips->characters[c];
       if (rq.progress) rq.progress(static_cast<int>(n), static_cast<int>(selected.size()), ch.id);
       ExportedCharacter r;
       r.id = ch.id;
-      if (ch.clip.empty()) {
-        const LocomotionClip& m = source.library().closest(character_speed(ch, scene.fps));
-        ch.clip = m.path;
-        ch.heading_offset_deg = m.facing_offset_deg;
-        r.matched_here = true;
-      }
+      r.matched_here = rq.reassign || scene.characters[c].clip.empty();
       r.clip = ch.clip;
+      r.clip_phase_s = ch.clip_phase_s;
       motion::Clip body = synthesize_full_body(ch, scene.fps, source.get(ch.clip), rq.full_body, &r.report);
       out.frames += body.frame_count();
       const bool shown = body.frame_count() > 0;  // its time track spans a scene frame

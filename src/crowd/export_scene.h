@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "crowd/clip_variety.h"
 #include "crowd/full_body.h"
 #include "crowd/locomotion.h"
 #include "crowd/scene.h"
@@ -18,15 +19,19 @@
 namespace troupe::crowd {
 
 // The analysed locomotion clips of a data folder, each read once; the
-// whole library only when a character has no clip.
+// whole library only when a character has no clip (a clip the library
+// holds is then taken from it).
 class ClipSource {
  public:
-  explicit ClipSource(std::string data_dir) : data_dir_(std::move(data_dir)) {}
+  explicit ClipSource(std::string data_dir, LocomotionOptions options = {})
+      : data_dir_(std::move(data_dir)), options_(options) {}
   const LocomotionClip& get(const std::string& path);
   const LocomotionLibrary& library();
+  bool library_loaded() const { return library_ != nullptr; }
 
  private:
   std::string data_dir_;
+  LocomotionOptions options_;
   std::map<std::string, LocomotionClip> clips_;
   std::unique_ptr<LocomotionLibrary> library_;
 };
@@ -38,6 +43,12 @@ struct ExportRequest {
   std::vector<int> characters;  // character indices to export (empty: all)
   std::string data_dir;         // with mocap/ (needed for BVH and glTF)
   FullBodyOptions full_body;
+  // Characters without a clip (all of them with `reassign`) get one for the
+  // export (the scene is not changed): chosen with `choice` (its `replace`
+  // is set from `reassign`; clip_variety.h) from the library of `library`.
+  bool reassign = false;
+  ClipChoiceOptions choice;
+  LocomotionOptions library;
   // Called before each character's synthesis: (done so far, total, its id).
   std::function<void(int, int, long)> progress;
 };
@@ -45,7 +56,8 @@ struct ExportRequest {
 struct ExportedCharacter {
   long id = 0;
   std::string clip;
-  bool matched_here = false;  // had no clip in the scene: matched to its speed at export
+  double clip_phase_s = 0;
+  bool matched_here = false;  // its clip chosen at export (it had none, or `reassign`)
   FullBodyReport report;
 };
 
@@ -55,11 +67,18 @@ struct ExportResult {
   long frames = 0;  // full-body frames synthesised
   long csv_rows = 0;
   long without_frames = 0;  // characters whose time track spans no scene frame: in no BVH or glTF
+  ClipSummary clips;        // the exported characters' clips (BVH or glTF asked for)
+  bool chosen = false;      // clips were chosen here
+  ClipChoiceReport choice;  // then: how
+  // The library, when it was loaded: its clips, those skipped, seconds to load.
+  int library_clips = 0, library_skipped = 0;
+  double library_load_s = 0;
 };
 
 // Writes what the request asks for. Throws base::Error before writing
 // anything for nothing to export, a glTF name that is neither .gltf nor
-// .glb, or a character index out of range; each file is written atomically.
+// .glb, a character index out of range, or a clip choice that cannot be
+// made (clip_variety.h); each file is written atomically.
 ExportResult export_scene(const Scene& scene, const ExportRequest& request);
 
 }  // namespace troupe::crowd
