@@ -4,6 +4,7 @@ add_library(troupe_crowd STATIC
   cage_convert.cpp
   cage_ops.cpp
   cage_transform.cpp
+  clip_variety.cpp
   data_check.cpp
   dense_qp.cpp
   temporal_editor.cpp
