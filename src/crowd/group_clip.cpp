@@ -217,7 +217,7 @@ std::vector<int> paste_group(Scene& scene, const GroupClip& clip, const GroupTra
     for (Vec2& p : c.path) p = transform_point(t, p) + jitter_k;
     for (double& x : c.time) x = transform_time(t, x) + dt;
     c.start_frame = src.start_frame + static_cast<int>(std::lround((c.time.front() - src.time.front()) * scene.fps));
-    if (variation.clip) c.clip.clear();
+    if (variation.clip) c.clip.clear(), c.clip_phase_s = 0;
     added.push_back(std::move(c));
   }
   std::vector<int> indices;
