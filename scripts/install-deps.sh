@@ -13,7 +13,7 @@ PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev           # crowd: concave hulls, constrained Delaunay cages
   liblo-dev                                    # live: OSC over UDP (VMC protocol)
   python3                                      # live tests: an independent VMC receiver (tests/vmc_receiver.py)
-  libsdp-dev                                   # crowd: SDP lower bound for the snapback test (CSDP)
+  libsdp-dev liblapack-dev                     # crowd: snapback by the SDP relaxation (CSDP, on LAPACK/BLAS)
   libglfw3-dev libimgui-dev libepoxy-dev       # studio: window, Dear ImGui, OpenGL loading
   xvfb xauth libgl1-mesa-dri                   # studio tests: a virtual display with Mesa's software OpenGL
   clang libfuzzer-14-dev libomp-dev            # fuzzing the readers (preset "fuzz", scripts/fuzz.sh): libFuzzer, OpenMP for clang

@@ -71,11 +71,6 @@ foreach(src IN LISTS TROUPE_TEST_SOURCES)
   if(name MATCHES "assimp")
     target_link_libraries(${name} PRIVATE assimp::assimp)
   endif()
-  if(name MATCHES "sdp")
-    # CSDP (Debian libsdp-dev, <csdp/declarations.h>) and the LAPACK/BLAS it is built on.
-    find_library(CSDP_LIBRARY sdp REQUIRED)
-    target_link_libraries(${name} PRIVATE ${CSDP_LIBRARY} lapack blas m)
-  endif()
   if(name STREQUAL "test_plot" OR name STREQUAL "test_crowd_render" OR name STREQUAL "test_it_crowd_homography"
      OR name MATCHES "_gui$")
     target_link_libraries(${name} PRIVATE PkgConfig::CAIRO)  # decodes the PNGs it checks (test_support_png.h)

@@ -1,151 +1,37 @@
-// Snapback (eq. 4.8) against the SDP relaxation the thesis solved instead
-// (eq. 4.9, Shor's relaxation, solved here with CSDP).
+// Snapback (eq. 4.8) by its two solvers: ADMM on the QCQP
+// (crowd/snapback.h) and the SDP relaxation the thesis solved instead
+// (eq. 4.9, Shor's relaxation by CSDP, crowd/snapback_sdp.h).
 //
-// The snapback QCQP  min xᵀS0x + s0ᵀx + c0  s.t.  lo_e ≤ ‖x_j − x_i‖² ≤ hi_e
-// is relaxed by replacing xxᵀ with a matrix X and asking only
-//   Y = [[X, x], [xᵀ, 1]] ⪰ 0,   lo_e ≤ Tr(E_e X) ≤ hi_e,
-// minimising Tr(S0 X) + s0ᵀx + c0. Every feasible x gives the feasible
-// Y = [x; 1][x; 1]ᵀ with the same objective, so the relaxation's optimum is
-// a lower bound on every feasible snapback result. On small cages (4–8
-// boundary vertices, no interior vertices) dragged until edges leave
-// [0.5, 2], the test checks that our result is feasible, not below the
-// bound, and within a measured relative gap of it, and prints the gaps.
-#include <fcntl.h>
+// The relaxation's optimum is a lower bound on every feasible snapback
+// result. On small cages (4–8 boundary vertices, no interior vertices) and
+// a 40-vertex cage with interior vertices, dragged until edges leave
+// [0.5, 2], the tests check that both solvers meet every bound, never lie
+// below the bound and are within a measured gap of it, and print the
+// figures; and that the SDP solver refuses bad problems, prints nothing,
+// reads no param.csdp and writes no file.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "crowd/cage.h"
 #include "crowd/cage_binding.h"
 #include "crowd/polygon.h"
 #include "crowd/snapback.h"
+#include "crowd/snapback_sdp.h"
 #include "crowd/spatial_editor.h"
-
-#include <csdp/declarations.h>
+#include "test_support.h"
 
 namespace troupe::crowd {
 namespace {
-
-// CSDP's problem in its own form: max Tr(C Z) s.t. Tr(A_k Z) = a_k, Z ⪰ 0,
-// Z = diag(Y (#n+1 square), slacks (#2E diagonal)). CSDP indexes from 1 and
-// frees everything with free(), so everything is malloc'd.
-struct CsdpProblem {
-  int dim = 0;  // Σ block sizes
-  int k = 0;    // constraints
-  blockmatrix C{};
-  double* a = nullptr;
-  constraintmatrix* constraints = nullptr;
-};
-
-template <class T>
-T* alloc(std::size_t count) {
-  auto* p = static_cast<T*>(std::calloc(count, sizeof(T)));
-  if (p == nullptr) std::abort();
-  return p;
-}
-
-// A constraint block with `entries` (i, j, value) (i ≤ j, 1-based; an
-// off-diagonal value stands for both (i, j) and (j, i)).
-struct Entry {
-  int i, j;
-  double v;
-};
-sparseblock* make_block(int block, int size, int constraint, const std::vector<Entry>& entries) {
-  auto* b = alloc<sparseblock>(1);
-  b->blocknum = block;
-  b->blocksize = size;
-  b->constraintnum = constraint;
-  b->numentries = static_cast<int>(entries.size());
-  b->entries = alloc<double>(entries.size() + 1);
-  b->iindices = alloc<int>(entries.size() + 1);
-  b->jindices = alloc<int>(entries.size() + 1);
-  for (std::size_t q = 0; q < entries.size(); ++q) {
-    b->iindices[q + 1] = std::min(entries[q].i, entries[q].j);
-    b->jindices[q + 1] = std::max(entries[q].i, entries[q].j);
-    b->entries[q + 1] = entries[q].v;
-  }
-  return b;
-}
-
-// Shor's relaxation of the snapback problem (without the constant c0).
-CsdpProblem shor_relaxation(const SnapbackProblem& p) {
-  const int n = p.n, E = static_cast<int>(p.edges.size()), m = n + 1;
-  CsdpProblem q;
-  q.dim = m + 2 * E;
-  q.k = 1 + 2 * E;
-  q.C.nblocks = 2;
-  q.C.blocks = alloc<blockrec>(3);
-  q.C.blocks[1].blockcategory = MATRIX;
-  q.C.blocks[1].blocksize = m;
-  q.C.blocks[1].data.mat = alloc<double>(static_cast<std::size_t>(m) * m);
-  double* c = q.C.blocks[1].data.mat;
-  for (int i = 1; i <= n; ++i) {
-    for (int j = 1; j <= n; ++j) c[ijtok(i, j, m)] = -p.S0[static_cast<std::size_t>(i - 1) * n + (j - 1)];
-    c[ijtok(i, m, m)] = c[ijtok(m, i, m)] = -0.5 * p.s0[i - 1];
-  }
-  q.C.blocks[2].blockcategory = DIAG;
-  q.C.blocks[2].blocksize = 2 * E;
-  q.C.blocks[2].data.vec = alloc<double>(2 * static_cast<std::size_t>(E) + 1);
-
-  q.a = alloc<double>(static_cast<std::size_t>(q.k) + 1);
-  q.constraints = alloc<constraintmatrix>(static_cast<std::size_t>(q.k) + 1);
-  // 1: the corner of Y is 1.
-  q.a[1] = 1;
-  q.constraints[1].blocks = make_block(1, m, 1, {{m, m, 1.0}});
-  // Per edge: Tr(E_e X) − s = lo and Tr(E_e X) + s' = hi.
-  for (int e = 0; e < E; ++e) {
-    const int xi = 2 * p.edges[e][0] + 1, xj = 2 * p.edges[e][1] + 1;
-    const std::vector<Entry> len2{{xi, xi, 1},         {xj, xj, 1},         {xi, xj, -1},
-                                  {xi + 1, xi + 1, 1}, {xj + 1, xj + 1, 1}, {xi + 1, xj + 1, -1}};
-    for (int side = 0; side < 2; ++side) {
-      const int k = 2 + 2 * e + side;
-      q.a[k] = side == 0 ? p.lo[e] : p.hi[e];
-      sparseblock* y = make_block(1, m, k, len2);
-      y->next = make_block(2, 2 * E, k, {{2 * e + 1 + side, 2 * e + 1 + side, side == 0 ? -1.0 : 1.0}});
-      q.constraints[k].blocks = y;
-    }
-  }
-  return q;
-}
-
-struct SdpBound {
-  int status = -1;        // CSDP's return code (0 = solved)
-  double lower = 0;       // c0 − dual objective: the lower bound
-  double primal = 0;      // c0 − primal objective
-  std::vector<double> x;  // the relaxation's x (#n)
-};
-
-// CSDP 6.2's easy_sdp takes its print level from a param.csdp file in the
-// working directory (default: a line per iteration on stdout); stdout is
-// pointed at /dev/null around the call instead.
-SdpBound solve_relaxation(const SnapbackProblem& p) {
-  CsdpProblem q = shor_relaxation(p);
-  blockmatrix X{}, Z{};
-  double* y = nullptr;
-  double pobj = 0, dobj = 0;
-  std::fflush(stdout);
-  const int saved = ::dup(1);
-  const int null = ::open("/dev/null", O_WRONLY);
-  if (saved >= 0 && null >= 0) ::dup2(null, 1);
-  if (null >= 0) ::close(null);
-  initsoln(q.dim, q.k, q.C, q.a, q.constraints, &X, &y, &Z);
-  SdpBound r;
-  r.status = easy_sdp(q.dim, q.k, q.C, q.a, q.constraints, 0.0, &X, &y, &Z, &pobj, &dobj);
-  std::fflush(stdout);
-  if (saved >= 0) ::dup2(saved, 1), ::close(saved);
-  const int m = p.n + 1;
-  for (int i = 1; i <= p.n; ++i) r.x.push_back(X.blocks[1].data.mat[ijtok(i, m, m)]);
-  r.lower = p.c0 - dobj;
-  r.primal = p.c0 - pobj;
-  free_prob(q.dim, q.k, q.C, q.a, q.constraints, X, y, Z);
-  return r;
-}
 
 struct Case {
   const char* name;
@@ -225,18 +111,32 @@ Scene scene_through(const std::vector<Vec2>& boundary) {
   return s;
 }
 
+// Both solvers on one dragged cage: the editor's problem before release,
+// ADMM through release() (what the editor does) and the SDP solver on the
+// same problem.
 struct Outcome {
-  double ours = 0, bound = 0, gap = 0;
-  double sdp_violation = 0, sdp_x_objective = 0, from_sdp = 0;
-  double min_before = 0, max_before = 0, min_after = 0, max_after = 0;
+  double admm = 0, sdp = 0, bound = 0;
+  double admm_violation = 0, sdp_violation = 0;
+  double relaxed_violation = 0, rank_one_ratio = 0;
+  double min_before = 0, max_before = 0;
+  double admm_ms = 0, sdp_ms = 0;
+  int vertices = 0, edges = 0, status = -1;
+  std::string rounding;
+  double admm_gap() const { return (admm - bound) / std::abs(bound); }
+  double sdp_gap() const { return (sdp - bound) / std::abs(bound); }
 };
 
-Outcome run_case(const Case& c) {
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Outcome run_case(const Case& c, const TriangulateOptions& tri = TriangulateOptions{-1}) {
   Outcome o;
   const Scene scene = scene_through(c.boundary);
-  const CageMesh mesh = triangulate_cage(c.boundary, TriangulateOptions{-1});
-  EXPECT_EQ(mesh.vertices.size(), c.boundary.size()) << c.name;
+  const CageMesh mesh = triangulate_cage(c.boundary, tri);
   for (std::size_t i = 0; i < c.boundary.size(); ++i) EXPECT_EQ(mesh.vertices[i], c.boundary[i]) << c.name;
+  o.vertices = static_cast<int>(mesh.vertices.size());
+  o.edges = static_cast<int>(mesh.edges.size());
   const CageBinding binding = bind_cage(scene, CageShape{CageDomain::space, c.boundary});
   SpatialEditor editor;
   editor.begin(scene, mesh, binding, c.handles);
@@ -245,66 +145,120 @@ Outcome run_case(const Case& c) {
   editor.solve(targets);
 
   const SnapbackProblem problem = editor.snapback_problem();
+  std::vector<double> x0;
+  for (const Vec2& v : editor.deformed()) x0.push_back(v.x), x0.push_back(v.y);
+  auto t0 = std::chrono::steady_clock::now();
   const SnapbackStats st = editor.release();
+  o.admm_ms = ms_since(t0);
   EXPECT_TRUE(st.needed) << c.name << ": the drag should push an edge out of [0.5, 2]";
-  EXPECT_TRUE(st.min_ratio_before < 0.5 || st.max_ratio_before > 2) << c.name;
+  EXPECT_EQ(st.algorithm, SnapbackAlgorithm::admm) << c.name;
+  EXPECT_TRUE(std::isnan(st.lower_bound)) << c.name << ": ADMM gives no bound";
   o.min_before = st.min_ratio_before, o.max_before = st.max_ratio_before;
+  EXPECT_TRUE(o.min_before < 0.5 || o.max_before > 2) << c.name;
 
-  // Our result: feasible, and its objective is the problem's at it.
+  // ADMM's result: feasible, and its objective is the problem's at it.
   std::vector<double> x;
   for (const Vec2& v : editor.deformed()) x.push_back(v.x), x.push_back(v.y);
-  const std::vector<double> ratios = edge_ratios(mesh, editor.deformed());
-  o.min_after = *std::min_element(ratios.begin(), ratios.end());
-  o.max_after = *std::max_element(ratios.begin(), ratios.end());
-  for (double r : ratios) {
+  for (double r : edge_ratios(mesh, editor.deformed())) {
     EXPECT_GE(r, 0.5 - 1e-3) << c.name;
     EXPECT_LE(r, 2 + 1e-3) << c.name;
   }
-  EXPECT_LE(problem.max_violation(x), 1e-3) << c.name;
-  o.ours = problem.objective(x);
-  EXPECT_NEAR(o.ours, st.objective, 1e-9 * std::max(1.0, std::abs(o.ours))) << c.name;
+  o.admm_violation = problem.max_violation(x);
+  EXPECT_LE(o.admm_violation, 1e-5) << c.name;
+  o.admm = problem.objective(x);
+  EXPECT_NEAR(o.admm, st.objective, 1e-9 * std::max(1.0, std::abs(o.admm))) << c.name;
 
-  const SdpBound sdp = solve_relaxation(problem);
+  // The SDP solver on the same problem: solved, feasible, not below its bound.
+  t0 = std::chrono::steady_clock::now();
+  const SnapbackSdpSolution sdp = solve_snapback_sdp(problem, x0);
+  o.sdp_ms = ms_since(t0);
+  o.status = sdp.status;
   EXPECT_EQ(sdp.status, 0) << c.name << ": CSDP did not solve the relaxation";
-  EXPECT_TRUE(std::isfinite(sdp.lower)) << c.name;
+  EXPECT_TRUE(std::isfinite(sdp.lower_bound)) << c.name;
   // Primal and dual objectives agree at CSDP's accuracy.
-  EXPECT_NEAR(sdp.lower, sdp.primal, 1e-5 * std::max(1.0, std::abs(sdp.lower))) << c.name;
-  o.bound = sdp.lower;
-  // The relaxation's own x: how far it is from feasible, and the snapback
-  // solver started from it (a second local optimum to compare with).
+  EXPECT_NEAR(sdp.lower_bound, sdp.relaxation_objective, 1e-5 * std::max(1.0, std::abs(sdp.lower_bound))) << c.name;
+  EXPECT_EQ(sdp.x.size(), x0.size()) << c.name;
+  if (sdp.x.size() != x0.size()) return o;
   o.sdp_violation = problem.max_violation(sdp.x);
-  o.sdp_x_objective = problem.objective(sdp.x);
-  o.from_sdp = solve_snapback(problem, sdp.x).objective;
-  o.gap = (o.ours - o.bound) / std::abs(o.bound);
+  EXPECT_LE(o.sdp_violation, 1e-5) << c.name;
+  EXPECT_NEAR(sdp.max_violation, std::max(0.0, o.sdp_violation), 1e-15) << c.name;
+  std::vector<Vec2> placed;
+  for (std::size_t i = 0; i < sdp.x.size(); i += 2) placed.push_back({sdp.x[i], sdp.x[i + 1]});
+  for (double r : edge_ratios(mesh, placed)) {
+    EXPECT_GE(r, 0.5 - 1e-3) << c.name;
+    EXPECT_LE(r, 2 + 1e-3) << c.name;
+  }
+  o.sdp = problem.objective(sdp.x);
+  EXPECT_NEAR(o.sdp, sdp.objective, 1e-9 * std::max(1.0, std::abs(o.sdp))) << c.name;
+  o.bound = sdp.lower_bound;
+  o.relaxed_violation = sdp.relaxed_violation;
+  o.rank_one_ratio = sdp.rank_one_ratio;
+  o.rounding = sdp.rounding;
+  // The bound is a lower bound on both feasible results.
+  EXPECT_LE(o.bound, o.admm + 1e-6 * std::abs(o.admm)) << c.name;
+  EXPECT_LE(o.bound, o.sdp + 1e-6 * std::abs(o.sdp)) << c.name;
   return o;
 }
 
-// Measured gaps (docs/crowd.md): ≤ 0.15% when cages are stretched, 3.6%
-// on the flattened hexagon, where the lower length bounds (the non-convex
-// part) are active. The relaxation is tight on all six cases (its x is
-// feasible and attains the bound), so the gap is the solver's distance
-// from the global optimum; 5% leaves room above the largest.
-constexpr double kMaxRelativeGap = 0.05;
-
-TEST(SnapbackSdp, ObjectiveWithinTheGapOfTheRelaxationBound) {
-  std::printf("%-26s %7s %7s %11s %11s %8s %9s %11s %11s\n", "case", "ratio<", "ratio>", "snapback", "SDP bound", "gap",
-              "SDP x viol", "f(SDP x)", "from SDP x");
-  for (const Case& c : cases()) {
-    const Outcome o = run_case(c);
-    std::printf("%-26s %7.3f %7.3f %11.6g %11.6g %7.3f%% %9.2g %11.6g %11.6g\n", c.name, o.min_before, o.max_before,
-                o.ours, o.bound, 100 * o.gap, o.sdp_violation, o.sdp_x_objective, o.from_sdp);
-    // The bound is a lower bound (sanity), and ours is close to it.
-    EXPECT_LE(o.bound, o.ours + 1e-6 * std::abs(o.ours)) << c.name;
-    EXPECT_LT(o.gap, kMaxRelativeGap) << c.name;
-  }
+void print_header() {
+  std::printf("%-28s %5s %5s %7s %7s %11s %11s %11s %9s %9s %10s %9s %9s %9s\n", "case", "verts", "edges", "ratio<",
+              "ratio>", "ADMM", "SDP", "SDP bound", "ADMM gap", "SDP gap", "Y: l2/l1", "relaxed v", "ADMM ms",
+              "SDP ms");
+}
+void print_row(const char* name, const Outcome& o) {
+  std::printf("%-28s %5d %5d %7.3f %7.3f %11.6g %11.6g %11.6g %8.3f%% %8.3f%% %10.2g %9.2g %9.2f %9.2f\n", name,
+              o.vertices, o.edges, o.min_before, o.max_before, o.admm, o.sdp, o.bound, 100 * o.admm_gap(),
+              100 * o.sdp_gap(), o.rank_one_ratio, o.relaxed_violation, o.admm_ms, o.sdp_ms);
   std::fflush(stdout);
 }
 
-// The relaxation itself on a problem whose answer is known: one edge of
-// rest length 1 whose ends are pulled to 3 m apart (x0 = 0, x1 = 3 on a
-// line) with lengths allowed in [0.5, 2]: the optimum puts them 2 m apart
+// Measured gaps (docs/crowd.md): ADMM ≤ 0.15% when cages are stretched,
+// 3.6% on the flattened hexagon, where the lower length bounds (the
+// non-convex part) are active; 5% leaves room above the largest. The
+// relaxation is tight on all six cases (Y of rank one, its x feasible), so
+// the SDP solver's rounded x is the global optimum: within 1e-5 of the bound.
+constexpr double kMaxAdmmGap = 0.05;
+constexpr double kMaxSdpGapWhenTight = 1e-5;
+
+TEST(SnapbackSdp, BothSolversMeetEveryBoundAndStayAboveTheRelaxationBound) {
+  print_header();
+  for (const Case& c : cases()) {
+    const Outcome o = run_case(c);
+    print_row(c.name, o);
+    EXPECT_GE(o.admm_gap(), -1e-6) << c.name;
+    EXPECT_LT(o.admm_gap(), kMaxAdmmGap) << c.name;
+    EXPECT_LT(o.rank_one_ratio, 1e-4) << c.name << ": the relaxation was tight on every case measured";
+    EXPECT_GE(o.sdp_gap(), -1e-6) << c.name;
+    EXPECT_LT(o.sdp_gap(), kMaxSdpGapWhenTight) << c.name;
+  }
+}
+
+// A cage of the thesis's largest size: 40 boundary vertices (a wobbly
+// circle of 5 m radius) and the interior vertices of the automatic grid,
+// one side pulled far out and the opposite side pinned.
+TEST(SnapbackSdp, FortyVertexCageWithInteriorVertices) {
+  Case c{"40-gon + interior, pulled", {}, {}};
+  for (int k = 0; k < 40; ++k) {
+    const double a = 2 * M_PI * k / 40, r = 5 + 0.6 * std::sin(3 * a) + 0.3 * std::cos(7 * a);
+    c.boundary.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  for (int k : {18, 20, 22}) c.handles.push_back(at(k, c.boundary[k]));
+  for (int k : {0, 2}) c.handles.push_back(at(k, c.boundary[k] + Vec2{9, 4}));
+  print_header();
+  const Outcome o = run_case(c, TriangulateOptions{0});
+  print_row(c.name, o);
+  EXPECT_GT(o.vertices, 40) << "the automatic grid adds interior vertices";
+  EXPECT_GE(o.admm_gap(), -1e-6);
+  EXPECT_LT(o.admm_gap(), kMaxAdmmGap);
+  EXPECT_GE(o.sdp_gap(), -1e-6);
+  EXPECT_LT(o.sdp_gap(), kMaxAdmmGap);
+}
+
+// The relaxation on a problem whose answer is known: one edge of rest
+// length 1 whose ends are pulled to 3 m apart (x0 = 0, x1 = 3 on a line)
+// with lengths allowed in [0.5, 2]: the optimum puts them 2 m apart
 // symmetrically, objective 2·0.5² = 0.5, and the relaxation is exact.
-TEST(SnapbackSdp, RelaxationOfOneEdgeIsExact) {
+SnapbackProblem one_edge() {
   SnapbackProblem p;
   p.n = 4;
   p.S0.assign(16, 0.0);
@@ -315,15 +269,199 @@ TEST(SnapbackSdp, RelaxationOfOneEdgeIsExact) {
   p.edges = {{0, 1}};
   p.lo = {0.25};
   p.hi = {4};
-  const SdpBound sdp = solve_relaxation(p);
+  return p;
+}
+
+TEST(SnapbackSdp, RelaxationOfOneEdgeIsExact) {
+  const SnapbackProblem p = one_edge();
+  const SnapbackSdpSolution sdp = solve_snapback_sdp(p, {0, 0, 3, 0});
   ASSERT_EQ(sdp.status, 0);
-  EXPECT_NEAR(sdp.lower, 0.5, 1e-6);
+  EXPECT_NEAR(sdp.lower_bound, 0.5, 1e-6);
   ASSERT_EQ(sdp.x.size(), 4u);
   EXPECT_NEAR(sdp.x[0], 0.5, 1e-4);
+  EXPECT_NEAR(sdp.x[1], 0.0, 1e-4);
   EXPECT_NEAR(sdp.x[2], 2.5, 1e-4);
+  EXPECT_NEAR(sdp.x[3], 0.0, 1e-4);
+  EXPECT_NEAR(sdp.objective, 0.5, 1e-5);
+  EXPECT_GE(sdp.objective, sdp.lower_bound - 1e-7);  // the bound holds to CSDP's accuracy
+  EXPECT_LE(sdp.max_violation, 1e-5);
+  EXPECT_LT(sdp.rank_one_ratio, 1e-6);
   const SnapbackSolution ours = solve_snapback(p, {0, 0, 3, 0});
   EXPECT_NEAR(ours.objective, 0.5, 1e-4);
-  EXPECT_GE(ours.objective, sdp.lower - 1e-6);
+  EXPECT_GE(ours.objective, sdp.lower_bound - 1e-6);
+}
+
+// Far from the origin (a thousand cage sizes away) and in other units the
+// same problem has the same answer: the solver centres and scales it for
+// CSDP.
+TEST(SnapbackSdp, AnswerDoesNotDependOnWhereOrHowLargeTheCageIs) {
+  for (const double scale : {1e-2, 1.0, 1e3})
+    for (const double shift : {0.0, 1e3 * scale}) {
+      SnapbackProblem p = one_edge();
+      // x = shift + scale·u: f(u) = ‖u0‖² + ‖u1 − (3,0)‖² as a function of x.
+      const double a = 1 / (scale * scale);
+      for (int i = 0; i < 4; ++i) p.S0[i * 4 + i] = a;
+      p.s0 = {-2 * a * shift, -2 * a * shift, -2 * a * (shift + 3 * scale), -2 * a * shift};
+      p.c0 = a * (shift * shift * 3 + (shift + 3 * scale) * (shift + 3 * scale));
+      p.lo = {0.25 * scale * scale};
+      p.hi = {4 * scale * scale};
+      const SnapbackSdpSolution sdp = solve_snapback_sdp(p, {shift, shift, shift + 3 * scale, shift});
+      ASSERT_EQ(sdp.status, 0) << scale << " " << shift;
+      EXPECT_NEAR(sdp.lower_bound, 0.5, 1e-5) << scale << " " << shift;
+      EXPECT_NEAR(sdp.objective, 0.5, 1e-4) << scale << " " << shift;
+      EXPECT_NEAR(sdp.x[0], shift + 0.5 * scale, 1e-4 * scale) << scale << " " << shift;
+      EXPECT_NEAR(sdp.x[2], shift + 2.5 * scale, 1e-4 * scale) << scale << " " << shift;
+    }
+}
+
+// A relaxation that is not tight: both ends of one edge drawn to the same
+// point a = (1, 2), moving in x costing 100 times moving in y, while the
+// edge must be at least 1 long. The optimum parts them along y (f = ½);
+// the relaxation's Y mixes the two ways round (rank 2), so its mean puts
+// both ends on a, which meets no bound, and its leading eigenvector is
+// that mean. The feasibility pass alone parts coincident ends along x
+// (f = 50); the Gaussian samples of the rounding find the optimum.
+TEST(SnapbackSdp, RelaxationThatIsNotTightIsRoundedBySampling) {
+  SnapbackProblem p;
+  p.n = 4;
+  p.S0.assign(16, 0.0);
+  const double w[4] = {100, 1, 100, 1};
+  for (int i = 0; i < 4; ++i) p.S0[i * 4 + i] = w[i];
+  p.s0 = {-200, -4, -200, -4};  // −2·W·(a, a)
+  p.c0 = 208;                   // (a, a)ᵀ·W·(a, a)
+  p.edges = {{0, 1}};
+  p.lo = {1};
+  p.hi = {4};
+  const std::vector<double> x0{1, 2, 1.01, 2};
+  const SnapbackSdpSolution sdp = solve_snapback_sdp(p, x0);
+  ASSERT_EQ(sdp.status, 0);
+  EXPECT_NEAR(sdp.lower_bound, 0.5, 1e-6);
+  EXPECT_GT(sdp.rank_one_ratio, 0.01) << "the relaxation mixes the two ways round";
+  EXPECT_GT(sdp.relaxed_violation, 0.5) << "Y's mean puts both ends on a";
+  EXPECT_EQ(sdp.rounding, "Gaussian sample");
+  EXPECT_LE(sdp.max_violation, 1e-5);
+  EXPECT_GE(sdp.objective, sdp.lower_bound - 1e-6);
+  EXPECT_LT(sdp.objective, 0.5 * 1.01);
+  EXPECT_NEAR(std::abs(sdp.x[3] - sdp.x[1]), 1.0, 1e-4) << "parted along y";
+  SnapbackSdpOptions none;
+  none.samples = 0;
+  const SnapbackSdpSolution plain = solve_snapback_sdp(p, x0, none);
+  EXPECT_LE(plain.max_violation, 1e-5) << "the feasibility pass parts coincident ends";
+  EXPECT_GT(plain.objective, 10 * sdp.objective) << plain.rounding;
+  std::printf("not tight: bound %.6g, Y: l2/l1 %.3g, rounded %.6g (%s), without samples %.6g (%s)\n", sdp.lower_bound,
+              sdp.rank_one_ratio, sdp.objective, sdp.rounding.c_str(), plain.objective, plain.rounding.c_str());
+}
+
+// CSDP prints every iteration unless its print level is 0, and its
+// easy_sdp takes that level from ./param.csdp: the solver passes its own
+// parameters, so a param.csdp asking for output changes nothing, nothing
+// is printed and no file appears.
+TEST(SnapbackSdp, PrintsNothingReadsNoParamFileWritesNoFile) {
+  test::ScratchDir dir("sdp-cwd");
+  std::ofstream(dir.file("param.csdp")) << "printlevel=3\nmaxiter=1\n";
+  const auto before = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  testing::internal::CaptureStdout();
+  SnapbackSdpSolution sdp;
+  std::string error;
+  try {
+    sdp = solve_snapback_sdp(one_edge(), {0, 0, 3, 0});
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  std::fflush(stdout);
+  const std::string out = testing::internal::GetCapturedStdout();
+  std::filesystem::current_path(before);
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(out, "");
+  EXPECT_EQ(sdp.status, 0) << "maxiter=1 from param.csdp would have stopped it";
+  int files = 0;
+  for (const auto& f : std::filesystem::directory_iterator(dir.path())) ++files, (void)f;
+  EXPECT_EQ(files, 1) << "only param.csdp";
+}
+
+TEST(SnapbackSdp, RefusesBadProblemsWithClearMessages) {
+  const auto error = [](const SnapbackProblem& p, const std::vector<double>& x0) {
+    return test::error_of([&] { solve_snapback_sdp(p, x0); });
+  };
+  const std::vector<double> x0{0, 0, 3, 0};
+  SnapbackProblem p = one_edge();
+  p.s0.pop_back();
+  EXPECT_EQ(error(p, x0), "snapback sdp: inconsistent problem sizes");
+  EXPECT_EQ(error(one_edge(), {0, 0, 3}), "snapback sdp: inconsistent problem sizes");
+  p = one_edge();
+  p.edges = {{0, 2}};
+  EXPECT_EQ(error(p, x0), "snapback sdp: edge 0 names a vertex that does not exist");
+  p = one_edge();
+  p.lo = {5};
+  EXPECT_EQ(error(p, x0), "snapback sdp: edge 0 has invalid bounds");
+  p = one_edge();
+  p.S0[1] = 0.5;
+  EXPECT_EQ(error(p, x0), "snapback sdp: the objective's matrix S0 is not symmetric (entries 0, 1)");
+  p = one_edge();
+  p.c0 = NAN;
+  EXPECT_EQ(error(p, x0), "snapback sdp: the objective is not finite");
+  EXPECT_EQ(error(one_edge(), {0, 0, 3, INFINITY}), "snapback sdp: the start point is not finite");
+  // Three vertices whose lengths break the triangle inequality (1 + 1 < 3):
+  // no placement, in any dimension, meets the bounds.
+  SnapbackProblem tri;
+  tri.n = 6;
+  tri.S0.assign(36, 0.0);
+  for (int i = 0; i < 6; ++i) tri.S0[i * 6 + i] = 1;
+  tri.s0.assign(6, 0.0);
+  tri.edges = {{0, 1}, {1, 2}, {0, 2}};
+  tri.lo = {0.81, 0.81, 8.1};
+  tri.hi = {1.21, 1.21, 9.9};
+  EXPECT_NE(error(tri, {0, 0, 1, 0, 2, 0}).find("snapback sdp: the relaxation is infeasible"), std::string::npos);
+  // Too large for the relaxation.
+  SnapbackProblem big;
+  big.n = 2 * (kMaxSdpVertices + 1);
+  big.S0.assign(static_cast<std::size_t>(big.n) * big.n, 0.0);
+  big.s0.assign(static_cast<std::size_t>(big.n), 0.0);
+  for (int i = 0; i + 1 <= kMaxSdpVertices; ++i)
+    big.edges.push_back({i, i + 1}), big.lo.push_back(1), big.hi.push_back(4);
+  EXPECT_EQ(error(big, std::vector<double>(static_cast<std::size_t>(big.n), 0.0)),
+            "snapback sdp: the cage has 301 vertices and 300 edges; the SDP relaxation takes at most 300 and 1000 "
+            "(the admm algorithm takes any size)");
+}
+
+// The editor with the sdp algorithm: release() runs the relaxation, says
+// so, and gives its bound.
+TEST(SnapbackSdp, EditorReleaseWithTheSdpAlgorithm) {
+  const Case c = cases()[0];
+  const Scene scene = scene_through(c.boundary);
+  const CageMesh mesh = triangulate_cage(c.boundary);
+  const CageBinding binding = bind_cage(scene, CageShape{CageDomain::space, c.boundary});
+  SpatialOptions so;
+  so.snapback_algorithm = SnapbackAlgorithm::sdp;
+  SpatialEditor editor;
+  editor.begin(scene, mesh, binding, c.handles, so);
+  std::vector<Vec2> targets;
+  for (const SpatialHandle& h : c.handles) targets.push_back(h.target);
+  editor.solve(targets);
+  const SnapbackProblem problem = editor.snapback_problem();
+  const SnapbackStats st = editor.release();
+  ASSERT_TRUE(st.needed);
+  EXPECT_EQ(st.algorithm, SnapbackAlgorithm::sdp);
+  EXPECT_EQ(st.iterations, 0);
+  ASSERT_TRUE(std::isfinite(st.lower_bound));
+  EXPECT_GE(st.objective, st.lower_bound - 1e-6 * std::abs(st.lower_bound));
+  EXPECT_NEAR(st.objective, 46.1447, 1e-3);  // the square's optimum (docs/crowd.md)
+  EXPECT_GE(st.min_ratio_after, 0.5 - 1e-3);
+  EXPECT_LE(st.max_ratio_after, 2 + 1e-3);
+  std::vector<double> x;
+  for (const Vec2& v : editor.deformed()) x.push_back(v.x), x.push_back(v.y);
+  EXPECT_NEAR(problem.objective(x), st.objective, 1e-9 * std::abs(st.objective));
+}
+
+TEST(SnapbackAlgorithm, NamesParseAndUnknownNamesAreRefused) {
+  EXPECT_STREQ(snapback_algorithm_name(SnapbackAlgorithm::admm), "admm");
+  EXPECT_STREQ(snapback_algorithm_name(SnapbackAlgorithm::sdp), "sdp");
+  EXPECT_EQ(parse_snapback_algorithm("admm"), SnapbackAlgorithm::admm);
+  EXPECT_EQ(parse_snapback_algorithm("sdp"), SnapbackAlgorithm::sdp);
+  EXPECT_EQ(test::error_of([] { parse_snapback_algorithm("SDP"); }),
+            "unknown snapback algorithm 'SDP' (expected admm: ADMM on the QCQP, or sdp: the thesis's SDP relaxation "
+            "solved by CSDP)");
 }
 
 }  // namespace

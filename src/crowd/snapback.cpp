@@ -16,6 +16,67 @@ using Eigen::VectorXd;
 
 }  // namespace
 
+const char* snapback_algorithm_name(SnapbackAlgorithm a) { return a == SnapbackAlgorithm::sdp ? "sdp" : "admm"; }
+
+SnapbackAlgorithm parse_snapback_algorithm(const std::string& name) {
+  if (name == "admm") return SnapbackAlgorithm::admm;
+  if (name == "sdp") return SnapbackAlgorithm::sdp;
+  throw base::Error("unknown snapback algorithm '" + name +
+                    "' (expected admm: ADMM on the QCQP, or sdp: the thesis's SDP relaxation solved by CSDP)");
+}
+
+void check_snapback_problem(const SnapbackProblem& p, const std::vector<double>& x0, const std::string& who) {
+  const int n = p.n;
+  const std::size_t un = n > 0 ? static_cast<std::size_t>(n) : 0;
+  if (n <= 0 || n % 2 || p.S0.size() != un * un || p.s0.size() != un || x0.size() != un ||
+      p.lo.size() != p.edges.size() || p.hi.size() != p.edges.size())
+    throw base::Error(who + ": inconsistent problem sizes");
+  for (std::size_t e = 0; e < p.edges.size(); ++e) {
+    const auto [i, j] = p.edges[e];
+    if (i < 0 || j < 0 || 2 * i >= n || 2 * j >= n || i == j)
+      throw base::Error(who + ": edge " + std::to_string(e) + " names a vertex that does not exist");
+    if (!(std::isfinite(p.lo[e]) && std::isfinite(p.hi[e]) && p.lo[e] > 0 && p.lo[e] <= p.hi[e]))
+      throw base::Error(who + ": edge " + std::to_string(e) + " has invalid bounds");
+  }
+  double largest = 0;
+  for (double v : p.S0) {
+    if (!std::isfinite(v)) throw base::Error(who + ": the objective is not finite");
+    largest = std::max(largest, std::abs(v));
+  }
+  for (double v : p.s0)
+    if (!std::isfinite(v)) throw base::Error(who + ": the objective is not finite");
+  if (!std::isfinite(p.c0)) throw base::Error(who + ": the objective is not finite");
+  for (std::size_t i = 0; i < un; ++i)
+    for (std::size_t j = i + 1; j < un; ++j)
+      if (std::abs(p.S0[i * un + j] - p.S0[j * un + i]) > 1e-10 * largest)
+        throw base::Error(who + ": the objective's matrix S0 is not symmetric (entries " + std::to_string(i) + ", " +
+                          std::to_string(j) + ")");
+  for (double v : x0)
+    if (!std::isfinite(v)) throw base::Error(who + ": the start point is not finite");
+}
+
+double meet_length_bounds(const SnapbackProblem& p, std::vector<double>& x, double tolerance, int max_passes) {
+  if (x.size() != static_cast<std::size_t>(std::max(0, p.n)))
+    throw base::Error("snapback: the point has " + std::to_string(x.size()) + " entries, the problem " +
+                      std::to_string(p.n));
+  for (int pass = 0; pass < max_passes && p.max_violation(x) > tolerance; ++pass)
+    for (std::size_t e = 0; e < p.edges.size(); ++e) {
+      const auto [i, j] = p.edges[e];
+      const double ex = x[2 * j] - x[2 * i], ey = x[2 * j + 1] - x[2 * i + 1];
+      const double len = std::hypot(ex, ey);
+      const double target =
+          std::clamp(len, std::sqrt(p.lo[e]) * (1 + 0.5 * tolerance), std::sqrt(p.hi[e]) * (1 - 0.5 * tolerance));
+      if (len == target) continue;
+      if (len < 1e-300) {  // coincident ends have no direction: part them along x
+        x[2 * j] += 0.5 * target, x[2 * i] -= 0.5 * target;
+        continue;
+      }
+      const double f = 0.5 * (target - len) / len;
+      x[2 * j] += f * ex, x[2 * j + 1] += f * ey, x[2 * i] -= f * ex, x[2 * i + 1] -= f * ey;
+    }
+  return std::max(0.0, p.max_violation(x));
+}
+
 double SnapbackProblem::objective(const std::vector<double>& x) const {
   const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> S(S0.data(), n, n);
   const Eigen::Map<const VectorXd> v(x.data(), n), s(s0.data(), n);
@@ -35,21 +96,8 @@ double SnapbackProblem::max_violation(const std::vector<double>& x) const {
 
 SnapbackSolution solve_snapback(const SnapbackProblem& p, const std::vector<double>& x0,
                                 const SnapbackSolveOptions& o) {
+  check_snapback_problem(p, x0, "snapback");
   const int n = p.n;
-  if (n <= 0 || n % 2 || p.S0.size() != static_cast<std::size_t>(n) * n || p.s0.size() != static_cast<std::size_t>(n) ||
-      x0.size() != static_cast<std::size_t>(n) || p.lo.size() != p.edges.size() || p.hi.size() != p.edges.size())
-    throw base::Error("snapback: inconsistent problem sizes");
-  for (std::size_t e = 0; e < p.edges.size(); ++e) {
-    const auto [i, j] = p.edges[e];
-    if (i < 0 || j < 0 || 2 * i >= n || 2 * j >= n || i == j)
-      throw base::Error("snapback: edge " + std::to_string(e) + " names a vertex that does not exist");
-    if (!(std::isfinite(p.lo[e]) && std::isfinite(p.hi[e]) && p.lo[e] > 0 && p.lo[e] <= p.hi[e]))
-      throw base::Error("snapback: edge " + std::to_string(e) + " has invalid bounds");
-  }
-  for (double v : p.S0)
-    if (!std::isfinite(v)) throw base::Error("snapback: the objective is not finite");
-  for (double v : x0)
-    if (!std::isfinite(v)) throw base::Error("snapback: the start point is not finite");
 
   // ADMM on the edge vectors z_e = D_e x with the non-convex sets
   // {a_e ≤ ‖z‖ ≤ b_e}: x-step (2S + ρDᵀD) x = −s0 + ρDᵀ(z − u) (one
@@ -150,17 +198,8 @@ SnapbackSolution solve_snapback(const SnapbackProblem& p, const std::vector<doub
     xv = best;
   const int total = it;
   // Feasibility pass: if the iteration stopped short, move edge ends
-  // (Gauss–Seidel, half each way) until every length is within its bounds.
-  for (int pass = 0; pass < 200 && p.max_violation(xv) > o.tolerance; ++pass)
-    for (std::size_t e = 0; e < E; ++e) {
-      const auto [i, j] = p.edges[e];
-      double ex = xv[2 * j] - xv[2 * i], ey = xv[2 * j + 1] - xv[2 * i + 1];
-      const double len = std::hypot(ex, ey);
-      const double target = std::clamp(len, a[e] * (1 + 0.5 * o.tolerance), b[e] * (1 - 0.5 * o.tolerance));
-      if (len == target || len < 1e-300) continue;
-      const double f = 0.5 * (target - len) / len;
-      xv[2 * j] += f * ex, xv[2 * j + 1] += f * ey, xv[2 * i] -= f * ex, xv[2 * i + 1] -= f * ey;
-    }
+  // until every length is within its bounds.
+  meet_length_bounds(p, xv, o.tolerance);
   SnapbackSolution sol;
   sol.x = xv;
   sol.iterations = total;

@@ -4,14 +4,26 @@
 // non-convex QCQP to an SDP; here it is solved directly by ADMM on the
 // edge vectors (x-step: a back-substitution; z-step: clamp each edge
 // vector's length into its bounds; see snapback.cpp), followed by a
-// feasibility pass, so the result satisfies every bound.
-// Tests compare its objective with the SDP relaxation's lower bound.
+// feasibility pass, so the result satisfies every bound. The thesis's way,
+// the SDP relaxation solved by CSDP, is snapback_sdp.h; SnapbackAlgorithm
+// chooses between the two.
 #pragma once
 
 #include <array>
+#include <string>
 #include <vector>
 
 namespace troupe::crowd {
+
+// How snapback solves eq. 4.8: ADMM on the QCQP (solve_snapback, the
+// default: a few milliseconds), or the thesis's SDP relaxation solved by
+// CSDP and rounded (solve_snapback_sdp in snapback_sdp.h: it also gives a
+// lower bound on the optimum; hundreds of milliseconds on a 40-vertex cage).
+enum class SnapbackAlgorithm { admm, sdp };
+
+const char* snapback_algorithm_name(SnapbackAlgorithm a);  // "admm", "sdp"
+// "admm" or "sdp"; throws base::Error naming the value and the choices.
+SnapbackAlgorithm parse_snapback_algorithm(const std::string& name);
 
 // Minimise xᵀS0x + s0ᵀx + c0 over x = (x_0, y_0, x_1, y_1, …) (#n = 2N)
 // subject to lo_e ≤ ‖x_j − x_i‖² ≤ hi_e for every edge e = (i, j).
@@ -43,5 +55,18 @@ struct SnapbackSolution {
 // with lo > hi or lo ≤ 0.
 SnapbackSolution solve_snapback(const SnapbackProblem& problem, const std::vector<double>& x0,
                                 const SnapbackSolveOptions& options = {});
+
+// The checks solve_snapback makes: sizes consistent with n (x0 of #n),
+// edges between two different existing vertices, finite data, S0
+// symmetric, 0 < lo ≤ hi. Throws base::Error naming the first problem,
+// prefixed with `who` ("snapback", "snapback sdp").
+void check_snapback_problem(const SnapbackProblem& problem, const std::vector<double>& x0, const std::string& who);
+
+// The feasibility pass both solvers end with: edge ends moved apart or
+// together (Gauss–Seidel, half each way) until every length is within its
+// bounds to `tolerance` (relative), at most `max_passes` sweeps. Returns
+// the max violation left (problem.max_violation, ≥ 0). `x` has #n entries.
+double meet_length_bounds(const SnapbackProblem& problem, std::vector<double>& x, double tolerance,
+                          int max_passes = 200);
 
 }  // namespace troupe::crowd

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "crowd/polygon.h"
+#include "crowd/snapback_sdp.h"
 
 namespace troupe::crowd {
 namespace {
@@ -519,11 +520,21 @@ SnapbackStats SpatialEditor::release() {
     st.needed = true;
     const SnapbackProblem p = snapback_problem();
     std::vector<double> x0(d.x.data(), d.x.data() + d.x.size());
-    const SnapbackSolution sol = solve_snapback(p, x0);
-    d.x = Eigen::Map<const VectorXd>(sol.x.data(), static_cast<Eigen::Index>(sol.x.size()));
+    std::vector<double> x;
+    st.algorithm = d.opt.snapback_algorithm;
+    if (st.algorithm == SnapbackAlgorithm::sdp) {
+      SnapbackSdpSolution sol = solve_snapback_sdp(p, x0);
+      x = std::move(sol.x);
+      st.objective = sol.objective;
+      st.lower_bound = sol.lower_bound;
+    } else {
+      SnapbackSolution sol = solve_snapback(p, x0);
+      x = std::move(sol.x);
+      st.iterations = sol.iterations;
+      st.objective = sol.objective;
+    }
+    d.x = Eigen::Map<const VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
     d.sync();
-    st.iterations = sol.iterations;
-    st.objective = sol.objective;
     st.min_ratio_after = 1e300, st.max_ratio_after = 0;
     for (const auto& [i, j] : d.edges) {
       const double r = norm(d.verts[j] - d.verts[i]) / norm(d.rest[j] - d.rest[i]);

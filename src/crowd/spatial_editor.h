@@ -19,6 +19,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -48,8 +49,11 @@ struct SpatialOptions {
   int iterations = 4;                  // local/global iterations per solve()
   double tau_min = 0.5, tau_max = 2;   // snapback edge-ratio bounds (eq. 4.8)
   double snapback_handle_weight = 10;  // the released handles' w_c during snapback
-  bool measure = true;                 // fill SpatialSolveStats' handle residual and energy
-  bool measure_interactions = true;    // and its interaction residual (costs one pass over E_M)
+  // How release() solves eq. 4.8: ADMM (default) or the thesis's SDP
+  // relaxation by CSDP (snapback_sdp.h), which also gives a lower bound.
+  SnapbackAlgorithm snapback_algorithm = SnapbackAlgorithm::admm;
+  bool measure = true;               // fill SpatialSolveStats' handle residual and energy
+  bool measure_interactions = true;  // and its interaction residual (costs one pass over E_M)
 };
 
 struct SpatialSolveStats {
@@ -65,8 +69,12 @@ struct SnapbackStats {
   int violated_edges = 0;  // before snapback
   double min_ratio_before = 1, max_ratio_before = 1;
   double min_ratio_after = 1, max_ratio_after = 1;
-  int iterations = 0;
-  double objective = 0;  // eq. 4.8a at the result (see SnapbackProblem)
+  SnapbackAlgorithm algorithm = SnapbackAlgorithm::admm;  // the solver that ran (when needed)
+  int iterations = 0;                                     // ADMM's iterations (0 for sdp)
+  double objective = 0;                                   // eq. 4.8a at the result (see SnapbackProblem)
+  // sdp: the relaxation's lower bound on eq. 4.8a (NaN for admm, or when
+  // CSDP stopped short).
+  double lower_bound = std::numeric_limits<double>::quiet_NaN();
 };
 
 class SpatialEditor {
