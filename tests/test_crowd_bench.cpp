@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
+#include "base/error.h"
 #include "crowd/bench.h"
 
 using namespace troupe::crowd;
@@ -45,4 +47,31 @@ TEST(CrowdBench, CrossingSceneIsResolved) {
   EXPECT_GT(b.stats.collisions_before, 0);
   EXPECT_EQ(b.stats.collisions_after, 0);
   EXPECT_TRUE(b.stats.converged);
+}
+
+TEST(CrowdBench, SnapbackFigureTimesTheChosenAlgorithm) {
+  CageBenchOptions o{1, 1};
+  o.snapback = SnapbackAlgorithm::sdp;
+  const CageBenchRow r = bench_cage_editor(GeneratedKind::table_4_2_a, o);
+  EXPECT_GT(r.snapback_ms, 0.0);
+  EXPECT_GT(r.snapback_violations, 0);  // the drag left the bounds before the release
+  EXPECT_LE(r.snapback_max_ratio, 2.0 * (1 + 1e-5));
+  EXPECT_GT(r.snapback_max_ratio, 1.9);
+}
+
+TEST(CrowdBench, SnapbackCompareRefusesBadOptionsAndAMissingDataFolder) {
+  SnapbackCompareOptions o;
+  o.problems = 0;
+  EXPECT_THROW(bench_snapback_compare(o), troupe::base::Error);
+  o.problems = 1;
+  o.repeats = 0;
+  EXPECT_THROW(bench_snapback_compare(o), troupe::base::Error);
+  o.repeats = 1;
+  o.data_dir = "/nonexistent-troupe-data";
+  try {
+    bench_snapback_compare(o);
+    ADD_FAILURE() << "no error";
+  } catch (const troupe::base::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("students03/obsmat.txt not found"), std::string::npos) << e.what();
+  }
 }

@@ -3,12 +3,15 @@
 // leave the scene unchanged.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "crowd/cage.h"
 #include "crowd/edit_ops.h"
 #include "crowd/edit_session.h"
 #include "crowd/polygon.h"
 #include "crowd/scene_json.h"
+#include "crowd/snapback.h"
 
 using namespace troupe::crowd;
 
@@ -307,4 +310,50 @@ TEST(EditSession, FailedOpsLeaveTheSceneUnchangedWithAClearMessage) {
   } catch (const troupe::base::Error&) {
     EXPECT_TRUE(session.scene() == before);
   }
+}
+
+// A drag far beyond the bounds with each snapback algorithm: the report
+// says which ran, the sdp one gives the relaxation's lower bound, and the
+// cage written into the scene has every triangulation edge within
+// [0.5, 2] of its rest length, measured on the scene itself.
+TEST(EditSession, SnapbackBySdpLeavesEveryCageEdgeInBoundsAndReportsItsBound) {
+  const auto ops = parse_ops(kScript, "edit.json");
+  HandleSpec far;
+  far.character = 11, far.index = 60, far.value = {4.0, 3.0};  // "by": 5 m on a cage about 9 x 2.8 m
+  OpReport reports[2];
+  for (const SnapbackAlgorithm a : {SnapbackAlgorithm::admm, SnapbackAlgorithm::sdp}) {
+    SessionOptions so;
+    so.snapback = a;
+    EditSession session(pairs(), so);
+    session.apply(ops[0].op);  // make_cage around characters 10 and 11
+    session.apply(ops[1].op);  // pin vertex 0
+    const std::vector<Vec2> rest = session.scene().cages[0].boundary;
+    const OpReport r = session.apply(DragOp{0, {far}, 8, true});
+    reports[a == SnapbackAlgorithm::sdp] = r;
+    const char* name = snapback_algorithm_name(a);
+    ASSERT_TRUE(r.snapback) << name;
+    EXPECT_GT(r.violated_edges, 0) << name;
+    EXPECT_EQ(r.snapback_algorithm, name);
+    const CageMesh mesh = triangulate_cage(rest);
+    const std::vector<double> ratios = edge_ratios(mesh, session.scene().cages[0].boundary);
+    ASSERT_EQ(ratios.size(), mesh.edges.size());
+    for (double q : ratios) {
+      EXPECT_GE(q, 0.5 * (1 - 1e-5)) << name;
+      EXPECT_LE(q, 2.0 * (1 + 1e-5)) << name;
+    }
+    EXPECT_NEAR(*std::min_element(ratios.begin(), ratios.end()), r.min_ratio, 1e-9) << name;
+    EXPECT_NEAR(*std::max_element(ratios.begin(), ratios.end()), r.max_ratio, 1e-9) << name;
+    EXPECT_GT(r.max_ratio, 1.9) << name << ": the drag pulls the cage to its limit";
+    for (const auto& c : session.scene().characters)
+      for (const Vec2& p : c.path) ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y)) << name;
+  }
+  EXPECT_TRUE(std::isnan(reports[0].snapback_lower_bound));
+  const OpReport& sdp = reports[1];
+  ASSERT_TRUE(std::isfinite(sdp.snapback_lower_bound));
+  EXPECT_GT(sdp.snapback_lower_bound, 0);
+  EXPECT_GE(sdp.snapback_objective, sdp.snapback_lower_bound * (1 - 1e-6));
+  // Both minimise the same problem; the relaxation is tight here, so the
+  // sdp result is the optimum and ADMM's is within 1% of it.
+  EXPECT_LE(sdp.snapback_objective, reports[0].snapback_objective * (1 + 1e-5));
+  EXPECT_LE(reports[0].snapback_objective, sdp.snapback_lower_bound * 1.01);
 }

@@ -3,10 +3,12 @@
 #include <fmt/core.h>
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/snapback_cli.h"
 #include "base/error.h"
 #include "base/file_io.h"
 #include "crowd/edit_session.h"
@@ -23,9 +25,17 @@ struct EditCliOptions {
 
 std::string ratio_note(const crowd::OpReport& r) {
   if (!r.snapback) return "";
-  return fmt::format(", snapback: {} edge{} out of bounds -> ratios {:.3f}..{:.3f} ({:.2f} ms)", r.violated_edges,
-                     r.violated_edges == 1 ? "" : "s", r.min_ratio, r.max_ratio, r.snapback_ms);
+  const std::string bound = std::isfinite(r.snapback_lower_bound)
+                                ? fmt::format(", relaxation bound {:.6g}", r.snapback_lower_bound)
+                                : std::string();
+  return fmt::format(
+      ", snapback ({}): {} edge{} out of bounds -> ratios {:.3f}..{:.3f} ({:.2f} ms; objective {:.6g}{})",
+      r.snapback_algorithm, r.violated_edges, r.violated_edges == 1 ? "" : "s", r.min_ratio, r.max_ratio, r.snapback_ms,
+      r.snapback_objective, bound);
 }
+
+// A JSON number, or null for NaN (JSON has no NaN).
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string describe(const crowd::OpReport& r) {
   if (r.op == "drag")
@@ -87,6 +97,11 @@ void run_edit(const EditCliOptions& o) {
                          {"min_ratio", r.min_ratio},
                          {"max_ratio", r.max_ratio},
                          {"snapback_ms", r.snapback_ms},
+                         {"snapback_algorithm", r.snapback_algorithm.empty() ? nlohmann::json(nullptr)
+                                                                             : nlohmann::json(r.snapback_algorithm)},
+                         {"snapback_objective", r.snapback_algorithm.empty() ? nlohmann::json(nullptr)
+                                                                             : nlohmann::json(r.snapback_objective)},
+                         {"snapback_lower_bound", number_or_null(r.snapback_lower_bound)},
                          {"collisions_before", r.collisions_before},
                          {"collisions_after", r.collisions_after},
                          {"mean_deviation_m", r.mean_deviation_m},
@@ -127,11 +142,14 @@ void register_crowd_edit(CLI::App& crowd) {
       ->capture_default_str();
   cmd->add_option("--threads", o->session.threads, "Threads for the path update (0 = all cores)")
       ->capture_default_str();
+  add_snapback_option(*cmd, o->session.snapback);
   cmd->add_flag("--json", o->json, "Print a JSON report per op");
   cmd->footer(
-      "Each op's report: what it changed, the interaction residuals and snapback of drags, the time of its\n"
-      "solve and path update per mouse move. If an op fails, nothing is written.\n"
-      "Example:\n  troupe crowd edit students03.json --ops edit.json --out edited.json");
+      "Each op's report: what it changed, the interaction residuals and snapback of drags (which algorithm ran,\n"
+      "its objective and, for sdp, the relaxation's lower bound), the time of its solve and path update per\n"
+      "mouse move. If an op fails, nothing is written.\n"
+      "Examples:\n  troupe crowd edit students03.json --ops edit.json --out edited.json\n"
+      "  troupe crowd edit students03.json --ops edit.json --out edited.json --snapback sdp");
   cmd->callback([o] { run_edit(*o); });
 }
 

@@ -6,6 +6,7 @@
 
 #include "app/cli_checks.h"
 #include "app/commands.h"
+#include "app/snapback_cli.h"
 #include "crowd/edit_ops.h"
 #include "gui/crowd_editor_app.h"
 
@@ -39,6 +40,7 @@ void register_edit(CLI::App& app) {
                   "Data folder with mocap/ for the full-body export (default: $TROUPE_DATA, then ../shared/data)");
   cmd->add_option("--threads", o->session.threads, "Threads for the path update (0: all cores)")
       ->check(between(0, 1024, "a number of threads"));
+  add_snapback_option(*cmd, o->session.snapback);
   cmd->footer(
       "Examples:\n"
       "  troupe edit students03.json\n"

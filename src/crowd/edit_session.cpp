@@ -208,6 +208,7 @@ struct EditSession::Impl {
       // (max_spatial_residual), cheaper than the solver's pass over E_M.
       SpatialOptions so;
       so.measure_interactions = false;
+      so.snapback_algorithm = opt.snapback;
       o.spatial.begin(work, o.mesh, o.binding, sh, so);
     } else {
       o.temporal.begin(work, o.mesh, o.binding, th);
@@ -312,6 +313,11 @@ struct EditSession::Impl {
       r.snapback = st.needed;
       r.violated_edges = st.violated_edges;
       r.min_ratio = st.min_ratio_after, r.max_ratio = st.max_ratio_after;
+      if (st.needed) {
+        r.snapback_algorithm = snapback_algorithm_name(st.algorithm);
+        r.snapback_objective = st.objective;
+        r.snapback_lower_bound = st.lower_bound;
+      }
       deform(o, o.spatial.deformed_boundary());
     } else {
       const TemporalSnapbackStats st = o.temporal.release();

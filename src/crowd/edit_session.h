@@ -6,6 +6,7 @@
 // was before the op.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -13,6 +14,7 @@
 
 #include "crowd/edit_ops.h"
 #include "crowd/scene.h"
+#include "crowd/snapback.h"
 
 namespace troupe::crowd {
 
@@ -21,6 +23,9 @@ struct SessionOptions {
   int history_limit = 64;     // undo states kept
   int threads = 0;            // for the path update p̂ = Λ·v̂ (0 = all cores)
   bool measure_moves = true;  // eq. 4.1 residual after every "move" (an editor may leave it to the release)
+  // How a space drag's release solves snapback (eq. 4.8): ADMM, or the
+  // thesis's SDP relaxation by CSDP (crowd/snapback_sdp.h).
+  SnapbackAlgorithm snapback = SnapbackAlgorithm::admm;
 };
 
 // What one op did, for the command line's report and for tests.
@@ -44,6 +49,12 @@ struct OpReport {
   int violated_edges = 0;                // edges outside the ratio bounds before it
   double min_ratio = 1, max_ratio = 1;   // edge (space) or time (time) ratios after the op
   double snapback_ms = 0;
+  // A space snapback: the algorithm that ran ("admm" or "sdp"; "" when none
+  // ran or the drag was in time, whose snapback is the temporal QP), eq.
+  // 4.8a at its result and, for sdp, the relaxation's lower bound (else NaN).
+  std::string snapback_algorithm;
+  double snapback_objective = 0;
+  double snapback_lower_bound = std::numeric_limits<double>::quiet_NaN();
   // collision resolution
   long long collisions_before = 0, collisions_after = 0;
   double mean_deviation_m = 0;

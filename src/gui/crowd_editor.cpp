@@ -164,7 +164,8 @@ bool CrowdEditor::report(const crowd::OpReport& r) {
     message_ += " - solve " + std::to_string(r.solve_ms).substr(0, 5) + " ms, path update " +
                 std::to_string(r.multiply_ms).substr(0, 5) + " ms";
   if (r.snapback)
-    message_ += " - snapback: " + std::to_string(r.violated_edges) + " edges brought back within [0.5, 2]";
+    message_ += " - snapback" + (r.snapback_algorithm.empty() ? std::string() : " (" + r.snapback_algorithm + ")") +
+                ": " + std::to_string(r.violated_edges) + " edges brought back within [0.5, 2]";
   if (r.op == "resolve_collisions")
     message_ +=
         " - " + std::to_string(r.collisions_before) + " -> " + std::to_string(r.collisions_after) + " collisions";
