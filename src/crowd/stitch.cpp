@@ -130,6 +130,7 @@ StitchReport stitch_groups(Scene& scene, int from, int to, const StitchOptions& 
     }
     SpatialOptions so;
     so.measure_interactions = false;
+    so.snapback_algorithm = options.snapback;
     SpatialEditor editor;
     editor.begin(out, mesh, binding, handles, so);
     constexpr int kSteps = 10;  // as a drag of the mouse would

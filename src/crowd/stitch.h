@@ -23,12 +23,14 @@
 
 #include "crowd/cage_binding.h"
 #include "crowd/scene.h"
+#include "crowd/snapback.h"
 
 namespace troupe::crowd {
 
 struct StitchOptions {
-  double gap = 1.0;  // seconds between an end and the start it joins (> 0)
-  BindOptions bind;  // for the drag of step 3
+  double gap = 1.0;                                      // seconds between an end and the start it joins (> 0)
+  BindOptions bind;                                      // for the drag of step 3
+  SnapbackAlgorithm snapback = SnapbackAlgorithm::admm;  // its release
 };
 
 struct StitchReport {
