@@ -337,3 +337,26 @@ TEST(ClipOps, UntieRemovesOnlyTheTiesThatCrossTheCage) {
   session.apply(UndoOp{});
   EXPECT_EQ(session.scene().spatial.size(), 18u);
 }
+
+// The undo stack keeps no more whole scenes than its memory budget allows,
+// but always one step to undo.
+TEST(ClipOps, TheUndoStackStaysWithinItsMemoryBudget) {
+  SessionOptions so;
+  so.history_bytes = 1;  // less than one scene: one step back only
+  EditSession session(two_pairs(), so);
+  session.apply(cage_of({10, 11}));
+  session.apply(CopyOp{0, {}});
+  session.apply(PasteOp{});
+  session.apply(PasteOp{});
+  EXPECT_EQ(session.scene().characters.size(), 8u);
+  session.apply(UndoOp{});
+  EXPECT_EQ(session.scene().characters.size(), 6u);
+  EXPECT_NE(error_of(session, UndoOp{}).find("nothing to undo"), std::string::npos);
+  EditSession roomy(two_pairs());  // the default budget keeps them all
+  roomy.apply(cage_of({10, 11}));
+  roomy.apply(CopyOp{0, {}});
+  roomy.apply(PasteOp{});
+  roomy.apply(PasteOp{});
+  for (int k = 0; k < 3; ++k) roomy.apply(UndoOp{});
+  EXPECT_EQ(roomy.scene(), two_pairs());
+}

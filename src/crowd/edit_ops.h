@@ -218,13 +218,14 @@ struct ScriptOp {
 
 // Bounds of a script's values (docs/crowd.md, "Edit scripts"): far beyond
 // any edit made by hand, near enough that an op ends in seconds.
-inline constexpr int kMaxDragSteps = 10'000;        // drag, time_drag: steps
-inline constexpr int kMaxCageVertices = 1'000;      // max_vertices
-inline constexpr double kMaxMargin = 100;           // margin, metres or seconds
-inline constexpr double kMaxCollisionRadius = 10;   // resolve_collisions: radius, metres
-inline constexpr int kMaxScriptFrame = 20'000'000;  // make_cage: |frames| (scene frames)
-inline constexpr double kMaxScale = 100;            // transform, paste: scale and time_scale in [1/100, 100]
-inline constexpr double kMaxAngle = 1e6;            // |rotation_deg|
+inline constexpr int kMaxDragSteps = 10'000;              // drag, time_drag: steps
+inline constexpr int kMaxCageVertices = 1'000;            // max_vertices
+inline constexpr double kMaxMargin = 100;                 // margin, metres or seconds
+inline constexpr double kMaxCollisionRadius = 10;         // resolve_collisions: radius, metres
+inline constexpr int kMaxScriptFrame = 20'000'000;        // make_cage: |frames| (scene frames)
+inline constexpr long long kMaxScenePoints = 20'000'000;  // paste, generate: path points in the scene after it
+inline constexpr double kMaxScale = 100;                  // transform, paste: scale and time_scale in [1/100, 100]
+inline constexpr double kMaxAngle = 1e6;                  // |rotation_deg|
 
 // Parses a script; throws base::ParseError naming the file, the line and
 // the op ("ops[3]: drag: \"steps\" must be a whole number ≥ 1, got 0").

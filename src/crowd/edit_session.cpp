@@ -123,11 +123,22 @@ struct EditSession::Impl {
     states.resize(cursor + 1);
     states.push_back(std::move(s));
     ++cursor;
-    const std::size_t limit = static_cast<std::size_t>(std::max(1, opt.history_limit)) + 1;
+    std::size_t limit = static_cast<std::size_t>(std::max(1, opt.history_limit)) + 1;
+    // And no more states than fit the memory budget (the current one and
+    // one to undo to at least).
+    const double each = static_cast<double>(scene_bytes(states.back().scene));
+    if (each > 0) limit = std::min(limit, std::max<std::size_t>(2, static_cast<std::size_t>(opt.history_bytes / each)));
     if (states.size() > limit) {
       states.erase(states.begin(), states.begin() + static_cast<std::ptrdiff_t>(states.size() - limit));
       cursor = states.size() - 1;
     }
+  }
+
+  // What a copy of the scene holds, bytes (paths, time tracks, interactions; the rest is small).
+  static std::size_t scene_bytes(const Scene& s) {
+    return static_cast<std::size_t>(s.path_points()) * (sizeof(Vec2) + sizeof(double)) +
+           s.spatial.size() * sizeof(SpatialInteraction) + s.temporal.size() * sizeof(TemporalInteraction) +
+           s.characters.size() * sizeof(Character);
   }
 
   std::vector<Pin> pins_of(const std::vector<Pin>& pins, int cage) const {
@@ -316,6 +327,9 @@ struct EditSession::Impl {
   // space cage around what came in.
   void paste(Scene& work, const GroupClip& clip, const GroupTransform& t, const GroupVariation& v, bool make_cage,
              long first_id, OpReport& r) {
+    if (work.path_points() + clip.path_points() > kMaxScenePoints)
+      throw base::Error("paste: the scene would have " + std::to_string(work.path_points() + clip.path_points()) +
+                        " path points, more than " + std::to_string(kMaxScenePoints));
     const std::vector<int> added = paste_group(work, clip, t, v, first_id);
     std::vector<PointRef> pts;
     for (int c : added)
@@ -556,6 +570,10 @@ OpReport EditSession::apply(const EditOp& op) {
                  for (std::size_t v = 0; v < boundary.size(); ++v)
                    perimeter += norm(boundary[(v + 1) % boundary.size()] - boundary[v]);
                  boundary = subdivide_polygon(boundary, std::max(1.0, perimeter / 100));
+                 if (boundary.size() > static_cast<std::size_t>(kMaxCageVertices))
+                   throw base::Error("fit: cage " + std::to_string(o.cage) + " would have " +
+                                     std::to_string(boundary.size()) + " vertices, more than " +
+                                     std::to_string(kMaxCageVertices));
                  const std::vector<Vec2> to = carry_along_curve(
                      ccw(work.cages[static_cast<std::size_t>(o.cage)]).boundary, o.axis[0], o.axis[1], o.curve);
                  std::vector<HandleSpec> handles;
@@ -578,7 +596,7 @@ OpReport EditSession::apply(const EditOp& op) {
                  StitchOptions so;
                  so.gap = o.gap;
                  so.bind.padding = d.opt.padding;
-            so.snapback = d.opt.snapback;
+                 so.snapback = d.opt.snapback;
                  const std::size_t before = work.characters.size();
                  const StitchReport st = stitch_groups(work, o.from, o.to, so);
                  r.stitched_pairs = st.pairs;

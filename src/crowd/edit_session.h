@@ -19,9 +19,10 @@
 namespace troupe::crowd {
 
 struct SessionOptions {
-  double padding = -1;        // cage padding depth (cage_binding.h BindOptions): < 0 = the thesis's half path length
-  int history_limit = 64;     // undo states kept
-  int threads = 0;            // for the path update p̂ = Λ·v̂ (0 = all cores)
+  double padding = -1;     // cage padding depth (cage_binding.h BindOptions): < 0 = the thesis's half path length
+  int history_limit = 64;  // undo states kept …
+  double history_bytes = 1.0 * (1 << 30);  // … and no more than fit in this many bytes (at least one to undo)
+  int threads = 0;                         // for the path update p̂ = Λ·v̂ (0 = all cores)
   bool measure_moves = true;  // eq. 4.1 residual after every "move" (an editor may leave it to the release)
   // How a space drag's release solves snapback (eq. 4.8): ADMM, or the
   // thesis's SDP relaxation by CSDP (crowd/snapback_sdp.h).
