@@ -222,9 +222,10 @@ class Reader {
       fail(dot(w, key), "must be from " + text(1 / kMaxScale) + " to " + text(kMaxScale) + ", got " + text(v));
     return v;
   }
-  double nonnegative(const json& o, const char* key, const std::string& w, double hi, const char* unit) const {
+  double nonnegative(const json& o, const char* key, const std::string& w, double hi, const char* unit,
+                     double def = 0) const {
     const auto it = o.find(key);
-    if (it == o.end()) return 0;
+    if (it == o.end()) return def;
     const double v = number(*it, dot(w, key));
     if (!(v >= 0) || v > hi)
       fail(dot(w, key), std::string("must be from 0 to ") + text(hi) + " " + unit + ", got " + text(v));
@@ -435,8 +436,7 @@ class Reader {
       o.polygon = points(req(j, "polygon", w), dot(w, "polygon"));
       if (o.polygon.size() < 3) fail(dot(w, "polygon"), "expected at least 3 [x, y] vertices");
       o.speed_factor = positive(j, "speed_factor", w, o.speed_factor, 1.0, "(a fraction of the speed)");
-      o.ramp = nonnegative(j, "ramp", w, kMaxMargin, "m");
-      if (!j.contains("ramp")) o.ramp = 1.0;
+      o.ramp = nonnegative(j, "ramp", w, kMaxMargin, "m", o.ramp);
       return o;
     }
     if (n == "untie") {

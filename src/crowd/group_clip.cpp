@@ -11,6 +11,24 @@
 #include "crowd/polygon.h"
 
 namespace troupe::crowd {
+namespace {
+
+// The ties (SpatialInteraction or TemporalInteraction) whose two ends `at`
+// maps into the clip — at(character, point) gives (clip character, point),
+// or clip character −1 — re-indexed into `to`; a tie within one clip
+// character is left out.
+template <class Tie, class At>
+void carry_ties(const std::vector<Tie>& from, const At& at, std::vector<Tie>& to) {
+  for (Tie t : from) {
+    const auto [a, i] = at(t.a, t.i);
+    const auto [b, j] = at(t.b, t.j);
+    if (a < 0 || b < 0 || a == b) continue;
+    t.a = a, t.i = i, t.b = b, t.j = j;
+    to.push_back(t);
+  }
+}
+
+}  // namespace
 
 long long GroupClip::path_points() const {
   long long n = 0;
@@ -74,14 +92,8 @@ GroupClip copy_group(const Scene& scene, int cage) {
   if (out.characters.empty())
     throw base::Error("copy: cage " + std::to_string(cage) + " encloses no two consecutive points of a path");
   const auto at = [&](int c, int k) { return piece_of[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)]; };
-  for (const SpatialInteraction& it : scene.spatial) {
-    const auto [pa, ia] = at(it.a, it.i);
-    const auto [pb, ib] = at(it.b, it.j);
-    if (pa < 0 || pb < 0 || pa == pb) continue;
-    SpatialInteraction s = it;
-    s.a = pa, s.i = ia, s.b = pb, s.j = ib;
-    out.spatial.push_back(s);
-  }
+  carry_ties(scene.spatial, at, out.spatial);
+  carry_ties(scene.temporal, at, out.temporal);
   // Where a piece was cut out of a longer path its end points' tangents
   // (eq. 4.1) became one-sided: ties there are re-expressed from where
   // the points are, so they hold in the copy as they did in the scene.
@@ -95,14 +107,6 @@ GroupClip copy_group(const Scene& scene, int cage) {
       };
       if (cut(s.a, s.i) || cut(s.b, s.j)) exact_spatial_interaction(pieces, s.a, s.i, s.b, s.j, s);
     }
-  }
-  for (const TemporalInteraction& it : scene.temporal) {
-    const auto [pa, ia] = at(it.a, it.i);
-    const auto [pb, ib] = at(it.b, it.j);
-    if (pa < 0 || pb < 0 || pa == pb) continue;
-    TemporalInteraction s = it;
-    s.a = pa, s.i = ia, s.b = pb, s.j = ib;
-    out.temporal.push_back(s);
   }
   return out;
 }
@@ -120,16 +124,9 @@ GroupClip copy_characters(const Scene& scene, const std::vector<int>& characters
     slot[static_cast<std::size_t>(c)] = static_cast<int>(out.characters.size());
     out.characters.push_back(scene.characters[static_cast<std::size_t>(c)]);
   }
-  for (SpatialInteraction s : scene.spatial)
-    if (slot[static_cast<std::size_t>(s.a)] >= 0 && slot[static_cast<std::size_t>(s.b)] >= 0) {
-      s.a = slot[static_cast<std::size_t>(s.a)], s.b = slot[static_cast<std::size_t>(s.b)];
-      out.spatial.push_back(s);
-    }
-  for (TemporalInteraction s : scene.temporal)
-    if (slot[static_cast<std::size_t>(s.a)] >= 0 && slot[static_cast<std::size_t>(s.b)] >= 0) {
-      s.a = slot[static_cast<std::size_t>(s.a)], s.b = slot[static_cast<std::size_t>(s.b)];
-      out.temporal.push_back(s);
-    }
+  const auto at = [&](int c, int k) { return std::pair{slot[static_cast<std::size_t>(c)], k}; };
+  carry_ties(scene.spatial, at, out.spatial);
+  carry_ties(scene.temporal, at, out.temporal);
   return out;
 }
 
