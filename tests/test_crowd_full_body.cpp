@@ -577,3 +577,47 @@ TEST(Locomotion, DatasetNamesGiveContentStyleGaitAndTurn) {
   EXPECT_TRUE(crowd::content_turns("walk-turn-right"));
   EXPECT_FALSE(crowd::content_turns("walk-left"));
 }
+
+// A region's gait (the Racing Track's low ceiling): where the blend's
+// weight is 1 the body is the other clip's, placed as that clip alone would
+// be (its own play rate and facing offset); where it is 0, the character's
+// own clip; in between, a blend of the two placed poses.
+TEST(FullBody, AGaitBlendPlaysTheOtherClipWhereItsWeightIsOne) {
+  const LocomotionClip a = walker(), b = walker(true);
+  ASSERT_TRUE(crowd::same_joints(a.clip.skeleton, b.clip.skeleton));
+  Character c = straight(90, 1.0, 30.0);
+  c.heading_offset_deg = a.facing_offset_deg;
+  crowd::GaitBlend blend{&b, std::vector<double>(90, 0.0)};
+  for (int k = 45; k < 90; ++k) blend.weight[k] = 1;
+  crowd::FullBodyOptions o;
+  o.clean_feet = false;
+  const motion::Clip mixed = crowd::synthesize_full_body(c, kFps, a, o, nullptr, &blend);
+  const motion::Clip alone_a = crowd::synthesize_full_body(c, kFps, a, o);
+  Character cb = c;
+  cb.heading_offset_deg = b.facing_offset_deg;
+  const motion::Clip alone_b = crowd::synthesize_full_body(cb, kFps, b, o);
+  ASSERT_EQ(mixed.frame_count(), 90);
+  for (int k = 0; k < 90; ++k) {
+    const motion::Clip& want = k < 45 ? alone_a : alone_b;
+    const auto g = globals_at(mixed, k), h = globals_at(want, k);
+    for (int j = 0; j < mixed.joint_count(); ++j)
+      EXPECT_NEAR(motion::norm(g[j].translation - h[j].translation), 0, 1e-6) << "frame " << k << " joint " << j;
+  }
+  // The backwards walk faces the other way: the blend turned the hips round.
+  EXPECT_LT(motion::dot(hips_forward(globals_at(mixed, 80)), hips_forward(globals_at(alone_a, 80))), -0.9);
+
+  crowd::GaitBlend short_blend{&b, std::vector<double>(10, 1.0)};
+  EXPECT_THROW(crowd::synthesize_full_body(c, kFps, a, o, nullptr, &short_blend), troupe::base::Error);
+}
+
+TEST(FullBody, RegionWeightsAreOneInsideAndEaseOutOverTheRamp) {
+  const Character c = straight(100, 3.0, 0.0);  // 0.1 m a frame along x
+  crowd::Region r;
+  r.polygon = {{4, -1}, {6, -1}, {6, 1}, {4, 1}};
+  r.ramp = 1.0;
+  const std::vector<double> w = crowd::region_weights(c, r);
+  EXPECT_DOUBLE_EQ(w[50], 1.0);   // x = 5
+  EXPECT_DOUBLE_EQ(w[20], 0.0);   // x = 2, 2 m out
+  EXPECT_NEAR(w[35], 0.5, 1e-9);  // x = 3.5, half the ramp out: smoothstep(0.5)
+  EXPECT_GT(w[38], w[36]);        // rising towards the region
+}

@@ -127,5 +127,20 @@ TEST(CrowdSceneScripts, RacingTrackFitsTheRunSlowsItAndNobodyCollides) {
     min_turn = std::min(min_turn, std::abs(std::atan2(cross(d0, d1), dot(d0, d1))));
   }
   EXPECT_EQ(inside, 0);
-  EXPECT_GT(min_turn, 2.2);  // every runner came round the bend (66 m of a 26 m radius is 145°, 126° at its inside)
+  EXPECT_GT(min_turn, 2.2);
+  // The ceiling is kept as a region with a gait: the full body walks under it.
+  ASSERT_EQ(s.regions.size(), 1u);
+  EXPECT_EQ(s.regions[0].gait, "walk");
+  TROUPE_REQUIRE_DATA();
+  const auto e = test::run_troupe("crowd export " + out + " --data " + test::data_dir() + " --bvh " + dir.file("bvh") +
+                                  " --characters 1,30,60 --json");
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  const auto x = nlohmann::json::parse(e.output.substr(e.output.find('{')));
+  EXPECT_EQ(x["gait_changes"].get<int>(), 3);
+  for (const auto& c : x["per_character"]) {
+    EXPECT_NE(c["gait_clip"].get<std::string>().find("_walk_"), std::string::npos) << c.dump();
+    EXPECT_NE(c["clip"].get<std::string>().find("_run_"), std::string::npos) << c.dump();  // a run elsewhere
+  }
+  EXPECT_LT(x["foot_sliding_after_cm_s"].get<double>(),
+            2.0);  // every runner came round the bend (66 m of a 26 m radius is 145°, 126° at its inside)
 }

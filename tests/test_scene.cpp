@@ -667,4 +667,30 @@ TEST(SceneInteractions, ExactInteractionHasZeroResidualAndStandingStillHasNone) 
   EXPECT_FALSE(exact_spatial_interaction(s, 0, 1, 1, 1, it));
 }
 
+// Regions (the Racing Track's low ceiling) read back exactly, are written
+// only when a scene has some, and are checked.
+TEST(SceneJson, RegionsRoundTripAndBadOnesAreRefused) {
+  Scene s = small_scene();
+  const std::string before = scene_to_json(s);
+  EXPECT_EQ(before.find("regions"), std::string::npos);
+  s.regions.push_back({{{0, 0}, {2, 0}, {2, 1.5}}, 0.3, 2.0, "walk"});
+  s.regions.push_back({{{5, 5}, {6, 5}, {6, 6}, {5, 6}}, 1.0, 0.0, ""});
+  validate(s);
+  const std::string text = scene_to_json(s);
+  EXPECT_NE(text.find("\"speed_factor\": 0.3, \"ramp\": 2, \"gait\": \"walk\""), std::string::npos) << text;
+  expect_identical(scene_from_json(text, "regions.json"), s);
+  Scene bad = s;
+  bad.regions[0].speed_factor = 0;
+  try {
+    validate(bad);
+    ADD_FAILURE() << "a speed factor of 0 was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("region 0: speed_factor = 0"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where(), "regions[0].speed_factor");
+  }
+  bad = s;
+  bad.regions[1].polygon.resize(2);
+  EXPECT_THROW(validate(bad), SceneError);
+}
+
 }  // namespace troupe::crowd

@@ -46,7 +46,7 @@ ops = [
      "curve": [on_arc(LENGTH * k / 60) for k in range(61)], "steps": 10},
     # The low ceiling, a quarter of the way round to halfway: 30 % speed.
     {"op": "slow_region", "polygon": annulus(0.3 * LENGTH, 0.45 * LENGTH, 20.0, 32.0), "speed_factor": 0.3,
-     "ramp": 2.0},
+     "ramp": 2.0, "gait": "walk"},
 ]
 
 # Coordinated time warping: each row's time tracks in a time cage of their

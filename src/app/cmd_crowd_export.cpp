@@ -114,9 +114,10 @@ void run_export(const ExportCliOptions& o) {
   const std::vector<CharacterResult>& results = ex.characters;
   const long frames = ex.frames, rows = ex.csv_rows;
 
-  int matched = 0, contacts = 0;
+  int matched = 0, contacts = 0, gait_changes = 0;
   for (const auto& r : results) {
     matched += r.matched_here ? 1 : 0;
+    gait_changes += r.gait_clip.empty() ? 0 : 1;
     contacts += r.report.feet.contacts;
   }
   ClipOutcome outcome;
@@ -131,6 +132,7 @@ void run_export(const ExportCliOptions& o) {
                      {"clip", r.clip},
                      {"clip_phase_s", r.clip_phase_s},
                      {"matched_at_export", r.matched_here},
+                     {"gait_clip", r.gait_clip},
                      {"frames", r.report.frames},
                      {"mean_play_rate", r.report.mean_play_rate},
                      {"contacts", r.report.feet.contacts},
@@ -145,6 +147,7 @@ void run_export(const ExportCliOptions& o) {
                      {"files", files},
                      {"data", data_dir},
                      {"contacts", contacts},
+                     {"gait_changes", gait_changes},
                      {"foot_sliding_before_cm_s", before},
                      {"foot_sliding_after_cm_s", after},
                      {"clips", clip_summary_json(outcome)},
@@ -164,6 +167,9 @@ void run_export(const ExportCliOptions& o) {
     if (ex.library_clips > 0)
       fmt::print("  library: {} clips ({} skipped), loaded in {:.1f} s\n", ex.library_clips, ex.library_skipped,
                  ex.library_load_s);
+    if (gait_changes > 0)
+      fmt::print("  {} characters change gait in the scene's regions (blended to a clip of the region's gait)\n",
+                 gait_changes);
     fmt::print("foot sliding during {} contacts: {:.1f} cm/s before cleanup, {:.1f} cm/s after{}\n", contacts, before,
                after, fbo.clean_feet ? "" : " (cleanup off)");
   }

@@ -431,12 +431,16 @@ class Reader {
       return o;
     }
     if (n == "slow_region") {
-      known(j, w, {"op", "polygon", "speed_factor", "ramp"});
+      known(j, w, {"op", "polygon", "speed_factor", "ramp", "gait"});
       SlowRegionOp o;
       o.polygon = points(req(j, "polygon", w), dot(w, "polygon"));
       if (o.polygon.size() < 3) fail(dot(w, "polygon"), "expected at least 3 [x, y] vertices");
       o.speed_factor = positive(j, "speed_factor", w, o.speed_factor, 1.0, "(a fraction of the speed)");
       o.ramp = nonnegative(j, "ramp", w, kMaxMargin, "m", o.ramp);
+      if (j.contains("gait")) {
+        if (!j["gait"].is_string()) fail(dot(w, "gait"), "expected a gait name such as \"walk\"");
+        o.gait = j["gait"].get<std::string>();
+      }
       return o;
     }
     if (n == "untie") {
@@ -736,6 +740,9 @@ std::string ops_to_json(const std::vector<EditOp>& ops) {
               put(out, o.speed_factor);
               out += ", \"ramp\": ";
               put(out, o.ramp);
+              if (!o.gait.empty())
+                out += ", \"gait\": " +
+                       nlohmann::json(o.gait).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
             },
             [&](const AddObstacleOp& o) {
               out += ", \"polygon\": ";

@@ -181,11 +181,14 @@ struct FitOp {
   friend bool operator==(const FitOp&, const FitOp&) = default;
 };
 // "slow_region": who walks through the polygon slows to speed_factor of
-// their speed there (their time track stretched), easing over ramp metres.
+// their speed there (their time track stretched), easing over ramp metres;
+// the region is kept in the scene, and with a gait the full body changes
+// to a clip of it there.
 struct SlowRegionOp {
   std::vector<Vec2> polygon;
   double speed_factor = 0.5;
   double ramp = 1.0;  // metres
+  std::string gait;   // the gait the full body changes to there ("" : keep the clip); kept in Scene::regions
   friend bool operator==(const SlowRegionOp&, const SlowRegionOp&) = default;
 };
 struct UntieOp {  // the interactions between what the cage encloses and the rest removed

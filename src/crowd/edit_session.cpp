@@ -587,6 +587,7 @@ OpReport EditSession::apply(const EditOp& op) {
                },
                [&](const SlowRegionOp& o) {
                  r.slowed_characters = slow_down_in_region(work, o.polygon, o.speed_factor, o.ramp);
+                 work.regions.push_back({o.polygon, o.speed_factor, o.ramp, o.gait});
                },
                [&](const TransformOp& o) {
                  r.moved_points = transform_cage(work, o.cage, o.transform, {d.opt.padding});

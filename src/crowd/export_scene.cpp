@@ -67,7 +67,14 @@ ExportResult export_scene(const Scene& scene, const ExportRequest& rq) {
       r.matched_here = rq.reassign || scene.characters[c].clip.empty();
       r.clip = ch.clip;
       r.clip_phase_s = ch.clip_phase_s;
-      motion::Clip body = synthesize_full_body(ch, scene.fps, source.get(ch.clip), rq.full_body, &r.report);
+      const LocomotionClip& main = source.get(ch.clip);
+      // A region asking for another gait (the Racing Track's low ceiling): blend to a clip of it there.
+      const GaitBlend blend = any_gait(scene.regions)
+                                  ? region_gait_blend(ch, scene.fps, scene.regions, source.library(), main)
+                                  : GaitBlend{};
+      if (blend.clip != nullptr) r.gait_clip = blend.clip->path;
+      motion::Clip body =
+          synthesize_full_body(ch, scene.fps, main, rq.full_body, &r.report, blend.clip != nullptr ? &blend : nullptr);
       out.frames += body.frame_count();
       const bool shown = body.frame_count() > 0;  // its time track spans a scene frame
       if (!shown) ++out.without_frames;

@@ -58,6 +58,7 @@ struct ExportedCharacter {
   std::string clip;
   double clip_phase_s = 0;
   bool matched_here = false;  // its clip chosen at export (it had none, or `reassign`)
+  std::string gait_clip;      // the clip it blends to in a region with a gait ("" : none)
   FullBodyReport report;
 };
 

@@ -1,7 +1,9 @@
 #include "crowd/full_body.h"
+#include "crowd/polygon.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -96,8 +98,102 @@ std::vector<double> facing_track(const Character& character, const LocomotionCli
   return facing;
 }
 
+bool same_joints(const motion::Skeleton& a, const motion::Skeleton& b) {
+  if (a.joint_count() != b.joint_count()) return false;
+  for (int j = 0; j < a.joint_count(); ++j)
+    if (a.joint(j).name != b.joint(j).name || a.joint(j).parent != b.joint(j).parent) return false;
+  return true;
+}
+
+std::vector<double> region_weights(const Character& character, const Region& region) {
+  std::vector<double> w(character.path.size(), 0.0);
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const Vec2 p = character.path[k];
+    if (point_in_polygon(region.polygon, p))
+      w[k] = 1;
+    else if (region.ramp > 0) {
+      const double x = std::max(0.0, 1.0 - distance_to_boundary(region.polygon, p) / region.ramp);
+      w[k] = x * x * (3 - 2 * x);
+    }
+  }
+  return w;
+}
+
+bool any_gait(const std::vector<Region>& regions) {
+  return std::any_of(regions.begin(), regions.end(), [](const Region& g) { return !g.gait.empty(); });
+}
+
+GaitBlend region_gait_blend(const Character& character, double fps, const std::vector<Region>& regions,
+                            const LocomotionLibrary& library, const LocomotionClip& main) {
+  GaitBlend b;
+  b.weight.assign(character.path.size(), 0.0);
+  std::string gait;
+  for (const Region& g : regions) {
+    if (g.gait.empty()) continue;
+    const std::vector<double> w = region_weights(character, g);
+    bool touched = false;
+    for (std::size_t k = 0; k < w.size(); ++k) touched = touched || w[k] > 0, b.weight[k] = std::max(b.weight[k], w[k]);
+    if (touched && gait.empty()) gait = g.gait;
+  }
+  if (gait.empty()) return b;
+  // The character's speed and turn where it is inside (m/s and degrees per
+  // second of its time track, the turn in the scene's convention).
+  std::vector<double> speeds;
+  double turned = 0, turning_time = 0;
+  for (std::size_t k = 0; k + 1 < character.path.size(); ++k) {
+    if (b.weight[k] < 0.5 || !(character.time[k + 1] > character.time[k])) continue;
+    const double dt = character.time[k + 1] - character.time[k];
+    const Vec2 d = character.path[k + 1] - character.path[k];
+    speeds.push_back(norm(d) / dt);
+    if (k + 2 < character.path.size() && b.weight[k + 1] >= 0.5) {
+      const Vec2 e = character.path[k + 2] - character.path[k + 1];
+      if (norm(d) > 1e-9 && norm(e) > 1e-9) turned += std::atan2(cross(d, e), dot(d, e)) / kRad, turning_time += dt;
+    }
+  }
+  (void)fps;
+  double speed = 0;
+  if (!speeds.empty()) {
+    std::nth_element(speeds.begin(), speeds.begin() + static_cast<long>(speeds.size() / 2), speeds.end());
+    speed = speeds[speeds.size() / 2];
+  }
+  const double turn = turning_time > 0 ? turned / turning_time : 0.0;
+  // As the clips are matched elsewhere (clip_variety.h): speed by ratio,
+  // turn as played at the character's speed, a change of style costing a little.
+  double best = std::numeric_limits<double>::infinity();
+  for (const LocomotionClip& c : library.clips) {
+    if (c.gait != gait || !(c.speed > 0) || !same_joints(c.clip.skeleton, main.clip.skeleton)) continue;
+    const double speed_cost = speed > 0 ? std::abs(std::log(c.speed / speed)) / std::log(1.25) : c.speed;
+    const double turn_cost = std::abs(c.turn_rate_deg_s() * speed / c.speed - turn) / 10.0;
+    const double cost = speed_cost + turn_cost + (c.style == main.style ? 0.0 : 0.5);
+    if (cost < best) best = cost, b.clip = &c;
+  }
+  return b;
+}
+
+namespace {
+
+// Step 2 for one clip: its pose at clip time t placed at `place` facing `face` (scene degrees).
+void place_pose(const LocomotionClip& clip, double t, double face, Vec2 place, motion::Pose& pose) {
+  const motion::Skeleton& sk = clip.clip.skeleton;
+  sample_loop(clip, t, pose);
+  const motion::Transform pelvis = motion::global_transform(sk, pose.rotations, pose.translations, clip.pelvis);
+  // The clip's own facing then: its facing at the middle of the loop plus the turn it has made since
+  // (a turning clip; 0 for the others), so the path's tangent alone turns the body.
+  const double clip_facing = clip.facing_deg() + clip.turn_at(t);
+  const Quat yaw = motion::quat_from_axis_angle({0, 1, 0}, -(face - clip_facing) * kRad);
+  const Vec3 ground{place.x * kCmPerM, 0, place.y * kCmPerM};
+  if (clip.pelvis != 0) {
+    pose.rotations[0] = yaw;
+    pose.translations[0] = {ground.x, pose.translations[0].y, ground.z};
+  }
+  motion::place_root(sk, pose.rotations, pose.translations, clip.pelvis, {ground.x, pelvis.translation.y, ground.z},
+                     yaw * pelvis.rotation);
+}
+
+}  // namespace
+
 motion::Clip synthesize_full_body(const Character& character, double fps, const LocomotionClip& clip,
-                                  const FullBodyOptions& options, FullBodyReport* report) {
+                                  const FullBodyOptions& options, FullBodyReport* report, const GaitBlend* blend) {
   check_tracks(character, fps);
   const std::vector<double> tau = clip_times(character, fps, clip, options);
   const std::vector<double> facing = facing_track(character, clip);
@@ -105,12 +201,23 @@ motion::Clip synthesize_full_body(const Character& character, double fps, const 
   const int F = span.count();
   const motion::Skeleton& sk = clip.clip.skeleton;
   const int J = sk.joint_count();
+  std::vector<double> tau_b;
+  if (blend != nullptr && blend->clip != nullptr) {
+    if (blend->weight.size() != character.path.size())
+      throw base::Error("character " + std::to_string(character.id) + ": the gait blend has " +
+                        std::to_string(blend->weight.size()) + " weights for " + std::to_string(character.path.size()) +
+                        " path points");
+    if (!same_joints(sk, blend->clip->clip.skeleton))
+      throw base::Error("character " + std::to_string(character.id) + ": " + blend->clip->path +
+                        " has other joints than " + clip.path + ", the two cannot be blended");
+    tau_b = clip_times(character, fps, *blend->clip, options);
+  }
 
   motion::Clip out;
   out.skeleton = sk;
   out.frame_time = 1.0 / fps;
   out.resize(F);
-  motion::Pose pose;
+  motion::Pose pose, pose_b;
   for (int n = 0; n < F; ++n) {
     PathPlace at;
     if (!place_at_time(character, (span.first + n) / fps, at)) at = {n == 0 ? 0 : static_cast<int>(tau.size()) - 1, 0};
@@ -120,19 +227,19 @@ motion::Clip synthesize_full_body(const Character& character, double fps, const 
     const double turn = std::remainder(facing[k1] - facing[k], 360.0);  // the shorter way round
     const double face = facing[k] + a * turn;
     const Vec2 place = position_at(character, at);
-    sample_loop(clip, clip_time, pose);
-    const motion::Transform pelvis = motion::global_transform(sk, pose.rotations, pose.translations, clip.pelvis);
-    // The clip's own facing then: its facing at the middle of the loop plus the turn it has made since
-    // (a turning clip; 0 for the others), so the path's tangent alone turns the body.
-    const double clip_facing = clip.facing_deg() + clip.turn_at(clip_time);
-    const Quat yaw = motion::quat_from_axis_angle({0, 1, 0}, -(face - clip_facing) * kRad);
-    const Vec3 ground{place.x * kCmPerM, 0, place.y * kCmPerM};
-    if (clip.pelvis != 0) {
-      pose.rotations[0] = yaw;
-      pose.translations[0] = {ground.x, pose.translations[0].y, ground.z};
+    place_pose(clip, clip_time, face, place, pose);
+    if (!tau_b.empty()) {
+      const double w = blend->weight[k] + a * (blend->weight[k1] - blend->weight[k]);
+      if (w > 0) {
+        // The other gait faces along the path by its own facing offset.
+        const double face_b = face - character.heading_offset_deg + blend->clip->facing_offset_deg;
+        place_pose(*blend->clip, tau_b[k] + a * (tau_b[k1] - tau_b[k]), face_b, place, pose_b);
+        for (int j = 0; j < J; ++j) {
+          pose.rotations[j] = motion::slerp(pose.rotations[j], pose_b.rotations[j], w);
+          pose.translations[j] = pose.translations[j] + (pose_b.translations[j] - pose.translations[j]) * w;
+        }
+      }
     }
-    motion::place_root(sk, pose.rotations, pose.translations, clip.pelvis, {ground.x, pelvis.translation.y, ground.z},
-                       yaw * pelvis.rotation);
     std::copy(pose.rotations.begin(), pose.rotations.end(), out.rotations.begin() + static_cast<long>(n) * J);
     std::copy(pose.translations.begin(), pose.translations.end(), out.translations.begin() + static_cast<long>(n) * J);
   }

@@ -83,10 +83,45 @@ void sample_loop(const LocomotionClip& clip, double t, motion::Pose& pose);
 // tangent's direction plus heading_offset_deg, step 2 above; NaN-free.
 std::vector<double> facing_track(const Character& character, const LocomotionClip& clip);
 
+// A second clip a character changes to where a region asks for another
+// gait (Scene::regions; the Racing Track's runners walking under a low
+// ceiling): a weight in [0, 1] per path point. Where it is above 0 both
+// clips are placed as in step 2, each timed by its own play rate (step 1)
+// and facing along the path by its own facing offset, and the two poses
+// blended (rotations by slerp, translations linearly). The clips must have
+// the same joints (same_joints).
+struct GaitBlend {
+  const LocomotionClip* clip = nullptr;
+  std::vector<double> weight;  // #F path points
+};
+
+// Whether two clips' skeletons have the same joints, by name and parent.
+bool same_joints(const motion::Skeleton& a, const motion::Skeleton& b);
+
+// A region's weight at each path point of the character: 1 inside its
+// polygon, easing (smoothstep) to 0 over its ramp outside.
+std::vector<double> region_weights(const Character& character, const Region& region);
+
+// The blend for the scene's regions with a gait (Scene::regions): the
+// weights are the largest over those regions; the clip is the library's
+// clip of the first region's gait (LocomotionClip::gait) with the main
+// clip's joints nearest the character's speed and turn where it is inside
+// (the median step speed and the mean turn rate over the points of weight
+// ≥ 1/2; cost |ln(s/v)|/ln 1.25 + |turn rate at v − ω| / (10°/s), + 0.5
+// for another style than the main clip's). clip == nullptr when the character passes no such
+// region or the library has no such clip.
+GaitBlend region_gait_blend(const Character& character, double fps, const std::vector<Region>& regions,
+                            const LocomotionLibrary& library, const LocomotionClip& main);
+// Whether some region asks for a gait (so the library is needed at all).
+bool any_gait(const std::vector<Region>& regions);
+
 // The character's full-body motion, steps 1–3 (no frames when its time
-// track spans no scene frame). Throws base::Error (naming the character)
-// for a path and time track of different lengths, or fps not positive.
+// track spans no scene frame), blended to `blend`'s clip where it asks.
+// Throws base::Error (naming the character) for a path and time track of
+// different lengths, fps not positive, or a blend of another size or
+// skeleton.
 motion::Clip synthesize_full_body(const Character& character, double fps, const LocomotionClip& clip,
-                                  const FullBodyOptions& options = {}, FullBodyReport* report = nullptr);
+                                  const FullBodyOptions& options = {}, FullBodyReport* report = nullptr,
+                                  const GaitBlend* blend = nullptr);
 
 }  // namespace troupe::crowd

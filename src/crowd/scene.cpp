@@ -165,6 +165,24 @@ void validate(const Scene& s) {
                          where + "[" + std::to_string(k) + "]");
   }
 
+  for (std::size_t n = 0; n < s.regions.size(); ++n) {
+    const Region& g = s.regions[n];
+    const std::string name = "region " + std::to_string(n);
+    const std::string where = idx("regions", n);
+    if (g.polygon.size() < 3)
+      throw SceneError(name + ": " + plural(g.polygon.size(), "vertex", "vertices") + ", expected at least 3",
+                       where + ".polygon");
+    for (std::size_t k = 0; k < g.polygon.size(); ++k)
+      if (const std::string why = point_problem(g.polygon[k]); !why.empty())
+        throw SceneError(name + ": vertex " + std::to_string(k) + " " + why + " " + pt(g.polygon[k]),
+                         where + ".polygon[" + std::to_string(k) + "]");
+    if (!(g.speed_factor > 0 && g.speed_factor <= 1))
+      throw SceneError(name + ": speed_factor = " + num(g.speed_factor) + ", expected a number in (0, 1]",
+                       where + ".speed_factor");
+    if (!(g.ramp >= 0) || !std::isfinite(g.ramp) || g.ramp > kMaxSceneExtent)
+      throw SceneError(name + ": ramp = " + num(g.ramp) + ", expected a finite number of metres ≥ 0", where + ".ramp");
+  }
+
   for (std::size_t n = 0; n < s.cages.size(); ++n) {
     const CageShape& c = s.cages[n];
     const std::string name = "cage " + std::to_string(n);

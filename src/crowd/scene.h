@@ -60,6 +60,19 @@ struct Obstacle {
   friend bool operator==(const Obstacle&, const Obstacle&) = default;
 };
 
+// A region where characters change how they move (the thesis's Racing
+// Track: runners slow down and walk under a low ceiling). Its time warp is
+// applied to the time tracks when it is made (the edit op slow_region); the
+// full-body synthesis blends to a clip of `gait` inside it, easing over
+// `ramp` metres outside.
+struct Region {
+  std::vector<Vec2> polygon;  // ≥ 3 vertices, metres
+  double speed_factor = 1;    // (0, 1]: the speed the time warp left there, × the character's
+  double ramp = 1;            // metres (≥ 0)
+  std::string gait;           // a locomotion gait ("walk", "run", …; the clip file's content); "" = keep the clip
+  friend bool operator==(const Region&, const Region&) = default;
+};
+
 // A cage as kept in the scene: its boundary polygon only (the enclosed
 // points, the triangulation and the coordinates are derived from it, see
 // cage.h). A space cage lives on the ground plane (metres); a time cage in
@@ -89,6 +102,7 @@ struct Scene {
   std::vector<SpatialInteraction> spatial;
   std::vector<TemporalInteraction> temporal;
   std::vector<Obstacle> obstacles;
+  std::vector<Region> regions;
   std::vector<CageShape> cages;
   // The order the time tracks are listed in (character indices, a
   // permutation of 0..#characters−1); empty = by character index.

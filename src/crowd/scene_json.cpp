@@ -113,7 +113,7 @@ class Reader {
       fail("version", "version " + std::to_string(version) + " is not a scene version (this troupe reads " +
                           std::to_string(kSceneVersion) + ")");
     known(doc, "",
-          {"format", "version", "fps", "source", "characters", "spatial", "temporal", "obstacles", "cages",
+          {"format", "version", "fps", "source", "characters", "spatial", "temporal", "obstacles", "regions", "cages",
            "track_order"});
 
     Scene s;
@@ -162,6 +162,21 @@ class Reader {
         Obstacle ob;
         ob.polygon = points(required(o, "polygon", w), dot(w, "polygon"));
         s.obstacles.push_back(std::move(ob));
+      }
+    }
+    if (const auto it = doc.find("regions"); it != doc.end()) {
+      const json& arr = array(*it, "regions");
+      s.regions.reserve(arr.size());
+      for (std::size_t n = 0; n < arr.size(); ++n) {
+        const std::string w = at("regions", n);
+        const json& o = object(arr[n], w);
+        known(o, w, {"polygon", "speed_factor", "ramp", "gait"});
+        Region g;
+        g.polygon = points(required(o, "polygon", w), dot(w, "polygon"));
+        if (const auto f = o.find("speed_factor"); f != o.end()) g.speed_factor = number(*f, dot(w, "speed_factor"));
+        if (const auto f = o.find("ramp"); f != o.end()) g.ramp = number(*f, dot(w, "ramp"));
+        if (const auto f = o.find("gait"); f != o.end()) g.gait = string(*f, dot(w, "gait"));
+        s.regions.push_back(std::move(g));
       }
     }
     if (const auto it = doc.find("cages"); it != doc.end()) {
@@ -386,6 +401,23 @@ std::string scene_to_json(const Scene& s) {
     out += '}';
   }
   out += s.obstacles.empty() ? "],\n" : "\n  ],\n";
+  if (!s.regions.empty()) {  // written only when there are some, so older scenes stay as they were
+    out += "  \"regions\": [";
+    for (std::size_t n = 0; n < s.regions.size(); ++n) {
+      const Region& g = s.regions[n];
+      out += n == 0 ? "\n" : ",\n";
+      out += "    {\"polygon\": ";
+      put_points(out, g.polygon);
+      out += ", \"speed_factor\": ";
+      put(out, g.speed_factor);
+      out += ", \"ramp\": ";
+      put(out, g.ramp);
+      out += ", \"gait\": ";
+      put_string(out, g.gait, ("the gait of region " + std::to_string(n)).c_str());
+      out += '}';
+    }
+    out += "\n  ],\n";
+  }
   out += "  \"cages\": [";
   for (std::size_t n = 0; n < s.cages.size(); ++n) {
     out += n == 0 ? "\n" : ",\n";

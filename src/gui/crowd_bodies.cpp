@@ -70,7 +70,12 @@ int CrowdBodies::update(const crowd::Scene& scene, std::uint64_t revision, doubl
       }
       crowd::FullBodyOptions o;
       o.clean_feet = false;  // a preview: the export cleans the feet
-      b.clip = crowd::synthesize_full_body(use, scene.fps, clips_.get(use.clip), o);
+      const crowd::LocomotionClip& main = clips_.get(use.clip);
+      const crowd::GaitBlend blend =
+          crowd::any_gait(scene.regions)
+              ? crowd::region_gait_blend(use, scene.fps, scene.regions, clips_.library(), main)
+              : crowd::GaitBlend{};
+      b.clip = crowd::synthesize_full_body(use, scene.fps, main, o, nullptr, blend.clip != nullptr ? &blend : nullptr);
       b.valid = true;
     } catch (const base::Error& e) {
       error_ = "character id " + std::to_string(ch.id) + ": " + e.what();
