@@ -583,6 +583,8 @@ OpReport EditSession::apply(const EditOp& op) {
                    h.value = to[v];
                    handles.push_back(h);
                  }
+                 // The cage's vertices are new: its pins (by vertex number) no longer mean where they were.
+                 next.pins = Impl::drop_pins(next.pins, o.cage, 0);
                  drag(o.cage, handles, o.steps, true, true);
                },
                [&](const SlowRegionOp& o) {
