@@ -11,9 +11,9 @@ front (coordinated time warping), and nobody collides.
 
     troupe crowd edit --ops examples/crowd/racing-track.json --out racing-track.json
 """
-import json
 import math
-import os
+
+from ops_file import write_ops
 
 R = 26.0                 # the track's centre line, metres from the centre
 CENTRE = (-40.0, R)      # the run starts at (-40, 0) heading +x and turns left
@@ -59,9 +59,5 @@ for row in range(1, ROWS):
                                                                [-5.0, hi_row]], "margin": 0.3})
     ops.append({"op": "transform", "cage": row, "time_offset": round(row * ROW_DELAY, 3)})
 
-out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "racing-track.json")
-with open(out, "w") as f:
-    f.write('{"format": "troupe-ops", "version": 1, "ops": [\n')
-    f.write(",\n".join("  " + json.dumps(o) for o in ops))
-    f.write("\n]}\n")
+out = write_ops("racing-track.json", ops)
 print(f"wrote {out}: {len(ops)} ops")

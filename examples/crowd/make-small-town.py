@@ -17,10 +17,10 @@ The script starts from an empty scene:
 Deterministic: the layout comes from a fixed seed; run it again to rewrite
 the same file.
 """
-import json
 import math
-import os
 import random
+
+from ops_file import write_ops
 
 BLOCK, STREET = 36.0, 14.0
 PERIOD = BLOCK + STREET  # 50 m from one street's centre to the next
@@ -161,10 +161,5 @@ op({"op": "transform", "cage": e, "rotation_deg": 30.0})
 op({"op": "crop", "cage": e, "lasso": [[r(ex + 4), r(ey - 12)], [r(ex + 16), r(ey - 12)], [r(ex + 16), r(ey + 12)],
                                         [r(ex + 4), r(ey + 12)]]})
 
-doc = {"format": "troupe-ops", "version": 1, "ops": ops}
-out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "small-town.json")
-with open(out, "w") as f:
-    f.write('{"format": "troupe-ops", "version": 1, "ops": [\n')
-    f.write(",\n".join("  " + json.dumps(o) for o in ops))
-    f.write("\n]}\n")
+out = write_ops("small-town.json", ops)
 print(f"wrote {out}: {len(ops)} ops, {pastes} street pastes")

@@ -295,48 +295,42 @@ Scene group_clip_scene(GeneratedKind kind, Rng& rng, double fps) {
   Spine& s = g.spine;
   s.heading0 = rng.uniform(-0.02, 0.02);
   s.phase = rng.uniform(0, 2 * kPi);
+  // The formation, its wander and the speed range of each clip; then its spine.
+  struct Formation {
+    int members, columns;
+    double spacing, wander, slowest, fastest;  // metres, metres, m/s
+  };
+  Formation f{};
   switch (kind) {
-    case GeneratedKind::walk_straight:  // 12 in 4 rows of 3, 1 m apart, 1.2–1.4 m/s
-      g.spacing = 1.0;
-      g.members = formation(12, 3, g.spacing);
-      add_wander(g.members, 0.05, rng);
-      s.speed = rng.uniform(1.2, 1.4);
-      s.wobble = 0.03;
-      s.omega = 0.02 / s.wobble;
+    case GeneratedKind::walk_straight:  // 12 in 4 rows of 3, 1 m apart
+    case GeneratedKind::walk_turn:      // the same group, turning
+      f = {12, 3, 1.0, 0.05, 1.2, 1.4};
       break;
-    case GeneratedKind::walk_turn:  // the same group turning left by 90° over the 20 s
-      g.spacing = 1.0;
-      g.members = formation(12, 3, g.spacing);
-      add_wander(g.members, 0.05, rng);
-      s.speed = rng.uniform(1.2, 1.4);
-      s.turn_period = kDuration;
-      s.turn = 0.25 * kPi;  // 2·turn = 90°
+    case GeneratedKind::chatting:  // three side by side, strolling
+      f = {3, 3, 0.8, 0.08, 0.7, 0.9};
       break;
-    case GeneratedKind::chatting:  // three side by side, 0.8 m apart, strolling at 0.7–0.9 m/s
-      g.spacing = 0.8;
-      g.members = formation(3, 3, g.spacing);
-      add_wander(g.members, 0.08, rng);
-      s.speed = rng.uniform(0.7, 0.9);
-      s.wobble = 0.2;
-      s.omega = 0.05 / s.wobble;
+    case GeneratedKind::straight_run:  // 60 runners in 12 rows of 5
+      f = {60, 5, 1.2, 0.03, 3.2, 3.4};
       break;
-    case GeneratedKind::straight_run:  // 60 runners in 12 rows of 5, 1.2 m apart, 3.2–3.4 m/s, dead straight
-      g.spacing = 1.2;
-      g.members = formation(60, 5, g.spacing);
-      add_wander(g.members, 0.03, rng);
-      s.speed = rng.uniform(3.2, 3.4);
-      s.heading0 = 0;
-      break;
-    case GeneratedKind::loiterers:  // two idling along together at 0.4–0.5 m/s, wandering back and forth
-      g.spacing = 1.0;
-      g.members = formation(2, 2, g.spacing);
-      add_wander(g.members, 0.1, rng);
-      s.speed = rng.uniform(0.4, 0.5);
-      s.wobble = 1.2;
-      s.omega = 0.12 / s.wobble;
+    case GeneratedKind::loiterers:  // two idling along together
+      f = {2, 2, 1.0, 0.1, 0.4, 0.5};
       break;
     default:
       throw base::Error("generate: not a group clip kind");
+  }
+  g.spacing = f.spacing;
+  g.members = formation(f.members, f.columns, g.spacing);
+  add_wander(g.members, f.wander, rng);
+  s.speed = rng.uniform(f.slowest, f.fastest);
+  if (kind == GeneratedKind::walk_turn) {  // left by 90° over the 20 s
+    s.turn_period = kDuration;
+    s.turn = 0.25 * kPi;  // 2·turn = 90°
+  } else if (kind == GeneratedKind::straight_run) {
+    s.heading0 = 0;  // dead straight
+  } else {
+    // A gentle wobble: at most 0.02 rad/s walking, 0.05 chatting, 0.12 idling back and forth.
+    s.wobble = kind == GeneratedKind::walk_straight ? 0.03 : kind == GeneratedKind::chatting ? 0.2 : 1.2;
+    s.omega = (kind == GeneratedKind::walk_straight ? 0.02 : kind == GeneratedKind::chatting ? 0.05 : 0.12) / s.wobble;
   }
   // The group's middle at the origin.
   const double half = 0.5 * s.speed * (g.points - 1) / fps;
