@@ -406,6 +406,20 @@ OpReport EditSession::apply(const EditOp& op) {
   if (d.open && !is_release && !is_undo)
     throw base::Error(r.op + ": a drag is open on cage " + std::to_string(d.open->cage) +
                       " (release or undo it first)");
+  if (const auto* c = std::get_if<CopyOp>(&op)) {
+    // Reads the scene and fills the clipboard: no copy of the scene, no
+    // new state (a copy is not undone).
+    const Scene& now = d.cur().scene;
+    std::vector<int> chosen;
+    for (long id : c->characters) chosen.push_back(character_index(now, id));
+    GroupClip clip = c->characters.empty() ? copy_group(now, c->cage) : copy_characters(now, chosen);
+    r.clipboard_characters = static_cast<int>(clip.characters.size());
+    d.clipboard = std::move(clip);
+    d.history.push_back(op);
+    r.cages = static_cast<int>(now.cages.size());
+    r.ms = ms_since(t0);
+    return r;
+  }
 
   State next = d.cur();  // the op works on a copy: the scene is unchanged if it throws
   Scene& work = next.scene;
@@ -534,14 +548,7 @@ OpReport EditSession::apply(const EditOp& op) {
                  r.partner_distance_change_m = max_partner_distance_change(d.cur().scene, work);
                  if (!st.converged) r.note = "stopped at the iteration cap with collisions left";
                },
-               [&](const CopyOp& o) {
-                 new_state = false;  // the scene is unchanged; the clipboard is not undone
-                 std::vector<int> chosen;
-                 for (long id : o.characters) chosen.push_back(character_index(work, id));
-                 GroupClip c = o.characters.empty() ? copy_group(work, o.cage) : copy_characters(work, chosen);
-                 r.clipboard_characters = static_cast<int>(c.characters.size());
-                 d.clipboard = std::move(c);
-               },
+               [&](const CopyOp&) {},  // handled before the copy above
                [&](const PasteOp& o) { d.paste(work, d.clipboard, o.transform, {}, o.cage, o.first_id, r); },
                [&](const DuplicateWithVariationOp& o) {
                  d.paste(work, d.clipboard, o.transform, o.variation, o.cage, o.first_id, r);
